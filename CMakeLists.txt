@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(slipnav VERSION 0.1.0
+  DESCRIPTION "Slip-aware path planning for wheeled robots over recorded point clouds"
+  LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(CTest)  # defines BUILD_TESTING (ON by default)
+
+option(SLIPNAV_BUILD_APPS "Build the slipnav command-line tool" ON)
+option(SLIPNAV_BUILD_BENCHMARKS "Build the Google Benchmark drivers" OFF)
+option(SLIPNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(SLIPNAV_CCACHE ccache)
+  if(SLIPNAV_CCACHE)
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${SLIPNAV_CCACHE}")
+  endif()
+endif()
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(SlipnavCompileOptions)  # private interface target slipnav_warnings
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Modules, in dependency order. slip/ depends on Eigen alone; its io part adds the file formats.
+add_subdirectory(slip)
+# maps/, perception/ and planner/ arrive with their issues (see their README.md).
+
+if(SLIPNAV_BUILD_APPS)
+  add_subdirectory(apps/slipnav)
+endif()
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+if(SLIPNAV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# ---- package export: find_package(slipnav) -------------------------------------------------
+set(SLIPNAV_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/slipnav")
+install(EXPORT slipnavTargets NAMESPACE slipnav:: DESTINATION "${SLIPNAV_CMAKE_DIR}")
+configure_package_config_file(cmake/slipnavConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/slipnavConfig.cmake"
+  INSTALL_DESTINATION "${SLIPNAV_CMAKE_DIR}")
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/slipnavConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/slipnavConfig.cmake"
+              "${CMAKE_CURRENT_BINARY_DIR}/slipnavConfigVersion.cmake"
+        DESTINATION "${SLIPNAV_CMAKE_DIR}")
+install(DIRECTORY data/robots DESTINATION "${CMAKE_INSTALL_DATADIR}/slipnav")

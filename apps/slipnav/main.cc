@@ -1,0 +1,47 @@
+// slipnav — slip-aware planning for wheeled robots. Command-line entry point.
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "commands.h"
+#include "slipnav/slip/io/score_json.h"
+
+int main(int argc, char** argv) {
+  using namespace slipnav::app;
+  CLI::App app{
+      "slipnav: slip index of a wheeled robot crossing inclined surfaces (Garcia & Duarte 2025).\n"
+      "Run without arguments for the default job (the paper's Tab. 4 obstacles and a roll sweep)."};
+  app.set_version_flag("--version", std::string("slipnav 0.1.0"));
+  app.require_subcommand(0, 1);
+
+  DemoOptions demo;
+  CLI::App* demo_cmd = app.add_subcommand(
+      "demo", "Score the paper's Tab. 4 obstacles A, B, C and a roll sweep on one surface (the default job)");
+  demo_cmd->add_option("--robot", demo.robot_path, "robot description (YAML, SI units)")->check(CLI::ExistingFile);
+
+  ScoreOptions score;
+  CLI::App* score_cmd = app.add_subcommand(
+      "score", "Evaluate configurations in the JSON of slip-model.md §13.1; one JSON result per line");
+  score_cmd->add_option("input", score.input, "configuration file, or - for standard input")
+      ->capture_default_str();
+  score_cmd->add_flag("--batch", score.batch,
+                      "one configuration per line; an invalid line gets an invalid_input result and the rest go on");
+  score_cmd->add_flag("--pretty", score.pretty, "indent the JSON result (single configuration)");
+  score_cmd->add_flag("--allow-unknown-keys", score.allow_unknown_keys,
+                      "ignore unknown keys, as slip-model.md §9.1 does (default: reject them)");
+  score_cmd->add_option("--robot", score.robot_path,
+                        "robot description (YAML, SI units) giving the defaults of the robot block");
+  score_cmd->footer(std::string(slipnav::slip::io::ConfigFieldHelp()) +
+                    "\nEXIT STATUS: 0 every configuration valid (whatever its status); 1 usage or file error;\n"
+                    "2 some configuration invalid_input (the result says which field and why).\n");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : kExitUsage;
+  }
+  if (*score_cmd) return RunScore(score);
+  return RunDemo(demo);
+}

@@ -1,0 +1,18 @@
+#pragma once
+// Friction-direction selection of spec §6.2–§6.3 (paper Section 2.3.2). Private.
+
+#include "model_internal.h"
+
+namespace slipnav::slip::internal {
+
+struct DeltaChoice {
+  double delta1, delta2;  // [rad], wrapped
+  DeltaRule rule;
+  DeltaDiagnostics diag;
+};
+
+DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surfaces,
+                         const Attitude& robot,
+                         const RobotState& rs, ContactCase contact_case, const SlipOptions& options);
+
+}  // namespace slipnav::slip::internal

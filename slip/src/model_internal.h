@@ -1,0 +1,47 @@
+#pragma once
+// Private helpers shared by the four-wheel and two-wheel evaluations. Not installed.
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "slipnav/slip/slip_index.h"
+
+namespace slipnav::slip::internal {
+
+// Quantities of the robot that depend on its attitude and arm state only.
+struct RobotState {
+  double sa, ca, sp, cp;       // sin/cos of αc, φc
+  Eigen::Matrix3d R_WC;        // Rc = R(αc, φc)
+  Eigen::Vector3d W_c;         // (Wx, Wy, Wz), eq 3 — NOT the gravity force, which is (Wx, −Wy, −Wz)
+  Eigen::Vector3d cog_C;       // (xg, yg, zg), eq 4
+  Eigen::Vector3d ee_C;        // (x_e, y_e, z_e), §3.3
+};
+
+inline RobotState MakeRobotState(const RobotModel& robot, const Attitude& att, const ArmState& arm) {
+  RobotState s;
+  s.sa = std::sin(att.roll_rad);
+  s.ca = std::cos(att.roll_rad);
+  s.sp = std::sin(att.pitch_rad);
+  s.cp = std::cos(att.pitch_rad);
+  // clang-format off
+  s.R_WC <<  s.cp,  s.sp * s.sa,  s.sp * s.ca,
+              0.0,         s.ca,        -s.sa,
+            -s.sp,  s.cp * s.sa,  s.cp * s.ca;
+  // clang-format on
+  const double W = robot.weight_N;
+  s.W_c = {W * s.sp, W * s.cp * s.sa, W * s.cp * s.ca};  // eq 3
+  const double st1 = std::sin(arm.theta1_rad), ct1 = std::cos(arm.theta1_rad);
+  const double d2 = arm.d2_m.value_or(robot.arm_d2c_m);
+  const CogConstants& k = robot.cog;
+  s.cog_C = {k.ka_m + k.kr_m * ct1, k.kb_m + k.kr_m * st1, k.kc * d2 + k.kd_m};      // eq 4
+  s.ee_C = {robot.arm_a1_m * ct1, robot.arm_a1_m * st1, d2 - robot.arm_d2c_m};       // §3.3
+  return s;
+}
+
+// Contact shift of a pair on a surface of pitch φs, §3.2: Δx = r_w·sin(φc − φs).
+inline double ContactShift(const RobotModel& robot, double robot_pitch, double surface_pitch) {
+  return robot.wheel_radius_m * std::sin(robot_pitch - surface_pitch);
+}
+
+}  // namespace slipnav::slip::internal

@@ -1,0 +1,201 @@
+// Entry points, input validation (spec §9.1) and dispatch to the four- and two-wheel models.
+
+#include <cmath>
+#include <sstream>
+
+#include "delta_rules.h"
+#include "model_internal.h"
+#include "slipnav/slip/slip_index.h"
+
+namespace slipnav::slip {
+namespace {
+
+std::string Num(double x) {
+  std::ostringstream os;
+  os.precision(17);
+  os << x;
+  return os.str();
+}
+
+void RequireFinite(std::vector<std::string>* pr, const char* field, double x) {
+  if (!std::isfinite(x)) pr->push_back(std::string(field) + " = " + Num(x) + ": must be finite");
+}
+void RequirePositive(std::vector<std::string>* pr, const char* field, double x) {
+  if (!(std::isfinite(x) && x > 0.0)) pr->push_back(std::string(field) + " = " + Num(x) + ": must be > 0");
+}
+void RequireNonNegative(std::vector<std::string>* pr, const char* field, double x) {
+  if (!(std::isfinite(x) && x >= 0.0)) pr->push_back(std::string(field) + " = " + Num(x) + ": must be >= 0");
+}
+void RequireAngle(std::vector<std::string>* pr, const char* field, double x) {
+  if (!(std::isfinite(x) && std::abs(x) < kPi / 2.0))
+    pr->push_back(std::string(field) + " = " + Num(x) + " rad: |angle| must be < 90 deg");
+}
+void RequireSurfaceIndex(std::vector<std::string>* pr, const char* field, int s) {
+  if (s != 1 && s != 2) pr->push_back(std::string(field) + " = " + std::to_string(s) + ": must be 1 or 2");
+}
+
+// Fixed part: robot, surfaces, case, ee surface, two-wheel support, options.
+std::vector<std::string> ValidateFixed(const SlipInput& in) {
+  std::vector<std::string> pr;
+  const RobotModel& r = in.robot;
+  RequirePositive(&pr, "robot.weight_N", r.weight_N);
+  RequirePositive(&pr, "robot.x_front_m", r.x_front_m);
+  RequirePositive(&pr, "robot.x_rear_m", r.x_rear_m);
+  RequirePositive(&pr, "robot.track_m", r.track_m);
+  RequireNonNegative(&pr, "robot.wheel_radius_m", r.wheel_radius_m);
+  if (r.has_arm) RequirePositive(&pr, "robot.arm_a1_m", r.arm_a1_m);
+  RequireFinite(&pr, "robot.arm_d2c_m", r.arm_d2c_m);
+  RequireFinite(&pr, "robot.cog.ka_m", r.cog.ka_m);
+  RequireFinite(&pr, "robot.cog.kb_m", r.cog.kb_m);
+  RequireFinite(&pr, "robot.cog.kc", r.cog.kc);
+  RequireFinite(&pr, "robot.cog.kd_m", r.cog.kd_m);
+  RequireFinite(&pr, "robot.cog.kr_m", r.cog.kr_m);
+  static constexpr const char* kRoll[2] = {"s1.roll_rad", "s2.roll_rad"};
+  static constexpr const char* kPitch[2] = {"s1.pitch_rad", "s2.pitch_rad"};
+  static constexpr const char* kMu[2] = {"s1.mu_s", "s2.mu_s"};
+  for (int s = 0; s < 2; ++s) {
+    RequireAngle(&pr, kRoll[s], in.surfaces[s].attitude.roll_rad);
+    RequireAngle(&pr, kPitch[s], in.surfaces[s].attitude.pitch_rad);
+    RequirePositive(&pr, kMu[s], in.surfaces[s].mu_s);
+  }
+  RequireSurfaceIndex(&pr, "ee.surface", in.ee.surface);
+  if (in.contact_case == ContactCase::kTwoWheel) {
+    RequireSurfaceIndex(&pr, "two_wheel.surface", in.two_wheel.surface);
+    if (!r.has_arm) pr.emplace_back("case = two_wheel: the robot has no arm (robot.has_arm = false)");
+  }
+  RequireNonNegative(&pr, "options.horizontal_tol_rad", in.options.horizontal_tol_rad);
+  if (in.options.delta_override_rad) {
+    RequireFinite(&pr, "options.delta_override[0]", (*in.options.delta_override_rad)[0]);
+    RequireFinite(&pr, "options.delta_override[1]", (*in.options.delta_override_rad)[1]);
+  }
+  return pr;
+}
+
+void ValidateState(const RobotModel& robot, const SlipState& st, std::vector<std::string>* pr) {
+  RequireAngle(pr, "robot_pose.roll_rad", st.robot_attitude.roll_rad);
+  RequireAngle(pr, "robot_pose.pitch_rad", st.robot_attitude.pitch_rad);
+  RequireFinite(pr, "arm.theta1_rad", st.arm.theta1_rad);
+  if (st.arm.d2_m) RequireFinite(pr, "arm.d2_m", *st.arm.d2_m);
+  RequireNonNegative(pr, "ee.force_N", st.ee_force_N);
+  if (!robot.has_arm && st.ee_force_N != 0.0)
+    pr->push_back("ee.force_N = " + Num(st.ee_force_N) + ": the robot has no arm, F5 must be 0");
+}
+
+}  // namespace
+
+std::vector<std::string> ValidateInput(const SlipInput& input) {
+  std::vector<std::string> pr = ValidateFixed(input);
+  ValidateState(input.robot, SlipState{input.robot_attitude, input.arm, input.ee.force_N}, &pr);
+  return pr;
+}
+
+SlipEvaluator::SlipEvaluator(const SlipInput& base) : base_(base), fixed_problems_(ValidateFixed(base)) {
+  for (int s = 0; s < 2; ++s) {
+    const Attitude& att = base_.surfaces[s].attitude;
+    SurfaceCache& c = cache_[s];
+    c.R_WS = AttitudeMatrix(att);
+    c.n_W = c.R_WS.col(2);
+    c.theta_rad = Inclination(att);
+    c.beta_rad = FallLine(att);
+    c.eps_rad = RiseLine(att);
+    c.sin_roll = std::sin(att.roll_rad);
+    c.cos_roll = std::cos(att.roll_rad);
+    c.sin_pitch = std::sin(att.pitch_rad);
+    c.cos_pitch = std::cos(att.pitch_rad);
+    c.level = c.theta_rad <= 1e-12;                               // §6.2
+    c.horizontal = c.theta_rad <= base_.options.horizontal_tol_rad;
+  }
+  // Surface indices outside {1, 2} are reported as invalid input; clamp them so that a cache
+  // lookup can never go out of range.
+  if (base_.ee.surface != 1 && base_.ee.surface != 2) base_.ee.surface = 1;
+  if (base_.two_wheel.surface != 1 && base_.two_wheel.surface != 2) base_.two_wheel.surface = 1;
+}
+
+void SlipEvaluator::Evaluate(const SlipState& state, SlipResult* out) const {
+  out->contact_case = base_.contact_case;
+  out->status = SlipStatus::kInvalidInput;
+  out->friction_reversed = false;
+  out->beyond_limit = false;
+  out->problems.clear();
+  out->delta_rule.reset();
+  out->delta1_rad.reset(); out->delta2_rad.reset();
+  out->F5_N.reset(); out->F5_C.reset();
+  out->mu1.reset(); out->mu2.reset();
+  out->N_s1.reset(); out->N_s2.reset(); out->N_s1_lim.reset(); out->N_s2_lim.reset();
+  out->Is1_raw.reset(); out->Is2_raw.reset(); out->Is1.reset(); out->Is2.reset(); out->Isg.reset();
+  out->four_wheel.reset();
+  out->two_wheel.reset();
+
+  // Step 1 of §7.9 / §8.4: input validation.
+  if (!fixed_problems_.empty()) out->problems = fixed_problems_;
+  ValidateState(base_.robot, state, &out->problems);
+  if (!out->problems.empty()) return;
+
+  if (base_.contact_case == ContactCase::kTwoWheel) {
+    EvaluateTwoWheel(state, out);
+  } else {
+    EvaluateFourWheel(state, out);
+  }
+  if (out->status != SlipStatus::kOk) {
+    // §7.9 / §8.4: in every failure the index fields are undefined and no flag is raised.
+    out->friction_reversed = false;
+    out->beyond_limit = false;
+    out->mu1.reset(); out->mu2.reset();
+    out->N_s1.reset(); out->N_s2.reset(); out->N_s1_lim.reset(); out->N_s2_lim.reset();
+    out->Is1_raw.reset(); out->Is2_raw.reset(); out->Is1.reset(); out->Is2.reset(); out->Isg.reset();
+    if (base_.contact_case == ContactCase::kTwoWheel) { out->delta1_rad.reset(); out->delta2_rad.reset(); }
+  }
+}
+
+SlipResult EvaluateSlip(const SlipInput& input) {
+  const SlipEvaluator evaluator(input);
+  return evaluator.Evaluate(SlipState{input.robot_attitude, input.arm, input.ee.force_N});
+}
+
+std::string_view ToString(ContactCase c) {
+  switch (c) {
+    case ContactCase::kFront: return "front";
+    case ContactCase::kRight: return "lateral";
+    case ContactCase::kRear: return "rear";
+    case ContactCase::kLeft: return "left";
+    case ContactCase::kTwoWheel: return "two_wheel";
+  }
+  return "?";
+}
+std::string_view ToString(SupportPair p) {
+  switch (p) {
+    case SupportPair::kRear: return "rear";
+    case SupportPair::kFront: return "front";
+    case SupportPair::kRight: return "right";
+    case SupportPair::kLeft: return "left";
+  }
+  return "?";
+}
+std::string_view ToString(SlipStatus s) {
+  switch (s) {
+    case SlipStatus::kOk: return "ok";
+    case SlipStatus::kInvalidInput: return "invalid_input";
+    case SlipStatus::kLiftOff: return "lift_off";
+    case SlipStatus::kDegenerate: return "degenerate";
+    case SlipStatus::kNoRealRoot: return "no_real_root";
+    case SlipStatus::kNoAdmissibleRoot: return "no_admissible_root";
+    case SlipStatus::kLimitInvalid: return "limit_invalid";
+    case SlipStatus::kEeTension: return "ee_tension";
+  }
+  return "?";
+}
+std::string_view ToString(DeltaRule r) {
+  switch (r) {
+    case DeltaRule::kBothLevel: return "both_level";
+    case DeltaRule::kAllLevel: return "all_level";
+    case DeltaRule::kS1Horizontal: return "s1_horizontal";
+    case DeltaRule::kS2Horizontal: return "s2_horizontal";
+    case DeltaRule::kSimilar: return "similar";
+    case DeltaRule::kOpposedRobot: return "opposed_robot";
+    case DeltaRule::kOpposedFallback: return "opposed_fallback";
+    case DeltaRule::kOverride: return "override";
+  }
+  return "?";
+}
+
+}  // namespace slipnav::slip
