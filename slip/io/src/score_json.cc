@@ -127,7 +127,13 @@ class Reader {
 
 ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
   ParsedConfig out;
-  json doc = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+  json doc;
+  try {
+    doc = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
+    out.problems.push_back(std::string("malformed JSON: ") + e.what() + " (numbers must be finite)");
+    return out;
+  }
   if (doc.is_discarded()) {
     // Locate the error for the message: parse again with exceptions (only on the failure path).
     std::string what = "malformed JSON";
