@@ -7,7 +7,8 @@ add_executable(slip_tests
   slip/two_surface_test.cc
   slip/two_wheel_test.cc
   slip/status_test.cc
-  slip/score_json_test.cc)
+  slip/score_json_test.cc
+  slip/random_sweep_test.cc)
 find_package(nlohmann_json 3.10 REQUIRED)
 target_link_libraries(slip_tests PRIVATE slipnav::slip slipnav::slip_io nlohmann_json::nlohmann_json
                                          GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
