@@ -8,9 +8,29 @@ add_executable(slip_tests
   slip/two_wheel_test.cc
   slip/status_test.cc
   slip/score_json_test.cc
-  slip/random_sweep_test.cc)
+  slip/random_sweep_test.cc
+  slip/robot_yaml_test.cc)
 find_package(nlohmann_json 3.10 REQUIRED)
 target_link_libraries(slip_tests PRIVATE slipnav::slip slipnav::slip_io nlohmann_json::nlohmann_json
                                          GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
-target_compile_definitions(slip_tests PRIVATE SLIPNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(slip_tests PRIVATE SLIPNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                              SLIPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(slip_tests DISCOVERY_TIMEOUT 60)
+
+# Command-line tests (bash): default job, score, one test per kind of bad input.
+if(SLIPNAV_BUILD_APPS)
+  add_test(NAME cli.slipnav
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:slipnav>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/data/robots)
+endif()
+
+# find_package(slipnav) from an install prefix, with a tiny consumer.
+add_test(NAME cmake_export.find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cmake_export -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run.cmake)
+set_tests_properties(cmake_export.find_package PROPERTIES TIMEOUT 300)
+# slip/'s public headers (and its io part's) depend on Eigen and std only: no yaml-cpp, no nlohmann.
+add_test(NAME cmake_export.slip_header_allowlist
+         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/slip/include\;${PROJECT_SOURCE_DIR}/slip/io/include"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/check_includes.cmake)

@@ -189,12 +189,14 @@ ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
     if (any) r.name = "json";
   }
   // Hard limits on the values as given (mm and N), §9.1.
-  r.has_arm = true;  // the JSON interface always describes the paper's arm
+  // The spec's JSON always describes the paper's arm; a robot file may describe a robot without one,
+  // unless this configuration gives the arm's reach.
+  r.has_arm = dr.has_arm || (doc.contains("robot") && doc["robot"].is_object() && doc["robot"].contains("a1"));
   rd.Positive("robot.W", r.weight_N);
   rd.Positive("robot.x_f", MToMm(r.x_front_m));
   rd.Positive("robot.x_r", MToMm(r.x_rear_m));
   rd.Positive("robot.y_t", MToMm(r.track_m));
-  rd.Positive("robot.a1", MToMm(r.arm_a1_m));
+  if (r.has_arm) rd.Positive("robot.a1", MToMm(r.arm_a1_m));
   rd.NonNegative("robot.R_c", MToMm(r.wheel_radius_m));
 
   // s1, s2: required, with a required mu_s

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Command-line tests of `slipnav`: the default job, `score` on files and streams, and one test per
+# kind of bad input (message naming the field or file, non-zero exit, no crash).
+# Usage: cli_test.sh <slipnav binary> <tests/data dir> <data/robots dir>
+set -u
+bin=$1; data=$2; robots=$3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0; n=0
+check() {  # name, expected rc, regex on stdout+stderr, command...
+  local name=$1 want=$2 re=$3; shift 3
+  n=$((n + 1))
+  "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
+  if [ "$rc" -ne "$want" ]; then echo "FAIL $name: exit $rc, expected $want"; cat "$tmp/err"; fail=1; return; fi
+  if ! cat "$tmp/out" "$tmp/err" | grep -Eq -- "$re"; then
+    echo "FAIL $name: output does not match /$re/"; head -c 2000 "$tmp/out"; cat "$tmp/err"; fail=1; return
+  fi
+  if grep -Ewq "nan|inf" "$tmp/out"; then echo "FAIL $name: NaN or inf in the output"; fail=1; return; fi
+  echo "ok   $name"
+}
+score_text() { printf '%s' "$1" | "$bin" score -; }
+
+good='{"s1":{"roll_deg":5,"mu_s":0.6},"s2":{"roll_deg":8,"mu_s":0.6},"robot_pose":{"roll_deg":6}}'
+
+check "default job runs without arguments" 0 "Isg reaches 0 at roll 27\.56[0-9]* deg; atan\(mu_s\) = 27\.56" "$bin"
+check "default job scores Tab. 4 A, B and C" 0 "C lateral trench" "$bin" demo
+check "score a file" 0 '"status":"ok"' "$bin" score "$data/spec_example1.json"
+check "score from stdin" 0 '"status":"ok".*"Isg":' score_text "$good"
+check "pretty output" 0 '^  "status": "ok",' "$bin" score --pretty "$data/spec_example1.json"
+check "help documents every field" 0 'options\.delta_override_deg' "$bin" score --help
+check "help documents the result" 0 'N_s1_lim' "$bin" score --help
+check "robot file gives the defaults" 0 '"status":"ok"' sh -c "printf '%s' '$good' | '$bin' score --robot '$robots/lazaro.yaml' -"
+
+# Bad input: one per kind.
+check "malformed JSON" 2 '"status":"invalid_input".*malformed JSON' score_text '{"s1": {"mu_s": 0.5,'
+check "empty input" 2 'malformed JSON' score_text ''
+check "binary garbage" 2 'malformed JSON' sh -c "head -c 300 /dev/urandom | '$bin' score -"
+check "not an object" 2 'must be a JSON object' score_text '42'
+check "unknown key" 2 'robot_pose\.rol_deg: unknown key' score_text '{"s1":{"mu_s":0.5},"s2":{"mu_s":0.5},"robot_pose":{"rol_deg":3}}'
+check "unknown key allowed on request" 0 '"status":"ok"' sh -c "printf '%s' '{\"s1\":{\"mu_s\":0.5},\"s2\":{\"mu_s\":0.5},\"x\":1}' | '$bin' score --allow-unknown-keys -"
+check "missing required key" 2 's1\.mu_s: missing' score_text '{"s1":{"roll_deg":3},"s2":{"mu_s":0.5}}'
+check "missing surface" 2 's2: missing' score_text '{"s1":{"mu_s":0.5}}'
+check "wrong type" 2 's1\.roll_deg = \\"10\\": must be a number' score_text '{"s1":{"roll_deg":"10","mu_s":0.5},"s2":{"mu_s":0.5}}'
+check "wrong enumeration" 2 'case = \\"diagonal\\": must be one of' score_text '{"case":"diagonal","s1":{"mu_s":0.5},"s2":{"mu_s":0.5}}'
+check "angle out of range" 2 'robot_pose\.pitch_deg = 90: \|angle\| must be < 90' score_text '{"s1":{"mu_s":0.5},"s2":{"mu_s":0.5},"robot_pose":{"pitch_deg":90}}'
+check "mu_s not positive" 2 's2\.mu_s = 0: must be > 0' score_text '{"s1":{"mu_s":0.5},"s2":{"mu_s":0}}'
+check "weight not positive" 2 'robot\.W = -255\.1: must be > 0' score_text '{"robot":{"W":-255.1},"s1":{"mu_s":0.5},"s2":{"mu_s":0.5}}'
+check "overflowing number" 2 'number overflow' score_text '{"s1":{"mu_s":1e400},"s2":{"mu_s":0.5}}'
+
+# Batch mode: a bad line gets an invalid_input result and the rest go on.
+printf '%s\n%s\n\n%s\n' "$good" '{"s1":' "$good" >"$tmp/batch.jsonl"
+"$bin" score --batch "$tmp/batch.jsonl" >"$tmp/bout" 2>"$tmp/berr"; rc=$?
+n=$((n + 1))
+if [ "$rc" -eq 2 ] && [ "$(wc -l <"$tmp/bout")" -eq 3 ] && sed -n 2p "$tmp/bout" | grep -q invalid_input &&
+   sed -n 1p "$tmp/bout" | grep -q '"status":"ok"' && sed -n 3p "$tmp/bout" | grep -q '"status":"ok"' &&
+   grep -q "batch.jsonl:2: invalid" "$tmp/berr"; then
+  echo "ok   batch mode continues after a bad line"
+else
+  echo "FAIL batch mode (exit $rc)"; cat "$tmp/bout" "$tmp/berr"; fail=1
+fi
+for i in $(seq 1 200); do echo "$good"; done >"$tmp/good.jsonl"
+check "batch of valid lines" 0 '"status":"ok"' "$bin" score --batch "$tmp/good.jsonl"
+
+# Files.
+check "missing input file" 1 '/nonexistent/config\.json: cannot open' "$bin" score /nonexistent/config.json
+printf 'weight_N: -1\nwheels: {x_front_m: 0.2, x_rear_m: 0.2, track_m: 0.4}\ncog: {ka_m: 0, kd_m: 0.1}\n' >"$tmp/bad_robot.yaml"
+check "bad robot file" 1 'bad_robot\.yaml: weight_N = -1.*must be > 0' sh -c "printf '%s' '$good' | '$bin' score --robot '$tmp/bad_robot.yaml' -"
+check "unknown option" 1 'unknown|not expected|extras' "$bin" score --no-such-option
+
+echo "$n checks"
+exit $fail

@@ -1,0 +1,6 @@
+# A downstream project: finds the installed slipnav and links its targets.
+cmake_minimum_required(VERSION 3.25)
+project(slipnav_consumer LANGUAGES CXX)
+find_package(slipnav 0.1 REQUIRED)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE slipnav::slip slipnav::slip_io)
