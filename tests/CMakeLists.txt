@@ -32,5 +32,5 @@ add_test(NAME cmake_export.find_package
 set_tests_properties(cmake_export.find_package PROPERTIES TIMEOUT 300)
 # slip/'s public headers (and its io part's) depend on Eigen and std only: no yaml-cpp, no nlohmann.
 add_test(NAME cmake_export.slip_header_allowlist
-         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/slip/include\;${PROJECT_SOURCE_DIR}/slip/io/include"
+         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/slip/include|${PROJECT_SOURCE_DIR}/slip/io/include"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/check_includes.cmake)

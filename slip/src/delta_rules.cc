@@ -38,11 +38,23 @@ double RobotRiseLineInSurface(const Attitude& s, const Attitude& c) {
 namespace internal {
 namespace {
 
-// ˢεc from cached trigonometry (same expression as RobotRiseLineInSurface, eq 22).
-double RobotRise(const SlipEvaluator::SurfaceCache& s, const RobotState& rs) {
-  return std::atan2(-s.sin_pitch * s.sin_roll * rs.sp * rs.ca + s.cos_roll * rs.sa,
-                    -s.cos_pitch * rs.sp * rs.ca);
+// A direction in a surface's plane: its angle and the cosine and sine of that angle.
+struct Dir {
+  double angle, c, s;
+};
+
+// ˢεc from cached trigonometry (same expression as RobotRiseLineInSurface, eq 22). The cosine and
+// sine come from the atan2 arguments themselves, which saves recomputing them.
+Dir RobotRise(const SlipEvaluator::SurfaceCache& s, const RobotState& rs) {
+  const double y = -s.sin_pitch * s.sin_roll * rs.sp * rs.ca + s.cos_roll * rs.sa;
+  const double x = -s.cos_pitch * rs.sp * rs.ca;
+  const double angle = std::atan2(y, x);
+  const double r = std::sqrt(x * x + y * y);
+  if (!(r > 1e-150)) return {angle, std::cos(angle), std::sin(angle)};
+  return {angle, x / r, y / r};
 }
+
+Dir Rise(const SlipEvaluator::SurfaceCache& s) { return {s.eps_rad, s.cos_eps, s.sin_eps}; }
 
 }  // namespace
 
@@ -60,9 +72,11 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
   dg.eps1_rad = s1.eps_rad;
   dg.eps2_rad = s2.eps_rad;
 
-  auto set = [&out](double d1, double d2, DeltaRule rule) {
-    out.delta1 = Wrap(d1);
-    out.delta2 = Wrap(d2);
+  auto set = [&out](const Dir& d1, const Dir& d2, DeltaRule rule) {
+    out.delta1 = Wrap(d1.angle);
+    out.delta2 = Wrap(d2.angle);
+    out.c1 = d1.c; out.s1 = d1.s;
+    out.c2 = d2.c; out.s2 = d2.s;
     out.rule = rule;
     return out;
   };
@@ -71,24 +85,24 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
   if (s1.level && s2.level) {
     const double theta_c = Inclination(robot);
     if (theta_c > 1e-12) return set(RobotRise(s1, rs), RobotRise(s2, rs), DeltaRule::kBothLevel);
-    return set(0.0, 0.0, DeltaRule::kAllLevel);
+    return set({0.0, 1.0, 0.0}, {0.0, 1.0, 0.0}, DeltaRule::kAllLevel);
   }
   // Rule 2a: S1 horizontal and S2 not, or S1 level and S2 within tol_h: δ1 = δ2 = ε2 (copy, §6.2).
   if ((s1.horizontal && !s2.horizontal) || (s1.level && s2.horizontal))
-    return set(s2.eps_rad, s2.eps_rad, DeltaRule::kS1Horizontal);
+    return set(Rise(s2), Rise(s2), DeltaRule::kS1Horizontal);
   // Rule 2b: the mirror of 2a: δ1 = δ2 = ε1.
   if ((s2.horizontal && !s1.horizontal) || (s2.level && s1.horizontal))
-    return set(s1.eps_rad, s1.eps_rad, DeltaRule::kS2Horizontal);
+    return set(Rise(s1), Rise(s1), DeltaRule::kS2Horizontal);
 
   // Rules 1 and 3: similar fall lines, Δβ = |wrap(β1 − β2)| ≤ 90°.
   const double dbeta = std::abs(Wrap(s1.beta_rad - s2.beta_rad));
   dg.dbeta_rad = dbeta;
-  if (dbeta <= kPi / 2.0) return set(s1.eps_rad, s2.eps_rad, DeltaRule::kSimilar);
+  if (dbeta <= kPi / 2.0) return set(Rise(s1), Rise(s2), DeltaRule::kSimilar);
 
   // Rule 4 (Δβ > 90°), §6.3. Item 6: the robot must have a sliding direction.
   const double hx = rs.sp * rs.ca, hy = -rs.sa;  // h_c = horizontal part of Zc in W, |h_c| = sin θc
-  const double h_norm = std::hypot(hx, hy);
-  if (h_norm < 1e-9) return set(s1.eps_rad, s2.eps_rad, DeltaRule::kOpposedFallback);
+  const double h_norm = std::sqrt(hx * hx + hy * hy);
+  if (h_norm < 1e-9) return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
   if (options.rule4 == Rule4Mode::kAlways)
     return set(RobotRise(s1, rs), RobotRise(s2, rs), DeltaRule::kOpposedRobot);
 
@@ -101,8 +115,8 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
     case ContactCase::kLeft: ux = rs.sp * rs.sa; uy = rs.ca; break;        // u_c = +Yc
     case ContactCase::kTwoWheel: break;                                    // not reached
   }
-  const double u_norm = std::hypot(ux, uy);
-  if (u_norm < 1e-9) return set(s1.eps_rad, s2.eps_rad, DeltaRule::kOpposedFallback);
+  const double u_norm = std::sqrt(ux * ux + uy * uy);
+  if (u_norm < 1e-9) return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
   ux /= u_norm;
   uy /= u_norm;
   // Item 2: directional slopes σi = −(n_ix·u_x + n_iy·u_y)/n_iz and the concavity Δσ = σ2 − σ1.
@@ -114,7 +128,7 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
   dg.concavity = dsigma;
   dg.slides_toward = slides_toward;
   if (std::abs(dsigma) < 1e-12 || std::abs(s1.theta_rad - s2.theta_rad) < 1e-12)
-    return set(s1.eps_rad, s2.eps_rad, DeltaRule::kOpposedFallback);
+    return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
   const bool concave = dsigma > 0.0;
   dg.concave = concave;
   // Items 4–5: HIS = the steeper surface; the rule applies on a concave obstacle when the robot
@@ -122,7 +136,7 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
   const int his = (s1.theta_rad > s2.theta_rad) ? 1 : 2;
   const bool holds = concave ? (slides_toward == his) : (slides_toward != his);
   if (holds) return set(RobotRise(s1, rs), RobotRise(s2, rs), DeltaRule::kOpposedRobot);
-  return set(s1.eps_rad, s2.eps_rad, DeltaRule::kOpposedFallback);
+  return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
 }
 
 }  // namespace internal

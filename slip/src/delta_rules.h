@@ -7,6 +7,7 @@ namespace slipnav::slip::internal {
 
 struct DeltaChoice {
   double delta1, delta2;  // [rad], wrapped
+  double c1, s1, c2, s2;  // cos and sin of delta1, delta2
   DeltaRule rule;
   DeltaDiagnostics diag;
 };

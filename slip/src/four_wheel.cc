@@ -13,10 +13,9 @@ using internal::RobotState;
 
 // Process variables of §4.2 for given δ: (a, c, e) = Q2·(cδ2, sδ2, 0), (b, d, f) = Q2·e_z,
 // (g, i, k) = Q1·(cδ1, sδ1, 0), (h, j, l) = Q1·e_z. These equal the expanded eqs 25 and 28 (I1).
-void FillProcess(const Eigen::Matrix3d& Q1, const Eigen::Matrix3d& Q2, double delta1, double delta2,
+// (c1, s1) and (c2, s2) are the cosine and sine of δ1 and δ2.
+void FillProcess(const Eigen::Matrix3d& Q1, const Eigen::Matrix3d& Q2, double c1, double s1, double c2, double s2,
                  ProcessVariables* pv) {
-  const double c1 = std::cos(delta1), s1 = std::sin(delta1);
-  const double c2 = std::cos(delta2), s2 = std::sin(delta2);
   const Eigen::Vector3d t2 = c2 * Q2.col(0) + s2 * Q2.col(1);
   const Eigen::Vector3d t1 = c1 * Q1.col(0) + s1 * Q1.col(1);
   pv->a = t2.x(); pv->c = t2.y(); pv->e = t2.z();
@@ -48,7 +47,9 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   const double mu_s1 = base_.surfaces[0].mu_s, mu_s2 = base_.surfaces[1].mu_s;
   const RobotState rs = internal::MakeRobotState(robot, state.robot_attitude, state.arm);
 
-  FourWheelDiagnostics& dg = out->four_wheel.emplace();
+  // Diagnostics go to the result, or to a scratch copy that a planner never reads.
+  FourWheelDiagnostics scratch;
+  FourWheelDiagnostics& dg = diagnostics_ ? out->four_wheel.emplace() : scratch;
   dg.W_c = rs.W_c;
   dg.cog_C = rs.cog_C;
   dg.ee_C = rs.ee_C;
@@ -76,10 +77,8 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   const ContactCase cc = base_.contact_case;
   if (cc == ContactCase::kFront || cc == ContactCase::kRear) {
     // §3.2 contact shifts: Δx = r_w·sin(φc − φs) with the pitch of the surface under the pair.
-    const double dx2 = internal::ContactShift(robot, state.robot_attitude.pitch_rad,
-                                              base_.surfaces[1].attitude.pitch_rad);
-    const double dx1 = internal::ContactShift(robot, state.robot_attitude.pitch_rad,
-                                              base_.surfaces[0].attitude.pitch_rad);
+    const double dx2 = internal::ContactShift(robot, rs, cache_[1].sin_pitch, cache_[1].cos_pitch);
+    const double dx1 = internal::ContactShift(robot, rs, cache_[0].sin_pitch, cache_[0].cos_pitch);
     dg.dx_s2_pair = dx2;
     dg.dx_s1_pair = dx1;
     const bool front = cc == ContactCase::kFront;
@@ -99,16 +98,19 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   dg.p = p; dg.q = q; dg.m = m; dg.n = n; dg.o = o;
 
   // Step 2: δ1, δ2 from the rules (§6) or the override (§6.4).
-  double delta1 = 0.0, delta2 = 0.0;
+  double delta1 = 0.0, delta2 = 0.0, c1 = 1.0, s1 = 0.0, c2 = 1.0, s2 = 0.0;
   if (opt.delta_override_rad) {
     delta1 = Wrap((*opt.delta_override_rad)[0]);
     delta2 = Wrap((*opt.delta_override_rad)[1]);
+    c1 = std::cos(delta1); s1 = std::sin(delta1);
+    c2 = std::cos(delta2); s2 = std::sin(delta2);
     out->delta_rule = DeltaRule::kOverride;
   } else {
     const internal::DeltaChoice ch =
         internal::SelectDeltas(cache_, state.robot_attitude, rs, cc, opt);
     delta1 = ch.delta1;
     delta2 = ch.delta2;
+    c1 = ch.c1; s1 = ch.s1; c2 = ch.c2; s2 = ch.s2;
     out->delta_rule = ch.rule;
     dg.delta = ch.diag;
   }
@@ -140,7 +142,7 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   }
   dg.combine_weights = std::array<double, 2>{wx, wy};
   ProcessVariables& pv = dg.process.emplace();
-  FillProcess(Q1, Q2, delta1, delta2, &pv);
+  FillProcess(Q1, Q2, c1, s1, c2, s2, &pv);
   FillQuadraticCoefficients(p, q, m, n, o, wx, wy, &pv);
 
   // §7.6, eq 35: A·μ2² + B·μ2 + C = 0 after μ1 = κ·μ2 (eq 14), multiplied by μs2.
@@ -223,8 +225,11 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   // §7.7 limit denominators with the final δ. After a reversal (a, c, e, g, i, k) change sign.
   ProcessVariables fpv = pv;
   if (reversed) {
-    FillProcess(Q1, Q2, fdelta1, fdelta2, &fpv);
-    FillQuadraticCoefficients(p, q, m, n, o, wx, wy, &fpv);
+    // δ + π turns both friction directions: (a, c, e, g, i, k) change sign, and with them r and t
+    // (eq 34: r and t are linear in the friction terms, s and v even).
+    fpv.a = -pv.a; fpv.c = -pv.c; fpv.e = -pv.e;
+    fpv.g = -pv.g; fpv.i = -pv.i; fpv.k = -pv.k;
+    fpv.r = -pv.r; fpv.t = -pv.t;
   }
   const double den2 = mu_s2 * fpv.e + fpv.f;
   const double den1 = mu_s1 * fpv.k + fpv.l;

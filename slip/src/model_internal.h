@@ -39,9 +39,10 @@ inline RobotState MakeRobotState(const RobotModel& robot, const Attitude& att, c
   return s;
 }
 
-// Contact shift of a pair on a surface of pitch φs, §3.2: Δx = r_w·sin(φc − φs).
-inline double ContactShift(const RobotModel& robot, double robot_pitch, double surface_pitch) {
-  return robot.wheel_radius_m * std::sin(robot_pitch - surface_pitch);
+// Contact shift of a pair on a surface of pitch φs, §3.2: Δx = r_w·sin(φc − φs),
+// with sin(φc − φs) = sφc·cφs − cφc·sφs from the cached sines and cosines.
+inline double ContactShift(const RobotModel& robot, const RobotState& rs, double sin_pitch_s, double cos_pitch_s) {
+  return robot.wheel_radius_m * (rs.sp * cos_pitch_s - rs.cp * sin_pitch_s);
 }
 
 }  // namespace slipnav::slip::internal

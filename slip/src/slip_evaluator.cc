@@ -72,6 +72,12 @@ std::vector<std::string> ValidateFixed(const SlipInput& in) {
 }
 
 void ValidateState(const RobotModel& robot, const SlipState& st, std::vector<std::string>* pr) {
+  // Fast path for the planner's hot loop: one test, messages only when something is wrong.
+  const double half_pi = kPi / 2.0;
+  if (std::abs(st.robot_attitude.roll_rad) < half_pi && std::abs(st.robot_attitude.pitch_rad) < half_pi &&
+      std::isfinite(st.arm.theta1_rad) && (!st.arm.d2_m || std::isfinite(*st.arm.d2_m)) &&
+      st.ee_force_N >= 0.0 && std::isfinite(st.ee_force_N) && (robot.has_arm || st.ee_force_N == 0.0))
+    return;
   RequireAngle(pr, "robot_pose.roll_rad", st.robot_attitude.roll_rad);
   RequireAngle(pr, "robot_pose.pitch_rad", st.robot_attitude.pitch_rad);
   RequireFinite(pr, "arm.theta1_rad", st.arm.theta1_rad);
@@ -89,7 +95,8 @@ std::vector<std::string> ValidateInput(const SlipInput& input) {
   return pr;
 }
 
-SlipEvaluator::SlipEvaluator(const SlipInput& base) : base_(base), fixed_problems_(ValidateFixed(base)) {
+SlipEvaluator::SlipEvaluator(const SlipInput& base, bool diagnostics)
+    : base_(base), fixed_problems_(ValidateFixed(base)), diagnostics_(diagnostics) {
   for (int s = 0; s < 2; ++s) {
     const Attitude& att = base_.surfaces[s].attitude;
     SurfaceCache& c = cache_[s];
@@ -98,6 +105,8 @@ SlipEvaluator::SlipEvaluator(const SlipInput& base) : base_(base), fixed_problem
     c.theta_rad = Inclination(att);
     c.beta_rad = FallLine(att);
     c.eps_rad = RiseLine(att);
+    c.cos_eps = std::cos(c.eps_rad);
+    c.sin_eps = std::sin(c.eps_rad);
     c.sin_roll = std::sin(att.roll_rad);
     c.cos_roll = std::cos(att.roll_rad);
     c.sin_pitch = std::sin(att.pitch_rad);

@@ -16,7 +16,8 @@ void SlipEvaluator::EvaluateTwoWheel(const SlipState& state, SlipResult* out) co
   const SurfaceCache& sp = cache_[sp_index - 1];
   const SurfaceCache& se = cache_[base_.ee.surface - 1];
 
-  TwoWheelDiagnostics& dg = out->two_wheel.emplace();
+  TwoWheelDiagnostics scratch;
+  TwoWheelDiagnostics& dg = diagnostics_ ? out->two_wheel.emplace() : scratch;
   dg.support = support;
   dg.support_surface = sp_index;
   dg.W_c = rs.W_c;
@@ -37,8 +38,7 @@ void SlipEvaluator::EvaluateTwoWheel(const SlipState& state, SlipResult* out) co
   double num = 0.0, den = 0.0;
   switch (support) {
     case SupportPair::kRear: {  // eq 37 (front pair lifted)
-      const double dx = internal::ContactShift(robot, state.robot_attitude.pitch_rad,
-                                               base_.surfaces[sp_index - 1].attitude.pitch_rad);
+      const double dx = internal::ContactShift(robot, rs, sp.sin_pitch, sp.cos_pitch);
       dg.dx_pair = dx;
       num = Wz * (robot.x_rear_m - dx + xg) + Wx * zg;
       const double ee_term = base_.options.literal_signs ? +fx * ze : -fx * ze;
@@ -46,8 +46,7 @@ void SlipEvaluator::EvaluateTwoWheel(const SlipState& state, SlipResult* out) co
       break;
     }
     case SupportPair::kFront: {  // eq 38 (rear pair lifted)
-      const double dx = internal::ContactShift(robot, state.robot_attitude.pitch_rad,
-                                               base_.surfaces[sp_index - 1].attitude.pitch_rad);
+      const double dx = internal::ContactShift(robot, rs, sp.sin_pitch, sp.cos_pitch);
       dg.dx_pair = dx;
       num = Wz * (robot.x_front_m + dx - xg) - Wx * zg;
       den = (robot.x_front_m + dx - a1 * ct1) * fz + fx * ze;

@@ -1,7 +1,8 @@
 # The public headers of slip/ include only Eigen, the standard library and slip/ itself
-# (the folder tree is the dependency graph). Argument: -DINCLUDE_DIRS=dir1;dir2
+# (the folder tree is the dependency graph). Argument: -DINCLUDE_DIRS=dir1|dir2
 set(bad "")
-foreach(dir IN LISTS INCLUDE_DIRS)
+string(REPLACE "|" ";" dirs "${INCLUDE_DIRS}")
+foreach(dir IN LISTS dirs)
   file(GLOB_RECURSE headers "${dir}/*.h")
   foreach(h IN LISTS headers)
     file(STRINGS "${h}" lines REGEX "^[ \t]*#[ \t]*include")
@@ -18,4 +19,4 @@ if(bad)
   list(JOIN bad "\n  " msg)
   message(FATAL_ERROR "public headers include outside the allowlist:\n  ${msg}")
 endif()
-message(STATUS "public headers: Eigen and std only")
+message(STATUS "public headers under ${dirs}: Eigen and std only")

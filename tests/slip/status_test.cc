@@ -226,19 +226,28 @@ TEST(Evaluator, HoistedEqualsOneShot) {
   std::mt19937_64 rng(52);
   for (int n = 0; n < 2000; ++n) {
     const SlipInput in = testing::PlausibleRandom(rng, static_cast<ContactCase>(n % 4));
-    const SlipEvaluator ev(in);
-    SlipResult out;
+    const SlipEvaluator ev(in), lean(in, /*diagnostics=*/false);
+    SlipResult out, lean_out;
     for (int k = 0; k < 3; ++k) {
       SlipInput moved = in;
       moved.robot_attitude.roll_rad += Deg(k);
-      ev.Evaluate(SlipState{moved.robot_attitude, moved.arm, moved.ee.force_N}, &out);  // reused *out
+      const SlipState state{moved.robot_attitude, moved.arm, moved.ee.force_N};
+      ev.Evaluate(state, &out);  // reused *out
+      lean.Evaluate(state, &lean_out);
       const SlipResult ref = EvaluateSlip(moved);
       ASSERT_EQ(out.status, ref.status);
+      ASSERT_EQ(lean_out.status, ref.status);
       ASSERT_EQ(out.Isg.has_value(), ref.Isg.has_value());
       if (ref.Isg) {
         EXPECT_EQ(*out.Isg, *ref.Isg);
+        EXPECT_EQ(*lean_out.Isg, *ref.Isg);
+        EXPECT_EQ(*lean_out.mu1, *ref.mu1);
+        EXPECT_EQ(*lean_out.delta2_rad, *ref.delta2_rad);
       }
       EXPECT_EQ(out.friction_reversed, ref.friction_reversed);
+      EXPECT_EQ(lean_out.friction_reversed, ref.friction_reversed);
+      EXPECT_TRUE(out.four_wheel.has_value());
+      EXPECT_FALSE(lean_out.four_wheel.has_value());
     }
   }
 }

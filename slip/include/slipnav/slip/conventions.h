@@ -53,7 +53,18 @@ constexpr double RadToDeg(double rad) { return rad * (180.0 / kPi); }
 
 /// Wraps an angle to (−π, π] exactly as spec §1 defines it: y = fmod(x + π, 2π); y += 2π if y ≤ 0;
 /// result y − π. Both π and −π give π.
+/// Values already in (−π, π] are returned unchanged, and values within one turn of that range are
+/// shifted by 2π (the fmod form would only add rounding, and costs more than the rest of a wrap).
 inline double Wrap(double x_rad) {
+  if (x_rad > -kPi && x_rad <= kPi) return x_rad;
+  if (x_rad > kPi && x_rad <= 3.0 * kPi) {
+    const double y = x_rad - 2.0 * kPi;
+    return y > -kPi ? y : kPi;
+  }
+  if (x_rad <= -kPi && x_rad > -3.0 * kPi) {
+    const double y = x_rad + 2.0 * kPi;
+    return y <= kPi ? y : kPi;
+  }
   double y = std::fmod(x_rad + kPi, 2.0 * kPi);
   if (y <= 0.0) y += 2.0 * kPi;
   return y - kPi;

@@ -205,10 +205,12 @@ struct SlipState {
 /// is done once in the constructor. Immutable after construction, so thread safe.
 class SlipEvaluator {
  public:
-  /// @param base everything but the varying state; its robot_attitude, arm and ee.force_N are the
-  ///        defaults of Evaluate(). Invalid fixed fields are reported by every Evaluate() call
-  ///        (status kInvalidInput), never thrown.
-  explicit SlipEvaluator(const SlipInput& base);
+  /// @param base everything but the varying state (its robot_attitude, arm and ee.force_N are not
+  ///        used). Invalid fixed fields are reported by every Evaluate() call (status
+  ///        kInvalidInput), never thrown.
+  /// @param diagnostics fill SlipResult::four_wheel / two_wheel. A planner that reads only the
+  ///        indices passes false (about a quarter faster); every other field is the same.
+  explicit SlipEvaluator(const SlipInput& base, bool diagnostics = true);
 
   /// Evaluates the state; writes every field of *out (it can be reused between calls).
   void Evaluate(const SlipState& state, SlipResult* out) const;
@@ -224,6 +226,7 @@ class SlipEvaluator {
     Eigen::Matrix3d R_WS;   ///< R(αs, φs)
     Eigen::Vector3d n_W;    ///< unit normal in W
     double theta_rad, beta_rad, eps_rad;  ///< θs, βs (eq 19), εs (eq 20)
+    double cos_eps, sin_eps;              ///< of εs, for the friction directions of §4.2
     double sin_roll, cos_roll, sin_pitch, cos_pitch;
     bool level, horizontal;
   };
@@ -235,6 +238,7 @@ class SlipEvaluator {
 
   SlipInput base_;
   std::vector<std::string> fixed_problems_;
+  bool diagnostics_{true};
   std::array<SurfaceCache, 2> cache_{};
 };
 

@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+add_executable(slip_bench slip_bench.cc)
+target_link_libraries(slip_bench PRIVATE slipnav::slip slipnav::slip_io benchmark::benchmark
+                                         $<BUILD_INTERFACE:slipnav_warnings>)

@@ -1,0 +1,111 @@
+// Isg evaluations per second (Google Benchmark), for each contact case:
+//  - Hoisted: a SlipEvaluator with robot, surfaces and options fixed (what a planner reuses),
+//    the robot attitude and arm state varying; without diagnostics (the planner's path) and with;
+//  - OneShot: EvaluateSlip() on a full configuration, everything recomputed;
+//  - ScoreJsonLine: the `slipnav score --batch` path, parse + evaluate + serialise one line.
+// Run: cmake --workflow --preset bench && build/bench/bench/slip_bench
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "slipnav/slip/io/score_json.h"
+#include "slipnav/slip/slip_index.h"
+
+namespace {
+
+using namespace slipnav::slip;
+
+SlipInput Scene(ContactCase cc) {
+  SlipInput in;
+  in.contact_case = cc;
+  // A front/rear crossing over a 12° ramp, or a lateral one over a 10° side slope (spec §9.1 geometry).
+  const bool longitudinal = cc == ContactCase::kFront || cc == ContactCase::kRear || cc == ContactCase::kTwoWheel;
+  in.surfaces = longitudinal ? std::array<Surface, 2>{Surface{{DegToRad(2.0), DegToRad(-3.0)}, 0.6},
+                                                      Surface{{DegToRad(2.5), DegToRad(9.0)}, 0.5}}
+                             : std::array<Surface, 2>{Surface{{DegToRad(3.0), DegToRad(1.0)}, 0.6},
+                                                      Surface{{DegToRad(-7.0), DegToRad(1.5)}, 0.5}};
+  in.two_wheel = {SupportPair::kRear, 1};
+  return in;
+}
+
+std::vector<SlipState> Poses(const SlipInput& in, size_t n) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  std::vector<SlipState> v(n);
+  const Attitude mid{0.5 * (in.surfaces[0].attitude.roll_rad + in.surfaces[1].attitude.roll_rad),
+                     0.5 * (in.surfaces[0].attitude.pitch_rad + in.surfaces[1].attitude.pitch_rad)};
+  for (auto& s : v) {
+    s.robot_attitude = {mid.roll_rad + DegToRad(3.0 * u(rng)), mid.pitch_rad + DegToRad(3.0 * u(rng))};
+    s.arm = {DegToRad(30.0 * u(rng)), -0.2825 - 0.03 * u01(rng)};
+    s.ee_force_N = in.contact_case == ContactCase::kTwoWheel ? 0.0 : 20.0 * u01(rng);
+  }
+  return v;
+}
+
+void Hoisted(benchmark::State& st, ContactCase cc, bool diagnostics) {
+  const SlipInput in = Scene(cc);
+  const SlipEvaluator evaluator(in, diagnostics);
+  const std::vector<SlipState> poses = Poses(in, 1024);
+  SlipResult out;
+  size_t i = 0, ok = 0;
+  for (auto _ : st) {
+    evaluator.Evaluate(poses[i++ & 1023], &out);
+    benchmark::DoNotOptimize(out.Isg);
+    ok += out.ok();
+  }
+  st.SetItemsProcessed(st.iterations());
+  st.counters["ok_fraction"] = static_cast<double>(ok) / static_cast<double>(st.iterations());
+}
+
+// The planner's path: indices only.
+void BM_Hoisted(benchmark::State& st, ContactCase cc) { Hoisted(st, cc, false); }
+// The same with every diagnostic of spec §9.3 filled.
+void BM_HoistedDiagnostics(benchmark::State& st, ContactCase cc) { Hoisted(st, cc, true); }
+
+void BM_OneShot(benchmark::State& st, ContactCase cc) {
+  SlipInput in = Scene(cc);
+  const std::vector<SlipState> poses = Poses(in, 1024);
+  size_t i = 0;
+  for (auto _ : st) {
+    const SlipState& s = poses[i++ & 1023];
+    in.robot_attitude = s.robot_attitude;
+    in.arm = s.arm;
+    in.ee.force_N = s.ee_force_N;
+    const SlipResult r = EvaluateSlip(in);
+    benchmark::DoNotOptimize(r.Isg);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_ScoreJsonLine(benchmark::State& st) {
+  SlipInput in = Scene(ContactCase::kFront);
+  in.robot_attitude = {DegToRad(2.2), DegToRad(3.0)};
+  const std::string line = io::ConfigToJson(in);
+  const io::ParseOptions opt;
+  for (auto _ : st) {
+    std::string out = io::ScoreJson(line, opt);
+    benchmark::DoNotOptimize(out.data());
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+BENCHMARK_CAPTURE(BM_Hoisted, front, ContactCase::kFront);
+BENCHMARK_CAPTURE(BM_Hoisted, lateral, ContactCase::kRight);
+BENCHMARK_CAPTURE(BM_Hoisted, rear, ContactCase::kRear);
+BENCHMARK_CAPTURE(BM_Hoisted, left, ContactCase::kLeft);
+BENCHMARK_CAPTURE(BM_Hoisted, two_wheel, ContactCase::kTwoWheel);
+BENCHMARK_CAPTURE(BM_HoistedDiagnostics, front, ContactCase::kFront);
+BENCHMARK_CAPTURE(BM_HoistedDiagnostics, lateral, ContactCase::kRight);
+BENCHMARK_CAPTURE(BM_HoistedDiagnostics, two_wheel, ContactCase::kTwoWheel);
+BENCHMARK_CAPTURE(BM_OneShot, front, ContactCase::kFront);
+BENCHMARK_CAPTURE(BM_OneShot, lateral, ContactCase::kRight);
+BENCHMARK_CAPTURE(BM_OneShot, rear, ContactCase::kRear);
+BENCHMARK_CAPTURE(BM_OneShot, left, ContactCase::kLeft);
+BENCHMARK_CAPTURE(BM_OneShot, two_wheel, ContactCase::kTwoWheel);
+BENCHMARK(BM_ScoreJsonLine);
+
+}  // namespace
+
+BENCHMARK_MAIN();
