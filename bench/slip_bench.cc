@@ -1,6 +1,6 @@
 // Isg evaluations per second (Google Benchmark), for each contact case:
 //  - Hoisted: a SlipEvaluator with robot, surfaces and options fixed (what a planner reuses),
-//    the robot attitude and arm state varying; without diagnostics (the planner's path) and with;
+//    the robot attitude and end-effector force varying; without diagnostics (the planner's path) and with;
 //  - OneShot: EvaluateSlip() on a full configuration, everything recomputed;
 //  - ScoreJsonLine: the `slipnav score --batch` path, parse + evaluate + serialise one line.
 // Run: cmake --workflow --preset bench && build/bench/bench/slip_bench
@@ -27,6 +27,7 @@ SlipInput Scene(ContactCase cc) {
                              : std::array<Surface, 2>{Surface{{DegToRad(3.0), DegToRad(1.0)}, 0.6},
                                                       Surface{{DegToRad(-7.0), DegToRad(1.5)}, 0.5}};
   in.two_wheel = {SupportPair::kRear, 1};
+  in.arm = {DegToRad(20.0), -0.2925};
   return in;
 }
 
@@ -38,7 +39,7 @@ std::vector<SlipState> Poses(const SlipInput& in, size_t n) {
                      0.5 * (in.surfaces[0].attitude.pitch_rad + in.surfaces[1].attitude.pitch_rad)};
   for (auto& s : v) {
     s.robot_attitude = {mid.roll_rad + DegToRad(3.0 * u(rng)), mid.pitch_rad + DegToRad(3.0 * u(rng))};
-    s.arm = {DegToRad(30.0 * u(rng)), -0.2825 - 0.03 * u01(rng)};
+    s.arm = in.arm;  // the pose varies; the arm stays as the planner set it
     s.ee_force_N = in.contact_case == ContactCase::kTwoWheel ? 0.0 : 20.0 * u01(rng);
   }
   return v;
@@ -71,7 +72,7 @@ void BM_OneShot(benchmark::State& st, ContactCase cc) {
   for (auto _ : st) {
     const SlipState& s = poses[i++ & 1023];
     in.robot_attitude = s.robot_attitude;
-    in.arm = s.arm;
+    in.arm.theta1_rad = DegToRad(static_cast<double>(i & 63));  // everything varies here
     in.ee.force_N = s.ee_force_N;
     const SlipResult r = EvaluateSlip(in);
     benchmark::DoNotOptimize(r.Isg);

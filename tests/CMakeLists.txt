@@ -28,6 +28,7 @@ endif()
 add_test(NAME cmake_export.find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cmake_export -DGENERATOR=${CMAKE_GENERATOR}
+                 "-DCONSUMER_FLAGS=$<$<BOOL:${SLIPNAV_SANITIZE}>:-fsanitize=address,undefined>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run.cmake)
 set_tests_properties(cmake_export.find_package PROPERTIES TIMEOUT 300)
 # slip/'s public headers (and its io part's) depend on Eigen and std only: no yaml-cpp, no nlohmann.

@@ -21,7 +21,7 @@ using namespace slipnav::slip;
 constexpr double kUnsafeBelow = 0.2;  // the paper's recommended threshold (spec §12.2)
 
 std::string Fmt(const std::optional<double>& x, const char* f = "%.3f") {
-  if (!x) return "  -  ";
+  if (!x) return "-";
   char b[32];
   std::snprintf(b, sizeof b, f, *x);
   return b;
@@ -38,19 +38,22 @@ struct Row {
   std::string attitude_note;
 };
 
+void PrintHeader() {
+  std::printf("  %-44s %-9s %15s %6s  %-16s %5s %5s %5s %5s %5s  %s\n", "obstacle / stage", "case",
+              "robot roll,pitch", "F5 N", "delta rule", "mu1", "mu2", "Is1", "Is2", "Isg", "verdict");
+}
+
 void PrintRow(const Row& row) {
   const SlipResult r = EvaluateSlip(row.input);
   const SlipInput& in = row.input;
-  std::printf("  %-34s case=%-9s robot roll %6.2f pitch %6.2f deg  F5=%4.0f N  theta1=%4.0f deg\n",
-              row.label.c_str(), std::string(ToString(in.contact_case)).c_str(),
-              RadToDeg(in.robot_attitude.roll_rad), RadToDeg(in.robot_attitude.pitch_rad), r.F5_N.value_or(0.0),
-              RadToDeg(in.arm.theta1_rad));
-  std::printf("  %-34s   (%s)\n", "", row.attitude_note.c_str());
-  std::printf("  %-34s   status=%s rule=%s mu1=%s mu2=%s Is1=%s Is2=%s Isg=%s  -> %s\n", "",
-              std::string(ToString(r.status)).c_str(),
-              r.delta_rule ? std::string(ToString(*r.delta_rule)).c_str() : "-", Fmt(r.mu1).c_str(),
-              Fmt(r.mu2).c_str(), Fmt(r.Is1).c_str(), Fmt(r.Is2).c_str(), Fmt(r.Isg).c_str(),
-              Verdict(r).c_str());
+  char attitude[32];
+  std::snprintf(attitude, sizeof attitude, "%6.2f,%6.2f", RadToDeg(in.robot_attitude.roll_rad),
+                RadToDeg(in.robot_attitude.pitch_rad));
+  std::printf("  %-44s %-9s %15s %6.1f  %-16s %5s %5s %5s %5s %5s  %s\n", row.label.c_str(),
+              std::string(ToString(in.contact_case)).c_str(), attitude, r.F5_N.value_or(0.0),
+              r.delta_rule ? std::string(ToString(*r.delta_rule)).c_str() : "-", Fmt(r.mu1, "%.3f").c_str(),
+              Fmt(r.mu2, "%.3f").c_str(), Fmt(r.Is1, "%.3f").c_str(), Fmt(r.Is2, "%.3f").c_str(),
+              Fmt(r.Isg, "%.3f").c_str(), Verdict(r).c_str());
 }
 
 Surface Deg(double pitch_deg, double roll_deg, double mu) {
@@ -87,41 +90,46 @@ int RunDemo(const DemoOptions& opt) {
   std::vector<Row> rows;
   {
     const Surface s1 = Deg(-5.00, 0.00, 1.0), s2 = Deg(9.67, -2.58, 0.2);
-    rows.push_back({"A frontal ascent, front pair on S2", make(ContactCase::kFront, s1, s2, -1.29, 2.335),
+    rows.push_back({"A frontal ascent: front pair on S2", make(ContactCase::kFront, s1, s2, -1.29, 2.335),
                     "robot attitude: mean of S1 and S2 roll and pitch"});
     SlipInput deployed = make(ContactCase::kFront, s1, s2, -1.29, 2.335);
     deployed.arm.d2_m = robot.arm_d2c_m - 0.060;  // second link lowered 60 mm
     deployed.ee = {30.0, 1};
-    rows.push_back({"A  ... arm deployed, 30 N on S1", deployed,
+    rows.push_back({"A  the same, arm lowered pressing 30 N on S1", deployed,
                     "same attitude; d2 = d2c - 60 mm, measured F5 = 30 N normal to S1"});
+    SlipInput on_s2 = MakeSingleSurfaceInput(s2, robot);
+    rows.push_back({"A  after the crossing: four wheels on S2", on_s2, "robot parallel to S2 (mu_s = 0.2)"});
   }
   {
     const Surface s1 = Deg(7.7, 0.00, 0.4), s2 = Deg(7.50, -4.33, 0.4);
-    rows.push_back({"B lateral descent, right pair on S2", make(ContactCase::kRight, s1, s2, -2.165, 7.6),
+    rows.push_back({"B lateral descent: right pair on S2", make(ContactCase::kRight, s1, s2, -2.165, 7.6),
                     "robot attitude: mean of S1 and S2 roll and pitch"});
     SlipInput two = make(ContactCase::kTwoWheel, s1, s2, -5.0, 7.7);
     two.two_wheel = {SupportPair::kLeft, 1};
     two.arm.theta1_rad = DegToRad(-90.0);
     two.ee.surface = 2;
-    rows.push_back({"B stage C: left pair on S1 + arm on S2", two,
+    rows.push_back({"B stage C: left pair on S1, arm on S2", two,
                     "right side lifted 5 deg above S1; arm pointing right (theta1 = -90 deg), F5 computed"});
   }
   {
     const Surface s1 = Deg(0.0, 10.0, 0.4), s2 = Deg(0.0, 10.0, 0.4);
-    rows.push_back({"C lateral trench, right pair on S2", make(ContactCase::kRight, s1, s2, 14.0, 0.0),
+    rows.push_back({"C lateral trench: right pair on S2", make(ContactCase::kRight, s1, s2, 14.0, 0.0),
                     "parallel planes with a step: robot rolled 4 deg more than the planes"});
     SlipInput two = make(ContactCase::kTwoWheel, s1, s2, 5.0, 0.0);
     two.two_wheel = {SupportPair::kLeft, 1};
     two.arm.theta1_rad = DegToRad(-90.0);
     two.ee.surface = 2;
-    rows.push_back({"C like B: left pair on S1 + arm on S2", two,
+    rows.push_back({"C like B: left pair on S1, arm on S2", two,
                     "right side lifted 5 deg above S1; arm pointing right, F5 computed"});
   }
   std::printf("1. Obstacles of the paper's Tab. 4 (surface angles and mu_s from the paper):\n");
   std::printf("   A: S1 pitch -5.00 roll 0.00 mu 1.0 | S2 pitch 9.67 roll -2.58 mu 0.2\n");
   std::printf("   B: S1 pitch  7.70 roll 0.00 mu 0.4 | S2 pitch 7.50 roll -4.33 mu 0.4\n");
   std::printf("   C: S1 pitch  0.00 roll 10.0 mu 0.4 | S2 pitch 0.00 roll 10.00 mu 0.4\n");
+  PrintHeader();
   for (const Row& row : rows) PrintRow(row);
+  std::printf("  Robot attitudes and arm states are chosen here (the paper does not give them):\n");
+  for (const Row& row : rows) std::printf("    %-44s %s\n", row.label.c_str(), row.attitude_note.c_str());
 
   // ---- 2. Roll sweep on one surface --------------------------------------------------------------
   const double mu_s = 0.522;  // the paper's measured friction (spec §12.1)

@@ -60,17 +60,19 @@ Dir Rise(const SlipEvaluator::SurfaceCache& s) { return {s.eps_rad, s.cos_eps, s
 
 DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
                          const Attitude& robot,
-                         const RobotState& rs, ContactCase contact_case, const SlipOptions& options) {
+                         const RobotState& rs, ContactCase contact_case, const SlipOptions& options,
+                         DeltaDiagnostics* dg) {
   const SlipEvaluator::SurfaceCache& s1 = surf[0];
   const SlipEvaluator::SurfaceCache& s2 = surf[1];
-  DeltaChoice out{};
-  DeltaDiagnostics& dg = out.diag;
-  dg.theta1_rad = s1.theta_rad;
-  dg.theta2_rad = s2.theta_rad;
-  dg.beta1_rad = s1.beta_rad;
-  dg.beta2_rad = s2.beta_rad;
-  dg.eps1_rad = s1.eps_rad;
-  dg.eps2_rad = s2.eps_rad;
+  DeltaChoice out;
+  if (dg) {
+    dg->theta1_rad = s1.theta_rad;
+    dg->theta2_rad = s2.theta_rad;
+    dg->beta1_rad = s1.beta_rad;
+    dg->beta2_rad = s2.beta_rad;
+    dg->eps1_rad = s1.eps_rad;
+    dg->eps2_rad = s2.eps_rad;
+  }
 
   auto set = [&out](const Dir& d1, const Dir& d2, DeltaRule rule) {
     out.delta1 = Wrap(d1.angle);
@@ -96,7 +98,7 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
 
   // Rules 1 and 3: similar fall lines, Δβ = |wrap(β1 − β2)| ≤ 90°.
   const double dbeta = std::abs(Wrap(s1.beta_rad - s2.beta_rad));
-  dg.dbeta_rad = dbeta;
+  if (dg) dg->dbeta_rad = dbeta;
   if (dbeta <= kPi / 2.0) return set(Rise(s1), Rise(s2), DeltaRule::kSimilar);
 
   // Rule 4 (Δβ > 90°), §6.3. Item 6: the robot must have a sliding direction.
@@ -125,12 +127,14 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
   const double dsigma = sigma2 - sigma1;
   // Item 3: the robot slides toward S2 if h_c·u > 0, otherwise toward S1.
   const int slides_toward = (hx * ux + hy * uy > 0.0) ? 2 : 1;
-  dg.concavity = dsigma;
-  dg.slides_toward = slides_toward;
+  if (dg) {
+    dg->concavity = dsigma;
+    dg->slides_toward = slides_toward;
+  }
   if (std::abs(dsigma) < 1e-12 || std::abs(s1.theta_rad - s2.theta_rad) < 1e-12)
     return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
   const bool concave = dsigma > 0.0;
-  dg.concave = concave;
+  if (dg) dg->concave = concave;
   // Items 4–5: HIS = the steeper surface; the rule applies on a concave obstacle when the robot
   // slides toward the HIS, on a convex one when it slides toward the gentler surface (LIS).
   const int his = (s1.theta_rad > s2.theta_rad) ? 1 : 2;

@@ -9,11 +9,11 @@ struct DeltaChoice {
   double delta1, delta2;  // [rad], wrapped
   double c1, s1, c2, s2;  // cos and sin of delta1, delta2
   DeltaRule rule;
-  DeltaDiagnostics diag;
 };
 
 DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surfaces,
                          const Attitude& robot,
-                         const RobotState& rs, ContactCase contact_case, const SlipOptions& options);
+                         const RobotState& rs, ContactCase contact_case, const SlipOptions& options,
+                         DeltaDiagnostics* diag);  // filled when not null
 
 }  // namespace slipnav::slip::internal

@@ -45,14 +45,15 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   const SlipOptions& opt = base_.options;
   const double W = robot.weight_N;
   const double mu_s1 = base_.surfaces[0].mu_s, mu_s2 = base_.surfaces[1].mu_s;
-  const RobotState rs = internal::MakeRobotState(robot, state.robot_attitude, state.arm);
+  const RobotState rs = internal::MakeRobotState(robot, state.robot_attitude, state.arm, ArmTrig(state));
 
-  // Diagnostics go to the result, or to a scratch copy that a planner never reads.
-  FourWheelDiagnostics scratch;
-  FourWheelDiagnostics& dg = diagnostics_ ? out->four_wheel.emplace() : scratch;
-  dg.W_c = rs.W_c;
-  dg.cog_C = rs.cog_C;
-  dg.ee_C = rs.ee_C;
+  // Diagnostics (§9.3) only when asked for: a planner reads the indices alone.
+  FourWheelDiagnostics* dg = diagnostics_ ? &out->four_wheel.emplace() : nullptr;
+  if (dg) {
+    dg->W_c = rs.W_c;
+    dg->cog_C = rs.cog_C;
+    dg->ee_C = rs.ee_C;
+  }
   const double Wx = rs.W_c.x(), Wy = rs.W_c.y(), Wz = rs.W_c.z();
   const double xg = rs.cog_C.x(), yg = rs.cog_C.y(), zg = rs.cog_C.z();
   const double xe = rs.ee_C.x(), ye = rs.ee_C.y(), ze = rs.ee_C.z();
@@ -79,8 +80,10 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     // §3.2 contact shifts: Δx = r_w·sin(φc − φs) with the pitch of the surface under the pair.
     const double dx2 = internal::ContactShift(robot, rs, cache_[1].sin_pitch, cache_[1].cos_pitch);
     const double dx1 = internal::ContactShift(robot, rs, cache_[0].sin_pitch, cache_[0].cos_pitch);
-    dg.dx_s2_pair = dx2;
-    dg.dx_s1_pair = dx1;
+    if (dg) {
+      dg->dx_s2_pair = dx2;
+      dg->dx_s1_pair = dx1;
+    }
     const bool front = cc == ContactCase::kFront;
     const double xA = front ? robot.x_front_m + dx2 : -robot.x_rear_m + dx2;  // S2 pair
     const double xB = front ? -robot.x_rear_m + dx1 : robot.x_front_m + dx1;  // S1 pair
@@ -95,7 +98,9 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     p = yA - yB;  // eq 36: p = −y_t for the right pair on S2 (§7.3)
     q = (ye - yB) * F5_c.z() - ze * F5_c.y() - (yg - yB) * Wz + zg * Wy;
   }
-  dg.p = p; dg.q = q; dg.m = m; dg.n = n; dg.o = o;
+  if (dg) {
+    dg->p = p; dg->q = q; dg->m = m; dg->n = n; dg->o = o;
+  }
 
   // Step 2: δ1, δ2 from the rules (§6) or the override (§6.4).
   double delta1 = 0.0, delta2 = 0.0, c1 = 1.0, s1 = 0.0, c2 = 1.0, s2 = 0.0;
@@ -106,13 +111,12 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     c2 = std::cos(delta2); s2 = std::sin(delta2);
     out->delta_rule = DeltaRule::kOverride;
   } else {
-    const internal::DeltaChoice ch =
-        internal::SelectDeltas(cache_, state.robot_attitude, rs, cc, opt);
+    const internal::DeltaChoice ch = internal::SelectDeltas(cache_, state.robot_attitude, rs, cc, opt,
+                                                            dg ? &dg->delta.emplace() : nullptr);
     delta1 = ch.delta1;
     delta2 = ch.delta2;
     c1 = ch.c1; s1 = ch.s1; c2 = ch.c2; s2 = ch.s2;
     out->delta_rule = ch.rule;
-    dg.delta = ch.diag;
   }
   out->delta1_rad = delta1;
   out->delta2_rad = delta2;
@@ -125,11 +129,15 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   }
   const double L2 = -q / p;
   const double L1 = (q - o * p) / p;
-  dg.load_z_s2 = L2;
-  dg.load_z_s1 = L1;
+  if (dg) {
+    dg->load_z_s2 = L2;
+    dg->load_z_s1 = L1;
+  }
   if (L2 <= 1e-9 * W || L1 <= 1e-9 * W) {
-    dg.lift_s2_pair = L2 <= 1e-9 * W;
-    dg.lift_s1_pair = L1 <= 1e-9 * W;
+    if (dg) {
+      dg->lift_s2_pair = L2 <= 1e-9 * W;
+      dg->lift_s1_pair = L1 <= 1e-9 * W;
+    }
     out->status = SlipStatus::kLiftOff;
     return;
   }
@@ -140,13 +148,19 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     const double mn = std::hypot(m, n);
     if (mn > 1e-12 * W) { wx = m / mn; wy = n / mn; }
   }
-  dg.combine_weights = std::array<double, 2>{wx, wy};
-  ProcessVariables& pv = dg.process.emplace();
+  ProcessVariables pv;
   FillProcess(Q1, Q2, c1, s1, c2, s2, &pv);
   FillQuadraticCoefficients(p, q, m, n, o, wx, wy, &pv);
+  QuadraticDiagnostics qd;
+  // Hands the process variables and the quadratic to the diagnostics, at every exit from here on.
+  auto record = [&](const ProcessVariables& reported) {
+    if (!dg) return;
+    dg->combine_weights = std::array<double, 2>{wx, wy};
+    dg->process = reported;
+    dg->quadratic = qd;
+  };
 
   // §7.6, eq 35: A·μ2² + B·μ2 + C = 0 after μ1 = κ·μ2 (eq 14), multiplied by μs2.
-  QuadraticDiagnostics& qd = dg.quadratic.emplace();
   qd.A = pv.s * mu_s1;
   qd.B = pv.r * mu_s1 + pv.t * mu_s2;
   qd.C = pv.v * mu_s2;
@@ -155,6 +169,7 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   if (scale <= 1e-13 * ref) {  // numerics 1
     qd.kind = QuadraticDiagnostics::Kind::kDegenerate;
     out->status = SlipStatus::kDegenerate;
+    record(pv);
     return;
   }
   const double a_ = qd.A / scale, b_ = qd.B / scale, c_ = qd.C / scale;
@@ -162,6 +177,7 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     if (std::abs(b_) <= 1e-12) {
       qd.kind = QuadraticDiagnostics::Kind::kDegenerate;
       out->status = SlipStatus::kDegenerate;
+      record(pv);
       return;
     }
     qd.kind = QuadraticDiagnostics::Kind::kLinear;
@@ -172,6 +188,7 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     if (D < -1e-12 * (b_ * b_ + std::abs(4.0 * a_ * c_))) {
       qd.kind = QuadraticDiagnostics::Kind::kComplex;
       out->status = SlipStatus::kNoRealRoot;
+      record(pv);
       return;
     }
     if (D < 0.0) D = 0.0;
@@ -195,6 +212,7 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   }
   if (qd.admissible_count == 0) {
     out->status = SlipStatus::kNoAdmissibleRoot;
+    record(pv);
     return;
   }
   // Physical root: the smallest |μ2|; a tie within 1e−12 relative takes the larger root.
@@ -222,20 +240,20 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   }
   const double mu1 = kappa * mu2;  // eq 14
 
-  // §7.7 limit denominators with the final δ. After a reversal (a, c, e, g, i, k) change sign.
+  // §7.7 limit denominators with the final δ. δ + π turns both friction directions:
+  // (a, c, e, g, i, k) change sign, and with them r and t (eq 34: linear in the friction terms).
   ProcessVariables fpv = pv;
   if (reversed) {
-    // δ + π turns both friction directions: (a, c, e, g, i, k) change sign, and with them r and t
-    // (eq 34: r and t are linear in the friction terms, s and v even).
     fpv.a = -pv.a; fpv.c = -pv.c; fpv.e = -pv.e;
     fpv.g = -pv.g; fpv.i = -pv.i; fpv.k = -pv.k;
     fpv.r = -pv.r; fpv.t = -pv.t;
   }
   const double den2 = mu_s2 * fpv.e + fpv.f;
   const double den1 = mu_s1 * fpv.k + fpv.l;
-  dg.limit_den = std::array<double, 2>{den1, den2};
+  if (dg) dg->limit_den = std::array<double, 2>{den1, den2};
   if (den2 <= 1e-12 || den1 <= 1e-12) {
     out->status = SlipStatus::kLimitInvalid;
+    record(pv);  // a failure reports the rule δ's process variables
     return;
   }
 
@@ -246,16 +264,16 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   const double N1lim = L1 / den1;
   const double Is2_raw = (mu_s2 * N2lim - mu2 * N2) / (mu_s2 * N2lim);
   const double Is1_raw = (mu_s1 * N1lim - mu1 * N1) / (mu_s1 * N1lim);
+
+  // Values that overflowed (e.g. a weight near the double range) are not reported (policy):
+  // x·0 is 0 for every finite x and NaN otherwise.
+  if ((N1 * 0.0 + N2 * 0.0 + N1lim * 0.0 + N2lim * 0.0 + Is1_raw * 0.0 + Is2_raw * 0.0 + mu2 * 0.0) != 0.0) {
+    out->status = SlipStatus::kDegenerate;
+    record(pv);
+    return;
+  }
   const double Is1 = std::clamp(Is1_raw, 0.0, 1.0);
   const double Is2 = std::clamp(Is2_raw, 0.0, 1.0);
-
-  // Values that overflowed (e.g. a weight near the double range) are not reported (policy).
-  for (double x : {N1, N2, N1lim, N2lim, Is1_raw, Is2_raw, mu1, mu2})
-    if (!std::isfinite(x)) {
-      out->status = SlipStatus::kDegenerate;
-      return;
-    }
-
   out->status = SlipStatus::kOk;
   out->friction_reversed = reversed;
   out->beyond_limit = Is1_raw < 0.0 || Is2_raw < 0.0;
@@ -267,13 +285,15 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   out->Is1_raw = Is1_raw; out->Is2_raw = Is2_raw;
   out->Is1 = Is1; out->Is2 = Is2;
   out->Isg = std::min(Is1, Is2);
-  pv = fpv;  // the record reports the process variables of the final δ
-  // §7.8 residuals of the four separate equations of eq 29.
-  dg.residuals = std::array<double, 4>{
-      N2 * (mu2 * fpv.a + fpv.b) + N1 * (mu1 * fpv.g + fpv.h) + m,
-      N2 * (mu2 * fpv.c + fpv.d) + N1 * (mu1 * fpv.i + fpv.j) + n,
-      N2 * (mu2 * fpv.e + fpv.f) + N1 * (mu1 * fpv.k + fpv.l) + o,
-      p * N2 * (mu2 * fpv.e + fpv.f) + q};
+  if (dg) {
+    record(fpv);  // the record reports the process variables of the final δ
+    // §7.8 residuals of the four separate equations of eq 29.
+    dg->residuals = std::array<double, 4>{
+        N2 * (mu2 * fpv.a + fpv.b) + N1 * (mu1 * fpv.g + fpv.h) + m,
+        N2 * (mu2 * fpv.c + fpv.d) + N1 * (mu1 * fpv.i + fpv.j) + n,
+        N2 * (mu2 * fpv.e + fpv.f) + N1 * (mu1 * fpv.k + fpv.l) + o,
+        p * N2 * (mu2 * fpv.e + fpv.f) + q};
+  }
 }
 
 }  // namespace slipnav::slip

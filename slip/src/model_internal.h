@@ -18,7 +18,9 @@ struct RobotState {
   Eigen::Vector3d ee_C;        // (x_e, y_e, z_e), §3.3
 };
 
-inline RobotState MakeRobotState(const RobotModel& robot, const Attitude& att, const ArmState& arm) {
+// `arm_trig` holds sin θ1 and cos θ1 when the caller already has them (the evaluator's base arm).
+inline RobotState MakeRobotState(const RobotModel& robot, const Attitude& att, const ArmState& arm,
+                                 const double* arm_trig = nullptr) {
   RobotState s;
   s.sa = std::sin(att.roll_rad);
   s.ca = std::cos(att.roll_rad);
@@ -31,7 +33,8 @@ inline RobotState MakeRobotState(const RobotModel& robot, const Attitude& att, c
   // clang-format on
   const double W = robot.weight_N;
   s.W_c = {W * s.sp, W * s.cp * s.sa, W * s.cp * s.ca};  // eq 3
-  const double st1 = std::sin(arm.theta1_rad), ct1 = std::cos(arm.theta1_rad);
+  const double st1 = arm_trig ? arm_trig[0] : std::sin(arm.theta1_rad);
+  const double ct1 = arm_trig ? arm_trig[1] : std::cos(arm.theta1_rad);
   const double d2 = arm.d2_m.value_or(robot.arm_d2c_m);
   const CogConstants& k = robot.cog;
   s.cog_C = {k.ka_m + k.kr_m * ct1, k.kb_m + k.kr_m * st1, k.kc * d2 + k.kd_m};      // eq 4

@@ -114,6 +114,8 @@ SlipEvaluator::SlipEvaluator(const SlipInput& base, bool diagnostics)
     c.level = c.theta_rad <= 1e-12;                               // §6.2
     c.horizontal = c.theta_rad <= base_.options.horizontal_tol_rad;
   }
+  base_arm_trig_[0] = std::sin(base_.arm.theta1_rad);
+  base_arm_trig_[1] = std::cos(base_.arm.theta1_rad);
   // Surface indices outside {1, 2} are reported as invalid input; clamp them so that a cache
   // lookup can never go out of range.
   if (base_.ee.surface != 1 && base_.ee.surface != 2) base_.ee.surface = 1;

@@ -10,7 +10,7 @@ namespace slipnav::slip {
 void SlipEvaluator::EvaluateTwoWheel(const SlipState& state, SlipResult* out) const {
   const RobotModel& robot = base_.robot;
   const double W = robot.weight_N;
-  const internal::RobotState rs = internal::MakeRobotState(robot, state.robot_attitude, state.arm);
+  const internal::RobotState rs = internal::MakeRobotState(robot, state.robot_attitude, state.arm, ArmTrig(state));
   const int sp_index = base_.two_wheel.surface;  // s_p
   const SupportPair support = base_.two_wheel.pair;
   const SurfaceCache& sp = cache_[sp_index - 1];
@@ -25,8 +25,7 @@ void SlipEvaluator::EvaluateTwoWheel(const SlipState& state, SlipResult* out) co
   dg.ee_C = rs.ee_C;
   const double Wx = rs.W_c.x(), Wy = rs.W_c.y(), Wz = rs.W_c.z();
   const double xg = rs.cog_C.x(), yg = rs.cog_C.y(), zg = rs.cog_C.z();
-  const double a1 = robot.arm_a1_m;
-  const double st1 = std::sin(state.arm.theta1_rad), ct1 = std::cos(state.arm.theta1_rad);
+  const double xe = rs.ee_C.x(), ye = rs.ee_C.y();  // a1·cθ1, a1·sθ1 (§3.3)
   const double ze = rs.ee_C.z();  // d2 − d2c
   const double half = 0.5 * robot.track_m;
 
@@ -42,23 +41,23 @@ void SlipEvaluator::EvaluateTwoWheel(const SlipState& state, SlipResult* out) co
       dg.dx_pair = dx;
       num = Wz * (robot.x_rear_m - dx + xg) + Wx * zg;
       const double ee_term = base_.options.literal_signs ? +fx * ze : -fx * ze;
-      den = (robot.x_rear_m - dx + a1 * ct1) * fz + ee_term;
+      den = (robot.x_rear_m - dx + xe) * fz + ee_term;
       break;
     }
     case SupportPair::kFront: {  // eq 38 (rear pair lifted)
       const double dx = internal::ContactShift(robot, rs, sp.sin_pitch, sp.cos_pitch);
       dg.dx_pair = dx;
       num = Wz * (robot.x_front_m + dx - xg) - Wx * zg;
-      den = (robot.x_front_m + dx - a1 * ct1) * fz + fx * ze;
+      den = (robot.x_front_m + dx - xe) * fz + fx * ze;
       break;
     }
     case SupportPair::kRight:  // eq 39 (left pair lifted)
       num = Wz * (half + yg) - Wy * zg;
-      den = (half + a1 * st1) * fz - fy * ze;
+      den = (half + ye) * fz - fy * ze;
       break;
     case SupportPair::kLeft:  // eq 40 (right pair lifted)
       num = Wz * (half - yg) + Wy * zg;
-      den = (half - a1 * st1) * fz + fy * ze;
+      den = (half - ye) * fz + fy * ze;
       break;
   }
   dg.F5_num = num;

@@ -1,5 +1,6 @@
 # Installs the built project into a fresh prefix, then configures, builds and runs a consumer that
 # uses find_package(slipnav). Arguments: -DBUILD_DIR= -DSOURCE_DIR= -DWORK_DIR= -DGENERATOR=
+# -DCONSUMER_FLAGS= (compile and link flags of the consumer: the sanitizer flags in a sanitizer build)
 file(REMOVE_RECURSE "${WORK_DIR}")
 set(prefix "${WORK_DIR}/prefix")
 function(run)
@@ -14,7 +15,8 @@ if(NOT EXISTS "${prefix}/lib/cmake/slipnav/slipnavConfigVersion.cmake")
   message(FATAL_ERROR "no version file installed")
 endif()
 run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/cmake_export/consumer" -B "${WORK_DIR}/build" -G "${GENERATOR}"
-    "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_BUILD_TYPE=Release)
+    "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS=${CONSUMER_FLAGS}"
+    "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}")
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
 run("${WORK_DIR}/build/consumer")
 # The version file refuses an incompatible request.

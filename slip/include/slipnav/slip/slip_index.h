@@ -202,7 +202,8 @@ struct SlipState {
 
 /// Evaluator with the robot, the surfaces, the case and the options fixed: the per-surface work
 /// (rotations, normals, fall and rise lines, inclinations and the surface-only part of the δ rules)
-/// is done once in the constructor. Immutable after construction, so thread safe.
+/// is done once in the constructor, and so are sin θ1 and cos θ1 of the base's arm angle (reused
+/// by every state with that angle). Immutable after construction, so thread safe.
 class SlipEvaluator {
  public:
   /// @param base everything but the varying state (its robot_attitude, arm and ee.force_N are not
@@ -239,6 +240,10 @@ class SlipEvaluator {
   SlipInput base_;
   std::vector<std::string> fixed_problems_;
   bool diagnostics_{true};
+  double base_arm_trig_[2]{};  // sin θ1, cos θ1 of base_.arm: reused when a state has the same arm angle
+  const double* ArmTrig(const SlipState& state) const {
+    return state.arm.theta1_rad == base_.arm.theta1_rad ? base_arm_trig_ : nullptr;
+  }
   std::array<SurfaceCache, 2> cache_{};
 };
 
