@@ -1,4 +1,4 @@
-// Scores one pose with the installed library: robot on a 20° roll plane, μs = 0.522.
+// A downstream program built against the installed package: the README's C++ example, checked.
 #include <cmath>
 #include <cstdio>
 
@@ -7,9 +7,24 @@
 
 int main() {
   using namespace slipnav::slip;
-  const SlipResult r = EvaluateSlip(MakeSingleSurfaceInput(Surface{{DegToRad(20.0), 0.0}, 0.522}));
-  const double expected = 1.0 - std::tan(DegToRad(20.0)) / 0.522;  // spec I4
-  std::printf("Isg = %.6f (expected %.6f)\n", r.SafeIsg(), expected);
-  const bool json_ok = io::ScoreJson(R"({"s1":{"mu_s":0.5},"s2":{"mu_s":0.5}})", {}).find("\"ok\"") != std::string::npos;
-  return (r.ok() && std::abs(r.SafeIsg() - expected) < 1e-9 && json_ok) ? 0 : 1;
+  // --- the README example ---
+  SlipInput in;  // Lazaro robot, front crossing, paper options
+  in.surfaces = {Surface{{0.0, DegToRad(-5)}, 0.6}, Surface{{DegToRad(-2.6), DegToRad(9.7)}, 0.6}};
+  in.robot_attitude = {DegToRad(-1.3), DegToRad(2.3)};
+  SlipResult r = EvaluateSlip(in);  // r.status, r.Isg (optional), r.SafeIsg()
+
+  const SlipEvaluator evaluator(in, /*diagnostics=*/false);
+  SlipResult out;
+  evaluator.Evaluate(SlipState{in.robot_attitude, in.arm, /*ee_force_N=*/0.0}, &out);
+  // --- end of the example ---
+  std::printf("Isg = %.6f (one shot), %.6f (evaluator), status %s\n", r.SafeIsg(), out.SafeIsg(),
+              std::string(ToString(r.status)).c_str());
+  if (!r.ok() || !out.ok() || *r.Isg != *out.Isg) return 1;
+
+  // Spec I4: a 20° roll plane, μs = 0.522: Isg = 1 − tan 20°/0.522.
+  const SlipResult plane = EvaluateSlip(MakeSingleSurfaceInput(Surface{{DegToRad(20.0), 0.0}, 0.522}));
+  const double expected = 1.0 - std::tan(DegToRad(20.0)) / 0.522;
+  if (!plane.ok() || std::abs(plane.SafeIsg() - expected) > 1e-9) return 1;
+  // The JSON interface links too.
+  return io::ScoreJson(R"({"s1":{"mu_s":0.5},"s2":{"mu_s":0.5}})", {}).find("\"ok\"") != std::string::npos ? 0 : 1;
 }
