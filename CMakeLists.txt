@@ -23,10 +23,13 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(SlipnavCompileOptions)  # private interface target slipnav_warnings
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)  # private to the io targets
+find_package(yaml-cpp REQUIRED)            # private to slip_io
 
 # Modules, in dependency order. slip/ depends on Eigen alone; its io part adds the file formats.
 add_subdirectory(slip)
-# maps/, perception/ and planner/ arrive with their issues (see their README.md).
+add_subdirectory(maps)
+# perception/ and planner/ arrive with their issues (see their README.md).
 
 if(SLIPNAV_BUILD_APPS)
   add_subdirectory(apps/slipnav)

@@ -10,12 +10,16 @@ add_executable(slip_tests
   slip/score_json_test.cc
   slip/random_sweep_test.cc
   slip/robot_yaml_test.cc)
-find_package(nlohmann_json 3.10 REQUIRED)
 target_link_libraries(slip_tests PRIVATE slipnav::slip slipnav::slip_io nlohmann_json::nlohmann_json
                                          GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
 target_compile_definitions(slip_tests PRIVATE SLIPNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                               SLIPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(slip_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(maps_tests maps/terrain_map_test.cc)
+target_link_libraries(maps_tests PRIVATE slipnav::maps slipnav::maps_io nlohmann_json::nlohmann_json GTest::gtest_main
+                                         $<BUILD_INTERFACE:slipnav_warnings>)
+gtest_discover_tests(maps_tests DISCOVERY_TIMEOUT 60)
 
 # Command-line tests (bash): default job, score, one test per kind of bad input.
 if(SLIPNAV_BUILD_APPS)
@@ -33,5 +37,5 @@ add_test(NAME cmake_export.find_package
 set_tests_properties(cmake_export.find_package PROPERTIES TIMEOUT 300)
 # slip/'s public headers (and its io part's) depend on Eigen and std only: no yaml-cpp, no nlohmann.
 add_test(NAME cmake_export.slip_header_allowlist
-         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/slip/include|${PROJECT_SOURCE_DIR}/slip/io/include"
+         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/slip/include|${PROJECT_SOURCE_DIR}/slip/io/include|${PROJECT_SOURCE_DIR}/maps/include|${PROJECT_SOURCE_DIR}/maps/io/include"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/check_includes.cmake)

@@ -1,7 +1,4 @@
 # slipnav::slip_io — file formats of the slip core: the spec's JSON score interface and robot YAML.
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(yaml-cpp REQUIRED)
-
 add_library(slipnav_slip_io src/score_json.cc src/score_help.cc src/robot_yaml.cc)
 add_library(slipnav::slip_io ALIAS slipnav_slip_io)
 set_target_properties(slipnav_slip_io PROPERTIES EXPORT_NAME slip_io POSITION_INDEPENDENT_CODE ON)

@@ -1,4 +1,4 @@
-# The public headers of slip/ include only Eigen, the standard library and slip/ itself
+# The public headers of slip/ and maps/ include only Eigen, the standard library and slipnav itself
 # (the folder tree is the dependency graph). Argument: -DINCLUDE_DIRS=dir1|dir2
 set(bad "")
 string(REPLACE "|" ";" dirs "${INCLUDE_DIRS}")
@@ -8,7 +8,7 @@ foreach(dir IN LISTS dirs)
     file(STRINGS "${h}" lines REGEX "^[ \t]*#[ \t]*include")
     foreach(l IN LISTS lines)
       string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*[<\"]([^>\"]+)[>\"].*" "\\1" inc "${l}")
-      if(inc MATCHES "^Eigen/" OR inc MATCHES "^slipnav/slip/" OR NOT inc MATCHES "[/.]")
+      if(inc MATCHES "^Eigen/" OR inc MATCHES "^slipnav/(slip|maps)/" OR NOT inc MATCHES "[/.]")
         continue()  # Eigen, ours, or a standard header (no extension, no folder)
       endif()
       list(APPEND bad "${h}: ${inc}")

@@ -2,6 +2,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <slipnav/maps/io/terrain_json.h>
+#include <slipnav/maps/scenes.h>
 #include <slipnav/slip/io/score_json.h>
 #include <slipnav/slip/slip_index.h>
 
@@ -25,6 +27,10 @@ int main() {
   const SlipResult plane = EvaluateSlip(MakeSingleSurfaceInput(Surface{{DegToRad(20.0), 0.0}, 0.522}));
   const double expected = 1.0 - std::tan(DegToRad(20.0)) / 0.522;
   if (!plane.ok() || std::abs(plane.SafeIsg() - expected) > 1e-9) return 1;
+  // The terrain map: a 10° ramp of 2 m; its height at x = 1 m is tan 10°.
+  const slipnav::maps::TerrainMap ramp = slipnav::maps::MakeRampScene(DegToRad(10.0), 2.0);
+  const auto z = slipnav::maps::io::TerrainMapFromJson(slipnav::maps::io::TerrainMapToJson(ramp)).HeightAt(1.0, 0.0);
+  if (!z || std::abs(*z - std::tan(DegToRad(10.0))) > 1e-12) return 1;
   // The JSON interface links too.
   return io::ScoreJson(R"({"s1":{"mu_s":0.5},"s2":{"mu_s":0.5}})", {}).find("\"ok\"") != std::string::npos ? 0 : 1;
 }

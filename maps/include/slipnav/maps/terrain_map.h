@@ -1,0 +1,136 @@
+#pragma once
+/// @file
+/// The terrain map: planar surfaces, the edges between them and the surface pairs a wheeled robot
+/// can straddle — what perception writes and the planner reads. World frame W of
+/// slip/conventions.h (Z up), metres, radians. Depends on Eigen and slip/'s conventions only.
+///
+/// Queries are answered through a 2.5D index: a grid over the XY footprint of the surfaces whose
+/// cells list the surfaces that overlap them, so that "which surface is under (x, y)" is one cell
+/// lookup plus an exact point-in-polygon test against one or two candidates.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slipnav/slip/conventions.h"
+
+namespace slipnav::maps {
+
+using SurfaceId = std::int32_t;  ///< index into TerrainMap::surfaces()
+using EdgeId = std::int32_t;     ///< index into TerrainMap::edges()
+inline constexpr SurfaceId kNoSurface = -1;
+
+/// A planar surface: the plane n·p + d = 0 and its boundary polygon.
+struct PlanarSurface {
+  Eigen::Vector3d n_W{Eigen::Vector3d::UnitZ()};  ///< unit normal in W, pointing out of the ground (n_z ≥ 0)
+  double offset_m{0.0};                           ///< d of n·p + d = 0 [m]
+  std::vector<Eigen::Vector3d> boundary_W;        ///< polygon on the plane, counter-clockwise seen from above [m]
+  double area_m2{0.0};                            ///< area of the boundary polygon (on the plane) [m²]
+  std::int64_t inlier_count{0};                   ///< points of the cloud fitted (0 for analytic scenes)
+  double fit_rms_m{0.0};                          ///< RMS of the point-to-plane distances [m]
+  Eigen::Matrix3d normal_covariance{Eigen::Matrix3d::Zero()};  ///< covariance of n_W [1]
+  double mu_s{0.6};                               ///< static friction coefficient [1]
+  bool traversable{true};                         ///< false: an obstacle (near-vertical, or marked so)
+
+  /// Height of the plane at (x, y) [m]; undefined for a vertical plane (n_z = 0).
+  double HeightAt(double x, double y) const { return -(n_W.x() * x + n_W.y() * y + offset_m) / n_W.z(); }
+  /// Inclination θ: angle between the normal and the vertical [rad].
+  double InclinationRad() const;
+};
+
+/// How two adjacent surfaces meet along an edge.
+enum class EdgeShape {
+  kConvex,   ///< the ground bends down across the edge (a ridge, the top of a ramp)
+  kConcave,  ///< the ground bends up (a valley, the foot of a ramp)
+  kStep,     ///< the surfaces do not meet: a height jump of step_height_m
+};
+
+/// An edge between two adjacent surfaces.
+struct Edge {
+  Eigen::Vector3d a_W{Eigen::Vector3d::Zero()}, b_W{Eigen::Vector3d::Zero()};  ///< 3D segment [m]
+  SurfaceId surface1{kNoSurface}, surface2{kNoSurface};
+  double dihedral_rad{0.0};  ///< angle between the two normals [rad], in [0, π]
+  EdgeShape shape{EdgeShape::kConvex};
+  double step_height_m{0.0};  ///< |height difference| across the edge where the surfaces do not meet [m]
+};
+
+/// Two surfaces a robot can straddle, with the edge it crosses between them.
+struct SurfacePair {
+  SurfaceId surface1{kNoSurface}, surface2{kNoSurface};
+  EdgeId edge{-1};
+};
+
+/// Roll and pitch (conventions.h) of a plane with normal n_W as seen by a robot heading `yaw_rad`
+/// (about Zw, 0 = along Xw): the normal expressed in the heading-aligned frame, then
+/// α = −asin(n_y), φ = atan2(n_x, n_z) (spec §2.3). This is what the slip core takes as a surface.
+slip::Attitude SurfaceAttitudeForHeading(const Eigen::Vector3d& n_W, double yaw_rad);
+
+/// A friction region: surfaces whose centroid lies inside `polygon_xy` get `mu_s`.
+struct FrictionRegion {
+  std::string name;
+  double mu_s{0.6};
+  std::vector<Eigen::Vector2d> polygon_xy;  ///< [m], any orientation
+};
+
+/// Settings of the 2.5D index.
+struct IndexOptions {
+  double resolution_m{0.05};  ///< cell size [m]
+  double min_normal_z{0.2};   ///< surfaces steeper than acos(min_normal_z) are not "under" any point
+};
+
+/// The terrain map. Immutable after construction (thread-safe queries).
+class TerrainMap {
+ public:
+  TerrainMap() = default;
+  /// Builds the index. @throws std::invalid_argument naming the surface or edge that is malformed
+  /// (non-unit normal, fewer than 3 boundary points, ids out of range, non-finite values).
+  TerrainMap(std::vector<PlanarSurface> surfaces, std::vector<Edge> edges, std::vector<SurfacePair> pairs,
+             IndexOptions index = {});
+
+  const std::vector<PlanarSurface>& surfaces() const { return surfaces_; }
+  const std::vector<Edge>& edges() const { return edges_; }
+  const std::vector<SurfacePair>& pairs() const { return pairs_; }
+  const IndexOptions& index_options() const { return index_; }
+
+  /// XY bounds of all surfaces [m]: min and max corner.
+  Eigen::Vector2d min_xy() const { return origin_; }
+  Eigen::Vector2d max_xy() const { return max_xy_; }
+
+  /// The surface under (x, y): the highest non-vertical surface whose boundary contains the point,
+  /// or kNoSurface (outside the map, over a gap). O(1): one cell, one or two polygon tests.
+  SurfaceId SurfaceAt(double x, double y) const;
+  /// Height of the surface under (x, y) [m], or nullopt where SurfaceAt() finds none.
+  std::optional<double> HeightAt(double x, double y) const;
+  /// SurfaceAt() for each point (x, y) of `points_xy` (2 × N), into `out` (resized to N).
+  void SurfacesAt(const Eigen::Matrix2Xd& points_xy, std::vector<SurfaceId>* out) const;
+  /// The edges whose XY projection the segment from `a` to `b` crosses, each once, in no order.
+  std::vector<EdgeId> EdgesCrossed(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+
+  /// Sets every surface's μs to `default_mu_s`, then, region by region (later regions win), to the
+  /// region's μs where the surface's centroid lies inside it.
+  void ApplyFriction(double default_mu_s, const std::vector<FrictionRegion>& regions);
+
+ private:
+  void BuildIndex();
+  bool CellOf(double x, double y, int* ix, int* iy) const;
+
+  std::vector<PlanarSurface> surfaces_;
+  std::vector<Edge> edges_;
+  std::vector<SurfacePair> pairs_;
+  IndexOptions index_{};
+  Eigen::Vector2d origin_{Eigen::Vector2d::Zero()}, max_xy_{Eigen::Vector2d::Zero()};
+  int nx_{0}, ny_{0};
+  // Compressed cell lists: cell c lists surfaces cell_surfaces_[cell_start_[c] .. cell_start_[c+1]).
+  std::vector<std::int32_t> cell_start_, cell_surfaces_;
+  std::vector<std::int32_t> edge_cell_start_, cell_edges_;
+};
+
+/// Area-weighted centroid of a planar polygon [m].
+Eigen::Vector3d PolygonCentroid(const std::vector<Eigen::Vector3d>& polygon_W);
+/// Point-in-polygon test on the XY projection (even-odd rule; boundary points count as inside).
+bool ContainsXY(const std::vector<Eigen::Vector3d>& polygon_W, double x, double y);
+
+}  // namespace slipnav::maps

@@ -1,0 +1,275 @@
+// The terrain map and its 2.5D index.
+
+#include "slipnav/maps/terrain_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Geometry>  // cross products
+
+namespace slipnav::maps {
+namespace {
+
+[[noreturn]] void Invalid(const std::string& what) { throw std::invalid_argument("terrain map: " + what); }
+
+bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+// Distance from p to the segment [a, b] in the plane.
+double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+double Cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Do the closed segments [p1, p2] and [q1, q2] intersect?
+bool SegmentsIntersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, const Eigen::Vector2d& q1,
+                       const Eigen::Vector2d& q2) {
+  const Eigen::Vector2d r = p2 - p1, s = q2 - q1;
+  const double d1 = Cross2(r, q1 - p1), d2 = Cross2(r, q2 - p1);
+  const double d3 = Cross2(s, p1 - q1), d4 = Cross2(s, p2 - q1);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  auto on = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p, double cross) {
+    return std::abs(cross) <= 1e-12 * (1.0 + (b - a).squaredNorm()) && p.x() >= std::min(a.x(), b.x()) - 1e-12 &&
+           p.x() <= std::max(a.x(), b.x()) + 1e-12 && p.y() >= std::min(a.y(), b.y()) - 1e-12 &&
+           p.y() <= std::max(a.y(), b.y()) + 1e-12;
+  };
+  return on(p1, p2, q1, d1) || on(p1, p2, q2, d2) || on(q1, q2, p1, d3) || on(q1, q2, p2, d4);
+}
+
+}  // namespace
+
+double PlanarSurface::InclinationRad() const { return std::acos(std::clamp(n_W.z(), -1.0, 1.0)); }
+
+slip::Attitude SurfaceAttitudeForHeading(const Eigen::Vector3d& n_W, double yaw_rad) {
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  // The normal in the heading-aligned frame H: X_H = (c, s, 0), Y_H = (−s, c, 0), Z_H = Z_W.
+  const Eigen::Vector3d n_H(c * n_W.x() + s * n_W.y(), -s * n_W.x() + c * n_W.y(), n_W.z());
+  return slip::AttitudeFromNormal(n_H);
+}
+
+bool ContainsXY(const std::vector<Eigen::Vector3d>& poly, double x, double y) {
+  const size_t n = poly.size();
+  bool inside = false;
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double xi = poly[i].x(), yi = poly[i].y(), xj = poly[j].x(), yj = poly[j].y();
+    // On the edge counts as inside.
+    const double cross = (xj - xi) * (y - yi) - (yj - yi) * (x - xi);
+    if (std::abs(cross) <= 1e-12 * (1.0 + std::hypot(xj - xi, yj - yi)) && x >= std::min(xi, xj) - 1e-12 &&
+        x <= std::max(xi, xj) + 1e-12 && y >= std::min(yi, yj) - 1e-12 && y <= std::max(yi, yj) + 1e-12)
+      return true;
+    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) inside = !inside;
+  }
+  return inside;
+}
+
+Eigen::Vector3d PolygonCentroid(const std::vector<Eigen::Vector3d>& poly) {
+  // Newell normal, then signed fan triangles along it (also right for non-convex polygons).
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < poly.size(); ++i) normal += poly[i].cross(poly[(i + 1) % poly.size()]);
+  if (normal.norm() == 0.0) return poly.empty() ? Eigen::Vector3d::Zero() : poly.front();
+  normal.normalize();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double area = 0.0;
+  for (size_t i = 1; i + 1 < poly.size(); ++i) {
+    const double a = 0.5 * (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]).dot(normal);
+    sum += a * (poly[0] + poly[i] + poly[i + 1]) / 3.0;
+    area += a;
+  }
+  return area != 0.0 ? Eigen::Vector3d(sum / area) : poly.front();
+}
+
+TerrainMap::TerrainMap(std::vector<PlanarSurface> surfaces, std::vector<Edge> edges, std::vector<SurfacePair> pairs,
+                       IndexOptions index)
+    : surfaces_(std::move(surfaces)), edges_(std::move(edges)), pairs_(std::move(pairs)), index_(index) {
+  if (!(index_.resolution_m > 0.0) || !std::isfinite(index_.resolution_m))
+    Invalid("index resolution_m = " + std::to_string(index_.resolution_m) + ": must be > 0");
+  const SurfaceId ns = static_cast<SurfaceId>(surfaces_.size());
+  for (SurfaceId i = 0; i < ns; ++i) {
+    const PlanarSurface& s = surfaces_[i];
+    const std::string who = "surface " + std::to_string(i);
+    if (!Finite(s.n_W) || std::abs(s.n_W.norm() - 1.0) > 1e-9) Invalid(who + ": normal must be a unit vector");
+    if (s.n_W.z() < 0.0) Invalid(who + ": normal must point up (n_z >= 0)");
+    if (!std::isfinite(s.offset_m)) Invalid(who + ": offset_m must be finite");
+    if (s.boundary_W.size() < 3) Invalid(who + ": boundary needs at least 3 points");
+    for (const auto& p : s.boundary_W)
+      if (!Finite(p)) Invalid(who + ": boundary has a non-finite point");
+    if (!(s.mu_s > 0.0) || !std::isfinite(s.mu_s)) Invalid(who + ": mu_s must be > 0");
+  }
+  for (size_t e = 0; e < edges_.size(); ++e) {
+    const Edge& ed = edges_[e];
+    const std::string who = "edge " + std::to_string(e);
+    if (ed.surface1 < 0 || ed.surface1 >= ns || ed.surface2 < 0 || ed.surface2 >= ns)
+      Invalid(who + ": surface ids out of range");
+    if (!Finite(ed.a_W) || !Finite(ed.b_W) || !std::isfinite(ed.dihedral_rad) || !std::isfinite(ed.step_height_m))
+      Invalid(who + ": non-finite value");
+  }
+  for (size_t p = 0; p < pairs_.size(); ++p) {
+    const SurfacePair& pr = pairs_[p];
+    if (pr.surface1 < 0 || pr.surface1 >= ns || pr.surface2 < 0 || pr.surface2 >= ns ||
+        pr.edge < -1 || pr.edge >= static_cast<EdgeId>(edges_.size()))
+      Invalid("pair " + std::to_string(p) + ": ids out of range");
+  }
+  BuildIndex();
+}
+
+bool TerrainMap::CellOf(double x, double y, int* ix, int* iy) const {
+  if (nx_ == 0) return false;
+  const double fx = (x - origin_.x()) / index_.resolution_m, fy = (y - origin_.y()) / index_.resolution_m;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx <= nx_ && fy <= ny_)) return false;  // also rejects NaN
+  *ix = std::min(static_cast<int>(fx), nx_ - 1);
+  *iy = std::min(static_cast<int>(fy), ny_ - 1);
+  return true;
+}
+
+void TerrainMap::BuildIndex() {
+  if (surfaces_.empty()) return;
+  Eigen::Vector2d lo = surfaces_.front().boundary_W.front().head<2>(), hi = lo;
+  for (const auto& s : surfaces_)
+    for (const auto& p : s.boundary_W) {
+      lo = lo.cwiseMin(p.head<2>());
+      hi = hi.cwiseMax(p.head<2>());
+    }
+  const double r = index_.resolution_m;
+  origin_ = lo;
+  max_xy_ = hi;
+  const double cells_x = std::ceil((hi.x() - lo.x()) / r), cells_y = std::ceil((hi.y() - lo.y()) / r);
+  if (cells_x * cells_y > 5e7)
+    Invalid("index of " + std::to_string(cells_x) + " x " + std::to_string(cells_y) +
+            " cells: resolution_m too fine for the map's extent");
+  nx_ = std::max(1, static_cast<int>(cells_x));
+  ny_ = std::max(1, static_cast<int>(cells_y));
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * r;
+  auto center = [&](int ix, int iy) { return Eigen::Vector2d(lo.x() + (ix + 0.5) * r, lo.y() + (iy + 0.5) * r); };
+  auto cell_range = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* x0, int* x1, int* y0, int* y1) {
+    *x0 = std::clamp(static_cast<int>(std::floor((std::min(a.x(), b.x()) - lo.x()) / r)) - 1, 0, nx_ - 1);
+    *x1 = std::clamp(static_cast<int>(std::floor((std::max(a.x(), b.x()) - lo.x()) / r)) + 1, 0, nx_ - 1);
+    *y0 = std::clamp(static_cast<int>(std::floor((std::min(a.y(), b.y()) - lo.y()) / r)) - 1, 0, ny_ - 1);
+    *y1 = std::clamp(static_cast<int>(std::floor((std::max(a.y(), b.y()) - lo.y()) / r)) + 1, 0, ny_ - 1);
+  };
+  const size_t cells = static_cast<size_t>(nx_) * static_cast<size_t>(ny_);
+
+  // Surfaces → cells: every cell within half a diagonal of the polygon (conservative).
+  std::vector<std::vector<std::int32_t>> lists(cells);
+  for (SurfaceId id = 0; id < static_cast<SurfaceId>(surfaces_.size()); ++id) {
+    const PlanarSurface& s = surfaces_[id];
+    if (s.n_W.z() < index_.min_normal_z) continue;  // steep: never "under" a point
+    Eigen::Vector2d a = s.boundary_W.front().head<2>(), b = a;
+    for (const auto& p : s.boundary_W) {
+      a = a.cwiseMin(p.head<2>());
+      b = b.cwiseMax(p.head<2>());
+    }
+    int x0, x1, y0, y1;
+    cell_range(a, b, &x0, &x1, &y0, &y1);
+    for (int iy = y0; iy <= y1; ++iy)
+      for (int ix = x0; ix <= x1; ++ix) {
+        const Eigen::Vector2d c = center(ix, iy);
+        bool overlaps = ContainsXY(s.boundary_W, c.x(), c.y());
+        for (size_t k = 0; !overlaps && k < s.boundary_W.size(); ++k)
+          overlaps = PointSegmentDistance(c, s.boundary_W[k].head<2>(),
+                                          s.boundary_W[(k + 1) % s.boundary_W.size()].head<2>()) <= half_diagonal;
+        if (overlaps) lists[static_cast<size_t>(iy) * nx_ + ix].push_back(id);
+      }
+  }
+  cell_start_.assign(cells + 1, 0);
+  for (size_t c = 0; c < cells; ++c) cell_start_[c + 1] = cell_start_[c] + static_cast<std::int32_t>(lists[c].size());
+  cell_surfaces_.clear();
+  cell_surfaces_.reserve(cell_start_.back());
+  for (auto& l : lists) cell_surfaces_.insert(cell_surfaces_.end(), l.begin(), l.end());
+
+  // Edges → cells, the same way.
+  for (auto& l : lists) l.clear();
+  for (EdgeId id = 0; id < static_cast<EdgeId>(edges_.size()); ++id) {
+    const Eigen::Vector2d a = edges_[id].a_W.head<2>(), b = edges_[id].b_W.head<2>();
+    int x0, x1, y0, y1;
+    cell_range(a, b, &x0, &x1, &y0, &y1);
+    for (int iy = y0; iy <= y1; ++iy)
+      for (int ix = x0; ix <= x1; ++ix)
+        if (PointSegmentDistance(center(ix, iy), a, b) <= half_diagonal)
+          lists[static_cast<size_t>(iy) * nx_ + ix].push_back(id);
+  }
+  edge_cell_start_.assign(cells + 1, 0);
+  for (size_t c = 0; c < cells; ++c)
+    edge_cell_start_[c + 1] = edge_cell_start_[c] + static_cast<std::int32_t>(lists[c].size());
+  cell_edges_.clear();
+  for (auto& l : lists) cell_edges_.insert(cell_edges_.end(), l.begin(), l.end());
+}
+
+SurfaceId TerrainMap::SurfaceAt(double x, double y) const {
+  int ix, iy;
+  if (!CellOf(x, y, &ix, &iy)) return kNoSurface;
+  const size_t c = static_cast<size_t>(iy) * nx_ + ix;
+  SurfaceId best = kNoSurface;
+  double best_z = 0.0;
+  for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+    const SurfaceId id = cell_surfaces_[k];
+    const PlanarSurface& s = surfaces_[id];
+    if (!ContainsXY(s.boundary_W, x, y)) continue;
+    const double z = s.HeightAt(x, y);
+    if (best == kNoSurface || z > best_z) {
+      best = id;
+      best_z = z;
+    }
+  }
+  return best;
+}
+
+std::optional<double> TerrainMap::HeightAt(double x, double y) const {
+  const SurfaceId id = SurfaceAt(x, y);
+  if (id == kNoSurface) return std::nullopt;
+  return surfaces_[id].HeightAt(x, y);
+}
+
+void TerrainMap::SurfacesAt(const Eigen::Matrix2Xd& points_xy, std::vector<SurfaceId>* out) const {
+  out->resize(points_xy.cols());
+  for (Eigen::Index i = 0; i < points_xy.cols(); ++i) (*out)[i] = SurfaceAt(points_xy(0, i), points_xy(1, i));
+}
+
+std::vector<EdgeId> TerrainMap::EdgesCrossed(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  std::vector<EdgeId> found;
+  if (nx_ == 0 || edges_.empty() || !a.allFinite() || !b.allFinite()) return found;
+  const double r = index_.resolution_m;
+  // Cells along the segment: sample it at a quarter cell and take each sample's cell.
+  const double len = (b - a).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(4.0 * len / r)));
+  for (int k = 0; k <= steps; ++k) {
+    const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / steps);
+    int ix, iy;
+    if (!CellOf(p.x(), p.y(), &ix, &iy)) continue;
+    // The cell and its 8 neighbours: an edge listed in a cell lies within half a diagonal of it.
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int cx = ix + dx, cy = iy + dy;
+        if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) continue;
+        const std::int64_t c = static_cast<std::int64_t>(cy) * nx_ + cx;
+        for (std::int32_t e = edge_cell_start_[c]; e < edge_cell_start_[c + 1]; ++e) {
+          const EdgeId id = cell_edges_[e];
+          if (std::find(found.begin(), found.end(), id) != found.end()) continue;
+          if (SegmentsIntersect(a, b, edges_[id].a_W.head<2>(), edges_[id].b_W.head<2>())) found.push_back(id);
+        }
+      }
+  }
+  return found;
+}
+
+void TerrainMap::ApplyFriction(double default_mu_s, const std::vector<FrictionRegion>& regions) {
+  if (!(default_mu_s > 0.0)) Invalid("default mu_s must be > 0");
+  for (const auto& reg : regions)
+    if (!(reg.mu_s > 0.0) || reg.polygon_xy.size() < 3)
+      Invalid("friction region '" + reg.name + "': mu_s must be > 0 and the polygon needs 3 points");
+  for (PlanarSurface& s : surfaces_) {
+    s.mu_s = default_mu_s;
+    const Eigen::Vector3d c = PolygonCentroid(s.boundary_W);
+    for (const auto& reg : regions) {
+      std::vector<Eigen::Vector3d> poly;
+      poly.reserve(reg.polygon_xy.size());
+      for (const auto& p : reg.polygon_xy) poly.emplace_back(p.x(), p.y(), 0.0);
+      if (ContainsXY(poly, c.x(), c.y())) s.mu_s = reg.mu_s;
+    }
+  }
+}
+
+}  // namespace slipnav::maps

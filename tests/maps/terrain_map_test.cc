@@ -1,0 +1,234 @@
+// The terrain map: queries against the analytic ground truth of the scenes, the heading-relative
+// surface angles against the slip core, exact file round trips, friction regions, bad files.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "slipnav/maps/io/terrain_json.h"
+#include "slipnav/maps/scenes.h"
+#include "slipnav/maps/terrain_map.h"
+#include "slipnav/slip/slip_index.h"
+
+namespace slipnav::maps {
+namespace {
+
+constexpr double kDeg = slip::kPi / 180.0;
+
+TEST(SurfaceAttitude, RampSeenFromTwoHeadings) {
+  const double s = 12 * kDeg;
+  const Eigen::Vector3d n(-std::sin(s), 0.0, std::cos(s));  // rises along +x
+  const slip::Attitude ahead = SurfaceAttitudeForHeading(n, 0.0);
+  EXPECT_NEAR(ahead.pitch_rad, -s, 1e-15);  // nose up is φ < 0 (conventions.h)
+  EXPECT_NEAR(ahead.roll_rad, 0.0, 1e-15);
+  const slip::Attitude across = SurfaceAttitudeForHeading(n, 90 * kDeg);  // facing +y: rises to the right
+  EXPECT_NEAR(across.roll_rad, -s, 1e-15);  // right side up is α < 0
+  EXPECT_NEAR(across.pitch_rad, 0.0, 1e-15);
+}
+
+TEST(SurfaceAttitude, NormalIsRecoveredInTheHeadingFrame) {
+  std::mt19937_64 rng(71);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d n = Eigen::Vector3d(0.6 * u(rng), 0.6 * u(rng), 1.0).normalized();
+    const double yaw = slip::kPi * u(rng);
+    const slip::Attitude a = SurfaceAttitudeForHeading(n, yaw);
+    // R_z(yaw)·R(α, φ)·e_z must give back n (the slip core's attitude, yawed into the world).
+    const Eigen::Vector3d back = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * slip::NormalInWorld(a);
+    EXPECT_LT((back - n).norm(), 1e-12);
+    // The single-plane slip index does not depend on the heading (spec I4 with combine = load).
+    slip::SlipOptions opt;
+    opt.combine = slip::CombineMode::kLoad;
+    const slip::SlipResult r = slip::EvaluateSlip(slip::MakeSingleSurfaceInput(slip::Surface{a, 0.9}, {}, opt));
+    ASSERT_TRUE(r.ok());
+    EXPECT_NEAR(*r.mu1, std::tan(std::acos(n.z())), 1e-9);
+  }
+}
+
+TEST(RampScene, QueriesMatchTheAnalyticTerrain) {
+  const double slope = 15 * kDeg, length = 2.0;
+  const TerrainMap map = MakeRampScene(slope, length);
+  ASSERT_EQ(map.surfaces().size(), 3u);
+  std::mt19937_64 rng(72);
+  std::uniform_real_distribution<double> ux(-4.0, 6.0), uy(-3.0, 3.0);
+  const double top = length * std::tan(slope);
+  int inside = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double x = ux(rng), y = uy(rng);
+    const SurfaceId id = map.SurfaceAt(x, y);
+    const bool on_map = x >= -3.0 && x <= length + 3.0 && std::abs(y) <= 2.0;
+    if (!on_map) {
+      EXPECT_EQ(id, kNoSurface) << x << " " << y;
+      EXPECT_FALSE(map.HeightAt(x, y).has_value());
+      continue;
+    }
+    ++inside;
+    const SurfaceId expected = x < 0.0 ? 0 : (x <= length ? 1 : 2);
+    const double z = x < 0.0 ? 0.0 : (x <= length ? x * std::tan(slope) : top);
+    EXPECT_EQ(id, expected) << x << " " << y;
+    ASSERT_TRUE(map.HeightAt(x, y).has_value());
+    EXPECT_NEAR(*map.HeightAt(x, y), z, 1e-12);
+  }
+  EXPECT_GT(inside, 10000);
+  // Points exactly on an edge belong to one of its two surfaces, at the same height.
+  EXPECT_NE(map.SurfaceAt(0.0, 0.3), kNoSurface);
+  EXPECT_NEAR(*map.HeightAt(length, -1.0), top, 1e-12);
+  // Non-finite queries are outside the map.
+  EXPECT_EQ(map.SurfaceAt(std::nan(""), 0.0), kNoSurface);
+  // The batch query equals the single one.
+  Eigen::Matrix2Xd pts(2, 3);
+  pts << -1.0, 1.0, 3.0, 0.0, 0.5, -0.5;
+  std::vector<SurfaceId> ids;
+  map.SurfacesAt(pts, &ids);
+  EXPECT_EQ(ids, (std::vector<SurfaceId>{0, 1, 2}));
+}
+
+TEST(RampScene, EdgesCrossedMatchTheAnalyticEdges) {
+  const double length = 2.0;
+  const TerrainMap map = MakeRampScene(10 * kDeg, length);
+  std::mt19937_64 rng(73);
+  std::uniform_real_distribution<double> ux(-4.0, 6.0), uy(-2.5, 2.5);
+  for (int i = 0; i < 5000; ++i) {
+    const Eigen::Vector2d a(ux(rng), uy(rng)), b(ux(rng), uy(rng));
+    std::vector<EdgeId> got = map.EdgesCrossed(a, b);
+    std::sort(got.begin(), got.end());
+    // Brute force: edge k at x = x_k, |y| ≤ 2.
+    std::vector<EdgeId> want;
+    for (EdgeId k : {0, 1}) {
+      const double xk = k == 0 ? 0.0 : length;
+      if ((a.x() - xk) * (b.x() - xk) > 0.0 || a.x() == b.x()) continue;
+      const double t = (xk - a.x()) / (b.x() - a.x());
+      if (std::abs(a.y() + t * (b.y() - a.y())) <= 2.0) want.push_back(k);
+    }
+    EXPECT_EQ(got, want) << a.transpose() << " -> " << b.transpose();
+  }
+}
+
+TEST(TwoPlaneScenes, Tab4ObstaclesHaveTheirAnglesAndExactGeometry) {
+  for (char which : {'A', 'B', 'C'}) {
+    const TwoPlaneScene sc = Tab4Scene(which);
+    const TerrainMap map = MakeTwoPlaneScene(sc);
+    ASSERT_EQ(map.surfaces().size(), 2u) << which;
+    ASSERT_EQ(map.edges().size(), 1u);
+    for (int s = 0; s < 2; ++s) {
+      const PlanarSurface& surf = map.surfaces()[s];
+      const slip::Attitude want = s == 0 ? sc.s1 : sc.s2;
+      const slip::Attitude got = SurfaceAttitudeForHeading(surf.n_W, 0.0);
+      EXPECT_NEAR(got.roll_rad, want.roll_rad, 1e-12) << which << s;
+      EXPECT_NEAR(got.pitch_rad, want.pitch_rad, 1e-12) << which << s;
+      for (const auto& p : surf.boundary_W) EXPECT_NEAR(surf.n_W.dot(p) + surf.offset_m, 0.0, 1e-12);
+      EXPECT_DOUBLE_EQ(surf.mu_s, s == 0 ? sc.mu_s1 : sc.mu_s2);
+    }
+    // The XY footprints tile the rectangle.
+    const double tiled = map.surfaces()[0].area_m2 * map.surfaces()[0].n_W.z() +
+                         map.surfaces()[1].area_m2 * map.surfaces()[1].n_W.z();
+    EXPECT_NEAR(tiled, 4.0 * sc.half_length_m * sc.half_width_m, 1e-9) << which;
+    const Edge& e = map.edges()[0];
+    for (const Eigen::Vector3d& p : {e.a_W, e.b_W}) {
+      const double z1 = map.surfaces()[0].HeightAt(p.x(), p.y()), z2 = map.surfaces()[1].HeightAt(p.x(), p.y());
+      EXPECT_NEAR(z1 - z2, sc.step_m, 1e-12) << which;  // the planes meet, or step by step_m
+    }
+    EXPECT_NEAR(e.dihedral_rad, std::acos(map.surfaces()[0].n_W.dot(map.surfaces()[1].n_W)), 1e-12);
+    // S2 is ahead (front crossing) or to the right (lateral).
+    const Eigen::Vector2d probe = sc.lateral ? Eigen::Vector2d(0.0, -1.0) : Eigen::Vector2d(1.0, 0.0);
+    EXPECT_EQ(map.SurfaceAt(probe.x(), probe.y()), 1) << which;
+    EXPECT_EQ(map.SurfaceAt(-probe.x(), -probe.y()), 0) << which;
+  }
+  // A is convex along the crossing (spec §13.1 worked example: Δσ = −0.2579); C is a step.
+  EXPECT_EQ(MakeTwoPlaneScene(Tab4Scene('A')).edges()[0].shape, EdgeShape::kConvex);
+  EXPECT_EQ(MakeTwoPlaneScene(Tab4Scene('C')).edges()[0].shape, EdgeShape::kStep);
+  EXPECT_THROW(Tab4Scene('D'), std::invalid_argument);
+}
+
+TEST(TerrainJson, RoundTripIsExact) {
+  std::vector<TerrainMap> maps = {MakeRampScene(17 * kDeg, 1.3), MakeTwoPlaneScene(Tab4Scene('A')),
+                                  MakeTwoPlaneScene(Tab4Scene('C'))};
+  for (const TerrainMap& m : maps) {
+    const std::string text = io::TerrainMapToJson(m);
+    const TerrainMap back = io::TerrainMapFromJson(text, "round trip");
+    EXPECT_EQ(io::TerrainMapToJson(back), text);
+    ASSERT_EQ(back.surfaces().size(), m.surfaces().size());
+    for (size_t i = 0; i < m.surfaces().size(); ++i) {
+      EXPECT_EQ(back.surfaces()[i].n_W, m.surfaces()[i].n_W);  // bit for bit
+      EXPECT_EQ(back.surfaces()[i].offset_m, m.surfaces()[i].offset_m);
+      EXPECT_EQ(back.surfaces()[i].boundary_W, m.surfaces()[i].boundary_W);
+    }
+    EXPECT_EQ(back.edges()[0].a_W, m.edges()[0].a_W);
+    EXPECT_EQ(back.edges()[0].shape, m.edges()[0].shape);
+    EXPECT_EQ(back.SurfaceAt(0.7, 0.2), m.SurfaceAt(0.7, 0.2));
+  }
+}
+
+void ExpectBadFile(const std::string& text, const std::string& fragment) {
+  try {
+    (void)io::TerrainMapFromJson(text, "bad.json");
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.json"), std::string::npos) << what;
+    EXPECT_NE(what.find(fragment), std::string::npos) << what;
+  }
+}
+
+TEST(TerrainJson, BadFilesNameTheField) {
+  const nlohmann::json ok = nlohmann::json::parse(io::TerrainMapToJson(MakeRampScene(10 * kDeg, 1.0)));
+  auto edit = [&](const std::function<void(nlohmann::json&)>& f) {
+    nlohmann::json j = ok;
+    f(j);
+    return j.dump();
+  };
+  ExpectBadFile("{", "malformed JSON");
+  ExpectBadFile("[]", "must be an object");
+  ExpectBadFile(edit([](auto& j) { j["format"] = "slipnav-terrain/9"; }), "format");
+  ExpectBadFile(edit([](auto& j) { j["surfaces"][0]["offset"] = j["surfaces"][0]["offset_m"]; }),
+                "surfaces[0].offset: unknown key");
+  ExpectBadFile(edit([](auto& j) { j["surfaces"][0].erase("offset_m"); }), "surfaces[0].offset_m: missing");
+  ExpectBadFile(edit([](auto& j) { j["surfaces"][1]["mu_s"] = "high"; }), "surfaces[1].mu_s");
+  ExpectBadFile(edit([](auto& j) { j["edges"][0]["shape"] = "wavy"; }), "edges[0].shape");
+  ExpectBadFile(edit([](auto& j) { j["surfaces"][0]["normal"] = {0.0, 0.0, 2.0}; }), "unit vector");
+  ExpectBadFile(edit([](auto& j) { j["surfaces"][0]["boundary_m"][1] = {1.0, 2.0}; }), "boundary_m[1]");
+  ExpectBadFile(edit([](auto& j) { j["edges"][0]["surfaces"] = {0, 7}; }), "out of range");
+  EXPECT_THROW(io::LoadTerrainMap("/nonexistent/terrain.json"), std::runtime_error);
+}
+
+TEST(Friction, RegionsOverrideTheDefault) {
+  TerrainMap map = MakeRampScene(10 * kDeg, 2.0);
+  const io::FrictionLabels labels = io::FrictionLabelsFromJson(R"({
+    "format": "slipnav-friction/1", "default_mu_s": 0.7,
+    "regions": [
+      {"name": "wet ramp", "mu_s": 0.3, "polygon_m": [[0.2, -5], [1.8, -5], [1.8, 5], [0.2, 5]]},
+      {"name": "gravel", "mu_s": 0.45, "polygon_m": [[2.5, -5], [9, -5], [9, 5]]},
+      {"name": "ice on the gravel", "mu_s": 0.1, "polygon_m": [[3, -1], [4, -1], [4, 1], [3, 1]]}
+    ]})");
+  map.ApplyFriction(labels.default_mu_s, labels.regions);
+  EXPECT_DOUBLE_EQ(map.surfaces()[0].mu_s, 0.7);  // centroid (−1.5, 0): no region
+  EXPECT_DOUBLE_EQ(map.surfaces()[1].mu_s, 0.3);  // centroid (1, 0)
+  EXPECT_DOUBLE_EQ(map.surfaces()[2].mu_s, 0.1);  // centroid (3.5, 0): the later region wins
+  EXPECT_THROW(io::FrictionLabelsFromJson(R"({"format": "slipnav-friction/1", "default_mu_s": 0})"),
+               std::runtime_error);
+  EXPECT_THROW(io::FrictionLabelsFromJson(
+                   R"({"format": "slipnav-friction/1", "default_mu_s": 0.5, "regions": [{"mu_s": 0.2, "polygon_m": [[0, 0], [1, 1]]}]})"),
+               std::runtime_error);
+}
+
+TEST(TerrainMap, RejectsMalformedSurfaces) {
+  PlanarSurface s;
+  s.boundary_W = {{0, 0, 0}, {1, 0, 0}};
+  EXPECT_THROW(TerrainMap({s}, {}, {}), std::invalid_argument);  // two boundary points
+  s.boundary_W.push_back({1, 1, 0});
+  s.n_W = {0, 0, -1};
+  EXPECT_THROW(TerrainMap({s}, {}, {}), std::invalid_argument);  // normal pointing down
+  s.n_W = {0, 0, 1};
+  EXPECT_NO_THROW(TerrainMap({s}, {}, {}));
+  EXPECT_THROW(TerrainMap({s}, {}, {}, IndexOptions{1e-6, 0.2}), std::invalid_argument);  // grid too fine
+  Edge e;
+  e.surface1 = 0;
+  e.surface2 = 3;
+  EXPECT_THROW(TerrainMap({s}, {e}, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace slipnav::maps
