@@ -12,6 +12,9 @@ packages=(
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # validation against a physics engine (bench/validation): MuJoCo 2.2 (its CMake config also
+  # names the qhull headers) and Cairo for the plots
+  libmujoco-dev libqhull-dev libcairo2-dev
 )
 
 sudo=""

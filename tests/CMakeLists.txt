@@ -21,6 +21,13 @@ target_link_libraries(maps_tests PRIVATE slipnav::maps slipnav::maps_io nlohmann
                                          $<BUILD_INTERFACE:slipnav_warnings>)
 gtest_discover_tests(maps_tests DISCOVERY_TIMEOUT 60)
 
+# The MuJoCo validation harness on a reduced run (the single-surface oracle).
+if(SLIPNAV_BUILD_VALIDATION)
+  add_executable(validation_tests validation/oracle_test.cc)
+  target_link_libraries(validation_tests PRIVATE slipnav_validation GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
+  gtest_discover_tests(validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
 # Command-line tests (bash): default job, score, one test per kind of bad input.
 if(SLIPNAV_BUILD_APPS)
   add_test(NAME cli.slipnav

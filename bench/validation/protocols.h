@@ -1,0 +1,19 @@
+#pragma once
+// The validation protocols: the paper's four-wheel tests a–f with F5 = 0, 15, 30, 45 N, the
+// two-wheel-plus-end-effector runs of its Fig. 13, and the real-robot platform of its Fig. 18.
+
+#include <vector>
+
+#include "compare.h"
+
+namespace slipnav::validation {
+
+inline constexpr double kRateDegPerS = 0.25;  // surface rotation: slow enough for quasi-statics
+
+std::vector<Protocol> FourWheelProtocols();
+std::vector<Protocol> TwoWheelProtocols();
+std::vector<Protocol> PlatformProtocols();  // Fig. 18
+// One plane of roll α with μs = 0.522, turning about Xw from `start_roll_deg` (spec §12.1 oracle).
+Protocol SingleSurfaceOracle(double start_roll_deg = 20.0, double rate_deg_s = kRateDegPerS);
+
+}  // namespace slipnav::validation
