@@ -93,7 +93,10 @@ int main(int argc, char** argv) {
      << " deg/s; onset of slip in the engine: a wheel slides faster than 60 mm/s (the paper's criterion). "
         "Angles are degrees turned by the moving surface. Model variants: sum_rules is the paper "
         "(combine = sum, δ rules); load_rules uses combine = load; *_simdelta take δ1, δ2 measured in the engine.\n\n";
-  md << "## Onset of slip\n\n| run | description | sim onset |";
+  md << "## Onset of slip\n\nAngle turned (deg) when the engine slides and when each variant's Isg first reaches 0; the instant "
+        "is the angle divided by the rate (" << kRateDegPerS << " deg/s), and the error is predicted minus simulated. "
+        "⚠ marks the share of samples before the onset that the variant could not evaluate (its most frequent status).\n\n"
+        "| run | description | sim onset (deg, s) |";
   for (const auto& v : variants) md << " " << v.name << " (error) |";
   md << "\n|---|---|---|";
   for (size_t v = 0; v < variants.size(); ++v) md << "---|";
@@ -101,7 +104,9 @@ int main(int argc, char** argv) {
   std::vector<int> within(variants.size(), 0);
   int four_wheel_slid = 0;
   for (const auto& r : results) {
-    md << "| " << r.protocol.id << " | " << r.protocol.description << " | " << F(r.sim_onset_deg) << " |";
+    md << "| " << r.protocol.id << " | " << r.protocol.description << " | " << F(r.sim_onset_deg);
+    if (r.sim_onset_deg) md << ", " << F(*r.sim_onset_deg / kRateDegPerS, "%.1f") << " s";
+    md << " |";
     const bool four = r.protocol.contact_case != slip::ContactCase::kTwoWheel && r.protocol.id != "oracle" &&
                       r.protocol.id.rfind("fig18", 0) != 0;
     if (four && r.sim_onset_deg) ++four_wheel_slid;
