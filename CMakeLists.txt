@@ -29,7 +29,8 @@ find_package(yaml-cpp REQUIRED)            # private to slip_io
 # Modules, in dependency order. slip/ depends on Eigen alone; its io part adds the file formats.
 add_subdirectory(slip)
 add_subdirectory(maps)
-# perception/ and planner/ arrive with their issues (see their README.md).
+add_subdirectory(planner)
+# perception/ arrives with its issue (see its README.md).
 
 if(SLIPNAV_BUILD_APPS)
   add_subdirectory(apps/slipnav)

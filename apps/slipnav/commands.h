@@ -1,6 +1,7 @@
 #pragma once
 // Sub-commands of the slipnav command-line tool.
 
+#include <optional>
 #include <string>
 
 namespace slipnav::app {
@@ -19,9 +20,21 @@ struct ScoreOptions {
 };
 int RunScore(const ScoreOptions& options);
 
+struct PlanOptions {
+  std::string map_path, cloud_path, robot_path, start, goal, output_prefix{"slipnav_plan"};
+  std::string planner{"RRTConnect"};
+  double time_s{2.0};
+  double threshold{0.2};
+  std::optional<long> seed{};
+};
+int RunPlan(const PlanOptions& options);
+
 // Exit codes shared by the sub-commands.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitUsage = 1;         // bad command line, unreadable file, bad robot file
 inline constexpr int kExitInvalidInput = 2;  // a configuration was invalid_input
+inline constexpr int kExitNoPath = 3;        // plan: no path within the time (or it failed the dense re-check)
+inline constexpr int kExitStartInvalid = 4;  // plan: the start state is invalid (the reason is printed)
+inline constexpr int kExitGoalInvalid = 5;   // plan: the goal state is invalid
 
 }  // namespace slipnav::app

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "slipnav/planner/planning.h"
 #include "slipnav/slip/io/score_json.h"
 
 int main(int argc, char** argv) {
@@ -36,6 +37,25 @@ int main(int argc, char** argv) {
                     "\nEXIT STATUS: 0 every configuration valid (whatever its status); 1 usage or file error;\n"
                     "2 some configuration invalid_input (the result says which field and why).\n");
 
+  PlanOptions plan;
+  CLI::App* plan_cmd = app.add_subcommand(
+      "plan", "Plan a path on which the robot never risks total slip (Isg >= threshold) over a terrain map");
+  plan_cmd->add_option("--map", plan.map_path, "terrain map (slipnav-terrain/1 JSON); default: the embedded two-ramp scene")
+      ->check(CLI::ExistingFile);
+  plan_cmd->add_option("--cloud", plan.cloud_path, "recorded point cloud (needs the perception module: not built yet)");
+  plan_cmd->add_option("--start", plan.start, "start pose x,y,yaw_deg (m, m, degrees)");
+  plan_cmd->add_option("--goal", plan.goal, "goal pose x,y,yaw_deg");
+  std::string planners;
+  for (const auto& n : slipnav::planner::PlannerNames()) planners += (planners.empty() ? "" : ", ") + n;
+  plan_cmd->add_option("--planner", plan.planner, "OMPL planner: " + planners)->capture_default_str();
+  plan_cmd->add_option("--time", plan.time_s, "planning time [s]")->capture_default_str();
+  plan_cmd->add_option("--robot", plan.robot_path, "robot description (YAML, SI units)")->check(CLI::ExistingFile);
+  plan_cmd->add_option("--threshold", plan.threshold, "minimum Isg along the path")->capture_default_str();
+  plan_cmd->add_option("--seed", plan.seed, "random seed (reproducible plans)");
+  plan_cmd->add_option("-o,--output", plan.output_prefix, "write PREFIX.json and PREFIX.csv (path with Isg per state)")
+      ->capture_default_str();
+  plan_cmd->footer("EXIT STATUS: 0 path found; 3 no path within the time; 4 start invalid; 5 goal invalid; 1 usage or file error.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -43,5 +63,6 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : kExitUsage;
   }
   if (*score_cmd) return RunScore(score);
+  if (*plan_cmd) return RunPlan(plan);
   return RunDemo(demo);
 }

@@ -146,4 +146,33 @@ TerrainMap MakeRampScene(double slope_rad, double length_m, double mu_s, IndexOp
   return TerrainMap(std::move(s), {foot, crest}, {SurfacePair{0, 1, 0}, SurfacePair{1, 2, 1}}, index);
 }
 
+TerrainMap MakeTwoRampScene(const TwoRampScene& sc) {
+  const double h = sc.height_m, W = sc.half_width_m, margin = 3.0;
+  const double Lg = h / std::tan(sc.gentle_rad), Ls = h / std::tan(sc.steep_rad), x0 = Lg - Ls;
+  if (!(sc.steep_rad > sc.gentle_rad && sc.gentle_rad > 0.0 && h > 0.0 && sc.steep_rad < slip::kPi / 2))
+    throw std::invalid_argument("two-ramp scene: need 0 < gentle < steep < 90 deg and height > 0");
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d n_gentle(-std::sin(sc.gentle_rad), 0.0, std::cos(sc.gentle_rad));
+  const Eigen::Vector3d n_steep(-std::sin(sc.steep_rad), 0.0, std::cos(sc.steep_rad));
+  std::vector<PlanarSurface> s = {
+      // 0: ground, an L-shaped polygon (counter-clockwise)
+      Surface(up, 0.0, {{-margin, -W}, {x0, -W}, {x0, 0.0}, {0.0, 0.0}, {0.0, W}, {-margin, W}}, sc.mu_s),
+      // 1: gentle ramp, y > 0, from x = 0
+      Surface(n_gentle, 0.0, {{0.0, 0.0}, {Lg, 0.0}, {Lg, W}, {0.0, W}}, sc.mu_s),
+      // 2: steep ramp, y < 0, from x = x0
+      Surface(n_steep, std::sin(sc.steep_rad) * x0, {{x0, -W}, {Lg, -W}, {Lg, 0.0}, {x0, 0.0}}, sc.mu_s),
+      // 3: plateau
+      Surface(up, -h, {{Lg, -W}, {Lg + margin, -W}, {Lg + margin, W}, {Lg, W}}, sc.mu_s)};
+  auto z_gentle = [&](double x) { return x * std::tan(sc.gentle_rad); };
+  std::vector<Edge> e = {
+      {{0, 0, 0}, {0, W, 0}, 0, 1, sc.gentle_rad, EdgeShape::kConcave, 0.0},
+      {{x0, -W, 0}, {x0, 0, 0}, 0, 2, sc.steep_rad, EdgeShape::kConcave, 0.0},
+      {{Lg, 0, h}, {Lg, W, h}, 1, 3, sc.gentle_rad, EdgeShape::kConvex, 0.0},
+      {{Lg, -W, h}, {Lg, 0, h}, 2, 3, sc.steep_rad, EdgeShape::kConvex, 0.0},
+      {{0, 0, 0}, {x0, 0, z_gentle(x0)}, 0, 1, sc.gentle_rad, EdgeShape::kStep, z_gentle(x0)},
+      {{x0, 0, z_gentle(x0)}, {Lg, 0, h}, 2, 1, sc.steep_rad - sc.gentle_rad, EdgeShape::kStep, z_gentle(x0)}};
+  std::vector<SurfacePair> pairs = {{0, 1, 0}, {0, 2, 1}, {1, 3, 2}, {2, 3, 3}};
+  return TerrainMap(std::move(s), std::move(e), std::move(pairs), sc.index);
+}
+
 }  // namespace slipnav::maps

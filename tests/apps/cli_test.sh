@@ -3,7 +3,7 @@
 # kind of bad input (message naming the field or file, non-zero exit, no crash).
 # Usage: cli_test.sh <slipnav binary> <tests/data dir> <data/robots dir>
 set -u
-bin=$1; data=$2; robots=$3
+bin=$(realpath "$1"); data=$(realpath "$2"); robots=$(realpath "$3")
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail=0; n=0
 check() {  # name, expected rc, regex on stdout+stderr, command...
@@ -65,6 +65,18 @@ check "missing input file" 1 '/nonexistent/config\.json: cannot open' "$bin" sco
 printf 'weight_N: -1\nwheels: {x_front_m: 0.2, x_rear_m: 0.2, track_m: 0.4}\ncog: {ka_m: 0, kd_m: 0.1}\n' >"$tmp/bad_robot.yaml"
 check "bad robot file" 1 'bad_robot\.yaml: weight_N = -1.*must be > 0' sh -c "printf '%s' '$good' | '$bin' score --robot '$tmp/bad_robot.yaml' -"
 check "unknown option" 1 'unknown|not expected|extras' "$bin" score --no-such-option
+
+# Planning (the main job).
+check "plan on the default scene" 0 'result: found' sh -c "cd '$tmp' && '$bin' plan --seed 3"
+check "plan writes the path" 0 'distance_m,x_m,y_m,yaw_deg' cat "$tmp/slipnav_plan.csv"
+check "plan: start on the steep ramp" 4 'start invalid: isg_below_threshold' sh -c "cd '$tmp' && '$bin' plan --start 2.8,-1.5,0"
+check "plan: goal off the map" 5 'goal invalid: off_map' sh -c "cd '$tmp' && '$bin' plan --goal 40,0,0"
+check "plan: malformed pose" 1 "--start '1,2': expected x,y,yaw_deg" "$bin" plan --start 1,2
+check "plan: unknown planner" 1 "unknown planner 'Dijkstra'" sh -c "cd '$tmp' && '$bin' plan --planner Dijkstra"
+check "plan: missing map" 1 '/nonexistent/map.json' "$bin" plan --map /nonexistent/map.json
+check "plan: cloud needs perception" 1 'perception module' "$bin" plan --cloud x.pcd
+printf '{"format": "slipnav-terrain/1", "surfaces": [{"normal": [0, 0, 1], "offset_m": 0, "mu_s": 0.5}]}' >"$tmp/bad_map.json"
+check "plan: malformed map" 1 'bad_map\.json: surfaces\[0\]\.boundary_m: missing' "$bin" plan --map "$tmp/bad_map.json"
 
 echo "$n checks"
 exit $fail

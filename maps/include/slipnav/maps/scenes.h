@@ -33,4 +33,17 @@ TwoPlaneScene Tab4Scene(char which);
 /// level plateau after it (two edges: concave at the foot, convex at the top; two pairs).
 TerrainMap MakeRampScene(double slope_rad, double length_m, double mu_s = 0.6, IndexOptions index = {});
 
+/// The planner's default scene: level ground, a plateau `height_m` up, and two ramps leading to it
+/// side by side — a gentle one (y > 0) and a steep one (y < 0) straight ahead of the start. With
+/// μs = `mu_s` the steep ramp is below Isg 0.2 when tan(steep) > 0.8 μs (spec §12.2).
+struct TwoRampScene {
+  double gentle_rad{0.13962634015954636};  ///< 8°
+  double steep_rad{0.4537856055185257};    ///< 26°
+  double height_m{0.5};
+  double mu_s{0.6};
+  double half_width_m{3.0};
+  IndexOptions index{};
+};
+TerrainMap MakeTwoRampScene(const TwoRampScene& scene = {});
+
 }  // namespace slipnav::maps

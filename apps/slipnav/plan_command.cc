@@ -1,0 +1,170 @@
+// `slipnav plan`: slip-aware planning over a terrain map (the main job).
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "slipnav/maps/io/terrain_json.h"
+#include "slipnav/maps/scenes.h"
+#include "slipnav/planner/planning.h"
+#include "slipnav/slip/io/robot_yaml.h"
+
+namespace slipnav::app {
+namespace {
+
+using planner::PlanStatus;
+
+bool ParsePose(const std::string& text, planner::Pose2* out, std::string* why) {
+  double x, y, yaw_deg;
+  char c1, c2, extra;
+  std::istringstream is(text);
+  if (!(is >> x >> c1 >> y >> c2 >> yaw_deg) || c1 != ',' || c2 != ',' || (is >> extra) || !std::isfinite(x) ||
+      !std::isfinite(y) || !std::isfinite(yaw_deg)) {
+    *why = "'" + text + "': expected x,y,yaw_deg (metres, metres, degrees)";
+    return false;
+  }
+  *out = {x, y, slip::DegToRad(yaw_deg)};
+  return true;
+}
+
+std::string Num(double v, int digits = 6) {
+  std::ostringstream os;
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
+std::string CaseName(const planner::PoseVerdict& v) {
+  return v.single_surface ? "single" : std::string(slip::ToString(v.contact_case));
+}
+
+void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& req, const std::string& prefix) {
+  std::ofstream csv(prefix + ".csv");
+  csv << "distance_m,x_m,y_m,yaw_deg,robot_roll_deg,robot_pitch_deg,case,surface_fl,surface_fr,surface_rl,surface_rr,"
+         "Is1,Is2,Isg,status\n";
+  auto opt = [](const std::optional<double>& x) { return x ? Num(*x, 9) : std::string(); };
+  for (const auto& s : rep.path) {
+    const auto& v = s.verdict;
+    csv << Num(s.distance_m, 9) << "," << Num(s.pose.x, 9) << "," << Num(s.pose.y, 9) << ","
+        << Num(slip::RadToDeg(s.pose.yaw_rad), 9) << "," << Num(slip::RadToDeg(v.robot.roll_rad), 9) << ","
+        << Num(slip::RadToDeg(v.robot.pitch_rad), 9) << "," << CaseName(v) << "," << v.wheel_surface[0] << ","
+        << v.wheel_surface[1] << "," << v.wheel_surface[2] << "," << v.wheel_surface[3] << "," << opt(v.slip.Is1) << ","
+        << opt(v.slip.Is2) << "," << Num(v.isg, 9) << "," << planner::ToString(v.rejection) << "\n";
+  }
+  std::ofstream js(prefix + ".json");
+  js << "{\n  \"format\": \"slipnav-plan/1\",\n  \"status\": \"" << planner::ToString(rep.status) << "\",\n"
+     << "  \"planner\": \"" << req.planner << "\",\n  \"length_m\": " << Num(rep.length_m, 9) << ",\n"
+     << "  \"min_isg\": " << (rep.min_isg ? Num(*rep.min_isg, 9) : "null") << ",\n"
+     << "  \"planning_time_s\": " << Num(rep.planning_time_s, 6) << ",\n  \"rejected\": {";
+  bool first = true;
+  for (const auto& [k, n] : rep.rejected) {
+    js << (first ? "" : ", ") << "\"" << k << "\": " << n;
+    first = false;
+  }
+  js << "},\n  \"path\": [\n";
+  for (size_t i = 0; i < rep.path.size(); ++i) {
+    const auto& s = rep.path[i];
+    js << "    {\"x_m\": " << Num(s.pose.x, 9) << ", \"y_m\": " << Num(s.pose.y, 9)
+       << ", \"yaw_deg\": " << Num(slip::RadToDeg(s.pose.yaw_rad), 9) << ", \"case\": \"" << CaseName(s.verdict)
+       << "\", \"Isg\": " << Num(s.verdict.isg, 9) << "}" << (i + 1 < rep.path.size() ? "," : "") << "\n";
+  }
+  js << "  ]\n}\n";
+}
+
+}  // namespace
+
+int RunPlan(const PlanOptions& opt) {
+  if (!opt.cloud_path.empty()) {
+    std::cerr << "slipnav plan: --cloud " << opt.cloud_path
+              << ": planning from a point cloud needs the perception module, which is not built yet; "
+                 "give a terrain map with --map\n";
+    return kExitUsage;
+  }
+  std::shared_ptr<const maps::TerrainMap> map;
+  planner::PlanRequest req;
+  const bool default_scene = opt.map_path.empty();
+  try {
+    if (default_scene) {
+      map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+    } else {
+      map = std::make_shared<const maps::TerrainMap>(maps::io::LoadTerrainMap(opt.map_path));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "slipnav plan: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  std::string why;
+  if (default_scene && opt.start.empty()) req.start = {-2.0, -1.5, 0.0};
+  else if (!ParsePose(opt.start, &req.start, &why)) {
+    std::cerr << "slipnav plan: --start " << why << "\n";
+    return kExitUsage;
+  }
+  const double Lg = 0.5 / std::tan(slip::DegToRad(8.0));
+  if (default_scene && opt.goal.empty()) req.goal = {Lg + 1.5, -1.5, 0.0};
+  else if (!ParsePose(opt.goal, &req.goal, &why)) {
+    std::cerr << "slipnav plan: --goal " << why << "\n";
+    return kExitUsage;
+  }
+  slip::RobotModel robot = slip::LazaroRobot();
+  if (!opt.robot_path.empty()) {
+    try {
+      robot = slip::io::LoadRobotYaml(opt.robot_path);
+    } catch (const std::exception& e) {
+      std::cerr << "slipnav plan: " << e.what() << "\n";
+      return kExitUsage;
+    }
+  }
+  if (!(opt.threshold >= 0.0 && opt.threshold <= 1.0)) {
+    std::cerr << "slipnav plan: --threshold " << opt.threshold << ": must be in [0, 1]\n";
+    return kExitUsage;
+  }
+  if (!(opt.time_s > 0.0)) {
+    std::cerr << "slipnav plan: --time " << opt.time_s << ": must be > 0\n";
+    return kExitUsage;
+  }
+  planner::PoseEvaluatorOptions eo;
+  eo.isg_threshold = opt.threshold;
+  auto evaluator = std::make_shared<const planner::PoseEvaluator>(map, robot, eo);
+  req.planner = opt.planner;
+  req.time_s = opt.time_s;
+  if (opt.seed) req.seed = static_cast<unsigned>(*opt.seed);
+
+  std::printf("slipnav plan — %s, robot '%s', planner %s, Isg threshold %.2f\n",
+              default_scene ? "default scene: a gentle ramp (8 deg) beside a steep one (26 deg), mu_s 0.6"
+                            : opt.map_path.c_str(),
+              robot.name.c_str(), req.planner.c_str(), opt.threshold);
+  std::printf("start (%.2f, %.2f, %.1f deg)  goal (%.2f, %.2f, %.1f deg)\n", req.start.x, req.start.y,
+              slip::RadToDeg(req.start.yaw_rad), req.goal.x, req.goal.y, slip::RadToDeg(req.goal.yaw_rad));
+  const planner::PlanReport rep = planner::Plan(evaluator, req);
+  std::printf("result: %s%s%s\n", std::string(planner::ToString(rep.status)).c_str(), rep.message.empty() ? "" : " — ",
+              rep.message.c_str());
+  if (rep.status == PlanStatus::kFound) {
+    const auto& w = rep.path[*rep.min_isg_index];
+    std::printf("length %.2f m, %zu states checked densely (<= 1 cm, <= 1 deg), planning time %.3f s\n", rep.length_m,
+                rep.path.size(), rep.planning_time_s);
+    std::printf("minimum Isg %.3f at (%.2f, %.2f, %.1f deg), case %s\n", *rep.min_isg, w.pose.x, w.pose.y,
+                slip::RadToDeg(w.pose.yaw_rad), CaseName(w.verdict).c_str());
+  }
+  std::printf("states rejected while planning:");
+  if (rep.rejected.empty()) std::printf(" none");
+  for (const auto& [k, n] : rep.rejected) std::printf(" %s %ld;", k.c_str(), n);
+  std::printf("\n");
+  if (!opt.output_prefix.empty()) {
+    WriteOutputs(rep, req, opt.output_prefix);
+    std::printf("wrote %s.json and %s.csv\n", opt.output_prefix.c_str(), opt.output_prefix.c_str());
+  }
+  switch (rep.status) {
+    case PlanStatus::kFound: return kExitOk;
+    case PlanStatus::kNoPath: return kExitNoPath;
+    case PlanStatus::kStartInvalid: return kExitStartInvalid;
+    case PlanStatus::kGoalInvalid: return kExitGoalInvalid;
+    case PlanStatus::kRecheckFailed: return kExitNoPath;
+    case PlanStatus::kBadRequest: return kExitUsage;
+  }
+  return kExitUsage;
+}
+
+}  // namespace slipnav::app

@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// One planning query over a terrain map: OMPL SE(2) set-up, a planner chosen by name, the dense
+/// re-check of the returned path, and a plain-data report.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "slipnav/planner/pose_evaluator.h"
+
+namespace slipnav::planner {
+
+struct Pose2 {
+  double x{0.0}, y{0.0}, yaw_rad{0.0};
+};
+
+struct PlanRequest {
+  Pose2 start, goal;
+  std::string planner{"RRTConnect"};  ///< RRTConnect, RRTstar, PRMstar, BITstar, LazyPRMstar, InformedRRTstar, TRRT
+  double time_s{2.0};
+  std::optional<unsigned> seed{};
+  double risk_weight{1.0};            ///< weight of the slip risk against path length (optimising planners)
+  double position_step_m{0.02};       ///< motion checking
+  double heading_step_rad{0.05};
+  double recheck_position_m{0.01};    ///< the dense re-check of the returned path (≤ 1 cm, ≤ 1°)
+  double recheck_heading_rad{0.017453292519943295};
+  double goal_tolerance{0.05};
+};
+
+struct PathState {
+  Pose2 pose;
+  PoseVerdict verdict;
+  double distance_m{0.0};  ///< along the path
+};
+
+enum class PlanStatus { kFound, kNoPath, kStartInvalid, kGoalInvalid, kRecheckFailed, kBadRequest };
+std::string_view ToString(PlanStatus s);
+
+struct PlanReport {
+  PlanStatus status{PlanStatus::kNoPath};
+  std::string message;
+  std::vector<PathState> path;                 ///< the densely re-checked path (when found)
+  double length_m{0.0};
+  std::optional<double> min_isg{};
+  std::optional<size_t> min_isg_index{};
+  double planning_time_s{0.0};
+  std::map<std::string, long> rejected;        ///< states rejected during planning, by reason
+  PoseVerdict start_verdict, goal_verdict;
+};
+
+/// Plans. Never reports a path that fails the dense re-check as found.
+PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanRequest& request);
+
+/// The planner names accepted by PlanRequest::planner.
+std::vector<std::string> PlannerNames();
+
+}  // namespace slipnav::planner

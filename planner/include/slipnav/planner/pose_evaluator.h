@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// From a planning state (x, y, yaw) over a terrain map to a slip evaluation: wheel contact points,
+/// the surfaces under them, the settled chassis, the slip core's case, and Isg. No OMPL here.
+/// Frames and angles: slip/conventions.h; the heading frame H is W turned by yaw about Zw.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+
+#include "slipnav/maps/terrain_map.h"
+#include "slipnav/slip/slip_index.h"
+
+namespace slipnav::planner {
+
+/// Why a state is rejected. Everything the paper's model does not cover is unsafe, never safe.
+enum class Rejection : std::uint8_t {
+  kNone = 0,          ///< accepted: Isg ≥ threshold
+  kOffMap,            ///< a wheel is outside the map
+  kWheelOverGap,      ///< a wheel has no surface under it inside the map
+  kObstacleSurface,   ///< a wheel is on a surface marked non-traversable
+  kUnsupportedSplit,  ///< a diagonal split, or three or more surfaces under the wheels
+  kLiftedWheel,       ///< the four contacts are not coplanar within the compliance tolerance
+  kModelFailure,      ///< the slip model has no index for this state (any status but ok)
+  kBelowThreshold,    ///< Isg < threshold
+  kCount
+};
+std::string_view ToString(Rejection r);
+
+struct PoseEvaluatorOptions {
+  double isg_threshold{0.2};          ///< the paper's threshold (spec §12.2)
+  double compliance_tol_m{0.01};      ///< max distance of a contact from the support plane [m]
+  /// A wheel within this distance of another surface may count as standing on it [m]: the contact
+  /// patch of a real wheel, and what lets a robot cross an edge that is not exactly square to its
+  /// heading (two wheels of a pair reach the edge y_t·tan(angle) apart). 0 disables it.
+  double edge_snap_m{0.05};
+  slip::SlipOptions slip{};           ///< options of the slip core (default: the paper's)
+};
+
+/// Result of evaluating one pose.
+struct PoseVerdict {
+  Rejection rejection{Rejection::kNone};
+  slip::ContactCase contact_case{slip::ContactCase::kFront};
+  bool single_surface{false};
+  std::array<maps::SurfaceId, 4> wheel_surface{};  ///< FL, FR, RL, RR
+  slip::Attitude robot{};                          ///< settled roll and pitch in the heading frame
+  slip::SlipResult slip{};                         ///< filled when the model was run
+  double isg{0.0};                                 ///< SafeIsg(): 0 wherever the model could not evaluate
+  bool valid() const { return rejection == Rejection::kNone; }
+};
+
+/// Evaluates poses over a terrain map. Immutable after construction, so thread safe.
+class PoseEvaluator {
+ public:
+  PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::RobotModel robot, PoseEvaluatorOptions options = {});
+
+  PoseVerdict Evaluate(double x, double y, double yaw) const;
+
+  const maps::TerrainMap& map() const { return *map_; }
+  const slip::RobotModel& robot() const { return robot_; }
+  const PoseEvaluatorOptions& options() const { return options_; }
+  /// Contact points of the wheels in the robot's XY frame: FL, FR, RL, RR [m].
+  const std::array<Eigen::Vector2d, 4>& contacts_C() const { return contacts_C_; }
+
+ private:
+  std::shared_ptr<const maps::TerrainMap> map_;
+  slip::RobotModel robot_;
+  PoseEvaluatorOptions options_;
+  std::array<Eigen::Vector2d, 4> contacts_C_;
+};
+
+}  // namespace slipnav::planner

@@ -1,0 +1,99 @@
+// OMPL adapters: state to pose, verdict to bool. No physics here.
+
+#include "slipnav/planner/ompl_adapters.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+
+namespace slipnav::planner {
+namespace ob = ompl::base;
+
+namespace {
+const ob::SE2StateSpace::StateType& AsSE2(const ob::State* s) { return *s->as<ob::SE2StateSpace::StateType>(); }
+}  // namespace
+
+SlipValidityChecker::SlipValidityChecker(const ob::SpaceInformationPtr& si, std::shared_ptr<const PoseEvaluator> ev,
+                                         std::shared_ptr<RejectionCounts> counts)
+    : ob::StateValidityChecker(si), evaluator_(std::move(ev)), counts_(std::move(counts)) {
+  specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
+}
+
+PoseVerdict SlipValidityChecker::Verdict(const ob::State* state) const {
+  const auto& s = AsSE2(state);
+  return evaluator_->Evaluate(s.getX(), s.getY(), s.getYaw());
+}
+
+bool SlipValidityChecker::isValid(const ob::State* state) const {
+  const PoseVerdict v = Verdict(state);
+  if (counts_ && !v.valid()) counts_->Add(v.rejection);
+  return v.valid();
+}
+
+double SlipValidityChecker::clearance(const ob::State* state) const {
+  return Verdict(state).isg - evaluator_->options().isg_threshold;
+}
+
+SlipMotionValidator::SlipMotionValidator(const ob::SpaceInformationPtr& si, double position_step_m,
+                                         double heading_step_rad)
+    : ob::MotionValidator(si), position_step_m_(position_step_m), heading_step_rad_(heading_step_rad) {}
+
+unsigned SlipMotionValidator::Steps(const ob::State* s1, const ob::State* s2) const {
+  const auto& a = AsSE2(s1);
+  const auto& b = AsSE2(s2);
+  const double d = std::hypot(b.getX() - a.getX(), b.getY() - a.getY());
+  double dyaw = std::abs(std::remainder(b.getYaw() - a.getYaw(), 2.0 * M_PI));
+  const double n = std::max(d / position_step_m_, dyaw / heading_step_rad_);
+  return std::max(1u, static_cast<unsigned>(std::ceil(n)));
+}
+
+bool SlipMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
+  std::pair<ob::State*, double> unused{nullptr, 0.0};
+  return checkMotion(s1, s2, unused);
+}
+
+bool SlipMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
+                                      std::pair<ob::State*, double>& last_valid) const {
+  if (!si_->isValid(s2)) {
+    invalid_++;
+    if (last_valid.first) si_->copyState(last_valid.first, s1);
+    last_valid.second = 0.0;
+    return false;
+  }
+  const unsigned n = Steps(s1, s2);
+  ob::State* test = si_->allocState();
+  bool ok = true;
+  unsigned k = 1;
+  for (; k < n; ++k) {
+    si_->getStateSpace()->interpolate(s1, s2, static_cast<double>(k) / n, test);
+    if (!si_->isValid(test)) {
+      ok = false;
+      break;
+    }
+  }
+  if (!ok) {
+    invalid_++;
+    if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, static_cast<double>(k - 1) / n, last_valid.first);
+    last_valid.second = static_cast<double>(k - 1) / n;
+  } else {
+    valid_++;
+  }
+  si_->freeState(test);
+  return ok;
+}
+
+SlipRiskObjective::SlipRiskObjective(const ob::SpaceInformationPtr& si, std::shared_ptr<const PoseEvaluator> ev,
+                                     double weight)
+    : ob::StateCostIntegralObjective(si, /*enableMotionCostInterpolation=*/true), evaluator_(std::move(ev)),
+      weight_(weight) {
+  description_ = "slip risk: integral of weight * (1 - Isg)";
+}
+
+ob::Cost SlipRiskObjective::stateCost(const ob::State* s) const {
+  const auto& p = AsSE2(s);
+  return ob::Cost(weight_ * (1.0 - evaluator_->Evaluate(p.getX(), p.getY(), p.getYaw()).isg));
+}
+
+}  // namespace slipnav::planner

@@ -1,0 +1,165 @@
+// One planning query: set-up, solve, dense re-check, report.
+
+#include "slipnav/planner/planning.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/geometric/planners/rrt/TRRT.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "slipnav/planner/ompl_adapters.h"
+
+namespace slipnav::planner {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+std::string_view ToString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kFound: return "found";
+    case PlanStatus::kNoPath: return "no_path";
+    case PlanStatus::kStartInvalid: return "start_invalid";
+    case PlanStatus::kGoalInvalid: return "goal_invalid";
+    case PlanStatus::kRecheckFailed: return "recheck_failed";
+    case PlanStatus::kBadRequest: return "bad_request";
+  }
+  return "?";
+}
+
+std::vector<std::string> PlannerNames() {
+  return {"RRTConnect", "RRTstar", "PRMstar", "BITstar", "LazyPRMstar", "InformedRRTstar", "TRRT"};
+}
+
+namespace {
+
+ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
+  if (name == "RRTConnect") return std::make_shared<og::RRTConnect>(si);
+  if (name == "RRTstar") return std::make_shared<og::RRTstar>(si);
+  if (name == "PRMstar") return std::make_shared<og::PRMstar>(si);
+  if (name == "BITstar") return std::make_shared<og::BITstar>(si);
+  if (name == "LazyPRMstar") return std::make_shared<og::LazyPRMstar>(si);
+  if (name == "InformedRRTstar") return std::make_shared<og::InformedRRTstar>(si);
+  if (name == "TRRT") return std::make_shared<og::TRRT>(si);
+  return nullptr;
+}
+
+}  // namespace
+
+PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanRequest& req) {
+  PlanReport rep;
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  if (req.seed) ompl::RNG::setSeed(*req.seed);
+  rep.start_verdict = evaluator->Evaluate(req.start.x, req.start.y, req.start.yaw_rad);
+  rep.goal_verdict = evaluator->Evaluate(req.goal.x, req.goal.y, req.goal.yaw_rad);
+  if (!rep.start_verdict.valid()) {
+    rep.status = PlanStatus::kStartInvalid;
+    rep.message = "start invalid: " + std::string(ToString(rep.start_verdict.rejection));
+    return rep;
+  }
+  if (!rep.goal_verdict.valid()) {
+    rep.status = PlanStatus::kGoalInvalid;
+    rep.message = "goal invalid: " + std::string(ToString(rep.goal_verdict.rejection));
+    return rep;
+  }
+
+  auto space = std::make_shared<ob::SE2StateSpace>();
+  ob::RealVectorBounds bounds(2);
+  const Eigen::Vector2d lo = evaluator->map().min_xy(), hi = evaluator->map().max_xy();
+  bounds.setLow(0, lo.x());
+  bounds.setLow(1, lo.y());
+  bounds.setHigh(0, hi.x());
+  bounds.setHigh(1, hi.y());
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  auto counts = std::make_shared<RejectionCounts>();
+  si->setStateValidityChecker(std::make_shared<SlipValidityChecker>(si, evaluator, counts));
+  si->setMotionValidator(std::make_shared<SlipMotionValidator>(si, req.position_step_m, req.heading_step_rad));
+  si->setup();
+
+  ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
+  start->setXY(req.start.x, req.start.y);
+  start->setYaw(req.start.yaw_rad);
+  goal->setXY(req.goal.x, req.goal.y);
+  goal->setYaw(req.goal.yaw_rad);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal, req.goal_tolerance);
+  auto length = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  auto risk = std::make_shared<SlipRiskObjective>(si, evaluator, req.risk_weight);
+  pdef->setOptimizationObjective(std::make_shared<ob::MultiOptimizationObjective>(si));
+  {
+    auto multi = std::static_pointer_cast<ob::MultiOptimizationObjective>(pdef->getOptimizationObjective());
+    multi->addObjective(length, 1.0);
+    multi->addObjective(risk, 1.0);
+    multi->lock();
+  }
+  ob::PlannerPtr planner = MakePlanner(req.planner, si);
+  if (!planner) {
+    rep.status = PlanStatus::kBadRequest;
+    rep.message = "unknown planner '" + req.planner + "'";
+    return rep;
+  }
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const auto t0 = std::chrono::steady_clock::now();
+  const ob::PlannerStatus solved = planner->solve(ob::timedPlannerTerminationCondition(req.time_s));
+  rep.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r)
+    if (counts->Get(static_cast<Rejection>(r)) > 0)
+      rep.rejected[std::string(ToString(static_cast<Rejection>(r)))] = counts->Get(static_cast<Rejection>(r));
+  if (solved != ob::PlannerStatus::EXACT_SOLUTION) {
+    rep.status = PlanStatus::kNoPath;
+    rep.message = "no path within " + std::to_string(req.time_s) + " s (" + solved.asString() + ")";
+    return rep;
+  }
+  // Dense re-check: every ≤ recheck_position_m and ≤ recheck_heading_rad along the path.
+  auto path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  ob::State* tmp = si->allocState();
+  double dist = 0.0;
+  bool all_valid = true;
+  for (size_t i = 0; i + 1 < path->getStateCount(); ++i) {
+    const auto* a = path->getState(static_cast<unsigned>(i))->as<ob::SE2StateSpace::StateType>();
+    const auto* b = path->getState(static_cast<unsigned>(i + 1))->as<ob::SE2StateSpace::StateType>();
+    const double seg = std::hypot(b->getX() - a->getX(), b->getY() - a->getY());
+    const double dyaw = std::abs(std::remainder(b->getYaw() - a->getYaw(), 2.0 * M_PI));
+    const unsigned n = std::max(1u, static_cast<unsigned>(std::ceil(std::max(seg / req.recheck_position_m,
+                                                                             dyaw / req.recheck_heading_rad))));
+    for (unsigned k = 0; k < n || (i + 2 == path->getStateCount() && k == n); ++k) {
+      space->interpolate(a, b, static_cast<double>(k) / n, tmp);
+      const auto* t = tmp->as<ob::SE2StateSpace::StateType>();
+      PathState ps;
+      ps.pose = {t->getX(), t->getY(), t->getYaw()};
+      ps.verdict = evaluator->Evaluate(ps.pose.x, ps.pose.y, ps.pose.yaw_rad);
+      ps.distance_m = dist + seg * static_cast<double>(k) / n;
+      all_valid = all_valid && ps.verdict.valid();
+      if (!rep.min_isg || ps.verdict.isg < *rep.min_isg) {
+        rep.min_isg = ps.verdict.isg;
+        rep.min_isg_index = rep.path.size();
+      }
+      rep.path.push_back(ps);
+    }
+    dist += seg;
+  }
+  si->freeState(tmp);
+  rep.length_m = dist;
+  if (!all_valid) {
+    rep.status = PlanStatus::kRecheckFailed;
+    rep.message = "the path failed the dense re-check (<= 1 cm, <= 1 deg): not reported as valid";
+    return rep;
+  }
+  rep.status = PlanStatus::kFound;
+  return rep;
+}
+
+}  // namespace slipnav::planner

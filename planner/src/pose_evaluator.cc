@@ -1,0 +1,145 @@
+// Pose → contacts → surfaces → settled chassis → slip core.
+
+#include "slipnav/planner/pose_evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace slipnav::planner {
+
+std::string_view ToString(Rejection r) {
+  switch (r) {
+    case Rejection::kNone: return "valid";
+    case Rejection::kOffMap: return "off_map";
+    case Rejection::kWheelOverGap: return "wheel_over_gap";
+    case Rejection::kObstacleSurface: return "obstacle_surface";
+    case Rejection::kUnsupportedSplit: return "unsupported_split";
+    case Rejection::kLiftedWheel: return "lifted_wheel";
+    case Rejection::kModelFailure: return "model_failure";
+    case Rejection::kBelowThreshold: return "isg_below_threshold";
+    case Rejection::kCount: break;
+  }
+  return "?";
+}
+
+PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::RobotModel robot,
+                             PoseEvaluatorOptions options)
+    : map_(std::move(map)), robot_(std::move(robot)), options_(options) {
+  const double y = 0.5 * robot_.track_m;
+  contacts_C_ = {Eigen::Vector2d(robot_.x_front_m, y), Eigen::Vector2d(robot_.x_front_m, -y),
+                 Eigen::Vector2d(-robot_.x_rear_m, y), Eigen::Vector2d(-robot_.x_rear_m, -y)};
+}
+
+PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
+  PoseVerdict v;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  std::array<Eigen::Vector2d, 4> q_W;
+  std::array<std::array<maps::SurfaceId, 5>, 4> cand;  // [0]: the surface at the point; then within edge_snap_m
+  const Eigen::Vector2d lo = map_->min_xy(), hi = map_->max_xy();
+  const double snap = options_.edge_snap_m;
+  for (int w = 0; w < 4; ++w) {
+    const Eigen::Vector2d& q = contacts_C_[w];
+    const double px = x + c * q.x() - s * q.y(), py = y + s * q.x() + c * q.y();
+    if (!(px >= lo.x() && px <= hi.x() && py >= lo.y() && py <= hi.y())) {
+      v.rejection = Rejection::kOffMap;
+      return v;
+    }
+    q_W[w] = {px, py};
+    cand[w][0] = map_->SurfaceAt(px, py);
+    if (cand[w][0] == maps::kNoSurface) {
+      v.rejection = Rejection::kWheelOverGap;
+      return v;
+    }
+    if (!map_->surfaces()[cand[w][0]].traversable) {
+      v.rejection = Rejection::kObstacleSurface;
+      return v;
+    }
+    static constexpr double kDirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (int k = 0; k < 4; ++k) {
+      const maps::SurfaceId id = snap > 0.0 ? map_->SurfaceAt(px + snap * kDirs[k][0], py + snap * kDirs[k][1])
+                                            : maps::kNoSurface;
+      cand[w][k + 1] = (id != maps::kNoSurface && map_->surfaces()[id].traversable) ? id : cand[w][0];
+    }
+  }
+  auto has = [&](int w, maps::SurfaceId id) {
+    return std::find(cand[w].begin(), cand[w].end(), id) != cand[w].end();
+  };
+  auto agree = [&](int w, maps::SurfaceId id) { return cand[w][0] == id ? 1 : 0; };
+  // Which wheels share a surface — one surface, a front/rear split, a left/right split — choosing,
+  // among the surfaces within edge_snap_m of each wheel, the assignment that keeps the most wheels
+  // on the surface actually under them. Anything else is not covered by the model.
+  int best = -1;
+  maps::SurfaceId s1 = cand[0][0], s2 = cand[0][0];
+  for (int w = 0; w < 4; ++w)
+    for (maps::SurfaceId id : cand[w]) {
+      if (has(0, id) && has(1, id) && has(2, id) && has(3, id)) {
+        const int score = 2 * (agree(0, id) + agree(1, id) + agree(2, id) + agree(3, id)) + 1;  // prefer one surface
+        if (score > best) { best = score; s1 = s2 = id; v.single_surface = true; v.contact_case = slip::ContactCase::kFront; }
+      }
+    }
+  for (maps::SurfaceId f : cand[0])
+    for (maps::SurfaceId r : cand[2]) {
+      if (f == r || !has(1, f) || !has(3, r)) continue;
+      const int score = 2 * (agree(0, f) + agree(1, f) + agree(2, r) + agree(3, r));
+      if (score > best) { best = score; s1 = r; s2 = f; v.single_surface = false; v.contact_case = slip::ContactCase::kFront; }
+    }
+  for (maps::SurfaceId l : cand[0])
+    for (maps::SurfaceId r : cand[1]) {
+      if (l == r || !has(2, l) || !has(3, r)) continue;
+      const int score = 2 * (agree(0, l) + agree(2, l) + agree(1, r) + agree(3, r));
+      if (score > best) { best = score; s1 = l; s2 = r; v.single_surface = false; v.contact_case = slip::ContactCase::kRight; }
+    }
+  if (best < 0) {
+    v.rejection = Rejection::kUnsupportedSplit;
+    v.wheel_surface = {cand[0][0], cand[1][0], cand[2][0], cand[3][0]};
+    return v;
+  }
+  // Front case: front pair (FL, FR) on S2; right case: right pair (FR, RR) on S2.
+  if (v.single_surface) v.wheel_surface = {s1, s1, s1, s1};
+  else if (v.contact_case == slip::ContactCase::kFront) v.wheel_surface = {s2, s2, s1, s1};
+  else v.wheel_surface = {s1, s2, s1, s2};
+  // The chassis rests on the terrain actually under the wheels (the surface at each point), whatever
+  // surface the model assigns a wheel within edge_snap_m of an edge.
+  std::array<Eigen::Vector3d, 4> p_W;
+  for (int w = 0; w < 4; ++w)
+    p_W[w] = {q_W[w].x(), q_W[w].y(), map_->surfaces()[cand[w][0]].HeightAt(q_W[w].x(), q_W[w].y())};
+  // Support plane through the four contacts (least squares); a contact farther than the compliance
+  // tolerance means a wheel is lifted (the rigid chassis rests on three).
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : p_W) centroid += p / 4.0;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& p : p_W) scatter += (p - centroid) * (p - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  Eigen::Vector3d n = eig.eigenvectors().col(0);
+  if (n.z() < 0) n = -n;
+  double worst = 0.0;
+  for (const auto& p : p_W) worst = std::max(worst, std::abs(n.dot(p - centroid)));
+  if (worst > options_.compliance_tol_m) {
+    v.rejection = Rejection::kLiftedWheel;
+    return v;
+  }
+  v.robot = maps::SurfaceAttitudeForHeading(n, yaw);
+
+  slip::SlipInput in;
+  in.contact_case = v.contact_case;
+  in.robot = robot_;
+  in.robot_attitude = v.robot;
+  in.options = options_.slip;
+  const maps::PlanarSurface& surf1 = map_->surfaces()[s1];
+  const maps::PlanarSurface& surf2 = map_->surfaces()[s2];
+  in.surfaces[0] = {maps::SurfaceAttitudeForHeading(surf1.n_W, yaw), surf1.mu_s};
+  in.surfaces[1] = {maps::SurfaceAttitudeForHeading(surf2.n_W, yaw), surf2.mu_s};
+  if (v.single_surface) in.robot_attitude = in.surfaces[0].attitude;  // the chassis lies on the plane
+  v.slip = slip::EvaluateSlip(in);
+  v.isg = v.slip.SafeIsg();
+  if (!v.slip.ok()) {
+    v.rejection = Rejection::kModelFailure;
+  } else if (v.isg < options_.isg_threshold) {
+    v.rejection = Rejection::kBelowThreshold;
+  }
+  return v;
+}
+
+}  // namespace slipnav::planner

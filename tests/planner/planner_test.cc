@@ -1,0 +1,204 @@
+// The planner: poses over analytic scenes against their ground truth, and slip-aware planning on
+// the two-ramp scene (a steep ramp straight ahead that the slip index forbids, a gentle one aside).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+
+#include "slipnav/maps/scenes.h"
+#include "slipnav/planner/ompl_adapters.h"
+#include "slipnav/planner/planning.h"
+
+namespace slipnav::planner {
+namespace {
+
+constexpr double kDeg = slip::kPi / 180.0;
+
+std::shared_ptr<const PoseEvaluator> RampEvaluator(double slope_deg, PoseEvaluatorOptions opt = {}) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeRampScene(slope_deg * kDeg, 2.0, 0.6));
+  return std::make_shared<const PoseEvaluator>(map, slip::LazaroRobot(), opt);
+}
+
+TEST(PoseEvaluator, LevelGroundIsFullGripInEveryHeading) {
+  const auto ev = RampEvaluator(12);
+  for (double yaw = -170; yaw <= 180; yaw += 10) {
+    const PoseVerdict v = ev->Evaluate(-1.5, 0.3, yaw * kDeg);
+    ASSERT_TRUE(v.valid()) << ToString(v.rejection);
+    EXPECT_TRUE(v.single_surface);
+    EXPECT_EQ(v.isg, 1.0);
+  }
+}
+
+TEST(PoseEvaluator, OnTheRampTheSinglePlaneClosedForm) {
+  const auto ev = RampEvaluator(12);
+  const double expected = 1.0 - std::tan(12 * kDeg) / 0.6;  // spec I4
+  for (double yaw : {0.0, 30.0, 90.0, 150.0, 180.0, -100.0}) {
+    const PoseVerdict v = ev->Evaluate(1.0, 0.0, yaw * kDeg);
+    ASSERT_TRUE(v.single_surface) << yaw;
+    ASSERT_TRUE(v.slip.ok()) << yaw << " " << slip::ToString(v.slip.status);
+    EXPECT_NEAR(v.isg, expected, 1e-9) << yaw;
+  }
+  // Facing up the ramp the robot is pitched nose up by the slope (φ < 0, conventions.h).
+  EXPECT_NEAR(ev->Evaluate(1.0, 0.0, 0.0).robot.pitch_rad, -12 * kDeg, 1e-12);
+  EXPECT_NEAR(ev->Evaluate(1.0, 0.0, 90 * kDeg).robot.roll_rad, -12 * kDeg, 1e-12);  // rises to the right
+}
+
+TEST(PoseEvaluator, CrossingTheFootOfTheRamp) {
+  const auto ev = RampEvaluator(12);
+  // Heading +x with the front pair on the ramp and the rear pair on the ground: a front crossing.
+  const PoseVerdict front = ev->Evaluate(0.0, 0.0, 0.0);
+  ASSERT_TRUE(front.valid()) << ToString(front.rejection);
+  EXPECT_EQ(front.contact_case, slip::ContactCase::kFront);
+  EXPECT_EQ(front.wheel_surface[0], 1);  // FL on the ramp
+  EXPECT_EQ(front.wheel_surface[2], 0);  // RL on the ground
+  // The chassis rests on both: pitch = −atan(z_front / wheelbase).
+  const double z_front = 0.209 * std::tan(12 * kDeg);
+  EXPECT_NEAR(front.robot.pitch_rad, -std::atan(z_front / 0.400), 1e-12);
+  // Heading +y: the right pair is on the ramp — the paper's lateral crossing.
+  const PoseVerdict lateral = ev->Evaluate(0.0, 0.0, 90 * kDeg);
+  ASSERT_TRUE(lateral.valid()) << ToString(lateral.rejection);
+  EXPECT_EQ(lateral.contact_case, slip::ContactCase::kRight);
+  // Heading 45°, placed so that only the front-right wheel is on the ramp: a diagonal split.
+  EXPECT_EQ(ev->Evaluate(-0.2, 0.0, -45 * kDeg).rejection, Rejection::kUnsupportedSplit);
+  // Outside the map.
+  EXPECT_EQ(ev->Evaluate(-2.9, 0.0, 0.0).rejection, Rejection::kOffMap);
+}
+
+// Crossing the foot of the ramp slightly off square: the two front wheels reach the edge
+// y_t·tan(angle) apart. Within edge_snap_m (5 cm) that is still the paper's front crossing;
+// far off square the robot passes through a diagonal split, which the model does not cover.
+TEST(PoseEvaluator, CrossingAnEdgeOffSquare) {
+  const auto ev = RampEvaluator(12);
+  // Counts the poses along the crossing that the model does not cover (a split it has no case for,
+  // or a wheel in the air: the chassis on three wheels); any other rejection fails the test.
+  auto uncovered = [&](double yaw_deg) {
+    int n = 0;
+    for (double x = -0.6; x <= 0.6; x += 0.005) {
+      const PoseVerdict v = ev->Evaluate(x, 0.0, yaw_deg * kDeg);
+      if (v.rejection == Rejection::kUnsupportedSplit || v.rejection == Rejection::kLiftedWheel) ++n;
+      else if (!v.valid()) ADD_FAILURE() << "yaw " << yaw_deg << ", x " << x << ": " << ToString(v.rejection);
+    }
+    return n;
+  };
+  EXPECT_EQ(uncovered(0.0), 0);
+  EXPECT_EQ(uncovered(10.0), 0);  // the front wheels reach the edge 0.398·tan 10° = 7 cm apart: within the snap
+  EXPECT_GT(uncovered(40.0), 0);  // 33 cm apart: the robot passes through poses the model does not cover
+  // Without snapping, any angle off square passes through a diagonal split.
+  PoseEvaluatorOptions strict;
+  strict.edge_snap_m = 0.0;
+  const auto ev0 = RampEvaluator(12, strict);
+  bool split = false;
+  for (double x = -0.6; x <= 0.6; x += 0.002)
+    split |= ev0->Evaluate(x, 0.0, 3 * kDeg).rejection == Rejection::kUnsupportedSplit;
+  EXPECT_TRUE(split);
+}
+
+TEST(PoseEvaluator, TooSteepIsBelowThreshold) {
+  const auto ev = RampEvaluator(26);  // tan 26° / 0.6 = 0.81: Isg 0.19
+  const PoseVerdict v = ev->Evaluate(1.0, 0.0, 0.0);
+  EXPECT_EQ(v.rejection, Rejection::kBelowThreshold);
+  EXPECT_NEAR(v.isg, 1.0 - std::tan(26 * kDeg) / 0.6, 1e-9);
+}
+
+TEST(PoseEvaluator, ModelFailuresAreUnsafe) {
+  // Exactly on the blind line of the paper's sum (spec I12) the model is degenerate: rejected.
+  const double alpha = 14 * kDeg, phi = std::atan(std::sin(alpha));
+  const Eigen::Vector3d n = slip::NormalInWorld({alpha, phi});
+  maps::PlanarSurface s;
+  s.n_W = n;
+  s.boundary_W = {{-3, -3, 0}, {3, -3, 0}, {3, 3, 0}, {-3, 3, 0}};
+  for (auto& p : s.boundary_W) p.z() = s.HeightAt(p.x(), p.y());
+  auto map = std::make_shared<const maps::TerrainMap>(std::vector<maps::PlanarSurface>{s}, std::vector<maps::Edge>{},
+                                                      std::vector<maps::SurfacePair>{});
+  const PoseEvaluator ev(map, slip::LazaroRobot());
+  const PoseVerdict v = ev.Evaluate(0.0, 0.0, 0.0);
+  EXPECT_EQ(v.rejection, Rejection::kModelFailure);
+  EXPECT_EQ(v.isg, 0.0);
+}
+
+TEST(MotionValidator, HeadingAndPositionStepsAreSeparate) {
+  auto space = std::make_shared<ompl::base::SE2StateSpace>();
+  ompl::base::RealVectorBounds b(2);
+  b.setLow(-5);
+  b.setHigh(5);
+  space->setBounds(b);
+  auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+  SlipMotionValidator mv(si, 0.02, 0.05);
+  ompl::base::ScopedState<ompl::base::SE2StateSpace> a(space), c(space), d(space);
+  a->setXY(0, 0);
+  a->setYaw(0);
+  c->setXY(0, 0);
+  c->setYaw(slip::kPi / 2);
+  d->setXY(1, 0);
+  d->setYaw(0);
+  EXPECT_EQ(mv.Steps(a.get(), c.get()), 32u);  // ceil((π/2)/0.05)
+  EXPECT_EQ(mv.Steps(a.get(), d.get()), 50u);  // 1 m / 0.02 m
+}
+
+class TwoRampPlanning : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    map_ = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+    ev_ = std::make_shared<const PoseEvaluator>(map_, slip::LazaroRobot());
+    Lg_ = 0.5 / std::tan(8 * kDeg);
+  }
+  std::shared_ptr<const maps::TerrainMap> map_;
+  std::shared_ptr<const PoseEvaluator> ev_;
+  double Lg_{0};
+};
+
+TEST_F(TwoRampPlanning, DetoursAroundTheSteepRamp) {
+  PlanRequest req;
+  req.start = {-2.0, -1.5, 0.0};
+  req.goal = {Lg_ + 1.5, -1.5, 0.0};
+  req.seed = 7;
+  req.time_s = 10.0;
+  // The straight line crosses the steep ramp, which the slip index forbids.
+  bool straight_ok = true;
+  for (double t = 0; t <= 1.0; t += 0.01)
+    straight_ok = straight_ok && ev_->Evaluate(req.start.x + t * (req.goal.x - req.start.x), -1.5, 0.0).valid();
+  EXPECT_FALSE(straight_ok);
+  const PlanReport rep = Plan(ev_, req);
+  ASSERT_EQ(rep.status, PlanStatus::kFound) << rep.message;
+  ASSERT_FALSE(rep.path.empty());
+  EXPECT_GE(*rep.min_isg, 0.2);
+  const double steep_isg = 1.0 - std::tan(26 * kDeg) / 0.6;
+  for (const PathState& s : rep.path) {
+    EXPECT_TRUE(s.verdict.valid());
+    for (maps::SurfaceId id : s.verdict.wheel_surface) EXPECT_NE(id, 2) << "a wheel on the steep ramp";
+    if (s.verdict.single_surface && s.verdict.wheel_surface[0] == 1) {
+      EXPECT_NEAR(s.verdict.isg, 1.0 - std::tan(8 * kDeg) / 0.6, 1e-9);  // on the gentle ramp (I4)
+    }
+    EXPECT_GT(s.verdict.isg, steep_isg);
+  }
+  // Dense: consecutive states at most 1 cm and 1° apart.
+  for (size_t i = 1; i < rep.path.size(); ++i) {
+    const Pose2& a = rep.path[i - 1].pose;
+    const Pose2& b = rep.path[i].pose;
+    EXPECT_LE(std::hypot(b.x - a.x, b.y - a.y), 0.01 + 1e-9);
+    EXPECT_LE(std::abs(std::remainder(b.yaw_rad - a.yaw_rad, 2 * slip::kPi)), 1 * kDeg + 1e-9);
+  }
+  EXPECT_GT(rep.rejected.count("isg_below_threshold"), 0u);
+  EXPECT_NEAR(rep.path.back().pose.x, req.goal.x, 0.1);
+}
+
+TEST_F(TwoRampPlanning, InvalidStartGoalAndPlanner) {
+  PlanRequest req;
+  req.start = {Lg_ - 0.3, -1.5, 0.0};  // on the steep ramp
+  req.goal = {Lg_ + 1.5, -1.5, 0.0};
+  PlanReport rep = Plan(ev_, req);
+  EXPECT_EQ(rep.status, PlanStatus::kStartInvalid);
+  EXPECT_EQ(rep.start_verdict.rejection, Rejection::kBelowThreshold);
+  req.start = {-2.0, -1.5, 0.0};
+  req.goal = {50.0, 0.0, 0.0};
+  EXPECT_EQ(Plan(ev_, req).status, PlanStatus::kGoalInvalid);
+  req.goal = {Lg_ + 1.5, -1.5, 0.0};
+  req.planner = "Dijkstra";
+  EXPECT_EQ(Plan(ev_, req).status, PlanStatus::kBadRequest);
+}
+
+}  // namespace
+}  // namespace slipnav::planner
