@@ -10,6 +10,7 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/prm/LazyPRMstar.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
@@ -125,6 +126,11 @@ PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanReques
   }
   // Dense re-check: every ≤ recheck_position_m and ≤ recheck_heading_rad along the path.
   auto path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  if (req.simplify) {
+    // Shortcutting and smoothing through the same motion validator, then the dense re-check below.
+    og::PathSimplifier simplifier(si, pdef->getGoal(), pdef->getOptimizationObjective());
+    simplifier.simplify(*path, ob::timedPlannerTerminationCondition(std::max(0.05, 0.25 * req.time_s)));
+  }
   ob::State* tmp = si->allocState();
   double dist = 0.0;
   bool all_valid = true;

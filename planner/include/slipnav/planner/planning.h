@@ -22,11 +22,14 @@ struct PlanRequest {
   double time_s{2.0};
   std::optional<unsigned> seed{};
   double risk_weight{1.0};            ///< weight of the slip risk against path length (optimising planners)
-  double position_step_m{0.02};       ///< motion checking
-  double heading_step_rad{0.05};
+  /// Motion checking: at most this far apart in position and in heading. The defaults equal the
+  /// dense re-check's, so that a motion the planner accepted is not refused by the re-check.
+  double position_step_m{0.01};
+  double heading_step_rad{0.017453292519943295};
   double recheck_position_m{0.01};    ///< the dense re-check of the returned path (≤ 1 cm, ≤ 1°)
   double recheck_heading_rad{0.017453292519943295};
   double goal_tolerance{0.05};
+  bool simplify{true};                ///< shortcut the planner's path (OMPL PathSimplifier) before the re-check
 };
 
 struct PathState {
