@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
   # planning (planner/): OMPL 1.5 and the Boost libraries its CMake config links
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
+  ompl-demos  # ompl_benchmark_statistics, the reader of OMPL's benchmark logs (tested)
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # validation against a physics engine (bench/validation): MuJoCo 2.2 (its CMake config also

@@ -37,6 +37,12 @@ if(SLIPNAV_BUILD_APPS)
   add_test(NAME cli.slipnav
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:slipnav>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/data/robots)
+  # OMPL benchmark logs read back by OMPL's own reader (ompl-demos).
+  find_program(OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics REQUIRED)
+  add_test(NAME cli.benchmark_log
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/benchmark_log_test.sh $<TARGET_FILE:slipnav>
+                   ${OMPL_BENCHMARK_STATISTICS})
+  set_tests_properties(cli.benchmark_log PROPERTIES TIMEOUT 300)
 endif()
 
 # find_package(slipnav) from an install prefix, with a tiny consumer.

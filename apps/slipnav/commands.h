@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace slipnav::app {
 
@@ -26,8 +27,17 @@ struct PlanOptions {
   double time_s{2.0};
   double threshold{0.2};
   std::optional<long> seed{};
+  std::vector<std::string> params;  // name=value, passed to the planner
 };
 int RunPlan(const PlanOptions& options);
+
+struct BenchmarkOptions {
+  std::string map_path, start, goal, output_dir{"slipnav_benchmark"};
+  std::vector<std::string> planners;
+  double time_s{1.0};
+  unsigned runs{10};
+};
+int RunBenchmarkCommand(const BenchmarkOptions& options);
 
 // Exit codes shared by the sub-commands.
 inline constexpr int kExitOk = 0;

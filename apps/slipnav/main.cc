@@ -52,9 +52,21 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--robot", plan.robot_path, "robot description (YAML, SI units)")->check(CLI::ExistingFile);
   plan_cmd->add_option("--threshold", plan.threshold, "minimum Isg along the path")->capture_default_str();
   plan_cmd->add_option("--seed", plan.seed, "random seed (reproducible plans)");
+  plan_cmd->add_option("--param", plan.params, "planner parameter name=value (repeatable), e.g. range=0.5");
   plan_cmd->add_option("-o,--output", plan.output_prefix, "write PREFIX.json and PREFIX.csv (path with Isg per state)")
       ->capture_default_str();
   plan_cmd->footer("EXIT STATUS: 0 path found; 3 no path within the time; 4 start invalid; 5 goal invalid; 1 usage or file error.");
+
+  BenchmarkOptions bench;
+  CLI::App* bench_cmd = app.add_subcommand(
+      "benchmark", "Compare OMPL planners on slip-aware problems; writes OMPL benchmark logs (one per scene)");
+  bench_cmd->add_option("--map", bench.map_path, "terrain map; default: three embedded scenes")->check(CLI::ExistingFile);
+  bench_cmd->add_option("--start", bench.start, "start pose x,y,yaw_deg (with --map)");
+  bench_cmd->add_option("--goal", bench.goal, "goal pose x,y,yaw_deg (with --map)");
+  bench_cmd->add_option("--planners", bench.planners, "planners (default RRTConnect RRTstar PRMstar BITstar)");
+  bench_cmd->add_option("--time", bench.time_s, "time per run [s]")->capture_default_str();
+  bench_cmd->add_option("--runs", bench.runs, "runs per planner")->capture_default_str();
+  bench_cmd->add_option("-o,--output", bench.output_dir, "folder for the logs")->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -64,5 +76,6 @@ int main(int argc, char** argv) {
   }
   if (*score_cmd) return RunScore(score);
   if (*plan_cmd) return RunPlan(plan);
+  if (*bench_cmd) return RunBenchmarkCommand(bench);
   return RunDemo(demo);
 }

@@ -131,6 +131,14 @@ int RunPlan(const PlanOptions& opt) {
   req.planner = opt.planner;
   req.time_s = opt.time_s;
   if (opt.seed) req.seed = static_cast<unsigned>(*opt.seed);
+  for (const std::string& kv : opt.params) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::cerr << "slipnav plan: --param '" << kv << "': expected name=value\n";
+      return kExitUsage;
+    }
+    req.planner_params[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
 
   std::printf("slipnav plan — %s, robot '%s', planner %s, Isg threshold %.2f\n",
               default_scene ? "default scene: a gentle ramp (8 deg) beside a steep one (26 deg), mu_s 0.6"
@@ -139,6 +147,10 @@ int RunPlan(const PlanOptions& opt) {
   std::printf("start (%.2f, %.2f, %.1f deg)  goal (%.2f, %.2f, %.1f deg)\n", req.start.x, req.start.y,
               slip::RadToDeg(req.start.yaw_rad), req.goal.x, req.goal.y, slip::RadToDeg(req.goal.yaw_rad));
   const planner::PlanReport rep = planner::Plan(evaluator, req);
+  if (rep.status == PlanStatus::kBadRequest) {
+    std::cerr << "slipnav plan: " << rep.message << "\n";
+    return kExitUsage;
+  }
   std::printf("result: %s%s%s\n", std::string(planner::ToString(rep.status)).c_str(), rep.message.empty() ? "" : " — ",
               rep.message.c_str());
   if (rep.status == PlanStatus::kFound) {

@@ -56,7 +56,10 @@ bool SlipMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) 
 
 bool SlipMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                       std::pair<ob::State*, double>& last_valid) const {
-  if (!si_->isValid(s2)) {
+  // Both ends are checked: OMPL assumes s1 valid, but a path simplifier's shortcut can start at a
+  // point interpolated on a validated motion between its check points, inside a narrow invalid
+  // window (an edge crossed just off square, a wheel just lifting).
+  if (!si_->isValid(s1) || !si_->isValid(s2)) {
     invalid_++;
     if (last_valid.first) si_->copyState(last_valid.first, s1);
     last_valid.second = 0.0;

@@ -21,6 +21,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "setup.h"
 #include "slipnav/planner/ompl_adapters.h"
 
 namespace slipnav::planner {
@@ -43,7 +44,7 @@ std::vector<std::string> PlannerNames() {
   return {"RRTConnect", "RRTstar", "PRMstar", "BITstar", "LazyPRMstar", "InformedRRTstar", "TRRT"};
 }
 
-namespace {
+namespace internal {
 
 ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
   if (name == "RRTConnect") return std::make_shared<og::RRTConnect>(si);
@@ -56,7 +57,7 @@ ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPt
   return nullptr;
 }
 
-}  // namespace
+}  // namespace internal
 
 PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanRequest& req) {
   PlanReport rep;
@@ -75,19 +76,10 @@ PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanReques
     return rep;
   }
 
-  auto space = std::make_shared<ob::SE2StateSpace>();
-  ob::RealVectorBounds bounds(2);
-  const Eigen::Vector2d lo = evaluator->map().min_xy(), hi = evaluator->map().max_xy();
-  bounds.setLow(0, lo.x());
-  bounds.setLow(1, lo.y());
-  bounds.setHigh(0, hi.x());
-  bounds.setHigh(1, hi.y());
-  space->setBounds(bounds);
+  auto space = internal::MakeSpace(*evaluator);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   auto counts = std::make_shared<RejectionCounts>();
-  si->setStateValidityChecker(std::make_shared<SlipValidityChecker>(si, evaluator, counts));
-  si->setMotionValidator(std::make_shared<SlipMotionValidator>(si, req.position_step_m, req.heading_step_rad));
-  si->setup();
+  internal::Configure(si, evaluator, req, counts);
 
   ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
   start->setXY(req.start.x, req.start.y);
@@ -105,11 +97,27 @@ PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanReques
     multi->addObjective(risk, 1.0);
     multi->lock();
   }
-  ob::PlannerPtr planner = MakePlanner(req.planner, si);
+  ob::PlannerPtr planner = internal::MakePlanner(req.planner, si);
   if (!planner) {
     rep.status = PlanStatus::kBadRequest;
     rep.message = "unknown planner '" + req.planner + "'";
     return rep;
+  }
+  for (const auto& [name, value] : req.planner_params) {
+    if (!planner->params().hasParam(name)) {
+      std::vector<std::string> names;
+      planner->params().getParamNames(names);
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      rep.status = PlanStatus::kBadRequest;
+      rep.message = req.planner + " has no parameter '" + name + "' (it has: " + known + ")";
+      return rep;
+    }
+    if (!planner->params().setParam(name, value)) {
+      rep.status = PlanStatus::kBadRequest;
+      rep.message = req.planner + ": parameter " + name + " = '" + value + "' was refused";
+      return rep;
+    }
   }
   planner->setProblemDefinition(pdef);
   planner->setup();

@@ -73,6 +73,8 @@ check "plan: start on the steep ramp" 4 'start invalid: isg_below_threshold' sh 
 check "plan: goal off the map" 5 'goal invalid: off_map' sh -c "cd '$tmp' && '$bin' plan --goal 40,0,0"
 check "plan: malformed pose" 1 "--start '1,2': expected x,y,yaw_deg" "$bin" plan --start 1,2
 check "plan: unknown planner" 1 "unknown planner 'Dijkstra'" sh -c "cd '$tmp' && '$bin' plan --planner Dijkstra"
+check "plan: planner parameter" 0 'result: found' sh -c "cd '$tmp' && '$bin' plan --seed 2 --time 5 --param range=0.5"
+check "plan: unknown planner parameter" 1 "RRTConnect has no parameter 'speed'" sh -c "cd '$tmp' && '$bin' plan --param speed=3"
 check "plan: missing map" 1 '/nonexistent/map.json' "$bin" plan --map /nonexistent/map.json
 check "plan: cloud needs perception" 1 'perception module' "$bin" plan --cloud x.pcd
 printf '{"format": "slipnav-terrain/1", "surfaces": [{"normal": [0, 0, 1], "offset_m": 0, "mu_s": 0.5}]}' >"$tmp/bad_map.json"

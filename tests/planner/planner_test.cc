@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <thread>
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
@@ -198,6 +200,70 @@ TEST_F(TwoRampPlanning, InvalidStartGoalAndPlanner) {
   req.goal = {Lg_ + 1.5, -1.5, 0.0};
   req.planner = "Dijkstra";
   EXPECT_EQ(Plan(ev_, req).status, PlanStatus::kBadRequest);
+}
+
+}  // namespace
+}  // namespace slipnav::planner
+
+namespace slipnav::planner {
+namespace {
+
+// Tab. 4 obstacle A (spec §12.3) across the whole map: with μs2 = 0.2 the surface beyond the edge is
+// below the threshold on its own (1 − tan θ2 / 0.2 = 0.12), so there is no safe path; with μs2 = 1.0
+// the direct crossing is taken.
+TEST(Tab4Planning, FrontalAscentDependsOnTheFrictionOfS2) {
+  for (double mu2 : {0.2, 1.0}) {
+    maps::TwoPlaneScene sc = maps::Tab4Scene('A');
+    sc.mu_s2 = mu2;
+    auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoPlaneScene(sc));
+    auto ev = std::make_shared<const PoseEvaluator>(map, slip::LazaroRobot());
+    const double theta2 = map->surfaces()[1].InclinationRad();
+    PlanRequest req;
+    req.start = {-1.5, 0.0, 0.0};
+    req.goal = {1.5, 0.0, 0.0};
+    req.seed = 11;
+    req.time_s = 1.0;
+    const PlanReport rep = Plan(ev, req);
+    if (mu2 == 0.2) {
+      EXPECT_LT(1.0 - std::tan(theta2) / 0.2, 0.2);
+      EXPECT_EQ(rep.status, PlanStatus::kGoalInvalid);  // the goal lies on S2
+      req.goal = {-0.5, 1.0, 0.0};                       // both ends on S1: found, never on S2
+      const PlanReport on_s1 = Plan(ev, req);
+      ASSERT_EQ(on_s1.status, PlanStatus::kFound);
+      for (const auto& s : on_s1.path)
+        for (maps::SurfaceId id : s.verdict.wheel_surface) EXPECT_EQ(id, 0);
+    } else {
+      ASSERT_EQ(rep.status, PlanStatus::kFound) << rep.message;
+      EXPECT_GE(*rep.min_isg, 0.2);
+      EXPECT_LT(rep.length_m, 3.5);  // essentially the direct crossing (3 m)
+      bool crossed = false;
+      for (const auto& s : rep.path) crossed |= !s.verdict.single_surface;
+      EXPECT_TRUE(crossed);
+    }
+  }
+}
+
+// The checker is called from several threads by OMPL's parallel planners: same answers.
+TEST(PoseEvaluator, ThreadSafe) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+  const PoseEvaluator ev(map, slip::LazaroRobot());
+  std::vector<std::array<double, 3>> poses;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(-2.5, 7.0), uy(-2.8, 2.8), ut(-slip::kPi, slip::kPi);
+  for (int i = 0; i < 4000; ++i) poses.push_back({ux(rng), uy(rng), ut(rng)});
+  std::vector<double> serial;
+  for (const auto& p : poses) serial.push_back(ev.Evaluate(p[0], p[1], p[2]).isg);
+  std::vector<std::vector<double>> par(4, std::vector<double>(poses.size()));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (size_t i = 0; i < poses.size(); ++i) {
+        const size_t k = (i * 7 + static_cast<size_t>(t) * 1013) % poses.size();
+        par[t][k] = ev.Evaluate(poses[k][0], poses[k][1], poses[k][2]).isg;
+      }
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(par[t], serial);
 }
 
 }  // namespace

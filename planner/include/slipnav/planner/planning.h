@@ -30,6 +30,7 @@ struct PlanRequest {
   double recheck_heading_rad{0.017453292519943295};
   double goal_tolerance{0.05};
   bool simplify{true};                ///< shortcut the planner's path (OMPL PathSimplifier) before the re-check
+  std::map<std::string, std::string> planner_params;  ///< set through OMPL's ParamSet (e.g. "range" = "0.5")
 };
 
 struct PathState {

@@ -1,0 +1,69 @@
+// `slipnav benchmark`: compare OMPL planners on slip-aware planning problems; writes OMPL logs.
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "slipnav/maps/io/terrain_json.h"
+#include "slipnav/maps/scenes.h"
+#include "slipnav/planner/benchmarking.h"
+
+namespace slipnav::app {
+
+int RunBenchmarkCommand(const BenchmarkOptions& opt) {
+  std::vector<planner::BenchmarkScene> scenes;
+  const slip::RobotModel robot = slip::LazaroRobot();
+  auto add = [&](const std::string& name, maps::TerrainMap map, planner::Pose2 start, planner::Pose2 goal) {
+    auto ev = std::make_shared<const planner::PoseEvaluator>(std::make_shared<const maps::TerrainMap>(std::move(map)),
+                                                             robot);
+    scenes.push_back({name, ev, start, goal});
+  };
+  try {
+    if (!opt.map_path.empty()) {
+      planner::Pose2 s, g;
+      auto parse = [](const std::string& t, planner::Pose2* p) {
+        std::istringstream is(t);
+        char c1 = 0, c2 = 0;
+        double yaw_deg = 0;
+        if (!(is >> p->x >> c1 >> p->y >> c2 >> yaw_deg) || c1 != ',' || c2 != ',') return false;
+        p->yaw_rad = slip::DegToRad(yaw_deg);
+        return true;
+      };
+      if (!parse(opt.start, &s) || !parse(opt.goal, &g)) {
+        std::cerr << "slipnav benchmark: --map needs --start and --goal as x,y,yaw_deg\n";
+        return kExitUsage;
+      }
+      add(std::filesystem::path(opt.map_path).stem().string(), maps::io::LoadTerrainMap(opt.map_path), s, g);
+    } else {
+      const double Lg = 0.5 / std::tan(slip::DegToRad(8.0));
+      add("two_ramps", maps::MakeTwoRampScene(), {-2.0, -1.5, 0.0}, {Lg + 1.5, -1.5, 0.0});
+      maps::TwoPlaneScene a = maps::Tab4Scene('A');
+      a.mu_s2 = 1.0;
+      add("tab4_A_mu1", maps::MakeTwoPlaneScene(a), {-1.5, 0.0, 0.0}, {1.5, 0.0, 0.0});
+      add("ramp_12deg", maps::MakeRampScene(slip::DegToRad(12.0), 2.0), {-2.0, 0.5, 0.0}, {4.0, -0.5, 0.0});
+    }
+    std::filesystem::create_directories(opt.output_dir);
+    planner::BenchmarkRequest req;
+    if (!opt.planners.empty()) req.planners = opt.planners;
+    req.time_s = opt.time_s;
+    req.runs = opt.runs;
+    for (const auto& sc : scenes) {
+      const std::string log = (std::filesystem::path(opt.output_dir) / (sc.name + ".log")).string();
+      std::fprintf(stderr, "benchmark %s: %zu planners x %u runs, %.1f s each\n", sc.name.c_str(), req.planners.size(),
+                   req.runs, req.time_s);
+      planner::RunBenchmark(sc, req, log);
+      std::printf("wrote %s\n", log.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "slipnav benchmark: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  std::printf("read the logs with: ompl_benchmark_statistics %s/*.log -d benchmark.db (Debian package ompl-demos)\n",
+              opt.output_dir.c_str());
+  return kExitOk;
+}
+
+}  // namespace slipnav::app

@@ -1,0 +1,32 @@
+#pragma once
+/// @file
+/// Planner comparison with ompl::tools::Benchmark: OMPL's benchmark log (readable by
+/// `ompl_benchmark_statistics` and Planner Arena) with slip-specific properties per run.
+
+#include <string>
+#include <vector>
+
+#include "slipnav/planner/planning.h"
+
+namespace slipnav::planner {
+
+struct BenchmarkScene {
+  std::string name;
+  std::shared_ptr<const PoseEvaluator> evaluator;
+  Pose2 start, goal;
+};
+
+struct BenchmarkRequest {
+  std::vector<std::string> planners{"RRTConnect", "RRTstar", "PRMstar", "BITstar"};
+  double time_s{1.0};
+  unsigned runs{10};
+  bool progress{true};  ///< OMPL's progress display on stdout
+};
+
+/// Runs every planner `runs` times on the scene and writes OMPL's log to `log_path`. Each run also
+/// records "min isg REAL" (over the densely re-checked solution, or −1 without one) and the number of
+/// states rejected by each reason ("rejected <reason> INTEGER"). @throws std::invalid_argument for
+/// an unknown planner or an invalid start or goal.
+void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& request, const std::string& log_path);
+
+}  // namespace slipnav::planner

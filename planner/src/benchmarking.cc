@@ -1,0 +1,89 @@
+// ompl::tools::Benchmark over slip-aware planning.
+
+#include "slipnav/planner/benchmarking.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
+
+#include "setup.h"
+
+namespace slipnav::planner {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, const std::string& log_path) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const PoseEvaluator& ev = *scene.evaluator;
+  for (const Pose2* p : {&scene.start, &scene.goal}) {
+    const PoseVerdict v = ev.Evaluate(p->x, p->y, p->yaw_rad);
+    if (!v.valid())
+      throw std::invalid_argument(scene.name + ": " + (p == &scene.start ? "start" : "goal") +
+                                  " invalid: " + std::string(ToString(v.rejection)));
+  }
+  PlanRequest req;  // resolutions as for `slipnav plan`
+  auto space = internal::MakeSpace(ev);
+  og::SimpleSetup ss(space);
+  auto counts = std::make_shared<RejectionCounts>();
+  internal::Configure(ss.getSpaceInformation(), scene.evaluator, req, counts);
+  ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
+  start->setXY(scene.start.x, scene.start.y);
+  start->setYaw(scene.start.yaw_rad);
+  goal->setXY(scene.goal.x, scene.goal.y);
+  goal->setYaw(scene.goal.yaw_rad);
+  ss.setStartAndGoalStates(start, goal, req.goal_tolerance);
+  ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(ss.getSpaceInformation()));
+
+  ompl::tools::Benchmark bench(ss, "slipnav " + scene.name);
+  bench.addExperimentParameter("scene", "STRING", scene.name);
+  bench.addExperimentParameter("isg_threshold", "REAL", std::to_string(ev.options().isg_threshold));
+  for (const std::string& name : breq.planners) {
+    ob::PlannerPtr p = internal::MakePlanner(name, ss.getSpaceInformation());
+    if (!p) throw std::invalid_argument("unknown planner '" + name + "'");
+    bench.addPlanner(p);
+  }
+  // Per-run slip properties: reset the counts before a run, read them and the path after it.
+  std::array<long, static_cast<size_t>(Rejection::kCount)> before{};
+  bench.setPreRunEvent([&](const ob::PlannerPtr&) {
+    for (size_t r = 0; r < before.size(); ++r) before[r] = counts->Get(static_cast<Rejection>(r));
+  });
+  bench.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
+    // Over the exact solution, at the states the motion validator checked (the re-check of Plan());
+    // −1 where the run has no exact solution.
+    double min_isg = -1.0;
+    if (ss.haveExactSolutionPath()) {
+      const og::PathGeometric& path = ss.getSolutionPath();
+      const auto mv = std::static_pointer_cast<SlipMotionValidator>(ss.getSpaceInformation()->getMotionValidator());
+      ob::State* tmp = ss.getSpaceInformation()->allocState();
+      min_isg = 1.0;
+      for (size_t i = 0; i + 1 < path.getStateCount(); ++i) {
+        const ob::State* a = path.getState(static_cast<unsigned>(i));
+        const ob::State* b = path.getState(static_cast<unsigned>(i + 1));
+        const unsigned n = mv->Steps(a, b);
+        for (unsigned k = 0; k <= n; ++k) {
+          space->interpolate(a, b, static_cast<double>(k) / n, tmp);
+          const auto* s = tmp->as<ob::SE2StateSpace::StateType>();
+          min_isg = std::min(min_isg, ev.Evaluate(s->getX(), s->getY(), s->getYaw()).isg);
+        }
+      }
+      ss.getSpaceInformation()->freeState(tmp);
+    }
+    run["min isg REAL"] = std::to_string(min_isg);
+    for (size_t r = 1; r < before.size(); ++r)
+      run["rejected " + std::string(ToString(static_cast<Rejection>(r))) + " INTEGER"] =
+          std::to_string(counts->Get(static_cast<Rejection>(r)) - before[r]);
+  });
+  ompl::tools::Benchmark::Request request;
+  request.maxTime = breq.time_s;
+  request.runCount = breq.runs;
+  request.displayProgress = breq.progress;
+  request.simplify = true;
+  bench.benchmark(request);
+  if (!bench.saveResultsToFile(log_path.c_str())) throw std::runtime_error(log_path + ": cannot write the log");
+}
+
+}  // namespace slipnav::planner

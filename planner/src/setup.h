@@ -1,0 +1,34 @@
+#pragma once
+// Private: the SE(2) space, validity checker and motion validator shared by Plan() and the benchmark.
+
+#include <memory>
+
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+
+#include "slipnav/planner/ompl_adapters.h"
+#include "slipnav/planner/planning.h"
+
+namespace slipnav::planner::internal {
+
+inline std::shared_ptr<ompl::base::SE2StateSpace> MakeSpace(const PoseEvaluator& ev) {
+  auto space = std::make_shared<ompl::base::SE2StateSpace>();
+  ompl::base::RealVectorBounds bounds(2);
+  bounds.setLow(0, ev.map().min_xy().x());
+  bounds.setLow(1, ev.map().min_xy().y());
+  bounds.setHigh(0, ev.map().max_xy().x());
+  bounds.setHigh(1, ev.map().max_xy().y());
+  space->setBounds(bounds);
+  return space;
+}
+
+inline void Configure(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PoseEvaluator> ev,
+                      const PlanRequest& req, std::shared_ptr<RejectionCounts> counts) {
+  si->setStateValidityChecker(std::make_shared<SlipValidityChecker>(si, std::move(ev), std::move(counts)));
+  si->setMotionValidator(std::make_shared<SlipMotionValidator>(si, req.position_step_m, req.heading_step_rad));
+  si->setup();
+}
+
+ompl::base::PlannerPtr MakePlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si);
+
+}  // namespace slipnav::planner::internal

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# `slipnav benchmark` writes OMPL benchmark logs that OMPL's own reader, ompl_benchmark_statistics
+# (Debian's ompl-demos), turns into a database with every run and the slip properties.
+# Usage: benchmark_log_test.sh <slipnav binary> <ompl_benchmark_statistics>
+set -euo pipefail
+bin=$(realpath "$1"); stats=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+"$bin" benchmark --planners RRTConnect PRMstar --runs 2 --time 0.3 -o logs >out.txt 2>err.txt
+ls logs/two_ramps.log logs/tab4_A_mu1.log logs/ramp_12deg.log >/dev/null
+"$stats" logs/*.log -d bench.db >stats.txt 2>&1
+/usr/bin/python3 - <<'PY'
+import sqlite3, sys
+db = sqlite3.connect("bench.db")
+cols = [r[1] for r in db.execute("PRAGMA table_info(runs)")]
+for c in ("min_isg", "rejected_isg_below_threshold", "solved", "approximate_solution", "time"):
+    if c not in cols:
+        sys.exit(f"column {c} missing from runs: {cols}")
+n = db.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+if n != 12:
+    sys.exit(f"expected 12 runs (3 scenes x 2 planners x 2), found {n}")
+exps = db.execute("SELECT COUNT(*) FROM experiments").fetchone()[0]
+if exps != 3:
+    sys.exit(f"expected 3 experiments, found {exps}")
+# min_isg is -1 for a run without an exact solution; every path found must be safe.
+bad = db.execute("SELECT COUNT(*) FROM runs WHERE min_isg >= 0 AND min_isg < 0.2").fetchone()[0]
+if bad:
+    sys.exit(f"{bad} solved runs with a minimum Isg below the threshold")
+solved = db.execute("SELECT COUNT(*) FROM runs WHERE min_isg >= 0.2").fetchone()[0]
+if solved == 0:
+    sys.exit("no run found an exact solution")
+print(f"ok: {n} runs in {exps} experiments, {solved} solved, all with min Isg >= 0.2")
+PY
