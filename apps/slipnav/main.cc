@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--map", bench.map_path, "terrain map; default: three embedded scenes")->check(CLI::ExistingFile);
   bench_cmd->add_option("--start", bench.start, "start pose x,y,yaw_deg (with --map)");
   bench_cmd->add_option("--goal", bench.goal, "goal pose x,y,yaw_deg (with --map)");
-  bench_cmd->add_option("--planners", bench.planners, "planners (default RRTConnect RRTstar PRMstar BITstar)");
+  bench_cmd->add_option("--planners", bench.planners, "planners (default RRTConnect RRTstar PRMstar LazyPRMstar)");
   bench_cmd->add_option("--time", bench.time_s, "time per run [s]")->capture_default_str();
   bench_cmd->add_option("--runs", bench.runs, "runs per planner")->capture_default_str();
   bench_cmd->add_option("-o,--output", bench.output_dir, "folder for the logs")->capture_default_str();

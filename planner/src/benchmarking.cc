@@ -42,6 +42,10 @@ void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, con
   bench.addExperimentParameter("scene", "STRING", scene.name);
   bench.addExperimentParameter("isg_threshold", "REAL", std::to_string(ev.options().isg_threshold));
   for (const std::string& name : breq.planners) {
+    if (name == "BITstar")
+      throw std::invalid_argument(
+          "BITstar cannot be benchmarked with OMPL 1.5's Benchmark (its progress properties are read from another "
+          "thread while it plans, which crashed); use it with `slipnav plan --planner BITstar`");
     ob::PlannerPtr p = internal::MakePlanner(name, ss.getSpaceInformation());
     if (!p) throw std::invalid_argument("unknown planner '" + name + "'");
     bench.addPlanner(p);
@@ -55,7 +59,9 @@ void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, con
     // Over the exact solution, at the states the motion validator checked (the re-check of Plan());
     // −1 where the run has no exact solution.
     double min_isg = -1.0;
+    bool recheck_passed = false;
     if (ss.haveExactSolutionPath()) {
+      recheck_passed = true;
       const og::PathGeometric& path = ss.getSolutionPath();
       const auto mv = std::static_pointer_cast<SlipMotionValidator>(ss.getSpaceInformation()->getMotionValidator());
       ob::State* tmp = ss.getSpaceInformation()->allocState();
@@ -67,15 +73,22 @@ void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, con
         for (unsigned k = 0; k <= n; ++k) {
           space->interpolate(a, b, static_cast<double>(k) / n, tmp);
           const auto* s = tmp->as<ob::SE2StateSpace::StateType>();
-          min_isg = std::min(min_isg, ev.Evaluate(s->getX(), s->getY(), s->getYaw()).isg);
+          const PoseVerdict pv = ev.Evaluate(s->getX(), s->getY(), s->getYaw());
+          recheck_passed = recheck_passed && pv.valid();
+          min_isg = std::min(min_isg, pv.isg);
         }
       }
       ss.getSpaceInformation()->freeState(tmp);
     }
     run["min isg REAL"] = std::to_string(min_isg);
-    for (size_t r = 1; r < before.size(); ++r)
-      run["rejected " + std::string(ToString(static_cast<Rejection>(r))) + " INTEGER"] =
-          std::to_string(counts->Get(static_cast<Rejection>(r)) - before[r]);
+    // As `slipnav plan` would: a path with any state that fails the re-check is not a valid path.
+    run["recheck passed BOOLEAN"] = recheck_passed ? "1" : "0";
+    for (size_t r = 1; r < before.size(); ++r) {
+      std::string key = "rejected ";
+      key += ToString(static_cast<Rejection>(r));
+      key += " INTEGER";
+      run[key] = std::to_string(counts->Get(static_cast<Rejection>(r)) - before[r]);
+    }
   });
   ompl::tools::Benchmark::Request request;
   request.maxTime = breq.time_s;

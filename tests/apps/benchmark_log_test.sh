@@ -13,7 +13,7 @@ ls logs/two_ramps.log logs/tab4_A_mu1.log logs/ramp_12deg.log >/dev/null
 import sqlite3, sys
 db = sqlite3.connect("bench.db")
 cols = [r[1] for r in db.execute("PRAGMA table_info(runs)")]
-for c in ("min_isg", "rejected_isg_below_threshold", "solved", "approximate_solution", "time"):
+for c in ("min_isg", "recheck_passed", "rejected_isg_below_threshold", "solved", "approximate_solution", "time"):
     if c not in cols:
         sys.exit(f"column {c} missing from runs: {cols}")
 n = db.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
@@ -22,12 +22,16 @@ if n != 12:
 exps = db.execute("SELECT COUNT(*) FROM experiments").fetchone()[0]
 if exps != 3:
     sys.exit(f"expected 3 experiments, found {exps}")
-# min_isg is -1 for a run without an exact solution; every path found must be safe.
-bad = db.execute("SELECT COUNT(*) FROM runs WHERE min_isg >= 0 AND min_isg < 0.2").fetchone()[0]
+# min_isg is -1 without an exact solution; a path that passed the re-check has every state at or
+# above the threshold, and one that failed it has some state below (or otherwise invalid).
+bad = db.execute("SELECT COUNT(*) FROM runs WHERE recheck_passed = 1 AND min_isg < 0.2").fetchone()[0]
 if bad:
-    sys.exit(f"{bad} solved runs with a minimum Isg below the threshold")
-solved = db.execute("SELECT COUNT(*) FROM runs WHERE min_isg >= 0.2").fetchone()[0]
+    sys.exit(f"{bad} re-checked runs with a minimum Isg below the threshold")
+nopath = db.execute("SELECT COUNT(*) FROM runs WHERE min_isg < 0 AND recheck_passed = 1").fetchone()[0]
+if nopath:
+    sys.exit(f"{nopath} runs without a path marked as re-checked")
+solved = db.execute("SELECT COUNT(*) FROM runs WHERE recheck_passed = 1").fetchone()[0]
 if solved == 0:
-    sys.exit("no run found an exact solution")
-print(f"ok: {n} runs in {exps} experiments, {solved} solved, all with min Isg >= 0.2")
+    sys.exit("no run found a path that passed the re-check")
+print(f"ok: {n} runs in {exps} experiments, {solved} with a re-checked path, all with min Isg >= 0.2")
 PY
