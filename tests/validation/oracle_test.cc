@@ -39,3 +39,28 @@ TEST(Validation, SingleSurfaceOracle) {
 
 }  // namespace
 }  // namespace slipnav::validation
+
+namespace slipnav::validation {
+namespace {
+
+// One four-wheel run of the full set, shortened (the surface turns at 1°/s instead of 0.25°/s):
+// the right pair on a rolling S2 with F5 = 30 N. The engine slides, the paper's model reaches
+// Isg = 0 within 1° of it, and the model's normal sums stay within 10 % of the engine's before.
+TEST(Validation, ShortFourWheelRun) {
+  Protocol p;
+  for (const Protocol& q : FourWheelProtocols())
+    if (q.id == "c-F30") p = q;
+  ASSERT_EQ(p.id, "c-F30");
+  p.experiment.surfaces[1].rate_rad_s = slip::DegToRad(1.0);
+  p.experiment.duration_s = 60.0;
+  const RunResult r = RunProtocol(p);
+  ASSERT_TRUE(r.sim_onset_deg.has_value());
+  ASSERT_TRUE(r.variants[0].onset_deg.has_value());
+  EXPECT_NEAR(*r.variants[0].onset_deg, *r.sim_onset_deg, 1.0);
+  EXPECT_GT(r.variants[0].normal_s1.n, 100);
+  EXPECT_LT(r.variants[0].normal_s1.mape_pct, 10.0);
+  EXPECT_LT(r.variants[0].normal_s2.mape_pct, 10.0);
+}
+
+}  // namespace
+}  // namespace slipnav::validation
