@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Geometry>  // cross products
@@ -64,6 +65,14 @@ bool ContainsXY(const std::vector<Eigen::Vector3d>& poly, double x, double y) {
     if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) inside = !inside;
   }
   return inside;
+}
+
+double DistanceToBoundaryXY(const std::vector<Eigen::Vector3d>& poly, double x, double y) {
+  double best = std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d p(x, y);
+  for (size_t i = 0; i < poly.size(); ++i)
+    best = std::min(best, PointSegmentDistance(p, poly[i].head<2>(), poly[(i + 1) % poly.size()].head<2>()));
+  return best;
 }
 
 Eigen::Vector3d PolygonCentroid(const std::vector<Eigen::Vector3d>& poly) {

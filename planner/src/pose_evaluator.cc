@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 namespace slipnav::planner {
 
@@ -57,9 +57,15 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
       return v;
     }
     static constexpr double kDirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    // Far from its surface's boundary a wheel has no other surface within the snap distance.
+    const bool near_boundary =
+        snap > 0.0 && maps::DistanceToBoundaryXY(map_->surfaces()[cand[w][0]].boundary_W, px, py) <= snap;
     for (int k = 0; k < 4; ++k) {
-      const maps::SurfaceId id = snap > 0.0 ? map_->SurfaceAt(px + snap * kDirs[k][0], py + snap * kDirs[k][1])
-                                            : maps::kNoSurface;
+      if (!near_boundary) {
+        cand[w][k + 1] = cand[w][0];
+        continue;
+      }
+      const maps::SurfaceId id = map_->SurfaceAt(px + snap * kDirs[k][0], py + snap * kDirs[k][1]);
       cand[w][k + 1] = (id != maps::kNoSurface && map_->surfaces()[id].traversable) ? id : cand[w][0];
     }
   }
@@ -107,13 +113,19 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
     p_W[w] = {q_W[w].x(), q_W[w].y(), map_->surfaces()[cand[w][0]].HeightAt(q_W[w].x(), q_W[w].y())};
   // Support plane through the four contacts (least squares); a contact farther than the compliance
   // tolerance means a wheel is lifted (the rigid chassis rests on three).
+  // z = a·x + b·y + c by least squares (3 × 3 normal equations, relative to the centroid so that
+  // c drops out), then the perpendicular distances of the contacts from that plane.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& p : p_W) centroid += p / 4.0;
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& p : p_W) scatter += (p - centroid) * (p - centroid).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
-  Eigen::Vector3d n = eig.eigenvectors().col(0);
-  if (n.z() < 0) n = -n;
+  double sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
+  for (const auto& p : p_W) {
+    const Eigen::Vector3d d = p - centroid;
+    sxx += d.x() * d.x(); sxy += d.x() * d.y(); syy += d.y() * d.y();
+    sxz += d.x() * d.z(); syz += d.y() * d.z();
+  }
+  const double det = sxx * syy - sxy * sxy;  // > 0: the contacts span a rectangle
+  const double a = (sxz * syy - syz * sxy) / det, b = (syz * sxx - sxz * sxy) / det;
+  const Eigen::Vector3d n = Eigen::Vector3d(-a, -b, 1.0).normalized();
   double worst = 0.0;
   for (const auto& p : p_W) worst = std::max(worst, std::abs(n.dot(p - centroid)));
   if (worst > options_.compliance_tol_m) {
@@ -121,6 +133,16 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
     return v;
   }
   v.robot = maps::SurfaceAttitudeForHeading(n, yaw);
+  if (options_.slope_only) {
+    v.isg = 1.0;
+    for (maps::SurfaceId id : {s1, s2}) {
+      const maps::PlanarSurface& sf = map_->surfaces()[id];
+      const double isg_plane = 1.0 - std::tan(sf.InclinationRad()) / sf.mu_s;  // single-plane closed form
+      v.isg = std::min(v.isg, std::max(0.0, isg_plane));
+    }
+    if (v.isg < options_.isg_threshold) v.rejection = Rejection::kBelowThreshold;
+    return v;
+  }
 
   slip::SlipInput in;
   in.contact_case = v.contact_case;

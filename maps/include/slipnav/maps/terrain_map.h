@@ -132,5 +132,7 @@ class TerrainMap {
 Eigen::Vector3d PolygonCentroid(const std::vector<Eigen::Vector3d>& polygon_W);
 /// Point-in-polygon test on the XY projection (even-odd rule; boundary points count as inside).
 bool ContainsXY(const std::vector<Eigen::Vector3d>& polygon_W, double x, double y);
+/// Distance in XY from (x, y) to the polygon's boundary [m].
+double DistanceToBoundaryXY(const std::vector<Eigen::Vector3d>& polygon_W, double x, double y);
 
 }  // namespace slipnav::maps

@@ -36,6 +36,10 @@ struct PoseEvaluatorOptions {
   /// heading (two wheels of a pair reach the edge y_t·tan(angle) apart). 0 disables it.
   double edge_snap_m{0.05};
   slip::SlipOptions slip{};           ///< options of the slip core (default: the paper's)
+  /// Baseline for comparisons (and the validity-check benchmark): the same lookups and settled pose,
+  /// but instead of the slip core only each surface's inclination is tested, against the slope at
+  /// which a single plane has Isg = threshold (tan θ = (1 − threshold)·μs, spec I4).
+  bool slope_only{false};
 };
 
 /// Result of evaluating one pose.
