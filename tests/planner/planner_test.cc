@@ -48,6 +48,18 @@ TEST(PoseEvaluator, OnTheRampTheSinglePlaneClosedForm) {
   EXPECT_NEAR(ev->Evaluate(1.0, 0.0, 90 * kDeg).robot.roll_rad, -12 * kDeg, 1e-12);  // rises to the right
 }
 
+// The slope-only baseline agrees with the slip index where the slip index is the single-plane
+// closed form, and tests nothing else.
+TEST(PoseEvaluator, SlopeOnlyBaseline) {
+  PoseEvaluatorOptions opt;
+  opt.slope_only = true;
+  const auto slope = RampEvaluator(12, opt), full = RampEvaluator(12);
+  EXPECT_NEAR(slope->Evaluate(1.0, 0.0, 0.3).isg, full->Evaluate(1.0, 0.0, 0.3).isg, 1e-9);
+  EXPECT_EQ(slope->Evaluate(-1.5, 0.0, 0.0).isg, 1.0);
+  EXPECT_EQ(RampEvaluator(26, opt)->Evaluate(1.0, 0.0, 0.0).rejection, Rejection::kBelowThreshold);
+  EXPECT_FALSE(slope->Evaluate(1.0, 0.0, 0.3).slip.four_wheel.has_value());  // the slip core never ran
+}
+
 TEST(PoseEvaluator, CrossingTheFootOfTheRamp) {
   const auto ev = RampEvaluator(12);
   // Heading +x with the front pair on the ramp and the rear pair on the ground: a front crossing.
