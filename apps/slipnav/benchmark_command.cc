@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "commands.h"
+#include "pose_arg.h"
 #include "slipnav/maps/io/terrain_json.h"
 #include "slipnav/maps/scenes.h"
 #include "slipnav/planner/benchmarking.h"
@@ -24,16 +24,9 @@ int RunBenchmarkCommand(const BenchmarkOptions& opt) {
   try {
     if (!opt.map_path.empty()) {
       planner::Pose2 s, g;
-      auto parse = [](const std::string& t, planner::Pose2* p) {
-        std::istringstream is(t);
-        char c1 = 0, c2 = 0;
-        double yaw_deg = 0;
-        if (!(is >> p->x >> c1 >> p->y >> c2 >> yaw_deg) || c1 != ',' || c2 != ',') return false;
-        p->yaw_rad = slip::DegToRad(yaw_deg);
-        return true;
-      };
-      if (!parse(opt.start, &s) || !parse(opt.goal, &g)) {
-        std::cerr << "slipnav benchmark: --map needs --start and --goal as x,y,yaw_deg\n";
+      std::string why;
+      if (!ParsePose(opt.start, &s, &why) || !ParsePose(opt.goal, &g, &why)) {
+        std::cerr << "slipnav benchmark: --map needs --start and --goal: " << why << "\n";
         return kExitUsage;
       }
       add(std::filesystem::path(opt.map_path).stem().string(), maps::io::LoadTerrainMap(opt.map_path), s, g);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "pose_arg.h"
 #include "slipnav/maps/io/terrain_json.h"
 #include "slipnav/maps/scenes.h"
 #include "slipnav/planner/planning.h"
@@ -16,19 +17,6 @@ namespace slipnav::app {
 namespace {
 
 using planner::PlanStatus;
-
-bool ParsePose(const std::string& text, planner::Pose2* out, std::string* why) {
-  double x, y, yaw_deg;
-  char c1, c2, extra;
-  std::istringstream is(text);
-  if (!(is >> x >> c1 >> y >> c2 >> yaw_deg) || c1 != ',' || c2 != ',' || (is >> extra) || !std::isfinite(x) ||
-      !std::isfinite(y) || !std::isfinite(yaw_deg)) {
-    *why = "'" + text + "': expected x,y,yaw_deg (metres, metres, degrees)";
-    return false;
-  }
-  *out = {x, y, slip::DegToRad(yaw_deg)};
-  return true;
-}
 
 std::string Num(double v, int digits = 6) {
   std::ostringstream os;
