@@ -142,19 +142,12 @@ void SlipEvaluator::Evaluate(const SlipState& state, SlipResult* out) const {
   ValidateState(base_.robot, state, &out->problems);
   if (!out->problems.empty()) return;
 
+  // §7.9 / §8.4: the index fields, the flags and the two-wheel δ are written only on the way to
+  // status ok, so every failure leaves them undefined (reset above).
   if (base_.contact_case == ContactCase::kTwoWheel) {
     EvaluateTwoWheel(state, out);
   } else {
     EvaluateFourWheel(state, out);
-  }
-  if (out->status != SlipStatus::kOk) {
-    // §7.9 / §8.4: in every failure the index fields are undefined and no flag is raised.
-    out->friction_reversed = false;
-    out->beyond_limit = false;
-    out->mu1.reset(); out->mu2.reset();
-    out->N_s1.reset(); out->N_s2.reset(); out->N_s1_lim.reset(); out->N_s2_lim.reset();
-    out->Is1_raw.reset(); out->Is2_raw.reset(); out->Is1.reset(); out->Is2.reset(); out->Isg.reset();
-    if (base_.contact_case == ContactCase::kTwoWheel) { out->delta1_rad.reset(); out->delta2_rad.reset(); }
   }
 }
 
