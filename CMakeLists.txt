@@ -29,6 +29,7 @@ find_package(yaml-cpp REQUIRED)            # private to slip_io
 # Modules, in dependency order. slip/ depends on Eigen alone; its io part adds the file formats.
 add_subdirectory(slip)
 add_subdirectory(maps)
+add_subdirectory(perception)
 add_subdirectory(planner)
 # perception/ arrives with its issue (see its README.md).
 
@@ -58,3 +59,4 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/slipnavConfig.cmake"
               "${CMAKE_CURRENT_BINARY_DIR}/slipnavConfigVersion.cmake"
         DESTINATION "${SLIPNAV_CMAKE_DIR}")
 install(DIRECTORY data/robots DESTINATION "${CMAKE_INSTALL_DATADIR}/slipnav")
+install(DIRECTORY maps/data/scenes DESTINATION "${CMAKE_INSTALL_DATADIR}/slipnav")

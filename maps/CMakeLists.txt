@@ -1,5 +1,5 @@
 # slipnav::maps — the terrain map (Eigen and slip/'s conventions only) and slipnav::maps_io, its file formats.
-add_library(slipnav_maps src/terrain_map.cc src/scenes.cc)
+add_library(slipnav_maps src/terrain_map.cc src/scenes.cc src/lidar_sim.cc)
 add_library(slipnav::maps ALIAS slipnav_maps)
 set_target_properties(slipnav_maps PROPERTIES EXPORT_NAME maps POSITION_INDEPENDENT_CODE ON)
 target_include_directories(slipnav_maps PUBLIC
@@ -7,14 +7,15 @@ target_include_directories(slipnav_maps PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(slipnav_maps PUBLIC slipnav::slip PRIVATE $<BUILD_INTERFACE:slipnav_warnings>)
 
-add_library(slipnav_maps_io io/src/terrain_json.cc)
+find_package(octomap 1.9 REQUIRED)
+add_library(slipnav_maps_io io/src/terrain_json.cc io/src/occupancy.cc)
 add_library(slipnav::maps_io ALIAS slipnav_maps_io)
 set_target_properties(slipnav_maps_io PROPERTIES EXPORT_NAME maps_io POSITION_INDEPENDENT_CODE ON)
 target_include_directories(slipnav_maps_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(slipnav_maps_io PUBLIC slipnav::maps
-  PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:slipnav_warnings>)
+  PRIVATE nlohmann_json::nlohmann_json octomap $<BUILD_INTERFACE:slipnav_warnings>)
 
 install(TARGETS slipnav_maps slipnav_maps_io EXPORT slipnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -13,6 +13,12 @@ packages=(
   # planning (planner/): OMPL 1.5 and the Boost libraries its CMake config links
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
   ompl-demos  # ompl_benchmark_statistics, the reader of OMPL's benchmark logs (tested)
+  # perception (perception/): PCL 1.13 for the cloud readers and the reference chain; OctoMap 1.9
+  # for the occupancy map (maps/io); ROS 1 bag storage and sensor_msgs, which work without a ROS
+  # installation (rosbag_storage's headers also include rcpputils and ament_index_cpp)
+  libpcl-dev liboctomap-dev librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev
+  # body collision (planner/)
+  libfcl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # validation against a physics engine (bench/validation): MuJoCo 2.2 (its CMake config also

@@ -1,6 +1,10 @@
 find_package(CLI11 REQUIRED)
-add_executable(slipnav main.cc demo_command.cc score_command.cc plan_command.cc benchmark_command.cc)
-target_link_libraries(slipnav PRIVATE slipnav::slip slipnav::slip_io slipnav::maps_io slipnav::planner CLI11::CLI11 $<BUILD_INTERFACE:slipnav_warnings>)
+add_executable(slipnav main.cc demo_command.cc score_command.cc plan_command.cc benchmark_command.cc
+  segment_command.cc generate_command.cc)
+target_link_libraries(slipnav PRIVATE slipnav::slip slipnav::slip_io slipnav::maps_io slipnav::perception slipnav::planner CLI11::CLI11 $<BUILD_INTERFACE:slipnav_warnings>)
 # The tool sits at the top of the build tree: build/<preset>/slipnav
 set_target_properties(slipnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 install(TARGETS slipnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_compile_definitions(slipnav PRIVATE
+  SLIPNAV_SCENE_DIR="${PROJECT_SOURCE_DIR}/maps/data/scenes"
+  SLIPNAV_INSTALLED_SCENE_DIR="${CMAKE_INSTALL_FULL_DATADIR}/slipnav/scenes")

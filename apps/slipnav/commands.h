@@ -39,6 +39,23 @@ struct BenchmarkOptions {
 };
 int RunBenchmarkCommand(const BenchmarkOptions& options);
 
+struct SegmentOptions {
+  std::string cloud, config_path, up, topic, format, friction_labels, output{"slipnav_terrain.json"};
+  int max_messages{0};
+  bool print_config{false};
+};
+int RunSegment(const SegmentOptions& options);
+
+struct GenerateOptions {
+  std::string scene, output_dir{"."}, encoding{"binary_compressed"};
+  unsigned long long seed{1};
+  bool list{false};
+};
+int RunGenerate(const GenerateOptions& options);
+
+/// A shipped sample scene file (maps/data/scenes), from the source tree or the installed data.
+std::string DefaultScenePath(const std::string& name);
+
 // Exit codes shared by the sub-commands.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitUsage = 1;         // bad command line, unreadable file, bad robot file

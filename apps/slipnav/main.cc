@@ -68,6 +68,30 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--runs", bench.runs, "runs per planner")->capture_default_str();
   bench_cmd->add_option("-o,--output", bench.output_dir, "folder for the logs")->capture_default_str();
 
+  SegmentOptions seg;
+  CLI::App* seg_cmd = app.add_subcommand(
+      "segment", "Recorded cloud (PCD, PLY, text, ROS bag) -> terrain map JSON, PLY coloured by surface, OctoMap .bt");
+  seg_cmd->add_option("cloud", seg.cloud, "the cloud; default: the embedded two-ramp scene (maps/data/scenes)");
+  seg_cmd->add_option("--config", seg.config_path, "perception parameters (YAML; see --print-config)");
+  seg_cmd->add_option("--up", seg.up,
+                      "gravity: none (levelled), auto, x,y,z (up in the cloud frame), rpy:r,p,y (deg) or quat:w,x,y,z");
+  seg_cmd->add_option("--topic", seg.topic, "bag: the sensor_msgs/PointCloud2 topic");
+  seg_cmd->add_option("--max-messages", seg.max_messages, "bag: read at most this many messages (0: all)");
+  seg_cmd->add_option("--format", seg.format, "pcd, ply, text or bag (default: from the extension)");
+  seg_cmd->add_option("--friction", seg.friction_labels, "friction labels (slipnav-friction/1 JSON)");
+  seg_cmd->add_option("-o,--output", seg.output, "terrain map; the PLY and .bt go beside it")->capture_default_str();
+  seg_cmd->add_flag("--print-config", seg.print_config, "print the default perception configuration (YAML) and exit");
+  seg_cmd->footer("EXIT STATUS: 0 terrain map written; 1 bad input (the message names the file and the problem).");
+
+  GenerateOptions gen;
+  CLI::App* gen_cmd = app.add_subcommand(
+      "generate", "Sample an analytic scene as a LiDAR sees it: SCENE.pcd and its ground truth SCENE.truth.json");
+  gen_cmd->add_option("scene", gen.scene, "scene name (--list)");
+  gen_cmd->add_option("--seed", gen.seed, "noise seed (the same seed gives the same file, bit for bit)")->capture_default_str();
+  gen_cmd->add_option("-o,--output", gen.output_dir, "output folder")->capture_default_str();
+  gen_cmd->add_option("--encoding", gen.encoding, "PCD encoding: binary_compressed, binary or ascii")->capture_default_str();
+  gen_cmd->add_flag("--list", gen.list, "list the scenes");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -77,5 +101,7 @@ int main(int argc, char** argv) {
   if (*score_cmd) return RunScore(score);
   if (*plan_cmd) return RunPlan(plan);
   if (*bench_cmd) return RunBenchmarkCommand(bench);
+  if (*seg_cmd) return RunSegment(seg);
+  if (*gen_cmd) return RunGenerate(gen);
   return RunDemo(demo);
 }

@@ -1,0 +1,43 @@
+# slipnav::perception — recorded clouds to the terrain map. PCL and the ROS bag libraries live here
+# and only here, behind private links: the public headers include Eigen, std and slipnav only.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)  # Debian's PCL config fails on VTK's MPI::MPI_C otherwise
+find_package(PCL 1.13 REQUIRED COMPONENTS common io sample_consensus segmentation)
+
+# Debian's rosbag_storage (ROS 1) without a ROS installation: its catkin config does not give
+# usable targets, so the libraries and include folders are found one by one.
+set(_slipnav_ros_libs rosbag_storage roscpp_serialization rostime cpp_common console_bridge class_loader
+    ament_index_cpp rcutils)
+set(_slipnav_ros_paths)
+foreach(lib IN LISTS _slipnav_ros_libs)
+  find_library(SLIPNAV_ROS_${lib} NAMES ${lib} REQUIRED)
+  list(APPEND _slipnav_ros_paths ${SLIPNAV_ROS_${lib}})
+endforeach()
+find_path(SLIPNAV_ROSBAG_INCLUDE rosbag/bag.h REQUIRED)
+find_path(SLIPNAV_SENSOR_MSGS_INCLUDE sensor_msgs/PointCloud2.h REQUIRED)
+add_library(slipnav_rosbag INTERFACE)
+target_include_directories(slipnav_rosbag SYSTEM INTERFACE ${SLIPNAV_ROSBAG_INCLUDE} ${SLIPNAV_SENSOR_MSGS_INCLUDE}
+  /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils /usr/include/rcutils
+  /usr/include/ament_index_cpp)
+target_link_libraries(slipnav_rosbag INTERFACE ${_slipnav_ros_paths})
+
+find_package(Boost REQUIRED COMPONENTS filesystem)
+add_library(slipnav_perception SHARED
+  src/point_fields.cc src/read_cloud.cc src/read_text.cc src/read_pcl.cc src/write_pcl.cc src/bag.cc
+  src/config.cc src/level.cc src/voxel_grid.cc src/regions.cc src/boundary.cc src/edges.cc src/pipeline.cc)
+add_library(slipnav::perception ALIAS slipnav_perception)
+set_target_properties(slipnav_perception PROPERTIES EXPORT_NAME perception POSITION_INDEPENDENT_CODE ON)
+target_include_directories(slipnav_perception PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(slipnav_perception
+  PUBLIC slipnav::maps
+  PRIVATE slipnav::maps_io yaml-cpp Boost::filesystem $<BUILD_INTERFACE:slipnav_rosbag> ${PCL_LIBRARIES} $<BUILD_INTERFACE:slipnav_warnings>)
+target_include_directories(slipnav_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(slipnav_perception PRIVATE ${PCL_DEFINITIONS})
+
+# The ROS 1 message headers use std::allocator<void>::rebind, removed in C++20: this one file is C++17.
+set_source_files_properties(src/bag.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
+
+install(TARGETS slipnav_perception EXPORT slipnavTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,110 @@
+#pragma once
+/// @file
+/// The perception pipeline: a recorded cloud → the terrain map (planar surfaces, edges, surface
+/// pairs) and the occupied cells for body collision. Stages (docs/perception.md):
+///   gravity (levelling) → crop → voxel grid → outlier removal → normals → region growing →
+///   least-squares refits and reassignment → merging of near-coplanar neighbours → boundaries →
+///   adjacency, edges and pairs → friction → occupancy.
+/// All neighbourhoods come from one voxel hash, searched once and shared by every stage (no k-NN).
+/// Every parameter lives in PerceptionConfig, read from one YAML file (data/perception.yaml lists
+/// the defaults with their documentation).
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "slipnav/maps/terrain_map.h"
+#include "slipnav/perception/cloud.h"
+
+namespace slipnav::perception {
+
+/// Where "up" is in the cloud's frame.
+struct Gravity {
+  enum class Mode { kNone, kUp, kRotation, kAuto };
+  Mode mode{Mode::kNone};               ///< kNone: the cloud is already levelled (Z up)
+  Eigen::Vector3d up{Eigen::Vector3d::UnitZ()};  ///< kUp: the up direction in the cloud's frame
+  Eigen::Quaterniond rotation{Eigen::Quaterniond::Identity()};  ///< kRotation: cloud → world
+  double auto_max_tilt_rad{0.7853981633974483};  ///< kAuto: the floor's normal within 45° of `up`
+};
+
+/// Parses "none", "auto", "x,y,z" (an up vector), "rpy:r,p,y" (degrees: cloud → world rotation
+/// Rz(y)·Ry(p)·Rx(r)) or "quat:w,x,y,z". @throws std::invalid_argument naming the value.
+Gravity ParseGravity(std::string_view text);
+
+struct PerceptionConfig {
+  Gravity gravity{};
+  // crop (in the levelled frame) [m]
+  Eigen::Vector3d crop_min{-1e4, -1e4, -1e4}, crop_max{1e4, 1e4, 1e4};
+  double max_range_m{1e4};           ///< from the cloud frame's origin (the sensor)
+  // voxel grid
+  double voxel_m{0.05};
+  // neighbourhood shared by outlier removal, normals and growing
+  double neighbour_radius_m{0.11};
+  int outlier_min_neighbours{4};     ///< voxels with fewer occupied neighbours are outliers
+  int min_points_per_voxel{1};
+  // region growing
+  double grow_angle_rad{0.08726646259971647};  ///< 5°: voxel normal vs the region's plane
+  double grow_distance_m{0.025};     ///< voxel centroid to the region's plane
+  double seed_max_curvature{0.02};   ///< λ0 / (λ0 + λ1 + λ2) of a seed voxel
+  double grow_max_curvature{0.05};   ///< voxels above it join a region but do not grow it
+  int refine_iterations{2};          ///< reassignment of voxels to the best-fitting plane, then refit
+  double assign_rms_m{0.025};        ///< a voxel joins a plane when its points' RMS distance is below
+  // merging and filtering
+  double merge_angle_rad{0.03490658503988659};  ///< 2°
+  double merge_distance_m{0.03};
+  double min_area_m2{0.1};
+  double obstacle_slope_rad{1.0471975511965976};  ///< 60°: steeper surfaces are obstacles
+  // boundaries and edges
+  double boundary_simplify_m{0.04};  ///< Douglas–Peucker tolerance
+  int boundary_close_cells{2};       ///< morphological closing (bridges ring gaps) [cells]
+  int min_edge_support{4};           ///< adjacent cell pairs needed for an edge
+  double step_min_height_m{0.04};    ///< a height jump above this across an edge makes it a step
+  // friction
+  double default_mu_s{0.6};
+  std::string friction_labels;       ///< a slipnav-friction/1 file; empty: none
+  // occupancy (OctoMap)
+  double octomap_resolution_m{0.05};
+  double octomap_min_height_m{0.05};  ///< points closer than this above the ground under them are ground
+  // 2.5D index of the map
+  double index_resolution_m{0.05};
+};
+
+/// Reads a perception YAML (every key optional; unknown keys are errors). @throws std::runtime_error
+/// naming the file and the key.
+PerceptionConfig LoadPerceptionConfig(const std::string& path);
+PerceptionConfig PerceptionConfigFromYaml(std::string_view yaml, std::string_view source = "<perception config>");
+/// The YAML of a configuration (every key, with the values in it; degrees as `_deg`).
+std::string PerceptionConfigToYaml(const PerceptionConfig& config);
+/// Checks ranges. @throws std::invalid_argument naming the field and the value.
+void ValidatePerceptionConfig(const PerceptionConfig& config);
+
+/// Seconds per stage.
+struct StageTimes {
+  double level{0}, voxelize{0}, normals{0}, grow{0}, refine{0}, boundaries{0}, edges{0}, total{0};
+};
+
+struct SegmentResult {
+  maps::TerrainMap map;
+  Eigen::Matrix3d R_world_cloud{Eigen::Matrix3d::Identity()};  ///< the levelling rotation applied
+  Eigen::Vector3d up_in_cloud{Eigen::Vector3d::UnitZ()};        ///< the up axis used, in the cloud's frame
+  std::vector<std::int32_t> point_surface;       ///< per input point: surface id, −1 none (cropped, outlier, unsegmented)
+  std::vector<Eigen::Vector3f> points_world;     ///< the input points, levelled
+  std::vector<Eigen::Vector3d> occupied_world;   ///< centres of occupied voxels off the traversable surfaces
+  std::int64_t voxels{0}, outlier_voxels{0}, cropped_points{0};
+  StageTimes times;
+};
+
+/// Progress: stage name and fraction done in [0, 1].
+using Progress = std::function<void(std::string_view stage, double fraction)>;
+
+/// Runs the pipeline. @throws InputError when nothing usable is left (every point cropped, no
+/// surface found) and std::invalid_argument for a bad configuration.
+SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& config, const Progress& progress = {});
+
+}  // namespace slipnav::perception

@@ -1,0 +1,201 @@
+// Raster contours: closing, largest component, hole filling, boundary tracing, simplification.
+
+#include "boundary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+namespace slipnav::perception::internal {
+namespace {
+
+struct Raster {
+  int w{0}, h{0};
+  std::vector<char> v;
+  char& at(int x, int y) { return v[static_cast<std::size_t>(y) * w + x]; }
+  char get(int x, int y) const { return x < 0 || y < 0 || x >= w || y >= h ? 0 : v[static_cast<std::size_t>(y) * w + x]; }
+};
+
+// Separable square dilation (max) or erosion (min) of radius k.
+void Morph(Raster* r, int k, bool dilate) {
+  if (k <= 0) return;
+  Raster t = *r;
+  for (int y = 0; y < r->h; ++y)
+    for (int x = 0; x < r->w; ++x) {
+      char acc = dilate ? 0 : 1;
+      for (int d = -k; d <= k; ++d) {
+        const int xx = x + d;
+        const char c = xx < 0 || xx >= r->w ? (dilate ? 0 : 1) : r->v[static_cast<std::size_t>(y) * r->w + xx];
+        acc = dilate ? std::max(acc, c) : std::min(acc, c);
+      }
+      t.at(x, y) = acc;
+    }
+  for (int y = 0; y < r->h; ++y)
+    for (int x = 0; x < r->w; ++x) {
+      char acc = dilate ? 0 : 1;
+      for (int d = -k; d <= k; ++d) {
+        const int yy = y + d;
+        const char c = yy < 0 || yy >= r->h ? (dilate ? 0 : 1) : t.v[static_cast<std::size_t>(yy) * r->w + x];
+        acc = dilate ? std::max(acc, c) : std::min(acc, c);
+      }
+      r->at(x, y) = acc;
+    }
+}
+
+double PointLineDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len = ab.norm();
+  if (len == 0.0) return (p - a).norm();
+  return std::abs(ab.x() * (p.y() - a.y()) - ab.y() * (p.x() - a.x())) / len;
+}
+
+void DouglasPeucker(const std::vector<Eigen::Vector2d>& p, std::size_t i, std::size_t j, double tol,
+                    std::vector<char>* keep) {
+  if (j <= i + 1) return;
+  double best = -1.0;
+  std::size_t k = i;
+  for (std::size_t m = i + 1; m < j; ++m) {
+    const double d = PointLineDistance(p[m], p[i], p[j]);
+    if (d > best) {
+      best = d;
+      k = m;
+    }
+  }
+  if (best > tol) {
+    (*keep)[k] = 1;
+    DouglasPeucker(p, i, k, tol, keep);
+    DouglasPeucker(p, k, j, tol, keep);
+  }
+}
+
+}  // namespace
+
+double SignedArea(const std::vector<Eigen::Vector2d>& poly) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const auto& p = poly[i];
+    const auto& q = poly[(i + 1) % poly.size()];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+std::vector<Eigen::Vector2d> SimplifyClosed(const std::vector<Eigen::Vector2d>& poly, double tol) {
+  if (poly.size() <= 3) return poly;
+  std::size_t far = 0;
+  double best = -1.0;
+  for (std::size_t i = 1; i < poly.size(); ++i) {
+    const double d = (poly[i] - poly[0]).squaredNorm();
+    if (d > best) {
+      best = d;
+      far = i;
+    }
+  }
+  std::vector<Eigen::Vector2d> ring(poly);
+  ring.push_back(poly[0]);
+  std::vector<char> keep(ring.size(), 0);
+  keep[0] = keep[far] = keep.back() = 1;
+  DouglasPeucker(ring, 0, far, tol, &keep);
+  DouglasPeucker(ring, far, ring.size() - 1, tol, &keep);
+  std::vector<Eigen::Vector2d> out;
+  for (std::size_t i = 0; i + 1 < ring.size(); ++i)
+    if (keep[i]) out.push_back(ring[i]);
+  return out.size() >= 3 ? out : poly;
+}
+
+std::vector<Eigen::Vector2d> OuterContour(const std::vector<Eigen::Vector2i>& cells, int close_cells,
+                                          double tolerance_cells) {
+  if (cells.empty()) return {};
+  Eigen::Vector2i lo = cells.front(), hi = cells.front();
+  for (const auto& c : cells) {
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  const int pad = close_cells + 2;
+  Raster r;
+  r.w = hi.x() - lo.x() + 1 + 2 * pad;
+  r.h = hi.y() - lo.y() + 1 + 2 * pad;
+  r.v.assign(static_cast<std::size_t>(r.w) * r.h, 0);
+  for (const auto& c : cells) r.at(c.x() - lo.x() + pad, c.y() - lo.y() + pad) = 1;
+  Morph(&r, close_cells, true);
+  Morph(&r, close_cells, false);
+  // Largest 4-connected component.
+  std::vector<int> comp(r.v.size(), -1);
+  int best = -1;
+  std::size_t best_size = 0;
+  std::deque<int> q;
+  int ncomp = 0;
+  for (int i = 0; i < static_cast<int>(r.v.size()); ++i) {
+    if (!r.v[i] || comp[i] >= 0) continue;
+    std::size_t size = 0;
+    comp[i] = ncomp;
+    q.assign(1, i);
+    while (!q.empty()) {
+      const int c = q.front();
+      q.pop_front();
+      ++size;
+      const int x = c % r.w, y = c / r.w;
+      const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+      for (const auto& n : nb) {
+        if (!r.get(n[0], n[1])) continue;
+        const int k = n[1] * r.w + n[0];
+        if (comp[k] < 0) {
+          comp[k] = ncomp;
+          q.push_back(k);
+        }
+      }
+    }
+    if (size > best_size) {
+      best_size = size;
+      best = ncomp;
+    }
+    ++ncomp;
+  }
+  if (best < 0) return {};
+  for (std::size_t i = 0; i < r.v.size(); ++i) r.v[i] = comp[i] == best;
+  // Trace along cell sides with the region on the left, from the lowest-leftmost cell's bottom side.
+  int sx = -1, sy = -1;
+  for (int y = 0; y < r.h && sx < 0; ++y)
+    for (int x = 0; x < r.w; ++x)
+      if (r.v[static_cast<std::size_t>(y) * r.w + x]) {
+        sx = x;
+        sy = y;
+        break;
+      }
+  const int dirs[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};  // E N W S (counter-clockwise order)
+  int px = sx, py = sy, d = 0;
+  std::vector<Eigen::Vector2d> poly;
+  const std::size_t limit = 8 * r.v.size() + 16;
+  for (std::size_t step = 0; step < limit; ++step) {
+    if (step > 0 && px == sx && py == sy && d == 0) break;  // back at the start, heading as at the start
+    const int dx = dirs[d][0], dy = dirs[d][1];
+    const int lx = -dy, ly = dx;  // left normal
+    // Cells ahead-left and ahead-right of the vertex: floor(P + d/2 ± l/2).
+    const int alx = static_cast<int>(std::floor(px + 0.5 * dx + 0.5 * lx));
+    const int aly = static_cast<int>(std::floor(py + 0.5 * dy + 0.5 * ly));
+    const int arx = static_cast<int>(std::floor(px + 0.5 * dx - 0.5 * lx));
+    const int ary = static_cast<int>(std::floor(py + 0.5 * dy - 0.5 * ly));
+    const bool L = r.get(alx, aly), R = r.get(arx, ary);
+    if (!L) {
+      poly.emplace_back(px, py);
+      d = (d + 1) % 4;
+    } else if (R) {
+      poly.emplace_back(px, py);
+      d = (d + 3) % 4;
+    } else {
+      px += dx;
+      py += dy;
+    }
+  }
+  // The start vertex may sit mid-side; drop vertices where the direction does not change.
+  std::vector<Eigen::Vector2d> clean;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    if (!clean.empty() && (clean.back() - poly[i]).squaredNorm() == 0.0) continue;
+    clean.push_back(poly[i]);
+  }
+  while (clean.size() > 1 && (clean.front() - clean.back()).squaredNorm() == 0.0) clean.pop_back();
+  for (auto& p : clean) p += Eigen::Vector2d(lo.x() - pad, lo.y() - pad);
+  return SimplifyClosed(clean, tolerance_cells);
+}
+
+}  // namespace slipnav::perception::internal

@@ -1,0 +1,175 @@
+// Edges between traversable surfaces.
+
+#include "edges.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+namespace slipnav::perception::internal {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+struct Border {
+  std::vector<Eigen::Vector2d> mid;       // midpoints of touching columns [m, world XY]
+  std::vector<Eigen::Vector2d> side_b;    // the second surface's column centres
+};
+
+// Moves the vertices of `poly` near the XY line (p, u) within [t0 − m, t1 + m] onto it.
+void Snap(maps::PlanarSurface* s, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t0, double t1,
+          double near_m) {
+  for (auto& v : s->boundary_W) {
+    const Eigen::Vector2d q = v.head<2>() - p;
+    const double t = q.dot(u), off = u.x() * q.y() - u.y() * q.x();
+    if (std::abs(off) > near_m || t < t0 - near_m || t > t1 + near_m) continue;
+    const Eigen::Vector2d on = p + t * u;
+    v = Eigen::Vector3d(on.x(), on.y(), s->HeightAt(on.x(), on.y()));
+  }
+  std::vector<Eigen::Vector3d> clean;
+  for (const auto& v : s->boundary_W)
+    if (clean.empty() || (clean.back() - v).norm() > 1e-9) clean.push_back(v);
+  while (clean.size() > 1 && (clean.front() - clean.back()).norm() <= 1e-9) clean.pop_back();
+  if (clean.size() >= 3) s->boundary_W = std::move(clean);
+}
+
+}  // namespace
+
+double PolygonArea3D(const std::vector<Eigen::Vector3d>& poly) {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < poly.size(); ++i) a += poly[i].cross(poly[(i + 1) % poly.size()]);
+  return 0.5 * a.norm();
+}
+
+void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
+                std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
+                std::vector<maps::SurfacePair>* pairs) {
+  // Columns: XY cell → up to two traversable surfaces with voxels in it.
+  KeyIndex col_index;
+  col_index.Reserve(g.Size() / 2 + 16);
+  std::vector<Eigen::Vector2i> col_xy;
+  std::vector<std::array<std::int32_t, 2>> col_surf;
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    const std::int32_t s = voxel_surface[v];
+    if (s < 0 || !(*surfaces)[s].traversable) continue;
+    bool ins;
+    const std::int32_t k = col_index.FindOrInsert(PackKey(g.ijk[v].x(), g.ijk[v].y(), 0),
+                                                  static_cast<std::int32_t>(col_xy.size()), &ins);
+    if (ins) {
+      col_xy.emplace_back(g.ijk[v].x(), g.ijk[v].y());
+      col_surf.push_back({s, -1});
+    } else if (col_surf[k][0] != s && col_surf[k][1] < 0) {
+      col_surf[k][1] = s;
+    }
+  }
+  const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
+  std::map<std::pair<std::int32_t, std::int32_t>, Border> borders;
+  auto centre = [&](const Eigen::Vector2i& ij) {
+    return Eigen::Vector2d(g.origin.x() + (ij.x() + 0.5) * g.size, g.origin.y() + (ij.y() + 0.5) * g.size);
+  };
+  for (std::size_t k = 0; k < col_xy.size(); ++k) {
+    for (int dx = -r; dx <= r; ++dx)
+      for (int dy = -r; dy <= r; ++dy) {
+        if ((dx == 0 && dy == 0) || dx * dx + dy * dy > r * r) continue;
+        const int x = col_xy[k].x() + dx, y = col_xy[k].y() + dy;
+        if (x < 0 || y < 0) continue;
+        const std::int32_t m = col_index.Find(PackKey(x, y, 0));
+        if (m < 0) continue;
+        for (const std::int32_t a : col_surf[k])
+          for (const std::int32_t b : col_surf[m]) {
+            if (a < 0 || b < 0 || a >= b) continue;
+            // (a in column k, b in column m: the reverse visit has a > b and is skipped.)
+            Border& br = borders[{a, b}];
+            br.mid.push_back(0.5 * (centre(col_xy[k]) + centre(col_xy[m])));
+            br.side_b.push_back(centre(col_xy[m]));
+          }
+      }
+  }
+  const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
+  for (auto& [ab, br] : borders) {
+    if (static_cast<int>(br.mid.size()) < c.min_edge_support) continue;
+    const auto [a, b] = ab;
+    maps::PlanarSurface& sa = (*surfaces)[a];
+    maps::PlanarSurface& sb = (*surfaces)[b];
+    std::vector<double> gaps;
+    for (const auto& m : br.mid) gaps.push_back(std::abs(sa.HeightAt(m.x(), m.y()) - sb.HeightAt(m.x(), m.y())));
+    const double gap = Median(gaps);
+    maps::Edge e;
+    e.surface1 = a;
+    e.surface2 = b;
+    e.dihedral_rad = std::acos(std::clamp(sa.n_W.dot(sb.n_W), -1.0, 1.0));
+    Eigen::Vector3d dir = sa.n_W.cross(sb.n_W);
+    Eigen::Vector2d p, u;
+    bool meet = false;
+    if (dir.norm() > std::sin(0.5 * c.merge_angle_rad) && gap <= c.step_min_height_m) {
+      // The planes' intersection: direction n_a × n_b, the point of it nearest the border's centre.
+      dir.normalize();
+      Eigen::Vector2d mc = Eigen::Vector2d::Zero();
+      for (const auto& m : br.mid) mc += m;
+      mc /= static_cast<double>(br.mid.size());
+      const Eigen::Vector3d q0(mc.x(), mc.y(), sa.HeightAt(mc.x(), mc.y()));
+      Eigen::Matrix3d A;
+      A.row(0) = sa.n_W.transpose();
+      A.row(1) = sb.n_W.transpose();
+      A.row(2) = dir.transpose();
+      const Eigen::Vector3d rhs(-sa.offset_m, -sb.offset_m, dir.dot(q0));
+      const Eigen::Vector3d p3 = A.colPivHouseholderQr().solve(rhs);
+      if (std::hypot(dir.x(), dir.y()) > 1e-6 && p3.allFinite()) {
+        p = p3.head<2>();
+        u = dir.head<2>().normalized();
+        meet = true;
+      }
+    }
+    if (!meet) {
+      // A step (or planes too close to parallel to intersect well): the line through the border.
+      Eigen::Vector2d mc = Eigen::Vector2d::Zero();
+      for (const auto& m : br.mid) mc += m;
+      mc /= static_cast<double>(br.mid.size());
+      Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+      for (const auto& m : br.mid) S += (m - mc) * (m - mc).transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
+      p = mc;
+      u = es.eigenvectors().col(1).normalized();
+    }
+    std::vector<double> ts;
+    for (const auto& m : br.mid) ts.push_back((m - p).dot(u));
+    std::sort(ts.begin(), ts.end());
+    const double t0 = ts.front(), t1 = ts.back();
+    if (!(t1 - t0 > g.size)) continue;
+    const Eigen::Vector2d ea = p + t0 * u, eb = p + t1 * u;
+    if (meet) {
+      e.a_W = {ea.x(), ea.y(), sa.HeightAt(ea.x(), ea.y())};
+      e.b_W = {eb.x(), eb.y(), sa.HeightAt(eb.x(), eb.y())};
+      // Convex when surface b, seen from a, lies below a's plane extended.
+      Eigen::Vector2d cb = Eigen::Vector2d::Zero();
+      for (const auto& s : br.side_b) cb += s;
+      cb /= static_cast<double>(br.side_b.size());
+      e.shape = sa.HeightAt(cb.x(), cb.y()) > sb.HeightAt(cb.x(), cb.y()) ? maps::EdgeShape::kConvex
+                                                                           : maps::EdgeShape::kConcave;
+    } else {
+      auto top = [&](const Eigen::Vector2d& q) {
+        return std::max(sa.HeightAt(q.x(), q.y()), sb.HeightAt(q.x(), q.y()));
+      };
+      e.a_W = {ea.x(), ea.y(), top(ea)};
+      e.b_W = {eb.x(), eb.y(), top(eb)};
+      e.shape = maps::EdgeShape::kStep;
+      e.step_height_m = gap;
+    }
+    Snap(&sa, p, u, t0, t1, near_m);
+    Snap(&sb, p, u, t0, t1, near_m);
+    if (meet) pairs->push_back({a, b, static_cast<maps::EdgeId>(edges->size())});
+    edges->push_back(e);
+  }
+  for (auto& s : *surfaces) s.area_m2 = PolygonArea3D(s.boundary_W);
+}
+
+}  // namespace slipnav::perception::internal

@@ -1,0 +1,107 @@
+// Decoding packed point records.
+
+#include "point_fields.h"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace slipnav::perception::internal {
+namespace {
+
+std::size_t SizeOf(std::uint8_t datatype) {
+  switch (datatype) {
+    case 1: case 2: return 1;
+    case 3: case 4: return 2;
+    case 5: case 6: case 7: return 4;
+    case 8: return 8;
+    default: return 0;
+  }
+}
+
+double Decode(const std::uint8_t* p, std::uint8_t datatype, bool big_endian) {
+  std::uint8_t b[8];
+  const std::size_t n = SizeOf(datatype);
+  std::memcpy(b, p, n);
+  if (big_endian) std::reverse(b, b + n);
+  switch (datatype) {
+    case 1: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
+    case 2: { std::uint8_t v; std::memcpy(&v, b, 1); return v; }
+    case 3: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
+    case 4: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
+    case 5: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
+    case 6: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
+    case 7: { float v; std::memcpy(&v, b, 4); return v; }
+    default: { double v; std::memcpy(&v, b, 8); return v; }
+  }
+}
+
+}  // namespace
+
+bool AcceptPoint(const Eigen::Vector3d& p, double max_abs, const std::string& source, ReadReport* report) {
+  if (!p.allFinite()) {
+    ++report->dropped_non_finite;
+    return false;
+  }
+  if (p.x() == 0.0 && p.y() == 0.0 && p.z() == 0.0) {
+    ++report->dropped_zero;
+    return false;
+  }
+  if (p.cwiseAbs().maxCoeff() > max_abs) {
+    std::ostringstream os;
+    os << source << ": absurd coordinate (" << p.x() << ", " << p.y() << ", " << p.z() << "): beyond "
+       << max_abs << " m (a corrupt file, or not metres?)";
+    throw InputError(os.str());
+  }
+  return true;
+}
+
+void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_abs, const std::string& source,
+                  Cloud* out, ReadReport* report) {
+  const PackedField* f[3] = {nullptr, nullptr, nullptr};
+  const PackedField* mu = nullptr;
+  for (const auto& field : in.fields) {
+    report->fields.push_back(field.name);
+    if (field.name == "x") f[0] = &field;
+    if (field.name == "y") f[1] = &field;
+    if (field.name == "z") f[2] = &field;
+    if (field.name == "mu_s") mu = &field;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const char* axis = k == 0 ? "x" : k == 1 ? "y" : "z";
+    if (!f[k]) throw InputError(source + ": no '" + axis + "' field (a point cloud needs x, y and z)");
+    if (SizeOf(f[k]->datatype) == 0)
+      throw InputError(source + ": field '" + axis + "' has unknown datatype " + std::to_string(f[k]->datatype));
+    if (f[k]->offset + SizeOf(f[k]->datatype) > in.point_step)
+      throw InputError(source + ": field '" + axis + "' lies outside the point record");
+  }
+  if (mu && (SizeOf(mu->datatype) == 0 || mu->offset + SizeOf(mu->datatype) > in.point_step)) mu = nullptr;
+  if (in.point_step == 0 || in.data_size < in.n_points * in.point_step)
+    throw InputError(source + ": truncated: " + std::to_string(in.n_points) + " points of " +
+                     std::to_string(in.point_step) + " bytes need " + std::to_string(in.n_points * in.point_step) +
+                     " bytes, the data has " + std::to_string(in.data_size));
+  report->points_in_file += static_cast<std::int64_t>(in.n_points);
+  const bool identity = T.matrix().isIdentity(0.0);
+  if (mu && out->mu_s.size() != out->points.size()) mu = nullptr;  // mixed inputs: keep it consistent
+  out->points.reserve(out->points.size() + in.n_points);
+  for (std::size_t i = 0; i < in.n_points; ++i) {
+    const std::uint8_t* rec = in.data + i * in.point_step;
+    Eigen::Vector3d p(Decode(rec + f[0]->offset, f[0]->datatype, in.big_endian),
+                      Decode(rec + f[1]->offset, f[1]->datatype, in.big_endian),
+                      Decode(rec + f[2]->offset, f[2]->datatype, in.big_endian));
+    if (!AcceptPoint(p, max_abs, source, report)) continue;
+    if (!identity) p = T * p;
+    out->points.push_back(p.cast<float>());
+    if (mu) out->mu_s.push_back(static_cast<float>(Decode(rec + mu->offset, mu->datatype, in.big_endian)));
+  }
+}
+
+void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source) {
+  if (!cloud.points.empty()) return;
+  if (report.points_in_file == 0) throw InputError(source + ": the cloud is empty (0 points)");
+  throw InputError(source + ": all " + std::to_string(report.points_in_file) + " points are invalid (" +
+                   std::to_string(report.dropped_non_finite) + " non-finite, " + std::to_string(report.dropped_zero) +
+                   " at (0, 0, 0))");
+}
+
+}  // namespace slipnav::perception::internal

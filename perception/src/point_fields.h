@@ -1,0 +1,43 @@
+#pragma once
+// Packed point records (PCL's PCLPointCloud2, ROS's PointCloud2): one decoder for both.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "slipnav/perception/cloud.h"
+
+namespace slipnav::perception::internal {
+
+/// A field of a packed point record. Datatypes as PCL and sensor_msgs number them:
+/// 1 INT8, 2 UINT8, 3 INT16, 4 UINT16, 5 INT32, 6 UINT32, 7 FLOAT32, 8 FLOAT64.
+struct PackedField {
+  std::string name;
+  std::uint32_t offset{0};
+  std::uint8_t datatype{0};
+  std::uint32_t count{1};
+};
+
+struct PackedCloud {
+  const std::uint8_t* data{nullptr};
+  std::size_t data_size{0};
+  std::size_t n_points{0};
+  std::size_t point_step{0};
+  bool big_endian{false};
+  std::vector<PackedField> fields;
+};
+
+/// Appends the valid points of `in` (transformed by T) to `out`, counting dropped ones in `report`.
+/// @throws InputError naming `source` when x, y or z is missing or of a non-numeric type, when the
+/// record size does not fit the data, or for a coordinate beyond `max_abs`.
+void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_abs, const std::string& source,
+                  Cloud* out, ReadReport* report);
+
+/// After all input: throws InputError naming `source` when no valid point is left.
+void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source);
+
+/// Keeps only the finite, nonzero points; drops, counts, and checks their magnitude.
+bool AcceptPoint(const Eigen::Vector3d& p, double max_abs, const std::string& source, ReadReport* report);
+
+}  // namespace slipnav::perception::internal

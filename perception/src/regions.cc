@@ -1,0 +1,216 @@
+// Normals, region growing, refits and merging.
+
+#include "regions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <numeric>
+
+namespace slipnav::perception::internal {
+namespace {
+
+struct UnionFind {
+  std::vector<std::int32_t> p;
+  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  std::int32_t Find(std::int32_t x) {
+    while (p[x] != x) x = p[x] = p[p[x]];
+    return x;
+  }
+  void Unite(std::int32_t a, std::int32_t b) {
+    a = Find(a);
+    b = Find(b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(std::abs(a.dot(b)), 0.0, 1.0));  // unsigned: normals of either sign
+}
+
+}  // namespace
+
+void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  const std::size_t n = g.Size();
+  r->outlier.assign(n, 0);
+  r->voxel_fit.assign(n, PlaneFit{});
+  for (std::size_t v = 0; v < n; ++v) {
+    const int nbs = g.nb_start[v + 1] - g.nb_start[v];
+    if (nbs < c.outlier_min_neighbours || g.moments[v].n < c.min_points_per_voxel) {
+      r->outlier[v] = 1;
+      continue;
+    }
+    Moments m = g.moments[v];
+    for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) m.Add(g.moments[g.nb[k]]);
+    r->voxel_fit[v] = FitPlane(m);
+  }
+}
+
+void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  const std::size_t n = g.Size();
+  r->label.assign(n, -1);
+  r->plane.clear();
+  r->moments.clear();
+  std::vector<std::int32_t> seeds;
+  for (std::size_t v = 0; v < n; ++v)
+    if (!r->outlier[v] && r->voxel_fit[v].valid && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
+      seeds.push_back(static_cast<std::int32_t>(v));
+  std::stable_sort(seeds.begin(), seeds.end(), [&](std::int32_t a, std::int32_t b) {
+    return r->voxel_fit[a].Curvature() < r->voxel_fit[b].Curvature();
+  });
+  const double cos_angle = std::cos(c.grow_angle_rad);
+  std::deque<std::int32_t> queue;
+  for (const std::int32_t seed : seeds) {
+    if (r->label[seed] >= 0) continue;
+    const auto id = static_cast<std::int32_t>(r->plane.size());
+    PlaneFit plane = r->voxel_fit[seed];
+    Moments acc = g.moments[seed];
+    double next_refit = 8.0;
+    std::size_t members = 1;
+    r->label[seed] = id;
+    queue.assign(1, seed);
+    while (!queue.empty()) {
+      const std::int32_t v = queue.front();
+      queue.pop_front();
+      for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
+        const std::int32_t u = g.nb[k];
+        if (r->label[u] >= 0 || r->outlier[u] || !r->voxel_fit[u].valid) continue;
+        if (std::abs(r->voxel_fit[u].n.dot(plane.n)) < cos_angle) continue;
+        if (std::abs(plane.n.dot(g.moments[u].Mean()) + plane.d) > c.grow_distance_m) continue;
+        r->label[u] = id;
+        acc.Add(g.moments[u]);
+        ++members;
+        if (r->voxel_fit[u].Curvature() < c.grow_max_curvature) queue.push_back(u);
+        if (static_cast<double>(members) >= next_refit) {
+          const PlaneFit f = FitPlane(acc);
+          if (f.valid) plane = f;
+          next_refit *= 1.5;
+        }
+      }
+    }
+    r->plane.push_back(plane);
+    r->moments.push_back(acc);
+  }
+  RefitRegions(g, r);
+}
+
+void RefitRegions(const VoxelGrid& g, Regions* r) {
+  r->moments.assign(r->plane.size(), Moments{});
+  for (std::size_t v = 0; v < g.Size(); ++v)
+    if (r->label[v] >= 0) r->moments[r->label[v]].Add(g.moments[v]);
+  for (std::size_t k = 0; k < r->plane.size(); ++k) {
+    const PlaneFit f = FitPlane(r->moments[k]);
+    r->plane[k] = f;
+  }
+}
+
+void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  const double max_ms = c.assign_rms_m * c.assign_rms_m;
+  std::vector<std::int32_t> next(g.Size());
+  for (int it = 0; it < c.refine_iterations; ++it) {
+    for (std::size_t v = 0; v < g.Size(); ++v) {
+      next[v] = r->label[v];
+      if (r->outlier[v]) continue;
+      std::int32_t best = -1;
+      double best_ms = max_ms;
+      auto consider = [&](std::int32_t l) {
+        if (l < 0 || !r->plane[l].valid) return;
+        const double ms = r->plane[l].MeanSquaredDistance(g.moments[v]);
+        if (ms < best_ms || (ms == best_ms && l < best)) {
+          best_ms = ms;
+          best = l;
+        }
+      };
+      consider(r->label[v]);
+      for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) consider(r->label[g.nb[k]]);
+      next[v] = best;
+    }
+    r->label.swap(next);
+    RefitRegions(g, r);
+  }
+}
+
+void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  const std::size_t nr = r->plane.size();
+  std::vector<double> points(nr, 0.0);
+  std::vector<std::vector<std::int32_t>> members(nr);
+  for (std::size_t v = 0; v < g.Size(); ++v)
+    if (r->label[v] >= 0) {
+      points[r->label[v]] += g.moments[v].n;
+      members[r->label[v]].push_back(static_cast<std::int32_t>(v));
+    }
+  std::vector<std::int32_t> order;
+  for (std::size_t k = 0; k < nr; ++k)
+    if (points[k] > 0) order.push_back(static_cast<std::int32_t>(k));
+  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return points[a] < points[b]; });
+  const double max_ms = c.assign_rms_m * c.assign_rms_m;
+  std::vector<char> dissolved(nr, 0);
+  for (const std::int32_t k : order) {
+    // The larger regions this one touches.
+    std::vector<std::int32_t> others;
+    for (const std::int32_t v : members[k])
+      for (int q = g.nb_start[v]; q < g.nb_start[v + 1]; ++q) {
+        const std::int32_t l = r->label[g.nb[q]];
+        if (l >= 0 && l != k && !dissolved[l] && points[l] > points[k] && r->plane[l].valid &&
+            std::find(others.begin(), others.end(), l) == others.end())
+          others.push_back(l);
+      }
+    if (others.empty()) continue;
+    double fit = 0.0;
+    for (const std::int32_t v : members[k]) {
+      bool ok = false;
+      for (const std::int32_t l : others) ok = ok || r->plane[l].MeanSquaredDistance(g.moments[v]) < max_ms;
+      if (ok) fit += g.moments[v].n;
+    }
+    if (fit >= 0.8 * points[k]) {
+      dissolved[k] = 1;
+      for (const std::int32_t v : members[k]) r->label[v] = -1;
+    }
+  }
+  // The dissolved voxels go to the best-fitting plane near them.
+  PerceptionConfig once = c;
+  once.refine_iterations = std::max(1, c.refine_iterations);
+  RefineRegions(g, once, r);
+}
+
+void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  const std::size_t nr = r->plane.size();
+  std::map<std::pair<std::int32_t, std::int32_t>, int> touching;
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    const std::int32_t a = r->label[v];
+    if (a < 0) continue;
+    for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
+      const std::int32_t b = r->label[g.nb[k]];
+      if (b > a) ++touching[{a, b}];
+    }
+  }
+  UnionFind uf(nr);
+  for (const auto& [ab, count] : touching) {
+    const auto [a, b] = ab;
+    const PlaneFit &pa = r->plane[a], &pb = r->plane[b];
+    if (!pa.valid || !pb.valid || count < 2) continue;
+    if (AngleBetween(pa.n, pb.n) > c.merge_angle_rad) continue;
+    if (std::abs(pa.n.dot(pb.centroid) + pa.d) > c.merge_distance_m) continue;
+    if (std::abs(pb.n.dot(pa.centroid) + pb.d) > c.merge_distance_m) continue;
+    uf.Unite(a, b);
+  }
+  for (auto& l : r->label)
+    if (l >= 0) l = uf.Find(l);
+  // Renumber: largest region (most points) first, ties by old id, so ids are deterministic.
+  std::vector<double> points(nr, 0.0);
+  for (std::size_t v = 0; v < g.Size(); ++v)
+    if (r->label[v] >= 0) points[r->label[v]] += g.moments[v].n;
+  std::vector<std::int32_t> order;
+  for (std::size_t k = 0; k < nr; ++k)
+    if (points[k] > 0) order.push_back(static_cast<std::int32_t>(k));
+  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return points[a] > points[b]; });
+  std::vector<std::int32_t> remap(nr, -1);
+  for (std::size_t i = 0; i < order.size(); ++i) remap[order[i]] = static_cast<std::int32_t>(i);
+  for (auto& l : r->label)
+    if (l >= 0) l = remap[l];
+  r->plane.assign(order.size(), PlaneFit{});
+  RefitRegions(g, r);
+}
+
+}  // namespace slipnav::perception::internal

@@ -1,0 +1,33 @@
+#pragma once
+// Normals, region growing, refits and merging over the shared voxel grid.
+
+#include <vector>
+
+#include "slipnav/perception/pipeline.h"
+#include "voxel_grid.h"
+
+namespace slipnav::perception::internal {
+
+struct Regions {
+  std::vector<char> outlier;          ///< per voxel
+  std::vector<PlaneFit> voxel_fit;    ///< per voxel: the plane of its neighbourhood
+  std::vector<std::int32_t> label;    ///< per voxel: region, −1 none
+  std::vector<PlaneFit> plane;        ///< per region (grid coordinates)
+  std::vector<Moments> moments;       ///< per region
+};
+
+/// Outliers, then normals from the neighbourhood moments.
+void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Region growing from the flattest seeds, against each region's running plane.
+void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Reassigns voxels to the best-fitting nearby plane and refits, `refine_iterations` times.
+void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Merges adjacent near-coplanar regions, then renumbers regions 0..n−1 (largest first).
+void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Dissolves regions (smallest first) whose voxels nearly all fit a larger touching region's plane
+/// within assign_rms_m (the strips that growing leaves along an edge), then reassigns and refits.
+void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Refits every region from its voxels' moments.
+void RefitRegions(const VoxelGrid& g, Regions* r);
+
+}  // namespace slipnav::perception::internal

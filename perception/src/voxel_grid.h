@@ -1,0 +1,97 @@
+#pragma once
+// The voxel grid that every stage shares: per-voxel point moments, one hash from voxel key to
+// voxel, and the neighbour lists (voxels within the neighbour radius), searched once.
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace slipnav::perception::internal {
+
+/// Point moments: count, Σp, Σppᵀ (in grid coordinates, relative to the grid origin), and the
+/// friction field's sum where the cloud has one.
+struct Moments {
+  double n{0.0};
+  Eigen::Vector3d s{Eigen::Vector3d::Zero()};
+  Eigen::Matrix3d ss{Eigen::Matrix3d::Zero()};
+  double mu_sum{0.0}, mu_n{0.0};
+  void Add(const Moments& o) {
+    n += o.n;
+    s += o.s;
+    ss += o.ss;
+    mu_sum += o.mu_sum;
+    mu_n += o.mu_n;
+  }
+  Eigen::Vector3d Mean() const { return s / n; }
+  Eigen::Matrix3d Scatter() const { return ss - s * s.transpose() / n; }  ///< Σ(p − c)(p − c)ᵀ
+};
+
+/// A plane n·p + d = 0 fitted to moments (grid coordinates), with its eigenvalues (ascending).
+struct PlaneFit {
+  Eigen::Vector3d n{Eigen::Vector3d::UnitZ()};
+  double d{0.0};
+  Eigen::Vector3d centroid{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d lambda{Eigen::Vector3d::Zero()};
+  Eigen::Matrix3d eigvec{Eigen::Matrix3d::Identity()};
+  bool valid{false};
+  double Curvature() const { return lambda.sum() > 0 ? lambda(0) / lambda.sum() : 1.0; }
+  /// Mean squared distance of the points of `m` to the plane.
+  double MeanSquaredDistance(const Moments& m) const {
+    return std::max(0.0, (n.dot(m.ss * n) + 2.0 * d * n.dot(m.s) + m.n * d * d) / m.n);
+  }
+};
+
+/// Fits by the eigen-decomposition of the scatter; normal oriented up (n_z ≥ 0; for a vertical
+/// plane, n_x ≥ 0, then n_y ≥ 0). valid needs ≥ 3 points not on a line.
+PlaneFit FitPlane(const Moments& m);
+
+/// Open-addressing hash from a 64-bit key to an index.
+class KeyIndex {
+ public:
+  void Reserve(std::size_t n);
+  /// Index of `key`, inserting `next` for a new one (then *inserted = true).
+  std::int32_t FindOrInsert(std::uint64_t key, std::int32_t next, bool* inserted);
+  std::int32_t Find(std::uint64_t key) const;
+
+ private:
+  void Grow();
+  std::size_t Slot(std::uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> shift_; }
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::int32_t> values_;
+  std::size_t size_{0};
+  int shift_{64};
+};
+
+inline std::uint64_t PackKey(int ix, int iy, int iz) {
+  return (static_cast<std::uint64_t>(ix) << 42) | (static_cast<std::uint64_t>(iy) << 21) |
+         static_cast<std::uint64_t>(iz);
+}
+inline constexpr int kMaxCells = (1 << 21) - 2;
+
+struct VoxelGrid {
+  double size{0.05};
+  Eigen::Vector3d origin{Eigen::Vector3d::Zero()};  ///< world position of grid coordinate 0
+  std::vector<Eigen::Vector3i> ijk;
+  std::vector<Moments> moments;
+  std::vector<std::int32_t> point_voxel;  ///< per input point, −1 where cropped
+  KeyIndex index;
+  std::vector<std::int32_t> nb_start, nb;  ///< neighbour lists (CSR)
+
+  std::size_t Size() const { return ijk.size(); }
+  std::int32_t Find(int ix, int iy, int iz) const {
+    if (ix < 0 || iy < 0 || iz < 0 || ix > kMaxCells || iy > kMaxCells || iz > kMaxCells) return -1;
+    return index.Find(PackKey(ix, iy, iz));
+  }
+  Eigen::Vector3d WorldCentroid(std::int32_t v) const { return origin + moments[v].Mean(); }
+};
+
+/// Builds the grid from levelled points (those with keep[i] false are skipped). @throws
+/// std::invalid_argument when the extent needs more than 2^21 voxels along an axis.
+void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& points_world, const std::vector<char>& keep,
+                    const std::vector<float>& mu_s, double voxel_m, VoxelGrid* grid);
+/// Neighbour lists: every voxel within `radius_m` (centre to centre), excluding itself.
+void BuildNeighbours(double radius_m, VoxelGrid* grid);
+
+}  // namespace slipnav::perception::internal
