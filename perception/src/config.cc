@@ -46,6 +46,7 @@ std::vector<Entry> Table(PerceptionConfig& c) {
           {"boundary", "close_cells", Kind::kInt, &c.boundary_close_cells},
           {"edges", "min_support", Kind::kInt, &c.min_edge_support},
           {"edges", "step_min_height_m", Kind::kDouble, &c.step_min_height_m},
+          {"edges", "min_length_m", Kind::kDouble, &c.min_edge_length_m},
           {"friction", "default_mu_s", Kind::kDouble, &c.default_mu_s},
           {"friction", "labels", Kind::kString, &c.friction_labels},
           {"octomap", "resolution_m", Kind::kDouble, &c.octomap_resolution_m},

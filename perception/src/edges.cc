@@ -95,23 +95,19 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
       }
   }
   const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
+  const double line_tol_m = (r + 1) * g.size;
   for (auto& [ab, br] : borders) {
     if (static_cast<int>(br.mid.size()) < c.min_edge_support) continue;
     const auto [a, b] = ab;
     maps::PlanarSurface& sa = (*surfaces)[a];
     maps::PlanarSurface& sb = (*surfaces)[b];
-    std::vector<double> gaps;
-    for (const auto& m : br.mid) gaps.push_back(std::abs(sa.HeightAt(m.x(), m.y()) - sb.HeightAt(m.x(), m.y())));
-    const double gap = Median(gaps);
-    maps::Edge e;
-    e.surface1 = a;
-    e.surface2 = b;
-    e.dihedral_rad = std::acos(std::clamp(sa.n_W.dot(sb.n_W), -1.0, 1.0));
+    auto gap_at = [&](const Eigen::Vector2d& m) { return std::abs(sa.HeightAt(m.x(), m.y()) - sb.HeightAt(m.x(), m.y())); };
+    // The planes' intersection line (where they are not near-parallel): direction n_a × n_b, the
+    // point of it nearest the border's centre.
+    Eigen::Vector2d lp, lu;
+    bool have_line = false;
     Eigen::Vector3d dir = sa.n_W.cross(sb.n_W);
-    Eigen::Vector2d p, u;
-    bool meet = false;
-    if (dir.norm() > std::sin(0.5 * c.merge_angle_rad) && gap <= c.step_min_height_m) {
-      // The planes' intersection: direction n_a × n_b, the point of it nearest the border's centre.
+    if (dir.norm() > std::sin(0.5 * c.merge_angle_rad)) {
       dir.normalize();
       Eigen::Vector2d mc = Eigen::Vector2d::Zero();
       for (const auto& m : br.mid) mc += m;
@@ -124,50 +120,68 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
       const Eigen::Vector3d rhs(-sa.offset_m, -sb.offset_m, dir.dot(q0));
       const Eigen::Vector3d p3 = A.colPivHouseholderQr().solve(rhs);
       if (std::hypot(dir.x(), dir.y()) > 1e-6 && p3.allFinite()) {
-        p = p3.head<2>();
-        u = dir.head<2>().normalized();
-        meet = true;
+        lp = p3.head<2>();
+        lu = dir.head<2>().normalized();
+        have_line = true;
       }
     }
-    if (!meet) {
-      // A step (or planes too close to parallel to intersect well): the line through the border.
-      Eigen::Vector2d mc = Eigen::Vector2d::Zero();
-      for (const auto& m : br.mid) mc += m;
-      mc /= static_cast<double>(br.mid.size());
-      Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
-      for (const auto& m : br.mid) S += (m - mc) * (m - mc).transpose();
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
-      p = mc;
-      u = es.eigenvectors().col(1).normalized();
+    // Samples where the surfaces meet (on the line, no height jump) and where they step.
+    Border meet, step;
+    for (std::size_t i = 0; i < br.mid.size(); ++i) {
+      const Eigen::Vector2d q = br.mid[i] - lp;
+      const bool on_line = have_line && std::abs(lu.x() * q.y() - lu.y() * q.x()) <= line_tol_m;
+      Border& to = on_line ? meet : step;
+      to.mid.push_back(br.mid[i]);
+      to.side_b.push_back(br.side_b[i]);
     }
-    std::vector<double> ts;
-    for (const auto& m : br.mid) ts.push_back((m - p).dot(u));
-    std::sort(ts.begin(), ts.end());
-    const double t0 = ts.front(), t1 = ts.back();
-    if (!(t1 - t0 > g.size)) continue;
-    const Eigen::Vector2d ea = p + t0 * u, eb = p + t1 * u;
-    if (meet) {
-      e.a_W = {ea.x(), ea.y(), sa.HeightAt(ea.x(), ea.y())};
-      e.b_W = {eb.x(), eb.y(), sa.HeightAt(eb.x(), eb.y())};
-      // Convex when surface b, seen from a, lies below a's plane extended.
-      Eigen::Vector2d cb = Eigen::Vector2d::Zero();
-      for (const auto& s : br.side_b) cb += s;
-      cb /= static_cast<double>(br.side_b.size());
-      e.shape = sa.HeightAt(cb.x(), cb.y()) > sb.HeightAt(cb.x(), cb.y()) ? maps::EdgeShape::kConvex
-                                                                           : maps::EdgeShape::kConcave;
-    } else {
-      auto top = [&](const Eigen::Vector2d& q) {
-        return std::max(sa.HeightAt(q.x(), q.y()), sb.HeightAt(q.x(), q.y()));
-      };
-      e.a_W = {ea.x(), ea.y(), top(ea)};
-      e.b_W = {eb.x(), eb.y(), top(eb)};
-      e.shape = maps::EdgeShape::kStep;
-      e.step_height_m = gap;
-    }
-    Snap(&sa, p, u, t0, t1, near_m);
-    Snap(&sb, p, u, t0, t1, near_m);
-    if (meet) pairs->push_back({a, b, static_cast<maps::EdgeId>(edges->size())});
-    edges->push_back(e);
+    auto emit = [&](const Border& part, bool meets) {
+      if (static_cast<int>(part.mid.size()) < c.min_edge_support) return;
+      Eigen::Vector2d p = lp, u = lu;
+      if (!meets) {  // the line through the border samples
+        Eigen::Vector2d mc = Eigen::Vector2d::Zero();
+        for (const auto& m : part.mid) mc += m;
+        mc /= static_cast<double>(part.mid.size());
+        Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+        for (const auto& m : part.mid) S += (m - mc) * (m - mc).transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
+        p = mc;
+        u = es.eigenvectors().col(1).normalized();
+      }
+      std::vector<double> ts;
+      for (const auto& m : part.mid) ts.push_back((m - p).dot(u));
+      std::sort(ts.begin(), ts.end());
+      const double t0 = ts.front(), t1 = ts.back();
+      if (!(t1 - t0 >= std::max(g.size, c.min_edge_length_m))) return;
+      const Eigen::Vector2d ea = p + t0 * u, eb = p + t1 * u;
+      maps::Edge e;
+      e.surface1 = a;
+      e.surface2 = b;
+      e.dihedral_rad = std::acos(std::clamp(sa.n_W.dot(sb.n_W), -1.0, 1.0));
+      if (meets) {
+        e.a_W = {ea.x(), ea.y(), sa.HeightAt(ea.x(), ea.y())};
+        e.b_W = {eb.x(), eb.y(), sa.HeightAt(eb.x(), eb.y())};
+        // Convex when surface b lies below a's plane extended over it.
+        Eigen::Vector2d cb = Eigen::Vector2d::Zero();
+        for (const auto& q : part.side_b) cb += q;
+        cb /= static_cast<double>(part.side_b.size());
+        e.shape = sa.HeightAt(cb.x(), cb.y()) > sb.HeightAt(cb.x(), cb.y()) ? maps::EdgeShape::kConvex
+                                                                             : maps::EdgeShape::kConcave;
+      } else {
+        auto top = [&](const Eigen::Vector2d& q) { return std::max(sa.HeightAt(q.x(), q.y()), sb.HeightAt(q.x(), q.y())); };
+        std::vector<double> gaps;
+        for (const auto& m : part.mid) gaps.push_back(gap_at(m));
+        e.a_W = {ea.x(), ea.y(), top(ea)};
+        e.b_W = {eb.x(), eb.y(), top(eb)};
+        e.shape = maps::EdgeShape::kStep;
+        e.step_height_m = Median(gaps);
+      }
+      Snap(&sa, p, u, t0, t1, near_m);
+      Snap(&sb, p, u, t0, t1, near_m);
+      if (meets) pairs->push_back({a, b, static_cast<maps::EdgeId>(edges->size())});
+      edges->push_back(e);
+    };
+    emit(meet, true);
+    emit(step, false);
   }
   for (auto& s : *surfaces) s.area_m2 = PolygonArea3D(s.boundary_W);
 }

@@ -107,23 +107,45 @@ void RefitRegions(const VoxelGrid& g, Regions* r) {
 
 void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
+  // Planes that fit a voxel about equally well (within this much mean squared distance) are a tie,
+  // broken by the labels of its neighbours: where three planes pass through one crest line, the
+  // voxels on it go to the surfaces around them, not to a plane that merely passes through.
+  const double tie_ms = 0.16 * max_ms;
   std::vector<std::int32_t> next(g.Size());
+  std::vector<std::pair<std::int32_t, double>> cand;
   for (int it = 0; it < c.refine_iterations; ++it) {
     for (std::size_t v = 0; v < g.Size(); ++v) {
       next[v] = r->label[v];
       if (r->outlier[v]) continue;
-      std::int32_t best = -1;
-      double best_ms = max_ms;
+      cand.clear();
       auto consider = [&](std::int32_t l) {
         if (l < 0 || !r->plane[l].valid) return;
+        for (auto& [cl, ms] : cand)
+          if (cl == l) return;
         const double ms = r->plane[l].MeanSquaredDistance(g.moments[v]);
-        if (ms < best_ms || (ms == best_ms && l < best)) {
-          best_ms = ms;
-          best = l;
-        }
+        if (ms < max_ms) cand.emplace_back(l, ms);
       };
       consider(r->label[v]);
       for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) consider(r->label[g.nb[k]]);
+      if (cand.empty()) {
+        next[v] = -1;
+        continue;
+      }
+      double best_ms = cand.front().second;
+      for (const auto& [l, ms] : cand) best_ms = std::min(best_ms, ms);
+      std::int32_t best = -1;
+      int best_votes = -1;
+      double best_tie_ms = 0.0;
+      for (const auto& [l, ms] : cand) {
+        if (ms > best_ms + tie_ms) continue;
+        int votes = 0;
+        for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) votes += r->label[g.nb[k]] == l;
+        if (votes > best_votes || (votes == best_votes && (ms < best_tie_ms || (ms == best_tie_ms && l < best)))) {
+          best = l;
+          best_votes = votes;
+          best_tie_ms = ms;
+        }
+      }
       next[v] = best;
     }
     r->label.swap(next);

@@ -65,6 +65,7 @@ struct PerceptionConfig {
   int boundary_close_cells{2};       ///< morphological closing (bridges ring gaps) [cells]
   int min_edge_support{4};           ///< adjacent cell pairs needed for an edge
   double step_min_height_m{0.04};    ///< a height jump above this across an edge makes it a step
+  double min_edge_length_m{0.25};    ///< shorter edges (where surfaces touch at a corner) are dropped
   // friction
   double default_mu_s{0.6};
   std::string friction_labels;       ///< a slipnav-friction/1 file; empty: none
