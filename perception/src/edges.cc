@@ -58,6 +58,9 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
   col_index.Reserve(g.Size() / 2 + 16);
   std::vector<Eigen::Vector2i> col_xy;
   std::vector<std::array<std::int32_t, 2>> col_surf;
+  // Per column and surface: Σx, Σy and the point count, so that border samples sit where the points
+  // are, not on the cell lattice.
+  std::vector<std::array<Eigen::Vector3d, 2>> col_sum;
   for (std::size_t v = 0; v < g.Size(); ++v) {
     const std::int32_t s = voxel_surface[v];
     if (s < 0 || !(*surfaces)[s].traversable) continue;
@@ -67,15 +70,19 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
     if (ins) {
       col_xy.emplace_back(g.ijk[v].x(), g.ijk[v].y());
       col_surf.push_back({s, -1});
+      col_sum.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
     } else if (col_surf[k][0] != s && col_surf[k][1] < 0) {
       col_surf[k][1] = s;
     }
+    const int slot = col_surf[k][0] == s ? 0 : col_surf[k][1] == s ? 1 : -1;
+    if (slot >= 0) col_sum[k][slot] += Eigen::Vector3d(g.moments[v].s.x(), g.moments[v].s.y(), g.moments[v].n);
   }
+  auto mean_xy = [&](std::int32_t k, int slot) {
+    const Eigen::Vector3d& m = col_sum[k][slot];
+    return Eigen::Vector2d(g.origin.x() + m.x() / m.z(), g.origin.y() + m.y() / m.z());
+  };
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   std::map<std::pair<std::int32_t, std::int32_t>, Border> borders;
-  auto centre = [&](const Eigen::Vector2i& ij) {
-    return Eigen::Vector2d(g.origin.x() + (ij.x() + 0.5) * g.size, g.origin.y() + (ij.y() + 0.5) * g.size);
-  };
   for (std::size_t k = 0; k < col_xy.size(); ++k) {
     for (int dx = -r; dx <= r; ++dx)
       for (int dy = -r; dy <= r; ++dy) {
@@ -84,13 +91,15 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
         if (x < 0 || y < 0) continue;
         const std::int32_t m = col_index.Find(PackKey(x, y, 0));
         if (m < 0) continue;
-        for (const std::int32_t a : col_surf[k])
-          for (const std::int32_t b : col_surf[m]) {
+        for (int sa = 0; sa < 2; ++sa)
+          for (int sb = 0; sb < 2; ++sb) {
+            const std::int32_t a = col_surf[k][sa], b = col_surf[m][sb];
             if (a < 0 || b < 0 || a >= b) continue;
             // (a in column k, b in column m: the reverse visit has a > b and is skipped.)
             Border& br = borders[{a, b}];
-            br.mid.push_back(0.5 * (centre(col_xy[k]) + centre(col_xy[m])));
-            br.side_b.push_back(centre(col_xy[m]));
+            const Eigen::Vector2d pa = mean_xy(static_cast<std::int32_t>(k), sa), pb = mean_xy(m, sb);
+            br.mid.push_back(0.5 * (pa + pb));
+            br.side_b.push_back(pb);
           }
       }
   }
@@ -146,6 +155,34 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
         p = mc;
         u = es.eigenvectors().col(1).normalized();
+        // Where a riser was found as an obstacle surface along the border, the step's edge is the
+        // top of the riser: the upper surface's plane cut by the riser's — exact where the border
+        // samples are biased by occlusion at the foot of the riser.
+        int upper_a = 0;
+        for (const auto& m : part.mid) upper_a += sa.HeightAt(m.x(), m.y()) > sb.HeightAt(m.x(), m.y()) ? 1 : -1;
+        const maps::PlanarSurface& up = upper_a >= 0 ? sa : sb;
+        double best = (r + 1) * g.size;
+        for (const maps::PlanarSurface& o : *surfaces) {
+          if (o.traversable || std::abs(o.n_W.z()) > 0.3) continue;
+          std::vector<double> dist;
+          for (const auto& m : part.mid)
+            dist.push_back(std::abs(o.n_W.dot(Eigen::Vector3d(m.x(), m.y(), up.HeightAt(m.x(), m.y()))) + o.offset_m));
+          const double med = Median(dist);
+          if (med >= best) continue;
+          Eigen::Vector3d d3 = up.n_W.cross(o.n_W);
+          if (d3.head<2>().norm() < 1e-6) continue;
+          d3.normalize();
+          Eigen::Matrix3d A;
+          A.row(0) = up.n_W.transpose();
+          A.row(1) = o.n_W.transpose();
+          A.row(2) = d3.transpose();
+          const Eigen::Vector3d q0(mc.x(), mc.y(), up.HeightAt(mc.x(), mc.y()));
+          const Eigen::Vector3d p3 = A.colPivHouseholderQr().solve(Eigen::Vector3d(-up.offset_m, -o.offset_m, d3.dot(q0)));
+          if (!p3.allFinite()) continue;
+          best = med;
+          p = p3.head<2>();
+          u = d3.head<2>().normalized();
+        }
       }
       std::vector<double> ts;
       for (const auto& m : part.mid) ts.push_back((m - p).dot(u));

@@ -97,6 +97,7 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
   internal::MergeRegions(g, c, &rg);
   internal::AbsorbRegions(g, c, &rg);
   internal::MergeRegions(g, c, &rg);  // renumbers without the dissolved regions
+  internal::RefitCores(g, c, &rg);
   out.times.refine = Since(t);
 
   // Surfaces and their boundaries.

@@ -196,6 +196,36 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   RefineRegions(g, once, r);
 }
 
+void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  const std::size_t nr = r->plane.size();
+  std::vector<std::vector<std::int32_t>> touching(nr);
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    const std::int32_t a = r->label[v];
+    if (a < 0) continue;
+    for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
+      const std::int32_t b = r->label[g.nb[k]];
+      if (b >= 0 && b != a && std::find(touching[a].begin(), touching[a].end(), b) == touching[a].end())
+        touching[a].push_back(b);
+    }
+  }
+  const double max_ms = c.assign_rms_m * c.assign_rms_m;
+  std::vector<Moments> core(nr), all(nr);
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    const std::int32_t a = r->label[v];
+    if (a < 0) continue;
+    all[a].Add(g.moments[v]);
+    bool ambiguous = false;
+    for (const std::int32_t b : touching[a])
+      ambiguous = ambiguous || (r->plane[b].valid && r->plane[b].MeanSquaredDistance(g.moments[v]) < max_ms);
+    if (!ambiguous) core[a].Add(g.moments[v]);
+  }
+  for (std::size_t k = 0; k < nr; ++k) {
+    const PlaneFit f = core[k].n >= 0.5 * all[k].n ? FitPlane(core[k]) : FitPlane(all[k]);
+    if (f.valid) r->plane[k] = f;
+    r->moments[k] = all[k];
+  }
+}
+
 void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t nr = r->plane.size();
   std::map<std::pair<std::int32_t, std::int32_t>, int> touching;

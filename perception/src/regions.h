@@ -27,6 +27,10 @@ void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// Dissolves regions (smallest first) whose voxels nearly all fit a larger touching region's plane
 /// within assign_rms_m (the strips that growing leaves along an edge), then reassigns and refits.
 void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Final refit of each region from its core: without the voxels that also fit a touching region's
+/// plane within assign_rms_m (near a shallow edge a band of them would pull the two normals
+/// together). Labels are kept. Falls back to all voxels when the core holds under half the points.
+void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// Refits every region from its voxels' moments.
 void RefitRegions(const VoxelGrid& g, Regions* r);
 

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 
 #include <Eigen/Geometry>
@@ -62,7 +64,9 @@ Outcome Segmented(const std::string& name, std::uint64_t seed) {
 class GeneratedSceneAccuracy : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(GeneratedSceneAccuracy, SurfacesEdgesAndSpuriousArea) {
-  const Outcome o = Segmented(GetParam(), 11);
+  // SLIPNAV_PERCEPTION_SEED replays another noise draw (default 11).
+  const char* env = std::getenv("SLIPNAV_PERCEPTION_SEED");
+  const Outcome o = Segmented(GetParam(), env ? std::strtoull(env, nullptr, 10) : 11);
   const auto& truth = o.scene.truth.surfaces();
   const auto& found = o.result.map.surfaces();
   double true_area = 0.0, worst_normal = 0.0, worst_pos = 0.0, worst_dir = 0.0;
