@@ -62,3 +62,13 @@ target_link_libraries(perception_tests PRIVATE slipnav::perception slipnav::maps
                                                $<BUILD_INTERFACE:slipnav_warnings>)
 target_compile_definitions(perception_tests PRIVATE SLIPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(perception_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Real recorded clouds from ../shared/realdata: registered only where that folder exists, so that a
+# user's clone without it still passes.
+get_filename_component(SLIPNAV_REALDATA_DIR "${PROJECT_SOURCE_DIR}/../shared/realdata" ABSOLUTE)
+if(EXISTS "${SLIPNAV_REALDATA_DIR}/drc_tilted_steps")
+  add_executable(realdata_tests perception/realdata_test.cc)
+  target_link_libraries(realdata_tests PRIVATE slipnav::perception GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
+  target_compile_definitions(realdata_tests PRIVATE SLIPNAV_REALDATA_DIR="${SLIPNAV_REALDATA_DIR}")
+  gtest_discover_tests(realdata_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

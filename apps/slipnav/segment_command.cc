@@ -77,9 +77,9 @@ int RunSegment(const SegmentOptions& o) {
 
     const auto& up = r.up_in_cloud;
     std::printf("up axis used (cloud frame): %.4f %.4f %.4f\n", up.x(), up.y(), up.z());
-    std::printf("%lld voxels, %lld outliers, %lld points cropped; %.3f s (voxels %.3f, normals %.3f, growing %.3f, "
+    std::printf("voxel %.3f m: %lld voxels, %lld outliers, %lld points cropped; %.3f s (voxels %.3f, normals %.3f, growing %.3f, "
                 "refits %.3f, boundaries %.3f, edges %.3f)\n",
-                static_cast<long long>(r.voxels), static_cast<long long>(r.outlier_voxels),
+                r.voxel_m, static_cast<long long>(r.voxels), static_cast<long long>(r.outlier_voxels),
                 static_cast<long long>(r.cropped_points), r.times.total, r.times.voxelize, r.times.normals,
                 r.times.grow, r.times.refine, r.times.boundaries, r.times.edges);
     std::printf("\n%-4s %-9s %8s %8s %9s %9s %6s %8s %8s\n", "id", "kind", "area_m2", "slope_d", "roll0_deg",

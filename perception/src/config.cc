@@ -30,6 +30,8 @@ std::vector<Entry> Table(PerceptionConfig& c) {
           {"crop", "max_range_m", Kind::kDouble, &c.max_range_m},
           {"voxel", "size_m", Kind::kDouble, &c.voxel_m},
           {"voxel", "min_points", Kind::kInt, &c.min_points_per_voxel},
+          {"voxel", "max_size_m", Kind::kDouble, &c.max_voxel_m},
+          {"voxel", "coarsen_outlier_fraction", Kind::kDouble, &c.coarsen_outlier_fraction},
           {"neighbourhood", "radius_m", Kind::kDouble, &c.neighbour_radius_m},
           {"neighbourhood", "outlier_min_neighbours", Kind::kInt, &c.outlier_min_neighbours},
           {"growing", "angle_deg", Kind::kDeg, &c.grow_angle_rad},

@@ -164,6 +164,12 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
         double best = (r + 1) * g.size;
         for (const maps::PlanarSurface& o : *surfaces) {
           if (o.traversable || std::abs(o.n_W.z()) > 0.3) continue;
+          Eigen::Vector2d lo = o.boundary_W.front().head<2>(), hi = lo;
+          for (const auto& q : o.boundary_W) {
+            lo = lo.cwiseMin(q.head<2>());
+            hi = hi.cwiseMax(q.head<2>());
+          }
+          if ((mc.array() < lo.array() - 1.0).any() || (mc.array() > hi.array() + 1.0).any()) continue;
           std::vector<double> dist;
           for (const auto& m : part.mid)
             dist.push_back(std::abs(o.n_W.dot(Eigen::Vector3d(m.x(), m.y(), up.HeightAt(m.x(), m.y()))) + o.offset_m));

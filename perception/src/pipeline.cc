@@ -70,34 +70,45 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
     throw InputError("every one of the " + std::to_string(cloud.points.size()) + " points lies outside the crop box / range");
   out.times.level = Since(t);
 
-  // Voxels and their neighbourhoods, searched once.
-  t = Clock::now();
-  report("voxel grid", 0.1);
+  // Voxels and their neighbourhoods, searched once. A sparse cloud (a spinning LiDAR's rings far
+  // from the sensor) leaves most voxels without neighbours: then the voxel and the neighbourhood
+  // are doubled, up to voxel.max_size_m, and the whole pipeline runs at that scale.
+  PerceptionConfig cc = c;
   internal::VoxelGrid g;
-  internal::BuildVoxelGrid(out.points_world, keep, cloud.mu_s, c.voxel_m, &g);
-  internal::BuildNeighbours(c.neighbour_radius_m, &g);
-  out.voxels = static_cast<std::int64_t>(g.Size());
-  out.times.voxelize = Since(t);
-
-  t = Clock::now();
-  report("normals", 0.3);
   internal::Regions rg;
-  internal::ComputeNormals(g, c, &rg);
-  for (char o : rg.outlier) out.outlier_voxels += o;
-  out.times.normals = Since(t);
+  for (;;) {
+    t = Clock::now();
+    report("voxel grid", 0.1);
+    internal::BuildVoxelGrid(out.points_world, keep, cloud.mu_s, cc.voxel_m, &g);
+    internal::BuildNeighbours(cc.neighbour_radius_m, &g);
+    out.voxels = static_cast<std::int64_t>(g.Size());
+    out.times.voxelize += Since(t);
+    t = Clock::now();
+    report("normals", 0.3);
+    internal::ComputeNormals(g, cc, &rg);
+    out.outlier_voxels = 0;
+    for (char o : rg.outlier) out.outlier_voxels += o;
+    out.times.normals += Since(t);
+    const double fraction = static_cast<double>(out.outlier_voxels) / static_cast<double>(std::max<std::int64_t>(1, out.voxels));
+    if (fraction <= cc.coarsen_outlier_fraction || 2.0 * cc.voxel_m > cc.max_voxel_m + 1e-12) break;
+    cc.voxel_m *= 2.0;
+    cc.neighbour_radius_m *= 2.0;
+    cc.boundary_simplify_m *= 2.0;
+  }
+  out.voxel_m = cc.voxel_m;
 
   t = Clock::now();
   report("region growing", 0.45);
-  internal::GrowRegions(g, c, &rg);
+  internal::GrowRegions(g, cc, &rg);
   out.times.grow = Since(t);
 
   t = Clock::now();
   report("refits and merging", 0.6);
-  internal::RefineRegions(g, c, &rg);
-  internal::MergeRegions(g, c, &rg);
-  internal::AbsorbRegions(g, c, &rg);
-  internal::MergeRegions(g, c, &rg);  // renumbers without the dissolved regions
-  internal::RefitCores(g, c, &rg);
+  internal::RefineRegions(g, cc, &rg);
+  internal::MergeRegions(g, cc, &rg);
+  internal::AbsorbRegions(g, cc, &rg);
+  internal::MergeRegions(g, cc, &rg);  // renumbers without the dissolved regions
+  internal::RefitCores(g, cc, &rg);
   out.times.refine = Since(t);
 
   // Surfaces and their boundaries.
@@ -134,7 +145,7 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
         cells.emplace_back(static_cast<int>(std::floor(m.dot(e1) / g.size)), static_cast<int>(std::floor(m.dot(e2) / g.size)));
       }
     }
-    const auto contour = internal::OuterContour(cells, c.boundary_close_cells, c.boundary_simplify_m / g.size);
+    const auto contour = internal::OuterContour(cells, cc.boundary_close_cells, cc.boundary_simplify_m / g.size);
     if (contour.size() < 3) continue;
     for (const auto& q : contour) {
       if (!vertical) {
@@ -180,7 +191,7 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
     // Edges snap the boundaries onto the edge lines; a surface that snapping leaves below the
     // minimum area was a sliver between two others: drop it and build the edges again.
     std::vector<maps::PlanarSurface> snapped = surfaces;
-    internal::BuildEdges(g, voxel_surface, c, &snapped, &edges, &pairs);
+    internal::BuildEdges(g, voxel_surface, cc, &snapped, &edges, &pairs);
     std::vector<std::int32_t> remap(surfaces.size(), -1);
     std::vector<maps::PlanarSurface> kept;
     for (std::size_t i = 0; i < snapped.size(); ++i) {
@@ -195,13 +206,24 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
       surfaces = std::move(kept);
       edges.clear();
       pairs.clear();
-      internal::BuildEdges(g, voxel_surface, c, &surfaces, &edges, &pairs);
+      internal::BuildEdges(g, voxel_surface, cc, &surfaces, &edges, &pairs);
     } else {
       surfaces = std::move(snapped);
     }
   }
   maps::IndexOptions index;
   index.resolution_m = c.index_resolution_m;
+  {
+    // A wide outdoor scan would need a huge fine index: keep it within about 4 M cells.
+    Eigen::Vector2d lo = surfaces.front().boundary_W.front().head<2>(), hi = lo;
+    for (const auto& s : surfaces)
+      for (const auto& q : s.boundary_W) {
+        lo = lo.cwiseMin(q.head<2>());
+        hi = hi.cwiseMax(q.head<2>());
+      }
+    const Eigen::Vector2d ext = hi - lo;
+    index.resolution_m = std::max(index.resolution_m, std::sqrt(ext.x() * ext.y() / 4.0e6));
+  }
   index.min_normal_z = cos_obstacle;
   out.map = maps::TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), index);
   out.times.edges = Since(t);

@@ -3,11 +3,30 @@
 #include "slipnav/maps/io/occupancy.h"
 
 #include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <stdexcept>
 
 #include <octomap/OcTree.h>
 
 namespace slipnav::maps::io {
+namespace {
+
+class QuietStdout {
+ public:
+  QuietStdout() : old_(std::cout.rdbuf(nullptr)) {}
+  ~QuietStdout() {
+    std::cout.rdbuf(old_);
+    std::cout.clear();
+  }
+  QuietStdout(const QuietStdout&) = delete;
+  QuietStdout& operator=(const QuietStdout&) = delete;
+
+ private:
+  std::streambuf* old_;
+};
+
+}  // namespace
 
 void WriteOccupancyBt(const std::string& path, const std::vector<Eigen::Vector3d>& occupied_W, double resolution_m) {
   if (!(resolution_m > 0.0)) throw std::runtime_error(path + ": OctoMap resolution must be > 0");
@@ -17,13 +36,25 @@ void WriteOccupancyBt(const std::string& path, const std::vector<Eigen::Vector3d
   tree.updateInnerOccupancy();
   tree.toMaxLikelihood();
   tree.prune();
-  if (!tree.writeBinary(path)) throw std::runtime_error(path + ": cannot write the OctoMap");
+  std::ofstream out(path, std::ios::binary);
+  bool ok;
+  {
+    QuietStdout quiet;  // OctoMap prints "Writing N nodes ... done." on std::cout
+    ok = out && tree.writeBinary(out) && out.flush();
+  }
+  if (!ok) throw std::runtime_error(path + ": cannot write the OctoMap");
 }
 
 std::vector<Eigen::Vector3d> ReadOccupancyBt(const std::string& path, double* resolution_m) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
   octomap::OcTree tree(0.1);
-  if (!tree.readBinary(path)) throw std::runtime_error(path + ": not a readable OctoMap .bt file");
+  std::ifstream in(path, std::ios::binary);
+  bool ok;
+  {
+    QuietStdout quiet;
+    ok = in && tree.readBinary(in);
+  }
+  if (!ok) throw std::runtime_error(path + ": not a readable OctoMap .bt file");
   if (resolution_m) *resolution_m = tree.getResolution();
   std::vector<Eigen::Vector3d> out;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {

@@ -44,6 +44,8 @@ struct PerceptionConfig {
   double max_range_m{1e4};           ///< from the cloud frame's origin (the sensor)
   // voxel grid
   double voxel_m{0.05};
+  double max_voxel_m{0.2};               ///< coarsest voxel of the automatic coarsening
+  double coarsen_outlier_fraction{0.3};  ///< coarsen while more voxels than this are outliers
   // neighbourhood shared by outlier removal, normals and growing
   double neighbour_radius_m{0.11};
   int outlier_min_neighbours{4};     ///< voxels with fewer occupied neighbours are outliers
@@ -98,6 +100,7 @@ struct SegmentResult {
   std::vector<Eigen::Vector3f> points_world;     ///< the input points, levelled
   std::vector<Eigen::Vector3d> occupied_world;   ///< centres of occupied voxels off the traversable surfaces
   std::int64_t voxels{0}, outlier_voxels{0}, cropped_points{0};
+  double voxel_m{0.0};  ///< the voxel size the pipeline ran at (after any coarsening)
   StageTimes times;
 };
 

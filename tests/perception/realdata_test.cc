@@ -1,0 +1,147 @@
+// The pipeline on real recorded clouds (../shared/realdata; this test is registered only where that
+// folder exists). Each expectation below was checked by hand first against the cloud's SOURCE.md
+// and preview: levelled or not, invalid returns as zeros, organized or not, duplicates.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "slipnav/perception/pipeline.h"
+#include "slipnav/slip/conventions.h"
+
+namespace slipnav::perception {
+namespace {
+
+const std::string kDir = SLIPNAV_REALDATA_DIR;
+
+double SlopeDeg(const maps::PlanarSurface& s) { return slip::RadToDeg(s.InclinationRad()); }
+
+// The largest traversable surface.
+const maps::PlanarSurface& Floor(const maps::TerrainMap& m) {
+  const maps::PlanarSurface* best = nullptr;
+  for (const auto& s : m.surfaces())
+    if (s.traversable && (!best || s.area_m2 > best->area_m2)) best = &s;
+  EXPECT_NE(best, nullptr);
+  return *best;
+}
+
+SegmentResult Segment(const std::string& file, PerceptionConfig config, ReadReport* rr) {
+  const Cloud cloud = ReadCloud(kDir + "/" + file, {}, rr);
+  return SegmentCloud(cloud, config);
+}
+
+int CountSurfaces(const maps::TerrainMap& m, bool traversable, double min_slope_deg, double max_slope_deg,
+                  double min_area_m2 = 0.1) {
+  int n = 0;
+  for (const auto& s : m.surfaces())
+    n += s.traversable == traversable && SlopeDeg(s) >= min_slope_deg && SlopeDeg(s) <= max_slope_deg &&
+         s.area_m2 >= min_area_m2;
+  return n;
+}
+
+TEST(RealData, DrcTiltedStepsLevelledLab) {
+  // z up, gravity-aligned (floor normal tilt 0.2°); tilted cinder-block steps of 5–15°; walls.
+  ReadReport rr;
+  const SegmentResult r = Segment("drc_tilted_steps/tilted-steps.pcd", {}, &rr);
+  EXPECT_EQ(rr.points_in_file, 181648);
+  const auto& floor = Floor(r.map);
+  EXPECT_LT(SlopeDeg(floor), 1.0);
+  EXPECT_GT(floor.area_m2, 8.0);
+  EXPECT_NEAR(floor.HeightAt(0.0, 0.0), -0.02, 0.03);
+  EXPECT_GE(CountSurfaces(r.map, true, 5.0, 16.0), 3) << "tilted steps as separate inclined surfaces";
+  EXPECT_GE(CountSurfaces(r.map, false, 80.0, 90.0, 1.0), 2) << "walls as near-vertical obstacles";
+  EXPECT_FALSE(r.occupied_world.empty());
+}
+
+TEST(RealData, DrcTerrainFieldNeedsLevelling) {
+  // Sensor frame pitched ~10°: floor normal ≈ (−0.170, 0.005, 0.985); many 6–20° tiles.
+  PerceptionConfig c;
+  c.gravity = ParseGravity("auto");
+  ReadReport rr;
+  const SegmentResult r = Segment("drc_terrain_med/terrain_med.pcd", c, &rr);
+  const Eigen::Vector3d stated = Eigen::Vector3d(-0.170, 0.005, 0.985).normalized();
+  EXPECT_LT(slip::RadToDeg(std::acos(std::min(1.0, r.up_in_cloud.dot(stated)))), 1.0);
+  EXPECT_LT(SlopeDeg(Floor(r.map)), 1.0) << "the floor is level after levelling";
+  EXPECT_GE(CountSurfaces(r.map, true, 6.0, 20.0), 5) << "inclined tiles";
+  // Without levelling the same floor is ~10° off.
+  const SegmentResult raw = Segment("drc_terrain_med/terrain_med.pcd", {}, &rr);
+  EXPECT_NEAR(SlopeDeg(Floor(raw.map)), 9.8, 1.0);
+}
+
+TEST(RealData, AnymalStairsFromAnElevationMap) {
+  // A 2 cm elevation map exported as points (each cell ~6×): four 0.17 m risers to a landing.
+  ReadReport rr;
+  const SegmentResult r = Segment("anymal_stairs_elevmap/06.pcd", {}, &rr);
+  EXPECT_EQ(rr.points_in_file, 107772);
+  std::vector<double> levels;
+  for (const auto& s : r.map.surfaces()) {
+    if (!s.traversable || SlopeDeg(s) > 5.0 || s.area_m2 < 0.1) continue;
+    const Eigen::Vector3d c = maps::PolygonCentroid(s.boundary_W);
+    levels.push_back(c.z());
+  }
+  std::sort(levels.begin(), levels.end());
+  // Distinct tread levels, 0.1–0.25 m apart.
+  std::vector<double> treads;
+  for (double z : levels)
+    if (treads.empty() || z - treads.back() > 0.08) treads.push_back(z);
+  ASSERT_GE(treads.size(), 4u);
+  for (std::size_t i = 1; i < treads.size(); ++i) {
+    EXPECT_GT(treads[i] - treads[i - 1], 0.10);
+    EXPECT_LT(treads[i] - treads[i - 1], 0.25);
+  }
+  int risers = 0;
+  for (const auto& e : r.map.edges())
+    risers += e.shape == maps::EdgeShape::kStep && e.step_height_m > 0.10 && e.step_height_m < 0.22;
+  EXPECT_GE(risers, 3) << "step edges between treads";
+}
+
+TEST(RealData, Hdl32SensorFrameScan) {
+  // Sensor frame; ground 1.98 m below the sensor, its normal 5.8° from the sensor's z; (0,0,0) = no return.
+  PerceptionConfig c;
+  c.gravity = ParseGravity("auto");
+  ReadReport rr;
+  const SegmentResult r = Segment("hdl32_outdoor_scan/251370668.pcd", c, &rr);
+  EXPECT_GT(rr.dropped_zero, 1000);
+  EXPECT_NEAR(slip::RadToDeg(std::acos(r.up_in_cloud.z())), 5.8, 1.0);
+  const auto& floor = Floor(r.map);
+  EXPECT_LT(SlopeDeg(floor), 1.5);
+  EXPECT_GT(floor.area_m2, 5.0);
+  // The ground plane 1.98 m below the sensor (the cloud frame's origin): its offset after levelling.
+  EXPECT_NEAR(floor.offset_m, 1.98, 0.1);
+}
+
+TEST(RealData, Ouster128OrganizedWithZeros) {
+  // Organized 1875 × 128, invalid returns as (0, 0, 0); z up, ground at z ≈ +0.05, tilt 1.8°.
+  ReadReport rr;
+  const SegmentResult r = Segment("ouster128_campus_road/000002.pcd", {}, &rr);
+  EXPECT_TRUE(rr.organized);
+  EXPECT_EQ(rr.points_in_file, 240000);
+  EXPECT_EQ(rr.dropped_zero + static_cast<std::int64_t>(r.points_world.size()), 240000);
+  EXPECT_GT(rr.dropped_zero, 10000);
+  const auto& floor = Floor(r.map);
+  EXPECT_LT(SlopeDeg(floor), 3.0);
+  EXPECT_GT(floor.area_m2, 20.0);
+  EXPECT_GT(r.voxel_m, 0.05) << "a sparse scan: the pipeline coarsened its voxels";
+}
+
+TEST(RealData, QuadrupedCurbStep) {
+  // A 1.38 × 0.20 m strip: lower level z ≈ −0.63, a 0.16 m curb, grass on the upper level.
+  PerceptionConfig c;
+  c.min_edge_length_m = 0.1;  // the strip is only 0.2 m wide
+  ReadReport rr;
+  const SegmentResult r = Segment("quadruped_depth_curb/curb_w_grass.pcd", c, &rr);
+  std::vector<double> z;
+  for (const auto& s : r.map.surfaces()) {
+    if (!s.traversable) continue;
+    const Eigen::Vector3d ctr = maps::PolygonCentroid(s.boundary_W);
+    z.push_back(s.HeightAt(ctr.x(), ctr.y()));
+  }
+  ASSERT_GE(z.size(), 2u);
+  std::sort(z.begin(), z.end());
+  EXPECT_NEAR(z.front(), -0.63, 0.03);
+  EXPECT_NEAR(z.back() - z.front(), 0.16, 0.08);
+}
+
+}  // namespace
+}  // namespace slipnav::perception
