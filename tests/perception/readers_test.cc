@@ -1,0 +1,272 @@
+// Readers and writers: every format gives back the same points; invalid returns are dropped and
+// counted; a ROS bag of PointCloud2 messages gives the same terrain map as the PCD; every kind of
+// bad input gets an InputError that names the file.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "slipnav/maps/io/occupancy.h"
+#include "slipnav/maps/io/terrain_json.h"
+#include "slipnav/maps/lidar_sim.h"
+#include "slipnav/perception/pipeline.h"
+
+namespace slipnav::perception {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Readers : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("slipnav_readers_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    const maps::GeneratedScene s = maps::MakeGeneratedScene("tab4-a");
+    maps::LidarModel sparse = s.lidar;
+    sparse.azimuth_step_rad *= 2.0;
+    cloud_.points = maps::SampleLidar(s.truth, s.sensors, sparse, 3).points_W;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  void WriteText(const std::string& name, const std::string& text) const {
+    std::ofstream(Path(name), std::ios::binary) << text;
+  }
+  // Expects ReadCloud(path) to throw an InputError whose message names the file and contains `what`.
+  void ExpectBad(const std::string& path, const std::string& what, const ReadOptions& o = {}) const {
+    try {
+      ReadCloud(path, o);
+      ADD_FAILURE() << path << ": no error";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path), std::string::npos) << msg;
+      EXPECT_NE(msg.find(what), std::string::npos) << msg;
+    }
+  }
+  fs::path dir_;
+  Cloud cloud_;
+};
+
+TEST_F(Readers, EveryPcdEncodingPlyAndTextGiveTheSamePoints) {
+  for (const std::string enc : {"binary_compressed", "binary", "ascii"}) {
+    SCOPED_TRACE(enc);
+    WritePcd(Path("c.pcd"), cloud_, enc);
+    ReadReport rr;
+    const Cloud back = ReadCloud(Path("c.pcd"), {}, &rr);
+    ASSERT_EQ(back.points.size(), cloud_.points.size());
+    EXPECT_EQ(rr.format, "pcd");
+    double worst = 0.0;
+    for (std::size_t i = 0; i < back.points.size(); ++i)
+      worst = std::max(worst, static_cast<double>((back.points[i] - cloud_.points[i]).norm()));
+    EXPECT_LE(worst, enc == "ascii" ? 1e-5 : 0.0);
+  }
+  WriteLabelledPly(Path("c.ply"), cloud_.points, std::vector<std::int32_t>(cloud_.points.size(), 1));
+  const Cloud ply = ReadCloud(Path("c.ply"));
+  ASSERT_EQ(ply.points.size(), cloud_.points.size());
+  EXPECT_EQ(ply.points[17], cloud_.points[17]);
+  std::ostringstream txt;
+  txt.precision(9);
+  txt << "# x y z, comma separated\nx,y,z\n";
+  for (const auto& p : cloud_.points) txt << p.x() << "," << p.y() << "," << p.z() << "\n";
+  WriteText("c.csv", txt.str());
+  const Cloud text = ReadCloud(Path("c.csv"));
+  ASSERT_EQ(text.points.size(), cloud_.points.size());
+  EXPECT_EQ(text.points.back(), cloud_.points.back());
+}
+
+TEST_F(Readers, OldPcdWithoutViewpointNaNsAndZerosAreDroppedAndCounted) {
+  // VERSION .7 and no VIEWPOINT line, as in the plane_seg files; an extra F8 field and a U1 one.
+  WriteText("old.pcd",
+            "# .PCD v.7 - Point Cloud Data file format\nVERSION .7\nFIELDS x y z timestamp ring\n"
+            "SIZE 4 4 4 8 1\nTYPE F F F F U\nCOUNT 1 1 1 1 1\nWIDTH 5\nHEIGHT 1\nPOINTS 5\nDATA ascii\n"
+            "1 2 3 0.5 1\nnan nan nan 0.6 2\n0 0 0 0.7 3\n4 5 6 0.8 4\n-1 -2 -3 0.9 5\n");
+  ReadReport rr;
+  const Cloud c = ReadCloud(Path("old.pcd"), {}, &rr);
+  ASSERT_EQ(c.points.size(), 3u);
+  EXPECT_EQ(c.points[1], Eigen::Vector3f(4, 5, 6));
+  EXPECT_EQ(rr.points_in_file, 5);
+  EXPECT_EQ(rr.dropped_non_finite, 1);
+  EXPECT_EQ(rr.dropped_zero, 1);
+}
+
+TEST_F(Readers, RosBagRoundTripGivesTheSameTerrainMapAsThePcd) {
+  // Three messages (the cloud split in thirds) on /points, read back and accumulated.
+  std::vector<Cloud> parts(3);
+  for (std::size_t i = 0; i < cloud_.points.size(); ++i) parts[3 * i / cloud_.points.size()].points.push_back(cloud_.points[i]);
+  WritePointCloud2Bag(Path("scan.bag"), "/points", parts);
+  ReadOptions o;
+  o.topic = "/points";
+  ReadReport rr;
+  const Cloud from_bag = ReadCloud(Path("scan.bag"), o, &rr);
+  EXPECT_EQ(rr.messages, 3);
+  ASSERT_EQ(from_bag.points.size(), cloud_.points.size());
+  WritePcd(Path("scan.pcd"), cloud_);
+  const Cloud from_pcd = ReadCloud(Path("scan.pcd"));
+  const std::string a = maps::io::TerrainMapToJson(SegmentCloud(from_bag, {}).map);
+  const std::string b = maps::io::TerrainMapToJson(SegmentCloud(from_pcd, {}).map);
+  EXPECT_EQ(a, b);
+  EXPECT_GE(SegmentCloud(from_bag, {}).map.surfaces().size(), 2u);
+  // One message only, under a fixed transform (sensor 1 m up, yawed 90°).
+  o.max_messages = 1;
+  o.T_fixed = Eigen::Translation3d(0.0, 0.0, 1.0) * Eigen::AngleAxisd(slip::kPi / 2, Eigen::Vector3d::UnitZ());
+  const Cloud one = ReadCloud(Path("scan.bag"), o, &rr);
+  ASSERT_EQ(one.points.size(), parts[0].points.size());
+  const Eigen::Vector3f p = parts[0].points[5];
+  EXPECT_NEAR((one.points[5] - Eigen::Vector3f(-p.y(), p.x(), p.z() + 1.0f)).norm(), 0.0f, 1e-5f);
+}
+
+TEST_F(Readers, PerPointFrictionFieldAndFrictionLabels) {
+  // mu_s = 0.3 on the points of the far half (x > 0), 0.9 on the near half.
+  Cloud c = cloud_;
+  for (const auto& p : c.points) c.mu_s.push_back(p.x() > 0.0f ? 0.3f : 0.9f);
+  WritePcd(Path("mu.pcd"), c);
+  const Cloud back = ReadCloud(Path("mu.pcd"));
+  ASSERT_EQ(back.mu_s.size(), back.points.size());
+  const SegmentResult r = SegmentCloud(back, {});
+  const maps::SurfaceId far = r.map.SurfaceAt(2.0, 0.0), near = r.map.SurfaceAt(-2.0, 0.0);
+  ASSERT_GE(far, 0);
+  ASSERT_GE(near, 0);
+  EXPECT_NEAR(r.map.surfaces()[far].mu_s, 0.3, 0.02);
+  EXPECT_NEAR(r.map.surfaces()[near].mu_s, 0.9, 0.02);
+  // A labels file overrides per region (by the surface's centroid).
+  WriteText("labels.json", R"({"format": "slipnav-friction/1", "default_mu_s": 0.5,
+      "regions": [{"name": "ice", "mu_s": 0.1, "polygon_m": [[0, -5], [5, -5], [5, 5], [0, 5]]}]})");
+  PerceptionConfig pc;
+  pc.friction_labels = Path("labels.json");
+  const SegmentResult l = SegmentCloud(cloud_, pc);
+  EXPECT_DOUBLE_EQ(l.map.surfaces()[l.map.SurfaceAt(2.0, 0.0)].mu_s, 0.1);
+  EXPECT_DOUBLE_EQ(l.map.surfaces()[l.map.SurfaceAt(-2.0, 0.0)].mu_s, 0.5);
+}
+
+TEST_F(Readers, OctoMapHoldsTheOccupiedCells) {
+  const std::vector<Eigen::Vector3d> occ = {{1.0, 1.0, 0.5}, {1.02, 1.01, 0.51}, {-2.0, 0.5, 1.2}};
+  maps::io::WriteOccupancyBt(Path("o.bt"), occ, 0.1);
+  double res = 0;
+  const auto back = maps::io::ReadOccupancyBt(Path("o.bt"), &res);
+  EXPECT_DOUBLE_EQ(res, 0.1);
+  ASSERT_EQ(back.size(), 2u);  // the first two share a cell
+  for (const auto& p : occ) {
+    bool covered = false;
+    for (const auto& q : back) covered = covered || ((p - q).cwiseAbs().maxCoeff() <= 0.05 + 1e-6);
+    EXPECT_TRUE(covered) << p.transpose();
+  }
+}
+
+TEST_F(Readers, BadInputsNameTheFileAndTheProblem) {
+  ExpectBad(Path("missing.pcd"), "no such file");
+  WriteText("empty.pcd", "");
+  ExpectBad(Path("empty.pcd"), "empty");
+  WriteText("cloud.las", "LASF");
+  ExpectBad(Path("cloud.las"), "unknown cloud format");
+  ExpectBad(dir_.string(), "directory");
+  WriteText("header.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4\nGARBAGE\n");
+  ExpectBad(Path("header.pcd"), "PCD");
+  // A binary PCD cut in the middle of its data.
+  WritePcd(Path("full.pcd"), cloud_, "binary");
+  const auto size = fs::file_size(Path("full.pcd"));
+  fs::copy_file(Path("full.pcd"), Path("cut.pcd"));
+  fs::resize_file(Path("cut.pcd"), size / 2);
+  ExpectBad(Path("cut.pcd"), "PCD");
+  WritePcd(Path("fullc.pcd"), cloud_, "binary_compressed");
+  fs::copy_file(Path("fullc.pcd"), Path("cutc.pcd"));
+  fs::resize_file(Path("cutc.pcd"), fs::file_size(Path("fullc.pcd")) / 2);
+  ExpectBad(Path("cutc.pcd"), "PCD");
+  WriteText("noz.pcd", "VERSION .7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n");
+  ExpectBad(Path("noz.pcd"), "no 'z' field");
+  WriteText("zeros.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n"
+                         "DATA ascii\n0 0 0\nnan nan nan\n");
+  ExpectBad(Path("zeros.pcd"), "all 2 points are invalid");
+  WriteText("far.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
+                       "DATA ascii\n1e9 0 0\n");
+  ExpectBad(Path("far.pcd"), "absurd coordinate");
+  WriteText("bad.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nend_header\n\x01\x02");
+  ExpectBad(Path("bad.ply"), "");
+  WriteText("short.txt", "1 2\n3 4\n");
+  ExpectBad(Path("short.txt"), "at least 3 columns");
+  WriteText("ragged.txt", "1 2 3\n4 5 6 7\n");
+  ExpectBad(Path("ragged.txt"), "columns");
+  WriteText("words.txt", "1 2 3\n4 five 6\n");
+  ExpectBad(Path("words.txt"), "not a number");
+  WriteText("noxyz.txt", "a b c\n1 2 3\n");
+  ExpectBad(Path("noxyz.txt"), "no x, y and z");
+  WritePointCloud2Bag(Path("b.bag"), "/points", {cloud_});
+  ReadOptions o;
+  ExpectBad(Path("b.bag"), "needs a topic", o);
+  o.topic = "/velodyne_points";
+  ExpectBad(Path("b.bag"), "no messages on topic '/velodyne_points' (the bag has: /points", o);
+  WriteText("junk.bag", "#ROSBAG V2.0\nthis is not a bag");
+  o.topic = "/points";
+  ExpectBad(Path("junk.bag"), "bag", o);
+}
+
+TEST(SegmentErrors, NothingUsableLeft) {
+  Cloud c;
+  EXPECT_THROW(SegmentCloud(c, {}), InputError);
+  for (int i = 0; i < 50; ++i) c.points.emplace_back(static_cast<float>(i) * 10.0f, 0.0f, 0.0f);  // isolated points
+  EXPECT_THROW(SegmentCloud(c, {}), InputError);
+  PerceptionConfig crop;
+  crop.crop_max = Eigen::Vector3d(-1000, -1000, -1000);
+  crop.crop_min = Eigen::Vector3d(-2000, -2000, -2000);
+  EXPECT_THROW(SegmentCloud(c, crop), InputError);
+  PerceptionConfig bad;
+  bad.voxel_m = -1.0;
+  EXPECT_THROW(SegmentCloud(c, bad), std::invalid_argument);
+}
+
+TEST(PerceptionConfigYaml, RoundTripsAndRefusesUnknownKeys) {
+  PerceptionConfig c;
+  c.voxel_m = 0.04;
+  c.grow_angle_rad = slip::DegToRad(7.0);
+  c.gravity = ParseGravity("rpy:0,10,0");
+  const PerceptionConfig back = PerceptionConfigFromYaml(PerceptionConfigToYaml(c));
+  EXPECT_DOUBLE_EQ(back.voxel_m, 0.04);
+  EXPECT_NEAR(back.grow_angle_rad, c.grow_angle_rad, 1e-12);
+  EXPECT_NEAR(back.gravity.rotation.angularDistance(c.gravity.rotation), 0.0, 1e-9);
+  EXPECT_THROW(PerceptionConfigFromYaml("voxel: {sise_m: 0.1}\n", "p.yaml"), std::runtime_error);
+  try {
+    PerceptionConfigFromYaml("growing: {angle_deg: fast}\n", "p.yaml");
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("p.yaml: growing.angle_deg"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(PerceptionConfigFromYaml("voxel: {size_m: -0.1}\n"), std::runtime_error);
+  EXPECT_THROW(ParseGravity("up"), std::invalid_argument);
+  EXPECT_THROW(ParseGravity("0,0,0"), std::invalid_argument);
+}
+
+TEST_F(Readers, GravityAsUpVectorRotationOrAutomaticLevelsATiltedCloud) {
+  // The cloud as a sensor pitched 20° about x would record it: p_cloud = Rx(−20°) p_world.
+  const Eigen::Matrix3f Rcw = Eigen::AngleAxisf(static_cast<float>(slip::DegToRad(-20.0)), Eigen::Vector3f::UnitX()).toRotationMatrix();
+  // A scene with level ground (automatic levelling makes the dominant plane level).
+  const maps::GeneratedScene scene = maps::MakeGeneratedScene("ramp");
+  Cloud level;
+  level.points = maps::SampleLidar(scene.truth, scene.sensors, scene.lidar, 3).points_W;
+  Cloud tilted;
+  for (const auto& p : level.points) tilted.points.push_back(Rcw * p);
+  const Eigen::Vector3d up_in_cloud = Rcw.cast<double>() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d n_ramp = scene.truth.surfaces()[scene.truth.SurfaceAt(1.0, 0.0)].n_W;
+  auto angle = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); };
+  for (const std::string g : {"up", "rpy", "auto"}) {
+    SCOPED_TRACE(g);
+    PerceptionConfig c;
+    std::ostringstream os;
+    os.precision(12);
+    if (g == "up") os << up_in_cloud.x() << "," << up_in_cloud.y() << "," << up_in_cloud.z();
+    if (g == "rpy") os << "rpy:20,0,0";
+    if (g == "auto") os << "auto";
+    c.gravity = ParseGravity(os.str());
+    const SegmentResult r = SegmentCloud(tilted, c);
+    // The up axis used, in the cloud frame, and the levelled surfaces.
+    EXPECT_LT(angle(r.up_in_cloud, up_in_cloud), slip::DegToRad(g == "auto" ? 0.3 : 1e-4));
+    const maps::SurfaceId ramp = r.map.SurfaceAt(1.0, 0.0);
+    ASSERT_GE(ramp, 0);
+    EXPECT_LT(angle(r.map.surfaces()[ramp].n_W, n_ramp), slip::DegToRad(0.3));
+  }
+  const SegmentResult raw = SegmentCloud(tilted, {});
+  EXPECT_GT(slip::RadToDeg(raw.map.surfaces()[0].InclinationRad()), 10.0) << "not levelled: tilted";
+}
+
+}  // namespace
+}  // namespace slipnav::perception
