@@ -37,6 +37,10 @@ if(SLIPNAV_BUILD_APPS)
   add_test(NAME cli.slipnav
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:slipnav>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/data/robots)
+  add_test(NAME cli.perception
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/perception_cli_test.sh $<TARGET_FILE:slipnav>
+                   ${PROJECT_SOURCE_DIR}/maps/data/scenes)
+  set_tests_properties(cli.perception PROPERTIES TIMEOUT 300)
   # OMPL benchmark logs read back by OMPL's own reader (ompl-demos).
   find_program(OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics REQUIRED)
   add_test(NAME cli.benchmark_log
