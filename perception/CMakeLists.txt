@@ -41,3 +41,12 @@ set_source_files_properties(src/bag.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
 install(TARGETS slipnav_perception EXPORT slipnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(SLIPNAV_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  find_package(OpenMP REQUIRED)  # NormalEstimationOMP of the reference chain
+  add_executable(perception_bench bench/perception_bench.cc)
+  target_link_libraries(perception_bench PRIVATE slipnav::perception slipnav::maps_io benchmark::benchmark
+                        ${PCL_LIBRARIES} OpenMP::OpenMP_CXX $<BUILD_INTERFACE:slipnav_warnings>)
+  target_include_directories(perception_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+endif()

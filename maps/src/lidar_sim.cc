@@ -240,6 +240,24 @@ std::vector<std::pair<std::string, std::string>> GeneratedSceneCatalogue() {
           {"two-ramp", "the planner's default: a gentle 8 deg and a steep 26 deg ramp to a 0.5 m plateau"}};
 }
 
+GeneratedScene MakeTerrainField(double length_m) {
+  if (!(length_m >= 5.0) || !(length_m <= 1e4)) throw std::invalid_argument("terrain field: length must be in [5, 10000] m");
+  const std::vector<Segment> motif = {{2.0, 0.0, 0.0},         {2.0, Deg(10.0), 0.0}, {1.5, 0.0, 0.0},
+                                      {1.5, Deg(-12.0), 0.0},  {2.0, 0.0, 0.0},       {2.0, 0.0, 0.1},
+                                      {1.5, Deg(-8.0), 0.0},   {1.5, Deg(8.0), 0.0},  {2.0, 0.0, -0.1}};
+  std::vector<Segment> segs;
+  double x = 0.0;
+  for (std::size_t i = 0; x < length_m; ++i) {
+    segs.push_back(motif[i % motif.size()]);
+    x += segs.back().length_m;
+  }
+  GeneratedScene g{"field", ProfileScene(segs, 0.0, 6.0, 0.6), {}, LidarModel{}};
+  std::vector<Eigen::Vector2d> spots;
+  for (double sx = 1.25; sx < x; sx += 2.5) spots.emplace_back(sx, spots.size() % 2 ? 1.5 : -1.5);
+  g.sensors = StandAt(g.truth, spots);
+  return g;
+}
+
 GeneratedScene MakeGeneratedScene(const std::string& name) {
   GeneratedScene g{name, TerrainMap(), {}, LidarModel{}};
   const std::vector<Eigen::Vector2d> two_sides = {{-2.0, 0.8}, {2.0, -0.8}};

@@ -162,7 +162,9 @@ void TerrainMap::BuildIndex() {
   const size_t cells = static_cast<size_t>(nx_) * static_cast<size_t>(ny_);
 
   // Surfaces → cells: every cell within half a diagonal of the polygon (conservative).
+  // Entries are 2·id + 1 for a cell wholly inside the surface, 2·id for one on its boundary.
   std::vector<std::vector<std::int32_t>> lists(cells);
+  std::vector<char> mark;
   for (SurfaceId id = 0; id < static_cast<SurfaceId>(surfaces_.size()); ++id) {
     const PlanarSurface& s = surfaces_[id];
     if (s.n_W.z() < index_.min_normal_z) continue;  // steep: never "under" a point
@@ -173,14 +175,44 @@ void TerrainMap::BuildIndex() {
     }
     int x0, x1, y0, y1;
     cell_range(a, b, &x0, &x1, &y0, &y1);
+    const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+    // 1: a cell near the boundary (its centre within half a diagonal of a side: the polygon test is
+    // needed there); 2: a cell wholly inside (no test needed at query time).
+    mark.assign(static_cast<size_t>(w) * h, 0);
+    const size_t nv = s.boundary_W.size();
+    for (size_t k = 0; k < nv; ++k) {
+      const Eigen::Vector2d p = s.boundary_W[k].head<2>(), q = s.boundary_W[(k + 1) % nv].head<2>();
+      int sx0, sx1, sy0, sy1;
+      cell_range(p, q, &sx0, &sx1, &sy0, &sy1);
+      for (int iy = std::max(sy0, y0); iy <= std::min(sy1, y1); ++iy)
+        for (int ix = std::max(sx0, x0); ix <= std::min(sx1, x1); ++ix)
+          if (PointSegmentDistance(center(ix, iy), p, q) <= half_diagonal)
+            mark[static_cast<size_t>(iy - y0) * w + (ix - x0)] = 1;
+    }
+    std::vector<double> xs;
+    for (int iy = y0; iy <= y1; ++iy) {
+      // Scanline through the cell centres, with ContainsXY's crossing rule.
+      const double yc = lo.y() + (iy + 0.5) * r;
+      xs.clear();
+      for (size_t k = 0; k < nv; ++k) {
+        const Eigen::Vector3d& p = s.boundary_W[k];
+        const Eigen::Vector3d& q = s.boundary_W[(k + 1) % nv];
+        if ((p.y() > yc) != (q.y() > yc)) xs.push_back(p.x() + (yc - p.y()) * (q.x() - p.x()) / (q.y() - p.y()));
+      }
+      std::sort(xs.begin(), xs.end());
+      for (size_t k = 0; k + 1 < xs.size(); k += 2) {
+        const int ia = std::max(x0, static_cast<int>(std::ceil((xs[k] - lo.x()) / r - 0.5)));
+        const int ib = std::min(x1, static_cast<int>(std::floor((xs[k + 1] - lo.x()) / r - 0.5)));
+        for (int ix = ia; ix <= ib; ++ix) {
+          char& m = mark[static_cast<size_t>(iy - y0) * w + (ix - x0)];
+          if (m == 0) m = 2;
+        }
+      }
+    }
     for (int iy = y0; iy <= y1; ++iy)
       for (int ix = x0; ix <= x1; ++ix) {
-        const Eigen::Vector2d c = center(ix, iy);
-        bool overlaps = ContainsXY(s.boundary_W, c.x(), c.y());
-        for (size_t k = 0; !overlaps && k < s.boundary_W.size(); ++k)
-          overlaps = PointSegmentDistance(c, s.boundary_W[k].head<2>(),
-                                          s.boundary_W[(k + 1) % s.boundary_W.size()].head<2>()) <= half_diagonal;
-        if (overlaps) lists[static_cast<size_t>(iy) * nx_ + ix].push_back(id);
+        const char m = mark[static_cast<size_t>(iy - y0) * w + (ix - x0)];
+        if (m) lists[static_cast<size_t>(iy) * nx_ + ix].push_back(2 * id + (m == 2 ? 1 : 0));
       }
   }
   cell_start_.assign(cells + 1, 0);
@@ -214,9 +246,9 @@ SurfaceId TerrainMap::SurfaceAt(double x, double y) const {
   SurfaceId best = kNoSurface;
   double best_z = 0.0;
   for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-    const SurfaceId id = cell_surfaces_[k];
+    const SurfaceId id = cell_surfaces_[k] >> 1;
     const PlanarSurface& s = surfaces_[id];
-    if (!ContainsXY(s.boundary_W, x, y)) continue;
+    if (!(cell_surfaces_[k] & 1) && !ContainsXY(s.boundary_W, x, y)) continue;
     const double z = s.HeightAt(x, y);
     if (best == kNoSurface || z > best_z) {
       best = id;

@@ -56,8 +56,10 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   for (std::size_t v = 0; v < n; ++v)
     if (!r->outlier[v] && r->voxel_fit[v].valid && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
       seeds.push_back(static_cast<std::int32_t>(v));
-  std::stable_sort(seeds.begin(), seeds.end(), [&](std::int32_t a, std::int32_t b) {
-    return r->voxel_fit[a].Curvature() < r->voxel_fit[b].Curvature();
+  std::vector<double> curvature(n, 1.0);
+  for (const std::int32_t v : seeds) curvature[v] = r->voxel_fit[v].Curvature();
+  std::sort(seeds.begin(), seeds.end(), [&](std::int32_t a, std::int32_t b) {
+    return curvature[a] < curvature[b] || (curvature[a] == curvature[b] && a < b);
   });
   const double cos_angle = std::cos(c.grow_angle_rad);
   std::deque<std::int32_t> queue;

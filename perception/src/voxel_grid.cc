@@ -2,6 +2,7 @@
 
 #include "voxel_grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -91,22 +92,56 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const std::vector<c
     throw std::invalid_argument("the cloud spans " + std::to_string((hi - lo).maxCoeff()) + " m: more than 2^21 voxels of " +
                                 std::to_string(voxel_m) + " m along an axis (crop it, or use larger voxels)");
   const bool with_mu = mu_s.size() == pts.size() && !mu_s.empty();
-  g->index.Reserve(pts.size() / 4 + 16);
   g->point_voxel.assign(pts.size(), -1);
   g->ijk.clear();
   g->moments.clear();
+  // Keys of the kept points, sorted (LSD radix sort, 8 bits a pass, passes where every key has the
+  // same byte skipped): the voxels then come out in (ix, iy, iz) order — a column's voxels
+  // contiguous, neighbours near each other in memory — and their moments accumulate sequentially.
+  // (Accumulating in the scan order of a LiDAR instead misses the cache on every point.)
   const double inv = 1.0 / voxel_m;
+  struct Entry {
+    std::uint64_t first;   // voxel key
+    std::int32_t second;   // point index
+    float x, y, z;         // the point, carried along so that accumulation reads sequentially
+  };
+  std::vector<Entry> a, b;
+  a.reserve(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!keep[i]) continue;
     const Eigen::Vector3d p = pts[i].cast<double>() - g->origin;
-    const int ix = static_cast<int>(p.x() * inv), iy = static_cast<int>(p.y() * inv), iz = static_cast<int>(p.z() * inv);
-    bool inserted;
-    const std::int32_t v = g->index.FindOrInsert(PackKey(ix, iy, iz), static_cast<std::int32_t>(g->ijk.size()), &inserted);
-    if (inserted) {
-      g->ijk.emplace_back(ix, iy, iz);
+    a.push_back({PackKey(static_cast<int>(p.x() * inv), static_cast<int>(p.y() * inv), static_cast<int>(p.z() * inv)),
+                 static_cast<std::int32_t>(i), pts[i].x(), pts[i].y(), pts[i].z()});
+  }
+  b.resize(a.size());
+  for (int shift = 0; shift < 64; shift += 8) {
+    std::size_t count[257] = {0};
+    for (const auto& e : a) ++count[((e.first >> shift) & 0xff) + 1];
+    bool trivial = false;
+    for (int k = 1; k <= 256; ++k) trivial = trivial || count[k] == a.size();
+    if (trivial) continue;
+    for (int k = 1; k <= 256; ++k) count[k] += count[k - 1];
+    for (const auto& e : a) b[count[(e.first >> shift) & 0xff]++] = e;
+    a.swap(b);
+  }
+  b.clear();
+  b.shrink_to_fit();
+  std::size_t unique = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) unique += k == 0 || a[k].first != a[k - 1].first;
+  g->ijk.reserve(unique);
+  g->moments.reserve(unique);
+  std::uint64_t last = ~0ull;
+  for (const Entry& e : a) {
+    const std::uint64_t key = e.first;
+    const std::int32_t i = e.second;
+    if (key != last) {
+      g->ijk.emplace_back(static_cast<int>(key >> 42), static_cast<int>((key >> 21) & 0x1fffff),
+                          static_cast<int>(key & 0x1fffff));
       g->moments.emplace_back();
+      last = key;
     }
-    Moments& m = g->moments[v];
+    const Eigen::Vector3d p = Eigen::Vector3d(e.x, e.y, e.z) - g->origin;
+    Moments& m = g->moments.back();
     m.n += 1.0;
     m.s += p;
     m.ss.noalias() += p * p.transpose();
@@ -114,27 +149,48 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const std::vector<c
       m.mu_sum += mu_s[i];
       m.mu_n += 1.0;
     }
-    g->point_voxel[i] = v;
+    g->point_voxel[i] = static_cast<std::int32_t>(g->ijk.size() - 1);
+  }
+  const std::size_t nv = g->ijk.size();
+  g->index.Reserve(nv);
+  for (std::size_t k = 0; k < nv; ++k) {
+    bool inserted;
+    g->index.FindOrInsert(PackKey(g->ijk[k].x(), g->ijk[k].y(), g->ijk[k].z()), static_cast<std::int32_t>(k), &inserted);
   }
 }
 
 void BuildNeighbours(double radius_m, VoxelGrid* g) {
   const int r = static_cast<int>(std::ceil(radius_m / g->size - 1e-9));
   const double r2 = (radius_m / g->size) * (radius_m / g->size) + 1e-9;
-  std::vector<Eigen::Vector3i> offsets;
+  // Column offsets (dx, dy) of the disc; within a column the voxels are contiguous, sorted by iz.
+  std::vector<Eigen::Vector2i> cols;
   for (int dx = -r; dx <= r; ++dx)
     for (int dy = -r; dy <= r; ++dy)
-      for (int dz = -r; dz <= r; ++dz)
-        if ((dx || dy || dz) && dx * dx + dy * dy + dz * dz <= r2) offsets.emplace_back(dx, dy, dz);
+      if (dx * dx + dy * dy <= r2) cols.emplace_back(dx, dy);
   const std::size_t n = g->Size();
+  KeyIndex column;  // (ix, iy) → the first voxel of the column
+  column.Reserve(n / 2 + 16);
+  for (std::size_t v = 0; v < n; ++v) {
+    bool inserted;
+    column.FindOrInsert(PackKey(g->ijk[v].x(), g->ijk[v].y(), 0), static_cast<std::int32_t>(v), &inserted);
+  }
   g->nb_start.assign(n + 1, 0);
   g->nb.clear();
-  g->nb.reserve(n * 16);
+  g->nb.reserve(n * 24);
   for (std::size_t v = 0; v < n; ++v) {
     const Eigen::Vector3i& c = g->ijk[v];
-    for (const auto& o : offsets) {
-      const std::int32_t u = g->Find(c.x() + o.x(), c.y() + o.y(), c.z() + o.z());
-      if (u >= 0) g->nb.push_back(u);
+    for (const auto& o : cols) {
+      const int x = c.x() + o.x(), y = c.y() + o.y();
+      if (x < 0 || y < 0) continue;
+      std::int32_t u = column.Find(PackKey(x, y, 0));
+      if (u < 0) continue;
+      const int d2xy = o.x() * o.x() + o.y() * o.y();
+      for (; u < static_cast<std::int32_t>(n) && g->ijk[u].x() == x && g->ijk[u].y() == y; ++u) {
+        const int dz = g->ijk[u].z() - c.z();
+        if (dz > r) break;
+        if (u == static_cast<std::int32_t>(v) || d2xy + dz * dz > r2) continue;
+        g->nb.push_back(u);
+      }
     }
     g->nb_start[v + 1] = static_cast<std::int32_t>(g->nb.size());
   }

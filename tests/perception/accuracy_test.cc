@@ -135,6 +135,34 @@ TEST_P(GeneratedSceneAccuracy, SurfacesEdgesAndSpuriousArea) {
               1000.0 * worst_pos, worst_dir, 100.0 * spurious / true_area, true_area);
 }
 
+TEST(TerrainMapFromACloud, SurfaceAtAgreesWithABruteForcePolygonSearch) {
+  // The 2.5D index (cells wholly inside skip the polygon test) against testing every polygon.
+  const Outcome o = Segmented("two-ramp", 5);
+  const maps::TerrainMap& m = o.result.map;
+  std::uint64_t state = 12345;
+  auto uniform = [&](double a, double b) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return a + (b - a) * static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  int on_ground = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double x = uniform(m.min_xy().x() - 0.5, m.max_xy().x() + 0.5), y = uniform(m.min_xy().y() - 0.5, m.max_xy().y() + 0.5);
+    maps::SurfaceId expect = maps::kNoSurface;
+    double best_z = 0.0;
+    for (maps::SurfaceId s = 0; s < static_cast<maps::SurfaceId>(m.surfaces().size()); ++s) {
+      const auto& sf = m.surfaces()[s];
+      if (sf.n_W.z() < m.index_options().min_normal_z || !maps::ContainsXY(sf.boundary_W, x, y)) continue;
+      if (expect == maps::kNoSurface || sf.HeightAt(x, y) > best_z) {
+        expect = s;
+        best_z = sf.HeightAt(x, y);
+      }
+    }
+    ASSERT_EQ(m.SurfaceAt(x, y), expect) << x << " " << y;
+    on_ground += expect != maps::kNoSurface;
+  }
+  EXPECT_GT(on_ground, 10000);
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, GeneratedSceneAccuracy,
                          ::testing::Values("tab4-a", "tab4-b", "tab4-c", "fig9-front", "fig9-lateral", "fig9-oblique",
                                            "ramp", "ridge", "valley", "step", "two-ramp"),

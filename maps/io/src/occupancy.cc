@@ -12,24 +12,29 @@
 namespace slipnav::maps::io {
 namespace {
 
+// OctoMap reports progress ("Writing N nodes to output stream... done.") on std::cout and std::cerr.
 class QuietStdout {
  public:
-  QuietStdout() : old_(std::cout.rdbuf(nullptr)) {}
+  QuietStdout() : out_(std::cout.rdbuf(nullptr)), err_(std::cerr.rdbuf(nullptr)) {}
   ~QuietStdout() {
-    std::cout.rdbuf(old_);
+    std::cout.rdbuf(out_);
     std::cout.clear();
+    std::cerr.rdbuf(err_);
+    std::cerr.clear();
   }
   QuietStdout(const QuietStdout&) = delete;
   QuietStdout& operator=(const QuietStdout&) = delete;
 
  private:
-  std::streambuf* old_;
+  std::streambuf* out_;
+  std::streambuf* err_;
 };
 
 }  // namespace
 
 void WriteOccupancyBt(const std::string& path, const std::vector<Eigen::Vector3d>& occupied_W, double resolution_m) {
   if (!(resolution_m > 0.0)) throw std::runtime_error(path + ": OctoMap resolution must be > 0");
+  QuietStdout quiet_all;
   octomap::OcTree tree(resolution_m);
   for (const auto& p : occupied_W) tree.updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
                                                                     static_cast<float>(p.z())), true, true);
@@ -37,11 +42,7 @@ void WriteOccupancyBt(const std::string& path, const std::vector<Eigen::Vector3d
   tree.toMaxLikelihood();
   tree.prune();
   std::ofstream out(path, std::ios::binary);
-  bool ok;
-  {
-    QuietStdout quiet;  // OctoMap prints "Writing N nodes ... done." on std::cout
-    ok = out && tree.writeBinary(out) && out.flush();
-  }
+  const bool ok = out && tree.writeBinary(out) && out.flush();
   if (!ok) throw std::runtime_error(path + ": cannot write the OctoMap");
 }
 

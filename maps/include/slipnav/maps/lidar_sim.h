@@ -62,4 +62,9 @@ std::vector<std::pair<std::string, std::string>> GeneratedSceneCatalogue();
 /// unknown name, listing the known ones.
 GeneratedScene MakeGeneratedScene(const std::string& name);
 
+/// A long field for benchmarks: level ground, ramps, ridges, valleys and steps repeating along +Xw
+/// for `length_m` (width 12 m), with a sensor pose every 2.5 m along it, so that the number of
+/// points grows with the length at a constant density.
+GeneratedScene MakeTerrainField(double length_m);
+
 }  // namespace slipnav::maps

@@ -123,7 +123,8 @@ class TerrainMap {
   IndexOptions index_{};
   Eigen::Vector2d origin_{Eigen::Vector2d::Zero()}, max_xy_{Eigen::Vector2d::Zero()};
   int nx_{0}, ny_{0};
-  // Compressed cell lists: cell c lists surfaces cell_surfaces_[cell_start_[c] .. cell_start_[c+1]).
+  // Compressed cell lists: cell c lists surfaces cell_surfaces_[cell_start_[c] .. cell_start_[c+1]),
+  // each as 2·id + 1 where the cell lies wholly inside the surface (no polygon test), 2·id otherwise.
   std::vector<std::int32_t> cell_start_, cell_surfaces_;
   std::vector<std::int32_t> edge_cell_start_, cell_edges_;
 };

@@ -1,0 +1,129 @@
+// File → terrain map: points per second of slipnav's pipeline (read, levelling, voxels, normals,
+// growing, refits, boundaries, edges, OctoMap written) against a plain PCL chain (read, VoxelGrid
+// 5 cm → NormalEstimationOMP → RegionGrowing) on the same files, in the same run. The clouds are
+// a generated terrain field (MakeTerrainField) sampled by the LiDAR simulator at 100 k, 1 M and 4 M points.
+//
+//   cmake --workflow --preset bench && ./build/bench/perception/bench/perception_bench
+//
+// It lives in perception/ because the reference chain is PCL.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/region_growing.h>
+
+#include "slipnav/maps/io/occupancy.h"
+#include "slipnav/maps/lidar_sim.h"
+#include "slipnav/perception/pipeline.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Writes (once) the two-ramp scene with about `points` returns, and returns the file.
+std::string SceneFile(long points) {
+  static std::map<long, std::string> files;
+  auto it = files.find(points);
+  if (it != files.end()) return it->second;
+  const fs::path dir = fs::temp_directory_path() / "slipnav_perception_bench";
+  fs::create_directories(dir);
+  const std::string path = (dir / ("field-" + std::to_string(points) + ".pcd")).string();
+  // A field of ramps, ridges, valleys and steps, with a sensor pose every 2.5 m: the length (and the
+  // area) grows with the point count, as for a real recorded terrain. ~22 k points per metre.
+  const slipnav::maps::GeneratedScene s = slipnav::maps::MakeTerrainField(std::max(5.0, points / 22000.0));
+  slipnav::perception::Cloud c;
+  c.points = slipnav::maps::SampleLidar(s.truth, s.sensors, s.lidar, 1).points_W;
+  c.points.resize(std::min<std::size_t>(c.points.size(), static_cast<std::size_t>(points)));
+  slipnav::perception::WritePcd(path, c, "binary");
+  files[points] = path;
+  return path;
+}
+
+void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
+  const std::string file = SceneFile(state.range(0));
+  const std::string bt = file + ".bt";
+  slipnav::perception::StageTimes sum;
+  std::size_t points = 0, surfaces = 0, edges = 0;
+  double read_s = 0.0, octomap_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
+    const auto t1 = std::chrono::steady_clock::now();
+    const slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, {});
+    const auto t2 = std::chrono::steady_clock::now();
+    slipnav::maps::io::WriteOccupancyBt(bt, r.occupied_world, 0.05);
+    const auto t3 = std::chrono::steady_clock::now();
+    read_s += std::chrono::duration<double>(t1 - t0).count();
+    octomap_s += std::chrono::duration<double>(t3 - t2).count();
+    sum.voxelize += r.times.voxelize;
+    sum.normals += r.times.normals;
+    sum.grow += r.times.grow;
+    sum.refine += r.times.refine;
+    sum.boundaries += r.times.boundaries + r.times.edges;
+    points = c.points.size();
+    surfaces = r.map.surfaces().size();
+    edges = r.map.edges().size();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["points"] = static_cast<double>(points);
+  state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["read_ms"] = 1e3 * read_s / n;
+  state.counters["voxels_ms"] = 1e3 * sum.voxelize / n;
+  state.counters["normals_ms"] = 1e3 * sum.normals / n;
+  state.counters["grow_ms"] = 1e3 * sum.grow / n;
+  state.counters["refit_ms"] = 1e3 * sum.refine / n;
+  state.counters["bound_edge_ms"] = 1e3 * sum.boundaries / n;
+  state.counters["octomap_ms"] = 1e3 * octomap_s / n;
+  state.counters["surfaces"] = static_cast<double>(surfaces);
+  state.counters["edges"] = static_cast<double>(edges);
+}
+
+void BM_PlainPclChain(benchmark::State& state) {
+  const std::string file = SceneFile(state.range(0));
+  std::size_t points = 0, clusters = 0;
+  for (auto _ : state) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::io::loadPCDFile(file, *cloud);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr down(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::VoxelGrid<pcl::PointXYZ> vg;
+    vg.setInputCloud(cloud);
+    vg.setLeafSize(0.05f, 0.05f, 0.05f);
+    vg.filter(*down);
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+    pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
+    ne.setInputCloud(down);
+    ne.setSearchMethod(tree);
+    ne.setKSearch(20);
+    ne.compute(*normals);
+    pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
+    rg.setMinClusterSize(50);
+    rg.setSearchMethod(tree);
+    rg.setNumberOfNeighbours(20);
+    rg.setInputCloud(down);
+    rg.setInputNormals(normals);
+    rg.setSmoothnessThreshold(static_cast<float>(5.0 / 180.0 * M_PI));
+    rg.setCurvatureThreshold(0.05f);
+    std::vector<pcl::PointIndices> out;
+    rg.extract(out);
+    points = cloud->size();
+    clusters = out.size();
+  }
+  state.counters["points"] = static_cast<double>(points);
+  state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["clusters"] = static_cast<double>(clusters);
+}
+
+}  // namespace
+
+BENCHMARK(BM_SlipnavFileToTerrainMap)->Arg(100000)->Arg(1000000)->Arg(4000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlainPclChain)->Arg(100000)->Arg(1000000)->Arg(4000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();
