@@ -28,6 +28,7 @@ struct PlanOptions {
   double threshold{0.2};
   std::optional<long> seed{};
   std::vector<std::string> params;  // name=value, passed to the planner
+  std::string perception_config, up, topic;  // with --cloud
 };
 int RunPlan(const PlanOptions& options);
 

@@ -42,7 +42,13 @@ int main(int argc, char** argv) {
       "plan", "Plan a path on which the robot never risks total slip (Isg >= threshold) over a terrain map");
   plan_cmd->add_option("--map", plan.map_path, "terrain map (slipnav-terrain/1 JSON); default: the embedded two-ramp scene")
       ->check(CLI::ExistingFile);
-  plan_cmd->add_option("--cloud", plan.cloud_path, "recorded point cloud (needs the perception module: not built yet)");
+  plan_cmd->add_option("--cloud", plan.cloud_path,
+                       "recorded point cloud (PCD, PLY, text, ROS bag), segmented into a terrain map first")
+      ->check(CLI::ExistingFile);
+  plan_cmd->add_option("--config", plan.perception_config, "with --cloud: perception parameters (YAML)")
+      ->check(CLI::ExistingFile);
+  plan_cmd->add_option("--up", plan.up, "with --cloud: gravity (none, auto, x,y,z, rpy:r,p,y deg, quat:w,x,y,z)");
+  plan_cmd->add_option("--topic", plan.topic, "with a bag: the sensor_msgs/PointCloud2 topic");
   plan_cmd->add_option("--start", plan.start, "start pose x,y,yaw_deg (m, m, degrees)");
   plan_cmd->add_option("--goal", plan.goal, "goal pose x,y,yaw_deg");
   std::string planners;

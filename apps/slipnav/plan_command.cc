@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "commands.h"
+#include "segment_support.h"
 #include "pose_arg.h"
 #include "slipnav/maps/io/terrain_json.h"
 #include "slipnav/maps/scenes.h"
@@ -65,18 +67,29 @@ void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& re
 }  // namespace
 
 int RunPlan(const PlanOptions& opt) {
-  if (!opt.cloud_path.empty()) {
-    std::cerr << "slipnav plan: --cloud " << opt.cloud_path
-              << ": planning from a point cloud needs the perception module, which is not built yet; "
-                 "give a terrain map with --map\n";
-    return kExitUsage;
-  }
   std::shared_ptr<const maps::TerrainMap> map;
   planner::PlanRequest req;
-  const bool default_scene = opt.map_path.empty();
+  if (!opt.cloud_path.empty() && !opt.map_path.empty()) {
+    std::cerr << "slipnav plan: give --cloud or --map, not both\n";
+    return kExitUsage;
+  }
+  // With neither, the embedded scene: the two-ramp scene as a LiDAR saw it (maps/data/scenes), so
+  // that the default job runs the whole chain, cloud → terrain map → plan. The default poses belong
+  // to that scene.
+  const std::string cloud_path =
+      opt.cloud_path.empty() && opt.map_path.empty() ? DefaultScenePath("two-ramp.pcd") : opt.cloud_path;
+  const bool default_scene = opt.map_path.empty() && std::filesystem::path(cloud_path).stem() == "two-ramp";
   try {
-    if (default_scene) {
-      map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+    if (!cloud_path.empty()) {
+      SegmentOptions so;
+      so.config_path = opt.perception_config;
+      so.up = opt.up;
+      so.topic = opt.topic;
+      perception::ReadReport rr;
+      const perception::SegmentResult seg = SegmentForCommand(cloud_path, so, &rr);
+      std::fprintf(stderr, "slipnav plan: %zu surfaces, %zu edges from %s (%.2f s)\n", seg.map.surfaces().size(),
+                   seg.map.edges().size(), cloud_path.c_str(), seg.times.total);
+      map = std::make_shared<const maps::TerrainMap>(seg.map);
     } else {
       map = std::make_shared<const maps::TerrainMap>(maps::io::LoadTerrainMap(opt.map_path));
     }
@@ -129,8 +142,9 @@ int RunPlan(const PlanOptions& opt) {
   }
 
   std::printf("slipnav plan — %s, robot '%s', planner %s, Isg threshold %.2f\n",
-              default_scene ? "default scene: a gentle ramp (8 deg) beside a steep one (26 deg), mu_s 0.6"
-                            : opt.map_path.c_str(),
+              default_scene ? "default scene: a LiDAR cloud of a gentle ramp (8 deg) beside a steep one (26 deg), mu_s 0.6"
+              : !cloud_path.empty() ? cloud_path.c_str()
+                                    : opt.map_path.c_str(),
               robot.name.c_str(), req.planner.c_str(), opt.threshold);
   std::printf("start (%.2f, %.2f, %.1f deg)  goal (%.2f, %.2f, %.1f deg)\n", req.start.x, req.start.y,
               slip::RadToDeg(req.start.yaw_rad), req.goal.x, req.goal.y, slip::RadToDeg(req.goal.yaw_rad));

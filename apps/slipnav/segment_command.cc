@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "segment_support.h"
 #include "slipnav/maps/io/occupancy.h"
 #include "slipnav/maps/io/terrain_json.h"
 #include "slipnav/perception/pipeline.h"

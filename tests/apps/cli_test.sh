@@ -76,7 +76,10 @@ check "plan: unknown planner" 1 "unknown planner 'Dijkstra'" sh -c "cd '$tmp' &&
 check "plan: planner parameter" 0 'result: found' sh -c "cd '$tmp' && '$bin' plan --seed 2 --time 5 --param range=0.5"
 check "plan: unknown planner parameter" 1 "RRTConnect has no parameter 'speed'" sh -c "cd '$tmp' && '$bin' plan --param speed=3"
 check "plan: missing map" 1 '/nonexistent/map.json' "$bin" plan --map /nonexistent/map.json
-check "plan: cloud needs perception" 1 'perception module' "$bin" plan --cloud x.pcd
+check "plan: missing cloud" 1 'x\.pcd' "$bin" plan --cloud x.pcd
+printf '1 2 3\n' > "$tmp/one.txt"
+check "plan: cloud without surfaces" 1 'one\.txt|no planar surface' "$bin" plan --cloud "$tmp/one.txt" --start 0,0,0 --goal 1,0,0
+check "plan: cloud and map together" 1 'not both' "$bin" plan --cloud "$tmp/one.txt" --map "$tmp/one.txt"
 printf '{"format": "slipnav-terrain/1", "surfaces": [{"normal": [0, 0, 1], "offset_m": 0, "mu_s": 0.5}]}' >"$tmp/bad_map.json"
 check "plan: malformed map" 1 'bad_map\.json: surfaces\[0\]\.boundary_m: missing' "$bin" plan --map "$tmp/bad_map.json"
 
