@@ -21,7 +21,7 @@ target_link_libraries(maps_tests PRIVATE slipnav::maps slipnav::maps_io nlohmann
                                          $<BUILD_INTERFACE:slipnav_warnings>)
 gtest_discover_tests(maps_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(planner_tests planner/planner_test.cc)
+add_executable(planner_tests planner/planner_test.cc planner/collision_test.cc)
 target_link_libraries(planner_tests PRIVATE slipnav::planner GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
 gtest_discover_tests(planner_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

@@ -19,6 +19,7 @@ std::string_view ToString(Rejection r) {
     case Rejection::kLiftedWheel: return "lifted_wheel";
     case Rejection::kModelFailure: return "model_failure";
     case Rejection::kBelowThreshold: return "isg_below_threshold";
+    case Rejection::kCollision: return "collision";
     case Rejection::kCount: break;
   }
   return "?";
@@ -141,6 +142,7 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
       v.isg = std::min(v.isg, std::max(0.0, isg_plane));
     }
     if (v.isg < options_.isg_threshold) v.rejection = Rejection::kBelowThreshold;
+    CheckCollision(centroid, n, yaw, &v);
     return v;
   }
 
@@ -161,7 +163,19 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
   } else if (v.isg < options_.isg_threshold) {
     v.rejection = Rejection::kBelowThreshold;
   }
+  CheckCollision(centroid, n, yaw, &v);
   return v;
+}
+
+void PoseEvaluator::CheckCollision(const Eigen::Vector3d& contacts_centroid_W, const Eigen::Vector3d& n_W, double yaw,
+                                   PoseVerdict* v) const {
+  if (!v->valid() || !options_.collision) return;
+  // The contacts' centroid lies (x_f − x_r)/2 ahead of Oc on the support plane.
+  const Eigen::Vector3d h(std::cos(yaw), std::sin(yaw), 0.0);
+  const Eigen::Vector3d x = (h - h.dot(n_W) * n_W).normalized();
+  const Eigen::Vector3d under_oc = contacts_centroid_W - 0.5 * (robot_.x_front_m - robot_.x_rear_m) * x;
+  if (options_.collision->InCollision(options_.collision->BoxPose(under_oc, n_W, yaw)))
+    v->rejection = Rejection::kCollision;
 }
 
 }  // namespace slipnav::planner

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "slipnav/maps/terrain_map.h"
+#include "slipnav/planner/body_collision.h"
 #include "slipnav/slip/slip_index.h"
 
 namespace slipnav::planner {
@@ -24,6 +25,7 @@ enum class Rejection : std::uint8_t {
   kLiftedWheel,       ///< the four contacts are not coplanar within the compliance tolerance
   kModelFailure,      ///< the slip model has no index for this state (any status but ok)
   kBelowThreshold,    ///< Isg < threshold
+  kCollision,         ///< the body box overlaps the occupied space (checked last: the costliest test)
   kCount
 };
 std::string_view ToString(Rejection r);
@@ -40,6 +42,9 @@ struct PoseEvaluatorOptions {
   /// but instead of the slip core only each surface's inclination is tested, against the slope at
   /// which a single plane has Isg = threshold (tan θ = (1 − threshold)·μs, spec I4).
   bool slope_only{false};
+  /// Body collision against the terrain's occupied space; null: none. Checked only for states that
+  /// pass every other test, so that its cost is paid where it can matter.
+  std::shared_ptr<const BodyCollision> collision;
 };
 
 /// Result of evaluating one pose.
@@ -68,6 +73,9 @@ class PoseEvaluator {
   const std::array<Eigen::Vector2d, 4>& contacts_C() const { return contacts_C_; }
 
  private:
+  void CheckCollision(const Eigen::Vector3d& contacts_centroid_W, const Eigen::Vector3d& n_W, double yaw,
+                      PoseVerdict* v) const;
+
   std::shared_ptr<const maps::TerrainMap> map_;
   slip::RobotModel robot_;
   PoseEvaluatorOptions options_;

@@ -1,0 +1,147 @@
+// Body collision: the chassis box placed on the settled support plane, FCL against the occupancy
+// tree; states in collision rejected (and counted) only after every cheaper test; plans go round a
+// wall; the checker gives the same answers from several threads.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "slipnav/maps/scenes.h"
+#include "slipnav/planner/body_collision.h"
+#include "slipnav/planner/planning.h"
+
+namespace slipnav::planner {
+namespace {
+
+constexpr double kDeg = slip::kPi / 180.0;
+
+// A wall 0.5 m thick and 0.6 m high across y ∈ [−3, 0.5] at x ∈ [0.75, 1.25] on level ground (the
+// two-plane scene with both planes level), cells every 5 cm: a gap for y > 0.5.
+std::vector<Eigen::Vector3d> Wall(double y_max = 0.5) {
+  std::vector<Eigen::Vector3d> pts;
+  for (double x = 0.775; x < 1.25; x += 0.05)
+    for (double y = -2.975; y < y_max; y += 0.05)
+      for (double z = 0.025; z < 0.6; z += 0.05) pts.emplace_back(x, y, z);
+  return pts;
+}
+
+std::shared_ptr<const maps::TerrainMap> LevelGround() {
+  maps::TwoPlaneScene sc;  // both planes level: one flat floor in two halves (x < 0, x > 0)
+  sc.s2 = sc.s1;
+  sc.s2.pitch_rad = 1e-9;
+  return std::make_shared<const maps::TerrainMap>(maps::MakeTwoPlaneScene(sc));
+}
+
+TEST(BodyCollision, BoxPoseSitsOnTheSupportPlane) {
+  const BodyBox box = BodyBoxFor(slip::LazaroRobot());
+  EXPECT_NEAR(box.length_m, 0.6, 1e-12);
+  const BodyCollision c({}, 0.05, box);
+  // A plane pitched 10° about y (normal tilted towards −x), robot heading +x: the box's z axis is
+  // the normal, its x axis along the slope, its centre clearance + h/2 above the plane.
+  const Eigen::Vector3d n(-std::sin(10 * kDeg), 0.0, std::cos(10 * kDeg));
+  const Eigen::Isometry3d T = c.BoxPose(Eigen::Vector3d(1, 2, 3), n, 0.0);
+  EXPECT_NEAR((T.linear().col(2) - n).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(T.linear().col(0).dot(n), 0.0, 1e-12);
+  EXPECT_GT(T.linear().col(0).x(), 0.98);
+  const Eigen::Vector3d rel = T.translation() - Eigen::Vector3d(1, 2, 3);
+  EXPECT_NEAR(rel.dot(n), box.clearance_m + 0.5 * box.height_m, 1e-12);
+  EXPECT_NEAR(rel.dot(T.linear().col(0)), box.x_offset_m, 1e-12);
+  EXPECT_TRUE(T.linear().isUnitary(1e-12));
+  EXPECT_GT(T.linear().determinant(), 0.0);
+}
+
+TEST(BodyCollision, BoxAgainstCellsClosedForm) {
+  // One occupied cell [1.0, 1.05]³ (centre 1.025); a 0.6 × 0.398 × 0.25 box, axis-aligned.
+  const BodyCollision c({Eigen::Vector3d(1.025, 1.025, 1.025)}, 0.05, BodyBoxFor(slip::LazaroRobot()));
+  EXPECT_EQ(c.occupied_cells(), 1u);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  auto at = [&](double x, double y, double z) {
+    T.translation() = Eigen::Vector3d(x, y, z);
+    return c.InCollision(T);
+  };
+  EXPECT_TRUE(at(1.025, 1.025, 1.025));
+  // Faces: the box reaches 0.3 along x, 0.199 along y, 0.125 along z from its centre.
+  EXPECT_TRUE(at(1.0 - 0.29, 1.025, 1.025));
+  EXPECT_FALSE(at(1.0 - 0.31, 1.025, 1.025));
+  EXPECT_TRUE(at(1.025, 1.05 + 0.19, 1.025));
+  EXPECT_FALSE(at(1.025, 1.05 + 0.21, 1.025));
+  EXPECT_FALSE(at(1.025, 1.025, 1.0 - 0.13));
+  // Turned 90° about z the long side runs along y.
+  T.linear() = Eigen::AngleAxisd(slip::kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(1.025, 1.0 - 0.29, 1.025);
+  EXPECT_TRUE(c.InCollision(T));
+  T.translation() = Eigen::Vector3d(1.0 - 0.25, 1.025, 1.025);
+  EXPECT_FALSE(c.InCollision(T));
+}
+
+TEST(BodyCollision, StatesInTheWallAreRejectedLastAndCounted) {
+  PoseEvaluatorOptions opt;
+  opt.collision = std::make_shared<const BodyCollision>(Wall(), 0.05, BodyBoxFor(slip::LazaroRobot()));
+  const PoseEvaluator ev(LevelGround(), slip::LazaroRobot(), opt);
+  EXPECT_EQ(ev.Evaluate(1.0, -1.0, 0.0).rejection, Rejection::kCollision);
+  EXPECT_NEAR(ev.Evaluate(1.0, -1.0, 0.0).isg, 1.0, 1e-6);  // the slip test passed first
+  EXPECT_TRUE(ev.Evaluate(-1.0, -1.0, 0.0).valid());
+  EXPECT_TRUE(ev.Evaluate(1.0, 1.5, 0.0).valid());  // through the gap
+  // The wall's face is the side of its first cells, x = 0.75; the box reaches 0.3 + 0.009 ahead of Oc.
+  EXPECT_TRUE(ev.Evaluate(0.75 - 0.32, -1.0, 0.0).valid());
+  EXPECT_EQ(ev.Evaluate(0.75 - 0.30, -1.0, 0.0).rejection, Rejection::kCollision);
+  // Off the map is decided before any collision query.
+  EXPECT_EQ(ev.Evaluate(40.0, 0.0, 0.0).rejection, Rejection::kOffMap);
+}
+
+TEST(BodyCollision, PlanGoesRoundTheWall) {
+  PoseEvaluatorOptions opt;
+  opt.collision = std::make_shared<const BodyCollision>(Wall(), 0.05, BodyBoxFor(slip::LazaroRobot()));
+  auto ev = std::make_shared<const PoseEvaluator>(LevelGround(), slip::LazaroRobot(), opt);
+  PlanRequest req;
+  req.start = {-1.5, -1.5, 0.0};
+  req.goal = {2.5, -1.5, 0.0};
+  req.time_s = 5.0;
+  req.seed = 4;
+  const PlanReport rep = Plan(ev, req);
+  ASSERT_EQ(rep.status, PlanStatus::kFound) << rep.message;
+  bool through_gap = false;
+  for (const PathState& s : rep.path) {
+    EXPECT_TRUE(s.verdict.valid());
+    // Re-evaluated independently: no state of the path has its box in the wall.
+    const PoseVerdict v = ev->Evaluate(s.pose.x, s.pose.y, s.pose.yaw_rad);
+    EXPECT_NE(v.rejection, Rejection::kCollision);
+    if (s.pose.x > 0.7 && s.pose.x < 1.3) through_gap = through_gap || s.pose.y > 0.5;
+  }
+  EXPECT_TRUE(through_gap);
+  ASSERT_TRUE(rep.rejected.count("collision"));
+  EXPECT_GT(rep.rejected.at("collision"), 0);
+  // Without the gap there is no path.
+  PoseEvaluatorOptions closed;
+  closed.collision = std::make_shared<const BodyCollision>(Wall(3.0), 0.05, BodyBoxFor(slip::LazaroRobot()));
+  req.time_s = 1.0;
+  EXPECT_EQ(Plan(std::make_shared<const PoseEvaluator>(LevelGround(), slip::LazaroRobot(), closed), req).status,
+            PlanStatus::kNoPath);
+}
+
+TEST(BodyCollision, SameAnswersFromSeveralThreads) {
+  PoseEvaluatorOptions opt;
+  opt.collision = std::make_shared<const BodyCollision>(Wall(), 0.05, BodyBoxFor(slip::LazaroRobot()));
+  const PoseEvaluator ev(LevelGround(), slip::LazaroRobot(), opt);
+  std::vector<std::array<double, 3>> poses;
+  for (int i = 0; i < 4000; ++i) poses.push_back({-2.5 + 5.0 * (i % 97) / 97.0, -1.9 + 3.8 * (i % 89) / 89.0, i * 0.01});
+  std::vector<Rejection> serial;
+  for (const auto& p : poses) serial.push_back(ev.Evaluate(p[0], p[1], p[2]).rejection);
+  std::vector<std::vector<Rejection>> par(4, std::vector<Rejection>(poses.size()));
+  std::vector<std::thread> th;
+  for (int t = 0; t < 4; ++t)
+    th.emplace_back([&, t] {
+      for (size_t i = 0; i < poses.size(); ++i) par[t][i] = ev.Evaluate(poses[i][0], poses[i][1], poses[i][2]).rejection;
+    });
+  for (auto& t : th) t.join();
+  int collisions = 0;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    collisions += serial[i] == Rejection::kCollision;
+    for (int t = 0; t < 4; ++t) ASSERT_EQ(par[t][i], serial[i]) << i;
+  }
+  EXPECT_GT(collisions, 100);
+}
+
+}  // namespace
+}  // namespace slipnav::planner
