@@ -29,6 +29,8 @@ struct PlanOptions {
   std::optional<long> seed{};
   std::vector<std::string> params;  // name=value, passed to the planner
   std::string perception_config, up, topic;  // with --cloud
+  std::string octomap_path;                  // with --map: body collision against it
+  bool no_collision{false};
 };
 int RunPlan(const PlanOptions& options);
 

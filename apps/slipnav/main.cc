@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   plan_cmd->add_option("--up", plan.up, "with --cloud: gravity (none, auto, x,y,z, rpy:r,p,y deg, quat:w,x,y,z)");
   plan_cmd->add_option("--topic", plan.topic, "with a bag: the sensor_msgs/PointCloud2 topic");
+  plan_cmd->add_option("--octomap", plan.octomap_path, "with --map: the occupied space (OctoMap .bt) for body collision")
+      ->check(CLI::ExistingFile);
+  plan_cmd->add_flag("--no-collision", plan.no_collision, "plan without body collision");
   plan_cmd->add_option("--start", plan.start, "start pose x,y,yaw_deg (m, m, degrees)");
   plan_cmd->add_option("--goal", plan.goal, "goal pose x,y,yaw_deg");
   std::string planners;

@@ -69,6 +69,8 @@ void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& re
 int RunPlan(const PlanOptions& opt) {
   std::shared_ptr<const maps::TerrainMap> map;
   planner::PlanRequest req;
+  std::vector<Eigen::Vector3d> occupied;
+  double occupancy_resolution = 0.05;
   if (!opt.cloud_path.empty() && !opt.map_path.empty()) {
     std::cerr << "slipnav plan: give --cloud or --map, not both\n";
     return kExitUsage;
@@ -90,6 +92,10 @@ int RunPlan(const PlanOptions& opt) {
       std::fprintf(stderr, "slipnav plan: %zu surfaces, %zu edges from %s (%.2f s)\n", seg.map.surfaces().size(),
                    seg.map.edges().size(), cloud_path.c_str(), seg.times.total);
       map = std::make_shared<const maps::TerrainMap>(seg.map);
+      occupied = seg.occupied_world;
+      perception::PerceptionConfig pc;
+      if (!opt.perception_config.empty()) pc = perception::LoadPerceptionConfig(opt.perception_config);
+      occupancy_resolution = pc.octomap_resolution_m;
     } else {
       map = std::make_shared<const maps::TerrainMap>(maps::io::LoadTerrainMap(opt.map_path));
     }
@@ -128,6 +134,16 @@ int RunPlan(const PlanOptions& opt) {
   }
   planner::PoseEvaluatorOptions eo;
   eo.isg_threshold = opt.threshold;
+  // Body collision: the cloud's occupied cells, or an OctoMap given with --map.
+  try {
+    if (!opt.no_collision && !opt.octomap_path.empty())
+      eo.collision = planner::BodyCollision::FromBt(opt.octomap_path, planner::BodyBoxFor(robot));
+    else if (!opt.no_collision && !occupied.empty())
+      eo.collision = std::make_shared<const planner::BodyCollision>(occupied, occupancy_resolution, planner::BodyBoxFor(robot));
+  } catch (const std::exception& e) {
+    std::cerr << "slipnav plan: " << e.what() << "\n";
+    return kExitUsage;
+  }
   auto evaluator = std::make_shared<const planner::PoseEvaluator>(map, robot, eo);
   req.planner = opt.planner;
   req.time_s = opt.time_s;
@@ -146,6 +162,11 @@ int RunPlan(const PlanOptions& opt) {
               : !cloud_path.empty() ? cloud_path.c_str()
                                     : opt.map_path.c_str(),
               robot.name.c_str(), req.planner.c_str(), opt.threshold);
+  if (eo.collision)
+    std::printf("body collision: a %.2f x %.2f x %.2f m box against %zu occupied cells\n", eo.collision->box().length_m,
+                eo.collision->box().width_m, eo.collision->box().height_m, eo.collision->occupied_cells());
+  else
+    std::printf("body collision: off (%s)\n", opt.no_collision ? "--no-collision" : "no occupancy: give --octomap with --map");
   std::printf("start (%.2f, %.2f, %.1f deg)  goal (%.2f, %.2f, %.1f deg)\n", req.start.x, req.start.y,
               slip::RadToDeg(req.start.yaw_rad), req.goal.x, req.goal.y, slip::RadToDeg(req.goal.yaw_rad));
   const planner::PlanReport rep = planner::Plan(evaluator, req);

@@ -76,6 +76,16 @@ check "plan: unknown planner" 1 "unknown planner 'Dijkstra'" sh -c "cd '$tmp' &&
 check "plan: planner parameter" 0 'result: found' sh -c "cd '$tmp' && '$bin' plan --seed 2 --time 5 --param range=0.5"
 check "plan: unknown planner parameter" 1 "RRTConnect has no parameter 'speed'" sh -c "cd '$tmp' && '$bin' plan --param speed=3"
 check "plan: missing map" 1 '/nonexistent/map.json' "$bin" plan --map /nonexistent/map.json
+"$bin" segment >/dev/null 2>&1 || true
+# A level floor with a 0.5 m box standing on it, as a text cloud: the wheels on the floor and the
+# chassis overlapping the box is a collision (with the wheels on the box top it is a lifted wheel).
+awk 'BEGIN { for (x = -3; x <= 3; x += 0.025) for (y = -2; y <= 2; y += 0.025) printf "%.3f %.3f 0\n", x, y;
+             for (x = 0.75; x <= 1.25; x += 0.02) for (y = -0.25; y <= 0.25; y += 0.02) for (z = 0.02; z <= 0.5; z += 0.02)
+               if (x < 0.77 || x > 1.23 || y < -0.23 || y > 0.23 || z > 0.48) printf "%.3f %.3f %.3f\n", x, y, z }' > "$tmp/box.txt"
+check "plan: start in collision" 4 'start invalid: collision' "$bin" plan --cloud "$tmp/box.txt" --start 0.5,0,0 --goal -2,0,0
+check "plan: goal in collision" 5 'goal invalid: collision' "$bin" plan --cloud "$tmp/box.txt" --start -2,0,0 --goal 1.5,0,180
+check "plan: around the box" 0 'result: found' "$bin" plan --cloud "$tmp/box.txt" --start -1,0,0 --goal 2.5,0,0 --seed 1 -o "$tmp/around"
+check "plan: the box is ignored with --no-collision" 0 'body collision: off' "$bin" plan --cloud "$tmp/box.txt" --start -1,0,0 --goal 2.5,0,0 --no-collision -o "$tmp/through"
 check "plan: missing cloud" 1 'x\.pcd' "$bin" plan --cloud x.pcd
 printf '1 2 3\n' > "$tmp/one.txt"
 check "plan: cloud without surfaces" 1 'one\.txt|no planar surface' "$bin" plan --cloud "$tmp/one.txt" --start 0,0,0 --goal 1,0,0
