@@ -1,5 +1,6 @@
-// Validity checks per second (Google Benchmark) on the two-ramp scene: the slip-aware check and a
-// slope-only baseline (the same terrain lookups and settled pose, only the inclination tested).
+// Validity checks per second (Google Benchmark) on the two-ramp scene: the slip-aware check, the
+// same with FCL body collision, and a slope-only baseline (the same terrain lookups and settled
+// pose, only the inclination tested).
 // Run: cmake --workflow --preset bench && build/bench/bench/planner_bench
 
 #include <benchmark/benchmark.h>
@@ -21,10 +22,41 @@ std::vector<std::array<double, 3>> Poses() {
   return p;
 }
 
-void Check(benchmark::State& st, bool slope_only) {
+// Occupied space for the collision variant: 60 boulders (0.3 m cubes) on the ground and a 1 m wall
+// round the scene, in 5 cm cells.
+std::shared_ptr<const planner::BodyCollision> Obstacles(const maps::TerrainMap& map, std::size_t* cells) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> ux(map.min_xy().x(), map.max_xy().x()), uy(map.min_xy().y(), map.max_xy().y());
+  std::vector<Eigen::Vector3d> pts;
+  for (int b = 0; b < 60; ++b) {
+    const double cx = ux(rng), cy = uy(rng);
+    const double z0 = map.HeightAt(cx, cy).value_or(0.0);
+    for (double x = -0.15; x < 0.15; x += 0.05)
+      for (double y = -0.15; y < 0.15; y += 0.05)
+        for (double z = 0.0; z < 0.3; z += 0.05) pts.emplace_back(cx + x, cy + y, z0 + z + 0.025);
+  }
+  const Eigen::Vector2d lo = map.min_xy(), hi = map.max_xy();
+  for (double z = 0.0; z < 1.0; z += 0.05) {
+    for (double x = lo.x(); x <= hi.x(); x += 0.05) {
+      pts.emplace_back(x, lo.y() - 0.05, z);
+      pts.emplace_back(x, hi.y() + 0.05, z);
+    }
+    for (double y = lo.y(); y <= hi.y(); y += 0.05) {
+      pts.emplace_back(lo.x() - 0.05, y, z);
+      pts.emplace_back(hi.x() + 0.05, y, z);
+    }
+  }
+  auto c = std::make_shared<const planner::BodyCollision>(pts, 0.05, planner::BodyBoxFor(slip::LazaroRobot()));
+  *cells = c->occupied_cells();
+  return c;
+}
+
+void Check(benchmark::State& st, bool slope_only, bool collision = false) {
   auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
   planner::PoseEvaluatorOptions opt;
   opt.slope_only = slope_only;
+  std::size_t cells = 0;
+  if (collision) opt.collision = Obstacles(*map, &cells);
   const planner::PoseEvaluator ev(map, slip::LazaroRobot(), opt);
   const auto poses = Poses();
   size_t i = 0, valid = 0;
@@ -36,11 +68,14 @@ void Check(benchmark::State& st, bool slope_only) {
   }
   st.SetItemsProcessed(st.iterations());
   st.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(st.iterations());
+  if (collision) st.counters["occupied_cells"] = static_cast<double>(cells);
 }
 
 void BM_SlipCheck(benchmark::State& st) { Check(st, false); }
 void BM_SlopeOnlyCheck(benchmark::State& st) { Check(st, true); }
+void BM_SlipCheckWithCollision(benchmark::State& st) { Check(st, false, true); }
 BENCHMARK(BM_SlipCheck);
+BENCHMARK(BM_SlipCheckWithCollision);
 BENCHMARK(BM_SlopeOnlyCheck);
 
 }  // namespace
