@@ -127,10 +127,8 @@ TEST(RealData, Ouster128OrganizedWithZeros) {
 
 TEST(RealData, QuadrupedCurbStep) {
   // A 1.38 × 0.20 m strip: lower level z ≈ −0.63, a 0.16 m curb, grass on the upper level.
-  PerceptionConfig c;
-  c.min_edge_length_m = 0.1;  // the strip is only 0.2 m wide
   ReadReport rr;
-  const SegmentResult r = Segment("quadruped_depth_curb/curb_w_grass.pcd", c, &rr);
+  const SegmentResult r = Segment("quadruped_depth_curb/curb_w_grass.pcd", {}, &rr);
   std::vector<double> z;
   for (const auto& s : r.map.surfaces()) {
     if (!s.traversable) continue;
