@@ -9,7 +9,14 @@ find_package(octomap 1.9 REQUIRED)
 add_library(slipnav_planner src/pose_evaluator.cc src/body_collision.cc src/ompl_adapters.cc src/planning.cc
                             src/benchmarking.cc)
 add_library(slipnav::planner ALIAS slipnav_planner)
-target_include_directories(slipnav_planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(slipnav_planner PUBLIC slipnav::slip slipnav::maps slipnav_ompl
+set_target_properties(slipnav_planner PROPERTIES EXPORT_NAME planner POSITION_INDEPENDENT_CODE ON)
+target_include_directories(slipnav_planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# OMPL's Debian config gives variables, not targets: in the build tree the interface target above,
+# in an installed package slipnav::ompl, which slipnavConfig.cmake makes from find_package(ompl).
+target_link_libraries(slipnav_planner PUBLIC slipnav::slip slipnav::maps $<BUILD_INTERFACE:slipnav_ompl>
+                                             $<INSTALL_INTERFACE:slipnav::ompl>
                                       PRIVATE fcl octomap $<BUILD_INTERFACE:slipnav_warnings>)
-# Not installed yet: the exported package needs an OMPL target of its own first (next issue).
+install(TARGETS slipnav_planner EXPORT slipnavTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

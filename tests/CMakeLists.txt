@@ -58,7 +58,11 @@ add_test(NAME cmake_export.find_package
 set_tests_properties(cmake_export.find_package PROPERTIES TIMEOUT 300)
 # slip/'s public headers (and its io part's) depend on Eigen and std only: no yaml-cpp, no nlohmann.
 add_test(NAME cmake_export.slip_header_allowlist
-         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/slip/include|${PROJECT_SOURCE_DIR}/slip/io/include|${PROJECT_SOURCE_DIR}/maps/include|${PROJECT_SOURCE_DIR}/maps/io/include"
+         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/slip/include|${PROJECT_SOURCE_DIR}/slip/io/include|${PROJECT_SOURCE_DIR}/maps/include|${PROJECT_SOURCE_DIR}/maps/io/include|${PROJECT_SOURCE_DIR}/perception/include"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/check_includes.cmake)
+# The planner's public headers: no more than OMPL's and Eigen's (FCL and OctoMap stay private).
+add_test(NAME cmake_export.planner_header_allowlist
+         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/planner/include" -DALLOW_OMPL=ON
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/check_includes.cmake)
 
 add_executable(perception_tests perception/accuracy_test.cc perception/readers_test.cc)

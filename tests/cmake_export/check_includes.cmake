@@ -1,5 +1,6 @@
-# The public headers of slip/ and maps/ include only Eigen, the standard library and slipnav itself
-# (the folder tree is the dependency graph). Argument: -DINCLUDE_DIRS=dir1|dir2
+# The public headers of slip/, maps/ and perception/ include only Eigen, the standard library and
+# slipnav itself (the folder tree is the dependency graph: no PCL in any public header); with
+# -DALLOW_OMPL=ON (the planner's) OMPL's headers too. Argument: -DINCLUDE_DIRS=dir1|dir2
 set(bad "")
 string(REPLACE "|" ";" dirs "${INCLUDE_DIRS}")
 foreach(dir IN LISTS dirs)
@@ -8,8 +9,11 @@ foreach(dir IN LISTS dirs)
     file(STRINGS "${h}" lines REGEX "^[ \t]*#[ \t]*include")
     foreach(l IN LISTS lines)
       string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*[<\"]([^>\"]+)[>\"].*" "\\1" inc "${l}")
-      if(inc MATCHES "^Eigen/" OR inc MATCHES "^slipnav/(slip|maps)/" OR NOT inc MATCHES "[/.]")
+      if(inc MATCHES "^Eigen/" OR inc MATCHES "^slipnav/(slip|maps|perception|planner)/" OR NOT inc MATCHES "[/.]")
         continue()  # Eigen, ours, or a standard header (no extension, no folder)
+      endif()
+      if(ALLOW_OMPL AND inc MATCHES "^ompl/")
+        continue()
       endif()
       list(APPEND bad "${h}: ${inc}")
     endforeach()
@@ -19,4 +23,4 @@ if(bad)
   list(JOIN bad "\n  " msg)
   message(FATAL_ERROR "public headers include outside the allowlist:\n  ${msg}")
 endif()
-message(STATUS "public headers under ${dirs}: Eigen and std only")
+message(STATUS "public headers under ${dirs}: within the allowlist")

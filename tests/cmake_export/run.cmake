@@ -19,6 +19,7 @@ run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/cmake_export/consumer" -B "${WORK_D
     "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}")
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
 run("${WORK_DIR}/build/consumer")
+run("${WORK_DIR}/build/planner_consumer")
 # The version file refuses an incompatible request.
 file(WRITE "${WORK_DIR}/v/CMakeLists.txt"
      "cmake_minimum_required(VERSION 3.25)\nproject(v NONE)\nfind_package(slipnav 9.0 QUIET)\n"

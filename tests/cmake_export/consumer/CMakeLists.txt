@@ -4,3 +4,6 @@ project(slipnav_consumer LANGUAGES CXX)
 find_package(slipnav 0.1 REQUIRED)
 add_executable(consumer main.cc)
 target_link_libraries(consumer PRIVATE slipnav::slip slipnav::slip_io slipnav::maps slipnav::maps_io)
+# The integration example: perception and the planner from the installed package.
+add_executable(planner_consumer planner_example.cc)
+target_link_libraries(planner_consumer PRIVATE slipnav::perception slipnav::planner)
