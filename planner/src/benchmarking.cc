@@ -61,24 +61,10 @@ void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, con
     double min_isg = -1.0;
     bool recheck_passed = false;
     if (ss.haveExactSolutionPath()) {
-      recheck_passed = true;
-      const og::PathGeometric& path = ss.getSolutionPath();
-      const auto mv = std::static_pointer_cast<SlipMotionValidator>(ss.getSpaceInformation()->getMotionValidator());
-      ob::State* tmp = ss.getSpaceInformation()->allocState();
-      min_isg = 1.0;
-      for (size_t i = 0; i + 1 < path.getStateCount(); ++i) {
-        const ob::State* a = path.getState(static_cast<unsigned>(i));
-        const ob::State* b = path.getState(static_cast<unsigned>(i + 1));
-        const unsigned n = mv->Steps(a, b);
-        for (unsigned k = 0; k <= n; ++k) {
-          space->interpolate(a, b, static_cast<double>(k) / n, tmp);
-          const auto* s = tmp->as<ob::SE2StateSpace::StateType>();
-          const PoseVerdict pv = ev.Evaluate(s->getX(), s->getY(), s->getYaw());
-          recheck_passed = recheck_passed && pv.valid();
-          min_isg = std::min(min_isg, pv.isg);
-        }
-      }
-      ss.getSpaceInformation()->freeState(tmp);
+      const internal::Recheck rc = internal::DenseRecheck(ev, ss.getSpaceInformation(), ss.getSolutionPath(),
+                                                          req.recheck_position_m, req.recheck_heading_rad);
+      recheck_passed = rc.all_valid;
+      min_isg = rc.min_isg.value_or(-1.0);
     }
     run["min isg REAL"] = std::to_string(min_isg);
     // As `slipnav plan` would: a path with any state that fails the re-check is not a valid path.

@@ -139,34 +139,12 @@ PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanReques
     og::PathSimplifier simplifier(si, pdef->getGoal(), pdef->getOptimizationObjective());
     simplifier.simplify(*path, ob::timedPlannerTerminationCondition(std::max(0.05, 0.25 * req.time_s)));
   }
-  ob::State* tmp = si->allocState();
-  double dist = 0.0;
-  bool all_valid = true;
-  for (size_t i = 0; i + 1 < path->getStateCount(); ++i) {
-    const auto* a = path->getState(static_cast<unsigned>(i))->as<ob::SE2StateSpace::StateType>();
-    const auto* b = path->getState(static_cast<unsigned>(i + 1))->as<ob::SE2StateSpace::StateType>();
-    const double seg = std::hypot(b->getX() - a->getX(), b->getY() - a->getY());
-    const double dyaw = std::abs(std::remainder(b->getYaw() - a->getYaw(), 2.0 * M_PI));
-    const unsigned n = std::max(1u, static_cast<unsigned>(std::ceil(std::max(seg / req.recheck_position_m,
-                                                                             dyaw / req.recheck_heading_rad))));
-    for (unsigned k = 0; k < n || (i + 2 == path->getStateCount() && k == n); ++k) {
-      space->interpolate(a, b, static_cast<double>(k) / n, tmp);
-      const auto* t = tmp->as<ob::SE2StateSpace::StateType>();
-      PathState ps;
-      ps.pose = {t->getX(), t->getY(), t->getYaw()};
-      ps.verdict = evaluator->Evaluate(ps.pose.x, ps.pose.y, ps.pose.yaw_rad);
-      ps.distance_m = dist + seg * static_cast<double>(k) / n;
-      all_valid = all_valid && ps.verdict.valid();
-      if (!rep.min_isg || ps.verdict.isg < *rep.min_isg) {
-        rep.min_isg = ps.verdict.isg;
-        rep.min_isg_index = rep.path.size();
-      }
-      rep.path.push_back(ps);
-    }
-    dist += seg;
-  }
-  si->freeState(tmp);
-  rep.length_m = dist;
+  internal::Recheck rc = internal::DenseRecheck(*evaluator, si, *path, req.recheck_position_m, req.recheck_heading_rad);
+  rep.path = std::move(rc.states);
+  rep.length_m = rc.length_m;
+  rep.min_isg = rc.min_isg;
+  rep.min_isg_index = rc.min_isg_index;
+  const bool all_valid = rc.all_valid;
   if (!all_valid) {
     rep.status = PlanStatus::kRecheckFailed;
     rep.message = "the path failed the dense re-check (<= 1 cm, <= 1 deg): not reported as valid";
@@ -175,5 +153,41 @@ PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanReques
   rep.status = PlanStatus::kFound;
   return rep;
 }
+
+namespace internal {
+
+Recheck DenseRecheck(const PoseEvaluator& ev, const ob::SpaceInformationPtr& si, const og::PathGeometric& path,
+                     double step_m, double step_rad) {
+  Recheck rc;
+  const ob::StateSpacePtr& space = si->getStateSpace();
+  ob::State* tmp = si->allocState();
+  for (size_t i = 0; i + 1 < path.getStateCount(); ++i) {
+    const auto* a = path.getState(static_cast<unsigned>(i))->as<ob::SE2StateSpace::StateType>();
+    const auto* b = path.getState(static_cast<unsigned>(i + 1))->as<ob::SE2StateSpace::StateType>();
+    const double seg = std::hypot(b->getX() - a->getX(), b->getY() - a->getY());
+    const double dyaw = std::abs(std::remainder(b->getYaw() - a->getYaw(), 2.0 * M_PI));
+    const unsigned n = std::max(1u, static_cast<unsigned>(std::ceil(std::max(seg / step_m, dyaw / step_rad))));
+    // Each segment's states from its start; the last segment also its end.
+    for (unsigned k = 0; k < n || (i + 2 == path.getStateCount() && k == n); ++k) {
+      space->interpolate(a, b, static_cast<double>(k) / n, tmp);
+      const auto* t = tmp->as<ob::SE2StateSpace::StateType>();
+      PathState ps;
+      ps.pose = {t->getX(), t->getY(), t->getYaw()};
+      ps.verdict = ev.Evaluate(ps.pose.x, ps.pose.y, ps.pose.yaw_rad);
+      ps.distance_m = rc.length_m + seg * static_cast<double>(k) / n;
+      rc.all_valid = rc.all_valid && ps.verdict.valid();
+      if (!rc.min_isg || ps.verdict.isg < *rc.min_isg) {
+        rc.min_isg = ps.verdict.isg;
+        rc.min_isg_index = rc.states.size();
+      }
+      rc.states.push_back(ps);
+    }
+    rc.length_m += seg;
+  }
+  si->freeState(tmp);
+  return rc;
+}
+
+}  // namespace internal
 
 }  // namespace slipnav::planner

@@ -5,6 +5,7 @@
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
 
 #include "slipnav/planner/ompl_adapters.h"
 #include "slipnav/planner/planning.h"
@@ -28,6 +29,19 @@ inline void Configure(const ompl::base::SpaceInformationPtr& si, std::shared_ptr
   si->setMotionValidator(std::make_shared<SlipMotionValidator>(si, req.position_step_m, req.heading_step_rad));
   si->setup();
 }
+
+/// The dense re-check of a path: every state at most `step_m` and `step_rad` apart along each
+/// segment (both ends included), evaluated; its length and minimum Isg. Shared by Plan() and the
+/// benchmark, so that both judge a path the same way.
+struct Recheck {
+  std::vector<PathState> states;
+  double length_m{0.0};
+  bool all_valid{true};
+  std::optional<double> min_isg;
+  std::size_t min_isg_index{0};
+};
+Recheck DenseRecheck(const PoseEvaluator& ev, const ompl::base::SpaceInformationPtr& si,
+                     const ompl::geometric::PathGeometric& path, double step_m, double step_rad);
 
 ompl::base::PlannerPtr MakePlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si);
 
