@@ -53,55 +53,71 @@ double PolygonArea3D(const std::vector<Eigen::Vector3d>& poly) {
 void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                 std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
                 std::vector<maps::SurfacePair>* pairs) {
-  // Columns: XY cell → up to two traversable surfaces with voxels in it.
-  KeyIndex col_index;
-  col_index.Reserve(g.Size() / 2 + 16);
-  std::vector<Eigen::Vector2i> col_xy;
-  std::vector<std::array<std::int32_t, 2>> col_surf;
+  // Columns: XY cell → up to two traversable surfaces with voxels in it. The voxels are sorted by
+  // (ix, iy, iz), so a column's voxels are a run and the columns come out sorted.
+  BigVector<Eigen::Vector2i> col_xy;
+  BigVector<std::array<std::int32_t, 2>> col_surf;
   // Per column and surface: Σx, Σy and the point count, so that border samples sit where the points
   // are, not on the cell lattice.
-  std::vector<std::array<Eigen::Vector3d, 2>> col_sum;
+  BigVector<std::array<Eigen::Vector3d, 2>> col_sum;
   for (std::size_t v = 0; v < g.Size(); ++v) {
     const std::int32_t s = voxel_surface[v];
     if (s < 0 || !(*surfaces)[s].traversable) continue;
-    bool ins;
-    const std::int32_t k = col_index.FindOrInsert(PackKey(g.ijk[v].x(), g.ijk[v].y(), 0),
-                                                  static_cast<std::int32_t>(col_xy.size()), &ins);
-    if (ins) {
+    if (col_xy.empty() || col_xy.back() != Eigen::Vector2i(g.ijk[v].x(), g.ijk[v].y())) {
       col_xy.emplace_back(g.ijk[v].x(), g.ijk[v].y());
       col_surf.push_back({s, -1});
       col_sum.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
-    } else if (col_surf[k][0] != s && col_surf[k][1] < 0) {
-      col_surf[k][1] = s;
+    } else if (col_surf.back()[0] != s && col_surf.back()[1] < 0) {
+      col_surf.back()[1] = s;
     }
+    const std::size_t k = col_xy.size() - 1;
     const int slot = col_surf[k][0] == s ? 0 : col_surf[k][1] == s ? 1 : -1;
     if (slot >= 0) col_sum[k][slot] += Eigen::Vector3d(g.moments[v].s.x(), g.moments[v].s.y(), g.moments[v].n);
   }
+  ColumnIndex col_index;
+  col_index.Build(col_xy);
   auto mean_xy = [&](std::int32_t k, int slot) {
     const Eigen::Vector3d& m = col_sum[k][slot];
     return Eigen::Vector2d(g.origin.x() + m.x() / m.z(), g.origin.y() + m.y() / m.z());
   };
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   std::map<std::pair<std::int32_t, std::int32_t>, Border> borders;
-  for (std::size_t k = 0; k < col_xy.size(); ++k) {
-    for (int dx = -r; dx <= r; ++dx)
-      for (int dy = -r; dy <= r; ++dy) {
-        if ((dx == 0 && dy == 0) || dx * dx + dy * dy > r * r) continue;
-        const int x = col_xy[k].x() + dx, y = col_xy[k].y() + dy;
-        if (x < 0 || y < 0) continue;
-        const std::int32_t m = col_index.Find(PackKey(x, y, 0));
-        if (m < 0) continue;
-        for (int sa = 0; sa < 2; ++sa)
-          for (int sb = 0; sb < 2; ++sb) {
-            const std::int32_t a = col_surf[k][sa], b = col_surf[m][sb];
-            if (a < 0 || b < 0 || a >= b) continue;
-            // (a in column k, b in column m: the reverse visit has a > b and is skipped.)
-            Border& br = borders[{a, b}];
-            const Eigen::Vector2d pa = mean_xy(static_cast<std::int32_t>(k), sa), pb = mean_xy(m, sb);
-            br.mid.push_back(0.5 * (pa + pb));
-            br.side_b.push_back(pb);
-          }
+  auto visit = [&](std::int32_t k, std::int32_t m) {
+    for (int sa = 0; sa < 2; ++sa)
+      for (int sb = 0; sb < 2; ++sb) {
+        const std::int32_t a = col_surf[k][sa], b = col_surf[m][sb];
+        if (a < 0 || b < 0 || a >= b) continue;
+        // (a in column k, b in column m: the reverse visit has a > b and is skipped.)
+        Border& br = borders[{a, b}];
+        const Eigen::Vector2d pa = mean_xy(k, sa), pb = mean_xy(m, sb);
+        br.mid.push_back(0.5 * (pa + pb));
+        br.side_b.push_back(pb);
       }
+  };
+  // Every unordered pair of columns within r cells, visited both ways, by sweeping each row against
+  // the rows up to r above it (sequential in memory: no lookup per neighbour).
+  for (std::size_t k0 = 0; k0 < col_xy.size();) {
+    const int x = col_xy[k0].x();
+    std::int32_t rb, re;
+    col_index.Row(x, &rb, &re);
+    for (int dx = 0; dx <= r; ++dx) {
+      std::int32_t ob, oe;
+      col_index.Row(x + dx, &ob, &oe);
+      std::int32_t lo = ob;
+      for (std::int32_t k = rb; k < re; ++k) {
+        const int y = col_index.y(k);
+        while (lo < oe && col_index.y(lo) < y - r) ++lo;
+        for (std::int32_t m = lo; m < oe && col_index.y(m) <= y + r; ++m) {
+          const int dy = col_index.y(m) - y;
+          if (dx * dx + dy * dy > r * r || (dx == 0 && m <= k)) continue;
+          const bool mixed = col_surf[k][0] != col_surf[m][0] || col_surf[k][1] >= 0 || col_surf[m][1] >= 0;
+          if (!mixed) continue;  // one surface on both sides: no border sample
+          visit(k, m);
+          visit(m, k);
+        }
+      }
+    }
+    k0 = static_cast<std::size_t>(re);
   }
   const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
   const double line_tol_m = (r + 1) * g.size;

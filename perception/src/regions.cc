@@ -29,21 +29,26 @@ double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(std::abs(a.dot(b)), 0.0, 1.0));  // unsigned: normals of either sign
 }
 
+Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v) {
+  Moments m = g.moments[v];
+  for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) m.Add(g.moments[g.nb[k]]);
+  return m;
+}
+
 }  // namespace
 
 void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t n = g.Size();
   r->outlier.assign(n, 0);
-  r->voxel_fit.assign(n, PlaneFit{});
+  r->voxel_fit.assign(n, VoxelNormal{});
   for (std::size_t v = 0; v < n; ++v) {
     const int nbs = g.nb_start[v + 1] - g.nb_start[v];
     if (nbs < c.outlier_min_neighbours || g.moments[v].n < c.min_points_per_voxel) {
       r->outlier[v] = 1;
       continue;
     }
-    Moments m = g.moments[v];
-    for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) m.Add(g.moments[g.nb[k]]);
-    r->voxel_fit[v] = FitPlane(m);
+    const PlaneFit f = FitPlane(NeighbourhoodMoments(g, static_cast<std::int32_t>(v)));
+    r->voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature()), f.valid};
   }
 }
 
@@ -56,7 +61,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   for (std::size_t v = 0; v < n; ++v)
     if (!r->outlier[v] && r->voxel_fit[v].valid && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
       seeds.push_back(static_cast<std::int32_t>(v));
-  std::vector<double> curvature(n, 1.0);
+  BigVector<double> curvature(n, 1.0);
   for (const std::int32_t v : seeds) curvature[v] = r->voxel_fit[v].Curvature();
   std::sort(seeds.begin(), seeds.end(), [&](std::int32_t a, std::int32_t b) {
     return curvature[a] < curvature[b] || (curvature[a] == curvature[b] && a < b);
@@ -66,7 +71,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   for (const std::int32_t seed : seeds) {
     if (r->label[seed] >= 0) continue;
     const auto id = static_cast<std::int32_t>(r->plane.size());
-    PlaneFit plane = r->voxel_fit[seed];
+    PlaneFit plane = FitPlane(NeighbourhoodMoments(g, seed));
     Moments acc = g.moments[seed];
     double next_refit = 8.0;
     std::size_t members = 1;
@@ -78,7 +83,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
       for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
         const std::int32_t u = g.nb[k];
         if (r->label[u] >= 0 || r->outlier[u] || !r->voxel_fit[u].valid) continue;
-        if (std::abs(r->voxel_fit[u].n.dot(plane.n)) < cos_angle) continue;
+        if (std::abs(r->voxel_fit[u].n.cast<double>().dot(plane.n)) < cos_angle) continue;
         if (std::abs(plane.n.dot(g.moments[u].Mean()) + plane.d) > c.grow_distance_m) continue;
         r->label[u] = id;
         acc.Add(g.moments[u]);
@@ -113,7 +118,7 @@ void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   // broken by the labels of its neighbours: where three planes pass through one crest line, the
   // voxels on it go to the surfaces around them, not to a plane that merely passes through.
   const double tie_ms = 0.16 * max_ms;
-  std::vector<std::int32_t> next(g.Size());
+  BigVector<std::int32_t> next(g.Size());
   std::vector<std::pair<std::int32_t, double>> cand;
   for (int it = 0; it < c.refine_iterations; ++it) {
     for (std::size_t v = 0; v < g.Size(); ++v) {

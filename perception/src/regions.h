@@ -8,10 +8,18 @@
 
 namespace slipnav::perception::internal {
 
+/// A voxel's normal from its neighbourhood, compact (the pipeline keeps one per voxel).
+struct VoxelNormal {
+  Eigen::Vector3f n{Eigen::Vector3f::UnitZ()};
+  float curvature{1.0f};
+  bool valid{false};
+  double Curvature() const { return curvature; }
+};
+
 struct Regions {
-  std::vector<char> outlier;          ///< per voxel
-  std::vector<PlaneFit> voxel_fit;    ///< per voxel: the plane of its neighbourhood
-  std::vector<std::int32_t> label;    ///< per voxel: region, −1 none
+  BigVector<char> outlier;          ///< per voxel
+  BigVector<VoxelNormal> voxel_fit;  ///< per voxel: the normal of its neighbourhood
+  BigVector<std::int32_t> label;    ///< per voxel: region, −1 none
   std::vector<PlaneFit> plane;        ///< per region (grid coordinates)
   std::vector<Moments> moments;       ///< per region
 };

@@ -105,7 +105,7 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const std::vector<c
     std::int32_t second;   // point index
     float x, y, z;         // the point, carried along so that accumulation reads sequentially
   };
-  std::vector<Entry> a, b;
+  BigVector<Entry> a, b;
   a.reserve(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!keep[i]) continue;
@@ -159,6 +159,20 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const std::vector<c
   }
 }
 
+void ColumnIndex::Build(const BigVector<Eigen::Vector2i>& xy) {
+  ys_.resize(xy.size());
+  row_start_.clear();
+  if (xy.empty()) return;
+  x0_ = xy.front().x();
+  const int x1 = xy.back().x();
+  row_start_.assign(static_cast<std::size_t>(x1 - x0_) + 2, 0);
+  for (std::size_t i = 0; i < xy.size(); ++i) {
+    ys_[i] = xy[i].y();
+    ++row_start_[static_cast<std::size_t>(xy[i].x() - x0_) + 1];
+  }
+  for (std::size_t r = 1; r < row_start_.size(); ++r) row_start_[r] += row_start_[r - 1];
+}
+
 void BuildNeighbours(double radius_m, VoxelGrid* g) {
   const int r = static_cast<int>(std::ceil(radius_m / g->size - 1e-9));
   const double r2 = (radius_m / g->size) * (radius_m / g->size) + 1e-9;
@@ -168,24 +182,27 @@ void BuildNeighbours(double radius_m, VoxelGrid* g) {
     for (int dy = -r; dy <= r; ++dy)
       if (dx * dx + dy * dy <= r2) cols.emplace_back(dx, dy);
   const std::size_t n = g->Size();
-  KeyIndex column;  // (ix, iy) → the first voxel of the column
-  column.Reserve(n / 2 + 16);
-  for (std::size_t v = 0; v < n; ++v) {
-    bool inserted;
-    column.FindOrInsert(PackKey(g->ijk[v].x(), g->ijk[v].y(), 0), static_cast<std::int32_t>(v), &inserted);
-  }
+  // The voxels are sorted by (ix, iy, iz): a column is a run of them.
+  BigVector<Eigen::Vector2i> col_xy;
+  BigVector<std::int32_t> col_first;
+  for (std::size_t v = 0; v < n; ++v)
+    if (v == 0 || g->ijk[v].x() != g->ijk[v - 1].x() || g->ijk[v].y() != g->ijk[v - 1].y()) {
+      col_xy.emplace_back(g->ijk[v].x(), g->ijk[v].y());
+      col_first.push_back(static_cast<std::int32_t>(v));
+    }
+  col_first.push_back(static_cast<std::int32_t>(n));
+  ColumnIndex column;
+  column.Build(col_xy);
   g->nb_start.assign(n + 1, 0);
   g->nb.clear();
   g->nb.reserve(n * 24);
   for (std::size_t v = 0; v < n; ++v) {
     const Eigen::Vector3i& c = g->ijk[v];
     for (const auto& o : cols) {
-      const int x = c.x() + o.x(), y = c.y() + o.y();
-      if (x < 0 || y < 0) continue;
-      std::int32_t u = column.Find(PackKey(x, y, 0));
-      if (u < 0) continue;
+      const std::int32_t k = column.Find(c.x() + o.x(), c.y() + o.y());
+      if (k < 0) continue;
       const int d2xy = o.x() * o.x() + o.y() * o.y();
-      for (; u < static_cast<std::int32_t>(n) && g->ijk[u].x() == x && g->ijk[u].y() == y; ++u) {
+      for (std::int32_t u = col_first[k]; u < col_first[k + 1]; ++u) {
         const int dz = g->ijk[u].z() - c.z();
         if (dz > r) break;
         if (u == static_cast<std::int32_t>(v) || d2xy + dz * dz > r2) continue;

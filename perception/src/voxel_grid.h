@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "big_vector.h"
+
 namespace slipnav::perception::internal {
 
 /// Point moments: count, Σp, Σppᵀ (in grid coordinates, relative to the grid origin), and the
@@ -70,14 +72,45 @@ inline std::uint64_t PackKey(int ix, int iy, int iz) {
 }
 inline constexpr int kMaxCells = (1 << 21) - 2;
 
+/// Columns (ix, iy), given in sorted order, found by a row table and a binary search within the row:
+/// the rows are contiguous in memory, so a neighbourhood's lookups stay in the cache (a hash table
+/// of a large cloud misses it on every lookup).
+class ColumnIndex {
+ public:
+  void Build(const BigVector<Eigen::Vector2i>& sorted_xy);
+  std::int32_t Find(int x, int y) const {
+    const long r = static_cast<long>(x) - x0_;
+    if (r < 0 || r + 1 >= static_cast<long>(row_start_.size())) return -1;
+    const auto b = ys_.begin() + row_start_[r], e = ys_.begin() + row_start_[r + 1];
+    const auto it = std::lower_bound(b, e, y);
+    return it != e && *it == y ? static_cast<std::int32_t>(it - ys_.begin()) : -1;
+  }
+  /// The columns of row x: indices [*begin, *end).
+  void Row(int x, std::int32_t* begin, std::int32_t* end) const {
+    const long r = static_cast<long>(x) - x0_;
+    if (r < 0 || r + 1 >= static_cast<long>(row_start_.size())) {
+      *begin = *end = 0;
+      return;
+    }
+    *begin = row_start_[r];
+    *end = row_start_[r + 1];
+  }
+  int y(std::int32_t i) const { return ys_[i]; }
+
+ private:
+  int x0_{0};
+  BigVector<std::int32_t> row_start_;
+  BigVector<int> ys_;
+};
+
 struct VoxelGrid {
   double size{0.05};
   Eigen::Vector3d origin{Eigen::Vector3d::Zero()};  ///< world position of grid coordinate 0
-  std::vector<Eigen::Vector3i> ijk;
-  std::vector<Moments> moments;
-  std::vector<std::int32_t> point_voxel;  ///< per input point, −1 where cropped
+  BigVector<Eigen::Vector3i> ijk;
+  BigVector<Moments> moments;
+  BigVector<std::int32_t> point_voxel;  ///< per input point, −1 where cropped
   KeyIndex index;
-  std::vector<std::int32_t> nb_start, nb;  ///< neighbour lists (CSR)
+  BigVector<std::int32_t> nb_start, nb;  ///< neighbour lists (CSR)
 
   std::size_t Size() const { return ijk.size(); }
   std::int32_t Find(int ix, int iy, int iz) const {
