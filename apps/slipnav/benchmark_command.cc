@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "pose_arg.h"
+#include "segment_support.h"
 #include "slipnav/maps/io/terrain_json.h"
 #include "slipnav/maps/scenes.h"
 #include "slipnav/planner/benchmarking.h"
@@ -16,13 +17,35 @@ namespace slipnav::app {
 int RunBenchmarkCommand(const BenchmarkOptions& opt) {
   std::vector<planner::BenchmarkScene> scenes;
   const slip::RobotModel robot = slip::LazaroRobot();
-  auto add = [&](const std::string& name, maps::TerrainMap map, planner::Pose2 start, planner::Pose2 goal) {
+  auto add = [&](const std::string& name, maps::TerrainMap map, planner::Pose2 start, planner::Pose2 goal,
+                 const std::vector<Eigen::Vector3d>& occupied = {}) {
+    planner::PoseEvaluatorOptions eo;
+    if (!occupied.empty())
+      eo.collision = std::make_shared<const planner::BodyCollision>(occupied, 0.05, planner::BodyBoxFor(robot));
     auto ev = std::make_shared<const planner::PoseEvaluator>(std::make_shared<const maps::TerrainMap>(std::move(map)),
-                                                             robot);
+                                                             robot, eo);
     scenes.push_back({name, ev, start, goal});
   };
   try {
-    if (!opt.map_path.empty()) {
+    if (!opt.cloud_path.empty() && !opt.map_path.empty()) {
+      std::cerr << "slipnav benchmark: give --cloud or --map, not both\n";
+      return kExitUsage;
+    }
+    if (!opt.cloud_path.empty()) {
+      // The same scene input as `slipnav plan --cloud`: segmented first, body collision included.
+      planner::Pose2 s, g;
+      std::string why;
+      if (!ParsePose(opt.start, &s, &why) || !ParsePose(opt.goal, &g, &why)) {
+        std::cerr << "slipnav benchmark: --cloud needs --start and --goal: " << why << "\n";
+        return kExitUsage;
+      }
+      SegmentOptions so;
+      so.up = opt.up;
+      so.topic = opt.topic;
+      perception::ReadReport rr;
+      const perception::SegmentResult seg = SegmentForCommand(opt.cloud_path, so, &rr);
+      add(std::filesystem::path(opt.cloud_path).stem().string(), seg.map, s, g, seg.occupied_world);
+    } else if (!opt.map_path.empty()) {
       planner::Pose2 s, g;
       std::string why;
       if (!ParsePose(opt.start, &s, &why) || !ParsePose(opt.goal, &g, &why)) {

@@ -35,7 +35,7 @@ struct PlanOptions {
 int RunPlan(const PlanOptions& options);
 
 struct BenchmarkOptions {
-  std::string map_path, start, goal, output_dir{"slipnav_benchmark"};
+  std::string map_path, cloud_path, up, topic, start, goal, output_dir{"slipnav_benchmark"};
   std::vector<std::string> planners;
   double time_s{1.0};
   unsigned runs{10};

@@ -70,8 +70,12 @@ int main(int argc, char** argv) {
   CLI::App* bench_cmd = app.add_subcommand(
       "benchmark", "Compare OMPL planners on slip-aware problems; writes OMPL benchmark logs (one per scene)");
   bench_cmd->add_option("--map", bench.map_path, "terrain map; default: three embedded scenes")->check(CLI::ExistingFile);
-  bench_cmd->add_option("--start", bench.start, "start pose x,y,yaw_deg (with --map)");
-  bench_cmd->add_option("--goal", bench.goal, "goal pose x,y,yaw_deg (with --map)");
+  bench_cmd->add_option("--cloud", bench.cloud_path, "recorded point cloud, segmented first (body collision included)")
+      ->check(CLI::ExistingFile);
+  bench_cmd->add_option("--up", bench.up, "with --cloud: gravity (none, auto, x,y,z, rpy:r,p,y deg, quat:w,x,y,z)");
+  bench_cmd->add_option("--topic", bench.topic, "with a bag: the sensor_msgs/PointCloud2 topic");
+  bench_cmd->add_option("--start", bench.start, "start pose x,y,yaw_deg (with --map or --cloud)");
+  bench_cmd->add_option("--goal", bench.goal, "goal pose x,y,yaw_deg (with --map or --cloud)");
   bench_cmd->add_option("--planners", bench.planners, "planners (default RRTConnect RRTstar PRMstar LazyPRMstar)");
   bench_cmd->add_option("--time", bench.time_s, "time per run [s]")->capture_default_str();
   bench_cmd->add_option("--runs", bench.runs, "runs per planner")->capture_default_str();

@@ -4,6 +4,7 @@
 # Usage: benchmark_log_test.sh <slipnav binary> <ompl_benchmark_statistics>
 set -euo pipefail
 bin=$(realpath "$1"); stats=$2
+here=$(cd "$(dirname "$0")" && pwd)
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
 "$bin" benchmark --planners RRTConnect PRMstar --runs 2 --time 0.3 -o logs >out.txt 2>err.txt
@@ -34,4 +35,20 @@ solved = db.execute("SELECT COUNT(*) FROM runs WHERE recheck_passed = 1").fetcho
 if solved == 0:
     sys.exit("no run found a path that passed the re-check")
 print(f"ok: {n} runs in {exps} experiments, {solved} with a re-checked path, all with min Isg >= 0.2")
+PY
+# The same scene input as `slipnav plan --cloud`: a recorded cloud, segmented, with body collision.
+scenes=$here/../../maps/data/scenes
+"$bin" benchmark --cloud "$scenes/two-ramp.pcd" --start -2,-1.5,0 --goal 5.06,-1.5,0 --planners RRTConnect \
+  --runs 2 --time 0.5 -o cloudlogs >out2.txt 2>err2.txt
+"$stats" cloudlogs/two-ramp.log -d cloud.db >stats2.txt 2>&1
+/usr/bin/python3 - <<'PY'
+import sqlite3, sys
+db = sqlite3.connect("cloud.db")
+cols = [r[1] for r in db.execute("PRAGMA table_info(runs)")]
+if "rejected_collision" not in cols:
+    sys.exit(f"no collision count in the runs of a cloud scene: {cols}")
+n = db.execute("SELECT COUNT(*) FROM runs WHERE solved = 1 AND recheck_passed = 1").fetchone()[0]
+if n != 2:
+    sys.exit(f"expected 2 solved, re-checked runs on the cloud scene, found {n}")
+print("cloud scene: 2 runs solved and re-checked")
 PY
