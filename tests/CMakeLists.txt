@@ -34,6 +34,12 @@ endif()
 
 # Command-line tests (bash): default job, score, one test per kind of bad input.
 if(SLIPNAV_BUILD_APPS)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SLIPNAV_TEST_CAIRO REQUIRED IMPORTED_TARGET cairo)
+  add_executable(render_tests apps/render_test.cc)
+  target_link_libraries(render_tests PRIVATE slipnav_render PkgConfig::SLIPNAV_TEST_CAIRO GTest::gtest_main
+                                             $<BUILD_INTERFACE:slipnav_warnings>)
+  gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
   add_test(NAME cli.slipnav
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:slipnav>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/data/robots)

@@ -30,6 +30,7 @@ struct PlanOptions {
   std::vector<std::string> params;  // name=value, passed to the planner
   std::string perception_config, up, topic;  // with --cloud
   std::string octomap_path;                  // with --map: body collision against it
+  std::string png_path;                      // a picture of the terrain and the path
   bool no_collision{false};
 };
 int RunPlan(const PlanOptions& options);
@@ -44,6 +45,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& options);
 
 struct SegmentOptions {
   std::string cloud, config_path, up, topic, format, friction_labels, output{"slipnav_terrain.json"};
+  std::string png_path;  // a top view of the terrain
   int max_messages{0};
   bool print_config{false};
 };

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--octomap", plan.octomap_path, "with --map: the occupied space (OctoMap .bt) for body collision")
       ->check(CLI::ExistingFile);
   plan_cmd->add_flag("--no-collision", plan.no_collision, "plan without body collision");
+  plan_cmd->add_option("--png", plan.png_path, "write a picture: the terrain by slope, edges, the path by Isg, Isg along it");
   plan_cmd->add_option("--start", plan.start, "start pose x,y,yaw_deg (m, m, degrees)");
   plan_cmd->add_option("--goal", plan.goal, "goal pose x,y,yaw_deg");
   std::string planners;
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
   seg_cmd->add_option("--friction", seg.friction_labels, "friction labels (slipnav-friction/1 JSON)");
   seg_cmd->add_option("-o,--output", seg.output, "terrain map; the PLY and .bt go beside it")->capture_default_str();
   seg_cmd->add_flag("--print-config", seg.print_config, "print the default perception configuration (YAML) and exit");
+  seg_cmd->add_option("--png", seg.png_path, "write a top view of the terrain map (surfaces by slope, edges)");
   seg_cmd->footer("EXIT STATUS: 0 terrain map written; 1 bad input (the message names the file and the problem).");
 
   GenerateOptions gen;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "render_png.h"
 #include "segment_support.h"
 #include "pose_arg.h"
 #include "slipnav/maps/io/terrain_json.h"
@@ -190,6 +191,25 @@ int RunPlan(const PlanOptions& opt) {
   if (!opt.output_prefix.empty()) {
     WriteOutputs(rep, req, opt.output_prefix);
     std::printf("wrote %s.json and %s.csv\n", opt.output_prefix.c_str(), opt.output_prefix.c_str());
+  }
+  if (!opt.png_path.empty()) {
+    PictureOptions po;
+    char title[256];
+    std::snprintf(title, sizeof title, "slipnav plan: %s, %s%s", req.planner.c_str(),
+                  std::string(planner::ToString(rep.status)).c_str(),
+                  rep.min_isg ? (", minimum Isg " + std::to_string(*rep.min_isg).substr(0, 5)).c_str() : "");
+    po.title = title;
+    po.path = &rep.path;
+    po.start = &req.start;
+    po.goal = &req.goal;
+    po.threshold = opt.threshold;
+    try {
+      WriteTerrainPng(opt.png_path, *map, po);
+      std::printf("wrote %s\n", opt.png_path.c_str());
+    } catch (const std::exception& e) {
+      std::cerr << "slipnav plan: " << e.what() << "\n";
+      return kExitUsage;
+    }
   }
   switch (rep.status) {
     case PlanStatus::kFound: return kExitOk;

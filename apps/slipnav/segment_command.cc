@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "render_png.h"
 #include "segment_support.h"
 #include "slipnav/maps/io/occupancy.h"
 #include "slipnav/maps/io/terrain_json.h"
@@ -75,6 +76,13 @@ int RunSegment(const SegmentOptions& o) {
     perception::PerceptionConfig config;
     if (!o.config_path.empty()) config = perception::LoadPerceptionConfig(o.config_path);
     maps::io::WriteOccupancyBt(stem + ".bt", r.occupied_world, config.octomap_resolution_m);
+    if (!o.png_path.empty()) {
+      PictureOptions po;
+      po.title = "slipnav segment: " + cloud_path + " (" + std::to_string(r.map.surfaces().size()) + " surfaces, " +
+                 std::to_string(r.map.edges().size()) + " edges)";
+      WriteTerrainPng(o.png_path, r.map, po);
+      std::printf("wrote %s\n", o.png_path.c_str());
+    }
 
     const auto& up = r.up_in_cloud;
     std::printf("up axis used (cloud frame): %.4f %.4f %.4f\n", up.x(), up.y(), up.z());

@@ -68,6 +68,8 @@ check "unknown option" 1 'unknown|not expected|extras' "$bin" score --no-such-op
 
 # Planning (the main job).
 check "plan on the default scene" 0 'result: found' sh -c "cd '$tmp' && '$bin' plan --seed 3"
+check "plan writes a picture" 0 'wrote .*plan\.png' sh -c "cd '$tmp' && '$bin' plan --seed 3 --png '$tmp/plan.png'"
+check "plan: an unwritable picture" 1 'nonexistent/p\.png: cannot write the PNG' sh -c "cd '$tmp' && '$bin' plan --seed 3 --png /nonexistent/p.png"
 check "plan writes the path" 0 'distance_m,x_m,y_m,yaw_deg' cat "$tmp/slipnav_plan.csv"
 check "plan: start on the steep ramp" 4 'start invalid: isg_below_threshold' sh -c "cd '$tmp' && '$bin' plan --start 2.8,-1.5,0"
 check "plan: goal off the map" 5 'goal invalid: off_map' sh -c "cd '$tmp' && '$bin' plan --goal 40,0,0"

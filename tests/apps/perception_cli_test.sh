@@ -28,6 +28,8 @@ for f in slipnav_terrain.json slipnav_terrain.ply slipnav_terrain.bt; do
   [ -s "$f" ] || { echo "FAIL segment wrote no $f"; fail=1; }
 done
 grep -q '"format": *"slipnav-terrain/1"' slipnav_terrain.json || { echo "FAIL terrain map format"; fail=1; }
+check "segment writes a picture" 0 "wrote seg\.png" "$bin" segment --png seg.png -o seg.json
+head -c 8 seg.png | od -An -c | grep -q 'P   N   G' || { echo "FAIL seg.png is not a PNG"; fail=1; }
 check "print the default configuration" 0 "grow_max_curvature" "$bin" segment --print-config
 "$bin" segment --print-config > p.yaml
 check "a configuration file" 0 "wrote" "$bin" segment --config p.yaml -o cfg.json

@@ -1,0 +1,37 @@
+#pragma once
+// Pictures of what the planner saw (Cairo): a top view of the terrain coloured by slope, its edges,
+// the path coloured by Isg with start and goal, and a plot of Isg against distance.
+
+#include <string>
+#include <vector>
+
+#include "slipnav/maps/terrain_map.h"
+#include "slipnav/planner/planning.h"
+
+namespace slipnav::app {
+
+struct PictureOptions {
+  int width_px{1000};
+  std::string title;
+  const std::vector<planner::PathState>* path{nullptr};  ///< null: the terrain only
+  const planner::Pose2* start{nullptr};
+  const planner::Pose2* goal{nullptr};
+  double threshold{0.2};
+};
+
+/// The colour of a surface of inclination `slope_rad` (level: pale green, 35° and steeper: dark
+/// orange), of an obstacle (grey), and of a path state of index `isg` (red 0, yellow 0.4, green 1).
+struct Rgb {
+  double r, g, b;
+};
+Rgb SlopeColour(double slope_rad, bool traversable);
+Rgb IsgColour(double isg);
+
+/// Writes the PNG. @throws std::runtime_error naming the file when it cannot be written.
+void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, const PictureOptions& options);
+
+/// Where the top view puts a world point (x, y) in pixels, for the same map and options.
+void WorldToPixel(const maps::TerrainMap& map, const PictureOptions& options, double x, double y, double* px,
+                  double* py);
+
+}  // namespace slipnav::app
