@@ -31,6 +31,7 @@ struct PlanOptions {
   std::string perception_config, up, topic;  // with --cloud
   std::string octomap_path;                  // with --map: body collision against it
   std::string png_path;                      // a picture of the terrain and the path
+  std::string arm;                           // "theta1_deg,d2_m": the arm lowered for support
   bool no_collision{false};
 };
 int RunPlan(const PlanOptions& options);

@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--octomap", plan.octomap_path, "with --map: the occupied space (OctoMap .bt) for body collision")
       ->check(CLI::ExistingFile);
   plan_cmd->add_flag("--no-collision", plan.no_collision, "plan without body collision");
+  plan_cmd->add_option("--arm", plan.arm,
+                       "theta1_deg,d2_m: plan with the arm at this pose, so that poses on two wheels plus the end "
+                       "effector are evaluated (spec section 8) instead of rejected");
   plan_cmd->add_option("--png", plan.png_path, "write a picture: the terrain by slope, edges, the path by Isg, Isg along it");
   plan_cmd->add_option("--start", plan.start, "start pose x,y,yaw_deg (m, m, degrees)");
   plan_cmd->add_option("--goal", plan.goal, "goal pose x,y,yaw_deg");

@@ -135,6 +135,20 @@ int RunPlan(const PlanOptions& opt) {
   }
   planner::PoseEvaluatorOptions eo;
   eo.isg_threshold = opt.threshold;
+  if (!opt.arm.empty()) {
+    double theta1_deg = 0.0, d2 = 0.0;
+    char tail = 0;
+    if (std::sscanf(opt.arm.c_str(), "%lf,%lf%c", &theta1_deg, &d2, &tail) != 2 || !std::isfinite(theta1_deg) ||
+        !std::isfinite(d2)) {
+      std::cerr << "slipnav plan: --arm '" << opt.arm << "': expected theta1_deg,d2_m (e.g. 0,-0.33)\n";
+      return kExitUsage;
+    }
+    if (!robot.has_arm) {
+      std::cerr << "slipnav plan: --arm: robot '" << robot.name << "' has no arm\n";
+      return kExitUsage;
+    }
+    eo.arm_support = slip::ArmState{slip::DegToRad(theta1_deg), d2};
+  }
   // Body collision: the cloud's occupied cells, or an OctoMap given with --map.
   try {
     if (!opt.no_collision && !opt.octomap_path.empty())

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -65,14 +66,24 @@ PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanReques
   if (req.seed) ompl::RNG::setSeed(*req.seed);
   rep.start_verdict = evaluator->Evaluate(req.start.x, req.start.y, req.start.yaw_rad);
   rep.goal_verdict = evaluator->Evaluate(req.goal.x, req.goal.y, req.goal.yaw_rad);
+  // The reason, and for an index below the threshold its value.
+  auto why = [&](const PoseVerdict& v) {
+    std::string m(ToString(v.rejection));
+    if (v.rejection == Rejection::kBelowThreshold) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " (Isg %.3f < %.3f)", v.isg, evaluator->options().isg_threshold);
+      m += buf;
+    }
+    return m;
+  };
   if (!rep.start_verdict.valid()) {
     rep.status = PlanStatus::kStartInvalid;
-    rep.message = "start invalid: " + std::string(ToString(rep.start_verdict.rejection));
+    rep.message = "start invalid: " + why(rep.start_verdict);
     return rep;
   }
   if (!rep.goal_verdict.valid()) {
     rep.status = PlanStatus::kGoalInvalid;
-    rep.message = "goal invalid: " + std::string(ToString(rep.goal_verdict.rejection));
+    rep.message = "goal invalid: " + why(rep.goal_verdict);
     return rep;
   }
 

@@ -130,10 +130,30 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
   double worst = 0.0;
   for (const auto& p : p_W) worst = std::max(worst, std::abs(n.dot(p - centroid)));
   if (worst > options_.compliance_tol_m) {
+    if (options_.arm_support && robot_.has_arm &&
+        SettleOnArm(yaw, q_W, {cand[0][0], cand[1][0], cand[2][0], cand[3][0]}, &v))
+      return v;
     v.rejection = Rejection::kLiftedWheel;
     return v;
   }
   v.robot = maps::SurfaceAttitudeForHeading(n, yaw);
+  if (options_.arm_support && robot_.has_arm) {
+    // A lowered end effector may touch the ground before the wheels do: with the chassis on the
+    // four contacts, is it below the ground under it? Then the chassis rests on a pair and the end
+    // effector instead (or, when no pair can carry it there, the pose is not covered).
+    const slip::ArmState& arm = *options_.arm_support;
+    const Eigen::Vector3d h(std::cos(yaw), std::sin(yaw), 0.0);
+    const Eigen::Vector3d xa = (h - h.dot(n) * n).normalized(), ya = n.cross(xa);
+    const Eigen::Vector3d oc = centroid - 0.5 * (robot_.x_front_m - robot_.x_rear_m) * xa;
+    const Eigen::Vector3d e = oc + robot_.arm_a1_m * (std::cos(arm.theta1_rad) * xa + std::sin(arm.theta1_rad) * ya) +
+                              (arm.d2_m.value_or(robot_.arm_d2c_m) - robot_.arm_d2c_m) * n;
+    const auto ground = map_->HeightAt(e.x(), e.y());
+    if (ground && e.z() < *ground - options_.compliance_tol_m) {
+      if (SettleOnArm(yaw, q_W, {cand[0][0], cand[1][0], cand[2][0], cand[3][0]}, &v)) return v;
+      v.rejection = Rejection::kLiftedWheel;
+      return v;
+    }
+  }
   if (options_.slope_only) {
     v.isg = 1.0;
     for (maps::SurfaceId id : {s1, s2}) {
@@ -165,6 +185,93 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
   }
   CheckCollision(centroid, n, yaw, &v);
   return v;
+}
+
+bool PoseEvaluator::SettleOnArm(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
+                                const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const {
+  const slip::ArmState& arm = *options_.arm_support;
+  const double d2 = arm.d2_m.value_or(robot_.arm_d2c_m);
+  // The end effector in the robot frame (spec §3.3): a1 ahead at θ1, d2 − d2c above the contact plane.
+  const Eigen::Vector3d e_C(robot_.arm_a1_m * std::cos(arm.theta1_rad), robot_.arm_a1_m * std::sin(arm.theta1_rad),
+                            d2 - robot_.arm_d2c_m);
+  struct Pair {
+    slip::SupportPair pair;
+    int a, b, lifted1, lifted2;
+  };
+  static constexpr Pair kPairs[] = {{slip::SupportPair::kRear, 2, 3, 0, 1},
+                                    {slip::SupportPair::kFront, 0, 1, 2, 3},
+                                    {slip::SupportPair::kRight, 1, 3, 0, 2},
+                                    {slip::SupportPair::kLeft, 0, 2, 1, 3}};
+  const Eigen::Vector3d h(std::cos(yaw), std::sin(yaw), 0.0);
+  for (const Pair& pr : kPairs) {
+    const maps::SurfaceId sp = under[pr.a];
+    if (sp != under[pr.b]) continue;
+    const maps::PlanarSurface& Sp = map_->surfaces()[sp];
+    // The chassis frame resting on S_p: z its normal, x the heading projected on it.
+    Eigen::Matrix3d R_ref;
+    R_ref.col(2) = Sp.n_W;
+    R_ref.col(0) = (h - h.dot(Sp.n_W) * Sp.n_W).normalized();
+    R_ref.col(1) = R_ref.col(2).cross(R_ref.col(0));
+    auto on_sp = [&](int w) { return Eigen::Vector3d(q_W[w].x(), q_W[w].y(), Sp.HeightAt(q_W[w].x(), q_W[w].y())); };
+    const Eigen::Vector3d m_W = 0.5 * (on_sp(pr.a) + on_sp(pr.b));
+    const Eigen::Vector2d m2 = 0.5 * (contacts_C_[pr.a] + contacts_C_[pr.b]);
+    const Eigen::Vector3d m_C(m2.x(), m2.y(), 0.0);
+    const Eigen::Vector2d ab = contacts_C_[pr.b] - contacts_C_[pr.a];
+    const Eigen::Vector3d u = (R_ref * Eigen::Vector3d(ab.x(), ab.y(), 0.0)).normalized();
+    const Eigen::Vector3d d = R_ref * (e_C - m_C);
+    // The surface under the end effector with the chassis on S_p, then the turn ψ about u that puts
+    // the end effector on its plane: n·Rot(u, ψ)d + n·m + d_e = A cos ψ + B sin ψ + C = 0 (Rodrigues).
+    const Eigen::Vector3d e0 = m_W + d;
+    const maps::SurfaceId se = map_->SurfaceAt(e0.x(), e0.y());
+    if (se == maps::kNoSurface || !map_->surfaces()[se].traversable) continue;
+    const maps::PlanarSurface& Se = map_->surfaces()[se];
+    const Eigen::Vector3d& n = Se.n_W;
+    const double A = n.dot(d) - n.dot(u) * u.dot(d), B = n.dot(u.cross(d));
+    const double C = n.dot(m_W) + Se.offset_m + n.dot(u) * u.dot(d);
+    const double Rm = std::hypot(A, B);
+    if (!(Rm > 1e-12) || std::abs(C) > Rm) continue;
+    const double base = std::atan2(B, A), off = std::acos(std::clamp(-C / Rm, -1.0, 1.0));
+    double psi = std::remainder(base + off, 2.0 * slip::kPi);
+    const double psi2 = std::remainder(base - off, 2.0 * slip::kPi);
+    if (std::abs(psi2) < std::abs(psi)) psi = psi2;
+    if (std::abs(psi) > slip::DegToRad(35.0)) continue;
+    const Eigen::Matrix3d Rot = Eigen::AngleAxisd(psi, u).toRotationMatrix();
+    const Eigen::Vector3d e_W = m_W + Rot * d;
+    if (map_->SurfaceAt(e_W.x(), e_W.y()) != se) continue;
+    // The other pair must be clear of the ground (else the chassis rests on it).
+    bool clear = true;
+    for (int w : {pr.lifted1, pr.lifted2}) {
+      const Eigen::Vector2d c2 = contacts_C_[w];
+      const Eigen::Vector3d w_W = m_W + Rot * (R_ref * (Eigen::Vector3d(c2.x(), c2.y(), 0.0) - m_C));
+      const auto ground = map_->HeightAt(w_W.x(), w_W.y());
+      if (ground && w_W.z() - *ground <= options_.compliance_tol_m) clear = false;
+    }
+    if (!clear) continue;
+    const Eigen::Vector3d n_c = Rot * Sp.n_W;
+    v->contact_case = slip::ContactCase::kTwoWheel;
+    v->single_surface = false;
+    v->wheel_surface = under;
+    v->robot = maps::SurfaceAttitudeForHeading(n_c, yaw);
+    slip::SlipInput in;
+    in.contact_case = slip::ContactCase::kTwoWheel;
+    in.robot = robot_;
+    in.robot_attitude = v->robot;
+    in.arm = arm;
+    in.options = options_.slip;
+    in.surfaces[0] = {maps::SurfaceAttitudeForHeading(Sp.n_W, yaw), Sp.mu_s};
+    in.surfaces[1] = {maps::SurfaceAttitudeForHeading(Se.n_W, yaw), Se.mu_s};
+    in.two_wheel = {pr.pair, 1};
+    in.ee.surface = 2;
+    v->slip = slip::EvaluateSlip(in);
+    v->isg = v->slip.SafeIsg();
+    v->rejection = !v->slip.ok() ? Rejection::kModelFailure
+                   : v->isg < options_.isg_threshold ? Rejection::kBelowThreshold
+                                                     : Rejection::kNone;
+    const Eigen::Vector2d cc(0.5 * (robot_.x_front_m - robot_.x_rear_m), 0.0);
+    CheckCollision(m_W + Rot * (R_ref * (Eigen::Vector3d(cc.x(), cc.y(), 0.0) - m_C)), n_c, yaw, v);
+    return true;
+  }
+  return false;
 }
 
 void PoseEvaluator::CheckCollision(const Eigen::Vector3d& contacts_centroid_W, const Eigen::Vector3d& n_W, double yaw,

@@ -70,8 +70,10 @@ check "unknown option" 1 'unknown|not expected|extras' "$bin" score --no-such-op
 check "plan on the default scene" 0 'result: found' sh -c "cd '$tmp' && '$bin' plan --seed 3"
 check "plan writes a picture" 0 'wrote .*plan\.png' sh -c "cd '$tmp' && '$bin' plan --seed 3 --png '$tmp/plan.png'"
 check "plan: an unwritable picture" 1 'nonexistent/p\.png: cannot write the PNG' sh -c "cd '$tmp' && '$bin' plan --seed 3 --png /nonexistent/p.png"
+check "plan with the arm lowered" 0 'result: found' sh -c "cd '$tmp' && '$bin' plan --seed 3 --arm 0,-0.2825"
+check "plan: malformed arm" 1 "--arm 'up': expected theta1_deg,d2_m" "$bin" plan --arm up
 check "plan writes the path" 0 'distance_m,x_m,y_m,yaw_deg' cat "$tmp/slipnav_plan.csv"
-check "plan: start on the steep ramp" 4 'start invalid: isg_below_threshold' sh -c "cd '$tmp' && '$bin' plan --start 2.8,-1.5,0"
+check "plan: start on the steep ramp" 4 'start invalid: isg_below_threshold \(Isg 0\.1[0-9]+ < 0\.200\)' sh -c "cd '$tmp' && '$bin' plan --start 2.8,-1.5,0"
 check "plan: goal off the map" 5 'goal invalid: off_map' sh -c "cd '$tmp' && '$bin' plan --goal 40,0,0"
 check "plan: malformed pose" 1 "--start '1,2': expected x,y,yaw_deg" "$bin" plan --start 1,2
 check "plan: unknown planner" 1 "unknown planner 'Dijkstra'" sh -c "cd '$tmp' && '$bin' plan --planner Dijkstra"

@@ -185,7 +185,7 @@ TEST(LateralDescent, TheOnlySafeHeadingAcrossTheEdgeIsTheOneThePathUses) {
     if (i < safe.size()) run_lo = safe[i];
   }
   EXPECT_LE(hi - lo, 45) << "one narrow window: " << ::testing::PrintToString(safe);
-  EXPECT_GE(hi - lo + 1, static_cast<int>(0.9 * safe.size())) << ::testing::PrintToString(safe);
+  EXPECT_GE(hi - lo + 1, static_cast<int>(0.9 * static_cast<double>(safe.size()))) << ::testing::PrintToString(safe);
   for (int deg : {0, 90, -90}) EXPECT_FALSE(ev->Evaluate(mid.x(), mid.y(), deg * kDeg).valid()) << deg;
   EXPECT_GE(ev->Evaluate(-1.0, 1.2, 0.0).isg, 0.5);
   EXPECT_GE(ev->Evaluate(1.0, -1.2, 0.0).isg, 0.3);
@@ -209,6 +209,65 @@ TEST(LateralDescent, TheOnlySafeHeadingAcrossTheEdgeIsTheOneThePathUses) {
     EXPECT_TRUE(deg >= lo - 5 && deg <= hi + 5) << "heading " << deg << " outside [" << lo << ", " << hi << "]";
   }
   EXPECT_GT(straddling, 0) << "the path crosses the edge";
+}
+
+}  // namespace
+}  // namespace slipnav::planner
+
+namespace slipnav::planner {
+namespace {
+
+// Two wheels plus the end effector (spec §8): the robot noses over a 0.15 m step down, front pair
+// in the air, the arm lowered 5 cm below the contact plane. The chassis turns about the rear
+// contact line until the end effector touches the lower level: −L sin ψ + z_e cos ψ = −h with
+// L = x_r + a1 and z_e = d2 − d2c. All surfaces level and the end effector frictionless, so the
+// rear pair carries a vertical force: Is = 1.
+TEST(ArmSupport, StepDownOnTheRearPairAndTheEndEffector) {
+  maps::TwoPlaneScene sc;  // both level; S2 (x > 0) 0.15 m lower
+  sc.s2 = sc.s1;
+  sc.step_m = 0.15;
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoPlaneScene(sc));
+  const slip::RobotModel robot = slip::LazaroRobot();
+  PoseEvaluatorOptions opt;
+  // Arm stowed: the four wheels settle on the step (front pair on the lower level), pitched down by
+  // atan(h / wheelbase), a front crossing.
+  const PoseVerdict stowed = PoseEvaluator(map, robot, opt).Evaluate(-0.1, 0.0, 0.0);
+  EXPECT_EQ(stowed.contact_case, slip::ContactCase::kFront);
+  EXPECT_NEAR(stowed.robot.pitch_rad, std::atan(0.15 / robot.wheelbase_m()), 1e-9);
+  opt.arm_support = slip::ArmState{0.0, robot.arm_d2c_m - 0.05};
+  const PoseEvaluator ev(map, robot, opt);
+  const PoseVerdict v = ev.Evaluate(-0.1, 0.0, 0.0);
+  ASSERT_TRUE(v.valid()) << ToString(v.rejection) << " " << slip::ToString(v.slip.status);
+  EXPECT_EQ(v.contact_case, slip::ContactCase::kTwoWheel);
+  const double L = robot.x_rear_m + robot.arm_a1_m, ze = -0.05, h = 0.15;
+  const double psi = std::asin(h / std::hypot(L, ze)) - std::atan2(-ze, L);  // L sin ψ − ze cos ψ = h
+  EXPECT_NEAR(L * std::sin(psi) - ze * std::cos(psi), h, 1e-12);
+  EXPECT_NEAR(v.robot.pitch_rad, psi, 1e-9) << "nose down by ψ (conventions.h: φ > 0)";
+  EXPECT_NEAR(v.robot.roll_rad, 0.0, 1e-12);
+  EXPECT_NEAR(v.isg, 1.0, 1e-9);
+  ASSERT_TRUE(v.slip.two_wheel.has_value());
+  EXPECT_EQ(v.slip.two_wheel->support, slip::SupportPair::kRear);
+  // The front pair hangs: (x_f + x_r) sin ψ below the top, above the lower level.
+  EXPECT_LT((robot.x_front_m + robot.x_rear_m) * std::sin(psi), h - opt.compliance_tol_m);
+  // On level ground the lowered end effector lifts the nose: rear pair and end effector,
+  // −L sin ψ + z_e cos ψ = 0, nose up (φ < 0), the front pair clear.
+  const PoseVerdict flat = ev.Evaluate(-1.5, 0.0, 0.0);
+  ASSERT_TRUE(flat.valid());
+  EXPECT_EQ(flat.contact_case, slip::ContactCase::kTwoWheel);
+  EXPECT_NEAR(flat.robot.pitch_rad, std::atan2(ze, L), 1e-9);
+  EXPECT_NEAR(flat.isg, 1.0, 1e-9);
+  // Arm in the contact plane (d2 = d2c): on level ground the four wheels carry the robot.
+  PoseEvaluatorOptions level_arm;
+  level_arm.arm_support = slip::ArmState{0.0, robot.arm_d2c_m};
+  EXPECT_TRUE(PoseEvaluator(map, robot, level_arm).Evaluate(-1.5, 0.0, 0.0).single_surface);
+  // Stepping up, the chassis pitched up on the step keeps the end effector above the upper level
+  // (0.611 sin 20.6° − 0.05 cos 20.6° > 0.15): four wheels, a front crossing.
+  maps::TwoPlaneScene up = sc;
+  up.step_m = -0.15;
+  const PoseEvaluator ev_up(std::make_shared<const maps::TerrainMap>(maps::MakeTwoPlaneScene(up)), robot, opt);
+  const PoseVerdict vu = ev_up.Evaluate(-0.1, 0.0, 0.0);
+  EXPECT_EQ(vu.contact_case, slip::ContactCase::kFront);
+  EXPECT_FALSE(vu.single_surface);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string_view>
 
 #include "slipnav/maps/terrain_map.h"
@@ -45,6 +46,14 @@ struct PoseEvaluatorOptions {
   /// Body collision against the terrain's occupied space; null: none. Checked only for states that
   /// pass every other test, so that its cost is paid where it can matter.
   std::shared_ptr<const BodyCollision> collision;
+  /// The two-wheels-plus-end-effector case (spec §8): with an arm state here (and a robot with an
+  /// arm), a pose whose four contacts are not coplanar, or whose lowered end effector would be in
+  /// the ground with the chassis on the four wheels, is settled on one pair and the end effector —
+  /// the chassis turned about that pair's contact line until the end effector, at the arm's
+  /// (θ1, d2), touches the surface under it, the other pair clear of the ground — and evaluated
+  /// with the two-wheel model; where no pair can carry it, rejected as lifted_wheel. Empty: the
+  /// arm is stowed, and poses with non-coplanar contacts are rejected as lifted_wheel.
+  std::optional<slip::ArmState> arm_support;
 };
 
 /// Result of evaluating one pose.
@@ -75,6 +84,10 @@ class PoseEvaluator {
  private:
   void CheckCollision(const Eigen::Vector3d& contacts_centroid_W, const Eigen::Vector3d& n_W, double yaw,
                       PoseVerdict* v) const;
+  /// The two-wheel settling of a pose with a lifted wheel; false when no pair and end effector
+  /// can carry the robot there.
+  bool SettleOnArm(double yaw, const std::array<Eigen::Vector2d, 4>& q_W, const std::array<maps::SurfaceId, 4>& under,
+                   PoseVerdict* v) const;
 
   std::shared_ptr<const maps::TerrainMap> map_;
   slip::RobotModel robot_;
