@@ -6,7 +6,7 @@ target_link_libraries(slipnav_ompl INTERFACE ${OMPL_LIBRARIES})
 
 find_package(fcl 0.7 REQUIRED)
 find_package(octomap 1.9 REQUIRED)
-add_library(slipnav_planner src/pose_evaluator.cc src/body_collision.cc src/ompl_adapters.cc src/planning.cc
+add_library(slipnav_planner src/pose_evaluator.cc src/body_collision.cc src/costmap.cc src/ompl_adapters.cc src/planning.cc
                             src/benchmarking.cc)
 add_library(slipnav::planner ALIAS slipnav_planner)
 set_target_properties(slipnav_planner PROPERTIES EXPORT_NAME planner POSITION_INDEPENDENT_CODE ON)

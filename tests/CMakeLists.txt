@@ -36,8 +36,8 @@ endif()
 if(SLIPNAV_BUILD_APPS)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(SLIPNAV_TEST_CAIRO REQUIRED IMPORTED_TARGET cairo)
-  add_executable(render_tests apps/render_test.cc)
-  target_link_libraries(render_tests PRIVATE slipnav_render PkgConfig::SLIPNAV_TEST_CAIRO GTest::gtest_main
+  add_executable(render_tests apps/render_test.cc apps/costmap_test.cc)
+  target_link_libraries(render_tests PRIVATE slipnav_render PkgConfig::SLIPNAV_TEST_CAIRO yaml-cpp GTest::gtest_main
                                              $<BUILD_INTERFACE:slipnav_warnings>)
   gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
   add_test(NAME cli.slipnav

@@ -59,6 +59,14 @@ struct GenerateOptions {
 };
 int RunGenerate(const GenerateOptions& options);
 
+struct CostmapCommandOptions {
+  std::string cloud_path, map_path, up, topic, robot_path, output_dir{"slipnav_costmap"};
+  double resolution_m{0.05};
+  int headings{16};
+  double threshold{0.2};
+};
+int RunCostmap(const CostmapCommandOptions& options);
+
 /// A shipped sample scene file (maps/data/scenes), from the source tree or the installed data.
 std::string DefaultScenePath(const std::string& name);
 

@@ -110,6 +110,19 @@ int main(int argc, char** argv) {
   gen_cmd->add_option("--encoding", gen.encoding, "PCD encoding: binary_compressed, binary or ascii")->capture_default_str();
   gen_cmd->add_flag("--list", gen.list, "list the scenes");
 
+  CostmapCommandOptions cmo;
+  CLI::App* cm_cmd = app.add_subcommand(
+      "costmap", "Isg over the map per heading bin and in the worst case: map_server maps (PGM + YAML) and raw layers");
+  cm_cmd->add_option("--cloud", cmo.cloud_path, "recorded point cloud (default: the embedded scene)")->check(CLI::ExistingFile);
+  cm_cmd->add_option("--map", cmo.map_path, "terrain map (slipnav-terrain/1)")->check(CLI::ExistingFile);
+  cm_cmd->add_option("--up", cmo.up, "with --cloud: gravity");
+  cm_cmd->add_option("--topic", cmo.topic, "with a bag: the PointCloud2 topic");
+  cm_cmd->add_option("--robot", cmo.robot_path, "robot description (YAML)")->check(CLI::ExistingFile);
+  cm_cmd->add_option("--resolution", cmo.resolution_m, "cell size [m]")->capture_default_str();
+  cm_cmd->add_option("--headings", cmo.headings, "heading bins over 360 deg")->capture_default_str();
+  cm_cmd->add_option("--threshold", cmo.threshold, "Isg below this is lethal")->capture_default_str();
+  cm_cmd->add_option("-o,--output", cmo.output_dir, "output folder")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -121,5 +134,6 @@ int main(int argc, char** argv) {
   if (*bench_cmd) return RunBenchmarkCommand(bench);
   if (*seg_cmd) return RunSegment(seg);
   if (*gen_cmd) return RunGenerate(gen);
+  if (*cm_cmd) return RunCostmap(cmo);
   return RunDemo(demo);
 }

@@ -35,6 +35,16 @@ check "print the default configuration" 0 "grow_max_curvature" "$bin" segment --
 check "a configuration file" 0 "wrote" "$bin" segment --config p.yaml -o cfg.json
 check "a gravity option" 0 "up axis used \(cloud frame\): 0\.0000 0\.0000 1\.0000" "$bin" segment --up 0,0,1 -o up.json
 
+# Costmaps for navigation stacks, from the embedded scene and from a terrain map.
+check "costmap on the embedded scene" 0 "wrote cm/worst" "$bin" costmap --resolution 0.2 --headings 4 -o cm
+for f in cm/worst.pgm cm/worst.yaml cm/heading_03.pgm cm/heading_03.yaml cm/layers.f32 cm/layers.json; do
+  [ -s "$f" ] || { echo "FAIL costmap wrote no $f"; fail=1; }
+done
+grep -q '^mode: scale' cm/worst.yaml || { echo "FAIL costmap YAML mode"; fail=1; }
+check "costmap from a terrain map" 0 "lethal" "$bin" costmap --map slipnav_terrain.json --resolution 0.25 --headings 2 -o cm2
+check "costmap: bad resolution" 1 "resolution must be > 0" "$bin" costmap --map slipnav_terrain.json --resolution 0
+check "costmap: bad threshold" 1 "--threshold 2" "$bin" costmap --map slipnav_terrain.json --threshold 2
+
 # The generator reproduces the shipped scenes bit for bit from their seed.
 for s in two-ramp tab4-a step; do
   check "generate $s" 0 "$s: [0-9]+ points" "$bin" generate "$s" --seed 1 -o gen

@@ -1,0 +1,21 @@
+#pragma once
+// Costmap files: map_server maps (PGM + YAML) per heading and for the worst case, and the raw float
+// layers (layers.f32 with layers.json), in one folder.
+
+#include <string>
+
+#include "slipnav/planner/costmap.h"
+
+namespace slipnav::app {
+
+/// PGM value of a cell: round(255·Isg); unknown (no ground) is 0, lethal — a PGM has no alpha for
+/// map_server's "unknown" in mode scale, and a navigation stack must not drive where there is no ground.
+int CostmapPixel(float isg);
+
+/// Writes DIR/worst.{pgm,yaml}, DIR/heading_KK.{pgm,yaml} (KK = 00 … headings−1) and
+/// DIR/layers.{f32,json}. In the YAML (negate 0, mode scale) occupied_thresh = 1 − threshold, so a
+/// cell is lethal exactly where Isg < threshold; free_thresh = 0.1 (Isg > 0.9 is free).
+/// @throws std::runtime_error naming the file that cannot be written.
+void WriteCostmapFiles(const planner::Costmap& costmap, double threshold, const std::string& dir);
+
+}  // namespace slipnav::app

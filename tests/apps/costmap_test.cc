@@ -1,0 +1,118 @@
+// Costmaps: the map_server files read back (YAML with yaml-cpp, the PGM parsed here) agree with
+// direct slip evaluations at sampled cells, with map_server's own reading of the thresholds.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "costmap_files.h"
+#include "slipnav/maps/scenes.h"
+
+namespace slipnav::app {
+namespace {
+
+struct Pgm {
+  int w{0}, h{0};
+  std::vector<unsigned char> px;
+  int At(int row_from_top, int col) const { return px[static_cast<size_t>(row_from_top) * w + col]; }
+};
+
+Pgm ReadPgm(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  Pgm p;
+  std::string magic;
+  in >> magic;
+  EXPECT_EQ(magic, "P5");
+  in >> std::ws;
+  while (in.peek() == '#') {
+    std::string comment;
+    std::getline(in, comment);
+  }
+  int maxval = 0;
+  in >> p.w >> p.h >> maxval;
+  EXPECT_EQ(maxval, 255);
+  in.get();
+  p.px.resize(static_cast<size_t>(p.w) * p.h);
+  in.read(reinterpret_cast<char*>(p.px.data()), static_cast<std::streamsize>(p.px.size()));
+  EXPECT_TRUE(in.good());
+  return p;
+}
+
+TEST(Costmap, MapServerFilesMatchDirectEvaluations) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+  const planner::PoseEvaluator ev(map, slip::LazaroRobot());
+  planner::CostmapOptions o;
+  o.resolution_m = 0.25;
+  o.headings = 8;
+  const planner::Costmap cm = planner::ComputeCostmap(ev, o);
+  const std::string dir = (std::filesystem::temp_directory_path() / "slipnav_costmap_test").string();
+  std::filesystem::remove_all(dir);
+  WriteCostmapFiles(cm, 0.2, dir);
+
+  const YAML::Node y = YAML::LoadFile(dir + "/worst.yaml");
+  EXPECT_EQ(y["image"].as<std::string>(), "worst.pgm");
+  EXPECT_EQ(y["mode"].as<std::string>(), "scale");
+  EXPECT_EQ(y["negate"].as<int>(), 0);
+  const double res = y["resolution"].as<double>(), occ = y["occupied_thresh"].as<double>();
+  const auto origin = y["origin"].as<std::vector<double>>();
+  ASSERT_EQ(origin.size(), 3u);
+  EXPECT_DOUBLE_EQ(res, 0.25);
+  const Pgm worst = ReadPgm(dir + "/worst.pgm");
+  const Pgm h0 = ReadPgm(dir + "/heading_00.pgm");
+  ASSERT_EQ(worst.w, cm.width);
+  ASSERT_EQ(worst.h, cm.height);
+  // map_server (negate 0): occupancy p = (255 − v) / 255, lethal when p > occupied_thresh.
+  auto lethal = [&](int v) { return (255.0 - v) / 255.0 > occ; };
+  int checked = 0, lethal_cells = 0, unknown = 0;
+  for (int r = 0; r < worst.h; r += 3)
+    for (int c = 0; c < worst.w; c += 3) {
+      // The cell's centre in the world, from the YAML's origin and resolution; image rows run down.
+      const double x = origin[0] + (c + 0.5) * res, yw = origin[1] + (worst.h - 1 - r + 0.5) * res;
+      if (map->SurfaceAt(x, yw) == maps::kNoSurface) {
+        EXPECT_EQ(worst.At(r, c), 0);  // no ground: lethal
+        ++unknown;
+        continue;
+      }
+      double min_isg = 1.0;
+      for (int k = 0; k < 8; ++k) {
+        const planner::PoseVerdict v = ev.Evaluate(x, yw, 2.0 * slip::kPi * k / 8);
+        const double isg = v.valid() || v.rejection == planner::Rejection::kBelowThreshold ? v.isg : 0.0;
+        min_isg = std::min(min_isg, isg);
+        if (k == 0) EXPECT_NEAR(h0.At(r, c), 255.0 * isg, 0.5 + 1e-3) << x << " " << yw;
+      }
+      EXPECT_NEAR(worst.At(r, c), 255.0 * min_isg, 0.5 + 1e-3) << x << " " << yw;
+      // Lethal exactly where some heading has Isg below the threshold (away from the rounding).
+      if (std::abs(min_isg - 0.2) > 0.01) EXPECT_EQ(lethal(worst.At(r, c)), min_isg < 0.2) << x << " " << yw;
+      lethal_cells += lethal(worst.At(r, c));
+      ++checked;
+    }
+  EXPECT_GT(checked, 50);
+  EXPECT_GT(lethal_cells, 0);
+  EXPECT_LT(lethal_cells, checked);
+  // On the steep ramp heading up it (x ≈ 3, y ≈ −1.5) lethal; on level ground free.
+  auto pixel_of = [&](const Pgm& p, double x, double yw) {
+    const int c = static_cast<int>((x - origin[0]) / res), rb = static_cast<int>((yw - origin[1]) / res);
+    return p.At(p.h - 1 - rb, c);
+  };
+  EXPECT_TRUE(lethal(pixel_of(h0, 3.0, -1.5)));
+  EXPECT_FALSE(lethal(pixel_of(h0, -2.0, -1.5)));
+  EXPECT_EQ(pixel_of(h0, -2.0, -1.5), 255);  // level: Isg 1
+  // The raw layers: (1 + headings) float layers, row 0 at the lowest y, NaN unknown.
+  EXPECT_EQ(std::filesystem::file_size(dir + "/layers.f32"),
+            static_cast<std::uintmax_t>((1 + cm.headings) * cm.width * cm.height) * sizeof(float));
+  std::ifstream raw(dir + "/layers.f32", std::ios::binary);
+  std::vector<float> layers(static_cast<size_t>((1 + cm.headings) * cm.width * cm.height));
+  raw.read(reinterpret_cast<char*>(layers.data()), static_cast<std::streamsize>(layers.size() * sizeof(float)));
+  const int c = static_cast<int>((3.0 - origin[0]) / res), rb = static_cast<int>((-1.5 - origin[1]) / res);
+  EXPECT_FLOAT_EQ(layers[static_cast<size_t>(cm.width * cm.height) + static_cast<size_t>(rb) * cm.width + c],
+                  cm.At(0, rb, c));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace slipnav::app
