@@ -98,6 +98,8 @@ int main(int argc, char** argv) {
   seg_cmd->add_option("--friction", seg.friction_labels, "friction labels (slipnav-friction/1 JSON)");
   seg_cmd->add_option("-o,--output", seg.output, "terrain map; the PLY and .bt go beside it")->capture_default_str();
   seg_cmd->add_flag("--print-config", seg.print_config, "print the default perception configuration (YAML) and exit");
+  seg_cmd->add_option("--max-points", seg.max_points, "refuse clouds with more points (about 120 B each at the peak)")
+      ->capture_default_str();
   seg_cmd->add_option("--png", seg.png_path, "write a top view of the terrain map (surfaces by slope, edges)");
   seg_cmd->footer("EXIT STATUS: 0 terrain map written; 1 bad input (the message names the file and the problem).");
 

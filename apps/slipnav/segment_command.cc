@@ -49,6 +49,7 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   ro.topic = o.topic;
   ro.format = o.format;
   ro.max_messages = o.max_messages;
+  ro.max_points = o.max_points;
   std::fprintf(stderr, "slipnav: reading %s\n", cloud_path.c_str());
   const perception::Cloud cloud = perception::ReadCloud(cloud_path, ro, read_report);
   std::fprintf(stderr, "slipnav: %zu points (%lld in the file; dropped %lld non-finite, %lld at (0,0,0))\n",

@@ -47,6 +47,8 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
       pc.point_step = msg->point_step;
       pc.big_endian = msg->is_bigendian;
       for (const auto& f : msg->fields) pc.fields.push_back({f.name, f.offset, f.datatype, f.count});
+      CheckPointBudget(static_cast<std::int64_t>(out.points.size()) + static_cast<std::int64_t>(pc.n_points),
+                       opt.max_points, path);
       if (report->messages == 0) report->organized = msg->height > 1;
       report->fields.clear();
       AppendPacked(pc, opt.T_fixed, opt.max_abs_coordinate_m,

@@ -96,6 +96,13 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_
   }
 }
 
+void CheckPointBudget(std::int64_t points, std::int64_t max_points, const std::string& source) {
+  if (points <= max_points) return;
+  throw InputError(source + ": " + std::to_string(points) + " points: above the limit of " + std::to_string(max_points) +
+                   " (the pipeline needs about 120 bytes a point at its peak); crop or downsample the cloud, or raise "
+                   "the limit (--max-points)");
+}
+
 void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source) {
   if (!cloud.points.empty()) return;
   if (report.points_in_file == 0) throw InputError(source + ": the cloud is empty (0 points)");

@@ -34,6 +34,9 @@ struct PackedCloud {
 void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_abs, const std::string& source,
                   Cloud* out, ReadReport* report);
 
+/// Refuses a cloud that would hold more than `max_points` points. @throws InputError naming `source`.
+void CheckPointBudget(std::int64_t points, std::int64_t max_points, const std::string& source);
+
 /// After all input: throws InputError naming `source` when no valid point is left.
 void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source);
 

@@ -50,6 +50,7 @@ Cloud ReadPcd(const std::string& path, const ReadOptions& opt, ReadReport* repor
   if (reader.readHeader(path, c, origin, orientation, version, data_type, data_idx) < 0)
     throw InputError(path + ": not a valid PCD file (malformed or missing header: VERSION, FIELDS, SIZE, TYPE, "
                             "COUNT, WIDTH, HEIGHT, POINTS, DATA)");
+  CheckPointBudget(static_cast<std::int64_t>(c.width) * c.height, opt.max_points, path);
   if (reader.read(path, c, origin, orientation, version) < 0)
     throw InputError(path + ": PCD data unreadable (truncated file, or the data does not match the header)");
   Cloud out;
@@ -64,6 +65,7 @@ Cloud ReadPly(const std::string& path, const ReadOptions& opt, ReadReport* repor
   pcl::PLYReader reader;
   if (reader.read(path, c) < 0)
     throw InputError(path + ": not a readable PLY file (malformed header, or truncated data)");
+  CheckPointBudget(static_cast<std::int64_t>(c.width) * c.height, opt.max_points, path);
   Cloud out;
   report->format = "ply";
   Decode(c, opt, path, &out, report);

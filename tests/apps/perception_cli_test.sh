@@ -80,6 +80,7 @@ check "too few points for a surface" 1 "no planar surface found" "$bin" segment 
 printf '#ROSBAG V2.0\nnot really a bag' > junk.bag
 check "bag without topic option" 1 "junk\.bag: a bag needs a topic" "$bin" segment junk.bag
 check "corrupt bag" 1 "junk\.bag: not a readable ROS 1 bag" "$bin" segment junk.bag --topic /points
+check "a cloud above the point budget" 1 "two-ramp\.pcd: 152165 points: above the limit of 1000" "$bin" segment --max-points 1000
 check "bad gravity" 1 "gravity 'sideways'" "$bin" segment --up sideways
 printf 'voxel: {size_m: fast}\n' > bad.yaml
 check "bad configuration value" 1 "bad\.yaml: voxel\.size_m: bad value" "$bin" segment --config bad.yaml

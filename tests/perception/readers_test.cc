@@ -181,6 +181,15 @@ TEST_F(Readers, BadInputsNameTheFileAndTheProblem) {
   WriteText("far.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
                        "DATA ascii\n1e9 0 0\n");
   ExpectBad(Path("far.pcd"), "absurd coordinate");
+  ReadOptions small;
+  small.max_points = 1000;
+  WriteLabelledPly(Path("c.ply"), cloud_.points, {});
+  {
+    std::ofstream t(Path("big.txt"));
+    for (int i = 0; i < 1500; ++i) t << i << " 1 2\n";
+  }
+  small.topic = "/points";
+  ExpectBad(Path("big.txt"), "above the limit of 1000", small);
   WriteText("bad.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nend_header\n\x01\x02");
   ExpectBad(Path("bad.ply"), "");
   WriteText("short.txt", "1 2\n3 4\n");
@@ -191,9 +200,13 @@ TEST_F(Readers, BadInputsNameTheFileAndTheProblem) {
   ExpectBad(Path("words.txt"), "not a number");
   WriteText("noxyz.txt", "a b c\n1 2 3\n");
   ExpectBad(Path("noxyz.txt"), "no x, y and z");
+  // A cloud above the point budget is refused before it is decoded, in every format.
+  ExpectBad(Path("full.pcd"), "above the limit of 1000", small);
+  ExpectBad(Path("c.ply"), "above the limit of 1000", small);
   WritePointCloud2Bag(Path("b.bag"), "/points", {cloud_});
   ReadOptions o;
   ExpectBad(Path("b.bag"), "needs a topic", o);
+  ExpectBad(Path("b.bag"), "above the limit of 1000", small);
   o.topic = "/velodyne_points";
   ExpectBad(Path("b.bag"), "no messages on topic '/velodyne_points' (the bag has: /points", o);
   WriteText("junk.bag", "#ROSBAG V2.0\nthis is not a bag");

@@ -50,6 +50,9 @@ struct ReadOptions {
   Eigen::Isometry3d T_fixed{Eigen::Isometry3d::Identity()};  ///< applied to every message's points
   /// Coordinates beyond this magnitude are refused as absurd (a corrupt file or wrong units) [m].
   double max_abs_coordinate_m{1.0e5};
+  /// Clouds with more points are refused before they are decoded: the pipeline needs about 120 bytes
+  /// a point at its peak (478 MB for 4 M points), so the default, 60 M, bounds it near 7 GB.
+  std::int64_t max_points{60'000'000};
 };
 
 /// Reads a cloud. @throws InputError naming the file: missing, unreadable, truncated or malformed,
