@@ -42,6 +42,25 @@ void Snap(maps::PlanarSurface* s, const Eigen::Vector2d& p, const Eigen::Vector2
   if (clean.size() >= 3) s->boundary_W = std::move(clean);
 }
 
+// The XY projection of the line where two planes meet, through its point nearest `near_W`: false
+// when the planes are within asin(min_sin) of parallel or the line is vertical.
+bool IntersectionXY(const maps::PlanarSurface& s1, const maps::PlanarSurface& s2, const Eigen::Vector3d& near_W,
+                    double min_sin, Eigen::Vector2d* p, Eigen::Vector2d* u) {
+  Eigen::Vector3d dir = s1.n_W.cross(s2.n_W);
+  if (!(dir.norm() > min_sin)) return false;
+  dir.normalize();
+  if (std::hypot(dir.x(), dir.y()) <= 1e-6) return false;
+  Eigen::Matrix3d A;
+  A.row(0) = s1.n_W.transpose();
+  A.row(1) = s2.n_W.transpose();
+  A.row(2) = dir.transpose();
+  const Eigen::Vector3d p3 = A.colPivHouseholderQr().solve(Eigen::Vector3d(-s1.offset_m, -s2.offset_m, dir.dot(near_W)));
+  if (!p3.allFinite()) return false;
+  *p = p3.head<2>();
+  *u = dir.head<2>().normalized();
+  return true;
+}
+
 }  // namespace
 
 double PolygonArea3D(const std::vector<Eigen::Vector3d>& poly) {
@@ -130,26 +149,11 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
     // The planes' intersection line (where they are not near-parallel): direction n_a × n_b, the
     // point of it nearest the border's centre.
     Eigen::Vector2d lp, lu;
-    bool have_line = false;
-    Eigen::Vector3d dir = sa.n_W.cross(sb.n_W);
-    if (dir.norm() > std::sin(0.5 * c.merge_angle_rad)) {
-      dir.normalize();
-      Eigen::Vector2d mc = Eigen::Vector2d::Zero();
-      for (const auto& m : br.mid) mc += m;
-      mc /= static_cast<double>(br.mid.size());
-      const Eigen::Vector3d q0(mc.x(), mc.y(), sa.HeightAt(mc.x(), mc.y()));
-      Eigen::Matrix3d A;
-      A.row(0) = sa.n_W.transpose();
-      A.row(1) = sb.n_W.transpose();
-      A.row(2) = dir.transpose();
-      const Eigen::Vector3d rhs(-sa.offset_m, -sb.offset_m, dir.dot(q0));
-      const Eigen::Vector3d p3 = A.colPivHouseholderQr().solve(rhs);
-      if (std::hypot(dir.x(), dir.y()) > 1e-6 && p3.allFinite()) {
-        lp = p3.head<2>();
-        lu = dir.head<2>().normalized();
-        have_line = true;
-      }
-    }
+    Eigen::Vector2d bc = Eigen::Vector2d::Zero();  // the border's centre
+    for (const auto& m : br.mid) bc += m;
+    bc /= static_cast<double>(br.mid.size());
+    const bool have_line = IntersectionXY(sa, sb, Eigen::Vector3d(bc.x(), bc.y(), sa.HeightAt(bc.x(), bc.y())),
+                                          std::sin(0.5 * c.merge_angle_rad), &lp, &lu);
     // Samples where the surfaces meet (on the line, no height jump) and where they step.
     Border meet, step;
     for (std::size_t i = 0; i < br.mid.size(); ++i) {
@@ -191,19 +195,12 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
             dist.push_back(std::abs(o.n_W.dot(Eigen::Vector3d(m.x(), m.y(), up.HeightAt(m.x(), m.y()))) + o.offset_m));
           const double med = Median(dist);
           if (med >= best) continue;
-          Eigen::Vector3d d3 = up.n_W.cross(o.n_W);
-          if (d3.head<2>().norm() < 1e-6) continue;
-          d3.normalize();
-          Eigen::Matrix3d A;
-          A.row(0) = up.n_W.transpose();
-          A.row(1) = o.n_W.transpose();
-          A.row(2) = d3.transpose();
-          const Eigen::Vector3d q0(mc.x(), mc.y(), up.HeightAt(mc.x(), mc.y()));
-          const Eigen::Vector3d p3 = A.colPivHouseholderQr().solve(Eigen::Vector3d(-up.offset_m, -o.offset_m, d3.dot(q0)));
-          if (!p3.allFinite()) continue;
+          Eigen::Vector2d rp, ru;
+          if (!IntersectionXY(up, o, Eigen::Vector3d(mc.x(), mc.y(), up.HeightAt(mc.x(), mc.y())), 1e-6, &rp, &ru))
+            continue;
           best = med;
-          p = p3.head<2>();
-          u = d3.head<2>().normalized();
+          p = rp;
+          u = ru;
         }
       }
       std::vector<double> ts;
