@@ -106,8 +106,6 @@ PlanarSurface Riser(std::vector<Eigen::Vector3d> poly, const Eigen::Vector3d& to
   s.boundary_W = std::move(poly);
   s.mu_s = mu;
   s.traversable = false;
-  const Eigen::Vector3d c = PolygonCentroid(s.boundary_W);
-  (void)c;
   double area = 0.0;
   for (size_t i = 1; i + 1 < s.boundary_W.size(); ++i)
     area += 0.5 * (s.boundary_W[i] - s.boundary_W[0]).cross(s.boundary_W[i + 1] - s.boundary_W[0]).norm();
