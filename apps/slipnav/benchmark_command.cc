@@ -18,10 +18,9 @@ int RunBenchmarkCommand(const BenchmarkOptions& opt) {
   std::vector<planner::BenchmarkScene> scenes;
   const slip::RobotModel robot = slip::LazaroRobot();
   auto add = [&](const std::string& name, maps::TerrainMap map, planner::Pose2 start, planner::Pose2 goal,
-                 const std::vector<Eigen::Vector3d>& occupied = {}) {
+                 std::shared_ptr<const planner::BodyCollision> collision = nullptr) {
     planner::PoseEvaluatorOptions eo;
-    if (!occupied.empty())
-      eo.collision = std::make_shared<const planner::BodyCollision>(occupied, 0.05, planner::BodyBoxFor(robot));
+    eo.collision = std::move(collision);
     auto ev = std::make_shared<const planner::PoseEvaluator>(std::make_shared<const maps::TerrainMap>(std::move(map)),
                                                              robot, eo);
     scenes.push_back({name, ev, start, goal});
@@ -43,8 +42,9 @@ int RunBenchmarkCommand(const BenchmarkOptions& opt) {
       so.up = opt.up;
       so.topic = opt.topic;
       perception::ReadReport rr;
-      const perception::SegmentResult seg = SegmentForCommand(opt.cloud_path, so, &rr);
-      add(std::filesystem::path(opt.cloud_path).stem().string(), seg.map, s, g, seg.occupied_world);
+      perception::PerceptionConfig pc;
+      const perception::SegmentResult seg = SegmentForCommand(opt.cloud_path, so, &rr, &pc);
+      add(std::filesystem::path(opt.cloud_path).stem().string(), seg.map, s, g, CloudCollision(seg, pc, robot));
     } else if (!opt.map_path.empty()) {
       planner::Pose2 s, g;
       std::string why;

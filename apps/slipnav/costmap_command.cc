@@ -32,10 +32,10 @@ int RunCostmap(const CostmapCommandOptions& o) {
       so.up = o.up;
       so.topic = o.topic;
       perception::ReadReport rr;
-      const perception::SegmentResult seg = SegmentForCommand(cloud, so, &rr);
+      perception::PerceptionConfig pc;
+      const perception::SegmentResult seg = SegmentForCommand(cloud, so, &rr, &pc);
       map = std::make_shared<const maps::TerrainMap>(seg.map);
-      if (!seg.occupied_world.empty())
-        eo.collision = std::make_shared<const planner::BodyCollision>(seg.occupied_world, 0.05, planner::BodyBoxFor(robot));
+      eo.collision = CloudCollision(seg, pc, robot);
     } else {
       map = std::make_shared<const maps::TerrainMap>(maps::io::LoadTerrainMap(o.map_path));
     }

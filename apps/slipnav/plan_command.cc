@@ -70,8 +70,8 @@ void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& re
 int RunPlan(const PlanOptions& opt) {
   std::shared_ptr<const maps::TerrainMap> map;
   planner::PlanRequest req;
-  std::vector<Eigen::Vector3d> occupied;
-  double occupancy_resolution = 0.05;
+  perception::SegmentResult seg;  // with a cloud: its occupied cells give the body collision
+  perception::PerceptionConfig seg_config;
   if (!opt.cloud_path.empty() && !opt.map_path.empty()) {
     std::cerr << "slipnav plan: give --cloud or --map, not both\n";
     return kExitUsage;
@@ -89,14 +89,10 @@ int RunPlan(const PlanOptions& opt) {
       so.up = opt.up;
       so.topic = opt.topic;
       perception::ReadReport rr;
-      const perception::SegmentResult seg = SegmentForCommand(cloud_path, so, &rr);
+      seg = SegmentForCommand(cloud_path, so, &rr, &seg_config);
       std::fprintf(stderr, "slipnav plan: %zu surfaces, %zu edges from %s (%.2f s)\n", seg.map.surfaces().size(),
                    seg.map.edges().size(), cloud_path.c_str(), seg.times.total);
       map = std::make_shared<const maps::TerrainMap>(seg.map);
-      occupied = seg.occupied_world;
-      perception::PerceptionConfig pc;
-      if (!opt.perception_config.empty()) pc = perception::LoadPerceptionConfig(opt.perception_config);
-      occupancy_resolution = pc.octomap_resolution_m;
     } else {
       map = std::make_shared<const maps::TerrainMap>(maps::io::LoadTerrainMap(opt.map_path));
     }
@@ -153,8 +149,8 @@ int RunPlan(const PlanOptions& opt) {
   try {
     if (!opt.no_collision && !opt.octomap_path.empty())
       eo.collision = planner::BodyCollision::FromBt(opt.octomap_path, planner::BodyBoxFor(robot));
-    else if (!opt.no_collision && !occupied.empty())
-      eo.collision = std::make_shared<const planner::BodyCollision>(occupied, occupancy_resolution, planner::BodyBoxFor(robot));
+    else if (!opt.no_collision)
+      eo.collision = CloudCollision(seg, seg_config, robot);
   } catch (const std::exception& e) {
     std::cerr << "slipnav plan: " << e.what() << "\n";
     return kExitUsage;

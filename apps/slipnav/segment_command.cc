@@ -36,7 +36,8 @@ std::string DefaultScenePath(const std::string& name) {
 }
 
 perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const SegmentOptions& o,
-                                            perception::ReadReport* read_report) {
+                                            perception::ReadReport* read_report,
+                                            perception::PerceptionConfig* config_used) {
   perception::PerceptionConfig config;
   if (!o.config_path.empty()) config = perception::LoadPerceptionConfig(o.config_path);
   if (!o.up.empty()) {
@@ -58,7 +59,16 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   auto progress = [](std::string_view stage, double f) {
     std::fprintf(stderr, "slipnav: [%3.0f%%] %.*s\n", 100.0 * f, static_cast<int>(stage.size()), stage.data());
   };
+  if (config_used) *config_used = config;
   return perception::SegmentCloud(cloud, config, progress);
+}
+
+std::shared_ptr<const planner::BodyCollision> CloudCollision(const perception::SegmentResult& segment,
+                                                            const perception::PerceptionConfig& config,
+                                                            const slip::RobotModel& robot) {
+  if (segment.occupied_world.empty()) return nullptr;
+  return std::make_shared<const planner::BodyCollision>(segment.occupied_world, config.octomap_resolution_m,
+                                                        planner::BodyBoxFor(robot));
 }
 
 int RunSegment(const SegmentOptions& o) {
@@ -69,13 +79,12 @@ int RunSegment(const SegmentOptions& o) {
     }
     const std::string cloud_path = o.cloud.empty() ? DefaultScenePath("two-ramp.pcd") : o.cloud;
     perception::ReadReport rr;
-    const perception::SegmentResult r = SegmentForCommand(cloud_path, o, &rr);
+    perception::PerceptionConfig config;
+    const perception::SegmentResult r = SegmentForCommand(cloud_path, o, &rr, &config);
     const std::filesystem::path out(o.output);
     const std::string stem = (out.parent_path() / out.stem()).string();
     maps::io::SaveTerrainMap(r.map, o.output);
     perception::WriteLabelledPly(stem + ".ply", r.points_world, r.point_surface);
-    perception::PerceptionConfig config;
-    if (!o.config_path.empty()) config = perception::LoadPerceptionConfig(o.config_path);
     maps::io::WriteOccupancyBt(stem + ".bt", r.occupied_world, config.octomap_resolution_m);
     if (!o.png_path.empty()) {
       PictureOptions po;
