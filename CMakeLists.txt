@@ -10,6 +10,7 @@ include(CTest)  # defines BUILD_TESTING (ON by default)
 option(SLIPNAV_BUILD_APPS "Build the slipnav command-line tool" ON)
 option(SLIPNAV_BUILD_BENCHMARKS "Build the Google Benchmark drivers" OFF)
 option(SLIPNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SLIPNAV_FUZZ "Build the readers' libFuzzer targets (clang; the fuzz preset) and nothing else" OFF)
 
 if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(SLIPNAV_CCACHE ccache)
@@ -30,8 +31,13 @@ find_package(yaml-cpp REQUIRED)            # private to slip_io
 add_subdirectory(slip)
 add_subdirectory(maps)
 add_subdirectory(perception)
+if(SLIPNAV_FUZZ)  # the fuzz build: the readers' libraries and their fuzz targets only
+  if(BUILD_TESTING)
+    add_subdirectory(fuzz)
+  endif()
+  return()
+endif()
 add_subdirectory(planner)
-# perception/ arrives with its issue (see its README.md).
 
 if(SLIPNAV_BUILD_APPS)
   add_subdirectory(apps/slipnav)
@@ -42,6 +48,7 @@ if(SLIPNAV_BUILD_VALIDATION)
 endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
+  add_subdirectory(fuzz)  # each fuzz target replays its seed corpus
 endif()
 if(SLIPNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)

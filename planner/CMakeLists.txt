@@ -16,7 +16,7 @@ target_include_directories(slipnav_planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 # in an installed package slipnav::ompl, which slipnavConfig.cmake makes from find_package(ompl).
 target_link_libraries(slipnav_planner PUBLIC slipnav::slip slipnav::maps $<BUILD_INTERFACE:slipnav_ompl>
                                              $<INSTALL_INTERFACE:slipnav::ompl>
-                                      PRIVATE fcl octomap $<BUILD_INTERFACE:slipnav_warnings>)
+                                      PRIVATE slipnav::maps_io fcl octomap $<BUILD_INTERFACE:slipnav_warnings>)
 install(TARGETS slipnav_planner EXPORT slipnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -17,10 +17,13 @@ packages=(
   # for the occupancy map (maps/io); ROS 1 bag storage and sensor_msgs, which work without a ROS
   # installation (rosbag_storage's headers also include rcpputils and ament_index_cpp)
   libpcl-dev liboctomap-dev librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev
+  libbz2-dev libroslz4-dev  # the bag check decompresses chunks as rosbag will
   # body collision (planner/)
   libfcl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # fuzzing of the readers (the fuzz preset): clang 14 and its libFuzzer runtime
+  clang libclang-rt-14-dev
   # validation against a physics engine (bench/validation): MuJoCo 2.2 (its CMake config also
   # names the qhull headers) and Cairo for the plots
   libmujoco-dev libqhull-dev libcairo2-dev

@@ -153,11 +153,15 @@ void TerrainMap::BuildIndex() {
   ny_ = std::max(1, static_cast<int>(cells_y));
   const double half_diagonal = 0.5 * std::sqrt(2.0) * r;
   auto center = [&](int ix, int iy) { return Eigen::Vector2d(lo.x() + (ix + 0.5) * r, lo.y() + (iy + 0.5) * r); };
+  // Cell of a coordinate, clamped while still a double (a point far off the map must not overflow int).
+  auto cell = [&](double v, double origin, int n, int pad) {
+    return static_cast<int>(std::clamp(std::floor((v - origin) / r) + pad, 0.0, static_cast<double>(n - 1)));
+  };
   auto cell_range = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* x0, int* x1, int* y0, int* y1) {
-    *x0 = std::clamp(static_cast<int>(std::floor((std::min(a.x(), b.x()) - lo.x()) / r)) - 1, 0, nx_ - 1);
-    *x1 = std::clamp(static_cast<int>(std::floor((std::max(a.x(), b.x()) - lo.x()) / r)) + 1, 0, nx_ - 1);
-    *y0 = std::clamp(static_cast<int>(std::floor((std::min(a.y(), b.y()) - lo.y()) / r)) - 1, 0, ny_ - 1);
-    *y1 = std::clamp(static_cast<int>(std::floor((std::max(a.y(), b.y()) - lo.y()) / r)) + 1, 0, ny_ - 1);
+    *x0 = cell(std::min(a.x(), b.x()), lo.x(), nx_, -1);
+    *x1 = cell(std::max(a.x(), b.x()), lo.x(), nx_, +1);
+    *y0 = cell(std::min(a.y(), b.y()), lo.y(), ny_, -1);
+    *y1 = cell(std::max(a.y(), b.y()), lo.y(), ny_, +1);
   };
   const size_t cells = static_cast<size_t>(nx_) * static_cast<size_t>(ny_);
 

@@ -142,7 +142,7 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
   const double line_tol_m = (r + 1) * g.size;
   for (auto& [ab, br] : borders) {
     if (static_cast<int>(br.mid.size()) < c.min_edge_support) continue;
-    const auto [a, b] = ab;
+    const maps::SurfaceId a = ab.first, b = ab.second;  // not a structured binding: clang 14 cannot capture one
     maps::PlanarSurface& sa = (*surfaces)[a];
     maps::PlanarSurface& sb = (*surfaces)[b];
     auto gap_at = [&](const Eigen::Vector2d& m) { return std::abs(sa.HeightAt(m.x(), m.y()) - sb.HeightAt(m.x(), m.y())); };

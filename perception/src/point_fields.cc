@@ -43,7 +43,8 @@ bool AcceptPoint(const Eigen::Vector3d& p, double max_abs, const std::string& so
     ++report->dropped_non_finite;
     return false;
   }
-  if (p.x() == 0.0 && p.y() == 0.0 && p.z() == 0.0) {
+  // Exactly (0, 0, 0) once stored as float (a coordinate below 1e−45 m becomes 0 there too).
+  if (static_cast<float>(p.x()) == 0.0f && static_cast<float>(p.y()) == 0.0f && static_cast<float>(p.z()) == 0.0f) {
     ++report->dropped_zero;
     return false;
   }
@@ -76,7 +77,7 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_
       throw InputError(source + ": field '" + axis + "' lies outside the point record");
   }
   if (mu && (SizeOf(mu->datatype) == 0 || mu->offset + SizeOf(mu->datatype) > in.point_step)) mu = nullptr;
-  if (in.point_step == 0 || in.data_size < in.n_points * in.point_step)
+  if (in.point_step == 0 || in.n_points > in.data_size / in.point_step)  // (no overflow of n·step)
     throw InputError(source + ": truncated: " + std::to_string(in.n_points) + " points of " +
                      std::to_string(in.point_step) + " bytes need " + std::to_string(in.n_points * in.point_step) +
                      " bytes, the data has " + std::to_string(in.data_size));
@@ -84,15 +85,25 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_
   const bool identity = T.matrix().isIdentity(0.0);
   if (mu && out->mu_s.size() != out->points.size()) mu = nullptr;  // mixed inputs: keep it consistent
   out->points.reserve(out->points.size() + in.n_points);
+  // Where field `fd` of point i lies (records, or columns: see PackedCloud::columnar).
+  auto at = [&](const PackedField& fd, std::size_t i) {
+    return in.columnar ? in.data + in.n_points * fd.offset + i * SizeOf(fd.datatype) * fd.count
+                       : in.data + i * in.point_step + fd.offset;
+  };
   for (std::size_t i = 0; i < in.n_points; ++i) {
-    const std::uint8_t* rec = in.data + i * in.point_step;
-    Eigen::Vector3d p(Decode(rec + f[0]->offset, f[0]->datatype, in.big_endian),
-                      Decode(rec + f[1]->offset, f[1]->datatype, in.big_endian),
-                      Decode(rec + f[2]->offset, f[2]->datatype, in.big_endian));
+    Eigen::Vector3d p(Decode(at(*f[0], i), f[0]->datatype, in.big_endian),
+                      Decode(at(*f[1], i), f[1]->datatype, in.big_endian),
+                      Decode(at(*f[2], i), f[2]->datatype, in.big_endian));
     if (!AcceptPoint(p, max_abs, source, report)) continue;
     if (!identity) p = T * p;
     out->points.push_back(p.cast<float>());
-    if (mu) out->mu_s.push_back(static_cast<float>(Decode(rec + mu->offset, mu->datatype, in.big_endian)));
+    if (mu) {
+      const double m = Decode(at(*mu, i), mu->datatype, in.big_endian);
+      if (!(std::isfinite(m) && m > 0.0 && m < 1.0e3))
+        throw InputError(source + ": field 'mu_s' of point " + std::to_string(i) + " is " + std::to_string(m) +
+                         ": a static friction coefficient must be a positive finite number");
+      out->mu_s.push_back(static_cast<float>(m));
+    }
   }
 }
 

@@ -25,6 +25,9 @@ struct PackedCloud {
   std::size_t n_points{0};
   std::size_t point_step{0};
   bool big_endian{false};
+  /// false: records of point_step bytes, field at `offset` in each (PCL, PointCloud2). true: struct
+  /// of arrays (binary_compressed PCD): field k of point i at n_points·offset_k + i·size_k·count_k.
+  bool columnar{false};
   std::vector<PackedField> fields;
 };
 

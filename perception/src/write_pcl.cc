@@ -1,6 +1,7 @@
 // PCD and coloured PLY output through PCL's writers.
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -9,6 +10,9 @@
 #include "readers.h"
 
 namespace slipnav::perception {
+namespace internal {
+void QuietPcl() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+}  // namespace internal
 
 void WritePcd(const std::string& path, const Cloud& cloud, const std::string& encoding) {
   internal::QuietPcl();

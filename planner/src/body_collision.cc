@@ -12,6 +12,8 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <octomap/OcTree.h>
 
+#include "slipnav/maps/io/occupancy.h"
+
 namespace slipnav::planner {
 
 struct BodyCollision::Impl {
@@ -51,6 +53,7 @@ BodyCollision::BodyCollision(const std::vector<Eigen::Vector3d>& occupied_W, dou
 std::shared_ptr<const BodyCollision> BodyCollision::FromBt(const std::string& path, BodyBox box) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open the OctoMap");
+  maps::io::CheckOccupancyBt(path);  // OctoMap's reader trusts the file
   auto tree = std::make_shared<octomap::OcTree>(0.1);
   bool ok;
   {

@@ -64,9 +64,9 @@ check "missing file" 1 "missing\.pcd: no such file" "$bin" segment missing.pcd
 : > empty.pcd
 check "empty file" 1 "empty\.pcd: the file is empty" "$bin" segment empty.pcd
 printf 'VERSION .7\nFIELDS x y z\nSIZE 4 4\n' > malformed.pcd
-check "malformed header" 1 "malformed\.pcd: not a valid PCD" "$bin" segment malformed.pcd
+check "malformed header" 1 "malformed\.pcd: malformed PCD header: no DATA line" "$bin" segment malformed.pcd
 head -c 300000 "$scenes/step.pcd" > truncated.pcd
-check "truncated file" 1 "truncated\.pcd: PCD data unreadable" "$bin" segment truncated.pcd
+check "truncated file" 1 "truncated\.pcd: truncated PCD" "$bin" segment truncated.pcd
 echo "LASF" > cloud.las
 check "unknown format" 1 "cloud\.las: unknown cloud format '\.las'" "$bin" segment cloud.las
 printf 'x y z\n0 0 0\nnan nan nan\n' > invalid.txt
@@ -79,7 +79,7 @@ printf '1 2 3\n4 5 6\n7 8 9\n' > tiny.txt
 check "too few points for a surface" 1 "no planar surface found" "$bin" segment tiny.txt
 printf '#ROSBAG V2.0\nnot really a bag' > junk.bag
 check "bag without topic option" 1 "junk\.bag: a bag needs a topic" "$bin" segment junk.bag
-check "corrupt bag" 1 "junk\.bag: not a readable ROS 1 bag" "$bin" segment junk.bag --topic /points
+check "corrupt bag" 1 "junk\.bag: corrupt ROS bag: a record header runs past the end" "$bin" segment junk.bag --topic /points
 check "a cloud above the point budget" 1 "two-ramp\.pcd: 152165 points: above the limit of 1000" "$bin" segment --max-points 1000
 check "bad gravity" 1 "gravity 'sideways'" "$bin" segment --up sideways
 printf 'voxel: {size_m: fast}\n' > bad.yaml

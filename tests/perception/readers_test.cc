@@ -214,6 +214,82 @@ TEST_F(Readers, BadInputsNameTheFileAndTheProblem) {
   ExpectBad(Path("junk.bag"), "bag", o);
 }
 
+// PLY written by hand: the three encodings, any numeric type, elements before the vertices and
+// list properties are read to the same values; a PCD with COUNT > 1 and integer fields too.
+TEST_F(Readers, PlyEncodingsTypesAndListsAndPcdCountsGiveTheWrittenValues) {
+  WriteText("a.ply", "ply\nformat ascii 1.0\ncomment by hand\nelement face 1\nproperty list uchar int vertex_indices\n"
+                     "element vertex 2\nproperty double x\nproperty short y\nproperty list uchar float extra\n"
+                     "property float z\nproperty float mu_s\nend_header\n3 0 1 1\n1.5 -2 2 7 8 0.25 0.5\n3 4 0 5 0.6\n");
+  const Cloud a = ReadCloud(Path("a.ply"));
+  ASSERT_EQ(a.points.size(), 2u);
+  EXPECT_EQ(a.points[0], Eigen::Vector3f(1.5f, -2.0f, 0.25f));
+  EXPECT_EQ(a.points[1], Eigen::Vector3f(3.0f, 4.0f, 5.0f));
+  ASSERT_EQ(a.mu_s.size(), 2u);
+  EXPECT_FLOAT_EQ(a.mu_s[0], 0.5f);
+  EXPECT_FLOAT_EQ(a.mu_s[1], 0.6f);
+  // Big-endian binary: x = 1.0f (3f 80 00 00), y = −1 as int32, z = 2.0 as double.
+  std::string be = "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\nproperty int y\n"
+                   "property double z\nend_header\n";
+  be += std::string("\x3f\x80\x00\x00", 4) + std::string("\xff\xff\xff\xff", 4) + std::string("\x40\x00\0\0\0\0\0\0", 8);
+  WriteText("be.ply", be);
+  const Cloud b = ReadCloud(Path("be.ply"));
+  ASSERT_EQ(b.points.size(), 1u);
+  EXPECT_EQ(b.points[0], Eigen::Vector3f(1.0f, -1.0f, 2.0f));
+  // PCD: x with COUNT 2 (the first value is the coordinate), integer y, uint8 z.
+  WriteText("count.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 2 1\nTYPE F I U\nCOUNT 2 1 1\nWIDTH 2\nHEIGHT 1\n"
+                         "POINTS 2\nDATA ascii\n0.5 9 -3 7\n1.25 9 4 200\n");
+  const Cloud c = ReadCloud(Path("count.pcd"));
+  ASSERT_EQ(c.points.size(), 2u);
+  EXPECT_EQ(c.points[0], Eigen::Vector3f(0.5f, -3.0f, 7.0f));
+  EXPECT_EQ(c.points[1], Eigen::Vector3f(1.25f, 4.0f, 200.0f));
+}
+
+// What fuzzing found (fuzz/corpus/*/found_*): each is refused with a message, never a crash.
+TEST_F(Readers, MalformedHeadersAndLengthsFoundByFuzzingAreRefused) {
+  WriteText("nofields.pcd", "VERSION .7\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  ExpectBad(Path("nofields.pcd"), "malformed PCD header: no FIELDS");
+  WriteText("disagree.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  ExpectBad(Path("disagree.pcd"), "must name as many fields");
+  WriteText("nul.pcd", std::string("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\0\0\nPOINTS 1\nDATA ascii\n1 2 3\n", 71));
+  ExpectBad(Path("nul.pcd"), "NUL byte");
+  WriteText("lie.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 50000000\nPOINTS 50000000\nDATA binary\n0123");
+  ExpectBad(Path("lie.pcd"), "truncated PCD");
+  WriteText("lzf.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA binary_compressed\n" +
+                           std::string("\x04\0\0\0\x0c\0\0\0\xe0\xff\xff\xff", 12));
+  ExpectBad(Path("lzf.pcd"), "does not decompress");
+  WriteText("nan_mu.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                          "property float z\nproperty float mu_s\nend_header\n1 2 3 nan\n");
+  ExpectBad(Path("nan_mu.ply"), "field 'mu_s' of point 0 is nan");
+  WriteText("list.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty list uint float q\n"
+                        "property float x\nproperty float y\nproperty float z\nend_header\n" +
+                            std::string("\xff\xff\xff\x7f", 4));
+  ExpectBad(Path("list.ply"), "truncated or malformed PLY data");
+  WriteText("novertex.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n");
+  ExpectBad(Path("novertex.ply"), "no 'vertex' element");
+  // A bag whose first record claims a 4 GB header (rosbag would allocate it).
+  WriteText("huge.bag", "#ROSBAG V2.0\n" + std::string("\xff\xff\xff\xff", 4) + "op=\x03");
+  ReadOptions o;
+  o.topic = "/points";
+  ExpectBad(Path("huge.bag"), "corrupt ROS bag: a record header runs past the end", o);
+  // OctoMap: a tree whose inner nodes go on deeper than 16 levels (OctoMap itself would recurse
+  // until the stack overflows), and one whose node count disagrees with its header.
+  const std::string bt_head = "# Octomap OcTree binary file\nid OcTree\nsize 40\nres 0.05\ndata\n";
+  WriteText("deep.bt", bt_head + std::string(40, '\x03'));  // child 0 of every node has children
+  try {
+    maps::io::ReadOccupancyBt(Path("deep.bt"));
+    ADD_FAILURE() << "deep.bt read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("below the tree's 16 levels"), std::string::npos) << e.what();
+  }
+  WriteText("count.bt", "# Octomap OcTree binary file\nid OcTree\nsize 5\nres 0.05\ndata\n" + std::string("\x02\0", 2));
+  try {
+    maps::io::ReadOccupancyBt(Path("count.bt"));
+    ADD_FAILURE() << "count.bt read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("2 nodes, the header says 5"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SegmentErrors, NothingUsableLeft) {
   Cloud c;
   EXPECT_THROW(SegmentCloud(c, {}), InputError);

@@ -2,9 +2,11 @@
 
 #include "slipnav/maps/io/occupancy.h"
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <stdexcept>
 
 #include <octomap/OcTree.h>
@@ -30,7 +32,63 @@ class QuietStdout {
   std::streambuf* err_;
 };
 
+// OctoMap's own header parser (a protected static member), so that the check reads the header
+// exactly as readBinary() will. Never instantiated.
+struct HeaderReader : octomap::AbstractOcTree {
+  using octomap::AbstractOcTree::readHeader;
+};
+
 }  // namespace
+
+void CheckOccupancyBt(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open the OctoMap");
+  auto bad = [&](const std::string& what) { return std::runtime_error(path + ": not a valid OctoMap .bt file: " + what); };
+  std::string line;
+  const std::string magic = "# Octomap OcTree binary file";
+  if (!std::getline(in, line) || line.compare(0, magic.size(), magic) != 0)
+    throw bad("the first line must be '" + magic + "'");
+  std::string id;
+  unsigned size = 0;
+  double res = 0.0;
+  {
+    QuietStdout quiet;
+    if (!HeaderReader::readHeader(in, id, size, res)) throw bad("malformed header (id, size, res, data)");
+  }
+  if (id != "OcTree") throw bad("tree type '" + id + "' (slipnav reads OcTree)");
+  if (!(res >= 1e-4 && res <= 100.0)) throw bad("resolution " + std::to_string(res) + " m outside [1e-4, 100] m");
+  if (size == 0) return;
+  // The node stream, as OccupancyOcTreeBase::readBinaryNode reads it: per node two bytes of 2-bit
+  // child codes (children 0–3, then 4–7; bit 2i set alone = free leaf, bit 2i+1 alone = occupied
+  // leaf, both = a child with children, read next, depth first). 16 levels below the root at most.
+  const std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t pos = 0;
+  std::uint64_t nodes = 1;  // the root
+  struct Frame { int depth; int child; unsigned codes; };
+  std::vector<Frame> stack;
+  auto read_node = [&](int depth) {
+    if (data.size() - pos < 2) throw bad("the node data ends early");
+    const unsigned codes = static_cast<unsigned char>(data[pos]) | (static_cast<unsigned char>(data[pos + 1]) << 8);
+    pos += 2;
+    for (int i = 0; i < 8; ++i)
+      if ((codes >> (2 * i)) & 3u) ++nodes;
+    if (nodes > size) throw bad("more nodes than the header's size " + std::to_string(size));
+    stack.push_back({depth, 0, codes});
+  };
+  read_node(0);
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    if (f.child == 8) {
+      stack.pop_back();
+      continue;
+    }
+    const int i = f.child++;
+    if (((f.codes >> (2 * i)) & 3u) != 3u) continue;
+    if (f.depth + 1 >= 16) throw bad("a node below the tree's 16 levels");
+    read_node(f.depth + 1);
+  }
+  if (nodes != size) throw bad(std::to_string(nodes) + " nodes, the header says " + std::to_string(size));
+}
 
 void WriteOccupancyBt(const std::string& path, const std::vector<Eigen::Vector3d>& occupied_W, double resolution_m) {
   if (!(resolution_m > 0.0)) throw std::runtime_error(path + ": OctoMap resolution must be > 0");
@@ -48,6 +106,7 @@ void WriteOccupancyBt(const std::string& path, const std::vector<Eigen::Vector3d
 
 std::vector<Eigen::Vector3d> ReadOccupancyBt(const std::string& path, double* resolution_m) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
+  CheckOccupancyBt(path);
   octomap::OcTree tree(0.1);
   std::ifstream in(path, std::ios::binary);
   bool ok;
@@ -56,12 +115,28 @@ std::vector<Eigen::Vector3d> ReadOccupancyBt(const std::string& path, double* re
     ok = in && tree.readBinary(in);
   }
   if (!ok) throw std::runtime_error(path + ": not a readable OctoMap .bt file");
-  if (resolution_m) *resolution_m = tree.getResolution();
+  const double res = tree.getResolution();
+  if (!(res >= 1e-4 && res <= 100.0))
+    throw std::runtime_error(path + ": OctoMap resolution " + std::to_string(res) + " m outside [1e-4, 100] m");
+  if (resolution_m) *resolution_m = res;
+  // A pruned leaf stands for a cube of n³ finest cells, listed one by one below: count them first,
+  // so that a file whose leaves stand for more cells than memory holds is refused, not expanded
+  // (a 16-level tree has up to 2^48 cells; found by fuzz/targets).
+  constexpr std::uint64_t kMaxCells = 20'000'000;
+  std::uint64_t cells = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end && cells <= kMaxCells; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const auto n = static_cast<std::uint64_t>(std::max(1L, std::lround(it.getSize() / tree.getResolution())));
+    cells += n * n * n;
+  }
+  if (cells > kMaxCells)
+    throw std::runtime_error(path + ": the OctoMap's occupied leaves stand for more than " + std::to_string(kMaxCells) +
+                             " cells at its resolution of " + std::to_string(tree.getResolution()) + " m");
   std::vector<Eigen::Vector3d> out;
+  out.reserve(cells);
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
-    // A pruned leaf stands for a cube of cells: list each finest cell's centre.
-    const double size = it.getSize(), res = tree.getResolution();
+    const double size = it.getSize();
     const int n = std::max(1, static_cast<int>(std::lround(size / res)));
     const octomap::point3d c = it.getCoordinate();
     for (int i = 0; i < n; ++i)

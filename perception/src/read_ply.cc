@@ -1,0 +1,247 @@
+// PLY (ascii, binary_little_endian, binary_big_endian): the `vertex` element's x, y, z (any numeric
+// type) and an optional mu_s; other elements are skipped. Our own reader rather than PCL's: PCL's
+// PLYReader asserts on some malformed headers (found by fuzz/targets), which aborts the process.
+//
+// Format (Greg Turk, "The PLY Polygon File Format"): `ply`, `format F 1.0`, `comment`/`obj_info`
+// lines, `element NAME COUNT` followed by its `property TYPE NAME` or `property list CTYPE ITYPE
+// NAME` lines, `end_header`; then the elements in header order.
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+#include "big_vector.h"
+#include "point_fields.h"
+#include "readers.h"
+
+namespace slipnav::perception::internal {
+namespace {
+
+std::vector<std::string_view> Words(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const std::size_t b = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    if (i > b) out.push_back(line.substr(b, i - b));
+  }
+  return out;
+}
+
+// PackedField datatype numbers (1 INT8 … 8 FLOAT64) of the PLY type names; 0 if unknown.
+std::uint8_t Datatype(std::string_view t) {
+  if (t == "char" || t == "int8") return 1;
+  if (t == "uchar" || t == "uint8") return 2;
+  if (t == "short" || t == "int16") return 3;
+  if (t == "ushort" || t == "uint16") return 4;
+  if (t == "int" || t == "int32") return 5;
+  if (t == "uint" || t == "uint32") return 6;
+  if (t == "float" || t == "float32") return 7;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+std::size_t SizeOf(std::uint8_t d) { return d <= 2 ? 1 : d <= 4 ? 2 : d <= 7 ? 4 : 8; }
+
+struct Property {
+  std::string name;
+  std::uint8_t type{0};
+  std::uint8_t list_count_type{0};  // 0: a scalar
+};
+struct Element {
+  std::string name;
+  std::uint64_t count{0};
+  std::vector<Property> props;
+};
+
+double Value(const std::uint8_t* p, std::uint8_t d, bool big_endian) {
+  std::uint8_t b[8];
+  const std::size_t n = SizeOf(d);
+  std::memcpy(b, p, n);
+  if (big_endian) std::reverse(b, b + n);
+  switch (d) {
+    case 1: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
+    case 2: { std::uint8_t v; std::memcpy(&v, b, 1); return v; }
+    case 3: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
+    case 4: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
+    case 5: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
+    case 6: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
+    case 7: { float v; std::memcpy(&v, b, 4); return v; }
+    default: { double v; std::memcpy(&v, b, 8); return v; }
+  }
+}
+
+// Data after the header, read as a sequence of values (ascii words or binary numbers).
+class Values {
+ public:
+  Values(const std::uint8_t* data, std::size_t size, bool ascii, bool big_endian)
+      : p_(data), end_(data + size), ascii_(ascii), big_(big_endian) {}
+  // The next value of type d; false at the end of the data or on a word that is not a number.
+  bool Next(std::uint8_t d, double* v) {
+    if (!ascii_) {
+      const std::size_t n = SizeOf(d);
+      if (static_cast<std::size_t>(end_ - p_) < n) return false;
+      *v = Value(p_, d, big_);
+      p_ += n;
+      return true;
+    }
+    while (p_ < end_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\r' || *p_ == '\n')) ++p_;
+    const char* b = reinterpret_cast<const char*>(p_);
+    while (p_ < end_ && !(*p_ == ' ' || *p_ == '\t' || *p_ == '\r' || *p_ == '\n')) ++p_;
+    const char* e = reinterpret_cast<const char*>(p_);
+    if (b == e) return false;
+    const auto [q, ec] = std::from_chars(b, e, *v);
+    if (ec == std::errc() && q == e) return true;
+    std::string low(b, e);
+    for (auto& ch : low) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (low == "nan" || low == "-nan") { *v = std::numeric_limits<double>::quiet_NaN(); return true; }
+    if (low == "inf" || low == "-inf") { *v = low[0] == '-' ? -HUGE_VAL : HUGE_VAL; return true; }
+    return false;
+  }
+  std::size_t left() const { return static_cast<std::size_t>(end_ - p_); }
+
+ private:
+  const std::uint8_t* p_;
+  const std::uint8_t* end_;
+  bool ascii_, big_;
+};
+
+}  // namespace
+
+Cloud ReadPly(const std::string& path, const ReadOptions& opt, ReadReport* report) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path + ": cannot open");
+  report->format = "ply";
+  auto bad = [&](const std::string& what) { return InputError(path + ": malformed PLY header: " + what); };
+  std::string line;
+  if (!std::getline(f, line) || Words(line).size() != 1 || Words(line)[0] != "ply")
+    throw InputError(path + ": not a PLY file (the first line must be 'ply')");
+  std::string format;
+  std::vector<Element> elements;
+  int lines = 1;
+  for (;;) {
+    if (!std::getline(f, line)) throw bad("no end_header (truncated header)");
+    if (++lines > 10000 || line.size() > 100000) throw bad("no end_header within the first 10000 lines");
+    if (line.find('\0') != std::string::npos) throw bad("a NUL byte in header line " + std::to_string(lines));
+    const std::vector<std::string_view> w = Words(line);
+    if (w.empty()) continue;
+    if (w[0] == "end_header") break;
+    if (w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "format") {
+      if (w.size() != 3 || (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian"))
+        throw bad("format must be ascii, binary_little_endian or binary_big_endian");
+      format = std::string(w[1]);
+    } else if (w[0] == "element") {
+      Element e;
+      if (w.size() != 3 || !(std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count).ec == std::errc()))
+        throw bad("'element' needs a name and a count (line " + std::to_string(lines) + ")");
+      e.name = std::string(w[1]);
+      elements.push_back(std::move(e));
+    } else if (w[0] == "property") {
+      if (elements.empty()) throw bad("a property before any element");
+      Property p;
+      if (w.size() == 5 && w[1] == "list") {
+        p.list_count_type = Datatype(w[2]);
+        p.type = Datatype(w[3]);
+        p.name = std::string(w[4]);
+        if (p.list_count_type == 0 || p.list_count_type == 7 || p.list_count_type == 8 || p.type == 0)
+          throw bad("property list '" + p.name + "': unknown types");
+      } else if (w.size() == 3) {
+        p.type = Datatype(w[1]);
+        p.name = std::string(w[2]);
+        if (p.type == 0) throw bad("property '" + p.name + "': unknown type '" + std::string(w[1]) + "'");
+      } else {
+        throw bad("malformed property line " + std::to_string(lines));
+      }
+      elements.back().props.push_back(std::move(p));
+    } else {
+      throw bad("unknown header line '" + std::string(w[0]) + "' (line " + std::to_string(lines) + ")");
+    }
+  }
+  if (format.empty()) throw bad("no format line");
+  const Element* vertex = nullptr;
+  for (const auto& e : elements)
+    if (e.name == "vertex") vertex = &e;
+  if (!vertex) throw bad("no 'vertex' element");
+  CheckPointBudget(static_cast<std::int64_t>(std::min<std::uint64_t>(vertex->count, INT64_MAX)), opt.max_points, path);
+
+  // The data, read whole (what the header announces is checked against it as it is read).
+  const std::streamoff data_at = f.tellg();
+  f.seekg(0, std::ios::end);
+  const auto size = static_cast<std::size_t>(f.tellg() - data_at);
+  f.seekg(data_at);
+  BigVector<std::uint8_t> bytes(size);
+  f.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
+  if (!f) throw InputError(path + ": cannot read the PLY data");
+  Values values(bytes.data(), bytes.size(), format == "ascii", format == "binary_big_endian");
+  auto truncated = [&](const std::string& where) {
+    return InputError(path + ": truncated or malformed PLY data (" + where + ")");
+  };
+  auto skip_instance = [&](const Element& e, std::uint64_t i) {
+    double v = 0.0;
+    for (const auto& p : e.props) {
+      if (p.list_count_type == 0) {
+        if (!values.Next(p.type, &v)) throw truncated(e.name + " " + std::to_string(i));
+        continue;
+      }
+      if (!values.Next(p.list_count_type, &v) || !(v >= 0.0) || v > static_cast<double>(values.left()))
+        throw truncated(e.name + " " + std::to_string(i) + ", list '" + p.name + "'");
+      for (auto k = static_cast<std::uint64_t>(v); k > 0; --k)
+        if (!values.Next(p.type, &v)) throw truncated(e.name + " " + std::to_string(i) + ", list '" + p.name + "'");
+    }
+  };
+
+  Cloud out;
+  for (const auto& e : elements) {
+    if (&e != vertex) {
+      // An element without properties takes no data, however many it counts; any other instance
+      // takes at least a byte, so a count beyond the data left is a lie (refused without looping).
+      if (e.props.empty()) continue;
+      if (e.count > values.left()) throw truncated("the header announces " + std::to_string(e.count) + " " + e.name);
+      for (std::uint64_t i = 0; i < e.count; ++i) skip_instance(e, i);
+      continue;
+    }
+    // The vertices: x, y, z and mu_s into FLOAT64 records, then the shared decoder.
+    PackedCloud pc;
+    std::vector<int> field_of(e.props.size(), -1);  // property → its field in the records
+    for (const char* name : {"x", "y", "z", "mu_s"})
+      for (std::size_t j = 0; j < e.props.size(); ++j)
+        if (e.props[j].name == name && e.props[j].list_count_type == 0 && field_of[j] < 0) {
+          field_of[j] = static_cast<int>(pc.fields.size());
+          pc.fields.push_back({name, static_cast<std::uint32_t>(8 * pc.fields.size()), 8, 1});
+          break;
+        }
+    const std::size_t stride = std::max<std::size_t>(pc.fields.size(), 1);
+    pc.point_step = 8 * stride;
+    // Each vertex takes at least one byte of data: a count beyond that is a lie, refused before
+    // anything is allocated for it.
+    if (e.count > values.left()) throw truncated("the header announces " + std::to_string(e.count) + " vertices");
+    BigVector<double> rec(static_cast<std::size_t>(e.count) * stride);
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      double v = 0.0;
+      for (std::size_t j = 0; j < e.props.size(); ++j) {
+        const Property& p = e.props[j];
+        if (p.list_count_type != 0) {
+          if (!values.Next(p.list_count_type, &v) || !(v >= 0.0) || v > static_cast<double>(values.left()))
+            throw truncated("vertex " + std::to_string(i));
+          for (auto k = static_cast<std::uint64_t>(v); k > 0; --k)
+            if (!values.Next(p.type, &v)) throw truncated("vertex " + std::to_string(i));
+          continue;
+        }
+        if (!values.Next(p.type, &v)) throw truncated("vertex " + std::to_string(i));
+        if (field_of[j] >= 0) rec[i * stride + static_cast<std::size_t>(field_of[j])] = v;
+      }
+    }
+    pc.data = reinterpret_cast<const std::uint8_t*>(rec.data());
+    pc.data_size = rec.size() * sizeof(double);
+    pc.n_points = static_cast<std::size_t>(e.count);
+    AppendPacked(pc, Eigen::Isometry3d::Identity(), opt.max_abs_coordinate_m, path, &out, report);
+    break;  // elements after the vertices are not needed
+  }
+  RequireSomePoints(out, *report, path);
+  return out;
+}
+
+}  // namespace slipnav::perception::internal
