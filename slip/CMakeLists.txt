@@ -2,6 +2,7 @@
 add_library(slipnav_slip
   src/delta_rules.cc
   src/four_wheel.cc
+  src/mechanics.cc
   src/two_wheel.cc
   src/slip_evaluator.cc)
 add_library(slipnav::slip ALIAS slipnav_slip)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "delta_rules.h"
 #include "model_internal.h"
 
@@ -76,6 +78,9 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
   // §7.2: p and q from the moment about the contact line of the S1 pair.
   double p = 0.0, q = 0.0;
   const ContactCase cc = base_.contact_case;
+  // Pair geometry for the mechanics model (wheels at c ± a·d in C).
+  Eigen::Vector3d c_s1 = Eigen::Vector3d::Zero(), c_s2 = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::UnitY();
+  double half_s1 = 0.5 * robot.track_m, half_s2 = 0.5 * robot.track_m;
   if (cc == ContactCase::kFront || cc == ContactCase::kRear) {
     // §3.2 contact shifts: Δx = r_w·sin(φc − φs) with the pitch of the surface under the pair.
     const double dx2 = internal::ContactShift(robot, rs, cache_[1].sin_pitch, cache_[1].cos_pitch);
@@ -88,6 +93,8 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     const double xA = front ? robot.x_front_m + dx2 : -robot.x_rear_m + dx2;  // S2 pair
     const double xB = front ? -robot.x_rear_m + dx1 : robot.x_front_m + dx1;  // S1 pair
     p = xA - xB;
+    c_s2.x() = xA;
+    c_s1.x() = xB;
     // Generic form of eq 30 (front: p = x_t − Δx_r + Δx_f).
     q = (xe - xB) * F5_c.z() - ze * F5_c.x() - (xg - xB) * Wz - zg * Wx;
   } else {
@@ -96,11 +103,19 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     const double yA = right ? -half : half;  // S2 pair
     const double yB = right ? half : -half;  // S1 pair
     p = yA - yB;  // eq 36: p = −y_t for the right pair on S2 (§7.3)
+    axis = Eigen::Vector3d::UnitX();
+    c_s2 = {0.5 * (robot.x_front_m - robot.x_rear_m), yA, 0.0};
+    c_s1 = {0.5 * (robot.x_front_m - robot.x_rear_m), yB, 0.0};
+    half_s1 = half_s2 = 0.5 * robot.wheelbase_m();
     q = (ye - yB) * F5_c.z() - ze * F5_c.y() - (yg - yB) * Wz + zg * Wy;
   }
   if (dg) {
     dg->p = p; dg->q = q; dg->m = m; dg->n = n; dg->o = o;
   }
+
+  // The mechanics model takes δ from the static balance instead (mechanics.cc); it needs the loads
+  // first (and is not told the printed signs: it uses the load as mechanics gives it).
+  const bool mechanics = opt.delta_model == DeltaModel::kMechanics && !opt.delta_override_rad;
 
   // Step 2: δ1, δ2 from the rules (§6) or the override (§6.4).
   double delta1 = 0.0, delta2 = 0.0, c1 = 1.0, s1 = 0.0, c2 = 1.0, s2 = 0.0;
@@ -110,7 +125,7 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     c1 = std::cos(delta1); s1 = std::sin(delta1);
     c2 = std::cos(delta2); s2 = std::sin(delta2);
     out->delta_rule = DeltaRule::kOverride;
-  } else {
+  } else if (!mechanics) {
     const internal::DeltaChoice ch = internal::SelectDeltas(cache_, state.robot_attitude, rs, cc, opt,
                                                             dg ? &dg->delta.emplace() : nullptr);
     delta1 = ch.delta1;
@@ -118,8 +133,12 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
     c1 = ch.c1; s1 = ch.s1; c2 = ch.c2; s2 = ch.s2;
     out->delta_rule = ch.rule;
   }
-  out->delta1_rad = delta1;
-  out->delta2_rad = delta2;
+  if (mechanics) {
+    out->delta_rule = DeltaRule::kMechanics;
+  } else {
+    out->delta1_rad = delta1;
+    out->delta2_rad = delta2;
+  }
 
   // Step 3: loads (§7.4, eqs 31–32 numerators). A zero lever arm p (a wheel radius comparable to
   // the wheelbase) leaves the loads undefined: reported as degenerate (policy of this library).
@@ -139,6 +158,13 @@ void SlipEvaluator::EvaluateFourWheel(const SlipState& state, SlipResult* out) c
       dg->lift_s1_pair = L1 <= 1e-9 * W;
     }
     out->status = SlipStatus::kLiftOff;
+    return;
+  }
+  if (mechanics) {
+    const Eigen::Vector3d G_C(Wx, -Wy, -Wz);  // gravity in C (I2)
+    FourWheelSetup setup{rs, Q1, Q2, G_C + F5_c, rs.cog_C.cross(G_C) + rs.ee_C.cross(F5_c), L1, L2,
+                         c_s1, c_s2, axis, half_s1, half_s2, dg};
+    EvaluateFourWheelMechanics(setup, out);
     return;
   }
 

@@ -49,3 +49,20 @@ inline double ContactShift(const RobotModel& robot, const RobotState& rs, double
 }
 
 }  // namespace slipnav::slip::internal
+
+namespace slipnav::slip {
+
+// What EvaluateFourWheel has computed before δ, handed to the mechanics model (mechanics.cc).
+// Robot frame C; the S2 pair's wheels are at c2 ± a2·d, the S1 pair's at c1 ± a1·d (z = 0).
+struct SlipEvaluator::FourWheelSetup {
+  internal::RobotState rs;
+  Eigen::Matrix3d Q1, Q2;     // surface → C (eq 7)
+  Eigen::Vector3d E_C;        // external load (m, n, o) = gravity + F5 in C: contact forces sum to −E
+  Eigen::Vector3d M_ext_C;    // moment of gravity and F5 about Oc
+  double L1{}, L2{};          // Zc components of the pair resultants (§7.4)
+  Eigen::Vector3d c1, c2, d;  // pair midpoints and the common pair axis
+  double a1{}, a2{};          // half the pair lengths
+  FourWheelDiagnostics* dg{nullptr};
+};
+
+}  // namespace slipnav::slip

@@ -198,6 +198,7 @@ std::string_view ToString(DeltaRule r) {
     case DeltaRule::kOpposedRobot: return "opposed_robot";
     case DeltaRule::kOpposedFallback: return "opposed_fallback";
     case DeltaRule::kOverride: return "override";
+    case DeltaRule::kMechanics: return "mechanics";
   }
   return "?";
 }

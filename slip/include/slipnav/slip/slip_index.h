@@ -62,6 +62,12 @@ struct TwoWheelSupport {
 };
 
 enum class Rule4Mode { kConditional, kAlways };  ///< spec §6.3
+/// Where δ1, δ2 come from in the four-wheel cases (docs/mechanics-model.md).
+///  - kRules: the paper's selection rules (spec §6, heuristic H3) and the x + y sum (H4). Default:
+///    it reproduces the paper.
+///  - kMechanics: the full static balance (three force and three moment equations, wheel by wheel)
+///    closed by the smallest common fraction of the friction cones; no rules, no sum.
+enum class DeltaModel { kRules, kMechanics };
 enum class CombineMode { kSum, kLoad };          ///< spec §7.5: kSum is the paper's x + y.
 
 /// Options of spec §13.1.
@@ -71,6 +77,9 @@ struct SlipOptions {
   CombineMode combine{CombineMode::kSum};
   /// Fixed δ1, δ2 in place of the rules (§6.4), each in its own surface's frame [rad]; wrapped.
   std::optional<std::array<double, 2>> delta_override_rad{};
+  /// δ from the rules (the paper, default) or from mechanics (four-wheel cases; ignored by the
+  /// two-wheel case, whose δ follows from statics already, eq 45).
+  DeltaModel delta_model{DeltaModel::kRules};
   /// Reproduce the printed (unphysical) signs of eq 30's m and of eq 37, for study only (§7.3, §8.2).
   bool literal_signs{false};
 };
@@ -103,6 +112,7 @@ enum class SlipStatus {
 enum class DeltaRule {
   kBothLevel, kAllLevel, kS1Horizontal, kS2Horizontal, kSimilar, kOpposedRobot, kOpposedFallback,
   kOverride,
+  kMechanics,  ///< DeltaModel::kMechanics: δ from the static balance
 };
 
 /// Diagnostics of the δ selection (spec §9.3 `delta_diag`); angles in radians, as atan2 returns them.
@@ -134,6 +144,20 @@ struct ProcessVariables {
   double r{}, s{}, t{}, v{};
 };
 
+/// The mechanics model's solution (DeltaModel::kMechanics; docs/mechanics-model.md), in the robot
+/// frame C [N]. Wheels in the order S2 pair (+side, −side), S1 pair (+side, −side), where +side is
+/// +Yc for the front and rear crossings and +Xc for the lateral ones.
+struct MechanicsDiagnostics {
+  double rho{};                                  ///< ρ*, the smallest common fraction of the surfaces' cones
+  std::array<double, 2> rho_surface{};           ///< fraction used on S1, S2 (both ρ* unless ρ* = 0)
+  Eigen::Vector3d F_s1_C{Eigen::Vector3d::Zero()}, F_s2_C{Eigen::Vector3d::Zero()};  ///< pair resultants
+  std::array<Eigen::Vector3d, 4> wheel_force_C{};  ///< each wheel's force (M4 of the doc)
+  std::array<double, 4> wheel_normal_N{};        ///< each wheel's normal force (> 0 unless kLiftOff)
+  std::array<double, 4> wheel_fraction{};        ///< each wheel's own fraction of its cone (diagnostic)
+  std::array<double, 6> residuals{};             ///< force [N] and moment [N·m] balance, wheel by wheel
+  int iterations{0};                             ///< Newton steps (0: closed form; −1: fallback search)
+};
+
 /// Four-wheel diagnostics (spec §9.3). Lengths in m, moments in N·m.
 struct FourWheelDiagnostics {
   Eigen::Vector3d W_c{Eigen::Vector3d::Zero()};     ///< (Wx, Wy, Wz) of eq 3 (not the gravity force)
@@ -149,6 +173,7 @@ struct FourWheelDiagnostics {
   std::optional<QuadraticDiagnostics> quadratic{};  ///< absent for kLiftOff
   std::optional<std::array<double, 2>> limit_den{}; ///< {μs1·k + l, μs2·e + f}: kOk, kLimitInvalid
   std::optional<std::array<double, 4>> residuals{}; ///< res_x, res_y, res_z [N], res_M [N·m]: kOk only
+  std::optional<MechanicsDiagnostics> mechanics{};  ///< DeltaModel::kMechanics only
 };
 
 /// Two-wheel diagnostics (spec §9.3).
@@ -235,6 +260,8 @@ class SlipEvaluator {
 
  private:
   void EvaluateFourWheel(const SlipState& state, SlipResult* out) const;
+  struct FourWheelSetup;  // what the four-wheel evaluation has computed before δ (four_wheel.cc)
+  void EvaluateFourWheelMechanics(const FourWheelSetup& setup, SlipResult* out) const;
   void EvaluateTwoWheel(const SlipState& state, SlipResult* out) const;
 
   SlipInput base_;
