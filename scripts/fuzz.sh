@@ -4,6 +4,7 @@
 # line a target. New inputs and any crash, leak, timeout or out-of-memory reproducer go to
 # build/fuzz/campaign/NAME; a finding makes the script exit non-zero.
 #   scripts/fuzz.sh [RUNS] [TARGET...]
+# FUZZ_MAX_SECONDS=N stops each target after N seconds as well (the bag reader runs ~100 inputs/s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-1000000}
@@ -19,7 +20,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$work"
   log=$work/log.txt
   start=$(date +%s)
-  if ASAN_OPTIONS=detect_leaks=1 ./build/fuzz/fuzz/fuzz_$t -runs="$runs" -seed=1 -timeout=10 -rss_limit_mb=2048 \
+  if ASAN_OPTIONS=detect_leaks=1 ./build/fuzz/fuzz/fuzz_$t -runs="$runs" -max_total_time="${FUZZ_MAX_SECONDS:-0}" -seed=1 -timeout=10 -rss_limit_mb=2048 \
        -max_len=65536 -print_final_stats=1 -artifact_prefix="$work/" "$work" "fuzz/corpus/$t" >"$log" 2>&1; then
     result=ok
   else

@@ -22,6 +22,7 @@ packages=(
   libfcl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-cvxopt  # the independent convex solver the mechanics model is checked against
   # fuzzing of the readers (the fuzz preset): clang 14 and its libFuzzer runtime
   clang libclang-rt-14-dev
   # validation against a physics engine (bench/validation): MuJoCo 2.2 (its CMake config also

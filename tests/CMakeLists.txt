@@ -17,6 +17,15 @@ target_compile_definitions(slip_tests PRIVATE SLIPNAV_TEST_DATA_DIR="${CMAKE_CUR
                                               SLIPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(slip_tests DISCOVERY_TIMEOUT 60)
 
+# The mechanics model's optimum against an independent second-order-cone solver (CVXOPT, Debian's
+# python3-cvxopt, run by Debian's own python3).
+add_executable(mechanics_export slip/mechanics_export.cc)
+target_link_libraries(mechanics_export PRIVATE slipnav::slip slipnav::slip_io $<BUILD_INTERFACE:slipnav_warnings>)
+find_program(SLIPNAV_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME slip.mechanics_vs_cvxopt
+         COMMAND sh -c "$<TARGET_FILE:mechanics_export> 120 7 > mechanics_cases.json && ${SLIPNAV_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/slip/mechanics_reference.py mechanics_cases.json")
+set_tests_properties(slip.mechanics_vs_cvxopt PROPERTIES TIMEOUT 300)
+
 add_executable(maps_tests maps/terrain_map_test.cc)
 target_link_libraries(maps_tests PRIVATE slipnav::maps slipnav::maps_io nlohmann_json::nlohmann_json GTest::gtest_main
                                          $<BUILD_INTERFACE:slipnav_warnings>)

@@ -30,6 +30,8 @@ A key that is absent or null takes its default. Unknown keys are an error (--all
   options.horizontal_tol_deg  tol_h of the delta rules, >= 0                        [1.0]
   options.rule4             "conditional" | "always"                                [conditional]
   options.combine           "sum" (the paper: x + y) | "load" (projected on the load)  [sum]
+  options.delta             "rules" (the paper, spec §6) | "mechanics" (the static balance,
+                            docs/mechanics-model.md; four-wheel cases)               [rules]
   options.delta_override_deg  null | [delta1, delta2], degrees, each in its surface's frame  [null]
   options.literal_signs     true | false: the printed signs of eq 30 m and eq 37 (study only)  [false]
 
@@ -48,7 +50,7 @@ RESULT (one JSON object per configuration; spec §9.3). Every key is present; nu
                             1 = full grip, 0 = imminent slip; below 0.2 is unsafe. A planner must
                             read a null Isg (any status but ok) as unsafe.
   four-wheel diagnostics    W_c, cog, ee_pos, p, q, m, n, o, load_z_s2, load_z_s1, dx_s2_pair,
-                            dx_s1_pair, delta_diag, lift_off, combine_weights, process, quadratic,
+                            dx_s1_pair, delta_diag, lift_off, combine_weights, process, quadratic, mechanics,
                             limit_den, residual_x/y/z/M (mm, N, N*mm)
   two-wheel diagnostics     support, support_surface, W_c, cog, ee_pos, dx_pair, F5_num, F5_den,
                             F_pair_c, F_pair_s

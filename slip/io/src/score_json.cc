@@ -257,7 +257,8 @@ ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
 
   // options
   const json* ob = rd.Block(doc, "options", "options");
-  rd.CheckKeys(ob, "options", {"horizontal_tol_deg", "rule4", "combine", "delta_override_deg", "literal_signs"});
+  rd.CheckKeys(ob, "options",
+               {"horizontal_tol_deg", "rule4", "combine", "delta", "delta_override_deg", "literal_signs"});
   const double tol_deg = rd.Number(ob, "horizontal_tol_deg", "options", 1.0);
   rd.NonNegative("options.horizontal_tol_deg", tol_deg);
   in.options.horizontal_tol_rad = DegToRad(tol_deg);
@@ -265,6 +266,9 @@ ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
                                                                                         : Rule4Mode::kAlways;
   in.options.combine =
       rd.Enum(ob, "combine", "options", {"sum", "load"}, 0) == 0 ? CombineMode::kSum : CombineMode::kLoad;
+  // slipnav's extension (docs/mechanics-model.md): δ from the rules (the paper) or from mechanics.
+  in.options.delta_model = rd.Enum(ob, "delta", "options", {"rules", "mechanics"}, 0) == 0 ? DeltaModel::kRules
+                                                                                          : DeltaModel::kMechanics;
   if (ob) {
     auto it = ob->find("delta_override_deg");
     if (it != ob->end() && !it->is_null()) {
@@ -416,6 +420,24 @@ void FourWheelDiag(const FourWheelDiagnostics& d, ojson* j) {
   } else {
     for (const char* k : {"residual_x", "residual_y", "residual_z", "residual_M"}) (*j)[k] = nullptr;
   }
+  // slipnav's extension: the mechanics model's solution (options.delta = "mechanics"), else null.
+  if (d.mechanics) {
+    const MechanicsDiagnostics& md = *d.mechanics;
+    auto vec = [](const Eigen::Vector3d& v) { return ojson::array({v.x(), v.y(), v.z()}); };
+    ojson wheels = ojson::array();
+    for (int k = 0; k < 4; ++k)
+      wheels.push_back({{"force_c", vec(md.wheel_force_C[k])}, {"normal", md.wheel_normal_N[k]},
+                        {"fraction", md.wheel_fraction[k]}});
+    (*j)["mechanics"] = {{"rho", md.rho},
+                         {"rho_s1", md.rho_surface[0]},
+                         {"rho_s2", md.rho_surface[1]},
+                         {"F_s1_c", vec(md.F_s1_C)},
+                         {"F_s2_c", vec(md.F_s2_C)},
+                         {"wheels", wheels},
+                         {"iterations", md.iterations}};
+  } else {
+    (*j)["mechanics"] = nullptr;
+  }
 }
 
 void TwoWheelDiag(const TwoWheelDiagnostics& d, ojson* j) {
@@ -492,6 +514,7 @@ std::string ConfigToJson(const SlipInput& in) {
        {{"horizontal_tol_deg", RadToDeg(in.options.horizontal_tol_rad)},
         {"rule4", in.options.rule4 == Rule4Mode::kConditional ? "conditional" : "always"},
         {"combine", in.options.combine == CombineMode::kSum ? "sum" : "load"},
+        {"delta", in.options.delta_model == DeltaModel::kRules ? "rules" : "mechanics"},
         {"delta_override_deg",
          in.options.delta_override_rad
              ? ojson::array({RadToDeg((*in.options.delta_override_rad)[0]), RadToDeg((*in.options.delta_override_rad)[1])})
