@@ -1,6 +1,7 @@
 // Isg evaluations per second (Google Benchmark), for each contact case:
 //  - Hoisted: a SlipEvaluator with robot, surfaces and options fixed (what a planner reuses),
 //    the robot attitude and end-effector force varying; without diagnostics (the planner's path) and with;
+//    the same with the mechanics model (DeltaModel::kMechanics) in place of the paper's rules;
 //  - OneShot: EvaluateSlip() on a full configuration, everything recomputed;
 //  - ScoreJsonLine: the `slipnav score --batch` path, parse + evaluate + serialise one line.
 // Run: cmake --workflow --preset bench && build/bench/bench/slip_bench
@@ -45,8 +46,9 @@ std::vector<SlipState> Poses(const SlipInput& in, size_t n) {
   return v;
 }
 
-void Hoisted(benchmark::State& st, ContactCase cc, bool diagnostics) {
-  const SlipInput in = Scene(cc);
+void Hoisted(benchmark::State& st, ContactCase cc, bool diagnostics, DeltaModel model = DeltaModel::kRules) {
+  SlipInput in = Scene(cc);
+  in.options.delta_model = model;
   const SlipEvaluator evaluator(in, diagnostics);
   const std::vector<SlipState> poses = Poses(in, 1024);
   SlipResult out;
@@ -62,6 +64,8 @@ void Hoisted(benchmark::State& st, ContactCase cc, bool diagnostics) {
 
 // The planner's path: indices only.
 void BM_Hoisted(benchmark::State& st, ContactCase cc) { Hoisted(st, cc, false); }
+// The mechanics model (δ from the static balance) on the same states, beside the paper's.
+void BM_HoistedMechanics(benchmark::State& st, ContactCase cc) { Hoisted(st, cc, false, DeltaModel::kMechanics); }
 // The same with every diagnostic of spec §9.3 filled.
 void BM_HoistedDiagnostics(benchmark::State& st, ContactCase cc) { Hoisted(st, cc, true); }
 
@@ -97,6 +101,10 @@ BENCHMARK_CAPTURE(BM_Hoisted, lateral, ContactCase::kRight);
 BENCHMARK_CAPTURE(BM_Hoisted, rear, ContactCase::kRear);
 BENCHMARK_CAPTURE(BM_Hoisted, left, ContactCase::kLeft);
 BENCHMARK_CAPTURE(BM_Hoisted, two_wheel, ContactCase::kTwoWheel);
+BENCHMARK_CAPTURE(BM_HoistedMechanics, front, ContactCase::kFront);
+BENCHMARK_CAPTURE(BM_HoistedMechanics, lateral, ContactCase::kRight);
+BENCHMARK_CAPTURE(BM_HoistedMechanics, rear, ContactCase::kRear);
+BENCHMARK_CAPTURE(BM_HoistedMechanics, left, ContactCase::kLeft);
 BENCHMARK_CAPTURE(BM_HoistedDiagnostics, front, ContactCase::kFront);
 BENCHMARK_CAPTURE(BM_HoistedDiagnostics, lateral, ContactCase::kRight);
 BENCHMARK_CAPTURE(BM_HoistedDiagnostics, two_wheel, ContactCase::kTwoWheel);
