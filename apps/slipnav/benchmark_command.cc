@@ -21,6 +21,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& opt) {
                  std::shared_ptr<const planner::BodyCollision> collision = nullptr) {
     planner::PoseEvaluatorOptions eo;
     eo.collision = std::move(collision);
+    eo.slip.delta_model = DeltaModelFromName(opt.delta);
     auto ev = std::make_shared<const planner::PoseEvaluator>(std::make_shared<const maps::TerrainMap>(std::move(map)),
                                                              robot, eo);
     scenes.push_back({name, ev, start, goal});

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "slipnav/slip/slip_index.h"
+
 namespace slipnav::app {
 
 struct DemoOptions {
@@ -32,6 +34,7 @@ struct PlanOptions {
   std::string octomap_path;                  // with --map: body collision against it
   std::string png_path;                      // a picture of the terrain and the path
   std::string arm;                           // "theta1_deg,d2_m": the arm lowered for support
+  std::string delta{"rules"};                // the slip model's δ: rules (the paper) or mechanics
   bool no_collision{false};
 };
 int RunPlan(const PlanOptions& options);
@@ -41,6 +44,7 @@ struct BenchmarkOptions {
   std::vector<std::string> planners;
   double time_s{1.0};
   unsigned runs{10};
+  std::string delta{"rules"};
 };
 int RunBenchmarkCommand(const BenchmarkOptions& options);
 
@@ -65,8 +69,14 @@ struct CostmapCommandOptions {
   double resolution_m{0.05};
   int headings{16};
   double threshold{0.2};
+  std::string delta{"rules"};
 };
 int RunCostmap(const CostmapCommandOptions& options);
+
+/// The slip model named by --delta: "rules" (the paper's, default) or "mechanics" (docs/mechanics-model.md).
+inline slip::DeltaModel DeltaModelFromName(const std::string& name) {
+  return name == "mechanics" ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
+}
 
 /// A shipped sample scene file (maps/data/scenes), from the source tree or the installed data.
 std::string DefaultScenePath(const std::string& name);

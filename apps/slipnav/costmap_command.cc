@@ -25,6 +25,7 @@ int RunCostmap(const CostmapCommandOptions& o) {
     std::shared_ptr<const maps::TerrainMap> map;
     planner::PoseEvaluatorOptions eo;
     eo.isg_threshold = o.threshold;
+    eo.slip.delta_model = DeltaModelFromName(o.delta);
     const slip::RobotModel robot = o.robot_path.empty() ? slip::LazaroRobot() : slip::io::LoadRobotYaml(o.robot_path);
     const std::string cloud = o.cloud_path.empty() && o.map_path.empty() ? DefaultScenePath("two-ramp.pcd") : o.cloud_path;
     if (!cloud.empty()) {
@@ -55,6 +56,14 @@ int RunCostmap(const CostmapCommandOptions& o) {
                 "(Isg < %.2f)\nwrote %s/worst.{pgm,yaml}, heading_00..%02d.{pgm,yaml}, layers.{f32,json}\n",
                 cm.width, cm.height, cm.resolution_m, cm.headings, unknown, lethal, o.threshold, o.output_dir.c_str(),
                 cm.headings - 1);
+    // Every evaluated state (cell with ground × heading) by verdict: what the slip model (--delta)
+    // accepted, and why the rest was rejected.
+    std::printf("states by verdict (slip model: %s):", o.delta.c_str());
+    for (size_t r = 0; r < cm.verdicts.size(); ++r)
+      if (cm.verdicts[r] > 0)
+        std::printf(" %s %ld;", r == 0 ? "accepted" : std::string(planner::ToString(static_cast<planner::Rejection>(r))).c_str(),
+                    cm.verdicts[r]);
+    std::printf("\n");
     return kExitOk;
   } catch (const std::exception& e) {
     std::cerr << "slipnav costmap: " << e.what() << "\n";

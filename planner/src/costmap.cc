@@ -34,6 +34,7 @@ Costmap ComputeCostmap(const PoseEvaluator& ev, const CostmapOptions& o) {
       float worst = 1.0f;
       for (int k = 0; k < o.headings; ++k) {
         const PoseVerdict v = ev.Evaluate(x, y, cm.YawRad(k));
+        ++cm.verdicts[static_cast<size_t>(v.rejection)];
         const bool isg_verdict = v.valid() || v.rejection == Rejection::kBelowThreshold;
         const float value = isg_verdict ? static_cast<float>(v.isg) : 0.0f;
         cm.isg[(static_cast<size_t>(k) * cm.height + r) * cm.width + c] = value;

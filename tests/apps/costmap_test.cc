@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "costmap_files.h"
+#include "slipnav/maps/lidar_sim.h"
 #include "slipnav/maps/scenes.h"
 
 namespace slipnav::app {
@@ -83,11 +84,15 @@ TEST(Costmap, MapServerFilesMatchDirectEvaluations) {
         const planner::PoseVerdict v = ev.Evaluate(x, yw, 2.0 * slip::kPi * k / 8);
         const double isg = v.valid() || v.rejection == planner::Rejection::kBelowThreshold ? v.isg : 0.0;
         min_isg = std::min(min_isg, isg);
-        if (k == 0) EXPECT_NEAR(h0.At(r, c), 255.0 * isg, 0.5 + 1e-3) << x << " " << yw;
+        if (k == 0) {
+          EXPECT_NEAR(h0.At(r, c), 255.0 * isg, 0.5 + 1e-3) << x << " " << yw;
+        }
       }
       EXPECT_NEAR(worst.At(r, c), 255.0 * min_isg, 0.5 + 1e-3) << x << " " << yw;
       // Lethal exactly where some heading has Isg below the threshold (away from the rounding).
-      if (std::abs(min_isg - 0.2) > 0.01) EXPECT_EQ(lethal(worst.At(r, c)), min_isg < 0.2) << x << " " << yw;
+      if (std::abs(min_isg - 0.2) > 0.01) {
+        EXPECT_EQ(lethal(worst.At(r, c)), min_isg < 0.2) << x << " " << yw;
+      }
       lethal_cells += lethal(worst.At(r, c));
       ++checked;
     }
@@ -112,6 +117,37 @@ TEST(Costmap, MapServerFilesMatchDirectEvaluations) {
   EXPECT_FLOAT_EQ(layers[static_cast<size_t>(cm.width * cm.height) + static_cast<size_t>(rb) * cm.width + c],
                   cm.At(0, rb, c));
   std::filesystem::remove_all(dir);
+}
+
+// The verdict counts cover every state with ground; on Tab. 4 obstacle A (a 0.2-friction ramp
+// behind 1.0-friction ground) the paper's model has no index for some states, which the mechanics
+// model evaluates (docs/mechanics-model.md, M7).
+TEST(Costmap, VerdictCountsAndTheMechanicsModelEvaluatesWhatThePapersCannot) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeGeneratedScene("tab4-a").truth);
+  planner::CostmapOptions co;
+  co.resolution_m = 0.05;
+  co.headings = 16;
+  std::array<planner::Costmap, 2> cm;
+  for (int m = 0; m < 2; ++m) {
+    planner::PoseEvaluatorOptions eo;
+    eo.slip.delta_model = m ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
+    cm[m] = planner::ComputeCostmap(planner::PoseEvaluator(map, slip::LazaroRobot(), eo), co);
+    long ground = 0, total = 0;
+    for (float v : cm[m].worst) ground += std::isfinite(v);
+    for (long n : cm[m].verdicts) total += n;
+    EXPECT_EQ(total, ground * co.headings);
+  }
+  const auto failures = [](const planner::Costmap& c) {
+    return c.verdicts[static_cast<size_t>(planner::Rejection::kModelFailure)];
+  };
+  EXPECT_GT(failures(cm[0]), 0);
+  EXPECT_LT(failures(cm[1]), failures(cm[0]));
+  std::printf("tab4-a truth, 0.05 m x 16 headings: model_failure %ld (rules) vs %ld (mechanics)\n", failures(cm[0]),
+              failures(cm[1]));
+  // The geometric rejections do not depend on the slip model.
+  for (auto r : {planner::Rejection::kOffMap, planner::Rejection::kWheelOverGap, planner::Rejection::kUnsupportedSplit,
+                 planner::Rejection::kLiftedWheel})
+    EXPECT_EQ(cm[0].verdicts[static_cast<size_t>(r)], cm[1].verdicts[static_cast<size_t>(r)]) << planner::ToString(r);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 /// Slip costmaps for navigation stacks: Isg over a grid of the terrain map, per heading bin and the
 /// worst case over headings. Plain data out; `slipnav costmap` writes them as map_server maps.
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct Costmap {
   int width{0}, height{0}, headings{0};
   std::vector<float> isg;    ///< [heading][row][column]
   std::vector<float> worst;  ///< [row][column]: the minimum over the headings
+  /// States (cell × heading, cells with ground) by verdict: [kNone] accepted, the rest by reason.
+  std::array<long, static_cast<size_t>(Rejection::kCount)> verdicts{};
   double YawRad(int k) const;
   float At(int heading, int row, int col) const { return isg[(static_cast<size_t>(heading) * height + row) * width + col]; }
   float WorstAt(int row, int col) const { return worst[static_cast<size_t>(row) * width + col]; }
