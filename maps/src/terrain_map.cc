@@ -146,7 +146,7 @@ void TerrainMap::BuildIndex() {
   origin_ = lo;
   max_xy_ = hi;
   const double cells_x = std::ceil((hi.x() - lo.x()) / r), cells_y = std::ceil((hi.y() - lo.y()) / r);
-  if (cells_x * cells_y > 5e7)
+  if (cells_x * cells_y > 1e7)  // about 1 GB of lists at the limit before (found by fuzzing); perception stays under 4 M
     Invalid("index of " + std::to_string(cells_x) + " x " + std::to_string(cells_y) +
             " cells: resolution_m too fine for the map's extent");
   nx_ = std::max(1, static_cast<int>(cells_x));

@@ -232,3 +232,21 @@ TEST(TerrainMap, RejectsMalformedSurfaces) {
 
 }  // namespace
 }  // namespace slipnav::maps
+
+namespace slipnav::maps {
+namespace {
+
+// The 2.5D index is bounded (10^7 cells): a map whose extent over its resolution asks for more is
+// refused with a message, not built into a gigabyte of cell lists (found by fuzzing).
+TEST(TerrainMapIndex, AnIndexAboveTenMillionCellsIsRefused) {
+  EXPECT_NO_THROW(MakeRampScene(0.1, 100.0, 0.6, IndexOptions{0.05, 0.2}));
+  try {
+    MakeRampScene(0.1, 10000.0, 0.6, IndexOptions{0.05, 0.2});
+    ADD_FAILURE() << "a 10 km ramp at 5 cm was indexed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("resolution_m too fine"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace slipnav::maps
