@@ -2,13 +2,14 @@
 
 #include "point_fields.h"
 
+#include <cctype>
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <sstream>
 
 namespace slipnav::perception::internal {
-namespace {
-
 std::size_t SizeOf(std::uint8_t datatype) {
   switch (datatype) {
     case 1: case 2: return 1;
@@ -19,7 +20,7 @@ std::size_t SizeOf(std::uint8_t datatype) {
   }
 }
 
-double Decode(const std::uint8_t* p, std::uint8_t datatype, bool big_endian) {
+double DecodeValue(const std::uint8_t* p, std::uint8_t datatype, bool big_endian) {
   std::uint8_t b[8];
   const std::size_t n = SizeOf(datatype);
   std::memcpy(b, p, n);
@@ -36,7 +37,30 @@ double Decode(const std::uint8_t* p, std::uint8_t datatype, bool big_endian) {
   }
 }
 
-}  // namespace
+
+std::vector<std::string_view> Words(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  auto space = [&](std::size_t k) { return line[k] == ' ' || line[k] == '\t' || line[k] == '\r'; };
+  while (i < line.size()) {
+    while (i < line.size() && space(i)) ++i;
+    const std::size_t b = i;
+    while (i < line.size() && !space(i)) ++i;
+    if (i > b) out.push_back(line.substr(b, i - b));
+  }
+  return out;
+}
+
+bool ParseNumber(std::string_view w, double* v) {
+  const auto [q, ec] = std::from_chars(w.data(), w.data() + w.size(), *v);
+  if (ec == std::errc() && q == w.data() + w.size()) return true;
+  std::string low(w);
+  for (auto& ch : low) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (low == "nan" || low == "-nan" || low == "+nan") { *v = std::numeric_limits<double>::quiet_NaN(); return true; }
+  if (low == "inf" || low == "+inf" || low == "-inf") { *v = low[0] == '-' ? -HUGE_VAL : HUGE_VAL; return true; }
+  return false;
+}
+
 
 bool AcceptPoint(const Eigen::Vector3d& p, double max_abs, const std::string& source, ReadReport* report) {
   if (!p.allFinite()) {
@@ -91,14 +115,14 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_
                        : in.data + i * in.point_step + fd.offset;
   };
   for (std::size_t i = 0; i < in.n_points; ++i) {
-    Eigen::Vector3d p(Decode(at(*f[0], i), f[0]->datatype, in.big_endian),
-                      Decode(at(*f[1], i), f[1]->datatype, in.big_endian),
-                      Decode(at(*f[2], i), f[2]->datatype, in.big_endian));
+    Eigen::Vector3d p(DecodeValue(at(*f[0], i), f[0]->datatype, in.big_endian),
+                      DecodeValue(at(*f[1], i), f[1]->datatype, in.big_endian),
+                      DecodeValue(at(*f[2], i), f[2]->datatype, in.big_endian));
     if (!AcceptPoint(p, max_abs, source, report)) continue;
     if (!identity) p = T * p;
     out->points.push_back(p.cast<float>());
     if (mu) {
-      const double m = Decode(at(*mu, i), mu->datatype, in.big_endian);
+      const double m = DecodeValue(at(*mu, i), mu->datatype, in.big_endian);
       if (!(std::isfinite(m) && m > 0.0 && m < 1.0e3))
         throw InputError(source + ": field 'mu_s' of point " + std::to_string(i) + " is " + std::to_string(m) +
                          ": a static friction coefficient must be a positive finite number");

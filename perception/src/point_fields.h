@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "slipnav/perception/cloud.h"
@@ -30,6 +31,15 @@ struct PackedCloud {
   bool columnar{false};
   std::vector<PackedField> fields;
 };
+
+/// Bytes of one value of a datatype (1 INT8 … 8 FLOAT64); 0 if unknown.
+std::size_t SizeOf(std::uint8_t datatype);
+/// One value of a datatype at `p`, byte-swapped when big-endian.
+double DecodeValue(const std::uint8_t* p, std::uint8_t datatype, bool big_endian);
+/// The words of a header or data line, split at spaces, tabs and carriage returns.
+std::vector<std::string_view> Words(std::string_view line);
+/// A number as from_chars reads it, or nan / inf in any case (with a sign): true on success.
+bool ParseNumber(std::string_view word, double* value);
 
 /// Appends the valid points of `in` (transformed by T) to `out`, counting dropped ones in `report`.
 /// @throws InputError naming `source` when x, y or z is missing or of a non-numeric type, when the

@@ -23,18 +23,6 @@
 namespace slipnav::perception::internal {
 namespace {
 
-std::vector<std::string_view> Words(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t b = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > b) out.push_back(line.substr(b, i - b));
-  }
-  return out;
-}
-
 template <class T>
 bool Parse(std::string_view s, T* v) {
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), *v);
@@ -200,14 +188,8 @@ Cloud ReadPcd(const std::string& path, const ReadOptions& opt, ReadReport* repor
                          " values, the header " + std::to_string(values));
       double* rec = reinterpret_cast<double*>(buffer.data() + static_cast<std::size_t>(i) * dc.point_step);
       for (std::size_t k = 0; k < values; ++k) {
-        std::string_view s = w[k];
-        if (!Parse(s, &rec[k])) {
-          std::string low(s);
-          for (auto& ch : low) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-          if (low == "nan" || low == "-nan") rec[k] = std::numeric_limits<double>::quiet_NaN();
-          else if (low == "inf" || low == "-inf") rec[k] = low[0] == '-' ? -HUGE_VAL : HUGE_VAL;
-          else throw InputError(path + ": ascii point " + std::to_string(i) + ": '" + std::string(s) + "' is not a number");
-        }
+        if (!ParseNumber(w[k], &rec[k]))
+          throw InputError(path + ": ascii point " + std::to_string(i) + ": '" + std::string(w[k]) + "' is not a number");
       }
     }
     dc.data = buffer.data();

@@ -19,18 +19,6 @@
 namespace slipnav::perception::internal {
 namespace {
 
-std::vector<std::string_view> Words(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t b = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > b) out.push_back(line.substr(b, i - b));
-  }
-  return out;
-}
-
 // PackedField datatype numbers (1 INT8 … 8 FLOAT64) of the PLY type names; 0 if unknown.
 std::uint8_t Datatype(std::string_view t) {
   if (t == "char" || t == "int8") return 1;
@@ -43,7 +31,6 @@ std::uint8_t Datatype(std::string_view t) {
   if (t == "double" || t == "float64") return 8;
   return 0;
 }
-std::size_t SizeOf(std::uint8_t d) { return d <= 2 ? 1 : d <= 4 ? 2 : d <= 7 ? 4 : 8; }
 
 struct Property {
   std::string name;
@@ -56,23 +43,6 @@ struct Element {
   std::vector<Property> props;
 };
 
-double Value(const std::uint8_t* p, std::uint8_t d, bool big_endian) {
-  std::uint8_t b[8];
-  const std::size_t n = SizeOf(d);
-  std::memcpy(b, p, n);
-  if (big_endian) std::reverse(b, b + n);
-  switch (d) {
-    case 1: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
-    case 2: { std::uint8_t v; std::memcpy(&v, b, 1); return v; }
-    case 3: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-    case 4: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-    case 5: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-    case 6: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-    case 7: { float v; std::memcpy(&v, b, 4); return v; }
-    default: { double v; std::memcpy(&v, b, 8); return v; }
-  }
-}
-
 // Data after the header, read as a sequence of values (ascii words or binary numbers).
 class Values {
  public:
@@ -83,7 +53,7 @@ class Values {
     if (!ascii_) {
       const std::size_t n = SizeOf(d);
       if (static_cast<std::size_t>(end_ - p_) < n) return false;
-      *v = Value(p_, d, big_);
+      *v = DecodeValue(p_, d, big_);
       p_ += n;
       return true;
     }
@@ -91,14 +61,7 @@ class Values {
     const char* b = reinterpret_cast<const char*>(p_);
     while (p_ < end_ && !(*p_ == ' ' || *p_ == '\t' || *p_ == '\r' || *p_ == '\n')) ++p_;
     const char* e = reinterpret_cast<const char*>(p_);
-    if (b == e) return false;
-    const auto [q, ec] = std::from_chars(b, e, *v);
-    if (ec == std::errc() && q == e) return true;
-    std::string low(b, e);
-    for (auto& ch : low) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    if (low == "nan" || low == "-nan") { *v = std::numeric_limits<double>::quiet_NaN(); return true; }
-    if (low == "inf" || low == "-inf") { *v = low[0] == '-' ? -HUGE_VAL : HUGE_VAL; return true; }
-    return false;
+    return b != e && ParseNumber(std::string_view(b, static_cast<std::size_t>(e - b)), v);
   }
   std::size_t left() const { return static_cast<std::size_t>(end_ - p_); }
 
