@@ -300,7 +300,18 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
   if (opt.topic.empty()) throw InputError(path + ": a bag needs a topic (--topic NAME)");
   report->format = "bag";
   CheckBagStructure(path);
-  rosbag::Bag bag;
+  // One rosbag::Bag per thread, opened and closed for each file: constructing one loads its
+  // encryption plugins through pluginlib (6.8 ms; reopening costs 0.2 ms).
+  static thread_local rosbag::Bag bag;
+  struct Closer {
+    rosbag::Bag& b;
+    ~Closer() {
+      try {
+        b.close();
+      } catch (...) {  // closing a bag opened for reading writes nothing; never throws out of here
+      }
+    }
+  } closer{bag};
   try {
     bag.open(path, rosbag::bagmode::Read);
   } catch (const std::exception& e) {
