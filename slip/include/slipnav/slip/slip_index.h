@@ -78,7 +78,8 @@ struct SlipOptions {
   /// Fixed δ1, δ2 in place of the rules (§6.4), each in its own surface's frame [rad]; wrapped.
   std::optional<std::array<double, 2>> delta_override_rad{};
   /// δ from the rules (the paper, default) or from mechanics (four-wheel cases; ignored by the
-  /// two-wheel case, whose δ follows from statics already, eq 45).
+  /// two-wheel case, whose δ follows from statics already, eq 45). delta_override_rad, when set,
+  /// takes precedence over both. The mechanics model ignores literal_signs.
   DeltaModel delta_model{DeltaModel::kRules};
   /// Reproduce the printed (unphysical) signs of eq 30's m and of eq 37, for study only (§7.3, §8.2).
   bool literal_signs{false};
