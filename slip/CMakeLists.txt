@@ -3,6 +3,7 @@ add_library(slipnav_slip
   src/delta_rules.cc
   src/four_wheel.cc
   src/mechanics.cc
+  src/contact_margin.cc
   src/two_wheel.cc
   src/slip_evaluator.cc)
 add_library(slipnav::slip ALIAS slipnav_slip)

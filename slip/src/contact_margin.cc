@@ -1,0 +1,495 @@
+// The general contact-set margin (contact_margin.h, docs/contact-margin.md G1–G5).
+//
+// Scaled problem: forces in units of |F_ext| (+ moments over a length), moments about the contacts'
+// centroid. Unknowns x: three force components per frictional contact, one normal force per
+// frictionless contact. Equilibrium A·x = b (6 rows) is eliminated once: x = x0 + Z·z (SVD).
+// For a given ρ the feasibility of G1 is decided by the phase-I problem
+//
+//     minimise s over (z, s)   subject to   |T_i f_i| ≤ ρ·μs_i·(n_i·f_i + s)  (frictional)
+//                                            n_i·f_i + s ≥ 0                    (frictionless)
+//                                            s ≥ −1                                          (G3)
+//
+// (each contact's force shifted by s along its normal; s* ≤ 0 iff G1 is feasible at ρ), solved by
+// the log-barrier method (Boyd & Vandenberghe §11.3; barrier −log(u² − |v|²) for each cone,
+// degree 2): Newton centring with a backtracking line search, t ← 20·t. Certificates: an iterate
+// with s < 0 is a feasible point (its forces use less than ρ of every cone); a centred point with
+// s − m/t > 0 proves s* > 0 (the barrier method's duality gap m/t). ρ* by bisection on these,
+// each feasible point lowering the upper bound to the fraction it actually uses.
+
+#include "slipnav/slip/contact_margin.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
+#include "model_internal.h"
+
+namespace slipnav::slip {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+struct Cone {          // a frictional contact: (u, v) = (ρμ(n·f + s), Bᵀf), affine in y = (z, s)
+  int offset{};        // index of f in x
+  Vector3d n;
+  Eigen::Matrix<double, 3, 2> B;  // tangent basis
+  double mu{};
+};
+struct Ray {           // a frictionless contact: a + s ≥ 0
+  int offset{};
+};
+// Every contact's normal force is capped, a_i ≤ cap + s (G3): without a cap, contacts on surfaces
+// that are not parallel can balance anything with unbounded internal forces in wide cones.
+
+
+struct Problem {
+  std::vector<Cone> cones;
+  std::vector<Ray> rays;
+  double cap{};  // normal-force cap (scaled units)
+  VectorXd x0;   // a particular solution of A·x = b
+  MatrixXd Z;    // null space of A (n × k)
+  int k() const { return static_cast<int>(Z.cols()); }
+  int degree() const { return 3 * static_cast<int>(cones.size()) + 2 * static_cast<int>(rays.size()) + 1; }
+};
+
+// Affine pieces per contact for the current ρ: u = Ju·y + u0, v = Jv·y + v0; rays ℓ = Jl·y + l0.
+struct Affine {
+  std::vector<Eigen::RowVectorXd> Ju;
+  std::vector<double> u0;
+  std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>> Jv;
+  std::vector<Eigen::Vector2d> v0;
+  std::vector<Eigen::RowVectorXd> Jl;
+  std::vector<double> l0;
+};
+
+Affine MakeAffine(const Problem& P, double rho) {
+  const int k = P.k();
+  Affine A;
+  for (const Cone& c : P.cones) {
+    const auto Zi = P.Z.middleRows(c.offset, 3);
+    const Vector3d f0 = P.x0.segment<3>(c.offset);
+    Eigen::RowVectorXd ju(k + 1);
+    ju.head(k) = rho * c.mu * (c.n.transpose() * Zi);
+    ju(k) = rho * c.mu;
+    A.Ju.push_back(ju);
+    A.u0.push_back(rho * c.mu * c.n.dot(f0));
+    Eigen::Matrix<double, 2, Eigen::Dynamic> jv(2, k + 1);
+    jv.leftCols(k) = c.B.transpose() * Zi;
+    jv.col(k).setZero();
+    A.Jv.push_back(jv);
+    A.v0.push_back(c.B.transpose() * f0);
+  }
+  for (const Ray& r : P.rays) {
+    Eigen::RowVectorXd jl(k + 1);
+    jl.head(k) = P.Z.row(r.offset);
+    jl(k) = 1.0;
+    A.Jl.push_back(jl);
+    A.l0.push_back(P.x0(r.offset));
+  }
+  // The caps: cap − a_i + s ≥ 0.
+  for (const Cone& c : P.cones) {
+    Eigen::RowVectorXd jl(k + 1);
+    jl.head(k) = -(c.n.transpose() * P.Z.middleRows(c.offset, 3));
+    jl(k) = 1.0;
+    A.Jl.push_back(jl);
+    A.l0.push_back(P.cap - c.n.dot(P.x0.segment<3>(c.offset)));
+  }
+  for (const Ray& r : P.rays) {
+    Eigen::RowVectorXd jl(k + 1);
+    jl.head(k) = -P.Z.row(r.offset);
+    jl(k) = 1.0;
+    A.Jl.push_back(jl);
+    A.l0.push_back(P.cap - P.x0(r.offset));
+  }
+  return A;
+}
+
+// Barrier value (∞ outside the interior), and optionally gradient and Hessian.
+double Barrier(const Affine& A, const VectorXd& y, VectorXd* g, MatrixXd* H) {
+  const int n = static_cast<int>(y.size());
+  const double s = y(n - 1);
+  if (!(s + 1.0 > 0.0)) return std::numeric_limits<double>::infinity();
+  double phi = -std::log(s + 1.0);
+  if (g) {
+    g->setZero(n);
+    H->setZero(n, n);
+    (*g)(n - 1) = -1.0 / (s + 1.0);
+    (*H)(n - 1, n - 1) = 1.0 / ((s + 1.0) * (s + 1.0));
+  }
+  for (size_t i = 0; i < A.Ju.size(); ++i) {
+    const double u = A.Ju[i].dot(y) + A.u0[i];
+    const Eigen::Vector2d v = A.Jv[i] * y + A.v0[i];
+    const double D = u * u - v.squaredNorm();
+    if (!(u > 0.0) || !(D > 0.0)) return std::numeric_limits<double>::infinity();
+    phi -= std::log(D);
+    if (!g) continue;
+    // ψ = −log D: ∇ψ = −(2u, −2v)/D, ∇²ψ = diag(−2, 2, 2)/D + ∇D∇Dᵀ/D² (in (u, v)).
+    Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, n);
+    J.row(0) = A.Ju[i];
+    J.bottomRows(2) = A.Jv[i];
+    const Eigen::Vector3d dD(2.0 * u, -2.0 * v.x(), -2.0 * v.y());
+    Eigen::Matrix3d h = (dD * dD.transpose()) / (D * D);
+    h(0, 0) -= 2.0 / D;
+    h(1, 1) += 2.0 / D;
+    h(2, 2) += 2.0 / D;
+    g->noalias() += J.transpose() * (-dD / D);
+    H->noalias() += J.transpose() * h * J;
+  }
+  for (size_t i = 0; i < A.Jl.size(); ++i) {
+    const double l = A.Jl[i].dot(y) + A.l0[i];
+    if (!(l > 0.0)) return std::numeric_limits<double>::infinity();
+    phi -= std::log(l);
+    if (!g) continue;
+    g->noalias() -= A.Jl[i].transpose() / l;
+    H->noalias() += A.Jl[i].transpose() * A.Jl[i] / (l * l);
+  }
+  return phi;
+}
+
+enum class Verdict { kFeasible, kInfeasible, kBoundary };
+
+struct PhaseOne {
+  Verdict verdict{Verdict::kBoundary};
+  VectorXd y;  // last iterate
+  int steps{0};
+};
+
+// Decides G1 at ρ from a start y (any z; s is raised until strictly inside).
+PhaseOne Decide(const Problem& P, double rho, VectorXd y) {
+  const int n = P.k() + 1;
+  const Affine A = MakeAffine(P, rho);
+  // Strictly feasible start: raise s until every constraint holds with room.
+  {
+    double need = -1.0;
+    for (size_t i = 0; i < A.Ju.size(); ++i) {
+      const double u = A.Ju[i].head(n - 1).dot(y.head(n - 1)) + A.u0[i];  // u at s = 0
+      const double v = (A.Jv[i] * y + A.v0[i]).norm();
+      // ρμ(a + s) > |v|  ⇔  s > |v|/(ρμ) − a, with u = ρμ·a at s = 0.
+      const double rm = A.Ju[i](n - 1);
+      need = std::max(need, (v - u) / rm);
+    }
+    for (size_t i = 0; i < A.Jl.size(); ++i) need = std::max(need, -(A.Jl[i].head(n - 1).dot(y.head(n - 1)) + A.l0[i]));
+    y(n - 1) = need + 0.1 + 0.1 * std::abs(need);
+  }
+  PhaseOne out;
+  const double m = P.degree();
+  VectorXd g(n), dy(n);
+  MatrixXd H(n, n);
+  for (double t = 1.0;; t *= 20.0) {
+    for (int it = 0; it < 100; ++it) {  // centring
+      if (y(n - 1) < 0.0) {
+        out.verdict = Verdict::kFeasible;
+        out.y = y;
+        return out;
+      }
+      const double phi = t * y(n - 1) + Barrier(A, y, &g, &H);
+      g(n - 1) += t;
+      dy = -H.ldlt().solve(g);
+      const double lambda2 = -g.dot(dy);
+      ++out.steps;
+      if (!(lambda2 > 1e-14)) break;
+      double alpha = 1.0;
+      for (int ls = 0; ls < 60; ++ls, alpha *= 0.5) {
+        const VectorXd trial = y + alpha * dy;
+        const double f = t * trial(n - 1) + Barrier(A, trial, nullptr, nullptr);
+        if (f <= phi - 0.01 * alpha * lambda2) {
+          y = trial;
+          break;
+        }
+      }
+      if (lambda2 < 1e-10) break;
+    }
+    if (y(n - 1) < 0.0) {
+      out.verdict = Verdict::kFeasible;
+      break;
+    }
+    if (y(n - 1) - 1.5 * m / t > 0.0) {  // the gap m/t bounds s − s* on the central path
+      out.verdict = Verdict::kInfeasible;
+      break;
+    }
+    if (m / t < 1e-12) break;  // s* = 0 to within the gap: ρ is ρ* to numerical precision
+  }
+  out.y = y;
+  return out;
+}
+
+// Orthonormal tangent basis of a unit normal.
+Eigen::Matrix<double, 3, 2> Tangents(const Vector3d& n) {
+  const Vector3d a = std::abs(n.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
+  Eigen::Matrix<double, 3, 2> B;
+  B.col(0) = n.cross(a).normalized();
+  B.col(1) = n.cross(B.col(0));
+  return B;
+}
+
+}  // namespace
+
+std::string_view ToString(ContactMarginStatus s) {
+  switch (s) {
+    case ContactMarginStatus::kOk: return "ok";
+    case ContactMarginStatus::kInvalidInput: return "invalid_input";
+    case ContactMarginStatus::kNoEquilibrium: return "no_equilibrium";
+  }
+  return "?";
+}
+
+ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const ContactMarginOptions& opt) {
+  ContactMarginResult out;
+  const auto finite = [](const Vector3d& v) { return v.allFinite(); };
+  if (in.contacts.empty()) {
+    out.message = "no contacts";
+    return out;
+  }
+  if (!finite(in.force_N) || !finite(in.moment_Nm)) {
+    out.message = "external force or moment is not finite";
+    return out;
+  }
+  if (!(opt.rho_tolerance > 0.0) || !(opt.rho_max > opt.rho_tolerance) || !std::isfinite(opt.rho_max) ||
+      !(opt.normal_cap >= 1.0) || !std::isfinite(opt.normal_cap)) {
+    out.message = "options: need 0 < rho_tolerance < rho_max < inf and 1 <= normal_cap < inf";
+    return out;
+  }
+  for (size_t i = 0; i < in.contacts.size(); ++i) {
+    const PointContact& c = in.contacts[i];
+    const std::string who = "contact " + std::to_string(i) + ": ";
+    if (!finite(c.point_m)) out.message = who + "point is not finite";
+    else if (!finite(c.normal) || std::abs(c.normal.norm() - 1.0) > 1e-6) out.message = who + "normal is not a unit vector";
+    else if (!std::isfinite(c.mu_s) || c.mu_s < 0.0 || c.mu_s > 1e3) out.message = who + "mu_s must be in [0, 1000]";
+    if (!out.message.empty()) return out;
+  }
+
+  // ---- scaling and the equilibrium's null space (G2) ----
+  Vector3d centroid = Vector3d::Zero();
+  for (const PointContact& c : in.contacts) centroid += c.point_m;
+  centroid /= static_cast<double>(in.contacts.size());
+  double L = 0.0;
+  for (const PointContact& c : in.contacts) L = std::max(L, (c.point_m - centroid).norm());
+  if (!(L > 1e-9)) L = 1.0;
+  const Vector3d M_c = in.moment_Nm - centroid.cross(in.force_N);  // about the centroid: Σ q×f = −M_c
+  const double scale = in.force_N.norm() + M_c.norm() / L;
+  if (!(scale > 0.0)) {  // no load: no force, no friction
+    out.status = ContactMarginStatus::kOk;
+    out.rho = 0.0;
+    out.margin = 1.0;
+    out.force_N.assign(in.contacts.size(), Vector3d::Zero());
+    out.fraction.assign(in.contacts.size(), 0.0);
+    return out;
+  }
+  Problem P;
+  P.cap = opt.normal_cap * std::max(in.force_N.norm(), M_c.norm() / L) / scale;
+  int nx = 0;
+  for (const PointContact& c : in.contacts) {
+    const Vector3d n = c.normal.normalized();
+    if (c.mu_s > 0.0) {
+      P.cones.push_back({nx, n, Tangents(n), c.mu_s});
+      nx += 3;
+    } else {
+      P.rays.push_back({nx});
+      nx += 1;
+    }
+  }
+  MatrixXd Aeq = MatrixXd::Zero(6, nx);
+  Eigen::Matrix<double, 6, 1> b;
+  b.head<3>() = -in.force_N / scale;
+  b.tail<3>() = -M_c / (scale * L);
+  {
+    int ic = 0, ir = 0;
+    for (const PointContact& c : in.contacts) {
+      const Vector3d q = (c.point_m - centroid) / L;
+      Eigen::Matrix3d qx;
+      qx << 0, -q.z(), q.y(), q.z(), 0, -q.x(), -q.y(), q.x(), 0;
+      if (c.mu_s > 0.0) {
+        const int o = P.cones[ic++].offset;
+        Aeq.block<3, 3>(0, o).setIdentity();
+        Aeq.block<3, 3>(3, o) = qx;
+      } else {
+        const int o = P.rays[ir++].offset;
+        const Vector3d n = c.normal.normalized();
+        Aeq.block<3, 1>(0, o) = n;
+        Aeq.block<3, 1>(3, o) = q.cross(n);
+      }
+    }
+  }
+  const Eigen::JacobiSVD<MatrixXd> svd(Aeq, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const VectorXd& sv = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < sv.size(); ++i)
+    if (sv(i) > 1e-10 * std::max(1.0, sv(0))) ++rank;
+  VectorXd utb = svd.matrixU().leftCols(rank).transpose() * b;
+  for (int i = 0; i < rank; ++i) utb(i) /= sv(i);
+  P.x0 = svd.matrixV().leftCols(rank) * utb;
+  P.Z = svd.matrixV().rightCols(nx - rank);
+  if ((Aeq * P.x0 - b).norm() > 1e-9) {
+    out.status = ContactMarginStatus::kNoEquilibrium;
+    out.message = "the contacts cannot balance the load in any direction (too few contacts, or all on one line)";
+    return out;
+  }
+
+  // Forces of an iterate, and the largest fraction they use.
+  auto forces = [&](const VectorXd& y) {
+    const VectorXd x = P.x0 + P.Z * y.head(P.k());
+    std::vector<Vector3d> f;
+    int ic = 0, ir = 0;
+    for (const PointContact& c : in.contacts)
+      f.push_back(c.mu_s > 0.0 ? Vector3d(x.segment<3>(P.cones[ic++].offset))
+                               : Vector3d(x(P.rays[ir++].offset) * c.normal.normalized()));
+    return f;
+  };
+  auto fraction_of = [&](const std::vector<Vector3d>& f, std::vector<double>* each) {
+    double worst = 0.0;
+    for (size_t i = 0; i < f.size(); ++i) {
+      const Vector3d n = in.contacts[i].normal.normalized();
+      const double a = n.dot(f[i]);
+      double r = 0.0;
+      if (in.contacts[i].mu_s > 0.0) r = a > 0.0 ? (f[i] - a * n).norm() / (in.contacts[i].mu_s * a) : std::numeric_limits<double>::infinity();
+      if (each) each->push_back(r);
+      worst = std::max(worst, r);
+    }
+    return worst;
+  };
+
+  // ---- ρ* by bisection on certificates (G4) ----
+  VectorXd y = VectorXd::Zero(P.k() + 1);
+  PhaseOne top = Decide(P, opt.rho_max, y);
+  out.newton_steps += top.steps;
+  if (top.verdict == Verdict::kInfeasible) {
+    out.status = ContactMarginStatus::kNoEquilibrium;
+    out.message = "no contact forces with non-negative normals balance the load (tipping, or a contact would have to pull)";
+    return out;
+  }
+  VectorXd best = top.y;
+  double hi = std::min(opt.rho_max, fraction_of(forces(best), nullptr)), lo = 0.0;
+  while (hi - lo > opt.rho_tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    PhaseOne d = Decide(P, mid, best);
+    out.newton_steps += d.steps;
+    ++out.bisection_steps;
+    if (d.verdict == Verdict::kInfeasible) {
+      lo = mid;
+      continue;
+    }
+    // Feasible (its forces use less than mid), or on the boundary (s* = 0 to precision: ρ* = mid).
+    const double used = fraction_of(forces(d.y), nullptr);
+    if (used < hi) {
+      best = d.y;
+      hi = used;
+    }
+    if (d.verdict == Verdict::kBoundary) lo = std::min(mid, hi);
+    if (out.bisection_steps > 200) break;
+  }
+  out.force_N = forces(best);
+  for (Vector3d& f : out.force_N) f *= scale;
+  const double rho = fraction_of(out.force_N, &out.fraction);
+  Vector3d fsum = in.force_N, msum = in.moment_Nm;
+  for (size_t i = 0; i < out.force_N.size(); ++i) {
+    fsum += out.force_N[i];
+    msum += in.contacts[i].point_m.cross(out.force_N[i]);
+  }
+  out.residual_N = fsum.norm() + (msum - centroid.cross(fsum)).norm() / L;
+  if (!std::isfinite(rho)) {
+    out.status = ContactMarginStatus::kNoEquilibrium;
+    out.message = "no contact forces with non-negative normals balance the load";
+    out.force_N.clear();
+    out.fraction.clear();
+    return out;
+  }
+  out.status = ContactMarginStatus::kOk;
+  out.rho = rho;
+  out.beyond_limit = rho > 1.0;
+  out.margin = std::clamp(1.0 - rho, 0.0, 1.0);
+  return out;
+}
+
+// ---- robot states as contact sets (G5) ----
+
+ContactMarginInput RobotContacts(const RobotContactState& st) {
+  const RobotModel& robot = st.robot;
+  const internal::RobotState rs = internal::MakeRobotState(robot, st.robot_attitude, st.arm);
+  ContactMarginInput in;
+  const double half = 0.5 * robot.track_m;
+  const double xs[4] = {robot.x_front_m, robot.x_front_m, -robot.x_rear_m, -robot.x_rear_m};
+  const double ys[4] = {half, -half, half, -half};
+  for (int w = 0; w < 4; ++w) {
+    if (!st.wheel_surface[w]) continue;
+    const Surface& s = *st.wheel_surface[w];
+    const double sp = std::sin(s.attitude.pitch_rad), cp = std::cos(s.attitude.pitch_rad);
+    const double dx = internal::ContactShift(robot, rs, sp, cp);  // §3.2
+    PointContact c;
+    c.point_m = {xs[w] + dx, ys[w], 0.0};
+    c.normal = rs.R_WC.transpose() * AttitudeMatrix(s.attitude).col(2);
+    c.mu_s = s.mu_s;
+    c.surface = st.wheel_surface_id[w];
+    in.contacts.push_back(c);
+  }
+  const Vector3d G_C(rs.W_c.x(), -rs.W_c.y(), -rs.W_c.z());  // gravity in C (I2)
+  in.force_N = G_C;
+  in.moment_Nm = rs.cog_C.cross(G_C);
+  const Vector3d n_ee = rs.R_WC.transpose() * AttitudeMatrix(st.ee_surface.attitude).col(2);
+  if (st.ee == RobotContactState::EndEffector::kPressing) {
+    const Vector3d F5 = st.ee_force_N * n_ee;  // eqs 11–13
+    in.force_N += F5;
+    in.moment_Nm += rs.ee_C.cross(F5);
+  } else if (st.ee == RobotContactState::EndEffector::kContact) {
+    PointContact c;
+    c.point_m = rs.ee_C;
+    c.normal = n_ee;
+    c.mu_s = 0.0;  // the paper's end effector slides freely (§8)
+    c.surface = st.ee_surface_id;
+    in.contacts.push_back(c);
+  }
+  return in;
+}
+
+RobotContactState ContactStateOf(const SlipInput& input) {
+  RobotContactState st;
+  st.robot = input.robot;
+  st.robot_attitude = input.robot_attitude;
+  st.arm = input.arm;
+  const Surface& s1 = input.surfaces[0];
+  const Surface& s2 = input.surfaces[1];
+  // Which wheels are on S2 (1) and which on S1 (0), in WheelId order FL, FR, RL, RR.
+  std::array<int, 4> on{};
+  switch (input.contact_case) {
+    case ContactCase::kFront: on = {1, 1, 0, 0}; break;
+    case ContactCase::kRear: on = {0, 0, 1, 1}; break;
+    case ContactCase::kRight: on = {0, 1, 0, 1}; break;
+    case ContactCase::kLeft: on = {1, 0, 1, 0}; break;
+    case ContactCase::kTwoWheel: {
+      const int sp = input.two_wheel.surface == 2 ? 1 : 0;
+      std::array<bool, 4> present{};
+      switch (input.two_wheel.pair) {
+        case SupportPair::kRear: present = {false, false, true, true}; break;
+        case SupportPair::kFront: present = {true, true, false, false}; break;
+        case SupportPair::kRight: present = {false, true, false, true}; break;
+        case SupportPair::kLeft: present = {true, false, true, false}; break;
+      }
+      for (int w = 0; w < 4; ++w) {
+        if (present[w]) st.wheel_surface[w] = sp ? s2 : s1;
+        st.wheel_surface_id[w] = sp + 1;
+      }
+      st.ee = RobotContactState::EndEffector::kContact;
+      st.ee_surface = input.ee.surface == 2 ? s2 : s1;
+      st.ee_surface_id = input.ee.surface;
+      return st;
+    }
+  }
+  for (int w = 0; w < 4; ++w) {
+    st.wheel_surface[w] = on[w] ? s2 : s1;
+    st.wheel_surface_id[w] = on[w] + 1;
+  }
+  if (input.ee.force_N != 0.0) {
+    st.ee = RobotContactState::EndEffector::kPressing;
+    st.ee_force_N = input.ee.force_N;
+    st.ee_surface = input.ee.surface == 2 ? s2 : s1;
+    st.ee_surface_id = input.ee.surface;
+  }
+  return st;
+}
+
+}  // namespace slipnav::slip
