@@ -26,6 +26,12 @@ find_program(SLIPNAV_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIR
 add_test(NAME slip.mechanics_vs_cvxopt
          COMMAND sh -c "$<TARGET_FILE:mechanics_export> 120 7 > mechanics_cases.json && ${SLIPNAV_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/slip/mechanics_reference.py mechanics_cases.json")
 set_tests_properties(slip.mechanics_vs_cvxopt PROPERTIES TIMEOUT 300)
+# The general contact-set margin against CVXOPT, on random contact sets (1 to 6 contacts).
+add_executable(contact_margin_export slip/contact_margin_export.cc)
+target_link_libraries(contact_margin_export PRIVATE slipnav::slip $<BUILD_INTERFACE:slipnav_warnings>)
+add_test(NAME slip.contact_margin_vs_cvxopt
+         COMMAND sh -c "$<TARGET_FILE:contact_margin_export> 150 3 > contact_margin_cases.json && ${SLIPNAV_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/slip/contact_margin_reference.py contact_margin_cases.json")
+set_tests_properties(slip.contact_margin_vs_cvxopt PROPERTIES TIMEOUT 600)
 
 add_executable(maps_tests maps/terrain_map_test.cc)
 target_link_libraries(maps_tests PRIVATE slipnav::maps slipnav::maps_io nlohmann_json::nlohmann_json GTest::gtest_main
