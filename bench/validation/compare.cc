@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "slipnav/maps/terrain_map.h"
+#include "slipnav/slip/contact_margin.h"
 
 namespace slipnav::validation {
 namespace {
@@ -35,13 +36,60 @@ ErrorStats Stats(const std::vector<double>& err, const std::vector<double>& rel)
   return s;
 }
 
+// The contact-set margin in the shape of a SlipResult: Isg = the margin, Is_s = 1 − the largest
+// fraction on surface s, the pairs' normal sums and μ from the resultant of each surface's wheel
+// forces; no equilibrium is reported as lift_off.
+slip::SlipResult ContactSetResult(const slip::SlipInput& in) {
+  const slip::ContactMarginInput ci = slip::RobotContacts(slip::ContactStateOf(in));
+  const slip::ContactMarginResult m = slip::EvaluateContactMargin(ci);
+  slip::SlipResult r;
+  r.contact_case = in.contact_case;
+  if (m.status == slip::ContactMarginStatus::kInvalidInput) {
+    r.status = slip::SlipStatus::kDegenerate;
+    return r;
+  }
+  if (!m.ok()) {
+    r.status = slip::SlipStatus::kLiftOff;
+    return r;
+  }
+  r.status = slip::SlipStatus::kOk;
+  std::array<Eigen::Vector3d, 2> F{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<Eigen::Vector3d, 2> n{};
+  std::array<double, 2> worst{0.0, 0.0};
+  std::array<bool, 2> has{false, false};
+  for (size_t i = 0; i < ci.contacts.size(); ++i) {
+    if (ci.contacts[i].mu_s == 0.0) continue;  // the end effector
+    const int s = ci.contacts[i].surface == 2 ? 1 : 0;
+    F[s] += m.force_N[i];
+    n[s] = ci.contacts[i].normal;
+    worst[s] = std::max(worst[s], m.fraction[i]);
+    has[s] = true;
+  }
+  for (int s = 0; s < 2; ++s) {
+    if (!has[s]) continue;
+    const double N = n[s].dot(F[s]);
+    const double mu = N > 0.0 ? (F[s] - N * n[s]).norm() / N : 0.0;
+    const double is = std::clamp(1.0 - worst[s], 0.0, 1.0);
+    (s == 0 ? r.N_s1 : r.N_s2) = N;
+    (s == 0 ? r.mu1 : r.mu2) = mu;
+    (s == 0 ? r.Is1 : r.Is2) = is;
+  }
+  r.Isg = *m.margin;
+  r.beyond_limit = m.beyond_limit;
+  return r;
+}
+
 }  // namespace
 
 std::vector<ModelVariant> Variants() {
-  return {{"sum_rules", slip::CombineMode::kSum, false},
-          {"load_rules", slip::CombineMode::kLoad, false},
-          {"sum_simdelta", slip::CombineMode::kSum, true},
-          {"load_simdelta", slip::CombineMode::kLoad, true}};
+  using slip::CombineMode;
+  using slip::DeltaModel;
+  return {{"sum_rules", CombineMode::kSum, false},
+          {"load_rules", CombineMode::kLoad, false},
+          {"sum_simdelta", CombineMode::kSum, true},
+          {"load_simdelta", CombineMode::kLoad, true},
+          {"mechanics", CombineMode::kSum, false, DeltaModel::kMechanics},
+          {"contact_set", CombineMode::kSum, false, DeltaModel::kRules, true}};
 }
 
 slip::SlipInput ModelInput(const Protocol& p, const SimSample& s, const ModelVariant& v) {
@@ -60,6 +108,7 @@ slip::SlipInput ModelInput(const Protocol& p, const SimSample& s, const ModelVar
   in.ee = {e.ee_force_N, e.ee_surface};
   in.two_wheel = p.two_wheel;
   in.options.combine = v.combine;
+  in.options.delta_model = v.delta_model;
   if (v.delta_from_sim && s.delta_rad[0] && s.delta_rad[1])
     in.options.delta_override_rad = std::array<double, 2>{*s.delta_rad[0], *s.delta_rad[1]};
   return in;
@@ -78,7 +127,10 @@ RunResult RunProtocol(const Protocol& p) {
     std::vector<double> e_n1, r_n1, e_n2, r_n2, e_m1, r_m1, e_m2, r_m2;
     for (size_t i = 0; i < r.sim.samples.size(); ++i) {
       const SimSample& s = r.sim.samples[i];
-      const slip::SlipResult res = slip::EvaluateSlip(ModelInput(p, s, v));
+      slip::SlipResult res;
+      if (!v.contact_set) res = slip::EvaluateSlip(ModelInput(p, s, v));
+      else if (i % kContactSetStride == 0 || vr.results.empty()) res = ContactSetResult(ModelInput(p, s, v));
+      else res = vr.results.back();
       vr.results.push_back(res);
       if (!vr.onset_deg && res.ok() && *res.Isg <= 0.0) vr.onset_deg = slip::RadToDeg(s.turned_rad);
       // Errors while the robot is at rest on all its contacts (before the onset of slip).

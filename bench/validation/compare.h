@@ -12,13 +12,18 @@
 
 namespace slipnav::validation {
 
-// One variant of the model: how the x and y equations are combined, and where δ comes from.
+// One variant of the model: how the x and y equations are combined, where δ comes from, or the
+// general contact-set margin (slip/contact_margin.h) in place of the paper's cases.
 struct ModelVariant {
   std::string name;
   slip::CombineMode combine{slip::CombineMode::kSum};
   bool delta_from_sim{false};  // δ1, δ2 measured in the engine instead of the paper's rules
+  slip::DeltaModel delta_model{slip::DeltaModel::kRules};
+  bool contact_set{false};     // EvaluateContactMargin on the robot's contacts, every kContactSetStride-th sample
 };
-std::vector<ModelVariant> Variants();  // sum/rules (the paper), load/rules, sum/sim δ, load/sim δ
+// sum/rules (the paper), load/rules, sum/sim δ, load/sim δ, mechanics, contact_set.
+std::vector<ModelVariant> Variants();
+inline constexpr int kContactSetStride = 10;  // the contact-set margin costs ~1 ms: every 10th sample (0.025°)
 
 // A validation run: an experiment and the slip-core case that describes it.
 struct Protocol {

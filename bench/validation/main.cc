@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   for (auto& p : FourWheelProtocols()) protocols.push_back(p);
   for (auto& p : TwoWheelProtocols()) protocols.push_back(p);
   for (auto& p : PlatformProtocols()) protocols.push_back(p);
+  for (auto& p : CompoundProtocols()) protocols.push_back(p);
   protocols.push_back(SingleSurfaceOracle());
   if (!only.empty())
     protocols.erase(std::remove_if(protocols.begin(), protocols.end(),
@@ -92,7 +93,9 @@ int main(int argc, char** argv) {
      << " threads. Engine: " << SolverSettings() << ". Surfaces turn at " << kRateDegPerS
      << " deg/s; onset of slip in the engine: a wheel slides faster than 60 mm/s (the paper's criterion). "
         "Angles are degrees turned by the moving surface. Model variants: sum_rules is the paper "
-        "(combine = sum, δ rules); load_rules uses combine = load; *_simdelta take δ1, δ2 measured in the engine.\n\n";
+        "(combine = sum, δ rules); load_rules uses combine = load; *_simdelta take δ1, δ2 measured in the engine; "
+        "mechanics is DeltaModel::kMechanics (docs/mechanics-model.md); contact_set is the general contact-set margin "
+        "(docs/contact-margin.md) on the robot's contacts, every " << kContactSetStride << "th sample.\n\n";
   md << "## Onset of slip\n\nAngle turned (deg) when the engine slides and when each variant's Isg first reaches 0; the instant "
         "is the angle divided by the rate (" << kRateDegPerS << " deg/s), and the error is predicted minus simulated. "
         "⚠ marks the share of samples before the onset that the variant could not evaluate (its most frequent status).\n\n"
@@ -156,6 +159,31 @@ int main(int argc, char** argv) {
   for (size_t v = 0; v < variants.size(); ++v)
     md << "- " << variants[v].name << ": " << within[v] << " of " << four_wheel_slid << " ("
        << F(four_wheel_slid ? 100.0 * within[v] / four_wheel_slid : 0.0, "%.0f") << " %)\n";
+  // The mechanics issue's targets, over every run: the onset within 1 deg (or neither the engine nor
+  // the variant slides within the run), and no missed warning (the engine slides while the
+  // variant's margin — 0 where it cannot evaluate — is above 0.05).
+  md << "\n## Targets over all " << results.size()
+     << " runs (mechanics issue)\n\nOnset within 1.0 deg of the engine, or no onset in either (target ≥ 90 % of the runs); "
+        "missed warnings: runs where the engine slides while the variant's Isg (0 where it cannot evaluate) is above 0.05 "
+        "(target: none).\n\n| variant | onset within 1 deg | missed warnings | runs missed |\n|---|---|---|---|\n";
+  for (size_t v = 0; v < variants.size(); ++v) {
+    int match = 0, missed = 0;
+    std::string which;
+    for (const auto& r : results) {
+      const auto& o = r.variants[v].onset_deg;
+      if ((!o && !r.sim_onset_deg) || (o && r.sim_onset_deg && std::abs(*o - *r.sim_onset_deg) <= 1.0)) ++match;
+      if (r.sim.onset) {
+        const double isg = r.variants[v].results[*r.sim.onset].SafeIsg();
+        if (isg > 0.05) {
+          ++missed;
+          which += (which.empty() ? "" : ", ") + r.protocol.id + " (" + F(isg) + ")";
+        }
+      }
+    }
+    md << "| " << variants[v].name << " | " << match << " of " << results.size() << " ("
+       << F(100.0 * match / static_cast<double>(results.size()), "%.0f") << " %) | " << missed << " | "
+       << (which.empty() ? "–" : which) << " |\n";
+  }
   std::ofstream(fs::path(out) / "summary.md") << md.str();
   std::printf("%s", md.str().c_str());
   return 0;

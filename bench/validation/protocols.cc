@@ -143,6 +143,53 @@ std::vector<Protocol> PlatformProtocols() {
   return out;
 }
 
+std::vector<Protocol> CompoundProtocols() {
+  std::vector<Protocol> out;
+  // The whole scene tilted first (both planes at `tilt`), then S2 turned about the hinge line
+  // between them — which lies in both tilted planes — or about an oblique hinge.
+  auto make = [&](const std::string& id, const std::string& desc, bool front, slip::Attitude tilt, Eigen::Vector3d axis,
+                  double sense, double f5) {
+    Protocol p;
+    p.id = id;
+    p.description = desc;
+    SimExperiment e = Base(id);
+    if (front) {
+      e.surfaces = {Plane({-1.5, 0.0}, {-1.0, 1.0}, axis, 0.0, tilt), Plane({0.0, 1.5}, {-1.0, 1.0}, axis, sense * kRateDegPerS, tilt)};
+      e.wheel_surface = {1, 1, 0, 0};
+      p.contact_case = ContactCase::kFront;
+      e.arm.theta1_rad = 0.0;
+    } else {
+      e.surfaces = {Plane({-1.5, 1.5}, {0.0, 1.2}, axis, 0.0, tilt), Plane({-1.5, 1.5}, {-1.2, 0.0}, axis, sense * kRateDegPerS, tilt)};
+      e.wheel_surface = {0, 1, 0, 1};
+      p.contact_case = ContactCase::kRight;
+      e.arm.theta1_rad = DegToRad(-30.0);
+    }
+    e.ee_force_N = f5;
+    e.ee_surface = 2;
+    p.experiment = e;
+    out.push_back(p);
+  };
+  const Eigen::Matrix3d cross_up = slip::AttitudeMatrix({DegToRad(10.0), 0.0});
+  const Eigen::Matrix3d cross_down = slip::AttitudeMatrix({DegToRad(-10.0), 0.0});
+  const Eigen::Matrix3d nose_down = slip::AttitudeMatrix({0.0, DegToRad(10.0)});
+  const Eigen::Matrix3d nose_up = slip::AttitudeMatrix({0.0, DegToRad(-10.0)});
+  const Eigen::Vector3d Y = Eigen::Vector3d::UnitY(), X = Eigen::Vector3d::UnitX();
+  for (double f5 : {0.0, 30.0}) {
+    const std::string F = "-F" + std::to_string(static_cast<int>(f5));
+    make("g" + F, "front pair on S2 pitching down, on a 10 deg cross-slope (left side up)", true, {DegToRad(10.0), 0.0},
+         cross_up * Y, +1, f5);
+    make("gm" + F, "front pair on S2 pitching down, on a 10 deg cross-slope (left side down)", true, {DegToRad(-10.0), 0.0},
+         cross_down * Y, +1, f5);
+    make("h" + F, "right pair on S2 rolling down, on a 10 deg longitudinal slope (nose down)", false, {0.0, DegToRad(10.0)},
+         nose_down * X, +1, f5);
+    make("hm" + F, "right pair on S2 rolling down, on a 10 deg longitudinal slope (nose up)", false, {0.0, DegToRad(-10.0)},
+         nose_up * X, +1, f5);
+    make("k" + F, "front pair on S2 turning in two directions (hinge 45 deg off Yw)", true, {}, Yawed(Y, 45.0), +1, f5);
+    make("l" + F, "right pair on S2 turning in two directions (hinge 45 deg off Xw)", false, {}, Yawed(X, 45.0), +1, f5);
+  }
+  return out;
+}
+
 Protocol SingleSurfaceOracle(double start_roll_deg, double rate_deg_s) {
   Protocol p;
   p.id = "oracle";

@@ -5,16 +5,17 @@
 // frictionless contact. Equilibrium A·x = b (6 rows) is eliminated once: x = x0 + Z·z (SVD).
 // For a given ρ the feasibility of G1 is decided by the phase-I problem
 //
-//     minimise s over (z, s)   subject to   |T_i f_i| ≤ ρ·μs_i·(n_i·f_i + s)  (frictional)
-//                                            n_i·f_i + s ≥ 0                    (frictionless)
-//                                            s ≥ −1                                          (G3)
+//     minimise s over (z, s)   subject to   |T_i f_i| ≤ ρ·μs_i·(n_i·f_i + w_i·s)  (frictional)
+//                                            n_i·f_i + w_i·s ≥ 0                    (frictionless)
+//                                            n_i·f_i ≤ cap + s,   s ≥ −1                          (G3)
 //
-// (each contact's force shifted by s along its normal; s* ≤ 0 iff G1 is feasible at ρ), solved by
+// (each contact's force shifted by w_i·s along its normal, w_i > 0; s* ≤ 0 iff G1 is feasible at
+// ρ), solved by
 // the log-barrier method (Boyd & Vandenberghe §11.3; barrier −log(u² − |v|²) for each cone,
-// degree 2): Newton centring with a backtracking line search, t ← 20·t. Certificates: an iterate
+// degree 2): Newton centring with a backtracking line search, t ← 50·t. Certificates: an iterate
 // with s < 0 is a feasible point (its forces use less than ρ of every cone); a centred point with
-// s − m/t > 0 proves s* > 0 (the barrier method's duality gap m/t). ρ* by bisection on these,
-// each feasible point lowering the upper bound to the fraction it actually uses.
+// s − m/t > 0 proves s* > 0 (the barrier method's duality gap m/t). ρ* by the generalised
+// Dinkelbach iteration: each optimal phase-I solution lowers ρ to the fraction its forces use.
 
 #include "slipnav/slip/contact_margin.h"
 
@@ -31,9 +32,16 @@
 namespace slipnav::slip {
 namespace {
 
-using Eigen::MatrixXd;
 using Eigen::Vector3d;
-using Eigen::VectorXd;
+// Small problems: at most kMaxContacts contacts, so every vector and matrix of the interior-point
+// iteration lives on the stack (no allocation in the inner loop).
+constexpr int kMaxContacts = 10;
+constexpr int kMaxVars = 3 * kMaxContacts + 1;
+using VectorXd = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
+using MatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxVars>;
+using RowVec = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxVars>;
+using Mat2X = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, kMaxVars>;
+using Mat3X = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxVars>;
 
 struct Cone {          // a frictional contact: (u, v) = (ρμ(n·f + s), Bᵀf), affine in y = (z, s)
   int offset{};        // index of f in x
@@ -60,48 +68,51 @@ struct Problem {
 
 // Affine pieces per contact for the current ρ: u = Ju·y + u0, v = Jv·y + v0; rays ℓ = Jl·y + l0.
 struct Affine {
-  std::vector<Eigen::RowVectorXd> Ju;
+  std::vector<RowVec> Ju;
   std::vector<double> u0;
-  std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>> Jv;
+  std::vector<Mat2X> Jv;
   std::vector<Eigen::Vector2d> v0;
-  std::vector<Eigen::RowVectorXd> Jl;
+  std::vector<RowVec> Jl;
   std::vector<double> l0;
 };
 
-Affine MakeAffine(const Problem& P, double rho) {
+// `w` weighs the shift s of each contact (cones first, then rays): the shift along contact i's
+// normal is s·w_i (G3).
+Affine MakeAffine(const Problem& P, double rho, const std::vector<double>& w) {
   const int k = P.k();
   Affine A;
+  size_t wi = 0;
   for (const Cone& c : P.cones) {
     const auto Zi = P.Z.middleRows(c.offset, 3);
     const Vector3d f0 = P.x0.segment<3>(c.offset);
-    Eigen::RowVectorXd ju(k + 1);
+    RowVec ju(k + 1);
     ju.head(k) = rho * c.mu * (c.n.transpose() * Zi);
-    ju(k) = rho * c.mu;
+    ju(k) = rho * c.mu * w[wi++];
     A.Ju.push_back(ju);
     A.u0.push_back(rho * c.mu * c.n.dot(f0));
-    Eigen::Matrix<double, 2, Eigen::Dynamic> jv(2, k + 1);
+    Mat2X jv(2, k + 1);
     jv.leftCols(k) = c.B.transpose() * Zi;
     jv.col(k).setZero();
     A.Jv.push_back(jv);
     A.v0.push_back(c.B.transpose() * f0);
   }
   for (const Ray& r : P.rays) {
-    Eigen::RowVectorXd jl(k + 1);
+    RowVec jl(k + 1);
     jl.head(k) = P.Z.row(r.offset);
-    jl(k) = 1.0;
+    jl(k) = w[wi++];
     A.Jl.push_back(jl);
     A.l0.push_back(P.x0(r.offset));
   }
   // The caps: cap − a_i + s ≥ 0.
   for (const Cone& c : P.cones) {
-    Eigen::RowVectorXd jl(k + 1);
+    RowVec jl(k + 1);
     jl.head(k) = -(c.n.transpose() * P.Z.middleRows(c.offset, 3));
     jl(k) = 1.0;
     A.Jl.push_back(jl);
     A.l0.push_back(P.cap - c.n.dot(P.x0.segment<3>(c.offset)));
   }
   for (const Ray& r : P.rays) {
-    Eigen::RowVectorXd jl(k + 1);
+    RowVec jl(k + 1);
     jl.head(k) = -P.Z.row(r.offset);
     jl(k) = 1.0;
     A.Jl.push_back(jl);
@@ -130,7 +141,7 @@ double Barrier(const Affine& A, const VectorXd& y, VectorXd* g, MatrixXd* H) {
     phi -= std::log(D);
     if (!g) continue;
     // ψ = −log D: ∇ψ = −(2u, −2v)/D, ∇²ψ = diag(−2, 2, 2)/D + ∇D∇Dᵀ/D² (in (u, v)).
-    Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, n);
+    Mat3X J(3, n);
     J.row(0) = A.Ju[i];
     J.bottomRows(2) = A.Jv[i];
     const Eigen::Vector3d dD(2.0 * u, -2.0 * v.x(), -2.0 * v.y());
@@ -160,30 +171,29 @@ struct PhaseOne {
   int steps{0};
 };
 
-// Decides G1 at ρ from a start y (any z; s is raised until strictly inside).
-PhaseOne Decide(const Problem& P, double rho, VectorXd y) {
+// Solves the phase-I problem G3 at ρ from a start y (any z; s is raised until strictly inside).
+// With stop_when_feasible, returns at the first iterate with s < 0; else runs to the gap 1e-10.
+PhaseOne Decide(const Problem& P, double rho, const std::vector<double>& w, VectorXd y, bool stop_when_feasible) {
   const int n = P.k() + 1;
-  const Affine A = MakeAffine(P, rho);
-  // Strictly feasible start: raise s until every constraint holds with room.
+  const Affine A = MakeAffine(P, rho, w);
   {
-    double need = -1.0;
+    double need = -1.0;  // s > −1, and every constraint strictly inside: s > −(value at s = 0)/(coefficient of s)
     for (size_t i = 0; i < A.Ju.size(); ++i) {
-      const double u = A.Ju[i].head(n - 1).dot(y.head(n - 1)) + A.u0[i];  // u at s = 0
+      const double u = A.Ju[i].head(n - 1).dot(y.head(n - 1)) + A.u0[i];
       const double v = (A.Jv[i] * y + A.v0[i]).norm();
-      // ρμ(a + s) > |v|  ⇔  s > |v|/(ρμ) − a, with u = ρμ·a at s = 0.
-      const double rm = A.Ju[i](n - 1);
-      need = std::max(need, (v - u) / rm);
+      need = std::max(need, (v - u) / A.Ju[i](n - 1));
     }
-    for (size_t i = 0; i < A.Jl.size(); ++i) need = std::max(need, -(A.Jl[i].head(n - 1).dot(y.head(n - 1)) + A.l0[i]));
+    for (size_t i = 0; i < A.Jl.size(); ++i)
+      need = std::max(need, -(A.Jl[i].head(n - 1).dot(y.head(n - 1)) + A.l0[i]) / A.Jl[i](n - 1));
     y(n - 1) = need + 0.1 + 0.1 * std::abs(need);
   }
   PhaseOne out;
   const double m = P.degree();
   VectorXd g(n), dy(n);
   MatrixXd H(n, n);
-  for (double t = 1.0;; t *= 20.0) {
+  for (double t = 1.0;; t *= 50.0) {
     for (int it = 0; it < 100; ++it) {  // centring
-      if (y(n - 1) < 0.0) {
+      if (stop_when_feasible && y(n - 1) < 0.0) {
         out.verdict = Verdict::kFeasible;
         out.y = y;
         return out;
@@ -194,18 +204,23 @@ PhaseOne Decide(const Problem& P, double rho, VectorXd y) {
       const double lambda2 = -g.dot(dy);
       ++out.steps;
       if (!(lambda2 > 1e-14)) break;
+      // Self-concordance: with λ < 1/4 the full Newton step stays inside and converges
+      // quadratically (B&V §9.6), so it is taken as is; further out, backtracking (Armijo). Near the
+      // optimum, φ's rounding (t·s is large) would defeat an Armijo test.
       double alpha = 1.0;
+      bool moved = false;
       for (int ls = 0; ls < 60; ++ls, alpha *= 0.5) {
         const VectorXd trial = y + alpha * dy;
         const double f = t * trial(n - 1) + Barrier(A, trial, nullptr, nullptr);
-        if (f <= phi - 0.01 * alpha * lambda2) {
+        if (std::isfinite(f) && (lambda2 < 0.0625 || f <= phi - 0.01 * alpha * lambda2)) {
           y = trial;
+          moved = true;
           break;
         }
       }
-      if (lambda2 < 1e-10) break;
+      if (!moved || lambda2 < 1e-8) break;
     }
-    if (y(n - 1) < 0.0) {
+    if (stop_when_feasible && y(n - 1) < 0.0) {
       out.verdict = Verdict::kFeasible;
       break;
     }
@@ -213,7 +228,10 @@ PhaseOne Decide(const Problem& P, double rho, VectorXd y) {
       out.verdict = Verdict::kInfeasible;
       break;
     }
-    if (m / t < 1e-12) break;  // s* = 0 to within the gap: ρ is ρ* to numerical precision
+    if (m / t < 1e-10) {  // optimal to within the gap
+      out.verdict = y(n - 1) < 0.0 ? Verdict::kFeasible : Verdict::kBoundary;
+      break;
+    }
   }
   out.y = y;
   return out;
@@ -242,8 +260,8 @@ std::string_view ToString(ContactMarginStatus s) {
 ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const ContactMarginOptions& opt) {
   ContactMarginResult out;
   const auto finite = [](const Vector3d& v) { return v.allFinite(); };
-  if (in.contacts.empty()) {
-    out.message = "no contacts";
+  if (in.contacts.empty() || in.contacts.size() > static_cast<size_t>(kMaxContacts)) {
+    out.message = "contacts: need 1 to " + std::to_string(kMaxContacts) + ", got " + std::to_string(in.contacts.size());
     return out;
   }
   if (!finite(in.force_N) || !finite(in.moment_Nm)) {
@@ -294,7 +312,7 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
       nx += 1;
     }
   }
-  MatrixXd Aeq = MatrixXd::Zero(6, nx);
+  Eigen::MatrixXd Aeq = Eigen::MatrixXd::Zero(6, nx);
   Eigen::Matrix<double, 6, 1> b;
   b.head<3>() = -in.force_N / scale;
   b.tail<3>() = -M_c / (scale * L);
@@ -316,12 +334,12 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
       }
     }
   }
-  const Eigen::JacobiSVD<MatrixXd> svd(Aeq, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const VectorXd& sv = svd.singularValues();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Aeq, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::VectorXd& sv = svd.singularValues();
   int rank = 0;
   for (int i = 0; i < sv.size(); ++i)
     if (sv(i) > 1e-10 * std::max(1.0, sv(0))) ++rank;
-  VectorXd utb = svd.matrixU().leftCols(rank).transpose() * b;
+  Eigen::VectorXd utb = svd.matrixU().leftCols(rank).transpose() * b;
   for (int i = 0; i < rank; ++i) utb(i) /= sv(i);
   P.x0 = svd.matrixV().leftCols(rank) * utb;
   P.Z = svd.matrixV().rightCols(nx - rank);
@@ -354,34 +372,42 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     return worst;
   };
 
-  // ---- ρ* by bisection on certificates (G4) ----
+  // ---- ρ* (G4) ----
+  // Feasible at all? The phase-I problem at rho_max, stopped at the first feasible point.
+  const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
+  std::vector<double> w(ncon, 1.0);
   VectorXd y = VectorXd::Zero(P.k() + 1);
-  PhaseOne top = Decide(P, opt.rho_max, y);
+  PhaseOne top = Decide(P, opt.rho_max, w, y, true);
   out.newton_steps += top.steps;
   if (top.verdict == Verdict::kInfeasible) {
     out.status = ContactMarginStatus::kNoEquilibrium;
     out.message = "no contact forces with non-negative normals balance the load (tipping, or a contact would have to pull)";
     return out;
   }
+  // Then the generalised Dinkelbach iteration of fractional programming (Crouzeix, Ferland &
+  // Schaible 1985): at the current upper bound ρ_k, solve G3 with each contact's shift weighted by
+  // its current normal force (so that s measures every cone's fraction alike); its optimal forces
+  // use the fraction ρ_{k+1} < ρ_k while s* < 0, and s* = 0 exactly at ρ*. Where it stalls (s* ≥ 0
+  // numerically) the bound is ρ* to the solver's precision.
   VectorXd best = top.y;
-  double hi = std::min(opt.rho_max, fraction_of(forces(best), nullptr)), lo = 0.0;
-  while (hi - lo > opt.rho_tolerance) {
-    const double mid = 0.5 * (lo + hi);
-    PhaseOne d = Decide(P, mid, best);
+  double hi = std::min(opt.rho_max, fraction_of(forces(best), nullptr));
+  auto weights = [&](const VectorXd& yy) {
+    const VectorXd x = P.x0 + P.Z * yy.head(P.k());
+    int i = 0;
+    for (const Cone& c : P.cones) w[i++] = std::max(c.n.dot(x.segment<3>(c.offset)), 1e-3);
+    for (const Ray& r : P.rays) w[i++] = std::max(x(r.offset), 1e-3);
+  };
+  for (int k = 0; k < 60 && hi > 0.0; ++k) {
+    weights(best);
+    PhaseOne d = Decide(P, hi, w, best, false);
     out.newton_steps += d.steps;
-    ++out.bisection_steps;
-    if (d.verdict == Verdict::kInfeasible) {
-      lo = mid;
-      continue;
-    }
-    // Feasible (its forces use less than mid), or on the boundary (s* = 0 to precision: ρ* = mid).
+    ++out.outer_steps;
     const double used = fraction_of(forces(d.y), nullptr);
-    if (used < hi) {
-      best = d.y;
-      hi = used;
-    }
-    if (d.verdict == Verdict::kBoundary) lo = std::min(mid, hi);
-    if (out.bisection_steps > 200) break;
+    if (d.verdict != Verdict::kFeasible || !(used < hi)) break;
+    best = d.y;
+    const double gain = hi - used;
+    hi = used;
+    if (gain <= opt.rho_tolerance) break;
   }
   out.force_N = forces(best);
   for (Vector3d& f : out.force_N) f *= scale;
