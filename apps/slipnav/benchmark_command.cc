@@ -22,6 +22,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& opt) {
     planner::PoseEvaluatorOptions eo;
     eo.collision = std::move(collision);
     eo.slip.delta_model = DeltaModelFromName(opt.delta);
+    eo.contact_set = opt.contact_set;
     auto ev = std::make_shared<const planner::PoseEvaluator>(std::make_shared<const maps::TerrainMap>(std::move(map)),
                                                              robot, eo);
     scenes.push_back({name, ev, start, goal});

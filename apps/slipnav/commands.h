@@ -35,6 +35,7 @@ struct PlanOptions {
   std::string png_path;                      // a picture of the terrain and the path
   std::string arm;                           // "theta1_deg,d2_m": the arm lowered for support
   std::string delta{"rules"};                // the slip model's δ: rules (the paper) or mechanics
+  bool contact_set{false};                   // --contact-set: evaluate the states the paper's cases do not cover
   bool no_collision{false};
 };
 int RunPlan(const PlanOptions& options);
@@ -45,6 +46,7 @@ struct BenchmarkOptions {
   double time_s{1.0};
   unsigned runs{10};
   std::string delta{"rules"};
+  bool contact_set{false};
 };
 int RunBenchmarkCommand(const BenchmarkOptions& options);
 
@@ -70,6 +72,7 @@ struct CostmapCommandOptions {
   int headings{16};
   double threshold{0.2};
   std::string delta{"rules"};
+  bool contact_set{false};
 };
 int RunCostmap(const CostmapCommandOptions& options);
 

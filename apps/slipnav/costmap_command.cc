@@ -26,6 +26,7 @@ int RunCostmap(const CostmapCommandOptions& o) {
     planner::PoseEvaluatorOptions eo;
     eo.isg_threshold = o.threshold;
     eo.slip.delta_model = DeltaModelFromName(o.delta);
+    eo.contact_set = o.contact_set;
     const slip::RobotModel robot = o.robot_path.empty() ? slip::LazaroRobot() : slip::io::LoadRobotYaml(o.robot_path);
     const std::string cloud = o.cloud_path.empty() && o.map_path.empty() ? DefaultScenePath("two-ramp.pcd") : o.cloud_path;
     if (!cloud.empty()) {
@@ -58,7 +59,7 @@ int RunCostmap(const CostmapCommandOptions& o) {
                 cm.headings - 1);
     // Every evaluated state (cell with ground × heading) by verdict: what the slip model (--delta)
     // accepted, and why the rest was rejected.
-    std::printf("states by verdict (slip model: %s):", o.delta.c_str());
+    std::printf("states by verdict (slip model: %s%s):", o.delta.c_str(), o.contact_set ? " + contact sets" : "");
     for (size_t r = 0; r < cm.verdicts.size(); ++r)
       if (cm.verdicts[r] > 0)
         std::printf(" %s %ld;", r == 0 ? "accepted" : std::string(planner::ToString(static_cast<planner::Rejection>(r))).c_str(),

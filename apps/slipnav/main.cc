@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   plan_cmd->add_flag("--no-collision", plan.no_collision, "plan without body collision");
   plan_cmd->add_option("--delta", plan.delta, "the slip model's friction directions: rules (the paper's, default) or mechanics (the static balance, docs/mechanics-model.md)")
       ->check(CLI::IsMember({"rules", "mechanics"}))->capture_default_str();
+  plan_cmd->add_flag("--contact-set", plan.contact_set, "evaluate the states the paper's cases do not cover (a diagonal split, three or more surfaces, a lifted wheel) with the general contact-set margin (docs/contact-margin.md) instead of rejecting them");
   plan_cmd->add_option("--arm", plan.arm,
                        "theta1_deg,d2_m: plan with the arm at this pose, so that poses on two wheels plus the end "
                        "effector are evaluated (spec section 8) instead of rejected");
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--runs", bench.runs, "runs per planner")->capture_default_str();
   bench_cmd->add_option("--delta", bench.delta, "the slip model's friction directions: rules (the paper's, default) or mechanics (the static balance, docs/mechanics-model.md)")
       ->check(CLI::IsMember({"rules", "mechanics"}))->capture_default_str();
+  bench_cmd->add_flag("--contact-set", bench.contact_set, "evaluate the states the paper's cases do not cover (a diagonal split, three or more surfaces, a lifted wheel) with the general contact-set margin (docs/contact-margin.md) instead of rejecting them");
   bench_cmd->add_option("-o,--output", bench.output_dir, "folder for the logs")->capture_default_str();
 
   SegmentOptions seg;
@@ -124,6 +126,7 @@ int main(int argc, char** argv) {
   cm_cmd->add_option("--up", cmo.up, "with --cloud: gravity");
   cm_cmd->add_option("--delta", cmo.delta, "the slip model's friction directions: rules (the paper's, default) or mechanics (the static balance, docs/mechanics-model.md)")
       ->check(CLI::IsMember({"rules", "mechanics"}))->capture_default_str();
+  cm_cmd->add_flag("--contact-set", cmo.contact_set, "evaluate the states the paper's cases do not cover (a diagonal split, three or more surfaces, a lifted wheel) with the general contact-set margin (docs/contact-margin.md) instead of rejecting them");
   cm_cmd->add_option("--topic", cmo.topic, "with a bag: the PointCloud2 topic");
   cm_cmd->add_option("--robot", cmo.robot_path, "robot description (YAML)")->check(CLI::ExistingFile);
   cm_cmd->add_option("--resolution", cmo.resolution_m, "cell size [m]")->capture_default_str();

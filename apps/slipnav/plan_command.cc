@@ -132,6 +132,7 @@ int RunPlan(const PlanOptions& opt) {
   planner::PoseEvaluatorOptions eo;
   eo.isg_threshold = opt.threshold;
   eo.slip.delta_model = DeltaModelFromName(opt.delta);
+  eo.contact_set = opt.contact_set;
   if (!opt.arm.empty()) {
     double theta1_deg = 0.0, d2 = 0.0;
     char tail = 0;
@@ -176,6 +177,9 @@ int RunPlan(const PlanOptions& opt) {
               robot.name.c_str(), req.planner.c_str(), opt.threshold);
   if (eo.slip.delta_model == slip::DeltaModel::kMechanics)
     std::printf("slip model: mechanics (friction directions from the static balance, docs/mechanics-model.md)\n");
+  if (eo.contact_set)
+    std::printf("contact sets the paper does not cover (diagonal splits, three surfaces, a lifted wheel): the general "
+                "margin (docs/contact-margin.md)\n");
   if (eo.collision)
     std::printf("body collision: a %.2f x %.2f x %.2f m box against %zu occupied cells\n", eo.collision->box().length_m,
                 eo.collision->box().width_m, eo.collision->box().height_m, eo.collision->occupied_cells());

@@ -39,8 +39,13 @@ ErrorStats Stats(const std::vector<double>& err, const std::vector<double>& rel)
 // The contact-set margin in the shape of a SlipResult: Isg = the margin, Is_s = 1 − the largest
 // fraction on surface s, the pairs' normal sums and μ from the resultant of each surface's wheel
 // forces; no equilibrium is reported as lift_off.
-slip::SlipResult ContactSetResult(const slip::SlipInput& in) {
-  const slip::ContactMarginInput ci = slip::RobotContacts(slip::ContactStateOf(in));
+// The robot's contacts are the wheels that touch in the engine (a rigid robot on two planes turned
+// in two directions stands on three), as the model is given the engine's attitude.
+slip::SlipResult ContactSetResult(const slip::SlipInput& in, const std::array<bool, 4>& touching) {
+  slip::RobotContactState st = slip::ContactStateOf(in);
+  for (int w = 0; w < 4; ++w)
+    if (!touching[w]) st.wheel_surface[w].reset();
+  const slip::ContactMarginInput ci = slip::RobotContacts(st);
   const slip::ContactMarginResult m = slip::EvaluateContactMargin(ci);
   slip::SlipResult r;
   r.contact_case = in.contact_case;
@@ -129,7 +134,7 @@ RunResult RunProtocol(const Protocol& p) {
       const SimSample& s = r.sim.samples[i];
       slip::SlipResult res;
       if (!v.contact_set) res = slip::EvaluateSlip(ModelInput(p, s, v));
-      else if (i % kContactSetStride == 0 || vr.results.empty()) res = ContactSetResult(ModelInput(p, s, v));
+      else if (i % kContactSetStride == 0 || vr.results.empty()) res = ContactSetResult(ModelInput(p, s, v), s.wheel_contact);
       else res = vr.results.back();
       vr.results.push_back(res);
       if (!vr.onset_deg && res.ok() && *res.Isg <= 0.0) vr.onset_deg = slip::RadToDeg(s.turned_rad);
@@ -183,6 +188,106 @@ std::string RunCsv(const RunResult& r) {
       os << "," << slip::ToString(m.status) << "," << opt(m.N_s1) << "," << opt(m.N_s2) << "," << opt(m.mu1) << ","
          << opt(m.mu2) << "," << opt(m.Is1) << "," << opt(m.Is2) << "," << opt(m.Isg) << "," << opt(m.F5_N);
     }
+    os << "\n";
+  }
+  return os.str();
+}
+
+namespace {
+
+slip::SlipResult EvaluateVariant(const Protocol& p, const SimSample& s, const ModelVariant& v) {
+  return v.contact_set ? ContactSetResult(ModelInput(p, s, v), s.wheel_contact) : slip::EvaluateSlip(ModelInput(p, s, v));
+}
+
+}  // namespace
+
+StaticRunResult RunStatic(const Protocol& p, double max_turn_deg) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto variants = Variants();
+  StaticRunResult r;
+  r.protocol = p;
+  std::map<long, StaticPoint> by_angle;  // keyed by tenths of a degree
+  auto trial = [&](long tenths) {
+    if (by_angle.count(tenths)) return;
+    StaticPoint pt;
+    pt.turned_deg = 0.1 * static_cast<double>(tenths);
+    const StaticTrial st = SimulateAt(p.experiment, slip::DegToRad(pt.turned_deg));
+    pt.slid = st.slid;
+    pt.settled = st.settled;
+    for (const ModelVariant& v : variants) pt.variants.push_back(EvaluateVariant(p, st.settled, v));
+    by_angle[tenths] = std::move(pt);
+  };
+  // The engine's onset: the first angle at which the robot slides. A variant's: where its SafeIsg,
+  // over the poses at rest (up to the engine's onset), reaches 0 — the first pose with 0, or the
+  // straight line through the last two poses extended (a model is judged on the poses it is given,
+  // and after the onset the engine's poses are mid-slide).
+  auto onsets = [&] {
+    r.sim_onset_deg.reset();
+    r.onset_deg.assign(variants.size(), std::nullopt);
+    for (const auto& [tenths, pt] : by_angle)
+      if (pt.slid) {
+        r.sim_onset_deg = pt.turned_deg;
+        break;
+      }
+    for (size_t v = 0; v < variants.size(); ++v) {
+      const StaticPoint* prev = nullptr;
+      const StaticPoint* last = nullptr;
+      for (const auto& [tenths, pt] : by_angle) {
+        if (pt.slid) break;
+        if (pt.variants[v].SafeIsg() <= 0.0) {
+          r.onset_deg[v] = pt.turned_deg;
+          break;
+        }
+        prev = last;
+        last = &pt;
+      }
+      if (r.onset_deg[v] || !r.sim_onset_deg || !prev) continue;
+      const double i0 = prev->variants[v].SafeIsg(), i1 = last->variants[v].SafeIsg();
+      if (i1 < i0) r.onset_deg[v] = last->turned_deg + i1 * (last->turned_deg - prev->turned_deg) / (i0 - i1);
+    }
+  };
+  const long max_tenths = std::lround(10.0 * max_turn_deg);
+  for (long a = 10; a <= max_tenths; a += 10) {
+    trial(a);
+    onsets();
+    if (r.sim_onset_deg && 0.1 * static_cast<double>(a) >= *r.sim_onset_deg + 3.0) break;
+  }
+  std::vector<double> coarse;
+  if (r.sim_onset_deg) coarse.push_back(*r.sim_onset_deg);
+  for (const auto& o : r.onset_deg)
+    if (o) coarse.push_back(*o);
+  for (double c : coarse)
+    for (long k = 1; k <= 9; ++k) trial(std::lround(10.0 * c) - k);
+  onsets();
+  for (auto& [tenths, pt] : by_angle) r.points.push_back(std::move(pt));
+  // The margin the variant gave at the last pose at rest before the engine slid (0.1° below).
+  r.isg_at_sim_onset.assign(variants.size(), 0.0);
+  if (r.sim_onset_deg) {
+    const StaticPoint* rest = nullptr;
+    for (const StaticPoint& pt : r.points) {
+      if (pt.slid) break;
+      rest = &pt;
+    }
+    if (rest)
+      for (size_t v = 0; v < variants.size(); ++v) r.isg_at_sim_onset[v] = rest->variants[v].SafeIsg();
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::string StaticCsv(const StaticRunResult& r) {
+  std::ostringstream os;
+  os.precision(9);
+  os << "turned_deg,slid,robot_roll_deg,robot_pitch_deg,sim_N_s1,sim_N_s2,sim_mu1,sim_mu2";
+  const auto variants = Variants();
+  for (const auto& v : variants) os << "," << v.name << "_status," << v.name << "_Isg";
+  os << "\n";
+  for (const StaticPoint& pt : r.points) {
+    const SimSample& s = pt.settled;
+    os << pt.turned_deg << "," << (pt.slid ? 1 : 0) << "," << slip::RadToDeg(s.robot.roll_rad) << ","
+       << slip::RadToDeg(s.robot.pitch_rad) << "," << s.normal_sum_N[0] << "," << s.normal_sum_N[1] << "," << s.mu[0] << ","
+       << s.mu[1];
+    for (const auto& m : pt.variants) os << "," << slip::ToString(m.status) << "," << (m.Isg ? std::to_string(*m.Isg) : "");
     os << "\n";
   }
   return os.str();

@@ -63,4 +63,24 @@ RunResult RunProtocol(const Protocol& p);
 // Per-run CSV: one row per logged instant, the engine's and every variant's values.
 std::string RunCsv(const RunResult& r);
 
+// The stress-free protocol (SimulateAt): the robot settled on the surfaces held at each angle of a
+// 1° grid up to max_turn_deg (stopping 3° after the engine's onset), then on a 0.1° grid in the
+// degree below every onset found (the engine's and each variant's).
+struct StaticPoint {
+  double turned_deg{0.0};
+  bool slid{false};
+  SimSample settled;
+  std::vector<slip::SlipResult> variants;  // in the order of Variants()
+};
+struct StaticRunResult {
+  Protocol protocol;
+  std::vector<StaticPoint> points;                  // by angle
+  std::optional<double> sim_onset_deg;              // the first angle at which the robot slides
+  std::vector<std::optional<double>> onset_deg;     // per variant: where its Isg reaches 0 (RunStatic)
+  std::vector<double> isg_at_sim_onset;             // per variant: SafeIsg at the last pose at rest
+  double wall_s{0};
+};
+StaticRunResult RunStatic(const Protocol& p, double max_turn_deg = 60.0);
+std::string StaticCsv(const StaticRunResult& r);
+
 }  // namespace slipnav::validation

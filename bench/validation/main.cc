@@ -84,6 +84,22 @@ int main(int argc, char** argv) {
   for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   PlotOnsetScatter(results, (fs::path(out) / "onset_scatter.png").string());
+  // The stress-free protocol on the same experiments.
+  std::vector<StaticRunResult> statics(protocols.size());
+  next = 0;
+  auto static_worker = [&] {
+    for (size_t i; (i = next++) < protocols.size();) {
+      statics[i] = RunStatic(protocols[i]);
+      std::ofstream(fs::path(out) / "runs" / (protocols[i].id + "-static.csv")) << StaticCsv(statics[i]);
+      std::lock_guard<std::mutex> lock(io);
+      std::fprintf(stderr, "[%zu/%zu] %-16s stress-free: sim onset %s deg, mechanics %s deg (%zu poses, %.1f s)\n", i + 1,
+                   protocols.size(), protocols[i].id.c_str(), F(statics[i].sim_onset_deg).c_str(),
+                   F(statics[i].onset_deg[4]).c_str(), statics[i].points.size(), statics[i].wall_s);
+    }
+  };
+  pool.clear();
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(static_worker);
+  for (auto& t : pool) t.join();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // ---- summary -----------------------------------------------------------------------------
@@ -182,6 +198,51 @@ int main(int argc, char** argv) {
     }
     md << "| " << variants[v].name << " | " << match << " of " << results.size() << " ("
        << F(100.0 * match / static_cast<double>(results.size()), "%.0f") << " %) | " << missed << " | "
+       << (which.empty() ? "–" : which) << " |\n";
+  }
+  // ---- the stress-free protocol ----
+  md << "\n## Stress-free protocol: the robot settled at each angle\n\n"
+        "Turning the surfaces under the braked robot forces its four contacts to move against each other (their "
+        "distances on two turning planes change), so friction builds up in the engine that no model of the pose can "
+        "know (in the two-direction runs a pair on the level S1 reaches its friction limit long before the robot slides). "
+        "Here the surfaces are instead placed where they are after turning each angle, the robot is put on them (every "
+        "contact touching, 0.5 mm above), settles 0.5 s and is held 1.5 s; it slid if a wheel moved faster than 10 mm/s. "
+        "1° grid, then 0.1° in the degree below each onset. A variant's onset: the first pose at rest where its Isg (0 "
+        "where it cannot evaluate) is 0, or where the line through its last two poses at rest reaches 0. The "
+        "contact_set variant is given the wheels that touch in the engine (on planes turned in two directions the "
+        "rigid robot stands on three). Onset (error), in degrees turned.\n\n| run | sim onset |";
+  for (const auto& v : variants) md << " " << v.name << " |";
+  md << "\n|---|---|";
+  for (size_t v = 0; v < variants.size(); ++v) md << "---|";
+  md << "\n";
+  for (const auto& r : statics) {
+    md << "| " << r.protocol.id << " | " << F(r.sim_onset_deg) << " |";
+    for (size_t v = 0; v < variants.size(); ++v) {
+      const auto& o = r.onset_deg[v];
+      std::optional<double> err;
+      if (o && r.sim_onset_deg) err = *o - *r.sim_onset_deg;
+      md << " " << F(o) << " (" << (err ? F(err, "%+.1f") : std::string(o || r.sim_onset_deg ? "no match" : "–")) << ")";
+      if (r.sim_onset_deg && r.isg_at_sim_onset[v] > 0.05) md << " ⚠ Isg " << F(r.isg_at_sim_onset[v]);
+      md << " |";
+    }
+    md << "\n";
+  }
+  md << "\n⚠: a missed warning — the variant's Isg (0 where it cannot evaluate) at the last pose at rest before the "
+        "engine's onset (0.1° below it) is above 0.05.\n\n"
+        "| variant | onset within 1 deg, or neither | missed warnings | runs missed |\n|---|---|---|---|\n";
+  for (size_t v = 0; v < variants.size(); ++v) {
+    int match = 0, missed = 0;
+    std::string which;
+    for (const auto& r : statics) {
+      const auto& o = r.onset_deg[v];
+      if ((!o && !r.sim_onset_deg) || (o && r.sim_onset_deg && std::abs(*o - *r.sim_onset_deg) <= 1.0 + 1e-9)) ++match;
+      if (r.sim_onset_deg && r.isg_at_sim_onset[v] > 0.05) {
+        ++missed;
+        which += (which.empty() ? "" : ", ") + r.protocol.id;
+      }
+    }
+    md << "| " << variants[v].name << " | " << match << " of " << statics.size() << " ("
+       << F(100.0 * match / static_cast<double>(statics.size()), "%.0f") << " %) | " << missed << " | "
        << (which.empty() ? "–" : which) << " |\n";
   }
   std::ofstream(fs::path(out) / "summary.md") << md.str();

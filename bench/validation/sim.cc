@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
+#include <cstdlib>
 #include <cstring>
 
 namespace slipnav::validation {
@@ -133,134 +134,170 @@ std::string BuildMjcf(const SimExperiment& e) {
   return x.str();
 }
 
-SimRun Simulate(const SimExperiment& e) {
-  SimRun run;
-  run.xml = BuildMjcf(e);
+namespace {
+
+// A loaded experiment: the MuJoCo model and data, and the ids the loop needs.
+struct Engine {
+  std::unique_ptr<mjModel, ModelDeleter> m;
+  std::unique_ptr<mjData, DataDeleter> d;
+  int robot{-1};
+  std::array<int, 2> surf_geom{-1, -1}, surf_body{-1, -1};
+  std::array<int, 4> wheel_geom{};
+  int ee_geom{-2};
+  Eigen::Vector3d ee_C;
+};
+
+Engine Load(const SimExperiment& e, const std::string& xml) {
+  Engine g;
   // Load from memory through a virtual file system.
   mjVFS vfs;
   mj_defaultVFS(&vfs);
   const std::string fname = "experiment.xml";
-  if (mj_makeEmptyFileVFS(&vfs, fname.c_str(), static_cast<int>(run.xml.size())) != 0)
+  if (mj_makeEmptyFileVFS(&vfs, fname.c_str(), static_cast<int>(xml.size())) != 0)
     throw std::runtime_error(e.name + ": MuJoCo VFS error");
-  std::memcpy(vfs.filedata[vfs.nfile - 1], run.xml.data(), run.xml.size());
+  std::memcpy(vfs.filedata[vfs.nfile - 1], xml.data(), xml.size());
   char error[1000] = "";
-  std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML(fname.c_str(), &vfs, error, sizeof error));
+  g.m.reset(mj_loadXML(fname.c_str(), &vfs, error, sizeof error));
   mj_deleteVFS(&vfs);
-  if (!m) throw std::runtime_error(e.name + ": MuJoCo rejected the model: " + error);
-  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m.get()));
-
-  const int robot = mj_name2id(m.get(), mjOBJ_BODY, "robot");
-  std::array<int, 2> surf_geom{-1, -1}, surf_body{-1, -1};
+  if (!g.m) throw std::runtime_error(e.name + ": MuJoCo rejected the model: " + error);
+  g.d.reset(mj_makeData(g.m.get()));
+  g.robot = mj_name2id(g.m.get(), mjOBJ_BODY, "robot");
   for (size_t s = 0; s < e.surfaces.size(); ++s) {
-    surf_geom[s] = mj_name2id(m.get(), mjOBJ_GEOM, ("S" + std::to_string(s + 1)).c_str());
-    surf_body[s] = mj_name2id(m.get(), mjOBJ_BODY, ("S" + std::to_string(s + 1)).c_str());
+    g.surf_geom[s] = mj_name2id(g.m.get(), mjOBJ_GEOM, ("S" + std::to_string(s + 1)).c_str());
+    g.surf_body[s] = mj_name2id(g.m.get(), mjOBJ_BODY, ("S" + std::to_string(s + 1)).c_str());
   }
   static constexpr const char* kNames[] = {"FL", "FR", "RL", "RR"};
-  std::array<int, 4> wheel_geom{};
-  for (int w = 0; w < 4; ++w) wheel_geom[w] = e.wheel_present[w] ? mj_name2id(m.get(), mjOBJ_GEOM, kNames[w]) : -2;
-  const int ee_geom = e.ee_contact ? mj_name2id(m.get(), mjOBJ_GEOM, "EE") : -2;
-  const Eigen::Vector3d ee_C = EeC(e.robot, e.arm);
+  for (int w = 0; w < 4; ++w) g.wheel_geom[w] = e.wheel_present[w] ? mj_name2id(g.m.get(), mjOBJ_GEOM, kNames[w]) : -2;
+  g.ee_geom = e.ee_contact ? mj_name2id(g.m.get(), mjOBJ_GEOM, "EE") : -2;
+  g.ee_C = EeC(e.robot, e.arm);
+  return g;
+}
 
+// Imposes the surfaces' hinge angles (at time t of the turning, or held) and the end-effector
+// force, then steps once.
+void Step(Engine& g, const SimExperiment& e, double t, bool turning) {
+  mjModel* m = g.m.get();
+  mjData* d = g.d.get();
+  for (size_t s = 0; s < e.surfaces.size(); ++s) {
+    const int j = m->body_jntadr[g.surf_body[s]];
+    d->qpos[m->jnt_qposadr[j]] = e.surfaces[s].rate_rad_s * t;
+    d->qvel[m->jnt_dofadr[j]] = turning ? e.surfaces[s].rate_rad_s : 0.0;
+  }
+  // The end-effector force: normal to its surface, at the end-effector point, through xfrc_applied
+  // (which acts at the body's centre of mass).
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WC(d->xmat + 9 * g.robot);
+  const Eigen::Map<const Eigen::Vector3d> p_WC(d->xpos + 3 * g.robot);
+  const Eigen::Map<const Eigen::Vector3d> com_W(d->xipos + 3 * g.robot);
+  mjtNum* xfrc = d->xfrc_applied + 6 * g.robot;
+  for (int i = 0; i < 6; ++i) xfrc[i] = 0.0;
+  if (e.ee_force_N > 0.0 && !e.surfaces.empty()) {
+    const Eigen::Vector3d n = SurfaceRotation(e.surfaces[e.ee_surface - 1], t).col(2);
+    const Eigen::Vector3d F = e.ee_force_N * n;
+    const Eigen::Vector3d torque = (p_WC + R_WC * g.ee_C - com_W).cross(F);
+    for (int i = 0; i < 3; ++i) { xfrc[i] = F[i]; xfrc[3 + i] = torque[i]; }
+  }
+  mj_step(m, d);
+}
+
+// What the engine reports now (the surfaces at time t of their turning; `turning`: they move).
+SimSample Observe(Engine& g, const SimExperiment& e, double t, bool turning) {
+  mjModel* m = g.m.get();
+  mjData* d = g.d.get();
+  const int robot = g.robot;
+  const auto& surf_geom = g.surf_geom;
+  const auto& wheel_geom = g.wheel_geom;
+  const int ee_geom = g.ee_geom;
+  mj_forward(m, d);  // contacts and forces consistent with the state being logged
+  SimSample smp;
+  smp.t = t;
+  // The angle turned by the moving surface (S2 if it moves, else S1).
+  const SimSurface& moving = (e.surfaces.size() > 1 && e.surfaces[1].rate_rad_s != 0.0) ? e.surfaces[1] : e.surfaces[0];
+  smp.turned_rad = std::abs(moving.rate_rad_s) * t;
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * robot);
+  smp.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Matrix3d R_no_yaw = Eigen::AngleAxisd(-smp.yaw_rad, Eigen::Vector3d::UnitZ()) * R;
+  smp.robot = {std::atan2(R_no_yaw(2, 1), R_no_yaw(2, 2)),
+               std::atan2(-R_no_yaw(2, 0), std::hypot(R_no_yaw(2, 1), R_no_yaw(2, 2)))};
+  for (size_t s = 0; s < e.surfaces.size(); ++s) smp.n_W[s] = SurfaceRotation(e.surfaces[s], t).col(2);
+  if (e.surfaces.size() == 1) smp.n_W[1] = smp.n_W[0];
+  // Free joint: qvel = (linear velocity of the body origin in W, angular velocity in the body frame).
+  const int dof = m->jnt_dofadr[m->body_jntadr[robot]];
+  const Eigen::Vector3d v_o(d->qvel[dof], d->qvel[dof + 1], d->qvel[dof + 2]);
+  const Eigen::Vector3d w_W = R * Eigen::Vector3d(d->qvel[dof + 3], d->qvel[dof + 4], d->qvel[dof + 5]);
+  const Eigen::Map<const Eigen::Vector3d> p_o(d->xpos + 3 * robot);
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    int wheel = -1, surf = -1;
+    for (int w = 0; w < 4; ++w)
+      if (con.geom1 == wheel_geom[w] || con.geom2 == wheel_geom[w]) wheel = w;
+    for (int s = 0; s < 2; ++s)
+      if (surf_geom[s] >= 0 && (con.geom1 == surf_geom[s] || con.geom2 == surf_geom[s])) surf = s;
+    const bool is_ee = con.geom1 == ee_geom || con.geom2 == ee_geom;
+    if (surf < 0 || (wheel < 0 && !is_ee)) continue;
+    mjtNum f6[6];
+    mj_contactForce(m, d, c, f6);
+    // The contact frame's rows are the normal and two tangents; orient the force to push the robot
+    // out of the surface.
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> frame(con.frame);
+    Eigen::Vector3d F = frame.transpose() * Eigen::Vector3d(f6[0], f6[1], f6[2]);
+    const Eigen::Vector3d& n = smp.n_W[surf];
+    if (F.dot(n) < 0) F = -F;
+    if (is_ee) {
+      smp.ee_normal_N += F.dot(n);
+      continue;
+    }
+    // Sums per wheel pair: the pair the protocol puts on S1 or S2 (on one plane both are the same).
+    const int pair = e.wheel_surface[wheel];
+    smp.normal_sum_N[pair] += F.dot(n);
+    smp.friction_W[pair] += F - F.dot(n) * n;
+    smp.contacts[pair] += 1;
+    if (F.dot(n) > 1e-6) smp.wheel_contact[wheel] = true;
+  }
+  // Sliding speed of each wheel, in contact or not: the robot's velocity at the wheel's contact
+  // point minus the velocity of its surface there (ω × p), projected on the surface's plane.
+  const auto wheels_C = WheelPoints(e.robot);
+  for (int w = 0; w < 4; ++w) {
+    if (!e.wheel_present[w]) continue;
+    const int surf = std::min<int>(e.wheel_surface[w], static_cast<int>(e.surfaces.size()) - 1);
+    const Eigen::Vector3d& n = smp.n_W[surf];
+    const Eigen::Vector3d p = p_o + R * wheels_C[w];
+    const SimSurface& sf = e.surfaces[surf];
+    const Eigen::Vector3d v_surface = turning ? Eigen::Vector3d((sf.rate_rad_s * sf.axis_W.normalized()).cross(p)) : Eigen::Vector3d::Zero();
+    Eigen::Vector3d v_rel = v_o + w_W.cross(p - p_o) - v_surface;
+    v_rel -= v_rel.dot(n) * n;
+    smp.max_slide_mps = std::max(smp.max_slide_mps, v_rel.norm());
+  }
+  for (int s = 0; s < 2; ++s) {
+    if (smp.normal_sum_N[s] <= 0.0) continue;
+    smp.mu[s] = smp.friction_W[s].norm() / smp.normal_sum_N[s];
+    // Friction direction in the surface's plane, from Xs towards Ys, in the robot's heading frame
+    // (the surface frame of spec §2.1 is yaw-free: Xs lies in the vertical plane of the heading).
+    const Eigen::Vector3d n_H = Eigen::AngleAxisd(-smp.yaw_rad, Eigen::Vector3d::UnitZ()) * smp.n_W[s];
+    const Eigen::Matrix3d R_S = slip::AttitudeMatrix(slip::AttitudeFromNormal(n_H));
+    const Eigen::Vector3d f_S =
+        R_S.transpose() * (Eigen::AngleAxisd(-smp.yaw_rad, Eigen::Vector3d::UnitZ()) * smp.friction_W[s]);
+    if (std::hypot(f_S.x(), f_S.y()) > 1e-9) smp.delta_rad[s] = std::atan2(f_S.y(), f_S.x());
+  }
+  return smp;
+}
+
+}  // namespace
+
+SimRun Simulate(const SimExperiment& e) {
+  SimRun run;
+  run.xml = BuildMjcf(e);
+  Engine g = Load(e, run.xml);
   const int steps_settle = static_cast<int>(std::lround(e.settle_s / kTimestep));
   const int steps_turn = static_cast<int>(std::lround(e.duration_s / kTimestep));
   const int log_every = std::max(1, static_cast<int>(std::lround(e.log_dt_s / kTimestep)));
   std::optional<int> stop_at;
   for (int k = -steps_settle; k <= steps_turn; ++k) {
     const double t = std::max(0, k) * kTimestep;
-    // Kinematic surfaces: the hinge angle and rate of this instant.
-    for (size_t s = 0; s < e.surfaces.size(); ++s) {
-      const int j = m->body_jntadr[surf_body[s]];
-      d->qpos[m->jnt_qposadr[j]] = e.surfaces[s].rate_rad_s * t;
-      d->qvel[m->jnt_dofadr[j]] = k >= 0 ? e.surfaces[s].rate_rad_s : 0.0;
-    }
-    // The end-effector force: normal to its surface, at the end-effector point, through xfrc_applied
-    // (which acts at the body's centre of mass).
-    mj_kinematics(m.get(), d.get());
-    mj_comPos(m.get(), d.get());
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WC(d->xmat + 9 * robot);
-    const Eigen::Map<const Eigen::Vector3d> p_WC(d->xpos + 3 * robot);
-    const Eigen::Map<const Eigen::Vector3d> com_W(d->xipos + 3 * robot);
-    mjtNum* xfrc = d->xfrc_applied + 6 * robot;
-    for (int i = 0; i < 6; ++i) xfrc[i] = 0.0;
-    if (e.ee_force_N > 0.0 && !e.surfaces.empty()) {
-      const Eigen::Vector3d n = SurfaceRotation(e.surfaces[e.ee_surface - 1], t).col(2);
-      const Eigen::Vector3d F = e.ee_force_N * n;
-      const Eigen::Vector3d torque = (p_WC + R_WC * ee_C - com_W).cross(F);
-      for (int i = 0; i < 3; ++i) { xfrc[i] = F[i]; xfrc[3 + i] = torque[i]; }
-    }
-    mj_step(m.get(), d.get());
+    Step(g, e, t, k >= 0);
     if (k < 0 || k % log_every != 0) continue;
-
-    mj_forward(m.get(), d.get());  // contacts and forces consistent with the state being logged
-    SimSample smp;
-    smp.t = t;
-    // The angle turned by the moving surface (S2 if it moves, else S1).
-    const SimSurface& moving = (e.surfaces.size() > 1 && e.surfaces[1].rate_rad_s != 0.0) ? e.surfaces[1] : e.surfaces[0];
-    smp.turned_rad = std::abs(moving.rate_rad_s) * t;
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * robot);
-    smp.yaw_rad = std::atan2(R(1, 0), R(0, 0));
-    const Eigen::Matrix3d R_no_yaw = Eigen::AngleAxisd(-smp.yaw_rad, Eigen::Vector3d::UnitZ()) * R;
-    smp.robot = {std::atan2(R_no_yaw(2, 1), R_no_yaw(2, 2)),
-                 std::atan2(-R_no_yaw(2, 0), std::hypot(R_no_yaw(2, 1), R_no_yaw(2, 2)))};
-    for (size_t s = 0; s < e.surfaces.size(); ++s) smp.n_W[s] = SurfaceRotation(e.surfaces[s], t).col(2);
-    if (e.surfaces.size() == 1) smp.n_W[1] = smp.n_W[0];
-    // Free joint: qvel = (linear velocity of the body origin in W, angular velocity in the body frame).
-    const int dof = m->jnt_dofadr[m->body_jntadr[robot]];
-    const Eigen::Vector3d v_o(d->qvel[dof], d->qvel[dof + 1], d->qvel[dof + 2]);
-    const Eigen::Vector3d w_W = R * Eigen::Vector3d(d->qvel[dof + 3], d->qvel[dof + 4], d->qvel[dof + 5]);
-    const Eigen::Map<const Eigen::Vector3d> p_o(d->xpos + 3 * robot);
-    for (int c = 0; c < d->ncon; ++c) {
-      const mjContact& con = d->contact[c];
-      int wheel = -1, surf = -1;
-      for (int w = 0; w < 4; ++w)
-        if (con.geom1 == wheel_geom[w] || con.geom2 == wheel_geom[w]) wheel = w;
-      for (int s = 0; s < 2; ++s)
-        if (surf_geom[s] >= 0 && (con.geom1 == surf_geom[s] || con.geom2 == surf_geom[s])) surf = s;
-      const bool is_ee = con.geom1 == ee_geom || con.geom2 == ee_geom;
-      if (surf < 0 || (wheel < 0 && !is_ee)) continue;
-      mjtNum f6[6];
-      mj_contactForce(m.get(), d.get(), c, f6);
-      // The contact frame's rows are the normal and two tangents; orient the force to push the robot
-      // out of the surface.
-      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> frame(con.frame);
-      Eigen::Vector3d F = frame.transpose() * Eigen::Vector3d(f6[0], f6[1], f6[2]);
-      const Eigen::Vector3d& n = smp.n_W[surf];
-      if (F.dot(n) < 0) F = -F;
-      if (is_ee) {
-        smp.ee_normal_N += F.dot(n);
-        continue;
-      }
-      // Sums per wheel pair: the pair the protocol puts on S1 or S2 (on one plane both are the same).
-      const int pair = e.wheel_surface[wheel];
-      smp.normal_sum_N[pair] += F.dot(n);
-      smp.friction_W[pair] += F - F.dot(n) * n;
-      smp.contacts[pair] += 1;
-    }
-    // Sliding speed of each wheel, in contact or not: the robot's velocity at the wheel's contact
-    // point minus the velocity of its surface there (ω × p), projected on the surface's plane.
-    const auto wheels_C = WheelPoints(e.robot);
-    for (int w = 0; w < 4; ++w) {
-      if (!e.wheel_present[w]) continue;
-      const int surf = std::min<int>(e.wheel_surface[w], static_cast<int>(e.surfaces.size()) - 1);
-      const Eigen::Vector3d& n = smp.n_W[surf];
-      const Eigen::Vector3d p = p_o + R * wheels_C[w];
-      const SimSurface& sf = e.surfaces[surf];
-      const Eigen::Vector3d v_surface = (sf.rate_rad_s * sf.axis_W.normalized()).cross(p);
-      Eigen::Vector3d v_rel = v_o + w_W.cross(p - p_o) - v_surface;
-      v_rel -= v_rel.dot(n) * n;
-      smp.max_slide_mps = std::max(smp.max_slide_mps, v_rel.norm());
-    }
-    for (int s = 0; s < 2; ++s) {
-      if (smp.normal_sum_N[s] <= 0.0) continue;
-      smp.mu[s] = smp.friction_W[s].norm() / smp.normal_sum_N[s];
-      // Friction direction in the surface's plane, from Xs towards Ys, in the robot's heading frame
-      // (the surface frame of spec §2.1 is yaw-free: Xs lies in the vertical plane of the heading).
-      const Eigen::Vector3d n_H = Eigen::AngleAxisd(-smp.yaw_rad, Eigen::Vector3d::UnitZ()) * smp.n_W[s];
-      const Eigen::Matrix3d R_S = slip::AttitudeMatrix(slip::AttitudeFromNormal(n_H));
-      const Eigen::Vector3d f_S =
-          R_S.transpose() * (Eigen::AngleAxisd(-smp.yaw_rad, Eigen::Vector3d::UnitZ()) * smp.friction_W[s]);
-      if (std::hypot(f_S.x(), f_S.y()) > 1e-9) smp.delta_rad[s] = std::atan2(f_S.y(), f_S.x());
-    }
+    SimSample smp = Observe(g, e, t, true);
     run.samples.push_back(smp);
     if (!run.onset && smp.max_slide_mps > e.slide_speed_mps) {
       run.onset = run.samples.size() - 1;
@@ -269,6 +306,123 @@ SimRun Simulate(const SimExperiment& e) {
     if (stop_at && k >= *stop_at) break;
   }
   return run;
+}
+
+StaticTrial SimulateAt(const SimExperiment& e, double turned_rad, const StaticTrialOptions& o) {
+  const std::string xml = BuildMjcf(e);
+  Engine g = Load(e, xml);
+  mjModel* m = g.m.get();
+  mjData* d = g.d.get();
+  const SimSurface& moving = (e.surfaces.size() > 1 && e.surfaces[1].rate_rad_s != 0.0) ? e.surfaces[1] : e.surfaces[0];
+  const double t = moving.rate_rad_s != 0.0 ? turned_rad / std::abs(moving.rate_rad_s) : 0.0;
+  // The robot's pose with every contact sphere touching its plane (the planes pass through the
+  // origin): Gauss-Newton, least-norm steps from the pose on S1, on n·(p + R(c + r·z)) = r, with
+  // the robot's heading kept (no turn about Zw: five unknowns for four or five contacts).
+  const double rho = e.contact_radius_m;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pts;  // (point in C, normal of its plane)
+  const auto wheels = WheelPoints(e.robot);
+  for (int w = 0; w < 4; ++w)
+    if (e.wheel_present[w])
+      pts.push_back({wheels[w] + Eigen::Vector3d(0, 0, rho),
+                     SurfaceRotation(e.surfaces[std::min<size_t>(e.wheel_surface[w], e.surfaces.size() - 1)], t).col(2)});
+  if (e.ee_contact)
+    pts.push_back({EeC(e.robot, e.arm) + Eigen::Vector3d(0, 0, rho),
+                   SurfaceRotation(e.surfaces[std::min<size_t>(e.ee_surface - 1, e.surfaces.size() - 1)], t).col(2)});
+  // Fits the pose to a subset of the contacts; returns the largest residual.
+  auto fit = [&](const std::vector<size_t>& use, Eigen::Matrix3d* R_out, Eigen::Vector3d* p_out) {
+    Eigen::Matrix3d R = SurfaceRotation(e.surfaces[0], t);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    double worst = 0.0;
+    for (int it = 0; it < 300; ++it) {
+      Eigen::MatrixXd J(use.size(), 5);
+      Eigen::VectorXd r(use.size());
+      for (size_t k = 0; k < use.size(); ++k) {
+        const Eigen::Vector3d q = R * pts[use[k]].first;
+        const Eigen::Vector3d& n = pts[use[k]].second;
+        r(k) = n.dot(p + q) - rho;
+        J.block<1, 3>(k, 0) = n.transpose();
+        J.block<1, 2>(k, 3) = q.cross(n).head<2>().transpose();
+      }
+      worst = r.cwiseAbs().maxCoeff();
+      if (worst < 1e-12) break;
+      Eigen::VectorXd step = -J.transpose() * (J * J.transpose()).ldlt().solve(r);
+      // Damped: at most 0.05 rad and 1 cm a step, so that it stays on the branch near the start.
+      step *= std::min({1.0, 0.05 / std::max(step.tail<2>().norm(), 1e-300), 0.01 / std::max(step.head<3>().norm(), 1e-300)});
+      p += step.head<3>();
+      const Eigen::Vector3d w(step(3), step(4), 0.0);
+      if (w.norm() > 0) R = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * R;
+    }
+    *R_out = R;
+    *p_out = p;
+    return worst;
+  };
+  std::vector<size_t> all(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) all[i] = i;
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  if (fit(all, &R, &p) > 1e-9) {
+    // Four wheels on two planes turned in two directions: a rigid robot cannot touch with all of
+    // them (its axles would have to twist). It rests on three, the fourth clear of its plane, with
+    // its centre of gravity over the three (horizontal projection).
+    const Eigen::Vector3d cog_C = CogC(e.robot, e.arm);
+    for (size_t drop = 0; drop < pts.size(); ++drop) {
+      std::vector<size_t> use;
+      for (size_t i = 0; i < pts.size(); ++i)
+        if (i != drop) use.push_back(i);
+      Eigen::Matrix3d Rt;
+      Eigen::Vector3d pt;
+      if (fit(use, &Rt, &pt) > 1e-9) continue;
+      if (pts[drop].second.dot(pt + Rt * pts[drop].first) - rho <= 0.0) continue;  // it would be in its plane
+      if (use.size() == 3) {
+        const Eigen::Vector3d g = pt + Rt * cog_C;
+        auto side = [&](size_t a, size_t b) {
+          const Eigen::Vector3d A = pt + Rt * pts[a].first, B = pt + Rt * pts[b].first;
+          return (B.x() - A.x()) * (g.y() - A.y()) - (B.y() - A.y()) * (g.x() - A.x());
+        };
+        const double s0 = side(use[0], use[1]), s1 = side(use[1], use[2]), s2 = side(use[2], use[0]);
+        if (!((s0 > 0 && s1 > 0 && s2 > 0) || (s0 < 0 && s1 < 0 && s2 < 0))) continue;
+      }
+      R = Rt;
+      p = pt;
+      break;
+    }
+  }
+  if (getenv("SLIPNAV_DEBUG_PLACE")) {
+    double res = 0;
+    for (auto& pr : pts) res = std::max(res, std::abs(pr.second.dot(p + R * pr.first) - rho));
+    std::fprintf(stderr, "turned %.2f deg: residual %.3g, z.n1 %.4f, p %.4f %.4f %.4f\n", turned_rad * 57.2958, res,
+                 R.col(2).dot(SurfaceRotation(e.surfaces[0], t).col(2)), p.x(), p.y(), p.z());
+  }
+  p += o.drop_m * SurfaceRotation(e.surfaces[0], t).col(2);
+  const int q0 = m->jnt_qposadr[m->body_jntadr[g.robot]];
+  const Eigen::Quaterniond quat(R);
+  d->qpos[q0] = p.x(); d->qpos[q0 + 1] = p.y(); d->qpos[q0 + 2] = p.z();
+  d->qpos[q0 + 3] = quat.w(); d->qpos[q0 + 4] = quat.x(); d->qpos[q0 + 5] = quat.y(); d->qpos[q0 + 6] = quat.z();
+
+  StaticTrial out;
+  const int settle = static_cast<int>(std::lround(o.settle_s / kTimestep));
+  const int hold = static_cast<int>(std::lround(o.hold_s / kTimestep));
+  for (int k = 0; k < settle; ++k) {
+    Step(g, e, t, false);
+    if (getenv("SLIPNAV_DEBUG_PLACE") && k % 100 == 0) {
+      const SimSample q = Observe(g, e, t, false);
+      std::fprintf(stderr, "  settle %d: roll %.2f pitch %.2f yaw %.2f slide %.4f contacts %d %d N %.1f %.1f\n", k,
+                   q.robot.roll_rad * 57.3, q.robot.pitch_rad * 57.3, q.yaw_rad * 57.3, q.max_slide_mps, q.contacts[0],
+                   q.contacts[1], q.normal_sum_N[0], q.normal_sum_N[1]);
+    }
+  }
+  out.settled = Observe(g, e, t, false);
+  out.settled.turned_rad = turned_rad;
+  for (int k = 1; k <= hold; ++k) {
+    Step(g, e, t, false);
+    if (k % 20 != 0) continue;
+    out.max_slide_mps = std::max(out.max_slide_mps, Observe(g, e, t, false).max_slide_mps);
+    if (out.max_slide_mps > o.slide_mps) {
+      out.slid = true;
+      break;
+    }
+  }
+  return out;
 }
 
 }  // namespace slipnav::validation

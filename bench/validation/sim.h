@@ -58,6 +58,7 @@ struct SimSample {
   std::array<double, 2> mu{};              // |friction| / normal, per pair
   std::array<std::optional<double>, 2> delta_rad{};  // friction direction in the surface plane
   std::array<int, 2> contacts{};           // wheel contacts on S1, S2
+  std::array<bool, 4> wheel_contact{};     // which wheels touch their surface (with a pushing force)
   double ee_normal_N{0.0};                 // end-effector contact force (two-wheel runs)
   double max_slide_mps{0.0};               // fastest wheel, relative to its surface
 };
@@ -73,6 +74,25 @@ std::string BuildMjcf(const SimExperiment& e);
 
 // Simulates an experiment. @throws std::runtime_error if MuJoCo rejects the model.
 SimRun Simulate(const SimExperiment& e);
+
+// The stress-free protocol: instead of turning the surfaces under the robot (which forces the
+// rigid robot's contacts to move against each other, so that friction builds up that no static
+// model of the pose can know), the surfaces are placed where they are after turning `turned_rad`,
+// the robot is put on them (its pose fitted so that every contact touches, then raised drop_m),
+// settles for settle_s and is held for hold_s; it slid if a wheel moved faster than slide_mps
+// during the hold.
+struct StaticTrialOptions {
+  double settle_s{0.5};
+  double hold_s{1.5};
+  double slide_mps{0.01};
+  double drop_m{0.0005};
+};
+struct StaticTrial {
+  SimSample settled;          // at the end of the settling (turned_rad set to the trial's angle)
+  bool slid{false};
+  double max_slide_mps{0.0};  // during the hold (up to the first sample over slide_mps)
+};
+StaticTrial SimulateAt(const SimExperiment& e, double turned_rad, const StaticTrialOptions& options = {});
 
 // The solver settings used, for the README and the summary (what and why).
 std::string SolverSettings();

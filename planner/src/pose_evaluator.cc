@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 namespace slipnav::planner {
@@ -99,8 +100,12 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
       if (score > best) { best = score; s1 = l; s2 = r; v.single_surface = false; v.contact_case = slip::ContactCase::kRight; }
     }
   if (best < 0) {
-    v.rejection = Rejection::kUnsupportedSplit;
     v.wheel_surface = {cand[0][0], cand[1][0], cand[2][0], cand[3][0]};
+    if (options_.contact_set && !options_.slope_only) {
+      EvaluateContactSet(yaw, q_W, v.wheel_surface, &v);
+      return v;
+    }
+    v.rejection = Rejection::kUnsupportedSplit;
     return v;
   }
   // Front case: front pair (FL, FR) on S2; right case: right pair (FR, RR) on S2.
@@ -133,6 +138,11 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
     if (options_.arm_support && robot_.has_arm &&
         SettleOnArm(yaw, q_W, {cand[0][0], cand[1][0], cand[2][0], cand[3][0]}, &v))
       return v;
+    if (options_.contact_set && !options_.slope_only) {
+      v = PoseVerdict{};
+      EvaluateContactSet(yaw, q_W, {cand[0][0], cand[1][0], cand[2][0], cand[3][0]}, &v);
+      return v;
+    }
     v.rejection = Rejection::kLiftedWheel;
     return v;
   }
@@ -185,6 +195,97 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
   }
   CheckCollision(centroid, n, yaw, &v);
   return v;
+}
+
+void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
+                                       const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const {
+  v->wheel_surface = under;
+  v->single_surface = false;
+  std::array<Eigen::Vector3d, 4> p_W;
+  for (int w = 0; w < 4; ++w)
+    p_W[w] = {q_W[w].x(), q_W[w].y(), map_->surfaces()[under[w]].HeightAt(q_W[w].x(), q_W[w].y())};
+  // The chassis on all four (their plane within the compliance tolerance of each), or on three with
+  // the fourth wheel's ground below their plane: every such rest is a candidate.
+  struct Rest {
+    Eigen::Vector3d n, centroid;
+    std::array<bool, 4> touching;
+  };
+  std::vector<Rest> rests;
+  {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : p_W) c += p / 4.0;
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (const auto& p : p_W) S += (p - c) * (p - c).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S);
+    Eigen::Vector3d n = es.eigenvectors().col(0);
+    if (n.z() < 0) n = -n;
+    double worst = 0.0;
+    for (const auto& p : p_W) worst = std::max(worst, std::abs(n.dot(p - c)));
+    if (worst <= options_.compliance_tol_m) rests.push_back({n, c, {true, true, true, true}});
+  }
+  if (rests.empty()) {
+    for (int drop = 0; drop < 4; ++drop) {
+      std::array<int, 3> t{};
+      int k = 0;
+      for (int w = 0; w < 4; ++w)
+        if (w != drop) t[k++] = w;
+      Eigen::Vector3d n = (p_W[t[1]] - p_W[t[0]]).cross(p_W[t[2]] - p_W[t[0]]).normalized();
+      if (n.z() < 0) n = -n;
+      if (!(n.z() > 0.1)) continue;
+      if (n.dot(p_W[drop] - p_W[t[0]]) >= 0.0) continue;  // the fourth wheel's ground is above: not a rest
+      std::array<bool, 4> touching{true, true, true, true};
+      touching[drop] = false;
+      rests.push_back({n, (p_W[t[0]] + p_W[t[1]] + p_W[t[2]]) / 3.0, touching});
+    }
+  }
+  if (rests.empty()) {
+    v->rejection = Rejection::kLiftedWheel;
+    return;
+  }
+  std::optional<double> lowest;
+  const Rest* chosen = nullptr;
+  bool any_beyond = false;
+  for (const Rest& r : rests) {
+    slip::RobotContactState st;
+    st.robot = robot_;
+    st.robot_attitude = maps::SurfaceAttitudeForHeading(r.n, yaw);
+    if (options_.arm_support) st.arm = *options_.arm_support;
+    for (int w = 0; w < 4; ++w) {
+      if (!r.touching[w]) continue;
+      const maps::PlanarSurface& sf = map_->surfaces()[under[w]];
+      st.wheel_surface[w] = slip::Surface{maps::SurfaceAttitudeForHeading(sf.n_W, yaw), sf.mu_s};
+      st.wheel_surface_id[w] = static_cast<int>(under[w]);
+    }
+    slip::ContactMarginOptions mo;
+    mo.rho_tolerance = 1e-6;
+    const slip::ContactMarginResult m = slip::EvaluateContactMargin(slip::RobotContacts(st), mo);
+    // A rest the robot cannot hold even with the whole of every cone (ρ* > 1: it would tip onto
+    // another rest, or over — only fictitious internal forces balance it there) is not where it
+    // stands; if no rest holds, the state is unsafe.
+    if (!m.ok() || m.beyond_limit) {
+      any_beyond |= m.ok();
+      continue;
+    }
+    if (!lowest || *m.margin < *lowest) {
+      lowest = *m.margin;
+      chosen = &r;
+      v->contact_set = m;
+      v->robot = st.robot_attitude;
+      v->wheel_touching = r.touching;
+    }
+  }
+  if (!lowest) {
+    // No rest holds: slip (some rest balances with more than the cones) or tipping (none at all).
+    v->rejection = any_beyond ? Rejection::kBelowThreshold : Rejection::kModelFailure;
+    v->isg = 0.0;
+    return;
+  }
+  v->isg = *lowest;
+  v->rejection = *lowest < options_.isg_threshold ? Rejection::kBelowThreshold : Rejection::kNone;
+  // The four contacts' centroid on the rest plane (the lifted wheel's point projected onto it).
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : p_W) c += (p - (chosen->n.dot(p - chosen->centroid) / chosen->n.z()) * Eigen::Vector3d::UnitZ()) / 4.0;
+  CheckCollision(c, chosen->n, yaw, v);
 }
 
 bool PoseEvaluator::SettleOnArm(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,

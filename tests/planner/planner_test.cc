@@ -110,6 +110,72 @@ TEST(PoseEvaluator, CrossingAnEdgeOffSquare) {
   EXPECT_TRUE(split);
 }
 
+// The contact-set margin (PoseEvaluatorOptions::contact_set) evaluates what the paper's cases do
+// not: a split along a diagonal of one tilted plane (two coplanar surfaces with the same μs) is the
+// single-plane closed form, 1 − tan θ/μs, whichever wheels stand on which part.
+TEST(PoseEvaluator, ContactSetEvaluatesADiagonalSplit) {
+  const double theta = 14 * kDeg;
+  const Eigen::Vector3d n = slip::NormalInWorld({0.3 * theta, 0.95 * theta});
+  const double tilt = std::acos(n.z());
+  std::vector<maps::PlanarSurface> parts(2);
+  // Below and above the line y = x.
+  const std::vector<std::vector<Eigen::Vector2d>> polys = {{{-3, -3}, {3, -3}, {3, 3}}, {{-3, -3}, {3, 3}, {-3, 3}}};
+  for (int k = 0; k < 2; ++k) {
+    parts[k].n_W = n;
+    parts[k].mu_s = 0.7;
+    for (const auto& q : polys[k]) parts[k].boundary_W.push_back({q.x(), q.y(), parts[k].HeightAt(q.x(), q.y())});
+  }
+  auto map = std::make_shared<const maps::TerrainMap>(parts, std::vector<maps::Edge>{}, std::vector<maps::SurfacePair>{});
+  PoseEvaluatorOptions strict;
+  strict.edge_snap_m = 0.0;
+  // Heading +x at the origin: FL, FR and RR below the line, RL above it.
+  const PoseVerdict paper = PoseEvaluator(map, slip::LazaroRobot(), strict).Evaluate(0.0, 0.0, 0.0);
+  EXPECT_EQ(paper.rejection, Rejection::kUnsupportedSplit);
+  PoseEvaluatorOptions with_sets = strict;
+  with_sets.contact_set = true;
+  const PoseEvaluator ev(map, slip::LazaroRobot(), with_sets);
+  int general = 0;
+  for (double yaw_deg = -180.0; yaw_deg < 180.0; yaw_deg += 10.0) {
+    const PoseVerdict v = ev.Evaluate(0.05, -0.02, yaw_deg * kDeg);
+    ASSERT_TRUE(v.valid()) << yaw_deg << ": " << ToString(v.rejection);
+    // A pair split goes to the paper's model (I4: the same closed form on coplanar surfaces).
+    EXPECT_NEAR(v.isg, 1.0 - std::tan(tilt) / 0.7, 1e-6) << yaw_deg;
+    if (v.contact_set) ++general;
+  }
+  EXPECT_GE(general, 6);  // 8 of the 36 headings split the wheels other than by pairs
+}
+
+// On the ramp's foot the robot passes through diagonal splits and three-wheel rests (a wheel in
+// the air) when it crosses far off square: with the contact-set margin none is rejected for it,
+// every one is balanced, and some rest on three wheels.
+TEST(PoseEvaluator, ContactSetEvaluatesTheCrossingFarOffSquare) {
+  PoseEvaluatorOptions opt;
+  opt.contact_set = true;
+  const auto ev = RampEvaluator(12, opt);
+  int three = 0, general = 0;
+  for (double x = -0.6; x <= 0.6; x += 0.005) {
+    const PoseVerdict v = ev->Evaluate(x, 0.0, 40 * kDeg);
+    EXPECT_NE(v.rejection, Rejection::kUnsupportedSplit) << x;
+    EXPECT_NE(v.rejection, Rejection::kLiftedWheel) << x;
+    EXPECT_TRUE(v.valid()) << x << ": " << ToString(v.rejection);
+    if (!v.contact_set) continue;
+    ++general;
+    EXPECT_LT(v.contact_set->residual_N, 1e-6 * 255.1) << x;
+    // The ramp is 12° with μs 0.6: no rest can need less friction than the ground alone (0) or
+    // more than the ramp alone needs, 1 − tan 12°/0.6 = 0.646 ≤ margin.
+    EXPECT_GE(v.isg, 1.0 - std::tan(12 * kDeg) / 0.6 - 1e-6) << x << [&] {
+      std::string d = " rho " + std::to_string(v.contact_set->rho.value_or(-1)) + " robot " + std::to_string(v.robot.roll_rad / kDeg) + " " + std::to_string(v.robot.pitch_rad / kDeg) + " touch";
+      for (int w = 0; w < 4; ++w) d += " " + std::to_string(v.wheel_touching[w]) + "/" + std::to_string(v.wheel_surface[w]);
+      for (size_t i = 0; i < v.contact_set->force_N.size(); ++i) d += "\n f " + std::to_string(v.contact_set->force_N[i].x()) + " " + std::to_string(v.contact_set->force_N[i].y()) + " " + std::to_string(v.contact_set->force_N[i].z()) + " frac " + std::to_string(v.contact_set->fraction[i]);
+      return d;
+    }();
+    EXPECT_LE(v.isg, 1.0) << x;
+    if (std::count(v.wheel_touching.begin(), v.wheel_touching.end(), false) == 1) ++three;
+  }
+  EXPECT_GT(general, 10);
+  EXPECT_GT(three, 0);
+}
+
 TEST(PoseEvaluator, TooSteepIsBelowThreshold) {
   const auto ev = RampEvaluator(26);  // tan 26° / 0.6 = 0.81: Isg 0.19
   const PoseVerdict v = ev->Evaluate(1.0, 0.0, 0.0);

@@ -12,6 +12,7 @@
 
 #include "slipnav/maps/terrain_map.h"
 #include "slipnav/planner/body_collision.h"
+#include "slipnav/slip/contact_margin.h"
 #include "slipnav/slip/slip_index.h"
 
 namespace slipnav::planner {
@@ -54,6 +55,12 @@ struct PoseEvaluatorOptions {
   /// with the two-wheel model; where no pair can carry it, rejected as lifted_wheel. Empty: the
   /// arm is stowed, and poses with non-coplanar contacts are rejected as lifted_wheel.
   std::optional<slip::ArmState> arm_support;
+  /// Evaluate the states the paper's cases do not cover — a diagonal split, three or more surfaces
+  /// under the wheels, a lifted wheel (the rigid chassis on three) — with the general contact-set
+  /// margin (slip/contact_margin.h, docs/contact-margin.md) instead of rejecting them. Where the
+  /// chassis could rest on either of two wheel triples, the lower margin counts. With arm_support,
+  /// the two-wheel settling is tried first. Off by default: the paper's model alone.
+  bool contact_set{false};
 };
 
 /// Result of evaluating one pose.
@@ -63,7 +70,9 @@ struct PoseVerdict {
   bool single_surface{false};
   std::array<maps::SurfaceId, 4> wheel_surface{};  ///< FL, FR, RL, RR
   slip::Attitude robot{};                          ///< settled roll and pitch in the heading frame
-  slip::SlipResult slip{};                         ///< filled when the model was run
+  slip::SlipResult slip{};                         ///< filled when the paper's (or the mechanics) model was run
+  std::optional<slip::ContactMarginResult> contact_set{};  ///< filled when the contact-set margin was run
+  std::array<bool, 4> wheel_touching{true, true, true, true};  ///< false: lifted (contact-set states)
   double isg{0.0};                                 ///< SafeIsg(): 0 wherever the model could not evaluate
   bool valid() const { return rejection == Rejection::kNone; }
 };
@@ -88,6 +97,9 @@ class PoseEvaluator {
   /// can carry the robot there.
   bool SettleOnArm(double yaw, const std::array<Eigen::Vector2d, 4>& q_W, const std::array<maps::SurfaceId, 4>& under,
                    PoseVerdict* v) const;
+  /// The contact-set margin of a pose with every wheel on the surface under it (options_.contact_set).
+  void EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
+                          const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const;
 
   std::shared_ptr<const maps::TerrainMap> map_;
   slip::RobotModel robot_;
