@@ -3,7 +3,10 @@
 //    the robot attitude and end-effector force varying; without diagnostics (the planner's path) and with;
 //    the same with the mechanics model (DeltaModel::kMechanics) in place of the paper's rules;
 //  - OneShot: EvaluateSlip() on a full configuration, everything recomputed;
-//  - ScoreJsonLine: the `slipnav score --batch` path, parse + evaluate + serialise one line.
+//  - ScoreJsonLine: the `slipnav score --batch` path, parse + evaluate + serialise one line;
+//  - ContactMargin: the general contact-set margin (contact_margin.h) on the same states as contact
+//    sets (four wheels split as the case says, three wheels with the front left one lifted), at the
+//    default tolerance and at the planner's (1e-6).
 // Run: cmake --workflow --preset bench && build/bench/bench/slip_bench
 
 #include <benchmark/benchmark.h>
@@ -11,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include "slipnav/slip/contact_margin.h"
 #include "slipnav/slip/io/score_json.h"
 #include "slipnav/slip/slip_index.h"
 
@@ -84,6 +88,31 @@ void BM_OneShot(benchmark::State& st, ContactCase cc) {
   st.SetItemsProcessed(st.iterations());
 }
 
+void BM_ContactMargin(benchmark::State& st, ContactCase cc, bool lift_front_left, double tolerance) {
+  SlipInput in = Scene(cc);
+  const std::vector<SlipState> poses = Poses(in, 256);
+  std::vector<ContactMarginInput> sets;
+  for (const SlipState& s : poses) {
+    in.robot_attitude = s.robot_attitude;
+    in.ee.force_N = s.ee_force_N;
+    RobotContactState rs = ContactStateOf(in);
+    if (lift_front_left) rs.wheel_surface[0].reset();
+    sets.push_back(RobotContacts(rs));
+  }
+  ContactMarginOptions opt;
+  opt.rho_tolerance = tolerance;
+  size_t i = 0, ok = 0, steps = 0;
+  for (auto _ : st) {
+    const ContactMarginResult r = EvaluateContactMargin(sets[i++ & 255], opt);
+    benchmark::DoNotOptimize(r.margin);
+    ok += r.ok();
+    steps += static_cast<size_t>(r.newton_steps);
+  }
+  st.SetItemsProcessed(st.iterations());
+  st.counters["ok_fraction"] = static_cast<double>(ok) / static_cast<double>(st.iterations());
+  st.counters["newton_steps"] = static_cast<double>(steps) / static_cast<double>(st.iterations());
+}
+
 void BM_ScoreJsonLine(benchmark::State& st) {
   SlipInput in = Scene(ContactCase::kFront);
   in.robot_attitude = {DegToRad(2.2), DegToRad(3.0)};
@@ -114,6 +143,10 @@ BENCHMARK_CAPTURE(BM_OneShot, rear, ContactCase::kRear);
 BENCHMARK_CAPTURE(BM_OneShot, left, ContactCase::kLeft);
 BENCHMARK_CAPTURE(BM_OneShot, two_wheel, ContactCase::kTwoWheel);
 BENCHMARK(BM_ScoreJsonLine);
+BENCHMARK_CAPTURE(BM_ContactMargin, front, ContactCase::kFront, false, 1e-9);
+BENCHMARK_CAPTURE(BM_ContactMargin, lateral, ContactCase::kRight, false, 1e-9);
+BENCHMARK_CAPTURE(BM_ContactMargin, front_planner_tol, ContactCase::kFront, false, 1e-6);
+BENCHMARK_CAPTURE(BM_ContactMargin, three_wheels, ContactCase::kFront, true, 1e-9);
 
 }  // namespace
 

@@ -1,5 +1,5 @@
 // slip_validation: the paper's simulation protocol reproduced in MuJoCo, with one command.
-//   slip_validation [--out DIR] [--threads N] [--only PREFIX]
+//   slip_validation [--out DIR] [--threads N] [--only PREFIX] [--stress-free]
 // writes DIR/runs/<id>.csv, DIR/plots/<id>.png, DIR/onset_scatter.png and DIR/summary.md.
 
 #include <algorithm>
@@ -41,14 +41,16 @@ double Median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   std::string out = "validation-out", only;
+  bool stress_free = false;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--threads" && i + 1 < argc) threads = static_cast<unsigned>(std::max(1, std::atoi(argv[++i])));
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    else if (a == "--stress-free") stress_free = true;
     else {
-      std::fprintf(stderr, "usage: slip_validation [--out DIR] [--threads N] [--only ID_PREFIX]\n");
+      std::fprintf(stderr, "usage: slip_validation [--out DIR] [--threads N] [--only ID_PREFIX] [--stress-free]\n");
       return 1;
     }
   }
@@ -85,10 +87,10 @@ int main(int argc, char** argv) {
   for (auto& t : pool) t.join();
   PlotOnsetScatter(results, (fs::path(out) / "onset_scatter.png").string());
   // The stress-free protocol on the same experiments.
-  std::vector<StaticRunResult> statics(protocols.size());
+  std::vector<StaticRunResult> statics(stress_free ? protocols.size() : 0);
   next = 0;
   auto static_worker = [&] {
-    for (size_t i; (i = next++) < protocols.size();) {
+    for (size_t i; (i = next++) < statics.size();) {
       statics[i] = RunStatic(protocols[i]);
       std::ofstream(fs::path(out) / "runs" / (protocols[i].id + "-static.csv")) << StaticCsv(statics[i]);
       std::lock_guard<std::mutex> lock(io);
@@ -200,50 +202,52 @@ int main(int argc, char** argv) {
        << F(100.0 * match / static_cast<double>(results.size()), "%.0f") << " %) | " << missed << " | "
        << (which.empty() ? "–" : which) << " |\n";
   }
-  // ---- the stress-free protocol ----
-  md << "\n## Stress-free protocol: the robot settled at each angle\n\n"
-        "Turning the surfaces under the braked robot forces its four contacts to move against each other (their "
-        "distances on two turning planes change), so friction builds up in the engine that no model of the pose can "
-        "know (in the two-direction runs a pair on the level S1 reaches its friction limit long before the robot slides). "
-        "Here the surfaces are instead placed where they are after turning each angle, the robot is put on them (every "
-        "contact touching, 0.5 mm above), settles 0.5 s and is held 1.5 s; it slid if a wheel moved faster than 10 mm/s. "
-        "1° grid, then 0.1° in the degree below each onset. A variant's onset: the first pose at rest where its Isg (0 "
-        "where it cannot evaluate) is 0, or where the line through its last two poses at rest reaches 0. The "
-        "contact_set variant is given the wheels that touch in the engine (on planes turned in two directions the "
-        "rigid robot stands on three). Onset (error), in degrees turned.\n\n| run | sim onset |";
-  for (const auto& v : variants) md << " " << v.name << " |";
-  md << "\n|---|---|";
-  for (size_t v = 0; v < variants.size(); ++v) md << "---|";
-  md << "\n";
-  for (const auto& r : statics) {
-    md << "| " << r.protocol.id << " | " << F(r.sim_onset_deg) << " |";
-    for (size_t v = 0; v < variants.size(); ++v) {
-      const auto& o = r.onset_deg[v];
-      std::optional<double> err;
-      if (o && r.sim_onset_deg) err = *o - *r.sim_onset_deg;
-      md << " " << F(o) << " (" << (err ? F(err, "%+.1f") : std::string(o || r.sim_onset_deg ? "no match" : "–")) << ")";
-      if (r.sim_onset_deg && r.isg_at_sim_onset[v] > 0.05) md << " ⚠ Isg " << F(r.isg_at_sim_onset[v]);
-      md << " |";
-    }
+  // ---- the stress-free protocol (experimental, --stress-free) ----
+  if (stress_free) {
+    md << "\n## Stress-free protocol: the robot settled at each angle\n\n"
+          "Turning the surfaces under the braked robot forces its four contacts to move against each other (their "
+          "distances on two turning planes change), so friction builds up in the engine that no model of the pose can "
+          "know (in the two-direction runs a pair on the level S1 reaches its friction limit long before the robot slides). "
+          "Here the surfaces are instead placed where they are after turning each angle, the robot is put on them (every "
+          "contact touching, 0.5 mm above), settles 0.5 s and is held 1.5 s; it slid if a wheel moved faster than 10 mm/s. "
+          "1° grid, then 0.1° in the degree below each onset. A variant's onset: the first pose at rest where its Isg (0 "
+          "where it cannot evaluate) is 0, or where the line through its last two poses at rest reaches 0. The "
+          "contact_set variant is given the wheels that touch in the engine (on planes turned in two directions the "
+          "rigid robot stands on three). Onset (error), in degrees turned.\n\n| run | sim onset |";
+    for (const auto& v : variants) md << " " << v.name << " |";
+    md << "\n|---|---|";
+    for (size_t v = 0; v < variants.size(); ++v) md << "---|";
     md << "\n";
-  }
-  md << "\n⚠: a missed warning — the variant's Isg (0 where it cannot evaluate) at the last pose at rest before the "
-        "engine's onset (0.1° below it) is above 0.05.\n\n"
-        "| variant | onset within 1 deg, or neither | missed warnings | runs missed |\n|---|---|---|---|\n";
-  for (size_t v = 0; v < variants.size(); ++v) {
-    int match = 0, missed = 0;
-    std::string which;
     for (const auto& r : statics) {
-      const auto& o = r.onset_deg[v];
-      if ((!o && !r.sim_onset_deg) || (o && r.sim_onset_deg && std::abs(*o - *r.sim_onset_deg) <= 1.0 + 1e-9)) ++match;
-      if (r.sim_onset_deg && r.isg_at_sim_onset[v] > 0.05) {
-        ++missed;
-        which += (which.empty() ? "" : ", ") + r.protocol.id;
+      md << "| " << r.protocol.id << " | " << F(r.sim_onset_deg) << " |";
+      for (size_t v = 0; v < variants.size(); ++v) {
+        const auto& o = r.onset_deg[v];
+        std::optional<double> err;
+        if (o && r.sim_onset_deg) err = *o - *r.sim_onset_deg;
+        md << " " << F(o) << " (" << (err ? F(err, "%+.1f") : std::string(o || r.sim_onset_deg ? "no match" : "–")) << ")";
+        if (r.sim_onset_deg && r.isg_at_sim_onset[v] > 0.05) md << " ⚠ Isg " << F(r.isg_at_sim_onset[v]);
+        md << " |";
       }
+      md << "\n";
     }
-    md << "| " << variants[v].name << " | " << match << " of " << statics.size() << " ("
-       << F(100.0 * match / static_cast<double>(statics.size()), "%.0f") << " %) | " << missed << " | "
-       << (which.empty() ? "–" : which) << " |\n";
+    md << "\n⚠: a missed warning — the variant's Isg (0 where it cannot evaluate) at the last pose at rest before the "
+          "engine's onset (0.1° below it) is above 0.05.\n\n"
+          "| variant | onset within 1 deg, or neither | missed warnings | runs missed |\n|---|---|---|---|\n";
+    for (size_t v = 0; v < variants.size(); ++v) {
+      int match = 0, missed = 0;
+      std::string which;
+      for (const auto& r : statics) {
+        const auto& o = r.onset_deg[v];
+        if ((!o && !r.sim_onset_deg) || (o && r.sim_onset_deg && std::abs(*o - *r.sim_onset_deg) <= 1.0 + 1e-9)) ++match;
+        if (r.sim_onset_deg && r.isg_at_sim_onset[v] > 0.05) {
+          ++missed;
+          which += (which.empty() ? "" : ", ") + r.protocol.id;
+        }
+      }
+      md << "| " << variants[v].name << " | " << match << " of " << statics.size() << " ("
+         << F(100.0 * match / static_cast<double>(statics.size()), "%.0f") << " %) | " << missed << " | "
+         << (which.empty() ? "–" : which) << " |\n";
+    }
   }
   std::ofstream(fs::path(out) / "summary.md") << md.str();
   std::printf("%s", md.str().c_str());

@@ -11,7 +11,6 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
-#include <cstdlib>
 #include <cstring>
 
 namespace slipnav::validation {
@@ -253,7 +252,6 @@ SimSample Observe(Engine& g, const SimExperiment& e, double t, bool turning) {
     smp.normal_sum_N[pair] += F.dot(n);
     smp.friction_W[pair] += F - F.dot(n) * n;
     smp.contacts[pair] += 1;
-    if (F.dot(n) > 1e-6) smp.wheel_contact[wheel] = true;
   }
   // Sliding speed of each wheel, in contact or not: the robot's velocity at the wheel's contact
   // point minus the velocity of its surface there (ω × p), projected on the surface's plane.
@@ -265,6 +263,9 @@ SimSample Observe(Engine& g, const SimExperiment& e, double t, bool turning) {
     const Eigen::Vector3d p = p_o + R * wheels_C[w];
     const SimSurface& sf = e.surfaces[surf];
     const Eigen::Vector3d v_surface = turning ? Eigen::Vector3d((sf.rate_rad_s * sf.axis_W.normalized()).cross(p)) : Eigen::Vector3d::Zero();
+    // Touching: the wheel sphere within 1 mm of its plane (the soft contacts penetrate less; a
+    // momentary loss of contact force is not a lifted wheel, a rigid robot on twisted planes is).
+    smp.wheel_contact[w] = n.dot(p + R * Eigen::Vector3d(0, 0, e.contact_radius_m)) - e.contact_radius_m < 0.001;
     Eigen::Vector3d v_rel = v_o + w_W.cross(p - p_o) - v_surface;
     v_rel -= v_rel.dot(n) * n;
     smp.max_slide_mps = std::max(smp.max_slide_mps, v_rel.norm());
@@ -374,10 +375,10 @@ StaticTrial SimulateAt(const SimExperiment& e, double turned_rad, const StaticTr
       if (fit(use, &Rt, &pt) > 1e-9) continue;
       if (pts[drop].second.dot(pt + Rt * pts[drop].first) - rho <= 0.0) continue;  // it would be in its plane
       if (use.size() == 3) {
-        const Eigen::Vector3d g = pt + Rt * cog_C;
+        const Eigen::Vector3d cog_W = pt + Rt * cog_C;
         auto side = [&](size_t a, size_t b) {
           const Eigen::Vector3d A = pt + Rt * pts[a].first, B = pt + Rt * pts[b].first;
-          return (B.x() - A.x()) * (g.y() - A.y()) - (B.y() - A.y()) * (g.x() - A.x());
+          return (B.x() - A.x()) * (cog_W.y() - A.y()) - (B.y() - A.y()) * (cog_W.x() - A.x());
         };
         const double s0 = side(use[0], use[1]), s1 = side(use[1], use[2]), s2 = side(use[2], use[0]);
         if (!((s0 > 0 && s1 > 0 && s2 > 0) || (s0 < 0 && s1 < 0 && s2 < 0))) continue;
@@ -386,12 +387,6 @@ StaticTrial SimulateAt(const SimExperiment& e, double turned_rad, const StaticTr
       p = pt;
       break;
     }
-  }
-  if (getenv("SLIPNAV_DEBUG_PLACE")) {
-    double res = 0;
-    for (auto& pr : pts) res = std::max(res, std::abs(pr.second.dot(p + R * pr.first) - rho));
-    std::fprintf(stderr, "turned %.2f deg: residual %.3g, z.n1 %.4f, p %.4f %.4f %.4f\n", turned_rad * 57.2958, res,
-                 R.col(2).dot(SurfaceRotation(e.surfaces[0], t).col(2)), p.x(), p.y(), p.z());
   }
   p += o.drop_m * SurfaceRotation(e.surfaces[0], t).col(2);
   const int q0 = m->jnt_qposadr[m->body_jntadr[g.robot]];
@@ -402,15 +397,7 @@ StaticTrial SimulateAt(const SimExperiment& e, double turned_rad, const StaticTr
   StaticTrial out;
   const int settle = static_cast<int>(std::lround(o.settle_s / kTimestep));
   const int hold = static_cast<int>(std::lround(o.hold_s / kTimestep));
-  for (int k = 0; k < settle; ++k) {
-    Step(g, e, t, false);
-    if (getenv("SLIPNAV_DEBUG_PLACE") && k % 100 == 0) {
-      const SimSample q = Observe(g, e, t, false);
-      std::fprintf(stderr, "  settle %d: roll %.2f pitch %.2f yaw %.2f slide %.4f contacts %d %d N %.1f %.1f\n", k,
-                   q.robot.roll_rad * 57.3, q.robot.pitch_rad * 57.3, q.yaw_rad * 57.3, q.max_slide_mps, q.contacts[0],
-                   q.contacts[1], q.normal_sum_N[0], q.normal_sum_N[1]);
-    }
-  }
+  for (int k = 0; k < settle; ++k) Step(g, e, t, false);
   out.settled = Observe(g, e, t, false);
   out.settled.turned_rad = turned_rad;
   for (int k = 1; k <= hold; ++k) {
