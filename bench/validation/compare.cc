@@ -153,6 +153,19 @@ RunResult RunProtocol(const Protocol& p) {
       if (res.mu1) Accumulate(&e_m1, &r_m1, *res.mu1, s.mu[0], kMinMuForMape);
       if (res.mu2) Accumulate(&e_m2, &r_m2, *res.mu2, s.mu[1], kMinMuForMape);
     }
+    if (r.sim.onset && *r.sim.onset > 0 && (!vr.onset_deg || *vr.onset_deg > *r.sim_onset_deg)) {
+      // Not at 0 by the engine's onset: extend the line through the last samples at rest.
+      const size_t last = *r.sim.onset - 1;
+      const double a_last = r.sim.samples[last].turned_rad;
+      size_t first = last;
+      while (first > 0 && a_last - r.sim.samples[first].turned_rad < slip::DegToRad(1.0)) --first;
+      const double i0 = vr.results[first].SafeIsg(), i1 = vr.results[last].SafeIsg();
+      const double da = a_last - r.sim.samples[first].turned_rad;
+      if (first < last && i1 > 0.0 && i1 < i0 && da > 0.0) {
+        vr.onset_deg = slip::RadToDeg(a_last + i1 * da / (i0 - i1));
+        vr.onset_extrapolated = true;
+      }
+    }
     int most = 0;
     for (const auto& [status, count] : failure_counts)
       if (count > most) { most = count; vr.main_failure = status; }
@@ -170,7 +183,7 @@ std::string RunCsv(const RunResult& r) {
   std::ostringstream os;
   os.precision(9);
   os << "t_s,turned_deg,robot_roll_deg,robot_pitch_deg,sim_N_s1,sim_N_s2,sim_mu1,sim_mu2,sim_delta1_deg,sim_delta2_deg,"
-        "sim_ee_N,sim_contacts_s1,sim_contacts_s2,sim_slide_mps";
+        "sim_ee_N,sim_contacts_s1,sim_contacts_s2,sim_slide_mps,sim_edge_contacts,sim_wheels_touching";
   const auto variants = Variants();
   for (const auto& v : variants)
     for (const char* k : {"status", "N_s1", "N_s2", "mu1", "mu2", "Is1", "Is2", "Isg", "F5"}) os << "," << v.name << "_" << k;
@@ -182,7 +195,8 @@ std::string RunCsv(const RunResult& r) {
        << slip::RadToDeg(s.robot.pitch_rad) << "," << s.normal_sum_N[0] << "," << s.normal_sum_N[1] << "," << s.mu[0]
        << "," << s.mu[1] << "," << (s.delta_rad[0] ? std::to_string(slip::RadToDeg(*s.delta_rad[0])) : "") << ","
        << (s.delta_rad[1] ? std::to_string(slip::RadToDeg(*s.delta_rad[1])) : "") << "," << s.ee_normal_N << ","
-       << s.contacts[0] << "," << s.contacts[1] << "," << s.max_slide_mps;
+       << s.contacts[0] << "," << s.contacts[1] << "," << s.max_slide_mps << "," << s.edge_contacts << ","
+       << s.wheel_contact[0] << s.wheel_contact[1] << s.wheel_contact[2] << s.wheel_contact[3];
     for (const auto& vr : r.variants) {
       const slip::SlipResult& m = vr.results[i];
       os << "," << slip::ToString(m.status) << "," << opt(m.N_s1) << "," << opt(m.N_s2) << "," << opt(m.mu1) << ","

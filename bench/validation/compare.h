@@ -44,7 +44,11 @@ struct ErrorStats {
 
 struct VariantResult {
   std::vector<slip::SlipResult> results;  // one per sample
-  std::optional<double> onset_deg;        // turned angle where Isg first reaches 0
+  // Turned angle where Isg first reaches 0; if it has not by the engine's onset, where the line
+  // through its values 1° and 0° before that onset reaches 0 (the engine's states after the onset
+  // are mid-slide, so the model is not judged on them), with onset_extrapolated set.
+  std::optional<double> onset_deg;
+  bool onset_extrapolated{false};
   ErrorStats normal_s1, normal_s2, mu_s1, mu_s2;
   int failures{0};                        // samples before the onset the model could not evaluate
   std::string main_failure;               // the most frequent failure status among them

@@ -116,7 +116,9 @@ int main(int argc, char** argv) {
         "(docs/contact-margin.md) on the robot's contacts, every " << kContactSetStride << "th sample.\n\n";
   md << "## Onset of slip\n\nAngle turned (deg) when the engine slides and when each variant's Isg first reaches 0; the instant "
         "is the angle divided by the rate (" << kRateDegPerS << " deg/s), and the error is predicted minus simulated. "
-        "⚠ marks the share of samples before the onset that the variant could not evaluate (its most frequent status).\n\n"
+        "⚠ marks the share of samples before the onset that the variant could not evaluate (its most frequent status). "
+        "~: the variant's Isg had not reached 0 at the engine's onset; the angle is where the line through its values 1° "
+        "and 0° before that onset reaches 0.\n\n"
         "| run | description | sim onset (deg, s) |";
   for (const auto& v : variants) md << " " << v.name << " (error) |";
   md << "\n|---|---|---|";
@@ -136,8 +138,9 @@ int main(int argc, char** argv) {
       std::optional<double> err;
       if (o && r.sim_onset_deg) err = *o - *r.sim_onset_deg;
       if (four && err && std::abs(*err) <= 1.0) ++within[v];
-      md << " " << F(o) << " (" << (err ? F(err, "%+.2f") : std::string(o || r.sim_onset_deg ? "no match" : "–")) << ")";
       const auto& vr = r.variants[v];
+      md << " " << (vr.onset_extrapolated ? "~" : "") << F(o) << " ("
+         << (err ? F(err, "%+.2f") : std::string(o || r.sim_onset_deg ? "no match" : "–")) << ")";
       if (vr.failures > 0 && !r.sim.samples.empty())
         md << " ⚠ " << vr.main_failure << " in " << F(100.0 * vr.failures / static_cast<double>(r.sim.onset.value_or(r.sim.samples.size())), "%.0f") << " %";
       md << " |";

@@ -243,6 +243,7 @@ SimSample Observe(Engine& g, const SimExperiment& e, double t, bool turning) {
     Eigen::Vector3d F = frame.transpose() * Eigen::Vector3d(f6[0], f6[1], f6[2]);
     const Eigen::Vector3d& n = smp.n_W[surf];
     if (F.dot(n) < 0) F = -F;
+    if (!is_ee && std::abs(frame.row(0).dot(n)) < std::cos(5.0 * slip::kPi / 180.0)) ++smp.edge_contacts;
     if (is_ee) {
       smp.ee_normal_N += F.dot(n);
       continue;

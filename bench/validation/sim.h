@@ -58,6 +58,7 @@ struct SimSample {
   std::array<double, 2> mu{};              // |friction| / normal, per pair
   std::array<std::optional<double>, 2> delta_rad{};  // friction direction in the surface plane
   std::array<int, 2> contacts{};           // wheel contacts on S1, S2
+  int edge_contacts{0};                    // wheel contacts whose normal is > 5° off their plane's (a box edge)
   std::array<bool, 4> wheel_contact{};     // which wheels touch their surface: within 1 mm of its plane (geometry)
   double ee_normal_N{0.0};                 // end-effector contact force (two-wheel runs)
   double max_slide_mps{0.0};               // fastest wheel, relative to its surface

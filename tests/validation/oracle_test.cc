@@ -1,7 +1,11 @@
-// The validation harness itself, on a reduced set of short runs: the single-surface oracle
-// (spec §12.1) in MuJoCo, and one two-surface run whose statics the engine and the core share.
+// The validation harness itself, on a reduced set of runs: the single-surface oracle (spec §12.1)
+// in MuJoCo, one two-surface run whose statics the engine and the core share, and the beyond-the-
+// paper models on a compound slope and on planes turned in two directions.
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
 
 #include "compare.h"
 #include "protocols.h"
@@ -60,6 +64,54 @@ TEST(Validation, ShortFourWheelRun) {
   EXPECT_GT(r.variants[0].normal_s1.n, 100);
   EXPECT_LT(r.variants[0].normal_s1.mape_pct, 10.0);
   EXPECT_LT(r.variants[0].normal_s2.mape_pct, 10.0);
+}
+
+}  // namespace
+}  // namespace slipnav::validation
+
+namespace slipnav::validation {
+namespace {
+
+const Protocol& FindProtocol(const std::string& id) {
+  static const std::vector<Protocol> all = CompoundProtocols();
+  for (const Protocol& q : all)
+    if (q.id == id) return q;
+  throw std::runtime_error("no protocol " + id);
+}
+size_t VariantIndex(const std::string& name) {
+  const auto v = Variants();
+  for (size_t i = 0; i < v.size(); ++i)
+    if (v[i].name == name) return i;
+  throw std::runtime_error("no variant " + name);
+}
+
+// A front crossing on a 10° cross-slope: the engine slides at about 38.5°; the mechanics model and
+// the contact-set margin predict it within 1°, where the paper's rules warn more than 5° early.
+TEST(Validation, CompoundSlopeMechanics) {
+  const RunResult r = RunProtocol(FindProtocol("g-F0"));
+  ASSERT_TRUE(r.sim_onset_deg.has_value());
+  for (const char* name : {"mechanics", "contact_set"}) {
+    const auto& o = r.variants[VariantIndex(name)].onset_deg;
+    ASSERT_TRUE(o.has_value()) << name;
+    EXPECT_NEAR(*o, *r.sim_onset_deg, 1.0) << name;
+  }
+  const auto& paper = r.variants[VariantIndex("sum_rules")].onset_deg;
+  ASSERT_TRUE(paper.has_value());
+  EXPECT_LT(*paper, *r.sim_onset_deg - 5.0);
+}
+
+// S2 turned about a hinge 45° off the axes with F5 = 30 N: a rigid robot on the two planes stands
+// on three wheels (its axles cannot twist). The contact-set margin, given the wheels within 1 mm of
+// their planes, predicts the engine's onset within 1° and is at most 0.05 when the engine slides.
+TEST(Validation, TwoDirectionsOnThreeWheels) {
+  const RunResult r = RunProtocol(FindProtocol("k-F30"));
+  ASSERT_TRUE(r.sim.onset.has_value());
+  const SimSample& at = r.sim.samples[*r.sim.onset];
+  EXPECT_EQ(std::count(at.wheel_contact.begin(), at.wheel_contact.end(), true), 3);
+  const VariantResult& cs = r.variants[VariantIndex("contact_set")];
+  ASSERT_TRUE(cs.onset_deg.has_value());
+  EXPECT_NEAR(*cs.onset_deg, *r.sim_onset_deg, 1.0);
+  EXPECT_LE(cs.results[*r.sim.onset].SafeIsg(), 0.05);
 }
 
 }  // namespace
