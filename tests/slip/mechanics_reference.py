@@ -12,19 +12,9 @@ import sys
 
 from cvxopt import matrix, solvers
 
+from cone_geometry import cross, tangents
+
 solvers.options["show_progress"] = False
-
-
-def cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-
-
-def tangents(n):
-    a = [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0]
-    t1 = cross(n, a)
-    s = sum(x * x for x in t1) ** 0.5
-    t1 = [x / s for x in t1]
-    return t1, cross(n, t1)
 
 
 def feasible(case, rho):

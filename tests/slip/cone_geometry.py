@@ -1,0 +1,14 @@
+"""Vector helpers shared by the CVXOPT reference scripts (plain Python lists, no NumPy)."""
+
+
+def cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def tangents(n):
+    """Two unit vectors spanning the plane normal to the unit vector n."""
+    a = [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0]
+    t1 = cross(n, a)
+    s = sum(x * x for x in t1) ** 0.5
+    t1 = [x / s for x in t1]
+    return t1, cross(n, t1)
