@@ -44,6 +44,8 @@ std::vector<Entry> Table(PerceptionConfig& c) {
           {"merge", "distance_m", Kind::kDouble, &c.merge_distance_m},
           {"surfaces", "min_area_m2", Kind::kDouble, &c.min_area_m2},
           {"surfaces", "obstacle_slope_deg", Kind::kDeg, &c.obstacle_slope_rad},
+          {"surfaces", "thin_obstacle_min_voxels", Kind::kInt, &c.thin_obstacle_min_voxels},
+          {"surfaces", "vertical_snap_deg", Kind::kDeg, &c.vertical_snap_rad},
           {"boundary", "simplify_m", Kind::kDouble, &c.boundary_simplify_m},
           {"boundary", "close_cells", Kind::kInt, &c.boundary_close_cells},
           {"edges", "min_support", Kind::kInt, &c.min_edge_support},
@@ -145,6 +147,10 @@ void ValidatePerceptionConfig(const PerceptionConfig& c) {
     throw std::invalid_argument("perception config: neighbourhood.radius_m must be at least voxel.size_m");
   if (c.neighbour_radius_m > 6.0 * c.voxel_m)
     throw std::invalid_argument("perception config: neighbourhood.radius_m above 6 voxels (too slow); use larger voxels");
+  if (!(c.vertical_snap_rad >= 0.0) || !(c.vertical_snap_rad < 0.5))
+    throw std::invalid_argument("perception config: surfaces.vertical_snap_deg must be in [0, 28.6)");
+  if (c.thin_obstacle_min_voxels < 0)
+    throw std::invalid_argument("perception config: surfaces.thin_obstacle_min_voxels must be >= 0");
   if (c.boundary_close_cells < 0 || c.boundary_close_cells > 10)
     throw std::invalid_argument("perception config: boundary.close_cells must be in [0, 10]");
   if (c.refine_iterations < 0 || c.refine_iterations > 20)

@@ -109,6 +109,8 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
   internal::AbsorbRegions(g, cc, &rg);
   internal::MergeRegions(g, cc, &rg);  // renumbers without the dissolved regions
   internal::RefitCores(g, cc, &rg);
+  internal::FindThinObstacles(g, cc, &rg);
+  internal::SnapVerticalObstacles(cc, &rg);
   out.times.refine = Since(t);
 
   // Surfaces and their boundaries.

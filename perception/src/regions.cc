@@ -273,3 +273,73 @@ void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
 }
 
 }  // namespace slipnav::perception::internal
+
+namespace slipnav::perception::internal {
+
+void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  const std::size_t n = g.Size();
+  const double cos_obstacle = std::cos(c.obstacle_slope_rad);
+  const double max_ms = c.assign_rms_m * c.assign_rms_m;
+  BigVector<char> seen(n, 0);
+  std::vector<std::int32_t> comp, queue, kept;
+  for (std::size_t v0 = 0; v0 < n; ++v0) {
+    if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
+    // The 26-connected component of unlabelled voxels.
+    comp.clear();
+    queue.assign(1, static_cast<std::int32_t>(v0));
+    seen[v0] = 1;
+    while (!queue.empty()) {
+      const std::int32_t v = queue.back();
+      queue.pop_back();
+      comp.push_back(v);
+      const Eigen::Vector3i& k = g.ijk[v];
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const std::int32_t u = g.Find(k.x() + dx, k.y() + dy, k.z() + dz);
+            if (u < 0 || seen[u] || r->label[u] >= 0 || r->outlier[u]) continue;
+            seen[u] = 1;
+            queue.push_back(u);
+          }
+    }
+    if (c.thin_obstacle_min_voxels == 0 || comp.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels)) continue;
+    // A plane through it, refitted without the voxels off it (the corners where the face meets
+    // the ground hold points of both).
+    kept = comp;
+    PlaneFit f;
+    Moments m;
+    for (int it = 0; it < 4; ++it) {
+      m = Moments{};
+      for (const std::int32_t v : kept) m.Add(g.moments[v]);
+      f = FitPlane(m);
+      if (!f.valid) break;
+      std::vector<std::int32_t> next;
+      for (const std::int32_t v : comp)
+        if (f.MeanSquaredDistance(g.moments[v]) <= max_ms) next.push_back(v);
+      if (next.size() == kept.size() || next.size() < 3) break;
+      kept.swap(next);
+    }
+    if (!f.valid || kept.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels) || f.n.z() >= cos_obstacle) continue;
+    if (f.MeanSquaredDistance(m) > max_ms) continue;
+    const std::int32_t label = static_cast<std::int32_t>(r->plane.size());
+    for (const std::int32_t v : kept) r->label[v] = label;
+    r->plane.push_back(f);
+    r->moments.push_back(m);
+  }
+}
+
+}  // namespace slipnav::perception::internal
+
+namespace slipnav::perception::internal {
+
+void SnapVerticalObstacles(const PerceptionConfig& c, Regions* r) {
+  const double sin_snap = std::sin(c.vertical_snap_rad);
+  for (PlaneFit& f : r->plane) {
+    if (!f.valid || !(std::abs(f.n.z()) < sin_snap)) continue;
+    const Eigen::Vector3d nh = Eigen::Vector3d(f.n.x(), f.n.y(), 0.0).normalized();
+    f.n = nh;
+    f.d = -nh.dot(f.centroid);
+  }
+}
+
+}  // namespace slipnav::perception::internal

@@ -39,6 +39,15 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// plane within assign_rms_m (near a shallow edge a band of them would pull the two normals
 /// together). Labels are kept. Falls back to all voxels when the core holds under half the points.
 void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Obstacle faces too thin for the neighbourhood normals (a 0.1 m riser is two or three voxels tall,
+/// every one of them within a neighbourhood of the floors): each connected set of voxels that no
+/// region took, at least thin_obstacle_min_voxels, whose plane (refitted without the voxels off it)
+/// is steeper than obstacle_slope within assign_rms_m becomes a region.
+void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Planes within vertical_snap of vertical are made vertical (the normal's horizontal part, through
+/// the same centroid): in a levelled cloud such a face is a wall, a riser or a kerb, and its points
+/// (a few voxels tall, seen at a grazing angle) resolve its tilt worse than that.
+void SnapVerticalObstacles(const PerceptionConfig& c, Regions* r);
 /// Refits every region from its voxels' moments.
 void RefitRegions(const VoxelGrid& g, Regions* r);
 

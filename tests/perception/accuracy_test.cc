@@ -1,5 +1,6 @@
 // Perception accuracy on generated scenes, against the generator's exact ground truth (issue 3 §5):
-// with 1 cm range noise, every true ground surface over 0.25 m² is found, its normal within 0.5°;
+// with 1 cm range noise, every true surface over 0.25 m² is found (ground as ground, risers and walls
+// as obstacles), its normal within 0.5°;
 // every true edge between found surfaces is found within 2 cm and 1°; spurious surfaces cover at
 // most 2 % of the true area. Matching goes through the points: each true surface is matched to the
 // detected surface that holds most of its points.
@@ -95,6 +96,21 @@ TEST_P(GeneratedSceneAccuracy, SurfacesEdgesAndSpuriousArea) {
     }
     matched[o.match[t]] = 1;
   }
+  // Obstacle faces (risers, walls) over 0.25 m² are found too, as obstacles, their normal within
+  // 0.5°: the thin ones (a 0.1 m riser) by the leftover-voxel pass.
+  int obstacles_checked = 0;
+  double worst_obstacle_normal = 0.0;
+  for (std::size_t t = 0; t < truth.size(); ++t) {
+    if (truth[t].traversable || truth[t].area_m2 <= 0.25) continue;
+    SCOPED_TRACE("true obstacle " + std::to_string(t));
+    ASSERT_GE(o.match[t], 0) << "not found";
+    const auto& d = found[o.match[t]];
+    EXPECT_FALSE(d.traversable);
+    const double err = std::min(AngleDeg(d.n_W, truth[t].n_W), AngleDeg(-d.n_W, truth[t].n_W));
+    EXPECT_LE(err, 0.5);
+    worst_obstacle_normal = std::max(worst_obstacle_normal, err);
+    ++obstacles_checked;
+  }
   for (std::size_t t = 0; t < truth.size(); ++t)
     if (o.match[t] >= 0) matched[o.match[t]] = 1;
   double spurious = 0.0;
@@ -130,9 +146,10 @@ TEST_P(GeneratedSceneAccuracy, SurfacesEdgesAndSpuriousArea) {
   }
   EXPECT_GT(surfaces_checked, 1);
   EXPECT_GE(edges_checked, 1);
-  std::printf("%-13s surfaces %d (worst normal %.3f deg), edges %d (worst position %.1f mm, direction %.3f deg), "
-              "spurious %.2f %% of %.1f m2\n", GetParam().c_str(), surfaces_checked, worst_normal, edges_checked,
-              1000.0 * worst_pos, worst_dir, 100.0 * spurious / true_area, true_area);
+  std::printf("%-13s surfaces %d (worst normal %.3f deg), obstacles %d (worst normal %.3f deg), edges %d (worst "
+              "position %.1f mm, direction %.3f deg), spurious %.2f %% of %.1f m2\n", GetParam().c_str(), surfaces_checked,
+              worst_normal, obstacles_checked, worst_obstacle_normal, edges_checked, 1000.0 * worst_pos, worst_dir,
+              100.0 * spurious / true_area, true_area);
 }
 
 TEST(TerrainMapFromACloud, SurfaceAtAgreesWithABruteForcePolygonSearch) {

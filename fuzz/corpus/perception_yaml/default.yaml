@@ -33,6 +33,8 @@ merge:
 surfaces:
   min_area_m2: 0.1             # smaller surfaces are dropped (their points stay unsegmented)
   obstacle_slope_deg: 60       # steeper surfaces are obstacles (never under a wheel)
+  thin_obstacle_min_voxels: 12 # leftover voxels on one steep plane: a thin obstacle face (a riser); 0: off
+  vertical_snap_deg: 10        # faces this close to vertical are reported vertical (walls, risers); 0: off
 boundary:
   simplify_m: 0.04             # Douglas-Peucker tolerance of the boundary polygons
   close_cells: 2               # morphological closing of each surface's cells (bridges ring gaps)

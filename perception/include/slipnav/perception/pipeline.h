@@ -62,6 +62,11 @@ struct PerceptionConfig {
   double merge_distance_m{0.03};
   double min_area_m2{0.1};
   double obstacle_slope_rad{1.0471975511965976};  ///< 60°: steeper surfaces are obstacles
+  /// Voxels left over by growing that form a steep plane of at least this many voxels are an
+  /// obstacle face too thin for the neighbourhood normals (a 0.1 m riser); 0 disables the pass.
+  int thin_obstacle_min_voxels{12};
+  /// Faces within this of vertical are reported vertical (walls, risers, kerbs); 0 disables it.
+  double vertical_snap_rad{0.17453292519943295};  // 10°
   // boundaries and edges
   double boundary_simplify_m{0.04};  ///< Douglas–Peucker tolerance
   int boundary_close_cells{2};       ///< morphological closing (bridges ring gaps) [cells]
