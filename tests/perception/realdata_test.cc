@@ -51,6 +51,21 @@ TEST(RealData, DrcTiltedStepsLevelledLab) {
   EXPECT_NEAR(floor.HeightAt(0.0, 0.0), -0.02, 0.03);
   EXPECT_GE(CountSurfaces(r.map, true, 5.0, 16.0), 3) << "tilted steps as separate inclined surfaces";
   EXPECT_GE(CountSurfaces(r.map, false, 80.0, 90.0, 1.0), 2) << "walls as near-vertical obstacles";
+  // The blocks' sides (checked by hand in the cloud: 0.25–0.3 m tall along the step block at
+  // x 0.4–1.8 m, y −0.8–0.3 m) as vertical obstacle faces standing on the floor.
+  int sides = 0;
+  for (const auto& s : r.map.surfaces()) {
+    if (s.traversable || SlopeDeg(s) < 88.0) continue;
+    double z0 = 1e9, z1 = -1e9, x = 0.0, y = 0.0;
+    for (const auto& p : s.boundary_W) {
+      z0 = std::min(z0, p.z());
+      z1 = std::max(z1, p.z());
+      x += p.x() / static_cast<double>(s.boundary_W.size());
+      y += p.y() / static_cast<double>(s.boundary_W.size());
+    }
+    sides += z0 < 0.05 && z1 > 0.15 && z1 < 0.5 && x > 0.3 && x < 1.9 && y > -0.9 && y < 0.4;
+  }
+  EXPECT_GE(sides, 1) << "the step block's sides as risers";
   EXPECT_FALSE(r.occupied_world.empty());
 }
 
