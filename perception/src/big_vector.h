@@ -5,6 +5,7 @@
 // fewer. Arrays under 4 MiB stay on the ordinary heap.
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -44,5 +45,21 @@ struct HugePageAllocator {
 
 template <class T>
 using BigVector = std::vector<T, HugePageAllocator<T>>;
+
+/// For std::vectors of the public API (Cloud::points): reserves n elements, then advises huge
+/// pages for the 2 MiB-aligned part of the block before anything touches it (glibc serves a block
+/// this large from its own mmap, so the advice reaches only this vector's pages).
+template <class V>
+void ReserveOnHugePages(V* v, std::size_t n) {
+  v->reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  const std::size_t bytes = v->capacity() * sizeof(typename V::value_type);
+  if (bytes < HugePageAllocator<char>::kThreshold) return;
+  constexpr std::size_t kPage = HugePageAllocator<char>::kPage;
+  const auto begin = reinterpret_cast<std::uintptr_t>(v->data());
+  const std::uintptr_t a = (begin + kPage - 1) / kPage * kPage, e = (begin + bytes) / kPage * kPage;
+  if (e > a) madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
+#endif
+}
 
 }  // namespace slipnav::perception::internal

@@ -56,8 +56,11 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
   out.R_world_cloud = R;
   out.up_in_cloud = up;
   const Eigen::Matrix3f Rf = R.cast<float>();
+  internal::ReserveOnHugePages(&out.points_world, cloud.points.size());
   out.points_world.resize(cloud.points.size());
-  std::vector<char> keep(cloud.points.size(), 0);
+  std::vector<char> keep;
+  internal::ReserveOnHugePages(&keep, cloud.points.size());
+  keep.assign(cloud.points.size(), 0);
   const double r2 = c.max_range_m * c.max_range_m;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     out.points_world[i] = Rf * cloud.points[i];

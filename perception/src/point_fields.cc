@@ -2,6 +2,8 @@
 
 #include "point_fields.h"
 
+#include "big_vector.h"
+
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -108,7 +110,7 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_
   report->points_in_file += static_cast<std::int64_t>(in.n_points);
   const bool identity = T.matrix().isIdentity(0.0);
   if (mu && out->mu_s.size() != out->points.size()) mu = nullptr;  // mixed inputs: keep it consistent
-  out->points.reserve(out->points.size() + in.n_points);
+  ReserveOnHugePages(&out->points, out->points.size() + in.n_points);
   // Where field `fd` of point i lies (records, or columns: see PackedCloud::columnar).
   auto at = [&](const PackedField& fd, std::size_t i) {
     return in.columnar ? in.data + in.n_points * fd.offset + i * SizeOf(fd.datatype) * fd.count
