@@ -42,3 +42,4 @@ slipnav_fuzz_target(friction_labels friction_labels_fuzz.cc LIBS slipnav::maps_i
 slipnav_fuzz_target(octomap_bt octomap_bt_fuzz.cc LIBS slipnav::maps_io)
 slipnav_fuzz_target(robot_yaml robot_yaml_fuzz.cc LIBS slipnav::slip_io)
 slipnav_fuzz_target(score_json score_json_fuzz.cc LIBS slipnav::slip_io nlohmann_json::nlohmann_json)
+slipnav_fuzz_target(contact_json contact_json_fuzz.cc LIBS slipnav::slip_io)

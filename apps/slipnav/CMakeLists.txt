@@ -6,7 +6,7 @@ add_library(slipnav_render STATIC render_png.cc costmap_files.cc)
 target_include_directories(slipnav_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(slipnav_render PUBLIC slipnav::maps slipnav::planner PRIVATE PkgConfig::SLIPNAV_CAIRO
                                      $<BUILD_INTERFACE:slipnav_warnings>)
-add_executable(slipnav main.cc demo_command.cc score_command.cc plan_command.cc benchmark_command.cc
+add_executable(slipnav main.cc demo_command.cc score_command.cc margin_command.cc plan_command.cc benchmark_command.cc
   segment_command.cc generate_command.cc costmap_command.cc)
 target_link_libraries(slipnav PRIVATE slipnav::slip slipnav::slip_io slipnav::maps_io slipnav::perception slipnav::planner slipnav_render CLI11::CLI11 $<BUILD_INTERFACE:slipnav_warnings>)
 # The tool sits at the top of the build tree: build/<preset>/slipnav

@@ -23,6 +23,12 @@ struct ScoreOptions {
 };
 int RunScore(const ScoreOptions& options);
 
+struct MarginOptions {
+  std::string input{"-"};  // slipnav-contacts/1 JSON file or "-" for stdin
+  bool pretty{false};
+};
+int RunMargin(const MarginOptions& options);
+
 struct PlanOptions {
   std::string map_path, cloud_path, robot_path, start, goal, output_prefix{"slipnav_plan"};
   std::string planner{"RRTConnect"};

@@ -37,6 +37,18 @@ int main(int argc, char** argv) {
                     "\nEXIT STATUS: 0 every configuration valid (whatever its status); 1 usage or file error;\n"
                     "2 some configuration invalid_input (the result says which field and why).\n");
 
+  MarginOptions margin;
+  CLI::App* margin_cmd = app.add_subcommand(
+      "margin", "The general slip margin of any contact set (slipnav-contacts/1 JSON; docs/contact-margin.md)");
+  margin_cmd->add_option("input", margin.input, "contact-set file, or - for standard input")->capture_default_str();
+  margin_cmd->add_flag("--pretty", margin.pretty, "indent the JSON result");
+  margin_cmd->footer(
+      "INPUT: {\"contacts\": [{\"point_m\": [x,y,z], \"normal\": [x,y,z], \"mu_s\": 0.6, \"surface\": 1}, ...],\n"
+      "        \"force_N\": [x,y,z], \"moment_Nm\": [x,y,z], \"options\": {\"rho_tolerance\", \"rho_max\", \"normal_cap\"}}\n"
+      "       one frame for every vector, SI units; mu_s 0 = frictionless; the load is the weight and any applied force.\n"
+      "OUTPUT: {\"status\": ok|no_equilibrium|invalid_input, \"rho\", \"margin\" = clamp(1 - rho, 0, 1), \"forces_N\", ...}\n"
+      "EXIT STATUS: 0 evaluated (ok or no_equilibrium); 1 usage or file error; 2 invalid input (the message names it).\n");
+
   PlanOptions plan;
   CLI::App* plan_cmd = app.add_subcommand(
       "plan", "Plan a path on which the robot never risks total slip (Isg >= threshold) over a terrain map");
@@ -141,6 +153,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : kExitUsage;
   }
   if (*score_cmd) return RunScore(score);
+  if (*margin_cmd) return RunMargin(margin);
   if (*plan_cmd) return RunPlan(plan);
   if (*bench_cmd) return RunBenchmarkCommand(bench);
   if (*seg_cmd) return RunSegment(seg);

@@ -359,13 +359,16 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
                                : Vector3d(x(P.rays[ir++].offset) * c.normal.normalized()));
     return f;
   };
+  // (A contact whose force is negligible against the others' — rounding — uses none of its cone.)
   auto fraction_of = [&](const std::vector<Vector3d>& f, std::vector<double>* each) {
-    double worst = 0.0;
+    double worst = 0.0, total = 0.0;
+    for (const Vector3d& fi : f) total += fi.norm();
     for (size_t i = 0; i < f.size(); ++i) {
       const Vector3d n = in.contacts[i].normal.normalized();
       const double a = n.dot(f[i]);
       double r = 0.0;
-      if (in.contacts[i].mu_s > 0.0) r = a > 0.0 ? (f[i] - a * n).norm() / (in.contacts[i].mu_s * a) : std::numeric_limits<double>::infinity();
+      if (in.contacts[i].mu_s > 0.0 && f[i].norm() > 1e-12 * total)
+        r = a > 0.0 ? (f[i] - a * n).norm() / (in.contacts[i].mu_s * a) : std::numeric_limits<double>::infinity();
       if (each) each->push_back(r);
       worst = std::max(worst, r);
     }

@@ -97,5 +97,22 @@ check "plan: cloud and map together" 1 'not both' "$bin" plan --cloud "$tmp/one.
 printf '{"format": "slipnav-terrain/1", "surfaces": [{"normal": [0, 0, 1], "offset_m": 0, "mu_s": 0.5}]}' >"$tmp/bad_map.json"
 check "plan: malformed map" 1 'bad_map\.json: surfaces\[0\]\.boundary_m: missing' "$bin" plan --map "$tmp/bad_map.json"
 
+# slipnav margin: the general contact-set margin (docs/contact-margin.md).
+margin_text() { printf '%s' "$1" | "$bin" margin -; }
+plane='{"contacts": [{"point_m": [-0.187938524157, -0.2, 0.068404028665], "normal": [0.342020143326, 0, 0.939692620786], "mu_s": 0.6}, {"point_m": [-0.187938524157, 0.2, 0.068404028665], "normal": [0.342020143326, 0, 0.939692620786], "mu_s": 0.6}, {"point_m": [0.187938524157, -0.2, -0.068404028665], "normal": [0.342020143326, 0, 0.939692620786], "mu_s": 0.6}, {"point_m": [0.187938524157, 0.2, -0.068404028665], "normal": [0.342020143326, 0, 0.939692620786], "mu_s": 0.6}], "force_N": [0, 0, -100.0], "moment_Nm": [-0.0, 3.420201433257, 0.0]}'
+# Four contacts on a 20° plane, the weight 0.1 m above their centre: margin 1 − tan 20°/0.6 = 0.393383.
+check "margin: one plane is the closed form" 0 '"margin":0\.39338[0-9]*,.*"status":"ok"' margin_text "$plane"
+check "margin: pretty output" 0 '^  "status": "ok"' sh -c "printf '%s' '$plane' | '$bin' margin --pretty -"
+check "margin: help documents the input" 0 'point_m.*normal.*mu_s' "$bin" margin --help
+check "margin: a moment one contact cannot hold" 0 '"status":"no_equilibrium"' margin_text '{"contacts":[{"point_m":[0,0,0],"normal":[0,0,1],"mu_s":0.5}],"force_N":[0,0,-100],"moment_Nm":[5,0,0]}'
+check "margin: malformed JSON" 2 'malformed JSON' margin_text '{"contacts": ['
+check "margin: overflowing number" 2 'malformed JSON.*overflow' margin_text '{"contacts":[{"point_m":[0,0,0],"normal":[0,0,1],"mu_s":1e999}],"force_N":[0,0,-1],"moment_Nm":[0,0,0]}'
+check "margin: unknown key" 2 'contacts\[0\]: unknown key "mu"' margin_text '{"contacts":[{"point_m":[0,0,0],"normal":[0,0,1],"mu":0.5}],"force_N":[0,0,-1],"moment_Nm":[0,0,0]}'
+check "margin: zero normal" 2 'contacts\[0\]\.normal: zero vector' margin_text '{"contacts":[{"point_m":[0,0,0],"normal":[0,0,0],"mu_s":0.5}],"force_N":[0,0,-1],"moment_Nm":[0,0,0]}'
+check "margin: wrong vector length" 2 'force_N: expected \[x, y, z\]' margin_text '{"contacts":[{"point_m":[0,0,0],"normal":[0,0,1],"mu_s":0.5}],"force_N":[0,-1],"moment_Nm":[0,0,0]}'
+check "margin: negative friction" 2 'contact 0: mu_s must be in \[0, 1000\]' margin_text '{"contacts":[{"point_m":[0,0,0],"normal":[0,0,1],"mu_s":-0.5}],"force_N":[0,0,-1],"moment_Nm":[0,0,0]}'
+check "margin: no contacts" 2 'contacts: need 1 to 10' margin_text '{"contacts":[],"force_N":[0,0,-1],"moment_Nm":[0,0,0]}'
+check "margin: missing file" 1 '/nonexistent/c\.json: cannot open' "$bin" margin /nonexistent/c.json
+
 echo "$n checks"
 exit $fail
