@@ -20,11 +20,6 @@ double Median(std::vector<double> v) {
   return *mid;
 }
 
-struct Border {
-  std::vector<Eigen::Vector2d> mid;       // midpoints of touching columns [m, world XY]
-  std::vector<Eigen::Vector2d> side_b;    // the second surface's column centres
-};
-
 // Moves the vertices of `poly` near the XY line (p, u) within [t0 − m, t1 + m] onto it.
 void Snap(maps::PlanarSurface* s, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t0, double t1,
           double near_m) {
@@ -69,29 +64,39 @@ double PolygonArea3D(const std::vector<Eigen::Vector3d>& poly) {
   return 0.5 * a.norm();
 }
 
-void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
-                std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
-                std::vector<maps::SurfacePair>* pairs) {
-  // Columns: XY cell → up to two traversable surfaces with voxels in it. The voxels are sorted by
+EdgeBorders SampleBorders(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
+                          const std::vector<maps::PlanarSurface>& surfaces) {
+  EdgeBorders out;
+  out.crowded.assign(surfaces.size(), 0);
+  // Columns: XY cell → up to three traversable surfaces with voxels in it. The voxels are sorted by
   // (ix, iy, iz), so a column's voxels are a run and the columns come out sorted.
   BigVector<Eigen::Vector2i> col_xy;
-  BigVector<std::array<std::int32_t, 2>> col_surf;
+  // Up to kSlots surfaces per column (a step's sliver shares columns with the surfaces on both sides).
+  constexpr int kSlots = 3;
+  BigVector<std::array<std::int32_t, kSlots>> col_surf;
   // Per column and surface: Σx, Σy and the point count, so that border samples sit where the points
   // are, not on the cell lattice.
-  BigVector<std::array<Eigen::Vector3d, 2>> col_sum;
+  BigVector<std::array<Eigen::Vector3d, kSlots>> col_sum;
   for (std::size_t v = 0; v < g.Size(); ++v) {
     const std::int32_t s = voxel_surface[v];
-    if (s < 0 || !(*surfaces)[s].traversable) continue;
+    if (s < 0 || !surfaces[s].traversable) continue;
     if (col_xy.empty() || col_xy.back() != Eigen::Vector2i(g.ijk[v].x(), g.ijk[v].y())) {
       col_xy.emplace_back(g.ijk[v].x(), g.ijk[v].y());
-      col_surf.push_back({s, -1});
-      col_sum.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
-    } else if (col_surf.back()[0] != s && col_surf.back()[1] < 0) {
-      col_surf.back()[1] = s;
+      col_surf.push_back({s, -1, -1});
+      col_sum.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
     }
-    const std::size_t k = col_xy.size() - 1;
-    const int slot = col_surf[k][0] == s ? 0 : col_surf[k][1] == s ? 1 : -1;
-    if (slot >= 0) col_sum[k][slot] += Eigen::Vector3d(g.moments[v].s.x(), g.moments[v].s.y(), g.moments[v].n);
+    auto& cs = col_surf.back();
+    int slot = -1;
+    for (int i = 0; i < kSlots && slot < 0; ++i) {
+      if (cs[i] == s) slot = i;
+      else if (cs[i] < 0) cs[slot = i] = s;
+    }
+    if (slot < 0) {  // a fourth surface in the column: its samples here are left out
+      out.crowded[s] = 1;
+      for (const std::int32_t o : cs) out.crowded[o] = 1;
+      continue;
+    }
+    col_sum.back()[slot] += Eigen::Vector3d(g.moments[v].s.x(), g.moments[v].s.y(), g.moments[v].n);
   }
   ColumnIndex col_index;
   col_index.Build(col_xy);
@@ -100,10 +105,10 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
     return Eigen::Vector2d(g.origin.x() + m.x() / m.z(), g.origin.y() + m.y() / m.z());
   };
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
-  std::map<std::pair<std::int32_t, std::int32_t>, Border> borders;
+  auto& borders = out.borders;
   auto visit = [&](std::int32_t k, std::int32_t m) {
-    for (int sa = 0; sa < 2; ++sa)
-      for (int sb = 0; sb < 2; ++sb) {
+    for (int sa = 0; sa < kSlots; ++sa)
+      for (int sb = 0; sb < kSlots; ++sb) {
         const std::int32_t a = col_surf[k][sa], b = col_surf[m][sb];
         if (a < 0 || b < 0 || a >= b) continue;
         // (a in column k, b in column m: the reverse visit has a > b and is skipped.)
@@ -138,9 +143,39 @@ void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surfa
     }
     k0 = static_cast<std::size_t>(re);
   }
+  return out;
+}
+
+bool RemapBorders(const std::vector<std::int32_t>& remap, EdgeBorders* b) {
+  for (std::size_t i = 0; i < remap.size(); ++i)
+    if (remap[i] < 0 && i < b->crowded.size() && b->crowded[i]) return false;
+  std::map<std::pair<std::int32_t, std::int32_t>, Border> kept;
+  for (auto& [ab, br] : b->borders) {
+    const std::int32_t a = remap[ab.first], c = remap[ab.second];
+    if (a < 0 || c < 0) continue;
+    kept[{a, c}] = std::move(br);  // remap keeps the order of the surfaces: a < c still
+  }
+  b->borders = std::move(kept);
+  std::vector<char> crowded;
+  for (std::size_t i = 0; i < remap.size(); ++i)
+    if (remap[i] >= 0) crowded.push_back(b->crowded[i]);
+  b->crowded = std::move(crowded);
+  return true;
+}
+
+void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
+                std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
+                std::vector<maps::SurfacePair>* pairs) {
+  EdgesFromBorders(SampleBorders(g, voxel_surface, c, *surfaces), g, c, surfaces, edges, pairs);
+}
+
+void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const PerceptionConfig& c,
+                      std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
+                      std::vector<maps::SurfacePair>* pairs) {
+  const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
   const double line_tol_m = (r + 1) * g.size;
-  for (auto& [ab, br] : borders) {
+  for (const auto& [ab, br] : sampled.borders) {
     if (static_cast<int>(br.mid.size()) < c.min_edge_support) continue;
     const maps::SurfaceId a = ab.first, b = ab.second;  // not a structured binding: clang 14 cannot capture one
     maps::PlanarSurface& sa = (*surfaces)[a];

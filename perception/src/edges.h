@@ -1,6 +1,8 @@
 #pragma once
 // Adjacency, edges and surface pairs between the traversable surfaces.
 
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "slipnav/maps/terrain_map.h"
@@ -16,6 +18,29 @@ namespace slipnav::perception::internal {
 void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                 std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
                 std::vector<maps::SurfacePair>* pairs);
+
+/// BuildEdges in two steps, so that the costly one (a sweep over every voxel column) need not be
+/// repeated when surfaces are dropped afterwards. The border samples of each touching pair of
+/// traversable surfaces (a < b):
+struct Border {
+  std::vector<Eigen::Vector2d> mid;     ///< midpoints of touching columns [m, world XY]
+  std::vector<Eigen::Vector2d> side_b;  ///< the second surface's column centres
+};
+struct EdgeBorders {
+  std::map<std::pair<std::int32_t, std::int32_t>, Border> borders;
+  /// Per surface: it shared a voxel column with three other traversable surfaces. A column records
+  /// three, so dropping a crowded surface could let a fourth one's samples in: then sample again.
+  std::vector<char> crowded;
+};
+EdgeBorders SampleBorders(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
+                          const std::vector<maps::PlanarSurface>& surfaces);
+/// Edges, pairs and snapping from the border samples (the rest of BuildEdges).
+void EdgesFromBorders(const EdgeBorders& b, const VoxelGrid& g, const PerceptionConfig& c,
+                      std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
+                      std::vector<maps::SurfacePair>* pairs);
+/// The samples after dropping surfaces (remap[i] = new id, −1 dropped): exactly what SampleBorders
+/// would give on the remapped labels, unless a dropped surface was crowded (then false).
+bool RemapBorders(const std::vector<std::int32_t>& remap, EdgeBorders* b);
 
 /// Area of a polygon on its plane [m²].
 double PolygonArea3D(const std::vector<Eigen::Vector3d>& poly);

@@ -196,7 +196,8 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
     // Edges snap the boundaries onto the edge lines; a surface that snapping leaves below the
     // minimum area was a sliver between two others: drop it and build the edges again.
     std::vector<maps::PlanarSurface> snapped = surfaces;
-    internal::BuildEdges(g, voxel_surface, cc, &snapped, &edges, &pairs);
+    internal::EdgeBorders borders = internal::SampleBorders(g, voxel_surface, cc, surfaces);
+    internal::EdgesFromBorders(borders, g, cc, &snapped, &edges, &pairs);
     std::vector<std::int32_t> remap(surfaces.size(), -1);
     std::vector<maps::PlanarSurface> kept;
     for (std::size_t i = 0; i < snapped.size(); ++i) {
@@ -211,7 +212,10 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
       surfaces = std::move(kept);
       edges.clear();
       pairs.clear();
-      internal::BuildEdges(g, voxel_surface, cc, &surfaces, &edges, &pairs);
+      // The samples of the first sweep serve again without the slivers (the sweep over every
+      // column is most of the cost), unless a sliver shared a column with two other surfaces.
+      if (!internal::RemapBorders(remap, &borders)) borders = internal::SampleBorders(g, voxel_surface, cc, surfaces);
+      internal::EdgesFromBorders(borders, g, cc, &surfaces, &edges, &pairs);
     } else {
       surfaces = std::move(snapped);
     }
