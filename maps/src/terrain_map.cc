@@ -167,8 +167,24 @@ void TerrainMap::BuildIndex() {
 
   // Surfaces → cells: every cell within half a diagonal of the polygon (conservative).
   // Entries are 2·id + 1 for a cell wholly inside the surface, 2·id for one on its boundary.
-  std::vector<std::vector<std::int32_t>> lists(cells);
+  // (cell, entry) pairs in the order found (surface by surface, so each cell's entries come out in
+  // id order), then one counting sort into the flat lists: no per-cell vector (a long map has a
+  // million cells, and a million small allocations cost more than the rest of the index).
+  struct Entry {
+    std::int32_t cell, value;
+  };
+  std::vector<Entry> found;
+  auto flatten = [&](std::vector<std::int32_t>* start, std::vector<std::int32_t>* values) {
+    start->assign(cells + 1, 0);
+    for (const Entry& e : found) ++(*start)[static_cast<size_t>(e.cell) + 1];
+    for (size_t c = 0; c < cells; ++c) (*start)[c + 1] += (*start)[c];
+    values->assign(found.size(), 0);
+    std::vector<std::int32_t> next(start->begin(), start->end() - 1);
+    for (const Entry& e : found) (*values)[static_cast<size_t>(next[static_cast<size_t>(e.cell)]++)] = e.value;
+    found.clear();
+  };
   std::vector<char> mark;
+  std::vector<std::pair<int, double>> crossings;  // (row, x) where a side crosses a row's centre line
   for (SurfaceId id = 0; id < static_cast<SurfaceId>(surfaces_.size()); ++id) {
     const PlanarSurface& s = surfaces_[id];
     if (s.n_W.z() < index_.min_normal_z) continue;  // steep: never "under" a point
@@ -193,54 +209,56 @@ void TerrainMap::BuildIndex() {
           if (PointSegmentDistance(center(ix, iy), p, q) <= half_diagonal)
             mark[static_cast<size_t>(iy - y0) * w + (ix - x0)] = 1;
     }
-    std::vector<double> xs;
-    for (int iy = y0; iy <= y1; ++iy) {
-      // Scanline through the cell centres, with ContainsXY's crossing rule.
-      const double yc = lo.y() + (iy + 0.5) * r;
-      xs.clear();
-      for (size_t k = 0; k < nv; ++k) {
-        const Eigen::Vector3d& p = s.boundary_W[k];
-        const Eigen::Vector3d& q = s.boundary_W[(k + 1) % nv];
-        if ((p.y() > yc) != (q.y() > yc)) xs.push_back(p.x() + (yc - p.y()) * (q.x() - p.x()) / (q.y() - p.y()));
+    // Scanlines through the cell centres, with ContainsXY's crossing rule: each side adds its
+    // crossings to the rows it spans (a side crosses row iy when its ends lie on either side of the
+    // row's centre line), then each row's crossings, sorted, pair up into runs of inside cells. (Testing
+    // every side against every row cost rows × sides: quadratic in the length of a long surface.)
+    crossings.clear();
+    for (size_t k = 0; k < nv; ++k) {
+      const Eigen::Vector3d& p = s.boundary_W[k];
+      const Eigen::Vector3d& q = s.boundary_W[(k + 1) % nv];
+      const double ya = std::min(p.y(), q.y()), yb = std::max(p.y(), q.y());
+      const int r0 = static_cast<int>(std::clamp(std::floor((ya - lo.y()) / r - 0.5) - 1.0, double(y0), double(y1)));
+      const int r1 = static_cast<int>(std::clamp(std::ceil((yb - lo.y()) / r - 0.5) + 1.0, double(y0), double(y1)));
+      for (int iy = r0; iy <= r1; ++iy) {
+        const double yc = lo.y() + (iy + 0.5) * r;
+        if ((p.y() > yc) != (q.y() > yc))
+          crossings.emplace_back(iy, p.x() + (yc - p.y()) * (q.x() - p.x()) / (q.y() - p.y()));
       }
-      std::sort(xs.begin(), xs.end());
-      for (size_t k = 0; k + 1 < xs.size(); k += 2) {
-        const int ia = std::max(x0, static_cast<int>(std::ceil((xs[k] - lo.x()) / r - 0.5)));
-        const int ib = std::min(x1, static_cast<int>(std::floor((xs[k + 1] - lo.x()) / r - 0.5)));
+    }
+    std::sort(crossings.begin(), crossings.end());
+    for (size_t k = 0; k + 1 < crossings.size();) {
+      const int iy = crossings[k].first;
+      size_t e = k;
+      while (e < crossings.size() && crossings[e].first == iy) ++e;
+      for (size_t j = k; j + 1 < e; j += 2) {
+        const int ia = std::max(x0, static_cast<int>(std::ceil((crossings[j].second - lo.x()) / r - 0.5)));
+        const int ib = std::min(x1, static_cast<int>(std::floor((crossings[j + 1].second - lo.x()) / r - 0.5)));
         for (int ix = ia; ix <= ib; ++ix) {
           char& m = mark[static_cast<size_t>(iy - y0) * w + (ix - x0)];
           if (m == 0) m = 2;
         }
       }
+      k = e;
     }
     for (int iy = y0; iy <= y1; ++iy)
       for (int ix = x0; ix <= x1; ++ix) {
         const char m = mark[static_cast<size_t>(iy - y0) * w + (ix - x0)];
-        if (m) lists[static_cast<size_t>(iy) * nx_ + ix].push_back(2 * id + (m == 2 ? 1 : 0));
+        if (m) found.push_back({iy * nx_ + ix, 2 * id + (m == 2 ? 1 : 0)});
       }
   }
-  cell_start_.assign(cells + 1, 0);
-  for (size_t c = 0; c < cells; ++c) cell_start_[c + 1] = cell_start_[c] + static_cast<std::int32_t>(lists[c].size());
-  cell_surfaces_.clear();
-  cell_surfaces_.reserve(cell_start_.back());
-  for (auto& l : lists) cell_surfaces_.insert(cell_surfaces_.end(), l.begin(), l.end());
+  flatten(&cell_start_, &cell_surfaces_);
 
   // Edges → cells, the same way.
-  for (auto& l : lists) l.clear();
   for (EdgeId id = 0; id < static_cast<EdgeId>(edges_.size()); ++id) {
     const Eigen::Vector2d a = edges_[id].a_W.head<2>(), b = edges_[id].b_W.head<2>();
     int x0, x1, y0, y1;
     cell_range(a, b, &x0, &x1, &y0, &y1);
     for (int iy = y0; iy <= y1; ++iy)
       for (int ix = x0; ix <= x1; ++ix)
-        if (PointSegmentDistance(center(ix, iy), a, b) <= half_diagonal)
-          lists[static_cast<size_t>(iy) * nx_ + ix].push_back(id);
+        if (PointSegmentDistance(center(ix, iy), a, b) <= half_diagonal) found.push_back({iy * nx_ + ix, id});
   }
-  edge_cell_start_.assign(cells + 1, 0);
-  for (size_t c = 0; c < cells; ++c)
-    edge_cell_start_[c + 1] = edge_cell_start_[c] + static_cast<std::int32_t>(lists[c].size());
-  cell_edges_.clear();
-  for (auto& l : lists) cell_edges_.insert(cell_edges_.end(), l.begin(), l.end());
+  flatten(&edge_cell_start_, &cell_edges_);
 }
 
 SurfaceId TerrainMap::SurfaceAt(double x, double y) const {

@@ -77,6 +77,10 @@ EdgeBorders SampleBorders(const VoxelGrid& g, const std::vector<std::int32_t>& v
   // Per column and surface: Σx, Σy and the point count, so that border samples sit where the points
   // are, not on the cell lattice.
   BigVector<std::array<Eigen::Vector3d, kSlots>> col_sum;
+  // At most one column per voxel: reserved once (growing by doubling copied and re-touched tens of MB).
+  col_xy.reserve(g.Size());
+  col_surf.reserve(g.Size());
+  col_sum.reserve(g.Size());
   for (std::size_t v = 0; v < g.Size(); ++v) {
     const std::int32_t s = voxel_surface[v];
     if (s < 0 || !surfaces[s].traversable) continue;
