@@ -37,6 +37,34 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// One run as the targets see it: the engine's onset, the variant's, and the variant's margin when
+// the engine slid (0 where it could not evaluate).
+struct TargetRun {
+  std::string id;
+  std::optional<double> sim_onset_deg, onset_deg;
+  double isg_at_sim_onset{0.0};
+};
+
+// A row of a targets table: onset within 1° (or neither slides), and missed warnings (the engine
+// slides while the margin is above 0.05), with the runs missed.
+std::string TargetRow(const std::string& variant, const std::vector<TargetRun>& runs) {
+  int match = 0, missed = 0;
+  std::string which;
+  for (const TargetRun& r : runs) {
+    const auto& o = r.onset_deg;
+    if ((!o && !r.sim_onset_deg) || (o && r.sim_onset_deg && std::abs(*o - *r.sim_onset_deg) <= 1.0 + 1e-9)) ++match;
+    if (r.sim_onset_deg && r.isg_at_sim_onset > 0.05) {
+      ++missed;
+      which += (which.empty() ? "" : ", ") + r.id + " (" + F(r.isg_at_sim_onset) + ")";
+    }
+  }
+  std::ostringstream row;
+  row << "| " << variant << " | " << match << " of " << runs.size() << " ("
+      << F(runs.empty() ? 0.0 : 100.0 * match / static_cast<double>(runs.size()), "%.0f") << " %) | " << missed << " | "
+      << (which.empty() ? "–" : which) << " |\n";
+  return row.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -188,22 +216,11 @@ int main(int argc, char** argv) {
         "missed warnings: runs where the engine slides while the variant's Isg (0 where it cannot evaluate) is above 0.05 "
         "(target: none).\n\n| variant | onset within 1 deg | missed warnings | runs missed |\n|---|---|---|---|\n";
   for (size_t v = 0; v < variants.size(); ++v) {
-    int match = 0, missed = 0;
-    std::string which;
-    for (const auto& r : results) {
-      const auto& o = r.variants[v].onset_deg;
-      if ((!o && !r.sim_onset_deg) || (o && r.sim_onset_deg && std::abs(*o - *r.sim_onset_deg) <= 1.0)) ++match;
-      if (r.sim.onset) {
-        const double isg = r.variants[v].results[*r.sim.onset].SafeIsg();
-        if (isg > 0.05) {
-          ++missed;
-          which += (which.empty() ? "" : ", ") + r.protocol.id + " (" + F(isg) + ")";
-        }
-      }
-    }
-    md << "| " << variants[v].name << " | " << match << " of " << results.size() << " ("
-       << F(100.0 * match / static_cast<double>(results.size()), "%.0f") << " %) | " << missed << " | "
-       << (which.empty() ? "–" : which) << " |\n";
+    std::vector<TargetRun> runs;
+    for (const auto& r : results)
+      runs.push_back({r.protocol.id, r.sim_onset_deg, r.variants[v].onset_deg,
+                      r.sim.onset ? r.variants[v].results[*r.sim.onset].SafeIsg() : 0.0});
+    md << TargetRow(variants[v].name, runs);
   }
   // ---- the stress-free protocol (experimental, --stress-free) ----
   if (stress_free) {
@@ -237,19 +254,9 @@ int main(int argc, char** argv) {
           "engine's onset (0.1° below it) is above 0.05.\n\n"
           "| variant | onset within 1 deg, or neither | missed warnings | runs missed |\n|---|---|---|---|\n";
     for (size_t v = 0; v < variants.size(); ++v) {
-      int match = 0, missed = 0;
-      std::string which;
-      for (const auto& r : statics) {
-        const auto& o = r.onset_deg[v];
-        if ((!o && !r.sim_onset_deg) || (o && r.sim_onset_deg && std::abs(*o - *r.sim_onset_deg) <= 1.0 + 1e-9)) ++match;
-        if (r.sim_onset_deg && r.isg_at_sim_onset[v] > 0.05) {
-          ++missed;
-          which += (which.empty() ? "" : ", ") + r.protocol.id;
-        }
-      }
-      md << "| " << variants[v].name << " | " << match << " of " << statics.size() << " ("
-         << F(100.0 * match / static_cast<double>(statics.size()), "%.0f") << " %) | " << missed << " | "
-         << (which.empty() ? "–" : which) << " |\n";
+      std::vector<TargetRun> runs;
+      for (const auto& r : statics) runs.push_back({r.protocol.id, r.sim_onset_deg, r.onset_deg[v], r.isg_at_sim_onset[v]});
+      md << TargetRow(variants[v].name, runs);
     }
   }
   std::ofstream(fs::path(out) / "summary.md") << md.str();
