@@ -1,4 +1,4 @@
-"""Vector helpers shared by the CVXOPT reference scripts (plain Python lists, no NumPy)."""
+"""Helpers shared by the CVXOPT reference scripts (plain Python lists, no NumPy)."""
 
 
 def cross(a, b):
@@ -12,3 +12,16 @@ def tangents(n):
     s = sum(x * x for x in t1) ** 0.5
     t1 = [x / s for x in t1]
     return t1, cross(n, t1)
+
+
+def smallest_feasible(feasible, lo, hi, steps, width=0.0):
+    """Bisection for the smallest rho in [lo, hi] with feasible(rho) (monotone; hi feasible)."""
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        if feasible(mid):
+            hi = mid
+        else:
+            lo = mid
+        if hi - lo < width:
+            break
+    return hi

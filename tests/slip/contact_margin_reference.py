@@ -13,7 +13,7 @@ import sys
 
 from cvxopt import matrix, solvers
 
-from cone_geometry import cross, tangents
+from cone_geometry import cross, smallest_feasible, tangents
 
 solvers.options["show_progress"] = False
 solvers.options["abstol"] = 1e-9
@@ -131,15 +131,7 @@ def main():
                 continue
             print(f"case {i}: CVXOPT finds forces at rho_max (slack {t}), the library says {case['status']}")
             return 1
-        lo, hi = 0.0, rho_max
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            if feasible(mid):
-                hi = mid
-            else:
-                lo = mid
-            if hi - lo < 1e-9:
-                break
+        hi = smallest_feasible(feasible, 0.0, rho_max, 60, 1e-9)
         err = abs(hi - case["rho"]) / max(case["rho"], 1e-3)
         worst = max(worst, err)
         if err > 1e-5:

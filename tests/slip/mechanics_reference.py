@@ -12,7 +12,7 @@ import sys
 
 from cvxopt import matrix, solvers
 
-from cone_geometry import cross, tangents
+from cone_geometry import cross, smallest_feasible, tangents
 
 solvers.options["show_progress"] = False
 
@@ -65,12 +65,7 @@ def main():
         if not feasible(case, hi):
             print(f"case {i}: infeasible at rho = {hi} (the library says {case['rho']})")
             return 1
-        for _ in range(36):
-            mid = 0.5 * (lo + hi)
-            if feasible(case, mid):
-                hi = mid
-            else:
-                lo = mid
+        hi = smallest_feasible(lambda rho: feasible(case, rho), lo, hi, 36)
         err = abs(hi - case["rho"]) / max(case["rho"], 1e-9)
         worst = max(worst, err)
         if err > 1e-5:  # CVXOPT's default tolerances: about 1e-7 on the slack
