@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 namespace slipnav::planner {
@@ -25,6 +24,30 @@ std::string_view ToString(Rejection r) {
   }
   return "?";
 }
+
+namespace {
+
+// The support plane of four contacts: z = a·x + b·y + c by least squares (3 × 3 normal equations,
+// relative to the centroid so that c drops out); returns the largest perpendicular distance of a
+// contact from it.
+double SupportPlane(const std::array<Eigen::Vector3d, 4>& p_W, Eigen::Vector3d* centroid, Eigen::Vector3d* n) {
+  *centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : p_W) *centroid += p / 4.0;
+  double sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
+  for (const auto& p : p_W) {
+    const Eigen::Vector3d d = p - *centroid;
+    sxx += d.x() * d.x(); sxy += d.x() * d.y(); syy += d.y() * d.y();
+    sxz += d.x() * d.z(); syz += d.y() * d.z();
+  }
+  const double det = sxx * syy - sxy * sxy;  // > 0: the contacts span a rectangle
+  const double a = (sxz * syy - syz * sxy) / det, b = (syz * sxx - sxz * sxy) / det;
+  *n = Eigen::Vector3d(-a, -b, 1.0).normalized();
+  double worst = 0.0;
+  for (const auto& p : p_W) worst = std::max(worst, std::abs(n->dot(p - *centroid)));
+  return worst;
+}
+
+}  // namespace
 
 PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::RobotModel robot,
                              PoseEvaluatorOptions options)
@@ -117,23 +140,10 @@ PoseVerdict PoseEvaluator::Evaluate(double x, double y, double yaw) const {
   std::array<Eigen::Vector3d, 4> p_W;
   for (int w = 0; w < 4; ++w)
     p_W[w] = {q_W[w].x(), q_W[w].y(), map_->surfaces()[cand[w][0]].HeightAt(q_W[w].x(), q_W[w].y())};
-  // Support plane through the four contacts (least squares); a contact farther than the compliance
-  // tolerance means a wheel is lifted (the rigid chassis rests on three).
-  // z = a·x + b·y + c by least squares (3 × 3 normal equations, relative to the centroid so that
-  // c drops out), then the perpendicular distances of the contacts from that plane.
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : p_W) centroid += p / 4.0;
-  double sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
-  for (const auto& p : p_W) {
-    const Eigen::Vector3d d = p - centroid;
-    sxx += d.x() * d.x(); sxy += d.x() * d.y(); syy += d.y() * d.y();
-    sxz += d.x() * d.z(); syz += d.y() * d.z();
-  }
-  const double det = sxx * syy - sxy * sxy;  // > 0: the contacts span a rectangle
-  const double a = (sxz * syy - syz * sxy) / det, b = (syz * sxx - sxz * sxy) / det;
-  const Eigen::Vector3d n = Eigen::Vector3d(-a, -b, 1.0).normalized();
-  double worst = 0.0;
-  for (const auto& p : p_W) worst = std::max(worst, std::abs(n.dot(p - centroid)));
+  // Support plane through the four contacts; a contact farther than the compliance tolerance means
+  // a wheel is lifted (the rigid chassis rests on three).
+  Eigen::Vector3d centroid, n;
+  const double worst = SupportPlane(p_W, &centroid, &n);
   if (worst > options_.compliance_tol_m) {
     if (options_.arm_support && robot_.has_arm &&
         SettleOnArm(yaw, q_W, {cand[0][0], cand[1][0], cand[2][0], cand[3][0]}, &v))
@@ -212,16 +222,8 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
   };
   std::vector<Rest> rests;
   {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (const auto& p : p_W) c += p / 4.0;
-    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-    for (const auto& p : p_W) S += (p - c) * (p - c).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S);
-    Eigen::Vector3d n = es.eigenvectors().col(0);
-    if (n.z() < 0) n = -n;
-    double worst = 0.0;
-    for (const auto& p : p_W) worst = std::max(worst, std::abs(n.dot(p - c)));
-    if (worst <= options_.compliance_tol_m) rests.push_back({n, c, {true, true, true, true}});
+    Eigen::Vector3d c, n;
+    if (SupportPlane(p_W, &c, &n) <= options_.compliance_tol_m) rests.push_back({n, c, {true, true, true, true}});
   }
   if (rests.empty()) {
     for (int drop = 0; drop < 4; ++drop) {
