@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <deque>
 #include <map>
 #include <numeric>
@@ -27,6 +29,31 @@ struct UnionFind {
 
 double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(std::abs(a.dot(b)), 0.0, 1.0));  // unsigned: normals of either sign
+}
+
+// The bits of a curvature (≥ 0, finite) as an unsigned key: for non-negative floats the bit
+// patterns order as the values do, and equal values have equal bits (−0 is not a curvature).
+std::uint32_t CurvatureKey(float curvature) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &curvature, sizeof bits);
+  return bits;
+}
+
+// Sorts by the upper 32 bits, stably (a least-significant-digit radix sort, 8 bits a pass, passes
+// where every key has the same byte skipped): linear in the count, where a comparison sort of a
+// large cloud's seeds was the one n log n step of region growing.
+void SortByUpperHalf(BigVector<std::uint64_t>* a) {
+  BigVector<std::uint64_t> b(a->size());
+  for (int shift = 32; shift < 64; shift += 8) {
+    std::size_t count[257] = {0};
+    for (const std::uint64_t e : *a) ++count[((e >> shift) & 0xff) + 1];
+    bool trivial = false;
+    for (int k = 1; k <= 256; ++k) trivial = trivial || count[k] == a->size();
+    if (trivial) continue;
+    for (int k = 1; k <= 256; ++k) count[k] += count[k - 1];
+    for (const std::uint64_t e : *a) b[count[(e >> shift) & 0xff]++] = e;
+    a->swap(b);
+  }
 }
 
 Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v) {
@@ -57,15 +84,15 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   r->label.assign(n, -1);
   r->plane.clear();
   r->moments.clear();
-  std::vector<std::int32_t> seeds;
+  // Seeds, flattest first, ties by voxel index.
+  BigVector<std::uint64_t> keyed;
   for (std::size_t v = 0; v < n; ++v)
     if (!r->outlier[v] && r->voxel_fit[v].valid && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
-      seeds.push_back(static_cast<std::int32_t>(v));
-  BigVector<double> curvature(n, 1.0);
-  for (const std::int32_t v : seeds) curvature[v] = r->voxel_fit[v].Curvature();
-  std::sort(seeds.begin(), seeds.end(), [&](std::int32_t a, std::int32_t b) {
-    return curvature[a] < curvature[b] || (curvature[a] == curvature[b] && a < b);
-  });
+      keyed.push_back(static_cast<std::uint64_t>(CurvatureKey(r->voxel_fit[v].curvature)) << 32 | static_cast<std::uint32_t>(v));
+  SortByUpperHalf(&keyed);
+  std::vector<std::int32_t> seeds(keyed.size());
+  for (std::size_t i = 0; i < keyed.size(); ++i) seeds[i] = static_cast<std::int32_t>(keyed[i] & 0xffffffffu);
+  keyed = {};
   const double cos_angle = std::cos(c.grow_angle_rad);
   std::deque<std::int32_t> queue;
   for (const std::int32_t seed : seeds) {
