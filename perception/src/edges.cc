@@ -179,6 +179,23 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
   const double line_tol_m = (r + 1) * g.size;
+  // The near-vertical obstacle faces (risers) and their XY bounding boxes, once: a step's edge looks
+  // for a riser along it (below), and a long map has many steps and many faces.
+  struct Riser {
+    std::size_t id;
+    Eigen::Vector2d lo, hi;
+  };
+  std::vector<Riser> risers;
+  for (std::size_t i = 0; i < surfaces->size(); ++i) {
+    const maps::PlanarSurface& o = (*surfaces)[i];
+    if (o.traversable || std::abs(o.n_W.z()) > 0.3 || o.boundary_W.empty()) continue;
+    Riser rs{i, o.boundary_W.front().head<2>(), o.boundary_W.front().head<2>()};
+    for (const auto& q : o.boundary_W) {
+      rs.lo = rs.lo.cwiseMin(q.head<2>());
+      rs.hi = rs.hi.cwiseMax(q.head<2>());
+    }
+    risers.push_back(rs);
+  }
   for (const auto& [ab, br] : sampled.borders) {
     if (static_cast<int>(br.mid.size()) < c.min_edge_support) continue;
     const maps::SurfaceId a = ab.first, b = ab.second;  // not a structured binding: clang 14 cannot capture one
@@ -221,14 +238,9 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
         for (const auto& m : part.mid) upper_a += sa.HeightAt(m.x(), m.y()) > sb.HeightAt(m.x(), m.y()) ? 1 : -1;
         const maps::PlanarSurface& up = upper_a >= 0 ? sa : sb;
         double best = (r + 1) * g.size;
-        for (const maps::PlanarSurface& o : *surfaces) {
-          if (o.traversable || std::abs(o.n_W.z()) > 0.3) continue;
-          Eigen::Vector2d lo = o.boundary_W.front().head<2>(), hi = lo;
-          for (const auto& q : o.boundary_W) {
-            lo = lo.cwiseMin(q.head<2>());
-            hi = hi.cwiseMax(q.head<2>());
-          }
-          if ((mc.array() < lo.array() - 1.0).any() || (mc.array() > hi.array() + 1.0).any()) continue;
+        for (const Riser& rs : risers) {
+          if ((mc.array() < rs.lo.array() - 1.0).any() || (mc.array() > rs.hi.array() + 1.0).any()) continue;
+          const maps::PlanarSurface& o = (*surfaces)[rs.id];
           std::vector<double> dist;
           for (const auto& m : part.mid)
             dist.push_back(std::abs(o.n_W.dot(Eigen::Vector3d(m.x(), m.y(), up.HeightAt(m.x(), m.y()))) + o.offset_m));
