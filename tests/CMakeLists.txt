@@ -88,7 +88,7 @@ add_test(NAME cmake_export.planner_header_allowlist
          COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/planner/include" -DALLOW_OMPL=ON
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/check_includes.cmake)
 
-add_executable(perception_tests perception/accuracy_test.cc perception/readers_test.cc)
+add_executable(perception_tests perception/accuracy_test.cc perception/readers_test.cc perception/segmenter_test.cc)
 target_link_libraries(perception_tests PRIVATE slipnav::perception slipnav::maps_io GTest::gtest_main
                                                $<BUILD_INTERFACE:slipnav_warnings>)
 target_compile_definitions(perception_tests PRIVATE SLIPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

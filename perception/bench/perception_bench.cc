@@ -3,15 +3,26 @@
 // 5 cm → NormalEstimationOMP → RegionGrowing) on the same files, in the same run. The clouds are
 // a generated terrain field (MakeTerrainField) sampled by the LiDAR simulator at 100 k, 1 M and 4 M points.
 //
-//   cmake --workflow --preset bench && ./build/bench/perception/bench/perception_bench
+//   cmake --workflow --preset bench && ./build/bench/perception/perception_bench
 //
 // It lives in perception/ because the reference chain is PCL.
+//
+// Every iteration starts from memory the kernel has to provide, as a fresh process does (the CLI's
+// case): the allocator's free memory is handed back (malloc_trim) before each one, outside the
+// timing. Without it, glibc serves blocks under 32 MiB from memory freed by the previous iteration
+// and larger ones fresh from the kernel (mmap, pages zeroed on first touch), so 1 M points —
+// whose arrays stay under 32 MiB — would look cheaper per point than 4 M: a property of the
+// allocator's thresholds, not of the pipeline.
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <filesystem>
 #include <map>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/voxel_grid.h>
@@ -28,6 +39,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Hands the allocator's free memory back to the kernel, outside the timing.
+void StartCold(benchmark::State& state) {
+  state.PauseTiming();
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+  state.ResumeTiming();
+}
+
 // Writes (once) the two-ramp scene with about `points` returns, and returns the file.
 std::string SceneFile(long points) {
   static std::map<long, std::string> files;
@@ -38,7 +58,7 @@ std::string SceneFile(long points) {
   const std::string path = (dir / ("field-" + std::to_string(points) + ".pcd")).string();
   // A field of ramps, ridges, valleys and steps, with a sensor pose every 2.5 m: the length (and the
   // area) grows with the point count, as for a real recorded terrain. ~22 k points per metre.
-  const slipnav::maps::GeneratedScene s = slipnav::maps::MakeTerrainField(std::max(5.0, points / 22000.0));
+  const slipnav::maps::GeneratedScene s = slipnav::maps::MakeTerrainField(std::max(5.0, static_cast<double>(points) / 22000.0));
   slipnav::perception::Cloud c;
   c.points = slipnav::maps::SampleLidar(s.truth, s.sensors, s.lidar, 1).points_W;
   c.points.resize(std::min<std::size_t>(c.points.size(), static_cast<std::size_t>(points)));
@@ -52,8 +72,10 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
   const std::string bt = file + ".bt";
   slipnav::perception::StageTimes sum;
   std::size_t points = 0, surfaces = 0, edges = 0;
-  double read_s = 0.0, octomap_s = 0.0;
+  std::int64_t voxels = 0;
+  double read_s = 0.0, octomap_s = 0.0, total_s = 0.0;
   for (auto _ : state) {
+    StartCold(state);
     const auto t0 = std::chrono::steady_clock::now();
     const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
     const auto t1 = std::chrono::steady_clock::now();
@@ -63,6 +85,8 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
     const auto t3 = std::chrono::steady_clock::now();
     read_s += std::chrono::duration<double>(t1 - t0).count();
     octomap_s += std::chrono::duration<double>(t3 - t2).count();
+    total_s += std::chrono::duration<double>(t3 - t0).count();
+    sum.level += r.times.level;
     sum.voxelize += r.times.voxelize;
     sum.normals += r.times.normals;
     sum.grow += r.times.grow;
@@ -71,11 +95,15 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
     points = c.points.size();
     surfaces = r.map.surfaces().size();
     edges = r.map.edges().size();
+    voxels = r.voxels;
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["points"] = static_cast<double>(points);
   state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["ns_per_point"] = 1e9 * total_s / n / static_cast<double>(points);
+  state.SetComplexityN(static_cast<benchmark::IterationCount>(points));
   state.counters["read_ms"] = 1e3 * read_s / n;
+  state.counters["level_ms"] = 1e3 * sum.level / n;
   state.counters["voxels_ms"] = 1e3 * sum.voxelize / n;
   state.counters["normals_ms"] = 1e3 * sum.normals / n;
   state.counters["grow_ms"] = 1e3 * sum.grow / n;
@@ -84,12 +112,54 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
   state.counters["octomap_ms"] = 1e3 * octomap_s / n;
   state.counters["surfaces"] = static_cast<double>(surfaces);
   state.counters["edges"] = static_cast<double>(edges);
+  state.counters["voxels"] = static_cast<double>(voxels);
+}
+
+// A stream of clouds (a mapping loop): the cloud is in memory and one Segmenter and one result are
+// kept across iterations, so after the first call the pipeline runs in memory it already holds.
+void BM_SlipnavStream(benchmark::State& state) {
+  const std::string file = SceneFile(state.range(0));
+  const std::string bt = file + ".bt";
+  const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
+  slipnav::perception::Segmenter segmenter;
+  slipnav::perception::SegmentResult r;
+  segmenter.Segment(c, &r);  // the first call allocates
+  double total_s = 0.0;
+  slipnav::perception::StageTimes sum;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    segmenter.Segment(c, &r);
+    slipnav::maps::io::WriteOccupancyBt(bt, r.occupied_world, 0.05);
+    total_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sum.level += r.times.level;
+    sum.voxelize += r.times.voxelize;
+    sum.normals += r.times.normals;
+    sum.grow += r.times.grow;
+    sum.refine += r.times.refine;
+    sum.boundaries += r.times.boundaries + r.times.edges;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["level_ms"] = 1e3 * sum.level / n;
+  state.counters["voxels_ms"] = 1e3 * sum.voxelize / n;
+  state.counters["normals_ms"] = 1e3 * sum.normals / n;
+  state.counters["grow_ms"] = 1e3 * sum.grow / n;
+  state.counters["refit_ms"] = 1e3 * sum.refine / n;
+  state.counters["bound_edge_ms"] = 1e3 * sum.boundaries / n;
+  const double points = static_cast<double>(c.points.size());
+  state.counters["points"] = points;
+  state.counters["points_per_s"] = benchmark::Counter(points, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["ns_per_point"] = 1e9 * total_s / n / points;
+  state.counters["kept_MB"] = static_cast<double>(segmenter.RetainedBytes()) / 1e6;
+  state.counters["voxels"] = static_cast<double>(r.voxels);
+  state.counters["ns_per_voxel"] = 1e9 * total_s / n / static_cast<double>(r.voxels);
+  state.SetComplexityN(static_cast<benchmark::IterationCount>(c.points.size()));
 }
 
 void BM_PlainPclChain(benchmark::State& state) {
   const std::string file = SceneFile(state.range(0));
   std::size_t points = 0, clusters = 0;
   for (auto _ : state) {
+    StartCold(state);
     pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
     pcl::io::loadPCDFile(file, *cloud);
     pcl::PointCloud<pcl::PointXYZ>::Ptr down(new pcl::PointCloud<pcl::PointXYZ>);
@@ -124,6 +194,25 @@ void BM_PlainPclChain(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_SlipnavFileToTerrainMap)->Arg(100000)->Arg(1000000)->Arg(4000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+// 2 M and 8 M besides the three sizes: the cost per point across a factor of 80 in size, and
+// Google Benchmark's least-squares fit of time = a·N (BigO, with its relative RMS).
+BENCHMARK(BM_SlipnavFileToTerrainMap)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Arg(2000000)
+    ->Arg(4000000)
+    ->Arg(8000000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Complexity(benchmark::oN);
+BENCHMARK(BM_SlipnavStream)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Arg(2000000)
+    ->Arg(4000000)
+    ->Arg(8000000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Complexity(benchmark::oN);
 BENCHMARK(BM_PlainPclChain)->Arg(100000)->Arg(1000000)->Arg(4000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

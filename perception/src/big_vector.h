@@ -2,12 +2,15 @@
 // Large internal arrays on transparent huge pages. A large cloud's pipeline touches hundreds of MB
 // of fresh memory; with 4 KiB pages every first touch is a page fault (about 10 µs each on the VM
 // of the README's benchmarks — a quarter of the time of a 4 M-point cloud), with 2 MiB pages 512×
-// fewer. Arrays under 4 MiB stay on the ordinary heap.
+// fewer. Arrays under 4 MiB stay on the ordinary heap. Within Segmenter::Segment() the blocks come
+// from the Segmenter's BlockPool and go back to it, so that the next call finds them mapped.
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <map>
 #include <new>
+#include <unordered_map>
 #include <vector>
 
 #if defined(__linux__)
@@ -15,6 +18,36 @@
 #endif
 
 namespace slipnav::perception::internal {
+
+/// Large blocks kept for reuse by the next Segmenter::Segment() call (the pipeline of a stream of
+/// clouds asks for the same arrays every time: without the pool each call faults in and zeroes
+/// hundreds of MB of fresh pages). Active on one thread between Activate() and Deactivate(); a block
+/// freed while it is active is kept (best fit, for a request up to twice smaller), one freed at any
+/// other time goes back to the heap.
+class BlockPool {
+ public:
+  BlockPool() = default;
+  BlockPool(const BlockPool&) = delete;
+  BlockPool& operator=(const BlockPool&) = delete;
+  ~BlockPool() { Release(); }
+
+  /// This thread's active pool, or nullptr.
+  static BlockPool*& Active();
+  void Activate() { Active() = this; }
+  /// Forgets the blocks still lent (they return to the heap when freed).
+  void Deactivate();
+
+  void* Allocate(std::size_t bytes);  ///< bytes: a multiple of the page size
+  /// true when `p` was lent by this pool in this activation (then it is kept).
+  bool Deallocate(void* p);
+  void Release();
+  std::size_t KeptBytes() const { return kept_bytes_; }
+
+ private:
+  std::multimap<std::size_t, void*> kept_;      // size → block
+  std::unordered_map<void*, std::size_t> lent_;  // block → size
+  std::size_t kept_bytes_{0};
+};
 
 template <class T>
 struct HugePageAllocator {
@@ -28,16 +61,25 @@ struct HugePageAllocator {
     const std::size_t bytes = n * sizeof(T);
     if (bytes < kThreshold) return static_cast<T*>(::operator new(bytes));
     const std::size_t rounded = (bytes + kPage - 1) / kPage * kPage;
+    if (BlockPool* pool = BlockPool::Active()) return static_cast<T*>(pool->Allocate(rounded));
+    return static_cast<T*>(AllocateHuge(rounded));
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < kThreshold) {
+      ::operator delete(p);
+      return;
+    }
+    BlockPool* pool = BlockPool::Active();
+    if (!pool || !pool->Deallocate(p)) std::free(p);
+  }
+  /// A 2 MiB-aligned block advised onto huge pages. @throws std::bad_alloc
+  static void* AllocateHuge(std::size_t rounded) {
     void* p = std::aligned_alloc(kPage, rounded);
     if (!p) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without THP the pages stay small
 #endif
-    return static_cast<T*>(p);
-  }
-  void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < kThreshold) ::operator delete(p);
-    else std::free(p);
+    return p;
   }
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const { return true; }

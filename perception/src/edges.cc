@@ -64,7 +64,7 @@ double PolygonArea3D(const std::vector<Eigen::Vector3d>& poly) {
   return 0.5 * a.norm();
 }
 
-EdgeBorders SampleBorders(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
+EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                           const std::vector<maps::PlanarSurface>& surfaces) {
   EdgeBorders out;
   out.crowded.assign(surfaces.size(), 0);
@@ -167,7 +167,7 @@ bool RemapBorders(const std::vector<std::int32_t>& remap, EdgeBorders* b) {
   return true;
 }
 
-void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
+void BuildEdges(const VoxelGrid& g, const BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                 std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
                 std::vector<maps::SurfacePair>* pairs) {
   EdgesFromBorders(SampleBorders(g, voxel_surface, c, *surfaces), g, c, surfaces, edges, pairs);

@@ -15,7 +15,7 @@ namespace slipnav::perception::internal {
 /// (within the neighbour radius, in XY), each with an edge — the planes' intersection line where
 /// they meet, a step line fitted to the border where they do not — and a pair where they meet.
 /// Snaps both boundary polygons onto each edge line, so that SurfaceAt() switches at the edge.
-void BuildEdges(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
+void BuildEdges(const VoxelGrid& g, const BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                 std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
                 std::vector<maps::SurfacePair>* pairs);
 
@@ -32,7 +32,7 @@ struct EdgeBorders {
   /// three, so dropping a crowded surface could let a fourth one's samples in: then sample again.
   std::vector<char> crowded;
 };
-EdgeBorders SampleBorders(const VoxelGrid& g, const std::vector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
+EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                           const std::vector<maps::PlanarSurface>& surfaces);
 /// Edges, pairs and snapping from the border samples (the rest of BuildEdges).
 void EdgesFromBorders(const EdgeBorders& b, const VoxelGrid& g, const PerceptionConfig& c,

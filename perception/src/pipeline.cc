@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "big_vector.h"
 #include "boundary.h"
 #include "edges.h"
 #include "level.h"
@@ -24,13 +25,63 @@ constexpr double kVerticalNz = 0.3;
 
 }  // namespace
 
+namespace {
+void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress, SegmentResult* result);
+}  // namespace
+
+Segmenter::Segmenter(PerceptionConfig config) : config_(std::move(config)), pool_(std::make_unique<internal::BlockPool>()) {
+  ValidatePerceptionConfig(config_);
+}
+Segmenter::~Segmenter() = default;
+Segmenter::Segmenter(Segmenter&&) noexcept = default;
+Segmenter& Segmenter::operator=(Segmenter&&) noexcept = default;
+
+SegmentResult Segmenter::Segment(const Cloud& cloud, const Progress& progress) {
+  SegmentResult out;
+  Segment(cloud, &out, progress);
+  return out;
+}
+
+void Segmenter::Segment(const Cloud& cloud, SegmentResult* result, const Progress& progress) {
+  // The pool serves the internal arrays of this call only (all of them are gone when Run returns).
+  struct Scope {
+    internal::BlockPool* pool;
+    explicit Scope(internal::BlockPool* p) : pool(p) { pool->Activate(); }
+    ~Scope() { pool->Deactivate(); }
+  } scope(pool_.get());
+  Run(cloud, config_, progress, result);
+}
+
+std::size_t Segmenter::RetainedBytes() const { return pool_ ? pool_->KeptBytes() : 0; }
+void Segmenter::ReleaseMemory() {
+  if (pool_) pool_->Release();
+}
+
 SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress) {
-  ValidatePerceptionConfig(c);
+  return Segmenter(c).Segment(cloud, progress);
+}
+
+namespace {
+
+void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress, SegmentResult* result) {
   auto report = [&](std::string_view stage, double f) {
     if (progress) progress(stage, f);
   };
   const auto t_all = Clock::now();
-  SegmentResult out;
+  // Every field anew; the per-point vectors keep their capacity (a stream's next result reuses it).
+  SegmentResult& out = *result;
+  {
+    std::vector<std::int32_t> point_surface = std::move(out.point_surface);
+    std::vector<Eigen::Vector3f> points_world = std::move(out.points_world);
+    std::vector<Eigen::Vector3d> occupied_world = std::move(out.occupied_world);
+    out = SegmentResult{};
+    out.point_surface = std::move(point_surface);
+    out.points_world = std::move(points_world);
+    out.occupied_world = std::move(occupied_world);
+    out.point_surface.clear();
+    out.points_world.clear();
+    out.occupied_world.clear();
+  }
   if (cloud.points.empty()) throw InputError("the cloud has no points");
 
   // Gravity.
@@ -58,9 +109,7 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
   const Eigen::Matrix3f Rf = R.cast<float>();
   internal::ReserveOnHugePages(&out.points_world, cloud.points.size());
   out.points_world.resize(cloud.points.size());
-  std::vector<char> keep;
-  internal::ReserveOnHugePages(&keep, cloud.points.size());
-  keep.assign(cloud.points.size(), 0);
+  internal::BigVector<char> keep(cloud.points.size(), 0);
   const double r2 = c.max_range_m * c.max_range_m;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     out.points_world[i] = Rf * cloud.points[i];
@@ -183,7 +232,7 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
     surfaces.push_back(std::move(s));
   }
   if (surfaces.empty()) throw InputError("no planar surface found (the cloud is too sparse, too noisy, or too small)");
-  std::vector<std::int32_t> voxel_surface(g.Size(), -1);
+  internal::BigVector<std::int32_t> voxel_surface(g.Size(), -1);
   for (std::size_t v = 0; v < g.Size(); ++v)
     if (rg.label[v] >= 0) voxel_surface[v] = region_surface[rg.label[v]];
   out.times.boundaries = Since(t);
@@ -255,7 +304,8 @@ SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const 
   }
   out.times.total = Since(t_all);
   report("done", 1.0);
-  return out;
 }
+
+}  // namespace
 
 }  // namespace slipnav::perception

@@ -76,7 +76,7 @@ std::int32_t KeyIndex::Find(std::uint64_t key) const {
   }
 }
 
-void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const std::vector<char>& keep,
+void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep,
                     const std::vector<float>& mu_s, double voxel_m, VoxelGrid* g) {
   g->size = voxel_m;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;

@@ -122,7 +122,7 @@ struct VoxelGrid {
 
 /// Builds the grid from levelled points (those with keep[i] false are skipped). @throws
 /// std::invalid_argument when the extent needs more than 2^21 voxels along an axis.
-void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& points_world, const std::vector<char>& keep,
+void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& points_world, const BigVector<char>& keep,
                     const std::vector<float>& mu_s, double voxel_m, VoxelGrid* grid);
 /// Neighbour lists: every voxel within `radius_m` (centre to centre), excluding itself.
 void BuildNeighbours(double radius_m, VoxelGrid* grid);

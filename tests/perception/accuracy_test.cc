@@ -92,7 +92,9 @@ TEST_P(GeneratedSceneAccuracy, SurfacesEdgesAndSpuriousArea) {
     EXPECT_NEAR(*h, c.z(), 0.02);
     // One detected surface per true one (no under-segmentation).
     for (std::size_t u = 0; u < t; ++u) {
-      if (truth[u].traversable && truth[u].area_m2 > 0.25) EXPECT_NE(o.match[u], o.match[t]) << "merged with " << u;
+      if (truth[u].traversable && truth[u].area_m2 > 0.25) {
+        EXPECT_NE(o.match[u], o.match[t]) << "merged with " << u;
+      }
     }
     matched[o.match[t]] = 1;
   }

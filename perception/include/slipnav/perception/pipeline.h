@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -112,8 +113,42 @@ struct SegmentResult {
 /// Progress: stage name and fraction done in [0, 1].
 using Progress = std::function<void(std::string_view stage, double fraction)>;
 
-/// Runs the pipeline. @throws InputError when nothing usable is left (every point cropped, no
-/// surface found) and std::invalid_argument for a bad configuration.
+namespace internal {
+class BlockPool;
+}
+
+/// The pipeline for a stream of clouds: it keeps its large working arrays between calls, so that
+/// each call after the first reuses them instead of asking the kernel for fresh pages (which must
+/// be faulted in and zeroed: on the benchmark VM a fifth of a one-shot run; README "Speed").
+/// It holds the peak working memory of its largest call — about 100 B per point — until
+/// ReleaseMemory() or its destruction. One Segmenter per thread; results do not depend on what it
+/// segmented before.
+class Segmenter {
+ public:
+  /// @throws std::invalid_argument for a bad configuration
+  explicit Segmenter(PerceptionConfig config = {});
+  ~Segmenter();
+  Segmenter(Segmenter&&) noexcept;
+  Segmenter& operator=(Segmenter&&) noexcept;
+
+  /// Runs the pipeline. @throws InputError when nothing usable is left (every point cropped, no
+  /// surface found).
+  SegmentResult Segment(const Cloud& cloud, const Progress& progress = {});
+  /// The same into `result`, whose per-point vectors keep their capacity for the next call (on a
+  /// throw `result` is left unspecified).
+  void Segment(const Cloud& cloud, SegmentResult* result, const Progress& progress = {});
+  const PerceptionConfig& config() const { return config_; }
+  /// Bytes kept for the next call.
+  std::size_t RetainedBytes() const;
+  void ReleaseMemory();
+
+ private:
+  PerceptionConfig config_;
+  std::unique_ptr<internal::BlockPool> pool_;
+};
+
+/// Runs the pipeline once (a Segmenter of its own). @throws InputError when nothing usable is left
+/// (every point cropped, no surface found) and std::invalid_argument for a bad configuration.
 SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& config, const Progress& progress = {});
 
 }  // namespace slipnav::perception

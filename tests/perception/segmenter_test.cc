@@ -1,0 +1,87 @@
+// A Segmenter kept across a stream of clouds: each result is the one-shot pipeline's on the same
+// cloud (its kept memory changes the speed, never the result), and it does keep and reuse memory.
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "slipnav/maps/io/terrain_json.h"
+#include "slipnav/maps/lidar_sim.h"
+#include "slipnav/perception/pipeline.h"
+
+namespace slipnav::perception {
+namespace {
+
+Cloud Field(double length_m, std::uint64_t seed) {
+  const maps::GeneratedScene s = maps::MakeTerrainField(length_m);
+  Cloud c;
+  c.points = maps::SampleLidar(s.truth, s.sensors, s.lidar, seed).points_W;
+  return c;
+}
+
+Cloud Scene(const std::string& name) {
+  const maps::GeneratedScene s = maps::MakeGeneratedScene(name);
+  Cloud c;
+  c.points = maps::SampleLidar(s.truth, s.sensors, s.lidar, 3).points_W;
+  return c;
+}
+
+void ExpectSame(const SegmentResult& a, const SegmentResult& b) {
+  EXPECT_EQ(maps::io::TerrainMapToJson(a.map), maps::io::TerrainMapToJson(b.map));
+  EXPECT_EQ(a.point_surface, b.point_surface);
+  EXPECT_EQ(a.points_world, b.points_world);
+  EXPECT_EQ(a.occupied_world, b.occupied_world);
+  EXPECT_EQ(a.voxels, b.voxels);
+  EXPECT_EQ(a.outlier_voxels, b.outlier_voxels);
+  EXPECT_EQ(a.cropped_points, b.cropped_points);
+  EXPECT_EQ(a.voxel_m, b.voxel_m);
+  EXPECT_TRUE(a.R_world_cloud.isApprox(b.R_world_cloud, 0.0));
+}
+
+TEST(Segmenter, StreamOfCloudsGivesTheOneShotResults) {
+  // A mid-sized field, a smaller scene, a larger field, then the first again: the kept arrays are
+  // reused larger and smaller than needed, and a result object is reused too.
+  const std::vector<Cloud> clouds = {Field(12.0, 1), Scene("step"), Field(20.0, 2), Field(12.0, 1)};
+  Segmenter segmenter;
+  SegmentResult reused;
+  for (std::size_t i = 0; i < clouds.size(); ++i) {
+    SCOPED_TRACE("cloud " + std::to_string(i));
+    const SegmentResult one_shot = SegmentCloud(clouds[i], {});
+    ASSERT_GE(one_shot.map.surfaces().size(), 2u);
+    segmenter.Segment(clouds[i], &reused);
+    ExpectSame(reused, one_shot);
+    ExpectSame(segmenter.Segment(clouds[i]), one_shot);
+  }
+}
+
+TEST(Segmenter, KeepsAndReusesItsWorkingMemory) {
+  const Cloud cloud = Field(12.0, 1);  // ~250 k points: arrays over the 4 MiB of a kept block
+  Segmenter segmenter;
+  EXPECT_EQ(segmenter.RetainedBytes(), 0u);
+  segmenter.Segment(cloud);
+  const std::size_t kept = segmenter.RetainedBytes();
+  EXPECT_GE(kept, std::size_t{8} << 20);
+  // The same cloud again takes the same blocks back: nothing new is kept.
+  segmenter.Segment(cloud);
+  EXPECT_EQ(segmenter.RetainedBytes(), kept);
+  segmenter.ReleaseMemory();
+  EXPECT_EQ(segmenter.RetainedBytes(), 0u);
+  // A moved-from segmenter's memory travels with it.
+  segmenter.Segment(cloud);
+  Segmenter moved = std::move(segmenter);
+  EXPECT_EQ(moved.RetainedBytes(), kept);
+}
+
+TEST(Segmenter, RefusesABadConfigurationAtConstruction) {
+  PerceptionConfig c;
+  c.voxel_m = -0.05;
+  try {
+    Segmenter s(c);
+    FAIL() << "accepted voxel.size_m = -0.05";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("voxel.size_m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace slipnav::perception
