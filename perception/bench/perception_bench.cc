@@ -196,23 +196,11 @@ void BM_PlainPclChain(benchmark::State& state) {
 
 // 2 M and 8 M besides the three sizes: the cost per point across a factor of 80 in size, and
 // Google Benchmark's least-squares fit of time = a·N (BigO, with its relative RMS).
-BENCHMARK(BM_SlipnavFileToTerrainMap)
-    ->Arg(100000)
-    ->Arg(1000000)
-    ->Arg(2000000)
-    ->Arg(4000000)
-    ->Arg(8000000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Complexity(benchmark::oN);
-BENCHMARK(BM_SlipnavStream)
-    ->Arg(100000)
-    ->Arg(1000000)
-    ->Arg(2000000)
-    ->Arg(4000000)
-    ->Arg(8000000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Complexity(benchmark::oN);
+void Sizes(benchmark::internal::Benchmark* b) {
+  for (const long n : {100000L, 1000000L, 2000000L, 4000000L, 8000000L}) b->Arg(n);
+  b->Unit(benchmark::kMillisecond)->UseRealTime()->Complexity(benchmark::oN);
+}
+BENCHMARK(BM_SlipnavFileToTerrainMap)->Apply(Sizes);
+BENCHMARK(BM_SlipnavStream)->Apply(Sizes);
 BENCHMARK(BM_PlainPclChain)->Arg(100000)->Arg(1000000)->Arg(4000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

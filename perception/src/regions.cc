@@ -2,6 +2,8 @@
 
 #include "regions.h"
 
+#include "radix_sort.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -39,23 +41,6 @@ std::uint32_t CurvatureKey(float curvature) {
   return bits;
 }
 
-// Sorts by the upper 32 bits, stably (a least-significant-digit radix sort, 8 bits a pass, passes
-// where every key has the same byte skipped): linear in the count, where a comparison sort of a
-// large cloud's seeds was the one n log n step of region growing.
-void SortByUpperHalf(BigVector<std::uint64_t>* a) {
-  BigVector<std::uint64_t> b(a->size());
-  for (int shift = 32; shift < 64; shift += 8) {
-    std::size_t count[257] = {0};
-    for (const std::uint64_t e : *a) ++count[((e >> shift) & 0xff) + 1];
-    bool trivial = false;
-    for (int k = 1; k <= 256; ++k) trivial = trivial || count[k] == a->size();
-    if (trivial) continue;
-    for (int k = 1; k <= 256; ++k) count[k] += count[k - 1];
-    for (const std::uint64_t e : *a) b[count[(e >> shift) & 0xff]++] = e;
-    a->swap(b);
-  }
-}
-
 Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v) {
   Moments m = g.moments[v];
   for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) m.Add(g.moments[g.nb[k]]);
@@ -84,12 +69,13 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   r->label.assign(n, -1);
   r->plane.clear();
   r->moments.clear();
-  // Seeds, flattest first, ties by voxel index.
+  // Seeds, flattest first, ties by voxel index: (curvature bits, voxel) keys made in voxel order,
+  // radix-sorted on the curvature (linear; a comparison sort was growing's one n log n step).
   BigVector<std::uint64_t> keyed;
   for (std::size_t v = 0; v < n; ++v)
     if (!r->outlier[v] && r->voxel_fit[v].valid && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
       keyed.push_back(static_cast<std::uint64_t>(CurvatureKey(r->voxel_fit[v].curvature)) << 32 | static_cast<std::uint32_t>(v));
-  SortByUpperHalf(&keyed);
+  RadixSort(&keyed, 32, [](std::uint64_t e) { return e; });
   std::vector<std::int32_t> seeds(keyed.size());
   for (std::size_t i = 0; i < keyed.size(); ++i) seeds[i] = static_cast<std::int32_t>(keyed[i] & 0xffffffffu);
   keyed = {};

@@ -10,6 +10,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "radix_sort.h"
+
 namespace slipnav::perception::internal {
 
 PlaneFit FitPlane(const Moments& m) {
@@ -105,7 +107,7 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
     std::int32_t second;   // point index
     float x, y, z;         // the point, carried along so that accumulation reads sequentially
   };
-  BigVector<Entry> a, b;
+  BigVector<Entry> a;
   a.reserve(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!keep[i]) continue;
@@ -113,19 +115,7 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
     a.push_back({PackKey(static_cast<int>(p.x() * inv), static_cast<int>(p.y() * inv), static_cast<int>(p.z() * inv)),
                  static_cast<std::int32_t>(i), pts[i].x(), pts[i].y(), pts[i].z()});
   }
-  b.resize(a.size());
-  for (int shift = 0; shift < 64; shift += 8) {
-    std::size_t count[257] = {0};
-    for (const auto& e : a) ++count[((e.first >> shift) & 0xff) + 1];
-    bool trivial = false;
-    for (int k = 1; k <= 256; ++k) trivial = trivial || count[k] == a.size();
-    if (trivial) continue;
-    for (int k = 1; k <= 256; ++k) count[k] += count[k - 1];
-    for (const auto& e : a) b[count[(e.first >> shift) & 0xff]++] = e;
-    a.swap(b);
-  }
-  b.clear();
-  b.shrink_to_fit();
+  RadixSort(&a, 0, [](const Entry& e) { return e.first; });
   std::size_t unique = 0;
   for (std::size_t k = 0; k < a.size(); ++k) unique += k == 0 || a[k].first != a[k - 1].first;
   g->ijk.reserve(unique);
