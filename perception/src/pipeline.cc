@@ -43,11 +43,17 @@ SegmentResult Segmenter::Segment(const Cloud& cloud, const Progress& progress) {
 }
 
 void Segmenter::Segment(const Cloud& cloud, SegmentResult* result, const Progress& progress) {
-  // The pool serves the internal arrays of this call only (all of them are gone when Run returns).
+  // The pool serves the internal arrays of this call only (all of them are gone when Run returns);
+  // a Segmenter used from a progress callback has its own scope, and this one's resumes after it.
+  if (!pool_) pool_ = std::make_unique<internal::BlockPool>();  // a moved-from Segmenter
   struct Scope {
     internal::BlockPool* pool;
-    explicit Scope(internal::BlockPool* p) : pool(p) { pool->Activate(); }
-    ~Scope() { pool->Deactivate(); }
+    internal::BlockPool* outer;
+    explicit Scope(internal::BlockPool* p) : pool(p), outer(internal::BlockPool::Active()) { pool->Activate(); }
+    ~Scope() {
+      pool->Deactivate();
+      internal::BlockPool::Active() = outer;
+    }
   } scope(pool_.get());
   Run(cloud, config_, progress, result);
 }

@@ -66,10 +66,31 @@ TEST(Segmenter, KeepsAndReusesItsWorkingMemory) {
   EXPECT_EQ(segmenter.RetainedBytes(), kept);
   segmenter.ReleaseMemory();
   EXPECT_EQ(segmenter.RetainedBytes(), 0u);
-  // A moved-from segmenter's memory travels with it.
+  // A moved-from segmenter's memory travels with it; the moved-from one still works.
   segmenter.Segment(cloud);
   Segmenter moved = std::move(segmenter);
   EXPECT_EQ(moved.RetainedBytes(), kept);
+  EXPECT_EQ(maps::io::TerrainMapToJson(segmenter.Segment(cloud).map), maps::io::TerrainMapToJson(moved.Segment(cloud).map));
+}
+
+TEST(Segmenter, ASegmenterInsideAnotherOnesProgressCallback) {
+  // A progress callback that segments another cloud (its own Segmenter) on the same thread: both
+  // results are the one-shot ones, and the outer Segmenter still keeps its memory.
+  const Cloud outer_cloud = Field(12.0, 1), inner_cloud = Scene("step");
+  Segmenter outer, inner;
+  SegmentResult inner_result;
+  bool ran = false;
+  const SegmentResult r = outer.Segment(outer_cloud, [&](std::string_view stage, double) {
+    if (stage != "region growing" || ran) return;
+    ran = true;
+    inner.Segment(inner_cloud, &inner_result);
+  });
+  ASSERT_TRUE(ran);
+  ExpectSame(r, SegmentCloud(outer_cloud, {}));
+  ExpectSame(inner_result, SegmentCloud(inner_cloud, {}));
+  Segmenter plain;
+  plain.Segment(outer_cloud);
+  EXPECT_EQ(outer.RetainedBytes(), plain.RetainedBytes());
 }
 
 TEST(Segmenter, RefusesABadConfigurationAtConstruction) {
