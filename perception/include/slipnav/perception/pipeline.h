@@ -119,7 +119,7 @@ class BlockPool;
 
 /// The pipeline for a stream of clouds: it keeps its large working arrays between calls, so that
 /// each call after the first reuses them instead of asking the kernel for fresh pages (which must
-/// be faulted in and zeroed: on the benchmark VM a fifth of a one-shot run; README "Speed").
+/// be faulted in and zeroed: on the benchmark VM a quarter of a one-shot run; README "Speed").
 /// It holds the peak working memory of its largest call — about 100 B per point — until
 /// ReleaseMemory() or its destruction. One Segmenter per thread; results do not depend on what it
 /// segmented before.
