@@ -166,13 +166,9 @@ void ColumnIndex::Build(const BigVector<Eigen::Vector2i>& xy) {
 void BuildNeighbours(double radius_m, VoxelGrid* g) {
   const int r = static_cast<int>(std::ceil(radius_m / g->size - 1e-9));
   const double r2 = (radius_m / g->size) * (radius_m / g->size) + 1e-9;
-  // Column offsets (dx, dy) of the disc; within a column the voxels are contiguous, sorted by iz.
-  std::vector<Eigen::Vector2i> cols;
-  for (int dx = -r; dx <= r; ++dx)
-    for (int dy = -r; dy <= r; ++dy)
-      if (dx * dx + dy * dy <= r2) cols.emplace_back(dx, dy);
   const std::size_t n = g->Size();
-  // The voxels are sorted by (ix, iy, iz): a column is a run of them.
+  // The voxels are sorted by (ix, iy, iz): a column is a run of them, and the columns of a row
+  // (one ix) are contiguous, sorted by iy.
   BigVector<Eigen::Vector2i> col_xy;
   BigVector<std::int32_t> col_first;
   for (std::size_t v = 0; v < n; ++v)
@@ -186,20 +182,46 @@ void BuildNeighbours(double radius_m, VoxelGrid* g) {
   g->nb_start.assign(n + 1, 0);
   g->nb.clear();
   g->nb.reserve(n * 24);
-  for (std::size_t v = 0; v < n; ++v) {
-    const Eigen::Vector3i& c = g->ijk[v];
-    for (const auto& o : cols) {
-      const std::int32_t k = column.Find(c.x() + o.x(), c.y() + o.y());
-      if (k < 0) continue;
-      const int d2xy = o.x() * o.x() + o.y() * o.y();
-      for (std::int32_t u = col_first[k]; u < col_first[k + 1]; ++u) {
-        const int dz = g->ijk[u].z() - c.z();
-        if (dz > r) break;
-        if (u == static_cast<std::int32_t>(v) || d2xy + dz * dz > r2) continue;
-        g->nb.push_back(u);
+  // Row by row, the columns of the disc around each column: for each dx, a cursor into row x + dx
+  // that only moves forward as iy grows (no lookup per neighbour column). Neighbours come out by
+  // dx, then dy, then iz — the order every later sum over a neighbourhood sees.
+  const int span = 2 * r + 1;
+  std::vector<std::int32_t> cursor(span), row_end(span);
+  struct Near {
+    std::int32_t column;
+    int d2xy;
+  };
+  std::vector<Near> near;
+  for (std::size_t k0 = 0; k0 < col_xy.size();) {
+    const int x = col_xy[k0].x();
+    std::int32_t rb, re;
+    column.Row(x, &rb, &re);
+    for (int dx = -r; dx <= r; ++dx) column.Row(x + dx, &cursor[dx + r], &row_end[dx + r]);
+    for (std::int32_t k = rb; k < re; ++k) {
+      const int y = column.y(k);
+      near.clear();
+      for (int dx = -r; dx <= r; ++dx) {
+        std::int32_t& c = cursor[dx + r];
+        const std::int32_t e = row_end[dx + r];
+        while (c < e && column.y(c) < y - r) ++c;
+        for (std::int32_t m = c; m < e && column.y(m) <= y + r; ++m) {
+          const int dy = column.y(m) - y;
+          if (dx * dx + dy * dy <= r2) near.push_back({m, dx * dx + dy * dy});
+        }
+      }
+      for (std::int32_t v = col_first[k]; v < col_first[k + 1]; ++v) {
+        const int z = g->ijk[v].z();
+        for (const Near& o : near)
+          for (std::int32_t u = col_first[o.column]; u < col_first[o.column + 1]; ++u) {
+            const int dz = g->ijk[u].z() - z;
+            if (dz > r) break;
+            if (u == v || o.d2xy + dz * dz > r2) continue;
+            g->nb.push_back(u);
+          }
+        g->nb_start[v + 1] = static_cast<std::int32_t>(g->nb.size());
       }
     }
-    g->nb_start[v + 1] = static_cast<std::int32_t>(g->nb.size());
+    k0 = static_cast<std::size_t>(re);
   }
 }
 
