@@ -31,53 +31,6 @@ PlaneFit FitPlane(const Moments& m) {
   return f;
 }
 
-void KeyIndex::Reserve(std::size_t n) {
-  std::size_t cap = 16;
-  while (cap < 2 * n) cap *= 2;
-  keys_.assign(cap, std::numeric_limits<std::uint64_t>::max());
-  values_.assign(cap, -1);
-  size_ = 0;
-  shift_ = 64 - static_cast<int>(std::log2(static_cast<double>(cap)));
-}
-
-void KeyIndex::Grow() {
-  std::vector<std::uint64_t> k = std::move(keys_);
-  std::vector<std::int32_t> v = std::move(values_);
-  Reserve(k.size());  // doubles: capacity ≥ 2 × old capacity
-  for (std::size_t i = 0; i < k.size(); ++i) {
-    if (v[i] < 0) continue;
-    bool ins;
-    FindOrInsert(k[i], v[i], &ins);
-  }
-}
-
-std::int32_t KeyIndex::FindOrInsert(std::uint64_t key, std::int32_t next, bool* inserted) {
-  if (keys_.empty() || 2 * (size_ + 1) > keys_.size()) Grow();
-  const std::size_t mask = keys_.size() - 1;
-  for (std::size_t s = Slot(key);; s = (s + 1) & mask) {
-    if (values_[s] < 0) {
-      keys_[s] = key;
-      values_[s] = next;
-      ++size_;
-      *inserted = true;
-      return next;
-    }
-    if (keys_[s] == key) {
-      *inserted = false;
-      return values_[s];
-    }
-  }
-}
-
-std::int32_t KeyIndex::Find(std::uint64_t key) const {
-  if (keys_.empty()) return -1;
-  const std::size_t mask = keys_.size() - 1;
-  for (std::size_t s = Slot(key);; s = (s + 1) & mask) {
-    if (values_[s] < 0) return -1;
-    if (keys_[s] == key) return values_[s];
-  }
-}
-
 void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep,
                     const std::vector<float>& mu_s, double voxel_m, VoxelGrid* g) {
   g->size = voxel_m;
@@ -141,12 +94,17 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
     }
     g->point_voxel[i] = static_cast<std::int32_t>(g->ijk.size() - 1);
   }
+  // The columns: runs of voxels with the same (ix, iy), in (ix, iy) order.
   const std::size_t nv = g->ijk.size();
-  g->index.Reserve(nv);
-  for (std::size_t k = 0; k < nv; ++k) {
-    bool inserted;
-    g->index.FindOrInsert(PackKey(g->ijk[k].x(), g->ijk[k].y(), g->ijk[k].z()), static_cast<std::int32_t>(k), &inserted);
-  }
+  BigVector<Eigen::Vector2i> col_xy;
+  g->column_first.clear();
+  for (std::size_t v = 0; v < nv; ++v)
+    if (v == 0 || g->ijk[v].x() != g->ijk[v - 1].x() || g->ijk[v].y() != g->ijk[v - 1].y()) {
+      col_xy.emplace_back(g->ijk[v].x(), g->ijk[v].y());
+      g->column_first.push_back(static_cast<std::int32_t>(v));
+    }
+  g->column_first.push_back(static_cast<std::int32_t>(nv));
+  g->columns.Build(col_xy);
 }
 
 void ColumnIndex::Build(const BigVector<Eigen::Vector2i>& xy) {
@@ -167,18 +125,10 @@ void BuildNeighbours(double radius_m, VoxelGrid* g) {
   const int r = static_cast<int>(std::ceil(radius_m / g->size - 1e-9));
   const double r2 = (radius_m / g->size) * (radius_m / g->size) + 1e-9;
   const std::size_t n = g->Size();
-  // The voxels are sorted by (ix, iy, iz): a column is a run of them, and the columns of a row
-  // (one ix) are contiguous, sorted by iy.
-  BigVector<Eigen::Vector2i> col_xy;
-  BigVector<std::int32_t> col_first;
-  for (std::size_t v = 0; v < n; ++v)
-    if (v == 0 || g->ijk[v].x() != g->ijk[v - 1].x() || g->ijk[v].y() != g->ijk[v - 1].y()) {
-      col_xy.emplace_back(g->ijk[v].x(), g->ijk[v].y());
-      col_first.push_back(static_cast<std::int32_t>(v));
-    }
-  col_first.push_back(static_cast<std::int32_t>(n));
-  ColumnIndex column;
-  column.Build(col_xy);
+  // The columns of a row (one ix) are contiguous, sorted by iy.
+  const ColumnIndex& column = g->columns;
+  const BigVector<std::int32_t>& col_first = g->column_first;
+  const std::size_t ncols = g->Columns();
   g->nb_start.assign(n + 1, 0);
   g->nb.clear();
   g->nb.reserve(n * 24);
@@ -192,8 +142,8 @@ void BuildNeighbours(double radius_m, VoxelGrid* g) {
     int d2xy;
   };
   std::vector<Near> near;
-  for (std::size_t k0 = 0; k0 < col_xy.size();) {
-    const int x = col_xy[k0].x();
+  for (std::size_t k0 = 0; k0 < ncols;) {
+    const int x = g->ijk[col_first[k0]].x();
     std::int32_t rb, re;
     column.Row(x, &rb, &re);
     for (int dx = -r; dx <= r; ++dx) column.Row(x + dx, &cursor[dx + r], &row_end[dx + r]);

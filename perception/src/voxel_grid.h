@@ -49,23 +49,6 @@ struct PlaneFit {
 /// plane, n_x ≥ 0, then n_y ≥ 0). valid needs ≥ 3 points not on a line.
 PlaneFit FitPlane(const Moments& m);
 
-/// Open-addressing hash from a 64-bit key to an index.
-class KeyIndex {
- public:
-  void Reserve(std::size_t n);
-  /// Index of `key`, inserting `next` for a new one (then *inserted = true).
-  std::int32_t FindOrInsert(std::uint64_t key, std::int32_t next, bool* inserted);
-  std::int32_t Find(std::uint64_t key) const;
-
- private:
-  void Grow();
-  std::size_t Slot(std::uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> shift_; }
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::int32_t> values_;
-  std::size_t size_{0};
-  int shift_{64};
-};
-
 inline std::uint64_t PackKey(int ix, int iy, int iz) {
   return (static_cast<std::uint64_t>(ix) << 42) | (static_cast<std::uint64_t>(iy) << 21) |
          static_cast<std::uint64_t>(iz);
@@ -109,13 +92,22 @@ struct VoxelGrid {
   BigVector<Eigen::Vector3i> ijk;
   BigVector<Moments> moments;
   BigVector<std::int32_t> point_voxel;  ///< per input point, −1 where cropped
-  KeyIndex index;
+  /// The columns (ix, iy) of the voxels, in order: column k holds voxels [column_first[k],
+  /// column_first[k + 1]), sorted by iz. (A hash of every voxel missed the cache on each insertion
+  /// and cost a large cloud more than the lookups it served.)
+  ColumnIndex columns;
+  BigVector<std::int32_t> column_first;
   BigVector<std::int32_t> nb_start, nb;  ///< neighbour lists (CSR)
 
   std::size_t Size() const { return ijk.size(); }
+  std::size_t Columns() const { return column_first.empty() ? 0 : column_first.size() - 1; }
+  /// The voxel at (ix, iy, iz), or −1.
   std::int32_t Find(int ix, int iy, int iz) const {
-    if (ix < 0 || iy < 0 || iz < 0 || ix > kMaxCells || iy > kMaxCells || iz > kMaxCells) return -1;
-    return index.Find(PackKey(ix, iy, iz));
+    const std::int32_t k = columns.Find(ix, iy);
+    if (k < 0) return -1;
+    for (std::int32_t v = column_first[k]; v < column_first[k + 1]; ++v)
+      if (ijk[v].z() >= iz) return ijk[v].z() == iz ? v : -1;
+    return -1;
   }
   Eigen::Vector3d WorldCentroid(std::int32_t v) const { return origin + moments[v].Mean(); }
 };
