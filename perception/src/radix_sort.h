@@ -1,25 +1,31 @@
 #pragma once
-// A least-significant-digit radix sort: stable, 8 bits a pass, linear in the count.
+// A least-significant-digit radix sort: stable, 11 bits a pass, linear in the count.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <utility>
+#include <vector>
 
 namespace slipnav::perception::internal {
 
-/// Sorts `a` stably by bits [first_bit, 64) of key(e) (a std::uint64_t), skipping the passes where
-/// every key has the same byte. V: a vector-like container of T.
+/// Sorts `a` stably by bits [first_bit, last_bit) of key(e) (a std::uint64_t), skipping the passes
+/// where every key has the same digit. V: a vector-like container. (Digits of 11 bits: a count
+/// table of 16 KiB stays in the L1 cache, and a 30-bit key takes three passes.)
 template <class V, class Key>
-void RadixSort(V* a, int first_bit, Key key) {
+void RadixSort(V* a, int first_bit, int last_bit, Key key) {
+  constexpr int kBits = 11;
+  constexpr std::size_t kDigits = std::size_t{1} << kBits;
+  if (a->size() < 2) return;
   V b(a->size());
-  for (int shift = first_bit; shift < 64; shift += 8) {
-    std::size_t count[257] = {0};
-    for (const auto& e : *a) ++count[((key(e) >> shift) & 0xff) + 1];
+  std::vector<std::size_t> count(kDigits + 1);
+  for (int shift = first_bit; shift < last_bit; shift += kBits) {
+    std::fill(count.begin(), count.end(), 0);
+    for (const auto& e : *a) ++count[((key(e) >> shift) & (kDigits - 1)) + 1];
     bool trivial = false;
-    for (int k = 1; k <= 256; ++k) trivial = trivial || count[k] == a->size();
+    for (std::size_t k = 1; k <= kDigits; ++k) trivial = trivial || count[k] == a->size();
     if (trivial) continue;
-    for (int k = 1; k <= 256; ++k) count[k] += count[k - 1];
-    for (const auto& e : *a) b[count[(key(e) >> shift) & 0xff]++] = e;
+    for (std::size_t k = 1; k <= kDigits; ++k) count[k] += count[k - 1];
+    for (const auto& e : *a) b[count[(key(e) >> shift) & (kDigits - 1)]++] = e;
     a->swap(b);
   }
 }

@@ -75,7 +75,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   for (std::size_t v = 0; v < n; ++v)
     if (!r->outlier[v] && r->voxel_fit[v].valid && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
       keyed.push_back(static_cast<std::uint64_t>(CurvatureKey(r->voxel_fit[v].curvature)) << 32 | static_cast<std::uint32_t>(v));
-  RadixSort(&keyed, 32, [](std::uint64_t e) { return e; });
+  RadixSort(&keyed, 32, 64, [](std::uint64_t e) { return e; });
   std::vector<std::int32_t> seeds(keyed.size());
   for (std::size_t i = 0; i < keyed.size(); ++i) seeds[i] = static_cast<std::int32_t>(keyed[i] & 0xffffffffu);
   keyed = {};

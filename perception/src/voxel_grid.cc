@@ -50,11 +50,17 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
   g->point_voxel.assign(pts.size(), -1);
   g->ijk.clear();
   g->moments.clear();
-  // Keys of the kept points, sorted (LSD radix sort, 8 bits a pass, passes where every key has the
-  // same byte skipped): the voxels then come out in (ix, iy, iz) order — a column's voxels
-  // contiguous, neighbours near each other in memory — and their moments accumulate sequentially.
-  // (Accumulating in the scan order of a LiDAR instead misses the cache on every point.)
+  // Keys of the kept points, sorted (radix_sort.h): the voxels then come out in (ix, iy, iz) order
+  // — a column's voxels contiguous, neighbours near each other in memory — and their moments
+  // accumulate sequentially. (Accumulating in the scan order of a LiDAR instead misses the cache on
+  // every point.) The key is dense, (ix·ny + iy)·nz + iz over the cloud's extent, so that it has
+  // as few bits as the extent needs: three passes for a 200 m field, where a fixed 21 bits an axis
+  // took five.
   const double inv = 1.0 / voxel_m;
+  const std::uint64_t ny = static_cast<std::uint64_t>(cells.y()) + 2, nz = static_cast<std::uint64_t>(cells.z()) + 2;
+  const std::uint64_t nx = static_cast<std::uint64_t>(cells.x()) + 2;
+  int key_bits = 1;
+  while (key_bits < 64 && (std::uint64_t{1} << key_bits) < nx * ny * nz) ++key_bits;
   struct Entry {
     std::uint64_t first;   // voxel key
     std::int32_t second;   // point index
@@ -65,10 +71,11 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!keep[i]) continue;
     const Eigen::Vector3d p = pts[i].cast<double>() - g->origin;
-    a.push_back({PackKey(static_cast<int>(p.x() * inv), static_cast<int>(p.y() * inv), static_cast<int>(p.z() * inv)),
-                 static_cast<std::int32_t>(i), pts[i].x(), pts[i].y(), pts[i].z()});
+    const auto ix = static_cast<std::uint64_t>(p.x() * inv), iy = static_cast<std::uint64_t>(p.y() * inv),
+               iz = static_cast<std::uint64_t>(p.z() * inv);
+    a.push_back({(ix * ny + iy) * nz + iz, static_cast<std::int32_t>(i), pts[i].x(), pts[i].y(), pts[i].z()});
   }
-  RadixSort(&a, 0, [](const Entry& e) { return e.first; });
+  RadixSort(&a, 0, key_bits, [](const Entry& e) { return e.first; });
   std::size_t unique = 0;
   for (std::size_t k = 0; k < a.size(); ++k) unique += k == 0 || a[k].first != a[k - 1].first;
   g->ijk.reserve(unique);
@@ -78,8 +85,7 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
     const std::uint64_t key = e.first;
     const std::int32_t i = e.second;
     if (key != last) {
-      g->ijk.emplace_back(static_cast<int>(key >> 42), static_cast<int>((key >> 21) & 0x1fffff),
-                          static_cast<int>(key & 0x1fffff));
+      g->ijk.emplace_back(static_cast<int>(key / nz / ny), static_cast<int>(key / nz % ny), static_cast<int>(key % nz));
       g->moments.emplace_back();
       last = key;
     }

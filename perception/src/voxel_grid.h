@@ -49,10 +49,6 @@ struct PlaneFit {
 /// plane, n_x ≥ 0, then n_y ≥ 0). valid needs ≥ 3 points not on a line.
 PlaneFit FitPlane(const Moments& m);
 
-inline std::uint64_t PackKey(int ix, int iy, int iz) {
-  return (static_cast<std::uint64_t>(ix) << 42) | (static_cast<std::uint64_t>(iy) << 21) |
-         static_cast<std::uint64_t>(iz);
-}
 inline constexpr int kMaxCells = (1 << 21) - 2;
 
 /// Columns (ix, iy), given in sorted order, found by a row table and a binary search within the row:
