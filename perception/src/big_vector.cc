@@ -26,7 +26,12 @@ void* BlockPool::Allocate(std::size_t bytes) {
   } else {
     p = HugePageAllocator<char>::AllocateHuge(bytes);
   }
-  lent_[p] = size;
+  try {
+    lent_[p] = size;
+  } catch (...) {  // no memory for the entry: the block is not lent
+    std::free(p);
+    throw;
+  }
   return p;
 }
 
