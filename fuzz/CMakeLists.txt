@@ -7,7 +7,10 @@
 set(SLIPNAV_FUZZ_RUNS 3000 CACHE STRING "Executions of each fuzz target in its short test run")
 
 function(slipnav_fuzz_target name source)
-  cmake_parse_arguments(ARG "" "" "LIBS;DEFINES" ${ARGN})
+  cmake_parse_arguments(ARG "" "RUNS" "LIBS;DEFINES" ${ARGN})
+  if(NOT ARG_RUNS)
+    set(ARG_RUNS ${SLIPNAV_FUZZ_RUNS})
+  endif()
   set(target fuzz_${name})
   if(SLIPNAV_FUZZ)
     add_executable(${target} targets/${source})
@@ -24,7 +27,7 @@ function(slipnav_fuzz_target name source)
     set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
     file(MAKE_DIRECTORY ${work})
     add_test(NAME fuzz.${name}.short
-             COMMAND ${target} -runs=${SLIPNAV_FUZZ_RUNS} -seed=1 -timeout=10 -rss_limit_mb=2048 -max_len=65536
+             COMMAND ${target} -runs=${ARG_RUNS} -seed=1 -timeout=10 -rss_limit_mb=2048 -max_len=65536
                      -print_final_stats=1 ${work} ${seeds})
     set_tests_properties(fuzz.${name}.short PROPERTIES TIMEOUT 600 LABELS fuzz)
   else()
@@ -37,6 +40,8 @@ foreach(format pcd ply text bag)
   slipnav_fuzz_target(${format} cloud_fuzz.cc LIBS slipnav::perception DEFINES SLIPNAV_FUZZ_FORMAT="${format}")
 endforeach()
 slipnav_fuzz_target(perception_yaml perception_yaml_fuzz.cc LIBS slipnav::perception)
+# The whole pipeline on every input: far slower than a reader, so fewer runs in its short test.
+slipnav_fuzz_target(segment segment_fuzz.cc LIBS slipnav::perception RUNS 600)
 slipnav_fuzz_target(terrain_json terrain_json_fuzz.cc LIBS slipnav::maps_io)
 slipnav_fuzz_target(friction_labels friction_labels_fuzz.cc LIBS slipnav::maps_io)
 slipnav_fuzz_target(octomap_bt octomap_bt_fuzz.cc LIBS slipnav::maps_io)
