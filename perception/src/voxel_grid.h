@@ -1,6 +1,7 @@
 #pragma once
-// The voxel grid that every stage shares: per-voxel point moments, one hash from voxel key to
-// voxel, and the neighbour lists (voxels within the neighbour radius), searched once.
+// The voxel grid that every stage shares: per-voxel point moments, sorted by (ix, iy, iz), the
+// column table that finds a voxel, and the neighbour lists (voxels within the neighbour radius),
+// searched once.
 
 #include <algorithm>
 #include <cstdint>

@@ -5,7 +5,7 @@
 ///   gravity (levelling) → crop → voxel grid → outlier removal → normals → region growing →
 ///   least-squares refits and reassignment → merging of near-coplanar neighbours → boundaries →
 ///   adjacency, edges and pairs → friction → occupancy.
-/// All neighbourhoods come from one voxel hash, searched once and shared by every stage (no k-NN).
+/// All neighbourhoods come from one voxel grid, searched once and shared by every stage (no k-NN).
 /// Every parameter lives in PerceptionConfig, read from one YAML file (data/perception.yaml lists
 /// the defaults with their documentation).
 
