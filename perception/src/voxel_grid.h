@@ -50,6 +50,7 @@ struct PlaneFit {
 /// plane, n_x ≥ 0, then n_y ≥ 0). valid needs ≥ 3 points not on a line.
 PlaneFit FitPlane(const Moments& m);
 
+/// Voxels along an axis at most: a dense key (ix·ny + iy)·nz + iz of three such axes fits 64 bits.
 inline constexpr int kMaxCells = (1 << 21) - 2;
 
 /// Columns (ix, iy), given in sorted order, found by a row table and a binary search within the row:
