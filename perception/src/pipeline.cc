@@ -249,30 +249,32 @@ void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress
   std::vector<maps::SurfacePair> pairs;
   {
     // Edges snap the boundaries onto the edge lines; a surface that snapping leaves below the
-    // minimum area was a sliver between two others: drop it and build the edges again.
-    std::vector<maps::PlanarSurface> snapped = surfaces;
+    // minimum area was a sliver between two others: drop it and build the edges again — until no
+    // snapping leaves one (the new edges snap differently; each round drops at least one surface).
     internal::EdgeBorders borders = internal::SampleBorders(g, voxel_surface, cc, surfaces);
-    internal::EdgesFromBorders(borders, g, cc, &snapped, &edges, &pairs);
-    std::vector<std::int32_t> remap(surfaces.size(), -1);
-    std::vector<maps::PlanarSurface> kept;
-    for (std::size_t i = 0; i < snapped.size(); ++i) {
-      if (snapped[i].area_m2 < c.min_area_m2) continue;
-      remap[i] = static_cast<std::int32_t>(kept.size());
-      kept.push_back(surfaces[i]);
-    }
-    if (kept.size() != surfaces.size()) {
-      if (kept.empty()) throw InputError("no planar surface found above the minimum area");
-      for (auto& s : voxel_surface)
-        if (s >= 0) s = remap[s];
-      surfaces = std::move(kept);
+    for (;;) {
+      std::vector<maps::PlanarSurface> snapped = surfaces;
       edges.clear();
       pairs.clear();
+      internal::EdgesFromBorders(borders, g, cc, &snapped, &edges, &pairs);
+      std::vector<std::int32_t> remap(surfaces.size(), -1);
+      std::vector<maps::PlanarSurface> kept;
+      for (std::size_t i = 0; i < snapped.size(); ++i) {
+        if (!(snapped[i].area_m2 >= c.min_area_m2)) continue;
+        remap[i] = static_cast<std::int32_t>(kept.size());
+        kept.push_back(surfaces[i]);
+      }
+      if (kept.size() == surfaces.size()) {
+        surfaces = std::move(snapped);
+        break;
+      }
+      if (kept.empty()) throw InputError("no planar surface found above the minimum area");
+      for (auto& v : voxel_surface)
+        if (v >= 0) v = remap[v];
+      surfaces = std::move(kept);
       // The samples of the first sweep serve again without the slivers (the sweep over every
       // column is most of the cost), unless a sliver shared a column with two other surfaces.
       if (!internal::RemapBorders(remap, &borders)) borders = internal::SampleBorders(g, voxel_surface, cc, surfaces);
-      internal::EdgesFromBorders(borders, g, cc, &surfaces, &edges, &pairs);
-    } else {
-      surfaces = std::move(snapped);
     }
   }
   maps::IndexOptions index;
