@@ -67,10 +67,32 @@ std::string SceneFile(long points) {
   return path;
 }
 
+// The pipeline's stages summed over iterations, and their counters [ms per iteration].
+struct Stages {
+  slipnav::perception::StageTimes sum;
+  void Add(const slipnav::perception::StageTimes& t) {
+    sum.level += t.level;
+    sum.voxelize += t.voxelize;
+    sum.normals += t.normals;
+    sum.grow += t.grow;
+    sum.refine += t.refine;
+    sum.boundaries += t.boundaries + t.edges;
+  }
+  void Report(benchmark::State& state) const {
+    const double n = static_cast<double>(state.iterations());
+    state.counters["level_ms"] = 1e3 * sum.level / n;
+    state.counters["voxels_ms"] = 1e3 * sum.voxelize / n;
+    state.counters["normals_ms"] = 1e3 * sum.normals / n;
+    state.counters["grow_ms"] = 1e3 * sum.grow / n;
+    state.counters["refit_ms"] = 1e3 * sum.refine / n;
+    state.counters["bound_edge_ms"] = 1e3 * sum.boundaries / n;
+  }
+};
+
 void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
   const std::string file = SceneFile(state.range(0));
   const std::string bt = file + ".bt";
-  slipnav::perception::StageTimes sum;
+  Stages stages;
   std::size_t points = 0, surfaces = 0, edges = 0;
   std::int64_t voxels = 0;
   double read_s = 0.0, octomap_s = 0.0, total_s = 0.0;
@@ -86,12 +108,7 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
     read_s += std::chrono::duration<double>(t1 - t0).count();
     octomap_s += std::chrono::duration<double>(t3 - t2).count();
     total_s += std::chrono::duration<double>(t3 - t0).count();
-    sum.level += r.times.level;
-    sum.voxelize += r.times.voxelize;
-    sum.normals += r.times.normals;
-    sum.grow += r.times.grow;
-    sum.refine += r.times.refine;
-    sum.boundaries += r.times.boundaries + r.times.edges;
+    stages.Add(r.times);
     points = c.points.size();
     surfaces = r.map.surfaces().size();
     edges = r.map.edges().size();
@@ -103,12 +120,7 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
   state.counters["ns_per_point"] = 1e9 * total_s / n / static_cast<double>(points);
   state.SetComplexityN(static_cast<benchmark::IterationCount>(points));
   state.counters["read_ms"] = 1e3 * read_s / n;
-  state.counters["level_ms"] = 1e3 * sum.level / n;
-  state.counters["voxels_ms"] = 1e3 * sum.voxelize / n;
-  state.counters["normals_ms"] = 1e3 * sum.normals / n;
-  state.counters["grow_ms"] = 1e3 * sum.grow / n;
-  state.counters["refit_ms"] = 1e3 * sum.refine / n;
-  state.counters["bound_edge_ms"] = 1e3 * sum.boundaries / n;
+  stages.Report(state);
   state.counters["octomap_ms"] = 1e3 * octomap_s / n;
   state.counters["surfaces"] = static_cast<double>(surfaces);
   state.counters["edges"] = static_cast<double>(edges);
@@ -125,26 +137,16 @@ void BM_SlipnavStream(benchmark::State& state) {
   slipnav::perception::SegmentResult r;
   segmenter.Segment(c, &r);  // the first call allocates
   double total_s = 0.0;
-  slipnav::perception::StageTimes sum;
+  Stages stages;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     segmenter.Segment(c, &r);
     slipnav::maps::io::WriteOccupancyBt(bt, r.occupied_world, 0.05);
     total_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    sum.level += r.times.level;
-    sum.voxelize += r.times.voxelize;
-    sum.normals += r.times.normals;
-    sum.grow += r.times.grow;
-    sum.refine += r.times.refine;
-    sum.boundaries += r.times.boundaries + r.times.edges;
+    stages.Add(r.times);
   }
   const double n = static_cast<double>(state.iterations());
-  state.counters["level_ms"] = 1e3 * sum.level / n;
-  state.counters["voxels_ms"] = 1e3 * sum.voxelize / n;
-  state.counters["normals_ms"] = 1e3 * sum.normals / n;
-  state.counters["grow_ms"] = 1e3 * sum.grow / n;
-  state.counters["refit_ms"] = 1e3 * sum.refine / n;
-  state.counters["bound_edge_ms"] = 1e3 * sum.boundaries / n;
+  stages.Report(state);
   const double points = static_cast<double>(c.points.size());
   state.counters["points"] = points;
   state.counters["points_per_s"] = benchmark::Counter(points, benchmark::Counter::kIsIterationInvariantRate);
