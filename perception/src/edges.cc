@@ -167,12 +167,6 @@ bool RemapBorders(const std::vector<std::int32_t>& remap, EdgeBorders* b) {
   return true;
 }
 
-void BuildEdges(const VoxelGrid& g, const BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
-                std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
-                std::vector<maps::SurfacePair>* pairs) {
-  EdgesFromBorders(SampleBorders(g, voxel_surface, c, *surfaces), g, c, surfaces, edges, pairs);
-}
-
 void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const PerceptionConfig& c,
                       std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
                       std::vector<maps::SurfacePair>* pairs) {

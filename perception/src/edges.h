@@ -11,17 +11,13 @@
 
 namespace slipnav::perception::internal {
 
-/// From the voxel columns of each traversable surface: the pairs of surfaces whose columns touch
-/// (within the neighbour radius, in XY), each with an edge — the planes' intersection line where
-/// they meet, a step line fitted to the border where they do not — and a pair where they meet.
-/// Snaps both boundary polygons onto each edge line, so that SurfaceAt() switches at the edge.
-void BuildEdges(const VoxelGrid& g, const BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
-                std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
-                std::vector<maps::SurfacePair>* pairs);
-
-/// BuildEdges in two steps, so that the costly one (a sweep over every voxel column) need not be
-/// repeated when surfaces are dropped afterwards. The border samples of each touching pair of
-/// traversable surfaces (a < b):
+/// Edges in two steps, so that the costly one (a sweep over every voxel column) need not be
+/// repeated when surfaces are dropped afterwards. From the voxel columns of each traversable
+/// surface: the pairs of surfaces whose columns touch (within the neighbour radius, in XY), each
+/// with an edge — the planes' intersection line where they meet, a step line fitted to the border
+/// where they do not — and a pair where they meet; both boundary polygons are snapped onto each
+/// edge line, so that SurfaceAt() switches at the edge. The border samples of each touching pair
+/// of traversable surfaces (a < b):
 struct Border {
   std::vector<Eigen::Vector2d> mid;     ///< midpoints of touching columns [m, world XY]
   std::vector<Eigen::Vector2d> side_b;  ///< the second surface's column centres
@@ -34,7 +30,7 @@ struct EdgeBorders {
 };
 EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                           const std::vector<maps::PlanarSurface>& surfaces);
-/// Edges, pairs and snapping from the border samples (the rest of BuildEdges).
+/// Edges, pairs and snapping from the border samples.
 void EdgesFromBorders(const EdgeBorders& b, const VoxelGrid& g, const PerceptionConfig& c,
                       std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
                       std::vector<maps::SurfacePair>* pairs);
