@@ -27,7 +27,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)  # private to the io targets
 find_package(yaml-cpp REQUIRED)            # private to slip_io
 
-# Modules, in dependency order. slip/ depends on Eigen alone; its io part adds the file formats.
+# Modules, in dependency order: slip ← maps ← {perception, traversability} ← planner ← apps.
+# slip/ and maps/ depend on Eigen alone; their io parts add the file formats.
+add_subdirectory(common)
 add_subdirectory(slip)
 add_subdirectory(maps)
 add_subdirectory(perception)
@@ -37,6 +39,7 @@ if(SLIPNAV_FUZZ)  # the fuzz build: the readers' libraries and their fuzz target
   endif()
   return()
 endif()
+add_subdirectory(traversability)
 add_subdirectory(planner)
 
 if(SLIPNAV_BUILD_APPS)

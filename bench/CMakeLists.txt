@@ -4,4 +4,4 @@ target_link_libraries(slip_bench PRIVATE slipnav::slip slipnav::slip_io benchmar
                                          $<BUILD_INTERFACE:slipnav_warnings>)
 
 add_executable(planner_bench planner_bench.cc)
-target_link_libraries(planner_bench PRIVATE slipnav::planner benchmark::benchmark $<BUILD_INTERFACE:slipnav_warnings>)
+target_link_libraries(planner_bench PRIVATE slipnav::traversability slipnav::maps_sim benchmark::benchmark $<BUILD_INTERFACE:slipnav_warnings>)

@@ -7,8 +7,8 @@
 
 #include <random>
 
-#include "slipnav/maps/scenes.h"
-#include "slipnav/planner/pose_evaluator.h"
+#include "slipnav/maps/sim/scenes.h"
+#include "slipnav/traversability/pose_evaluator.h"
 
 namespace {
 
@@ -24,7 +24,7 @@ std::vector<std::array<double, 3>> Poses() {
 
 // Occupied space for the collision variant: 60 boulders (0.3 m cubes) on the ground and a 1 m wall
 // round the scene, in 5 cm cells.
-std::shared_ptr<const planner::BodyCollision> Obstacles(const maps::TerrainMap& map, std::size_t* cells) {
+std::shared_ptr<const traversability::BodyCollision> Obstacles(const maps::TerrainMap& map, std::size_t* cells) {
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> ux(map.min_xy().x(), map.max_xy().x()), uy(map.min_xy().y(), map.max_xy().y());
   std::vector<Eigen::Vector3d> pts;
@@ -46,23 +46,23 @@ std::shared_ptr<const planner::BodyCollision> Obstacles(const maps::TerrainMap& 
       pts.emplace_back(hi.x() + 0.05, y, z);
     }
   }
-  auto c = std::make_shared<const planner::BodyCollision>(pts, 0.05, planner::BodyBoxFor(slip::LazaroRobot()));
+  auto c = std::make_shared<const traversability::BodyCollision>(pts, 0.05, traversability::BodyBoxFor(slip::LazaroRobot()));
   *cells = c->occupied_cells();
   return c;
 }
 
 void Check(benchmark::State& st, bool slope_only, bool collision = false) {
   auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
-  planner::PoseEvaluatorOptions opt;
+  traversability::PoseEvaluatorOptions opt;
   opt.slope_only = slope_only;
   std::size_t cells = 0;
   if (collision) opt.collision = Obstacles(*map, &cells);
-  const planner::PoseEvaluator ev(map, slip::LazaroRobot(), opt);
+  const traversability::PoseEvaluator ev(map, slip::LazaroRobot(), opt);
   const auto poses = Poses();
   size_t i = 0, valid = 0;
   for (auto _ : st) {
     const auto& p = poses[i++ & 4095];
-    const planner::PoseVerdict v = ev.Evaluate(p[0], p[1], p[2]);
+    const traversability::PoseVerdict v = ev.Evaluate(p[0], p[1], p[2]);
     benchmark::DoNotOptimize(v.isg);
     valid += v.valid();
   }

@@ -25,7 +25,7 @@ using namespace slipnav::slip;
 SlipInput Scene(ContactCase cc) {
   SlipInput in;
   in.contact_case = cc;
-  // A front/rear crossing over a 12° ramp, or a lateral one over a 10° side slope (spec §9.1 geometry).
+  // A front/rear crossing over a 12° ramp, or a lateral one over a 10° side slope (slip-model.md §9.1 geometry).
   const bool longitudinal = cc == ContactCase::kFront || cc == ContactCase::kRear || cc == ContactCase::kTwoWheel;
   in.surfaces = longitudinal ? std::array<Surface, 2>{Surface{{DegToRad(2.0), DegToRad(-3.0)}, 0.6},
                                                       Surface{{DegToRad(2.5), DegToRad(9.0)}, 0.5}}
@@ -70,7 +70,7 @@ void Hoisted(benchmark::State& st, ContactCase cc, bool diagnostics, DeltaModel 
 void BM_Hoisted(benchmark::State& st, ContactCase cc) { Hoisted(st, cc, false); }
 // The mechanics model (δ from the static balance) on the same states, beside the paper's.
 void BM_HoistedMechanics(benchmark::State& st, ContactCase cc) { Hoisted(st, cc, false, DeltaModel::kMechanics); }
-// The same with every diagnostic of spec §9.3 filled.
+// The same with every diagnostic of slip-model.md §9.3 filled.
 void BM_HoistedDiagnostics(benchmark::State& st, ContactCase cc) { Hoisted(st, cc, true); }
 
 void BM_OneShot(benchmark::State& st, ContactCase cc) {

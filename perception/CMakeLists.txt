@@ -31,7 +31,7 @@ target_include_directories(slipnav_perception PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(slipnav_perception
   PUBLIC slipnav::maps
-  PRIVATE slipnav::maps_io yaml-cpp Boost::filesystem $<BUILD_INTERFACE:slipnav_rosbag> ${PCL_LIBRARIES} $<BUILD_INTERFACE:slipnav_warnings>)
+  PRIVATE slipnav::slip yaml-cpp Boost::filesystem $<BUILD_INTERFACE:slipnav_rosbag> ${PCL_LIBRARIES} $<BUILD_INTERFACE:slipnav_warnings>)
 target_include_directories(slipnav_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(slipnav_perception PRIVATE ${PCL_DEFINITIONS})
 
@@ -46,7 +46,7 @@ if(SLIPNAV_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   find_package(OpenMP REQUIRED)  # NormalEstimationOMP of the reference chain
   add_executable(perception_bench bench/perception_bench.cc)
-  target_link_libraries(perception_bench PRIVATE slipnav::perception slipnav::maps_io benchmark::benchmark
+  target_link_libraries(perception_bench PRIVATE slipnav::perception slipnav::maps_io slipnav::maps_sim benchmark::benchmark
                         ${PCL_LIBRARIES} OpenMP::OpenMP_CXX $<BUILD_INTERFACE:slipnav_warnings>)
   target_include_directories(perception_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 endif()

@@ -13,7 +13,7 @@ target_compile_features(slipnav_slip PUBLIC cxx_std_20)
 target_include_directories(slipnav_slip PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(slipnav_slip PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:slipnav_warnings>)
+target_link_libraries(slipnav_slip PUBLIC Eigen3::Eigen slipnav::common PRIVATE $<BUILD_INTERFACE:slipnav_warnings>)
 install(TARGETS slipnav_slip EXPORT slipnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

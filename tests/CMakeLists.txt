@@ -34,12 +34,20 @@ add_test(NAME slip.contact_margin_vs_cvxopt
 set_tests_properties(slip.contact_margin_vs_cvxopt PROPERTIES TIMEOUT 600)
 
 add_executable(maps_tests maps/terrain_map_test.cc)
-target_link_libraries(maps_tests PRIVATE slipnav::maps slipnav::maps_io nlohmann_json::nlohmann_json GTest::gtest_main
-                                         $<BUILD_INTERFACE:slipnav_warnings>)
+target_link_libraries(maps_tests PRIVATE slipnav::maps slipnav::maps_io slipnav::maps_sim nlohmann_json::nlohmann_json
+                                         GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
 gtest_discover_tests(maps_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(planner_tests planner/planner_test.cc planner/collision_test.cc)
-target_link_libraries(planner_tests PRIVATE slipnav::planner GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
+# No OMPL here: traversability links slip, maps and FCL only.
+add_executable(traversability_tests traversability/surface_attitude_test.cc traversability/pose_evaluator_test.cc
+                                    traversability/collision_test.cc traversability/costmap_test.cc)
+target_link_libraries(traversability_tests PRIVATE slipnav::traversability slipnav::maps_sim yaml-cpp GTest::gtest_main
+                                                   $<BUILD_INTERFACE:slipnav_warnings>)
+gtest_discover_tests(traversability_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+add_executable(planner_tests planner/ompl_adapters_test.cc planner/planner_test.cc planner/plan_collision_test.cc)
+target_link_libraries(planner_tests PRIVATE slipnav::planner slipnav::maps_sim GTest::gtest_main
+                                            $<BUILD_INTERFACE:slipnav_warnings>)
 gtest_discover_tests(planner_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The MuJoCo validation harness on a reduced run (the single-surface oracle).
@@ -53,8 +61,8 @@ endif()
 if(SLIPNAV_BUILD_APPS)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(SLIPNAV_TEST_CAIRO REQUIRED IMPORTED_TARGET cairo)
-  add_executable(render_tests apps/render_test.cc apps/costmap_test.cc)
-  target_link_libraries(render_tests PRIVATE slipnav_render PkgConfig::SLIPNAV_TEST_CAIRO yaml-cpp GTest::gtest_main
+  add_executable(render_tests apps/render_test.cc)
+  target_link_libraries(render_tests PRIVATE slipnav_render slipnav::maps_sim PkgConfig::SLIPNAV_TEST_CAIRO GTest::gtest_main
                                              $<BUILD_INTERFACE:slipnav_warnings>)
   gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
   add_test(NAME cli.slipnav
@@ -79,17 +87,22 @@ add_test(NAME cmake_export.find_package
                  "-DCONSUMER_FLAGS=$<$<BOOL:${SLIPNAV_SANITIZE}>:-fsanitize=address,undefined>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run.cmake)
 set_tests_properties(cmake_export.find_package PROPERTIES TIMEOUT 300)
-# slip/'s public headers (and its io part's) depend on Eigen and std only: no yaml-cpp, no nlohmann.
-add_test(NAME cmake_export.slip_header_allowlist
-         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/slip/include|${PROJECT_SOURCE_DIR}/slip/io/include|${PROJECT_SOURCE_DIR}/maps/include|${PROJECT_SOURCE_DIR}/maps/io/include|${PROJECT_SOURCE_DIR}/perception/include"
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/check_includes.cmake)
-# The planner's public headers: no more than OMPL's and Eigen's (FCL and OctoMap stay private).
-add_test(NAME cmake_export.planner_header_allowlist
-         COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/planner/include" -DALLOW_OMPL=ON
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/check_includes.cmake)
+# Each module's public headers include only what its place in the dependency graph allows.
+function(slipnav_header_check name dirs allowed)
+  add_test(NAME cmake_export.${name}_headers
+           COMMAND ${CMAKE_COMMAND} "-DINCLUDE_DIRS=${dirs}" "-DALLOWED=${allowed}" ${ARGN}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/check_includes.cmake)
+endfunction()
+set(src ${PROJECT_SOURCE_DIR})
+slipnav_header_check(slip "${src}/common/include|${src}/slip/include|${src}/slip/io/include" "^slipnav/(common|slip)/.*$")
+slipnav_header_check(maps "${src}/maps/include|${src}/maps/io/include" "^slipnav/(common/.*|maps/(io/)?[^/]+)$")
+slipnav_header_check(maps_sim "${src}/maps/sim/include" "^slipnav/(common|slip|maps)/.*$")
+slipnav_header_check(perception "${src}/perception/include" "^slipnav/(common/.*|maps/[^/]+|perception/[^/]+)$")
+slipnav_header_check(traversability "${src}/traversability/include" "^slipnav/(common/.*|slip/.*|maps/[^/]+|traversability/.*)$")
+slipnav_header_check(planner "${src}/planner/include" "^slipnav/(common/.*|slip/.*|maps/[^/]+|traversability/.*|planner/.*)$" -DALLOW_OMPL=ON)
 
 add_executable(perception_tests perception/accuracy_test.cc perception/readers_test.cc perception/segmenter_test.cc)
-target_link_libraries(perception_tests PRIVATE slipnav::perception slipnav::maps_io GTest::gtest_main
+target_link_libraries(perception_tests PRIVATE slipnav::perception slipnav::maps_io slipnav::maps_sim GTest::gtest_main
                                                $<BUILD_INTERFACE:slipnav_warnings>)
 target_compile_definitions(perception_tests PRIVATE SLIPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(perception_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -99,7 +112,7 @@ gtest_discover_tests(perception_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30
 get_filename_component(SLIPNAV_REALDATA_DIR "${PROJECT_SOURCE_DIR}/../shared/realdata" ABSOLUTE)
 if(EXISTS "${SLIPNAV_REALDATA_DIR}/drc_tilted_steps")
   add_executable(realdata_tests perception/realdata_test.cc)
-  target_link_libraries(realdata_tests PRIVATE slipnav::perception GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
+  target_link_libraries(realdata_tests PRIVATE slipnav::perception slipnav::slip GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
   target_compile_definitions(realdata_tests PRIVATE SLIPNAV_REALDATA_DIR="${SLIPNAV_REALDATA_DIR}")
   gtest_discover_tests(realdata_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()

@@ -1,68 +1,59 @@
 // `slipnav benchmark`: compare OMPL planners on slip-aware planning problems; writes OMPL logs.
 
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include "commands.h"
 #include "pose_arg.h"
-#include "segment_support.h"
-#include "slipnav/maps/io/terrain_json.h"
-#include "slipnav/maps/scenes.h"
+#include "scene.h"
+#include "slipnav/maps/sim/scenes.h"
 #include "slipnav/planner/benchmarking.h"
 
 namespace slipnav::app {
+namespace {
 
-int RunBenchmarkCommand(const BenchmarkOptions& opt) {
+// The scenes: the given map or cloud with its start and goal, or the three analytic scenes.
+std::vector<planner::BenchmarkScene> MakeScenes(const BenchmarkOptions& opt) {
   std::vector<planner::BenchmarkScene> scenes;
   const slip::RobotModel robot = slip::LazaroRobot();
-  auto add = [&](const std::string& name, maps::TerrainMap map, planner::Pose2 start, planner::Pose2 goal,
-                 std::shared_ptr<const planner::BodyCollision> collision = nullptr) {
-    planner::PoseEvaluatorOptions eo;
+  auto add = [&](const std::string& name, std::shared_ptr<const maps::TerrainMap> map, planner::Pose2 start,
+                 planner::Pose2 goal, std::shared_ptr<const traversability::BodyCollision> collision) {
+    traversability::PoseEvaluatorOptions eo;
     eo.collision = std::move(collision);
-    eo.slip.delta_model = DeltaModelFromName(opt.delta);
-    eo.contact_set = opt.contact_set;
-    auto ev = std::make_shared<const planner::PoseEvaluator>(std::make_shared<const maps::TerrainMap>(std::move(map)),
-                                                             robot, eo);
-    scenes.push_back({name, ev, start, goal});
+    ApplyModelOptions(opt.model, &eo);
+    scenes.push_back({name, std::make_shared<const traversability::PoseEvaluator>(std::move(map), robot, eo), start, goal});
   };
+  const Scene scene = LoadScene(opt.scene, robot, /*embedded_default=*/false, "benchmark");
+  if (scene.map) {
+    planner::Pose2 s, g;
+    std::string why;
+    if (!ParsePose(opt.start, &s, &why) || !ParsePose(opt.goal, &g, &why))
+      throw std::invalid_argument((opt.scene.map_path.empty() ? "--cloud" : "--map") +
+                                  std::string(" needs --start and --goal: ") + why);
+    add(std::filesystem::path(scene.source).stem().string(), scene.map, s, g, scene.collision);
+    return scenes;
+  }
+  auto analytic = [](maps::TerrainMap map) { return std::make_shared<const maps::TerrainMap>(std::move(map)); };
+  const double Lg = 0.5 / std::tan(slip::DegToRad(8.0));  // the gentle ramp's run to its 0.5 m plateau
+  add("two_ramps", analytic(maps::MakeTwoRampScene()), {-2.0, -1.5, 0.0}, {Lg + 1.5, -1.5, 0.0}, nullptr);
+  maps::TwoPlaneScene a = maps::Tab4Scene('A');
+  a.mu_s2 = 1.0;
+  add("tab4_A_mu1", analytic(maps::MakeTwoPlaneScene(a)), {-1.5, 0.0, 0.0}, {1.5, 0.0, 0.0}, nullptr);
+  add("ramp_12deg", analytic(maps::MakeRampScene(slip::DegToRad(12.0), 2.0)), {-2.0, 0.5, 0.0}, {4.0, -0.5, 0.0},
+      nullptr);
+  return scenes;
+}
+
+}  // namespace
+
+int RunBenchmarkCommand(const BenchmarkOptions& opt) {
   try {
-    if (!opt.cloud_path.empty() && !opt.map_path.empty()) {
-      std::cerr << "slipnav benchmark: give --cloud or --map, not both\n";
-      return kExitUsage;
-    }
-    if (!opt.cloud_path.empty()) {
-      // The same scene input as `slipnav plan --cloud`: segmented first, body collision included.
-      planner::Pose2 s, g;
-      std::string why;
-      if (!ParsePose(opt.start, &s, &why) || !ParsePose(opt.goal, &g, &why)) {
-        std::cerr << "slipnav benchmark: --cloud needs --start and --goal: " << why << "\n";
-        return kExitUsage;
-      }
-      SegmentOptions so;
-      so.up = opt.up;
-      so.topic = opt.topic;
-      perception::ReadReport rr;
-      perception::PerceptionConfig pc;
-      const perception::SegmentResult seg = SegmentForCommand(opt.cloud_path, so, &rr, &pc);
-      add(std::filesystem::path(opt.cloud_path).stem().string(), seg.map, s, g, CloudCollision(seg, pc, robot));
-    } else if (!opt.map_path.empty()) {
-      planner::Pose2 s, g;
-      std::string why;
-      if (!ParsePose(opt.start, &s, &why) || !ParsePose(opt.goal, &g, &why)) {
-        std::cerr << "slipnav benchmark: --map needs --start and --goal: " << why << "\n";
-        return kExitUsage;
-      }
-      add(std::filesystem::path(opt.map_path).stem().string(), maps::io::LoadTerrainMap(opt.map_path), s, g);
-    } else {
-      const double Lg = 0.5 / std::tan(slip::DegToRad(8.0));
-      add("two_ramps", maps::MakeTwoRampScene(), {-2.0, -1.5, 0.0}, {Lg + 1.5, -1.5, 0.0});
-      maps::TwoPlaneScene a = maps::Tab4Scene('A');
-      a.mu_s2 = 1.0;
-      add("tab4_A_mu1", maps::MakeTwoPlaneScene(a), {-1.5, 0.0, 0.0}, {1.5, 0.0, 0.0});
-      add("ramp_12deg", maps::MakeRampScene(slip::DegToRad(12.0), 2.0), {-2.0, 0.5, 0.0}, {4.0, -0.5, 0.0});
-    }
+    const std::vector<planner::BenchmarkScene> scenes = MakeScenes(opt);
     std::filesystem::create_directories(opt.output_dir);
     planner::BenchmarkRequest req;
     if (!opt.planners.empty()) req.planners = opt.planners;
@@ -82,6 +73,21 @@ int RunBenchmarkCommand(const BenchmarkOptions& opt) {
   std::printf("read the logs with: ompl_benchmark_statistics %s/*.log -d benchmark.db (Debian package ompl-demos)\n",
               opt.output_dir.c_str());
   return kExitOk;
+}
+
+Command AddBenchmark(CLI::App& app) {
+  auto opt = std::make_shared<BenchmarkOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "benchmark", "Compare OMPL planners on slip-aware problems; writes OMPL benchmark logs (one per scene)");
+  AddSceneOptions(cmd, &opt->scene, "default: three embedded scenes");
+  AddModelOptions(cmd, &opt->model);
+  cmd->add_option("--start", opt->start, "start pose x,y,yaw_deg (with --map or --cloud)");
+  cmd->add_option("--goal", opt->goal, "goal pose x,y,yaw_deg (with --map or --cloud)");
+  cmd->add_option("--planners", opt->planners, "planners (default RRTConnect RRTstar PRMstar LazyPRMstar)");
+  cmd->add_option("--time", opt->time_s, "time per run [s]")->capture_default_str();
+  cmd->add_option("--runs", opt->runs, "runs per planner")->capture_default_str();
+  cmd->add_option("-o,--output", opt->output_dir, "folder for the logs")->capture_default_str();
+  return {cmd, [opt] { return RunBenchmarkCommand(*opt); }};
 }
 
 }  // namespace slipnav::app

@@ -1,13 +1,34 @@
 #pragma once
-// Sub-commands of the slipnav command-line tool.
+// Sub-commands of the slipnav command-line tool. Each command registers its own options on the
+// CLI11 application (Add<Name>) and returns what runs it; main() only parses and dispatches.
 
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "slipnav/slip/slip_index.h"
 
+namespace CLI {
+class App;
+}  // namespace CLI
+
 namespace slipnav::app {
+
+/// A registered sub-command: its CLI11 sub-application and what runs it after parsing.
+struct Command {
+  CLI::App* app{nullptr};
+  std::function<int()> run;
+};
+Command AddDemo(CLI::App& app);
+Command AddScore(CLI::App& app);
+Command AddMargin(CLI::App& app);
+Command AddPlan(CLI::App& app);
+Command AddBenchmark(CLI::App& app);
+Command AddSegment(CLI::App& app);
+Command AddGenerate(CLI::App& app);
+Command AddCostmap(CLI::App& app);
 
 struct DemoOptions {
   std::string robot_path;  // empty: the built-in Lazaro robot
@@ -29,30 +50,43 @@ struct MarginOptions {
 };
 int RunMargin(const MarginOptions& options);
 
+/// Where the terrain comes from (plan, benchmark, costmap): a terrain map (--map, with --octomap for
+/// body collision) or a recorded cloud segmented first (--cloud; its occupied cells give body
+/// collision), or neither (the command's default).
+struct SceneOptions {
+  std::string map_path, cloud_path;
+  std::string perception_config, up, topic;  // with --cloud
+  std::string octomap_path;                  // body collision against an OctoMap
+  bool no_collision{false};
+};
+
+/// The model a pose is evaluated with (plan, benchmark, costmap).
+struct ModelOptions {
+  std::string delta{"rules"};  // the slip model's δ: rules (the paper) or mechanics
+  bool contact_set{false};     // evaluate the states the paper's cases do not cover with the contact-set margin
+};
+
 struct PlanOptions {
-  std::string map_path, cloud_path, robot_path, start, goal, output_prefix{"slipnav_plan"};
+  SceneOptions scene;
+  ModelOptions model;
+  std::string robot_path, start, goal, output_prefix{"slipnav_plan"};
   std::string planner{"RRTConnect"};
   double time_s{2.0};
   double threshold{0.2};
   std::optional<long> seed{};
   std::vector<std::string> params;  // name=value, passed to the planner
-  std::string perception_config, up, topic;  // with --cloud
-  std::string octomap_path;                  // with --map: body collision against it
-  std::string png_path;                      // a picture of the terrain and the path
-  std::string arm;                           // "theta1_deg,d2_m": the arm lowered for support
-  std::string delta{"rules"};                // the slip model's δ: rules (the paper) or mechanics
-  bool contact_set{false};                   // --contact-set: evaluate the states the paper's cases do not cover
-  bool no_collision{false};
+  std::string png_path;             // a picture of the terrain and the path
+  std::string arm;                  // "theta1_deg,d2_m": the arm lowered for support
 };
 int RunPlan(const PlanOptions& options);
 
 struct BenchmarkOptions {
-  std::string map_path, cloud_path, up, topic, start, goal, output_dir{"slipnav_benchmark"};
+  SceneOptions scene;
+  ModelOptions model;
+  std::string start, goal, output_dir{"slipnav_benchmark"};
   std::vector<std::string> planners;
   double time_s{1.0};
   unsigned runs{10};
-  std::string delta{"rules"};
-  bool contact_set{false};
 };
 int RunBenchmarkCommand(const BenchmarkOptions& options);
 
@@ -73,22 +107,14 @@ struct GenerateOptions {
 int RunGenerate(const GenerateOptions& options);
 
 struct CostmapCommandOptions {
-  std::string cloud_path, map_path, up, topic, robot_path, output_dir{"slipnav_costmap"};
+  SceneOptions scene;
+  ModelOptions model;
+  std::string robot_path, output_dir{"slipnav_costmap"};
   double resolution_m{0.05};
   int headings{16};
   double threshold{0.2};
-  std::string delta{"rules"};
-  bool contact_set{false};
 };
 int RunCostmap(const CostmapCommandOptions& options);
-
-/// The slip model named by --delta: "rules" (the paper's, default) or "mechanics" (docs/mechanics-model.md).
-inline slip::DeltaModel DeltaModelFromName(const std::string& name) {
-  return name == "mechanics" ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
-}
-
-/// A shipped sample scene file (maps/data/scenes), from the source tree or the installed data.
-std::string DefaultScenePath(const std::string& name);
 
 // Exit codes shared by the sub-commands.
 inline constexpr int kExitOk = 0;

@@ -1,7 +1,9 @@
 // `slipnav demo` (and `slipnav` without arguments): the default job on embedded scenes.
-//  1. The obstacles A, B, C of the paper's Tab. 4 (spec §12.3), with robot attitudes chosen here
+//  1. The obstacles A, B, C of the paper's Tab. 4 (slip-model.md §12.3), with robot attitudes chosen here
 //     (the paper does not give them) and printed with every row.
 //  2. A roll sweep of the robot standing on one surface, showing Isg fall to 0 at atan(μs).
+
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -18,7 +20,7 @@ namespace {
 
 using namespace slipnav::slip;
 
-constexpr double kUnsafeBelow = 0.2;  // the paper's recommended threshold (spec §12.2)
+constexpr double kUnsafeBelow = 0.2;  // the paper's recommended threshold (slip-model.md §12.2)
 
 std::string Fmt(const std::optional<double>& x, const char* f = "%.3f") {
   if (!x) return "-";
@@ -60,25 +62,8 @@ Surface Deg(double pitch_deg, double roll_deg, double mu) {
   return Surface{Attitude{DegToRad(roll_deg), DegToRad(pitch_deg)}, mu};
 }
 
-}  // namespace
-
-int RunDemo(const DemoOptions& opt) {
-  RobotModel robot = LazaroRobot();
-  if (!opt.robot_path.empty()) {
-    try {
-      robot = slip::io::LoadRobotYaml(opt.robot_path);
-    } catch (const std::exception& e) {
-      std::cerr << "slipnav demo: " << e.what() << "\n";
-      return kExitUsage;
-    }
-  }
-  std::printf("slipnav demo — slip index Is of Garcia & Duarte (2025); robot '%s' (W = %.1f N)%s\n",
-              robot.name.c_str(), robot.weight_N,
-              robot.placeholders ? ", with the spec's placeholder r_w and CoG constants" : "");
-  std::printf("Isg = min(Is1, Is2): 1 = full grip, 0 = imminent total slip; below %.1f is unsafe.\n\n",
-              kUnsafeBelow);
-
-  // ---- 1. Tab. 4 obstacles (surfaces from the paper; robot attitudes chosen here) --------------
+// The rows of part 1: Tab. 4 obstacles (surfaces from the paper; robot attitudes chosen here).
+std::vector<Row> Tab4Rows(const RobotModel& robot) {
   auto make = [&](ContactCase cc, Surface s1, Surface s2, double roll_deg, double pitch_deg) {
     SlipInput in;
     in.contact_case = cc;
@@ -122,6 +107,28 @@ int RunDemo(const DemoOptions& opt) {
     rows.push_back({"C like B: left pair on S1, arm on S2", two,
                     "right side lifted 5 deg above S1; arm pointing right, F5 computed"});
   }
+  return rows;
+}
+
+}  // namespace
+
+int RunDemo(const DemoOptions& opt) {
+  RobotModel robot = LazaroRobot();
+  if (!opt.robot_path.empty()) {
+    try {
+      robot = slip::io::LoadRobotYaml(opt.robot_path);
+    } catch (const std::exception& e) {
+      std::cerr << "slipnav demo: " << e.what() << "\n";
+      return kExitUsage;
+    }
+  }
+  std::printf("slipnav demo — slip index Is of Garcia & Duarte (2025); robot '%s' (W = %.1f N)%s\n",
+              robot.name.c_str(), robot.weight_N,
+              robot.placeholders ? ", with placeholder r_w and CoG constants (docs/slip-model.md §3.1)" : "");
+  std::printf("Isg = min(Is1, Is2): 1 = full grip, 0 = imminent total slip; below %.1f is unsafe.\n\n",
+              kUnsafeBelow);
+
+  const std::vector<Row> rows = Tab4Rows(robot);
   std::printf("1. Obstacles of the paper's Tab. 4 (surface angles and mu_s from the paper):\n");
   std::printf("   A: S1 pitch -5.00 roll 0.00 mu 1.0 | S2 pitch 9.67 roll -2.58 mu 0.2\n");
   std::printf("   B: S1 pitch  7.70 roll 0.00 mu 0.4 | S2 pitch 7.50 roll -4.33 mu 0.4\n");
@@ -132,7 +139,7 @@ int RunDemo(const DemoOptions& opt) {
   for (const Row& row : rows) std::printf("    %-44s %s\n", row.label.c_str(), row.attitude_note.c_str());
 
   // ---- 2. Roll sweep on one surface --------------------------------------------------------------
-  const double mu_s = 0.522;  // the paper's measured friction (spec §12.1)
+  const double mu_s = 0.522;  // the paper's measured friction (slip-model.md §12.1)
   std::printf("\n2. Roll sweep: all four wheels on one surface, mu_s = %.3f, pitch 0, robot parallel to it\n",
               mu_s);
   std::printf("   %8s  %8s  %8s  %s\n", "roll_deg", "mu", "Isg", "");
@@ -153,6 +160,14 @@ int RunDemo(const DemoOptions& opt) {
   std::printf("   Isg reaches 0 at roll %.4f deg; atan(mu_s) = %.4f deg (paper: 27.56 deg)\n", RadToDeg(hi),
               RadToDeg(std::atan(mu_s)));
   return kExitOk;
+}
+
+Command AddDemo(CLI::App& app) {
+  auto opt = std::make_shared<DemoOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo", "Score the paper's Tab. 4 obstacles A, B, C and a roll sweep on one surface (the default job)");
+  cmd->add_option("--robot", opt->robot_path, "robot description (YAML, SI units)")->check(CLI::ExistingFile);
+  return {cmd, [opt] { return RunDemo(*opt); }};
 }
 
 }  // namespace slipnav::app

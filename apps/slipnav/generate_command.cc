@@ -1,12 +1,14 @@
 // slipnav generate: an analytic scene sampled as a LiDAR sees it → PCD + ground truth.
 
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "commands.h"
 #include "slipnav/maps/io/terrain_json.h"
-#include "slipnav/maps/lidar_sim.h"
+#include "slipnav/maps/sim/lidar_sim.h"
 #include "slipnav/perception/cloud.h"
 
 namespace slipnav::app {
@@ -33,6 +35,18 @@ int RunGenerate(const GenerateOptions& o) {
     std::fprintf(stderr, "slipnav generate: %s\n", e.what());
     return kExitUsage;
   }
+}
+
+Command AddGenerate(CLI::App& app) {
+  auto opt = std::make_shared<GenerateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "generate", "Sample an analytic scene as a LiDAR sees it: SCENE.pcd and its ground truth SCENE.truth.json");
+  cmd->add_option("scene", opt->scene, "scene name (--list)");
+  cmd->add_option("--seed", opt->seed, "noise seed (the same seed gives the same file, bit for bit)")->capture_default_str();
+  cmd->add_option("-o,--output", opt->output_dir, "output folder")->capture_default_str();
+  cmd->add_option("--encoding", opt->encoding, "PCD encoding: binary_compressed, binary or ascii")->capture_default_str();
+  cmd->add_flag("--list", opt->list, "list the scenes");
+  return {cmd, [opt] { return RunGenerate(*opt); }};
 }
 
 }  // namespace slipnav::app

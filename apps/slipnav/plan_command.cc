@@ -2,19 +2,18 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
 
 #include "commands.h"
-#include "render_png.h"
-#include "segment_support.h"
 #include "pose_arg.h"
-#include "slipnav/maps/io/terrain_json.h"
-#include "slipnav/maps/scenes.h"
+#include "render_png.h"
+#include "scene.h"
 #include "slipnav/planner/planning.h"
-#include "slipnav/slip/io/robot_yaml.h"
 
 namespace slipnav::app {
 namespace {
@@ -28,7 +27,7 @@ std::string Num(double v, int digits = 6) {
   return os.str();
 }
 
-std::string CaseName(const planner::PoseVerdict& v) {
+std::string CaseName(const traversability::PoseVerdict& v) {
   return v.single_surface ? "single" : std::string(slip::ToString(v.contact_case));
 }
 
@@ -43,7 +42,7 @@ void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& re
         << Num(slip::RadToDeg(s.pose.yaw_rad), 9) << "," << Num(slip::RadToDeg(v.robot.roll_rad), 9) << ","
         << Num(slip::RadToDeg(v.robot.pitch_rad), 9) << "," << CaseName(v) << "," << v.wheel_surface[0] << ","
         << v.wheel_surface[1] << "," << v.wheel_surface[2] << "," << v.wheel_surface[3] << "," << opt(v.slip.Is1) << ","
-        << opt(v.slip.Is2) << "," << Num(v.isg, 9) << "," << planner::ToString(v.rejection) << "\n";
+        << opt(v.slip.Is2) << "," << Num(v.isg, 9) << "," << traversability::ToString(v.rejection) << "\n";
   }
   std::ofstream js(prefix + ".json");
   js << "{\n  \"format\": \"slipnav-plan/1\",\n  \"status\": \"" << planner::ToString(rep.status) << "\",\n"
@@ -65,115 +64,54 @@ void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& re
   js << "  ]\n}\n";
 }
 
-}  // namespace
-
-int RunPlan(const PlanOptions& opt) {
-  std::shared_ptr<const maps::TerrainMap> map;
+// The request: start and goal (the embedded scene has its own), time, seed, planner parameters.
+planner::PlanRequest MakeRequest(const PlanOptions& opt, bool embedded) {
   planner::PlanRequest req;
-  perception::SegmentResult seg;  // with a cloud: its occupied cells give the body collision
-  perception::PerceptionConfig seg_config;
-  if (!opt.cloud_path.empty() && !opt.map_path.empty()) {
-    std::cerr << "slipnav plan: give --cloud or --map, not both\n";
-    return kExitUsage;
-  }
-  // With neither, the embedded scene: the two-ramp scene as a LiDAR saw it (maps/data/scenes), so
-  // that the default job runs the whole chain, cloud → terrain map → plan. The default poses belong
-  // to that scene.
-  const std::string cloud_path =
-      opt.cloud_path.empty() && opt.map_path.empty() ? DefaultScenePath("two-ramp.pcd") : opt.cloud_path;
-  const bool default_scene = opt.map_path.empty() && std::filesystem::path(cloud_path).stem() == "two-ramp";
-  try {
-    if (!cloud_path.empty()) {
-      SegmentOptions so;
-      so.config_path = opt.perception_config;
-      so.up = opt.up;
-      so.topic = opt.topic;
-      perception::ReadReport rr;
-      seg = SegmentForCommand(cloud_path, so, &rr, &seg_config);
-      std::fprintf(stderr, "slipnav plan: %zu surfaces, %zu edges from %s (%.2f s)\n", seg.map.surfaces().size(),
-                   seg.map.edges().size(), cloud_path.c_str(), seg.times.total);
-      map = std::make_shared<const maps::TerrainMap>(seg.map);
-    } else {
-      map = std::make_shared<const maps::TerrainMap>(maps::io::LoadTerrainMap(opt.map_path));
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "slipnav plan: " << e.what() << "\n";
-    return kExitUsage;
-  }
   std::string why;
-  if (default_scene && opt.start.empty()) req.start = {-2.0, -1.5, 0.0};
-  else if (!ParsePose(opt.start, &req.start, &why)) {
-    std::cerr << "slipnav plan: --start " << why << "\n";
-    return kExitUsage;
-  }
+  if (embedded && opt.start.empty()) req.start = {-2.0, -1.5, 0.0};
+  else if (!ParsePose(opt.start, &req.start, &why)) throw std::invalid_argument("--start " + why);
+  // The embedded scene's goal: beyond the plateau, 1.5 m past the gentle ramp's 0.5 m rise at 8°.
   const double Lg = 0.5 / std::tan(slip::DegToRad(8.0));
-  if (default_scene && opt.goal.empty()) req.goal = {Lg + 1.5, -1.5, 0.0};
-  else if (!ParsePose(opt.goal, &req.goal, &why)) {
-    std::cerr << "slipnav plan: --goal " << why << "\n";
-    return kExitUsage;
-  }
-  slip::RobotModel robot = slip::LazaroRobot();
-  if (!opt.robot_path.empty()) {
-    try {
-      robot = slip::io::LoadRobotYaml(opt.robot_path);
-    } catch (const std::exception& e) {
-      std::cerr << "slipnav plan: " << e.what() << "\n";
-      return kExitUsage;
-    }
-  }
-  if (!(opt.threshold >= 0.0 && opt.threshold <= 1.0)) {
-    std::cerr << "slipnav plan: --threshold " << opt.threshold << ": must be in [0, 1]\n";
-    return kExitUsage;
-  }
-  if (!(opt.time_s > 0.0)) {
-    std::cerr << "slipnav plan: --time " << opt.time_s << ": must be > 0\n";
-    return kExitUsage;
-  }
-  planner::PoseEvaluatorOptions eo;
-  eo.isg_threshold = opt.threshold;
-  eo.slip.delta_model = DeltaModelFromName(opt.delta);
-  eo.contact_set = opt.contact_set;
-  if (!opt.arm.empty()) {
-    double theta1_deg = 0.0, d2 = 0.0;
-    char tail = 0;
-    if (std::sscanf(opt.arm.c_str(), "%lf,%lf%c", &theta1_deg, &d2, &tail) != 2 || !std::isfinite(theta1_deg) ||
-        !std::isfinite(d2)) {
-      std::cerr << "slipnav plan: --arm '" << opt.arm << "': expected theta1_deg,d2_m (e.g. 0,-0.33)\n";
-      return kExitUsage;
-    }
-    if (!robot.has_arm) {
-      std::cerr << "slipnav plan: --arm: robot '" << robot.name << "' has no arm\n";
-      return kExitUsage;
-    }
-    eo.arm_support = slip::ArmState{slip::DegToRad(theta1_deg), d2};
-  }
-  // Body collision: the cloud's occupied cells, or an OctoMap given with --map.
-  try {
-    if (!opt.no_collision && !opt.octomap_path.empty())
-      eo.collision = planner::BodyCollision::FromBt(opt.octomap_path, planner::BodyBoxFor(robot));
-    else if (!opt.no_collision)
-      eo.collision = CloudCollision(seg, seg_config, robot);
-  } catch (const std::exception& e) {
-    std::cerr << "slipnav plan: " << e.what() << "\n";
-    return kExitUsage;
-  }
-  auto evaluator = std::make_shared<const planner::PoseEvaluator>(map, robot, eo);
+  if (embedded && opt.goal.empty()) req.goal = {Lg + 1.5, -1.5, 0.0};
+  else if (!ParsePose(opt.goal, &req.goal, &why)) throw std::invalid_argument("--goal " + why);
+  if (!(opt.time_s > 0.0)) throw std::invalid_argument("--time " + Num(opt.time_s) + ": must be > 0");
   req.planner = opt.planner;
   req.time_s = opt.time_s;
   if (opt.seed) req.seed = static_cast<unsigned>(*opt.seed);
   for (const std::string& kv : opt.params) {
     const size_t eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      std::cerr << "slipnav plan: --param '" << kv << "': expected name=value\n";
-      return kExitUsage;
-    }
+    if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--param '" + kv + "': expected name=value");
     req.planner_params[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
+  return req;
+}
 
+// The evaluator's options: threshold, slip model, arm support and body collision.
+traversability::PoseEvaluatorOptions MakeEvaluatorOptions(const PlanOptions& opt, const slip::RobotModel& robot,
+                                                          const Scene& scene) {
+  if (!(opt.threshold >= 0.0 && opt.threshold <= 1.0))
+    throw std::invalid_argument("--threshold " + Num(opt.threshold) + ": must be in [0, 1]");
+  traversability::PoseEvaluatorOptions eo;
+  eo.isg_threshold = opt.threshold;
+  ApplyModelOptions(opt.model, &eo);
+  if (!opt.arm.empty()) {
+    double theta1_deg = 0.0, d2 = 0.0;
+    char tail = 0;
+    if (std::sscanf(opt.arm.c_str(), "%lf,%lf%c", &theta1_deg, &d2, &tail) != 2 || !std::isfinite(theta1_deg) ||
+        !std::isfinite(d2))
+      throw std::invalid_argument("--arm '" + opt.arm + "': expected theta1_deg,d2_m (e.g. 0,-0.33)");
+    if (!robot.has_arm) throw std::invalid_argument("--arm: robot '" + robot.name + "' has no arm");
+    eo.arm_support = slip::ArmState{slip::DegToRad(theta1_deg), d2};
+  }
+  eo.collision = scene.collision;
+  return eo;
+}
+
+void PrintSetup(const PlanOptions& opt, const Scene& scene, const slip::RobotModel& robot,
+                const traversability::PoseEvaluatorOptions& eo, const planner::PlanRequest& req) {
   std::printf("slipnav plan — %s, robot '%s', planner %s, Isg threshold %.2f\n",
-              default_scene ? "default scene: a LiDAR cloud of a gentle ramp (8 deg) beside a steep one (26 deg), mu_s 0.6"
-              : !cloud_path.empty() ? cloud_path.c_str()
-                                    : opt.map_path.c_str(),
+              scene.embedded ? "default scene: a LiDAR cloud of a gentle ramp (8 deg) beside a steep one (26 deg), mu_s 0.6"
+                             : scene.source.c_str(),
               robot.name.c_str(), req.planner.c_str(), opt.threshold);
   if (eo.slip.delta_model == slip::DeltaModel::kMechanics)
     std::printf("slip model: mechanics (friction directions from the static balance, docs/mechanics-model.md)\n");
@@ -184,14 +122,13 @@ int RunPlan(const PlanOptions& opt) {
     std::printf("body collision: a %.2f x %.2f x %.2f m box against %zu occupied cells\n", eo.collision->box().length_m,
                 eo.collision->box().width_m, eo.collision->box().height_m, eo.collision->occupied_cells());
   else
-    std::printf("body collision: off (%s)\n", opt.no_collision ? "--no-collision" : "no occupancy: give --octomap with --map");
+    std::printf("body collision: off (%s)\n",
+                opt.scene.no_collision ? "--no-collision" : "no occupancy: give --octomap with --map");
   std::printf("start (%.2f, %.2f, %.1f deg)  goal (%.2f, %.2f, %.1f deg)\n", req.start.x, req.start.y,
               slip::RadToDeg(req.start.yaw_rad), req.goal.x, req.goal.y, slip::RadToDeg(req.goal.yaw_rad));
-  const planner::PlanReport rep = planner::Plan(evaluator, req);
-  if (rep.status == PlanStatus::kBadRequest) {
-    std::cerr << "slipnav plan: " << rep.message << "\n";
-    return kExitUsage;
-  }
+}
+
+void PrintResult(const planner::PlanReport& rep) {
   std::printf("result: %s%s%s\n", std::string(planner::ToString(rep.status)).c_str(), rep.message.empty() ? "" : " — ",
               rep.message.c_str());
   if (rep.status == PlanStatus::kFound) {
@@ -205,30 +142,26 @@ int RunPlan(const PlanOptions& opt) {
   if (rep.rejected.empty()) std::printf(" none");
   for (const auto& [k, n] : rep.rejected) std::printf(" %s %ld;", k.c_str(), n);
   std::printf("\n");
-  if (!opt.output_prefix.empty()) {
-    WriteOutputs(rep, req, opt.output_prefix);
-    std::printf("wrote %s.json and %s.csv\n", opt.output_prefix.c_str(), opt.output_prefix.c_str());
-  }
-  if (!opt.png_path.empty()) {
-    PictureOptions po;
-    char title[256];
-    std::snprintf(title, sizeof title, "slipnav plan: %s, %s%s", req.planner.c_str(),
-                  std::string(planner::ToString(rep.status)).c_str(),
-                  rep.min_isg ? (", minimum Isg " + std::to_string(*rep.min_isg).substr(0, 5)).c_str() : "");
-    po.title = title;
-    po.path = &rep.path;
-    po.start = &req.start;
-    po.goal = &req.goal;
-    po.threshold = opt.threshold;
-    try {
-      WriteTerrainPng(opt.png_path, *map, po);
-      std::printf("wrote %s\n", opt.png_path.c_str());
-    } catch (const std::exception& e) {
-      std::cerr << "slipnav plan: " << e.what() << "\n";
-      return kExitUsage;
-    }
-  }
-  switch (rep.status) {
+}
+
+void WritePicture(const std::string& png_path, const maps::TerrainMap& map, const planner::PlanReport& rep,
+                  const planner::PlanRequest& req, double threshold) {
+  PictureOptions po;
+  char title[256];
+  std::snprintf(title, sizeof title, "slipnav plan: %s, %s%s", req.planner.c_str(),
+                std::string(planner::ToString(rep.status)).c_str(),
+                rep.min_isg ? (", minimum Isg " + std::to_string(*rep.min_isg).substr(0, 5)).c_str() : "");
+  po.title = title;
+  po.path = &rep.path;
+  po.start = &req.start;
+  po.goal = &req.goal;
+  po.threshold = threshold;
+  WriteTerrainPng(png_path, map, po);
+  std::printf("wrote %s\n", png_path.c_str());
+}
+
+int ExitCode(PlanStatus status) {
+  switch (status) {
     case PlanStatus::kFound: return kExitOk;
     case PlanStatus::kNoPath: return kExitNoPath;
     case PlanStatus::kStartInvalid: return kExitStartInvalid;
@@ -237,6 +170,57 @@ int RunPlan(const PlanOptions& opt) {
     case PlanStatus::kBadRequest: return kExitUsage;
   }
   return kExitUsage;
+}
+
+}  // namespace
+
+int RunPlan(const PlanOptions& opt) {
+  try {
+    const slip::RobotModel robot = LoadRobot(opt.robot_path);
+    const Scene scene = LoadScene(opt.scene, robot, /*embedded_default=*/true, "plan");
+    const planner::PlanRequest req = MakeRequest(opt, scene.embedded);
+    const traversability::PoseEvaluatorOptions eo = MakeEvaluatorOptions(opt, robot, scene);
+    auto evaluator = std::make_shared<const traversability::PoseEvaluator>(scene.map, robot, eo);
+    PrintSetup(opt, scene, robot, eo, req);
+    const planner::PlanReport rep = planner::Plan(evaluator, req);
+    if (rep.status == PlanStatus::kBadRequest) throw std::invalid_argument(rep.message);
+    PrintResult(rep);
+    if (!opt.output_prefix.empty()) {
+      WriteOutputs(rep, req, opt.output_prefix);
+      std::printf("wrote %s.json and %s.csv\n", opt.output_prefix.c_str(), opt.output_prefix.c_str());
+    }
+    if (!opt.png_path.empty()) WritePicture(opt.png_path, *scene.map, rep, req, opt.threshold);
+    return ExitCode(rep.status);
+  } catch (const std::exception& e) {
+    std::cerr << "slipnav plan: " << e.what() << "\n";
+    return kExitUsage;
+  }
+}
+
+Command AddPlan(CLI::App& app) {
+  auto opt = std::make_shared<PlanOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan", "Plan a path on which the robot never risks total slip (Isg >= threshold) over a terrain map");
+  AddSceneOptions(cmd, &opt->scene, "default: the embedded two-ramp scene");
+  AddModelOptions(cmd, &opt->model);
+  cmd->add_option("--arm", opt->arm,
+                  "theta1_deg,d2_m: plan with the arm at this pose, so that poses on two wheels plus the end "
+                  "effector are evaluated (docs/slip-model.md §8) instead of rejected");
+  cmd->add_option("--png", opt->png_path, "write a picture: the terrain by slope, edges, the path by Isg, Isg along it");
+  cmd->add_option("--start", opt->start, "start pose x,y,yaw_deg (m, m, degrees)");
+  cmd->add_option("--goal", opt->goal, "goal pose x,y,yaw_deg");
+  std::string planners;
+  for (const auto& n : planner::PlannerNames()) planners += (planners.empty() ? "" : ", ") + n;
+  cmd->add_option("--planner", opt->planner, "OMPL planner: " + planners)->capture_default_str();
+  cmd->add_option("--time", opt->time_s, "planning time [s]")->capture_default_str();
+  cmd->add_option("--robot", opt->robot_path, "robot description (YAML, SI units)")->check(CLI::ExistingFile);
+  cmd->add_option("--threshold", opt->threshold, "minimum Isg along the path")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "random seed (reproducible plans)");
+  cmd->add_option("--param", opt->params, "planner parameter name=value (repeatable), e.g. range=0.5");
+  cmd->add_option("-o,--output", opt->output_prefix, "write PREFIX.json and PREFIX.csv (path with Isg per state)")
+      ->capture_default_str();
+  cmd->footer("EXIT STATUS: 0 path found; 3 no path within the time; 4 start invalid; 5 goal invalid; 1 usage or file error.");
+  return {cmd, [opt] { return RunPlan(*opt); }};
 }
 
 }  // namespace slipnav::app

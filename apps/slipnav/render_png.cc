@@ -32,6 +32,9 @@ Layout MakeLayout(const maps::TerrainMap& map, const PictureOptions& o) {
   return l;
 }
 
+// A world point's pixel: y up in the world, down in the image.
+std::pair<double, double> ToPixel(const Layout& l, double x, double y) { return {l.x0 + x * l.scale, l.y0 - y * l.scale}; }
+
 void SetColour(cairo_t* cr, const Rgb& c, double a = 1.0) { cairo_set_source_rgba(cr, c.r, c.g, c.b, a); }
 
 void Text(cairo_t* cr, double x, double y, const std::string& s, double size = 13.0) {
@@ -60,17 +63,10 @@ void WorldToPixel(const maps::TerrainMap& map, const PictureOptions& o, double x
   *py = l.y0 - y * l.scale;
 }
 
-void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, const PictureOptions& o) {
-  const Layout l = MakeLayout(map, o);
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, o.width_px, static_cast<int>(std::ceil(l.total_h)));
-  cairo_t* cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  auto P = [&](double x, double y) { return std::pair<double, double>{l.x0 + x * l.scale, l.y0 - y * l.scale}; };
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  Text(cr, kMargin, 28, o.title, 15);
+namespace {
 
-  // Surfaces, lowest first so that upper ones cover them (as SurfaceAt picks the highest).
+// Surfaces, lowest first so that upper ones cover them (as SurfaceAt picks the highest).
+void DrawSurfaces(cairo_t* cr, const maps::TerrainMap& map, const Layout& l) {
   std::vector<int> order(map.surfaces().size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   auto mean_z = [&](int i) {
@@ -85,7 +81,7 @@ void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, c
     if (s.n_W.z() < 0.2) continue;  // vertical: no area seen from above
     cairo_new_path(cr);
     for (const auto& p : s.boundary_W) {
-      const auto [px, py] = P(p.x(), p.y());
+      const auto [px, py] = ToPixel(l, p.x(), p.y());
       cairo_line_to(cr, px, py);
     }
     cairo_close_path(cr);
@@ -95,19 +91,25 @@ void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, c
     cairo_set_line_width(cr, 0.8);
     cairo_stroke(cr);
   }
-  // Edges: convex red, concave blue, step black.
+}
+
+// Edges: convex red, concave blue, step black.
+void DrawEdges(cairo_t* cr, const maps::TerrainMap& map, const Layout& l) {
   cairo_set_line_width(cr, 2.0);
   for (const maps::Edge& e : map.edges()) {
     if (e.shape == maps::EdgeShape::kConvex) cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
     else if (e.shape == maps::EdgeShape::kConcave) cairo_set_source_rgb(cr, 0.1, 0.25, 0.8);
     else cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
-    const auto [ax, ay] = P(e.a_W.x(), e.a_W.y());
-    const auto [bx, by] = P(e.b_W.x(), e.b_W.y());
+    const auto [ax, ay] = ToPixel(l, e.a_W.x(), e.a_W.y());
+    const auto [bx, by] = ToPixel(l, e.b_W.x(), e.b_W.y());
     cairo_move_to(cr, ax, ay);
     cairo_line_to(cr, bx, by);
     cairo_stroke(cr);
   }
-  // The path, coloured by Isg; start and goal.
+}
+
+// The path, coloured by Isg; start and goal.
+void DrawPath(cairo_t* cr, const PictureOptions& o, const Layout& l) {
   if (o.path && o.path->size() > 1) {
     cairo_set_line_width(cr, 4.0);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
@@ -115,15 +117,15 @@ void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, c
       const auto& a = (*o.path)[i];
       const auto& b = (*o.path)[i + 1];
       SetColour(cr, IsgColour(std::min(a.verdict.isg, b.verdict.isg)));
-      const auto [ax, ay] = P(a.pose.x, a.pose.y);
-      const auto [bx, by] = P(b.pose.x, b.pose.y);
+      const auto [ax, ay] = ToPixel(l, a.pose.x, a.pose.y);
+      const auto [bx, by] = ToPixel(l, b.pose.x, b.pose.y);
       cairo_move_to(cr, ax, ay);
       cairo_line_to(cr, bx, by);
       cairo_stroke(cr);
     }
   }
   auto marker = [&](const planner::Pose2& p, bool is_goal) {
-    const auto [px, py] = P(p.x, p.y);
+    const auto [px, py] = ToPixel(l, p.x, p.y);
     cairo_set_line_width(cr, 2.5);
     cairo_new_path(cr);  // no segment from the last text's end
     cairo_arc(cr, px, py, 9.0, 0, 2 * M_PI);
@@ -139,8 +141,10 @@ void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, c
   };
   if (o.start) marker(*o.start, false);
   if (o.goal) marker(*o.goal, true);
+}
 
-  // Legend: slope colours and edge kinds.
+// Legend: slope colours and edge kinds.
+void DrawLegend(cairo_t* cr, const maps::TerrainMap& map, const Layout& l) {
   const double ly = l.y0 + (map.min_xy().y() * -l.scale) + 24.0;
   double lx = kMargin;
   cairo_set_source_rgb(cr, 0, 0, 0);
@@ -169,8 +173,10 @@ void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, c
     Text(cr, lx + 28, ly + 4, k.name, 12);
     lx += 120;
   }
+}
 
-  // Isg against distance, with the threshold.
+// Isg against distance, with the threshold.
+void DrawIsgPlot(cairo_t* cr, const maps::TerrainMap& map, const PictureOptions& o, const Layout& l) {
   if (o.path && !o.path->empty()) {
     const double px0 = kMargin + 30, pw = o.width_px - 2 * kMargin - 30;
     const double py0 = l.y0 + (map.min_xy().y() * -l.scale) + kLegendH + 30, ph = kPlotH - 70;
@@ -206,6 +212,23 @@ void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, c
     }
     cairo_stroke(cr);
   }
+}
+
+}  // namespace
+
+void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, const PictureOptions& o) {
+  const Layout l = MakeLayout(map, o);
+  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, o.width_px, static_cast<int>(std::ceil(l.total_h)));
+  cairo_t* cr = cairo_create(surf);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  Text(cr, kMargin, 28, o.title, 15);
+  DrawSurfaces(cr, map, l);
+  DrawEdges(cr, map, l);
+  DrawPath(cr, o, l);
+  DrawLegend(cr, map, l);
+  DrawIsgPlot(cr, map, o, l);
   cairo_destroy(cr);
   const cairo_status_t st = cairo_surface_write_to_png(surf, png_path.c_str());
   cairo_surface_destroy(surf);

@@ -1,4 +1,6 @@
-// `slipnav score`: the spec's JSON interface on files and streams.
+// `slipnav score`: the JSON exchange format (slip-model.md §13) on files and streams.
+
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <fstream>
@@ -80,6 +82,23 @@ int RunScore(const ScoreOptions& opt) {
     return kExitInvalidInput;
   }
   return kExitOk;
+}
+
+Command AddScore(CLI::App& app) {
+  auto opt = std::make_shared<ScoreOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "score", "Evaluate configurations in the JSON of docs/slip-model.md §13.1; one JSON result per line");
+  cmd->add_option("input", opt->input, "configuration file, or - for standard input")->capture_default_str();
+  cmd->add_flag("--batch", opt->batch,
+                "one configuration per line; an invalid line gets an invalid_input result and the rest go on");
+  cmd->add_flag("--pretty", opt->pretty, "indent the JSON result (single configuration)");
+  cmd->add_flag("--allow-unknown-keys", opt->allow_unknown_keys,
+                "ignore unknown keys, as the format's own rule does (docs/slip-model.md §9.1; default: reject them)");
+  cmd->add_option("--robot", opt->robot_path, "robot description (YAML, SI units) giving the defaults of the robot block");
+  cmd->footer(std::string(slip::io::ConfigFieldHelp()) +
+              "\nEXIT STATUS: 0 every configuration valid (whatever its status); 1 usage or file error;\n"
+              "2 some configuration invalid_input (the result says which field and why).\n");
+  return {cmd, [opt] { return RunScore(*opt); }};
 }
 
 }  // namespace slipnav::app

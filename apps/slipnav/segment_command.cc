@@ -1,6 +1,8 @@
 // slipnav segment: a recorded cloud → terrain map (JSON), a PLY coloured by surface, the OctoMap,
 // and a table of the surfaces and edges.
 
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +14,7 @@
 #include "slipnav/maps/io/terrain_json.h"
 #include "slipnav/perception/pipeline.h"
 #include "slipnav/slip/conventions.h"
+#include "slipnav/traversability/surface_attitude.h"
 
 namespace slipnav::app {
 namespace {
@@ -45,7 +48,11 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
     config.gravity = perception::ParseGravity(o.up);
     config.gravity.auto_max_tilt_rad = tilt;
   }
-  if (!o.friction_labels.empty()) config.friction_labels = o.friction_labels;
+  if (!o.friction_labels.empty()) {
+    const maps::FrictionLabels labels = maps::io::LoadFrictionLabels(o.friction_labels);
+    config.default_mu_s = labels.default_mu_s;
+    config.friction_regions = labels.regions;
+  }
   perception::ReadOptions ro;
   ro.topic = o.topic;
   ro.format = o.format;
@@ -63,13 +70,51 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   return perception::SegmentCloud(cloud, config, progress);
 }
 
-std::shared_ptr<const planner::BodyCollision> CloudCollision(const perception::SegmentResult& segment,
-                                                            const perception::PerceptionConfig& config,
-                                                            const slip::RobotModel& robot) {
-  if (segment.occupied_world.empty()) return nullptr;
-  return std::make_shared<const planner::BodyCollision>(segment.occupied_world, config.octomap_resolution_m,
-                                                        planner::BodyBoxFor(robot));
+namespace {
+
+// The terrain map, the PLY coloured by surface, the OctoMap, and the picture when asked for.
+void WriteSegmentOutputs(const SegmentOptions& o, const std::string& cloud_path, const perception::SegmentResult& r,
+                         const std::string& stem) {
+  maps::io::SaveTerrainMap(r.map, o.output);
+  perception::WriteLabelledPly(stem + ".ply", r.points_world, r.point_surface);
+  maps::io::WriteOccupancyBt(stem + ".bt", r.occupancy);
+  if (!o.png_path.empty()) {
+    PictureOptions po;
+    po.title = "slipnav segment: " + cloud_path + " (" + std::to_string(r.map.surfaces().size()) + " surfaces, " +
+               std::to_string(r.map.edges().size()) + " edges)";
+    WriteTerrainPng(o.png_path, r.map, po);
+    std::printf("wrote %s\n", o.png_path.c_str());
+  }
 }
+
+// The up axis, the voxel statistics and stage times, and the tables of surfaces and edges.
+void PrintSegmentTables(const perception::SegmentResult& r) {
+  const auto& up = r.up_in_cloud;
+  std::printf("up axis used (cloud frame): %.4f %.4f %.4f\n", up.x(), up.y(), up.z());
+  std::printf("voxel %.3f m: %lld voxels, %lld outliers, %lld points cropped; %.3f s (voxels %.3f, normals %.3f, growing %.3f, "
+              "refits %.3f, boundaries %.3f, edges %.3f)\n",
+              r.voxel_m, static_cast<long long>(r.voxels), static_cast<long long>(r.outlier_voxels),
+              static_cast<long long>(r.cropped_points), r.times.total, r.times.voxelize, r.times.normals,
+              r.times.grow, r.times.refine, r.times.boundaries, r.times.edges);
+  std::printf("\n%-4s %-9s %8s %8s %9s %9s %6s %8s %8s\n", "id", "kind", "area_m2", "slope_d", "roll0_deg",
+              "pitch0_deg", "mu_s", "points", "rms_mm");
+  const auto& S = r.map.surfaces();
+  for (std::size_t i = 0; i < S.size(); ++i) {
+    const auto att = traversability::SurfaceAttitudeForHeading(S[i].n_W, 0.0);
+    std::printf("%-4zu %-9s %8.2f %8.2f %9.2f %9.2f %6.2f %8lld %8.1f\n", i, S[i].traversable ? "ground" : "obstacle",
+                S[i].area_m2, slip::RadToDeg(S[i].InclinationRad()), slip::RadToDeg(att.roll_rad),
+                slip::RadToDeg(att.pitch_rad), S[i].mu_s, static_cast<long long>(S[i].inlier_count),
+                1000.0 * S[i].fit_rms_m);
+  }
+  std::printf("(roll0/pitch0: the surface as seen by a robot heading +X)\n\n%-4s %-5s %-8s %9s %8s %8s\n", "edge",
+              "pair", "shape", "dihedral", "step_m", "len_m");
+  const auto& E = r.map.edges();
+  for (std::size_t i = 0; i < E.size(); ++i)
+    std::printf("%-4zu %2d-%-2d %-8s %9.2f %8.3f %8.2f\n", i, E[i].surface1, E[i].surface2, ShapeName(E[i].shape),
+                slip::RadToDeg(E[i].dihedral_rad), E[i].step_height_m, (E[i].b_W - E[i].a_W).norm());
+}
+
+}  // namespace
 
 int RunSegment(const SegmentOptions& o) {
   try {
@@ -83,47 +128,36 @@ int RunSegment(const SegmentOptions& o) {
     const perception::SegmentResult r = SegmentForCommand(cloud_path, o, &rr, &config);
     const std::filesystem::path out(o.output);
     const std::string stem = (out.parent_path() / out.stem()).string();
-    maps::io::SaveTerrainMap(r.map, o.output);
-    perception::WriteLabelledPly(stem + ".ply", r.points_world, r.point_surface);
-    maps::io::WriteOccupancyBt(stem + ".bt", r.occupied_world, config.octomap_resolution_m);
-    if (!o.png_path.empty()) {
-      PictureOptions po;
-      po.title = "slipnav segment: " + cloud_path + " (" + std::to_string(r.map.surfaces().size()) + " surfaces, " +
-                 std::to_string(r.map.edges().size()) + " edges)";
-      WriteTerrainPng(o.png_path, r.map, po);
-      std::printf("wrote %s\n", o.png_path.c_str());
-    }
-
-    const auto& up = r.up_in_cloud;
-    std::printf("up axis used (cloud frame): %.4f %.4f %.4f\n", up.x(), up.y(), up.z());
-    std::printf("voxel %.3f m: %lld voxels, %lld outliers, %lld points cropped; %.3f s (voxels %.3f, normals %.3f, growing %.3f, "
-                "refits %.3f, boundaries %.3f, edges %.3f)\n",
-                r.voxel_m, static_cast<long long>(r.voxels), static_cast<long long>(r.outlier_voxels),
-                static_cast<long long>(r.cropped_points), r.times.total, r.times.voxelize, r.times.normals,
-                r.times.grow, r.times.refine, r.times.boundaries, r.times.edges);
-    std::printf("\n%-4s %-9s %8s %8s %9s %9s %6s %8s %8s\n", "id", "kind", "area_m2", "slope_d", "roll0_deg",
-                "pitch0_deg", "mu_s", "points", "rms_mm");
-    const auto& S = r.map.surfaces();
-    for (std::size_t i = 0; i < S.size(); ++i) {
-      const auto att = maps::SurfaceAttitudeForHeading(S[i].n_W, 0.0);
-      std::printf("%-4zu %-9s %8.2f %8.2f %9.2f %9.2f %6.2f %8lld %8.1f\n", i, S[i].traversable ? "ground" : "obstacle",
-                  S[i].area_m2, slip::RadToDeg(S[i].InclinationRad()), slip::RadToDeg(att.roll_rad),
-                  slip::RadToDeg(att.pitch_rad), S[i].mu_s, static_cast<long long>(S[i].inlier_count),
-                  1000.0 * S[i].fit_rms_m);
-    }
-    std::printf("(roll0/pitch0: the surface as seen by a robot heading +X)\n\n%-4s %-5s %-8s %9s %8s %8s\n", "edge",
-                "pair", "shape", "dihedral", "step_m", "len_m");
-    const auto& E = r.map.edges();
-    for (std::size_t i = 0; i < E.size(); ++i)
-      std::printf("%-4zu %2d-%-2d %-8s %9.2f %8.3f %8.2f\n", i, E[i].surface1, E[i].surface2, ShapeName(E[i].shape),
-                  slip::RadToDeg(E[i].dihedral_rad), E[i].step_height_m, (E[i].b_W - E[i].a_W).norm());
+    WriteSegmentOutputs(o, cloud_path, r, stem);
+    PrintSegmentTables(r);
     std::printf("\nwrote %s, %s.ply, %s.bt (%zu occupied cells)\n", o.output.c_str(), stem.c_str(), stem.c_str(),
-                r.occupied_world.size());
+                r.occupancy.occupied_W.size());
     return kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slipnav segment: %s\n", e.what());
     return kExitUsage;
   }
+}
+
+Command AddSegment(CLI::App& app) {
+  auto seg = std::make_shared<SegmentOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "segment", "Recorded cloud (PCD, PLY, text, ROS bag) -> terrain map JSON, PLY coloured by surface, OctoMap .bt");
+  cmd->add_option("cloud", seg->cloud, "the cloud; default: the embedded two-ramp scene (maps/data/scenes)");
+  cmd->add_option("--config", seg->config_path, "perception parameters (YAML; see --print-config)");
+  cmd->add_option("--up", seg->up,
+                  "gravity: none (levelled), auto, x,y,z (up in the cloud frame), rpy:r,p,y (deg) or quat:w,x,y,z");
+  cmd->add_option("--topic", seg->topic, "bag: the sensor_msgs/PointCloud2 topic");
+  cmd->add_option("--max-messages", seg->max_messages, "bag: read at most this many messages (0: all)");
+  cmd->add_option("--format", seg->format, "pcd, ply, text or bag (default: from the extension)");
+  cmd->add_option("--friction", seg->friction_labels, "friction labels (slipnav-friction/1 JSON)");
+  cmd->add_option("-o,--output", seg->output, "terrain map; the PLY and .bt go beside it")->capture_default_str();
+  cmd->add_flag("--print-config", seg->print_config, "print the default perception configuration (YAML) and exit");
+  cmd->add_option("--max-points", seg->max_points, "refuse clouds with more points (about 120 B each at the peak)")
+      ->capture_default_str();
+  cmd->add_option("--png", seg->png_path, "write a top view of the terrain map (surfaces by slope, edges)");
+  cmd->footer("EXIT STATUS: 0 terrain map written; 1 bad input (the message names the file and the problem).");
+  return {cmd, [seg] { return RunSegment(*seg); }};
 }
 
 }  // namespace slipnav::app

@@ -1,12 +1,11 @@
 #pragma once
-// Reading and segmenting a cloud for the commands that take --cloud (segment, plan).
+// Reading and segmenting a cloud for the commands that take one (segment, plan, benchmark, costmap).
 
 #include <memory>
 #include <string>
 
 #include "commands.h"
 #include "slipnav/perception/pipeline.h"
-#include "slipnav/planner/body_collision.h"
 
 namespace slipnav::app {
 
@@ -17,10 +16,7 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
                                             perception::ReadReport* read_report,
                                             perception::PerceptionConfig* config_used = nullptr);
 
-/// Body collision against a segmented cloud's occupied cells at the configuration's OctoMap
-/// resolution; null when nothing is occupied.
-std::shared_ptr<const planner::BodyCollision> CloudCollision(const perception::SegmentResult& segment,
-                                                            const perception::PerceptionConfig& config,
-                                                            const slip::RobotModel& robot);
+/// A shipped sample scene file (maps/data/scenes), from the source tree or the installed data.
+std::string DefaultScenePath(const std::string& name);
 
 }  // namespace slipnav::app

@@ -5,7 +5,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_library(slipnav_validation STATIC sim.cc compare.cc protocols.cc plots.cc)
 target_include_directories(slipnav_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(slipnav_validation PUBLIC slipnav::slip slipnav::maps mujoco::mujoco
+target_link_libraries(slipnav_validation PUBLIC slipnav::slip slipnav::traversability mujoco::mujoco
                                          PRIVATE PkgConfig::CAIRO $<BUILD_INTERFACE:slipnav_warnings>)
 
 add_executable(slip_validation main.cc)

@@ -11,6 +11,7 @@
 
 #include "slipnav/maps/terrain_map.h"
 #include "slipnav/slip/contact_margin.h"
+#include "slipnav/traversability/surface_attitude.h"
 
 namespace slipnav::validation {
 namespace {
@@ -106,7 +107,7 @@ slip::SlipInput ModelInput(const Protocol& p, const SimSample& s, const ModelVar
   in.arm = e.arm;
   for (int k = 0; k < 2; ++k) {
     const size_t src = std::min<size_t>(k, e.surfaces.size() - 1);
-    in.surfaces[k].attitude = maps::SurfaceAttitudeForHeading(s.n_W[src], s.yaw_rad);
+    in.surfaces[k].attitude = traversability::SurfaceAttitudeForHeading(s.n_W[src], s.yaw_rad);
     in.surfaces[k].mu_s = e.surfaces[src].mu_s;
   }
   in.robot_attitude = s.robot;

@@ -11,7 +11,7 @@ namespace {
 using slip::ContactCase;
 using slip::DegToRad;
 
-constexpr double kMu = 0.522;  // the paper's measured friction (spec §12.1)
+constexpr double kMu = 0.522;  // the paper's measured friction (slip-model.md §12.1)
 constexpr double kMaxTurnDeg = 60.0;
 
 SimExperiment Base(const std::string& name) {
@@ -133,7 +133,7 @@ std::vector<Protocol> PlatformProtocols() {
     e.surfaces = {Plane({-1.5, 1.5}, {0.0, 1.2}, Eigen::Vector3d::UnitX(), 0.0, start),
                   Plane({-1.5, 1.5}, {-1.2, 0.0}, Eigen::Vector3d::UnitX(), sense * kRateDegPerS, start)};
     e.wheel_surface = {0, 1, 0, 1};
-    p.contact_case = ContactCase::kRight;  // left wheels on S1, right wheels on S2 (spec §12.7)
+    p.contact_case = ContactCase::kRight;  // left wheels on S1, right wheels on S2 (slip-model.md §12.7)
     p.experiment = e;
     out.push_back(p);
   };

@@ -16,7 +16,7 @@ std::vector<Protocol> PlatformProtocols();  // Fig. 18
 // Compound slopes: a front crossing on a cross-slope (g), a lateral crossing on a longitudinal
 // slope (h); and two-direction rotations about a hinge 45° off the axes (k, l).
 std::vector<Protocol> CompoundProtocols();
-// One plane of roll α with μs = 0.522, turning about Xw from `start_roll_deg` (spec §12.1 oracle).
+// One plane of roll α with μs = 0.522, turning about Xw from `start_roll_deg` (slip-model.md §12.1 oracle).
 Protocol SingleSurfaceOracle(double start_roll_deg = 20.0, double rate_deg_s = kRateDegPerS);
 
 }  // namespace slipnav::validation

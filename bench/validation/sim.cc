@@ -48,7 +48,7 @@ Eigen::Matrix3d SurfaceRotation(const SimSurface& s, double t) {
          slip::AttitudeMatrix(s.initial);
 }
 
-// Contact points of the robot in its frame C (spec §3.2 without the shift: point-like wheels).
+// Contact points of the robot in its frame C (slip-model.md §3.2 without the shift: point-like wheels).
 std::array<Eigen::Vector3d, 4> WheelPoints(const slip::RobotModel& r) {
   const double y = 0.5 * r.track_m;
   return {Eigen::Vector3d(r.x_front_m, y, 0), Eigen::Vector3d(r.x_front_m, -y, 0), Eigen::Vector3d(-r.x_rear_m, y, 0),
@@ -275,7 +275,7 @@ SimSample Observe(Engine& g, const SimExperiment& e, double t, bool turning) {
     if (smp.normal_sum_N[s] <= 0.0) continue;
     smp.mu[s] = smp.friction_W[s].norm() / smp.normal_sum_N[s];
     // Friction direction in the surface's plane, from Xs towards Ys, in the robot's heading frame
-    // (the surface frame of spec §2.1 is yaw-free: Xs lies in the vertical plane of the heading).
+    // (the surface frame of slip-model.md §2.1 is yaw-free: Xs lies in the vertical plane of the heading).
     const Eigen::Vector3d n_H = Eigen::AngleAxisd(-smp.yaw_rad, Eigen::Vector3d::UnitZ()) * smp.n_W[s];
     const Eigen::Matrix3d R_S = slip::AttitudeMatrix(slip::AttitudeFromNormal(n_H));
     const Eigen::Vector3d f_S =

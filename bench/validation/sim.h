@@ -1,6 +1,6 @@
 #pragma once
 // The physics side of the validation: a robot built from the robot description, standing on rigid
-// planar surfaces that rotate slowly about hinge lines, simulated with MuJoCo (spec §12.4–§12.7,
+// planar surfaces that rotate slowly about hinge lines, simulated with MuJoCo (slip-model.md §12.4–§12.7,
 // the paper's protocol of Fig. 9). Nothing here knows the slip model.
 
 #include <array>

@@ -5,7 +5,7 @@ format: slipnav-robot/1
 name: lazaro
 weight_N: 255.1            # W, paper text
 wheels:
-  x_front_m: 0.209         # Oc -> front contact line (Tab. 1; row order unconfirmed, spec §15.7)
+  x_front_m: 0.209         # Oc -> front contact line (Tab. 1; row order unconfirmed, slip-model.md §3.1)
   x_rear_m: 0.191          # Oc -> rear contact line
   track_m: 0.398           # distance between left and right contact lines
   radius_m: 0.100          # wheel radius r_w (placeholder)

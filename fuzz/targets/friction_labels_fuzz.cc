@@ -10,7 +10,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace slipnav::maps;
   try {
-    const io::FrictionLabels labels = io::FrictionLabelsFromJson(slipnav::fuzz::AsText(data, size), "fuzz");
+    const FrictionLabels labels = io::FrictionLabelsFromJson(slipnav::fuzz::AsText(data, size), "fuzz");
     slipnav::fuzz::Require(std::isfinite(labels.default_mu_s) && labels.default_mu_s > 0.0, "default mu_s > 0");
     for (const auto& r : labels.regions)
       slipnav::fuzz::Require(std::isfinite(r.mu_s) && r.mu_s > 0.0, "region mu_s > 0");

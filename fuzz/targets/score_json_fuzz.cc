@@ -1,4 +1,4 @@
-// Fuzz target of the score JSON reader (spec §13.1): never throws, always answers a JSON object
+// Fuzz target of the score JSON reader (slip-model.md §13.1): never throws, always answers a JSON object
 // whose indices, where present, lie in [0, 1].
 
 #include <cstdint>

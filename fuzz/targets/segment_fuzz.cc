@@ -78,7 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                         e.surface2 < static_cast<std::int32_t>(surfaces.size()),
                     "edges name surfaces");
     }
-    for (const auto& p : r.occupied_world) fuzz::Require(p.allFinite(), "finite occupied cells");
+    for (const auto& p : r.occupancy.occupied_W) fuzz::Require(p.allFinite(), "finite occupied cells");
   } catch (const perception::InputError&) {
     // a clear refusal: nothing usable in the cloud
   }

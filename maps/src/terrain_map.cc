@@ -45,13 +45,6 @@ bool SegmentsIntersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, con
 
 double PlanarSurface::InclinationRad() const { return std::acos(std::clamp(n_W.z(), -1.0, 1.0)); }
 
-slip::Attitude SurfaceAttitudeForHeading(const Eigen::Vector3d& n_W, double yaw_rad) {
-  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
-  // The normal in the heading-aligned frame H: X_H = (c, s, 0), Y_H = (−s, c, 0), Z_H = Z_W.
-  const Eigen::Vector3d n_H(c * n_W.x() + s * n_W.y(), -s * n_W.x() + c * n_W.y(), n_W.z());
-  return slip::AttitudeFromNormal(n_H);
-}
-
 bool ContainsXY(const std::vector<Eigen::Vector3d>& poly, double x, double y) {
   const size_t n = poly.size();
   bool inside = false;
@@ -134,6 +127,107 @@ bool TerrainMap::CellOf(double x, double y, int* ix, int* iy) const {
   return true;
 }
 
+namespace {
+
+// The index's grid: cells of r from lo, nx × ny of them.
+struct IndexGrid {
+  Eigen::Vector2d lo;
+  double r;
+  int nx, ny;
+  Eigen::Vector2d Center(int ix, int iy) const { return {lo.x() + (ix + 0.5) * r, lo.y() + (iy + 0.5) * r}; }
+  // Cell of a coordinate, clamped while still a double (a point far off the map must not overflow int).
+  int Cell(double v, double origin, int n, int pad) const {
+    return static_cast<int>(std::clamp(std::floor((v - origin) / r) + pad, 0.0, static_cast<double>(n - 1)));
+  }
+  // The cells of the box spanned by a and b, one cell of margin on each side.
+  void Range(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* x0, int* x1, int* y0, int* y1) const {
+    *x0 = Cell(std::min(a.x(), b.x()), lo.x(), nx, -1);
+    *x1 = Cell(std::max(a.x(), b.x()), lo.x(), nx, +1);
+    *y0 = Cell(std::min(a.y(), b.y()), lo.y(), ny, -1);
+    *y1 = Cell(std::max(a.y(), b.y()), lo.y(), ny, +1);
+  }
+};
+
+// A (cell, entry) pair of the index before it is flattened.
+struct IndexEntry {
+  std::int32_t cell, value;
+};
+
+// One counting sort of the pairs into flat lists: cell c's entries are values[start[c] .. start[c+1]),
+// in the order found. No per-cell vector: a long map has a million cells, and a million small
+// allocations cost more than the rest of the index.
+void Flatten(std::size_t cells, std::vector<IndexEntry>* found, std::vector<std::int32_t>* start,
+             std::vector<std::int32_t>* values) {
+  start->assign(cells + 1, 0);
+  for (const IndexEntry& e : *found) ++(*start)[static_cast<size_t>(e.cell) + 1];
+  for (size_t c = 0; c < cells; ++c) (*start)[c + 1] += (*start)[c];
+  values->assign(found->size(), 0);
+  std::vector<std::int32_t> next(start->begin(), start->end() - 1);
+  for (const IndexEntry& e : *found) (*values)[static_cast<size_t>(next[static_cast<size_t>(e.cell)]++)] = e.value;
+  found->clear();
+}
+
+// Marks the cells of window [x0, x1] × [y0, y1] near the polygon's boundary (1: the centre within
+// half a diagonal of a side, so the polygon test is needed there).
+void MarkBoundaryCells(const PlanarSurface& s, const IndexGrid& g, int x0, int x1, int y0, int y1, std::vector<char>* mark) {
+  const int w = x1 - x0 + 1;
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * g.r;
+  const size_t nv = s.boundary_W.size();
+  for (size_t k = 0; k < nv; ++k) {
+    const Eigen::Vector2d p = s.boundary_W[k].head<2>(), q = s.boundary_W[(k + 1) % nv].head<2>();
+    int sx0, sx1, sy0, sy1;
+    g.Range(p, q, &sx0, &sx1, &sy0, &sy1);
+    for (int iy = std::max(sy0, y0); iy <= std::min(sy1, y1); ++iy)
+      for (int ix = std::max(sx0, x0); ix <= std::min(sx1, x1); ++ix)
+        if (PointSegmentDistance(g.Center(ix, iy), p, q) <= half_diagonal)
+          (*mark)[static_cast<size_t>(iy - y0) * w + (ix - x0)] = 1;
+  }
+}
+
+// Marks the window's cells wholly inside the polygon (2), by scanlines through the cell centres
+// with ContainsXY's crossing rule: each side adds its crossings to the rows it spans (a side crosses
+// row iy when its ends lie on either side of the row's centre line), then each row's crossings,
+// sorted, pair up into runs of inside cells. (Testing every side against every row cost rows ×
+// sides: quadratic in the length of a long surface.)
+void MarkInsideCells(const PlanarSurface& s, const IndexGrid& g, int x0, int x1, int y0, int y1, std::vector<char>* mark,
+                     std::vector<std::pair<int, double>>* crossings) {
+  const int w = x1 - x0 + 1;
+  const Eigen::Vector2d lo = g.lo;
+  const double r = g.r;
+  const size_t nv = s.boundary_W.size();
+  crossings->clear();
+  for (size_t k = 0; k < nv; ++k) {
+    const Eigen::Vector3d& p = s.boundary_W[k];
+    const Eigen::Vector3d& q = s.boundary_W[(k + 1) % nv];
+    const double ya = std::min(p.y(), q.y()), yb = std::max(p.y(), q.y());
+    const int r0 = static_cast<int>(std::clamp(std::floor((ya - lo.y()) / r - 0.5) - 1.0, double(y0), double(y1)));
+    const int r1 = static_cast<int>(std::clamp(std::ceil((yb - lo.y()) / r - 0.5) + 1.0, double(y0), double(y1)));
+    for (int iy = r0; iy <= r1; ++iy) {
+      const double yc = lo.y() + (iy + 0.5) * r;
+      if ((p.y() > yc) != (q.y() > yc))
+        crossings->emplace_back(iy, p.x() + (yc - p.y()) * (q.x() - p.x()) / (q.y() - p.y()));
+    }
+  }
+  std::sort(crossings->begin(), crossings->end());
+  const auto& cr = *crossings;
+  for (size_t k = 0; k + 1 < cr.size();) {
+    const int iy = cr[k].first;
+    size_t e = k;
+    while (e < cr.size() && cr[e].first == iy) ++e;
+    for (size_t j = k; j + 1 < e; j += 2) {
+      const int ia = std::max(x0, static_cast<int>(std::ceil((cr[j].second - lo.x()) / r - 0.5)));
+      const int ib = std::min(x1, static_cast<int>(std::floor((cr[j + 1].second - lo.x()) / r - 0.5)));
+      for (int ix = ia; ix <= ib; ++ix) {
+        char& m = (*mark)[static_cast<size_t>(iy - y0) * w + (ix - x0)];
+        if (m == 0) m = 2;
+      }
+    }
+    k = e;
+  }
+}
+
+}  // namespace
+
 void TerrainMap::BuildIndex() {
   if (surfaces_.empty()) return;
   Eigen::Vector2d lo = surfaces_.front().boundary_W.front().head<2>(), hi = lo;
@@ -151,38 +245,13 @@ void TerrainMap::BuildIndex() {
             " cells: resolution_m too fine for the map's extent");
   nx_ = std::max(1, static_cast<int>(cells_x));
   ny_ = std::max(1, static_cast<int>(cells_y));
-  const double half_diagonal = 0.5 * std::sqrt(2.0) * r;
-  auto center = [&](int ix, int iy) { return Eigen::Vector2d(lo.x() + (ix + 0.5) * r, lo.y() + (iy + 0.5) * r); };
-  // Cell of a coordinate, clamped while still a double (a point far off the map must not overflow int).
-  auto cell = [&](double v, double origin, int n, int pad) {
-    return static_cast<int>(std::clamp(std::floor((v - origin) / r) + pad, 0.0, static_cast<double>(n - 1)));
-  };
-  auto cell_range = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, int* x0, int* x1, int* y0, int* y1) {
-    *x0 = cell(std::min(a.x(), b.x()), lo.x(), nx_, -1);
-    *x1 = cell(std::max(a.x(), b.x()), lo.x(), nx_, +1);
-    *y0 = cell(std::min(a.y(), b.y()), lo.y(), ny_, -1);
-    *y1 = cell(std::max(a.y(), b.y()), lo.y(), ny_, +1);
-  };
+  const IndexGrid g{lo, r, nx_, ny_};
   const size_t cells = static_cast<size_t>(nx_) * static_cast<size_t>(ny_);
 
-  // Surfaces → cells: every cell within half a diagonal of the polygon (conservative).
-  // Entries are 2·id + 1 for a cell wholly inside the surface, 2·id for one on its boundary.
-  // (cell, entry) pairs in the order found (surface by surface, so each cell's entries come out in
-  // id order), then one counting sort into the flat lists: no per-cell vector (a long map has a
-  // million cells, and a million small allocations cost more than the rest of the index).
-  struct Entry {
-    std::int32_t cell, value;
-  };
-  std::vector<Entry> found;
-  auto flatten = [&](std::vector<std::int32_t>* start, std::vector<std::int32_t>* values) {
-    start->assign(cells + 1, 0);
-    for (const Entry& e : found) ++(*start)[static_cast<size_t>(e.cell) + 1];
-    for (size_t c = 0; c < cells; ++c) (*start)[c + 1] += (*start)[c];
-    values->assign(found.size(), 0);
-    std::vector<std::int32_t> next(start->begin(), start->end() - 1);
-    for (const Entry& e : found) (*values)[static_cast<size_t>(next[static_cast<size_t>(e.cell)]++)] = e.value;
-    found.clear();
-  };
+  // Surfaces → cells: every cell within half a diagonal of the polygon (conservative). Entries are
+  // 2·id + 1 for a cell wholly inside the surface, 2·id for one on its boundary, surface by surface
+  // (so each cell's entries come out in id order).
+  std::vector<IndexEntry> found;
   std::vector<char> mark;
   std::vector<std::pair<int, double>> crossings;  // (row, x) where a side crosses a row's centre line
   for (SurfaceId id = 0; id < static_cast<SurfaceId>(surfaces_.size()); ++id) {
@@ -194,71 +263,30 @@ void TerrainMap::BuildIndex() {
       b = b.cwiseMax(p.head<2>());
     }
     int x0, x1, y0, y1;
-    cell_range(a, b, &x0, &x1, &y0, &y1);
+    g.Range(a, b, &x0, &x1, &y0, &y1);
     const int w = x1 - x0 + 1, h = y1 - y0 + 1;
-    // 1: a cell near the boundary (its centre within half a diagonal of a side: the polygon test is
-    // needed there); 2: a cell wholly inside (no test needed at query time).
     mark.assign(static_cast<size_t>(w) * h, 0);
-    const size_t nv = s.boundary_W.size();
-    for (size_t k = 0; k < nv; ++k) {
-      const Eigen::Vector2d p = s.boundary_W[k].head<2>(), q = s.boundary_W[(k + 1) % nv].head<2>();
-      int sx0, sx1, sy0, sy1;
-      cell_range(p, q, &sx0, &sx1, &sy0, &sy1);
-      for (int iy = std::max(sy0, y0); iy <= std::min(sy1, y1); ++iy)
-        for (int ix = std::max(sx0, x0); ix <= std::min(sx1, x1); ++ix)
-          if (PointSegmentDistance(center(ix, iy), p, q) <= half_diagonal)
-            mark[static_cast<size_t>(iy - y0) * w + (ix - x0)] = 1;
-    }
-    // Scanlines through the cell centres, with ContainsXY's crossing rule: each side adds its
-    // crossings to the rows it spans (a side crosses row iy when its ends lie on either side of the
-    // row's centre line), then each row's crossings, sorted, pair up into runs of inside cells. (Testing
-    // every side against every row cost rows × sides: quadratic in the length of a long surface.)
-    crossings.clear();
-    for (size_t k = 0; k < nv; ++k) {
-      const Eigen::Vector3d& p = s.boundary_W[k];
-      const Eigen::Vector3d& q = s.boundary_W[(k + 1) % nv];
-      const double ya = std::min(p.y(), q.y()), yb = std::max(p.y(), q.y());
-      const int r0 = static_cast<int>(std::clamp(std::floor((ya - lo.y()) / r - 0.5) - 1.0, double(y0), double(y1)));
-      const int r1 = static_cast<int>(std::clamp(std::ceil((yb - lo.y()) / r - 0.5) + 1.0, double(y0), double(y1)));
-      for (int iy = r0; iy <= r1; ++iy) {
-        const double yc = lo.y() + (iy + 0.5) * r;
-        if ((p.y() > yc) != (q.y() > yc))
-          crossings.emplace_back(iy, p.x() + (yc - p.y()) * (q.x() - p.x()) / (q.y() - p.y()));
-      }
-    }
-    std::sort(crossings.begin(), crossings.end());
-    for (size_t k = 0; k + 1 < crossings.size();) {
-      const int iy = crossings[k].first;
-      size_t e = k;
-      while (e < crossings.size() && crossings[e].first == iy) ++e;
-      for (size_t j = k; j + 1 < e; j += 2) {
-        const int ia = std::max(x0, static_cast<int>(std::ceil((crossings[j].second - lo.x()) / r - 0.5)));
-        const int ib = std::min(x1, static_cast<int>(std::floor((crossings[j + 1].second - lo.x()) / r - 0.5)));
-        for (int ix = ia; ix <= ib; ++ix) {
-          char& m = mark[static_cast<size_t>(iy - y0) * w + (ix - x0)];
-          if (m == 0) m = 2;
-        }
-      }
-      k = e;
-    }
+    MarkBoundaryCells(s, g, x0, x1, y0, y1, &mark);
+    MarkInsideCells(s, g, x0, x1, y0, y1, &mark, &crossings);
     for (int iy = y0; iy <= y1; ++iy)
       for (int ix = x0; ix <= x1; ++ix) {
         const char m = mark[static_cast<size_t>(iy - y0) * w + (ix - x0)];
         if (m) found.push_back({iy * nx_ + ix, 2 * id + (m == 2 ? 1 : 0)});
       }
   }
-  flatten(&cell_start_, &cell_surfaces_);
+  Flatten(cells, &found, &cell_start_, &cell_surfaces_);
 
   // Edges → cells, the same way.
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * r;
   for (EdgeId id = 0; id < static_cast<EdgeId>(edges_.size()); ++id) {
     const Eigen::Vector2d a = edges_[id].a_W.head<2>(), b = edges_[id].b_W.head<2>();
     int x0, x1, y0, y1;
-    cell_range(a, b, &x0, &x1, &y0, &y1);
+    g.Range(a, b, &x0, &x1, &y0, &y1);
     for (int iy = y0; iy <= y1; ++iy)
       for (int ix = x0; ix <= x1; ++ix)
-        if (PointSegmentDistance(center(ix, iy), a, b) <= half_diagonal) found.push_back({iy * nx_ + ix, id});
+        if (PointSegmentDistance(g.Center(ix, iy), a, b) <= half_diagonal) found.push_back({iy * nx_ + ix, id});
   }
-  flatten(&edge_cell_start_, &cell_edges_);
+  Flatten(cells, &found, &edge_cell_start_, &cell_edges_);
 }
 
 SurfaceId TerrainMap::SurfaceAt(double x, double y) const {

@@ -32,7 +32,7 @@
 #include <pcl/segmentation/region_growing.h>
 
 #include "slipnav/maps/io/occupancy.h"
-#include "slipnav/maps/lidar_sim.h"
+#include "slipnav/maps/sim/lidar_sim.h"
 #include "slipnav/perception/pipeline.h"
 
 namespace {

@@ -16,6 +16,7 @@
 #include <sensor_msgs/PointCloud2.h>
 
 #include "point_fields.h"
+#include "slipnav/common/errors.h"
 #include "readers.h"
 
 namespace slipnav::perception {
@@ -400,7 +401,7 @@ void WritePointCloud2Bag(const std::string& path, const std::string& topic, cons
     }
     bag.close();
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": cannot write the bag (" + std::string(e.what()) + ")");
+    throw DataError(path + ": cannot write the bag (" + std::string(e.what()) + ")");
   }
 }
 

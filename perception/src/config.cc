@@ -8,12 +8,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include "slipnav/perception/pipeline.h"
+#include "slipnav/common/read_file.h"
+#include "slipnav/common/errors.h"
 #include "slipnav/slip/conventions.h"
 
 namespace slipnav::perception {
 namespace {
 
-enum class Kind { kDouble, kDeg, kInt, kString, kVec3, kGravity };
+enum class Kind { kDouble, kDeg, kInt, kVec3, kGravity };
 
 struct Entry {
   const char* section;
@@ -52,7 +54,6 @@ std::vector<Entry> Table(PerceptionConfig& c) {
           {"edges", "step_min_height_m", Kind::kDouble, &c.step_min_height_m},
           {"edges", "min_length_m", Kind::kDouble, &c.min_edge_length_m},
           {"friction", "default_mu_s", Kind::kDouble, &c.default_mu_s},
-          {"friction", "labels", Kind::kString, &c.friction_labels},
           {"octomap", "resolution_m", Kind::kDouble, &c.octomap_resolution_m},
           {"octomap", "min_height_m", Kind::kDouble, &c.octomap_min_height_m},
           {"index", "resolution_m", Kind::kDouble, &c.index_resolution_m}};
@@ -168,10 +169,10 @@ PerceptionConfig PerceptionConfigFromYaml(std::string_view yaml, std::string_vie
   try {
     doc = YAML::Load(std::string(yaml));
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(source + ": not valid YAML: " + e.what());
+    throw DataError(source + ": not valid YAML: " + e.what());
   }
   if (doc.IsNull()) return c;
-  if (!doc.IsMap()) throw std::runtime_error(source + ": the top level must be a map of sections");
+  if (!doc.IsMap()) throw DataError(source + ": the top level must be a map of sections");
   auto table = Table(c);
   std::set<std::string> sections;
   for (const auto& e : table) sections.insert(e.section);
@@ -179,37 +180,36 @@ PerceptionConfig PerceptionConfigFromYaml(std::string_view yaml, std::string_vie
     const std::string sec = kv.first.as<std::string>();
     if (sec == "format") {
       if (kv.second.as<std::string>() != "slipnav-perception/1")
-        throw std::runtime_error(source + ": format '" + kv.second.as<std::string>() + "': expected slipnav-perception/1");
+        throw DataError(source + ": format '" + kv.second.as<std::string>() + "': expected slipnav-perception/1");
       continue;
     }
-    if (!sections.count(sec)) throw std::runtime_error(source + ": unknown section '" + sec + "'");
-    if (!kv.second.IsMap()) throw std::runtime_error(source + ": section '" + sec + "' must be a map");
+    if (!sections.count(sec)) throw DataError(source + ": unknown section '" + sec + "'");
+    if (!kv.second.IsMap()) throw DataError(source + ": section '" + sec + "' must be a map");
     for (const auto& item : kv.second) {
       const std::string key = item.first.as<std::string>();
       const std::string where = source + ": " + sec + "." + key;
       const Entry* e = nullptr;
       for (const auto& t : table)
         if (sec == t.section && key == t.key) e = &t;
-      if (!e) throw std::runtime_error(source + ": unknown key '" + sec + "." + key + "'");
+      if (!e) throw DataError(source + ": unknown key '" + sec + "." + key + "'");
       try {
         switch (e->kind) {
           case Kind::kDouble: {
             const double v = item.second.as<double>();
-            if (!std::isfinite(v)) throw std::runtime_error("");
+            if (!std::isfinite(v)) throw DataError("");
             *static_cast<double*>(e->field) = v;
             break;
           }
           case Kind::kDeg: {
             const double v = item.second.as<double>();
-            if (!std::isfinite(v)) throw std::runtime_error("");
+            if (!std::isfinite(v)) throw DataError("");
             *static_cast<double*>(e->field) = slip::DegToRad(v);
             break;
           }
           case Kind::kInt: *static_cast<int*>(e->field) = item.second.as<int>(); break;
-          case Kind::kString: *static_cast<std::string*>(e->field) = item.second.as<std::string>(); break;
           case Kind::kVec3: {
             const auto v = item.second.as<std::vector<double>>();
-            if (v.size() != 3) throw std::runtime_error("");
+            if (v.size() != 3) throw DataError("");
             *static_cast<Eigen::Vector3d*>(e->field) = Eigen::Vector3d(v[0], v[1], v[2]);
             break;
           }
@@ -221,29 +221,25 @@ PerceptionConfig PerceptionConfigFromYaml(std::string_view yaml, std::string_vie
           }
         }
       } catch (const std::invalid_argument& ex) {
-        throw std::runtime_error(where + ": " + ex.what());
+        throw DataError(where + ": " + ex.what());
       } catch (const std::exception&) {
-        throw std::runtime_error(where + ": bad value (expected " +
+        throw DataError(where + ": bad value (expected " +
                                  std::string(e->kind == Kind::kVec3 ? "a list of 3 numbers" :
                                              e->kind == Kind::kInt ? "an integer" :
-                                             e->kind == Kind::kString || e->kind == Kind::kGravity ? "a string" : "a number") + ")");
+                                             e->kind == Kind::kGravity ? "a string" : "a number") + ")");
       }
     }
   }
   try {
     ValidatePerceptionConfig(c);
   } catch (const std::invalid_argument& ex) {
-    throw std::runtime_error(source + ": " + ex.what());
+    throw DataError(source + ": " + ex.what());
   }
   return c;
 }
 
 PerceptionConfig LoadPerceptionConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the perception config");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return PerceptionConfigFromYaml(ss.str(), path);
+  return PerceptionConfigFromYaml(ReadFileToString(path, "the perception config"), path);
 }
 
 std::string PerceptionConfigToYaml(const PerceptionConfig& config) {
@@ -264,7 +260,6 @@ std::string PerceptionConfigToYaml(const PerceptionConfig& config) {
       case Kind::kDouble: out << *static_cast<double*>(e.field); break;
       case Kind::kDeg: out << slip::RadToDeg(*static_cast<double*>(e.field)); break;
       case Kind::kInt: out << *static_cast<int*>(e.field); break;
-      case Kind::kString: out << *static_cast<std::string*>(e.field); break;
       case Kind::kVec3: {
         const auto& v = *static_cast<Eigen::Vector3d*>(e.field);
         out << YAML::Flow << std::vector<double>{v.x(), v.y(), v.z()};

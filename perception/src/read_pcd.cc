@@ -68,22 +68,24 @@ bool Lzf(const std::uint8_t* in, std::size_t in_size, std::uint8_t* out, std::si
   return op == out_size;
 }
 
-}  // namespace
-
-Cloud ReadPcd(const std::string& path, const ReadOptions& opt, ReadReport* report) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path + ": cannot open");
-  report->format = "pcd";
-  auto bad = [&](const std::string& what) { return InputError(path + ": malformed PCD header: " + what); };
-
-  // Header: lines up to and including DATA.
+// The header's words, as read up to and including DATA. Not copyable: the views point into the
+// lines it owns.
+struct PcdHeader {
+  PcdHeader() = default;
+  PcdHeader(const PcdHeader&) = delete;
+  PcdHeader& operator=(const PcdHeader&) = delete;
   std::vector<std::string_view> fields_w, size_w, type_w, count_w;
   std::string names_line, size_line, type_line, count_line;  // own the words above
-  std::int64_t width = -1, height = 1, points = -1;
-  std::string data;
+  std::int64_t width{-1}, height{1}, points{-1};
+  std::string data;  // ascii, binary or binary_compressed
+};
+
+void ReadHeader(std::ifstream& f, const std::string& path, PcdHeader* header) {
+  auto bad = [&](const std::string& what) { return InputError(path + ": malformed PCD header: " + what); };
+  PcdHeader& h = *header;
   std::string line;
   int lines = 0;
-  while (data.empty()) {
+  while (h.data.empty()) {
     if (!std::getline(f, line)) throw bad("no DATA line (not a PCD file, or a truncated header)");
     if (++lines > 1000 || line.size() > 100000) throw bad("no DATA line within the first 1000 lines");
     if (line.find('\0') != std::string::npos) throw bad("a NUL byte in header line " + std::to_string(lines));
@@ -102,116 +104,125 @@ Cloud ReadPcd(const std::string& path, const ReadOptions& opt, ReadReport* repor
     if (key == "VERSION" || key == "VIEWPOINT") {
       continue;
     } else if (key == "FIELDS" || key == "COLUMNS") {
-      keep(&names_line, &fields_w);
+      keep(&h.names_line, &h.fields_w);
     } else if (key == "SIZE") {
-      keep(&size_line, &size_w);
+      keep(&h.size_line, &h.size_w);
     } else if (key == "TYPE") {
-      keep(&type_line, &type_w);
+      keep(&h.type_line, &h.type_w);
     } else if (key == "COUNT") {
-      keep(&count_line, &count_w);
+      keep(&h.count_line, &h.count_w);
     } else if (key == "WIDTH") {
-      one_int(&width);
+      one_int(&h.width);
     } else if (key == "HEIGHT") {
-      one_int(&height);
+      one_int(&h.height);
     } else if (key == "POINTS") {
-      one_int(&points);
+      one_int(&h.points);
     } else if (key == "DATA") {
       if (w.size() != 2 || (w[1] != "ascii" && w[1] != "binary" && w[1] != "binary_compressed"))
         throw bad("DATA must be ascii, binary or binary_compressed");
-      data = std::string(w[1]);
+      h.data = std::string(w[1]);
     } else {
       throw bad("unknown header line '" + std::string(key) + "' (line " + std::to_string(lines) + ")");
     }
   }
-  const std::size_t nf = fields_w.size();
-  if (nf == 0) throw bad("no FIELDS");
-  if (size_w.size() != nf || type_w.size() != nf)
-    throw bad("FIELDS, SIZE and TYPE must name as many fields (" + std::to_string(nf) + ")");
-  if (!count_w.empty() && count_w.size() != nf) throw bad("COUNT must name as many fields as FIELDS");
-  if (width < 0) width = points;
-  if (width < 0) throw bad("no WIDTH or POINTS");
-  if (points < 0) points = width * height;
-  if (width * height != points)
-    throw bad("WIDTH x HEIGHT = " + std::to_string(width * height) + " but POINTS = " + std::to_string(points));
-  CheckPointBudget(points, opt.max_points, path);
-  if (points == 0) throw InputError(path + ": the cloud is empty (0 points)");
+}
 
+// The record layout the header declares (checked: counts, sizes, types, WIDTH × HEIGHT = POINTS),
+// and each field's COUNT into *counts.
+PackedCloud RecordLayout(PcdHeader* h, const ReadOptions& opt, const std::string& path,
+                         std::vector<std::uint32_t>* counts) {
+  auto bad = [&](const std::string& what) { return InputError(path + ": malformed PCD header: " + what); };
+  const std::size_t nf = h->fields_w.size();
+  if (nf == 0) throw bad("no FIELDS");
+  if (h->size_w.size() != nf || h->type_w.size() != nf)
+    throw bad("FIELDS, SIZE and TYPE must name as many fields (" + std::to_string(nf) + ")");
+  if (!h->count_w.empty() && h->count_w.size() != nf) throw bad("COUNT must name as many fields as FIELDS");
+  if (h->width < 0) h->width = h->points;
+  if (h->width < 0) throw bad("no WIDTH or POINTS");
+  if (h->points < 0) h->points = h->width * h->height;
+  if (h->width * h->height != h->points)
+    throw bad("WIDTH x HEIGHT = " + std::to_string(h->width * h->height) + " but POINTS = " + std::to_string(h->points));
+  CheckPointBudget(h->points, opt.max_points, path);
+  if (h->points == 0) throw InputError(path + ": the cloud is empty (0 points)");
   PackedCloud pc;
-  pc.n_points = static_cast<std::size_t>(points);
-  std::vector<std::uint32_t> sizes(nf), counts(nf, 1);
+  pc.n_points = static_cast<std::size_t>(h->points);
+  std::vector<std::uint32_t> sizes(nf);
+  counts->assign(nf, 1);
   for (std::size_t k = 0; k < nf; ++k) {
     PackedField pf;
-    pf.name = std::string(fields_w[k]);
-    if (!Parse(size_w[k], &sizes[k]) || type_w[k].size() != 1 ||
-        (pf.datatype = Datatype(type_w[k][0], sizes[k])) == 0)
-      throw bad("field '" + pf.name + "': TYPE " + std::string(type_w[k]) + " with SIZE " + std::string(size_w[k]) +
-                " is not a PCD type");
-    if (!count_w.empty() && (!Parse(count_w[k], &counts[k]) || counts[k] == 0 || counts[k] > 1'000'000))
+    pf.name = std::string(h->fields_w[k]);
+    if (!Parse(h->size_w[k], &sizes[k]) || h->type_w[k].size() != 1 ||
+        (pf.datatype = Datatype(h->type_w[k][0], sizes[k])) == 0)
+      throw bad("field '" + pf.name + "': TYPE " + std::string(h->type_w[k]) + " with SIZE " +
+                std::string(h->size_w[k]) + " is not a PCD type");
+    if (!h->count_w.empty() && (!Parse(h->count_w[k], &(*counts)[k]) || (*counts)[k] == 0 || (*counts)[k] > 1'000'000))
       throw bad("field '" + pf.name + "': COUNT must be 1 to 10^6");
-    pf.count = counts[k];
+    pf.count = (*counts)[k];
     pf.offset = static_cast<std::uint32_t>(pc.point_step);
-    pc.point_step += static_cast<std::size_t>(sizes[k]) * counts[k];
+    pc.point_step += static_cast<std::size_t>(sizes[k]) * (*counts)[k];
     pc.fields.push_back(std::move(pf));
   }
-  report->organized = height > 1;
+  return pc;
+}
 
-  const std::streamoff data_at = f.tellg();
-  f.seekg(0, std::ios::end);
-  const auto left = static_cast<std::uint64_t>(f.tellg() - data_at);
-  f.seekg(data_at);
-  const std::uint64_t bytes = static_cast<std::uint64_t>(points) * pc.point_step;
-  Cloud out;
+// ascii data: one line a point, COUNT values a field, decoded as FLOAT64 records.
+void ReadAscii(std::ifstream& f, const PackedCloud& pc, const std::vector<std::uint32_t>& counts, std::uint64_t left,
+               const ReadOptions& opt, const std::string& path, Cloud* out, ReadReport* report) {
+  const auto points = static_cast<std::int64_t>(pc.n_points);
+  std::size_t values = 0;
+  for (auto c : counts) values += c;
+  PackedCloud dc = pc;
+  dc.point_step = 8 * values;
+  std::uint32_t off = 0;
+  for (std::size_t k = 0; k < dc.fields.size(); ++k) {
+    dc.fields[k].datatype = 8;
+    dc.fields[k].offset = off;
+    off += 8 * counts[k];
+  }
+  if (static_cast<std::uint64_t>(points) * values * 2 > left + 1)  // a value takes ≥ 2 bytes ("0 ")
+    throw InputError(path + ": truncated PCD: the header announces " + std::to_string(points) +
+                     " points, the file is too short for them");
   BigVector<std::uint8_t> buffer;
-  if (data == "ascii") {
-    // Values as FLOAT64 records: one line a point, COUNT values a field.
-    std::size_t values = 0;
-    for (auto c : counts) values += c;
-    PackedCloud dc = pc;
-    dc.point_step = 8 * values;
-    std::uint32_t off = 0;
-    for (std::size_t k = 0; k < nf; ++k) {
-      dc.fields[k].datatype = 8;
-      dc.fields[k].offset = off;
-      off += 8 * counts[k];
+  buffer.resize(static_cast<std::size_t>(points) * dc.point_step);
+  std::string line;
+  for (std::int64_t i = 0; i < points; ++i) {
+    if (!std::getline(f, line))
+      throw InputError(path + ": truncated PCD: " + std::to_string(i) + " of " + std::to_string(points) +
+                       " ascii points");
+    const std::vector<std::string_view> w = Words(line);
+    if (w.size() != values)
+      throw InputError(path + ": ascii point " + std::to_string(i) + " has " + std::to_string(w.size()) +
+                       " values, the header " + std::to_string(values));
+    double* rec = reinterpret_cast<double*>(buffer.data() + static_cast<std::size_t>(i) * dc.point_step);
+    for (std::size_t k = 0; k < values; ++k) {
+      if (!ParseNumber(w[k], &rec[k]))
+        throw InputError(path + ": ascii point " + std::to_string(i) + ": '" + std::string(w[k]) + "' is not a number");
     }
-    if (static_cast<std::uint64_t>(points) * values * 2 > left + 1)  // a value takes ≥ 2 bytes ("0 ")
-      throw InputError(path + ": truncated PCD: the header announces " + std::to_string(points) +
-                       " points, the file is too short for them");
-    buffer.resize(static_cast<std::size_t>(points) * dc.point_step);
-    for (std::int64_t i = 0; i < points; ++i) {
-      if (!std::getline(f, line))
-        throw InputError(path + ": truncated PCD: " + std::to_string(i) + " of " + std::to_string(points) +
-                         " ascii points");
-      const std::vector<std::string_view> w = Words(line);
-      if (w.size() != values)
-        throw InputError(path + ": ascii point " + std::to_string(i) + " has " + std::to_string(w.size()) +
-                         " values, the header " + std::to_string(values));
-      double* rec = reinterpret_cast<double*>(buffer.data() + static_cast<std::size_t>(i) * dc.point_step);
-      for (std::size_t k = 0; k < values; ++k) {
-        if (!ParseNumber(w[k], &rec[k]))
-          throw InputError(path + ": ascii point " + std::to_string(i) + ": '" + std::string(w[k]) + "' is not a number");
-      }
-    }
-    dc.data = buffer.data();
-    dc.data_size = buffer.size();
-    AppendPacked(dc, Eigen::Isometry3d::Identity(), opt.max_abs_coordinate_m, path, &out, report);
-  } else if (data == "binary") {
+  }
+  dc.data = buffer.data();
+  dc.data_size = buffer.size();
+  AppendPacked(dc, Eigen::Isometry3d::Identity(), opt.max_abs_coordinate_m, path, out, report);
+}
+
+// binary (array of structs) or binary_compressed (an LZF block of struct of arrays) data.
+void ReadBinary(std::ifstream& f, PackedCloud pc, bool compressed, std::uint64_t left, const ReadOptions& opt,
+                const std::string& path, Cloud* out, ReadReport* report) {
+  const std::uint64_t bytes = static_cast<std::uint64_t>(pc.n_points) * pc.point_step;
+  BigVector<std::uint8_t> buffer;
+  if (!compressed) {
     if (bytes > left)
-      throw InputError(path + ": truncated PCD: the header announces " + std::to_string(points) + " points of " +
+      throw InputError(path + ": truncated PCD: the header announces " + std::to_string(pc.n_points) + " points of " +
                        std::to_string(pc.point_step) + " bytes, the file holds " + std::to_string(left));
     buffer.resize(static_cast<std::size_t>(bytes));
     f.read(reinterpret_cast<char*>(buffer.data()), static_cast<std::streamsize>(bytes));
     if (!f) throw InputError(path + ": cannot read the PCD data");
-    pc.data = buffer.data();
-    pc.data_size = buffer.size();
-    AppendPacked(pc, Eigen::Isometry3d::Identity(), opt.max_abs_coordinate_m, path, &out, report);
   } else {
     std::uint32_t sz[2] = {0, 0};
     f.read(reinterpret_cast<char*>(sz), sizeof(sz));
     if (!f) throw InputError(path + ": truncated PCD (binary_compressed data without its sizes)");
     if (sz[1] != bytes)
       throw InputError(path + ": binary_compressed data of " + std::to_string(sz[1]) + " bytes for " +
-                       std::to_string(points) + " points of " + std::to_string(pc.point_step) + " bytes");
+                       std::to_string(pc.n_points) + " points of " + std::to_string(pc.point_step) + " bytes");
     if (sz[0] > left - 8) throw InputError(path + ": truncated PCD (compressed data)");
     std::vector<std::uint8_t> packed(sz[0]);
     f.read(reinterpret_cast<char*>(packed.data()), sz[0]);
@@ -220,10 +231,30 @@ Cloud ReadPcd(const std::string& path, const ReadOptions& opt, ReadReport* repor
       throw InputError(path + ": binary_compressed PCD data does not decompress (corrupt or truncated)");
     // Struct of arrays: field k of point i at n·offset_k + i·size_k·count_k.
     pc.columnar = true;
-    pc.data = buffer.data();
-    pc.data_size = buffer.size();
-    AppendPacked(pc, Eigen::Isometry3d::Identity(), opt.max_abs_coordinate_m, path, &out, report);
   }
+  pc.data = buffer.data();
+  pc.data_size = buffer.size();
+  AppendPacked(pc, Eigen::Isometry3d::Identity(), opt.max_abs_coordinate_m, path, out, report);
+}
+
+}  // namespace
+
+Cloud ReadPcd(const std::string& path, const ReadOptions& opt, ReadReport* report) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path + ": cannot open");
+  report->format = "pcd";
+  PcdHeader h;
+  ReadHeader(f, path, &h);
+  std::vector<std::uint32_t> counts;
+  const PackedCloud pc = RecordLayout(&h, opt, path, &counts);
+  report->organized = h.height > 1;
+  const std::streamoff data_at = f.tellg();
+  f.seekg(0, std::ios::end);
+  const auto left = static_cast<std::uint64_t>(f.tellg() - data_at);
+  f.seekg(data_at);
+  Cloud out;
+  if (h.data == "ascii") ReadAscii(f, pc, counts, left, opt, path, &out, report);
+  else ReadBinary(f, pc, h.data == "binary_compressed", left, opt, path, &out, report);
   RequireSomePoints(out, *report, path);
   return out;
 }

@@ -8,6 +8,7 @@
 #include <pcl/point_types.h>
 
 #include "readers.h"
+#include "slipnav/common/errors.h"
 
 namespace slipnav::perception {
 namespace internal {
@@ -43,7 +44,7 @@ void WritePcd(const std::string& path, const Cloud& cloud, const std::string& en
   else if (encoding == "binary") rc = w.writeBinary(path, c);
   else if (encoding == "ascii") rc = w.writeASCII(path, c, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), 8);
   else throw std::invalid_argument("PCD encoding '" + encoding + "': use binary_compressed, binary or ascii");
-  if (rc < 0) throw std::runtime_error(path + ": cannot write the PCD file");
+  if (rc < 0) throw DataError(path + ": cannot write the PCD file");
 }
 
 void WriteLabelledPly(const std::string& path, const std::vector<Eigen::Vector3f>& points,
@@ -80,7 +81,7 @@ void WriteLabelledPly(const std::string& path, const std::vector<Eigen::Vector3f
   c.width = static_cast<std::uint32_t>(c.size());
   c.height = 1;
   pcl::PLYWriter w;
-  if (w.write(path, c, true, false) < 0) throw std::runtime_error(path + ": cannot write the PLY file");
+  if (w.write(path, c, true, false) < 0) throw DataError(path + ": cannot write the PLY file");
 }
 
 }  // namespace slipnav::perception

@@ -18,18 +18,18 @@ namespace og = ompl::geometric;
 
 void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, const std::string& log_path) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const PoseEvaluator& ev = *scene.evaluator;
+  const PoseModel& model = *scene.model;
   for (const Pose2* p : {&scene.start, &scene.goal}) {
-    const PoseVerdict v = ev.Evaluate(p->x, p->y, p->yaw_rad);
+    const PoseVerdict v = model.Evaluate(p->x, p->y, p->yaw_rad);
     if (!v.valid())
       throw std::invalid_argument(scene.name + ": " + (p == &scene.start ? "start" : "goal") +
-                                  " invalid: " + std::string(ToString(v.rejection)));
+                                  " invalid: " + std::string(traversability::ToString(v.rejection)));
   }
   PlanRequest req;  // resolutions as for `slipnav plan`
-  auto space = internal::MakeSpace(ev);
+  auto space = internal::MakeSpace(model);
   og::SimpleSetup ss(space);
   auto counts = std::make_shared<RejectionCounts>();
-  internal::Configure(ss.getSpaceInformation(), scene.evaluator, req, counts);
+  internal::Configure(ss.getSpaceInformation(), scene.model, req, counts);
   ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
   start->setXY(scene.start.x, scene.start.y);
   start->setYaw(scene.start.yaw_rad);
@@ -40,7 +40,7 @@ void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, con
 
   ompl::tools::Benchmark bench(ss, "slipnav " + scene.name);
   bench.addExperimentParameter("scene", "STRING", scene.name);
-  bench.addExperimentParameter("isg_threshold", "REAL", std::to_string(ev.options().isg_threshold));
+  bench.addExperimentParameter("isg_threshold", "REAL", std::to_string(model.isg_threshold()));
   for (const std::string& name : breq.planners) {
     if (name == "BITstar")
       throw std::invalid_argument(
@@ -61,7 +61,7 @@ void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, con
     double min_isg = -1.0;
     bool recheck_passed = false;
     if (ss.haveExactSolutionPath()) {
-      const internal::Recheck rc = internal::DenseRecheck(ev, ss.getSpaceInformation(), ss.getSolutionPath(),
+      const internal::Recheck rc = internal::DenseRecheck(model, ss.getSpaceInformation(), ss.getSolutionPath(),
                                                           req.recheck_position_m, req.recheck_heading_rad);
       recheck_passed = rc.all_valid;
       min_isg = rc.min_isg.value_or(-1.0);
@@ -71,7 +71,7 @@ void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, con
     run["recheck passed BOOLEAN"] = recheck_passed ? "1" : "0";
     for (size_t r = 1; r < before.size(); ++r) {
       std::string key = "rejected ";
-      key += ToString(static_cast<Rejection>(r));
+      key += traversability::ToString(static_cast<Rejection>(r));
       key += " INTEGER";
       run[key] = std::to_string(counts->Get(static_cast<Rejection>(r)) - before[r]);
     }

@@ -15,15 +15,15 @@ namespace {
 const ob::SE2StateSpace::StateType& AsSE2(const ob::State* s) { return *s->as<ob::SE2StateSpace::StateType>(); }
 }  // namespace
 
-SlipValidityChecker::SlipValidityChecker(const ob::SpaceInformationPtr& si, std::shared_ptr<const PoseEvaluator> ev,
+SlipValidityChecker::SlipValidityChecker(const ob::SpaceInformationPtr& si, std::shared_ptr<const PoseModel> model,
                                          std::shared_ptr<RejectionCounts> counts)
-    : ob::StateValidityChecker(si), evaluator_(std::move(ev)), counts_(std::move(counts)) {
+    : ob::StateValidityChecker(si), model_(std::move(model)), counts_(std::move(counts)) {
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
 PoseVerdict SlipValidityChecker::Verdict(const ob::State* state) const {
   const auto& s = AsSE2(state);
-  return evaluator_->Evaluate(s.getX(), s.getY(), s.getYaw());
+  return model_->Evaluate(s.getX(), s.getY(), s.getYaw());
 }
 
 bool SlipValidityChecker::isValid(const ob::State* state) const {
@@ -33,7 +33,7 @@ bool SlipValidityChecker::isValid(const ob::State* state) const {
 }
 
 double SlipValidityChecker::clearance(const ob::State* state) const {
-  return Verdict(state).isg - evaluator_->options().isg_threshold;
+  return Verdict(state).isg - model_->isg_threshold();
 }
 
 SlipMotionValidator::SlipMotionValidator(const ob::SpaceInformationPtr& si, double position_step_m,
@@ -87,16 +87,16 @@ bool SlipMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   return ok;
 }
 
-SlipRiskObjective::SlipRiskObjective(const ob::SpaceInformationPtr& si, std::shared_ptr<const PoseEvaluator> ev,
+SlipRiskObjective::SlipRiskObjective(const ob::SpaceInformationPtr& si, std::shared_ptr<const PoseModel> model,
                                      double weight)
-    : ob::StateCostIntegralObjective(si, /*enableMotionCostInterpolation=*/true), evaluator_(std::move(ev)),
+    : ob::StateCostIntegralObjective(si, /*enableMotionCostInterpolation=*/true), model_(std::move(model)),
       weight_(weight) {
   description_ = "slip risk: integral of weight * (1 - Isg)";
 }
 
 ob::Cost SlipRiskObjective::stateCost(const ob::State* s) const {
   const auto& p = AsSE2(s);
-  return ob::Cost(weight_ * (1.0 - evaluator_->Evaluate(p.getX(), p.getY(), p.getYaw()).isg));
+  return ob::Cost(weight_ * (1.0 - model_->Evaluate(p.getX(), p.getY(), p.getYaw()).isg));
 }
 
 }  // namespace slipnav::planner

@@ -8,6 +8,7 @@
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -60,38 +61,39 @@ ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPt
 
 }  // namespace internal
 
-PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanRequest& req) {
-  PlanReport rep;
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  if (req.seed) ompl::RNG::setSeed(*req.seed);
-  rep.start_verdict = evaluator->Evaluate(req.start.x, req.start.y, req.start.yaw_rad);
-  rep.goal_verdict = evaluator->Evaluate(req.goal.x, req.goal.y, req.goal.yaw_rad);
-  // The reason, and for an index below the threshold its value.
-  auto why = [&](const PoseVerdict& v) {
-    std::string m(ToString(v.rejection));
-    if (v.rejection == Rejection::kBelowThreshold) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, " (Isg %.3f < %.3f)", v.isg, evaluator->options().isg_threshold);
-      m += buf;
-    }
-    return m;
-  };
-  if (!rep.start_verdict.valid()) {
-    rep.status = PlanStatus::kStartInvalid;
-    rep.message = "start invalid: " + why(rep.start_verdict);
-    return rep;
-  }
-  if (!rep.goal_verdict.valid()) {
-    rep.status = PlanStatus::kGoalInvalid;
-    rep.message = "goal invalid: " + why(rep.goal_verdict);
-    return rep;
-  }
+namespace {
 
-  auto space = internal::MakeSpace(*evaluator);
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  auto counts = std::make_shared<RejectionCounts>();
-  internal::Configure(si, evaluator, req, counts);
+// The verdict's reason, and for an index below the threshold its value.
+std::string WhyInvalid(const PoseVerdict& v, double threshold) {
+  std::string m(traversability::ToString(v.rejection));
+  if (v.rejection == traversability::Rejection::kBelowThreshold) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " (Isg %.3f < %.3f)", v.isg, threshold);
+    m += buf;
+  }
+  return m;
+}
 
+// Evaluates the start and the goal; false, with the report's status and message, if either is invalid.
+bool CheckEnds(const PoseModel& model, const PlanRequest& req, PlanReport* rep) {
+  rep->start_verdict = model.Evaluate(req.start.x, req.start.y, req.start.yaw_rad);
+  rep->goal_verdict = model.Evaluate(req.goal.x, req.goal.y, req.goal.yaw_rad);
+  if (!rep->start_verdict.valid()) {
+    rep->status = PlanStatus::kStartInvalid;
+    rep->message = "start invalid: " + WhyInvalid(rep->start_verdict, model.isg_threshold());
+    return false;
+  }
+  if (!rep->goal_verdict.valid()) {
+    rep->status = PlanStatus::kGoalInvalid;
+    rep->message = "goal invalid: " + WhyInvalid(rep->goal_verdict, model.isg_threshold());
+    return false;
+  }
+  return true;
+}
+
+// Start, goal and the objective: path length plus the slip risk, weighted by the request.
+ob::ProblemDefinitionPtr MakeProblem(const ob::SpaceInformationPtr& si, const ob::StateSpacePtr& space,
+                                     std::shared_ptr<const PoseModel> model, const PlanRequest& req) {
   ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
   start->setXY(req.start.x, req.start.y);
   start->setYaw(req.start.yaw_rad);
@@ -99,20 +101,22 @@ PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanReques
   goal->setYaw(req.goal.yaw_rad);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(start, goal, req.goal_tolerance);
-  auto length = std::make_shared<ob::PathLengthOptimizationObjective>(si);
-  auto risk = std::make_shared<SlipRiskObjective>(si, evaluator, req.risk_weight);
-  pdef->setOptimizationObjective(std::make_shared<ob::MultiOptimizationObjective>(si));
-  {
-    auto multi = std::static_pointer_cast<ob::MultiOptimizationObjective>(pdef->getOptimizationObjective());
-    multi->addObjective(length, 1.0);
-    multi->addObjective(risk, 1.0);
-    multi->lock();
-  }
+  auto multi = std::make_shared<ob::MultiOptimizationObjective>(si);
+  multi->addObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si), 1.0);
+  multi->addObjective(std::make_shared<SlipRiskObjective>(si, std::move(model), req.risk_weight), 1.0);
+  multi->lock();
+  pdef->setOptimizationObjective(multi);
+  return pdef;
+}
+
+// The planner by name with the request's parameters set through OMPL's ParamSet; null, with the
+// report's status and message, for an unknown planner or a parameter it refuses.
+ob::PlannerPtr MakeConfiguredPlanner(const PlanRequest& req, const ob::SpaceInformationPtr& si, PlanReport* rep) {
   ob::PlannerPtr planner = internal::MakePlanner(req.planner, si);
+  rep->status = PlanStatus::kBadRequest;
   if (!planner) {
-    rep.status = PlanStatus::kBadRequest;
-    rep.message = "unknown planner '" + req.planner + "'";
-    return rep;
+    rep->message = "unknown planner '" + req.planner + "'";
+    return nullptr;
   }
   for (const auto& [name, value] : req.planner_params) {
     if (!planner->params().hasParam(name)) {
@@ -120,43 +124,64 @@ PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanReques
       planner->params().getParamNames(names);
       std::string known;
       for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      rep.status = PlanStatus::kBadRequest;
-      rep.message = req.planner + " has no parameter '" + name + "' (it has: " + known + ")";
-      return rep;
+      rep->message = req.planner + " has no parameter '" + name + "' (it has: " + known + ")";
+      return nullptr;
     }
     if (!planner->params().setParam(name, value)) {
-      rep.status = PlanStatus::kBadRequest;
-      rep.message = req.planner + ": parameter " + name + " = '" + value + "' was refused";
-      return rep;
+      rep->message = req.planner + ": parameter " + name + " = '" + value + "' was refused";
+      return nullptr;
     }
   }
+  rep->status = PlanStatus::kNoPath;
+  return planner;
+}
+
+void RecordRejections(const RejectionCounts& counts, PlanReport* rep) {
+  for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r)
+    if (counts.Get(static_cast<Rejection>(r)) > 0)
+      rep->rejected[std::string(traversability::ToString(static_cast<Rejection>(r)))] =
+          counts.Get(static_cast<Rejection>(r));
+}
+
+}  // namespace
+
+PlanReport Plan(std::shared_ptr<const PoseModel> model, const PlanRequest& req) {
+  PlanReport rep;
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  if (req.seed) ompl::RNG::setSeed(*req.seed);
+  if (!CheckEnds(*model, req, &rep)) return rep;
+
+  auto space = internal::MakeSpace(*model);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  auto counts = std::make_shared<RejectionCounts>();
+  internal::Configure(si, model, req, counts);
+  const ob::ProblemDefinitionPtr pdef = MakeProblem(si, space, model, req);
+  const ob::PlannerPtr planner = MakeConfiguredPlanner(req, si, &rep);
+  if (!planner) return rep;
   planner->setProblemDefinition(pdef);
   planner->setup();
   const auto t0 = std::chrono::steady_clock::now();
   const ob::PlannerStatus solved = planner->solve(ob::timedPlannerTerminationCondition(req.time_s));
   rep.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r)
-    if (counts->Get(static_cast<Rejection>(r)) > 0)
-      rep.rejected[std::string(ToString(static_cast<Rejection>(r)))] = counts->Get(static_cast<Rejection>(r));
+  RecordRejections(*counts, &rep);
   if (solved != ob::PlannerStatus::EXACT_SOLUTION) {
     rep.status = PlanStatus::kNoPath;
     rep.message = "no path within " + std::to_string(req.time_s) + " s (" + solved.asString() + ")";
     return rep;
   }
-  // Dense re-check: every ≤ recheck_position_m and ≤ recheck_heading_rad along the path.
   auto path = pdef->getSolutionPath()->as<og::PathGeometric>();
   if (req.simplify) {
     // Shortcutting and smoothing through the same motion validator, then the dense re-check below.
     og::PathSimplifier simplifier(si, pdef->getGoal(), pdef->getOptimizationObjective());
     simplifier.simplify(*path, ob::timedPlannerTerminationCondition(std::max(0.05, 0.25 * req.time_s)));
   }
-  internal::Recheck rc = internal::DenseRecheck(*evaluator, si, *path, req.recheck_position_m, req.recheck_heading_rad);
+  // Dense re-check: every ≤ recheck_position_m and ≤ recheck_heading_rad along the path.
+  internal::Recheck rc = internal::DenseRecheck(*model, si, *path, req.recheck_position_m, req.recheck_heading_rad);
   rep.path = std::move(rc.states);
   rep.length_m = rc.length_m;
   rep.min_isg = rc.min_isg;
   rep.min_isg_index = rc.min_isg_index;
-  const bool all_valid = rc.all_valid;
-  if (!all_valid) {
+  if (!rc.all_valid) {
     rep.status = PlanStatus::kRecheckFailed;
     rep.message = "the path failed the dense re-check (<= 1 cm, <= 1 deg): not reported as valid";
     return rep;
@@ -167,7 +192,7 @@ PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanReques
 
 namespace internal {
 
-Recheck DenseRecheck(const PoseEvaluator& ev, const ob::SpaceInformationPtr& si, const og::PathGeometric& path,
+Recheck DenseRecheck(const PoseModel& model, const ob::SpaceInformationPtr& si, const og::PathGeometric& path,
                      double step_m, double step_rad) {
   Recheck rc;
   const ob::StateSpacePtr& space = si->getStateSpace();
@@ -184,7 +209,7 @@ Recheck DenseRecheck(const PoseEvaluator& ev, const ob::SpaceInformationPtr& si,
       const auto* t = tmp->as<ob::SE2StateSpace::StateType>();
       PathState ps;
       ps.pose = {t->getX(), t->getY(), t->getYaw()};
-      ps.verdict = ev.Evaluate(ps.pose.x, ps.pose.y, ps.pose.yaw_rad);
+      ps.verdict = model.Evaluate(ps.pose.x, ps.pose.y, ps.pose.yaw_rad);
       ps.distance_m = rc.length_m + seg * static_cast<double>(k) / n;
       rc.all_valid = rc.all_valid && ps.verdict.valid();
       if (!rc.min_isg || ps.verdict.isg < *rc.min_isg) {

@@ -12,20 +12,21 @@
 
 namespace slipnav::planner::internal {
 
-inline std::shared_ptr<ompl::base::SE2StateSpace> MakeSpace(const PoseEvaluator& ev) {
+inline std::shared_ptr<ompl::base::SE2StateSpace> MakeSpace(const PoseModel& model) {
   auto space = std::make_shared<ompl::base::SE2StateSpace>();
   ompl::base::RealVectorBounds bounds(2);
-  bounds.setLow(0, ev.map().min_xy().x());
-  bounds.setLow(1, ev.map().min_xy().y());
-  bounds.setHigh(0, ev.map().max_xy().x());
-  bounds.setHigh(1, ev.map().max_xy().y());
+  const Eigen::AlignedBox2d box = model.bounds_xy();
+  bounds.setLow(0, box.min().x());
+  bounds.setLow(1, box.min().y());
+  bounds.setHigh(0, box.max().x());
+  bounds.setHigh(1, box.max().y());
   space->setBounds(bounds);
   return space;
 }
 
-inline void Configure(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PoseEvaluator> ev,
+inline void Configure(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PoseModel> model,
                       const PlanRequest& req, std::shared_ptr<RejectionCounts> counts) {
-  si->setStateValidityChecker(std::make_shared<SlipValidityChecker>(si, std::move(ev), std::move(counts)));
+  si->setStateValidityChecker(std::make_shared<SlipValidityChecker>(si, std::move(model), std::move(counts)));
   si->setMotionValidator(std::make_shared<SlipMotionValidator>(si, req.position_step_m, req.heading_step_rad));
   si->setup();
 }
@@ -40,7 +41,7 @@ struct Recheck {
   std::optional<double> min_isg;
   std::size_t min_isg_index{0};
 };
-Recheck DenseRecheck(const PoseEvaluator& ev, const ompl::base::SpaceInformationPtr& si,
+Recheck DenseRecheck(const PoseModel& model, const ompl::base::SpaceInformationPtr& si,
                      const ompl::geometric::PathGeometric& path, double step_m, double step_rad);
 
 ompl::base::PlannerPtr MakePlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si);

@@ -1,4 +1,4 @@
-# slipnav::slip_io — file formats of the slip core: the spec's JSON score interface and robot YAML.
+# slipnav::slip_io — file formats of the slip core: the JSON score interface (docs/slip-model.md §13) and robot YAML.
 add_library(slipnav_slip_io src/score_json.cc src/score_help.cc src/robot_yaml.cc src/contact_json.cc)
 add_library(slipnav::slip_io ALIAS slipnav_slip_io)
 set_target_properties(slipnav_slip_io PROPERTIES EXPORT_NAME slip_io POSITION_INDEPENDENT_CODE ON)

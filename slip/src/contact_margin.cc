@@ -257,81 +257,80 @@ std::string_view ToString(ContactMarginStatus s) {
   return "?";
 }
 
-ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const ContactMarginOptions& opt) {
-  ContactMarginResult out;
+namespace {
+
+// The input's problems, or an empty string: contact counts, finite and unit vectors, μs, options.
+std::string InputProblem(const ContactMarginInput& in, const ContactMarginOptions& opt) {
   const auto finite = [](const Vector3d& v) { return v.allFinite(); };
-  if (in.contacts.empty() || in.contacts.size() > static_cast<size_t>(kMaxContacts)) {
-    out.message = "contacts: need 1 to " + std::to_string(kMaxContacts) + ", got " + std::to_string(in.contacts.size());
-    return out;
-  }
-  if (!finite(in.force_N) || !finite(in.moment_Nm)) {
-    out.message = "external force or moment is not finite";
-    return out;
-  }
+  if (in.contacts.empty() || in.contacts.size() > static_cast<size_t>(kMaxContacts))
+    return "contacts: need 1 to " + std::to_string(kMaxContacts) + ", got " + std::to_string(in.contacts.size());
+  if (!finite(in.force_N) || !finite(in.moment_Nm)) return "external force or moment is not finite";
   if (!(opt.rho_tolerance > 0.0) || !(opt.rho_max > opt.rho_tolerance) || !std::isfinite(opt.rho_max) ||
-      !(opt.normal_cap >= 1.0) || !std::isfinite(opt.normal_cap)) {
-    out.message = "options: need 0 < rho_tolerance < rho_max < inf and 1 <= normal_cap < inf";
-    return out;
-  }
+      !(opt.normal_cap >= 1.0) || !std::isfinite(opt.normal_cap))
+    return "options: need 0 < rho_tolerance < rho_max < inf and 1 <= normal_cap < inf";
   for (size_t i = 0; i < in.contacts.size(); ++i) {
     const PointContact& c = in.contacts[i];
     const std::string who = "contact " + std::to_string(i) + ": ";
-    if (!finite(c.point_m)) out.message = who + "point is not finite";
-    else if (!finite(c.normal) || std::abs(c.normal.norm() - 1.0) > 1e-6) out.message = who + "normal is not a unit vector";
-    else if (!std::isfinite(c.mu_s) || c.mu_s < 0.0 || c.mu_s > 1e3) out.message = who + "mu_s must be in [0, 1000]";
-    if (!out.message.empty()) return out;
+    if (!finite(c.point_m)) return who + "point is not finite";
+    if (!finite(c.normal) || std::abs(c.normal.norm() - 1.0) > 1e-6) return who + "normal is not a unit vector";
+    if (!std::isfinite(c.mu_s) || c.mu_s < 0.0 || c.mu_s > 1e3) return who + "mu_s must be in [0, 1000]";
   }
+  return {};
+}
 
-  // ---- scaling and the equilibrium's null space (G2) ----
-  Vector3d centroid = Vector3d::Zero();
-  for (const PointContact& c : in.contacts) centroid += c.point_m;
-  centroid /= static_cast<double>(in.contacts.size());
+// Scaling (G2): lengths by the contacts' extent L about their centroid, forces by the load.
+struct LoadScale {
+  Vector3d centroid{Vector3d::Zero()};
+  double L{1.0};
+  Vector3d M_c{Vector3d::Zero()};  // the moment about the centroid: Σ q×f = −M_c
+  double scale{0.0};
+};
+
+LoadScale ScaleLoad(const ContactMarginInput& in) {
+  LoadScale s;
+  for (const PointContact& c : in.contacts) s.centroid += c.point_m;
+  s.centroid /= static_cast<double>(in.contacts.size());
   double L = 0.0;
-  for (const PointContact& c : in.contacts) L = std::max(L, (c.point_m - centroid).norm());
-  if (!(L > 1e-9)) L = 1.0;
-  const Vector3d M_c = in.moment_Nm - centroid.cross(in.force_N);  // about the centroid: Σ q×f = −M_c
-  const double scale = in.force_N.norm() + M_c.norm() / L;
-  if (!(scale > 0.0)) {  // no load: no force, no friction
-    out.status = ContactMarginStatus::kOk;
-    out.rho = 0.0;
-    out.margin = 1.0;
-    out.force_N.assign(in.contacts.size(), Vector3d::Zero());
-    out.fraction.assign(in.contacts.size(), 0.0);
-    return out;
-  }
-  Problem P;
-  P.cap = opt.normal_cap * std::max(in.force_N.norm(), M_c.norm() / L) / scale;
+  for (const PointContact& c : in.contacts) L = std::max(L, (c.point_m - s.centroid).norm());
+  s.L = L > 1e-9 ? L : 1.0;
+  s.M_c = in.moment_Nm - s.centroid.cross(in.force_N);
+  s.scale = in.force_N.norm() + s.M_c.norm() / s.L;
+  return s;
+}
+
+// The cones and rays of the contacts, and the equilibrium's particular solution x0 and null space
+// Z (G2). False when no contact forces at all balance the load (the equations are inconsistent).
+bool BuildProblem(const ContactMarginInput& in, const ContactMarginOptions& opt, const LoadScale& ls, Problem* P) {
+  P->cap = opt.normal_cap * std::max(in.force_N.norm(), ls.M_c.norm() / ls.L) / ls.scale;
   int nx = 0;
   for (const PointContact& c : in.contacts) {
     const Vector3d n = c.normal.normalized();
     if (c.mu_s > 0.0) {
-      P.cones.push_back({nx, n, Tangents(n), c.mu_s});
+      P->cones.push_back({nx, n, Tangents(n), c.mu_s});
       nx += 3;
     } else {
-      P.rays.push_back({nx});
+      P->rays.push_back({nx});
       nx += 1;
     }
   }
   Eigen::MatrixXd Aeq = Eigen::MatrixXd::Zero(6, nx);
   Eigen::Matrix<double, 6, 1> b;
-  b.head<3>() = -in.force_N / scale;
-  b.tail<3>() = -M_c / (scale * L);
-  {
-    int ic = 0, ir = 0;
-    for (const PointContact& c : in.contacts) {
-      const Vector3d q = (c.point_m - centroid) / L;
-      Eigen::Matrix3d qx;
-      qx << 0, -q.z(), q.y(), q.z(), 0, -q.x(), -q.y(), q.x(), 0;
-      if (c.mu_s > 0.0) {
-        const int o = P.cones[ic++].offset;
-        Aeq.block<3, 3>(0, o).setIdentity();
-        Aeq.block<3, 3>(3, o) = qx;
-      } else {
-        const int o = P.rays[ir++].offset;
-        const Vector3d n = c.normal.normalized();
-        Aeq.block<3, 1>(0, o) = n;
-        Aeq.block<3, 1>(3, o) = q.cross(n);
-      }
+  b.head<3>() = -in.force_N / ls.scale;
+  b.tail<3>() = -ls.M_c / (ls.scale * ls.L);
+  int ic = 0, ir = 0;
+  for (const PointContact& c : in.contacts) {
+    const Vector3d q = (c.point_m - ls.centroid) / ls.L;
+    Eigen::Matrix3d qx;
+    qx << 0, -q.z(), q.y(), q.z(), 0, -q.x(), -q.y(), q.x(), 0;
+    if (c.mu_s > 0.0) {
+      const int o = P->cones[ic++].offset;
+      Aeq.block<3, 3>(0, o).setIdentity();
+      Aeq.block<3, 3>(3, o) = qx;
+    } else {
+      const int o = P->rays[ir++].offset;
+      const Vector3d n = c.normal.normalized();
+      Aeq.block<3, 1>(0, o) = n;
+      Aeq.block<3, 1>(3, o) = q.cross(n);
     }
   }
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Aeq, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -341,41 +340,92 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     if (sv(i) > 1e-10 * std::max(1.0, sv(0))) ++rank;
   Eigen::VectorXd utb = svd.matrixU().leftCols(rank).transpose() * b;
   for (int i = 0; i < rank; ++i) utb(i) /= sv(i);
-  P.x0 = svd.matrixV().leftCols(rank) * utb;
-  P.Z = svd.matrixV().rightCols(nx - rank);
-  if ((Aeq * P.x0 - b).norm() > 1e-9) {
+  P->x0 = svd.matrixV().leftCols(rank) * utb;
+  P->Z = svd.matrixV().rightCols(nx - rank);
+  return (Aeq * P->x0 - b).norm() <= 1e-9;
+}
+
+// The contact forces of an iterate y (scaled units).
+std::vector<Vector3d> Forces(const Problem& P, const ContactMarginInput& in, const VectorXd& y) {
+  const VectorXd x = P.x0 + P.Z * y.head(P.k());
+  std::vector<Vector3d> f;
+  int ic = 0, ir = 0;
+  for (const PointContact& c : in.contacts)
+    f.push_back(c.mu_s > 0.0 ? Vector3d(x.segment<3>(P.cones[ic++].offset))
+                             : Vector3d(x(P.rays[ir++].offset) * c.normal.normalized()));
+  return f;
+}
+
+// The largest fraction of a cone the forces use, and each contact's into *each. (A contact whose
+// force is negligible against the others' — rounding — uses none of its cone.)
+double FractionOf(const ContactMarginInput& in, const std::vector<Vector3d>& f, std::vector<double>* each) {
+  double worst = 0.0, total = 0.0;
+  for (const Vector3d& fi : f) total += fi.norm();
+  for (size_t i = 0; i < f.size(); ++i) {
+    const Vector3d n = in.contacts[i].normal.normalized();
+    const double a = n.dot(f[i]);
+    double r = 0.0;
+    if (in.contacts[i].mu_s > 0.0 && f[i].norm() > 1e-12 * total)
+      r = a > 0.0 ? (f[i] - a * n).norm() / (in.contacts[i].mu_s * a) : std::numeric_limits<double>::infinity();
+    if (each) each->push_back(r);
+    worst = std::max(worst, r);
+  }
+  return worst;
+}
+
+// Each contact's normal force at an iterate, bounded below: the weights of the Dinkelbach step.
+void NormalWeights(const Problem& P, const VectorXd& y, std::vector<double>* w) {
+  const VectorXd x = P.x0 + P.Z * y.head(P.k());
+  int i = 0;
+  for (const Cone& c : P.cones) (*w)[i++] = std::max(c.n.dot(x.segment<3>(c.offset)), 1e-3);
+  for (const Ray& r : P.rays) (*w)[i++] = std::max(x(r.offset), 1e-3);
+}
+
+// ρ* (G4) from a feasible point: the generalised Dinkelbach iteration of fractional programming
+// (Crouzeix, Ferland & Schaible 1985): at the current upper bound ρ_k, solve G3 with each contact's
+// shift weighted by its current normal force (so that s measures every cone's fraction alike); its
+// optimal forces use the fraction ρ_{k+1} < ρ_k while s* < 0, and s* = 0 exactly at ρ*. Where it
+// stalls (s* ≥ 0 numerically) the bound is ρ* to the solver's precision.
+VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const ContactMarginOptions& opt,
+                          const VectorXd& feasible, std::vector<double>* w, ContactMarginResult* out) {
+  VectorXd best = feasible;
+  double hi = std::min(opt.rho_max, FractionOf(in, Forces(P, in, best), nullptr));
+  for (int k = 0; k < 60 && hi > 0.0; ++k) {
+    NormalWeights(P, best, w);
+    PhaseOne d = Decide(P, hi, *w, best, false);
+    out->newton_steps += d.steps;
+    ++out->outer_steps;
+    const double used = FractionOf(in, Forces(P, in, d.y), nullptr);
+    if (d.verdict != Verdict::kFeasible || !(used < hi)) break;
+    best = d.y;
+    const double gain = hi - used;
+    hi = used;
+    if (gain <= opt.rho_tolerance) break;
+  }
+  return best;
+}
+
+}  // namespace
+
+ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const ContactMarginOptions& opt) {
+  ContactMarginResult out;
+  out.message = InputProblem(in, opt);
+  if (!out.message.empty()) return out;
+  const LoadScale ls = ScaleLoad(in);
+  if (!(ls.scale > 0.0)) {  // no load: no force, no friction
+    out.status = ContactMarginStatus::kOk;
+    out.rho = 0.0;
+    out.margin = 1.0;
+    out.force_N.assign(in.contacts.size(), Vector3d::Zero());
+    out.fraction.assign(in.contacts.size(), 0.0);
+    return out;
+  }
+  Problem P;
+  if (!BuildProblem(in, opt, ls, &P)) {
     out.status = ContactMarginStatus::kNoEquilibrium;
     out.message = "the contacts cannot balance the load in any direction (too few contacts, or all on one line)";
     return out;
   }
-
-  // Forces of an iterate, and the largest fraction they use.
-  auto forces = [&](const VectorXd& y) {
-    const VectorXd x = P.x0 + P.Z * y.head(P.k());
-    std::vector<Vector3d> f;
-    int ic = 0, ir = 0;
-    for (const PointContact& c : in.contacts)
-      f.push_back(c.mu_s > 0.0 ? Vector3d(x.segment<3>(P.cones[ic++].offset))
-                               : Vector3d(x(P.rays[ir++].offset) * c.normal.normalized()));
-    return f;
-  };
-  // (A contact whose force is negligible against the others' — rounding — uses none of its cone.)
-  auto fraction_of = [&](const std::vector<Vector3d>& f, std::vector<double>* each) {
-    double worst = 0.0, total = 0.0;
-    for (const Vector3d& fi : f) total += fi.norm();
-    for (size_t i = 0; i < f.size(); ++i) {
-      const Vector3d n = in.contacts[i].normal.normalized();
-      const double a = n.dot(f[i]);
-      double r = 0.0;
-      if (in.contacts[i].mu_s > 0.0 && f[i].norm() > 1e-12 * total)
-        r = a > 0.0 ? (f[i] - a * n).norm() / (in.contacts[i].mu_s * a) : std::numeric_limits<double>::infinity();
-      if (each) each->push_back(r);
-      worst = std::max(worst, r);
-    }
-    return worst;
-  };
-
-  // ---- ρ* (G4) ----
   // Feasible at all? The phase-I problem at rho_max, stopped at the first feasible point.
   const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
   std::vector<double> w(ncon, 1.0);
@@ -387,40 +437,16 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     out.message = "no contact forces with non-negative normals balance the load (tipping, or a contact would have to pull)";
     return out;
   }
-  // Then the generalised Dinkelbach iteration of fractional programming (Crouzeix, Ferland &
-  // Schaible 1985): at the current upper bound ρ_k, solve G3 with each contact's shift weighted by
-  // its current normal force (so that s measures every cone's fraction alike); its optimal forces
-  // use the fraction ρ_{k+1} < ρ_k while s* < 0, and s* = 0 exactly at ρ*. Where it stalls (s* ≥ 0
-  // numerically) the bound is ρ* to the solver's precision.
-  VectorXd best = top.y;
-  double hi = std::min(opt.rho_max, fraction_of(forces(best), nullptr));
-  auto weights = [&](const VectorXd& yy) {
-    const VectorXd x = P.x0 + P.Z * yy.head(P.k());
-    int i = 0;
-    for (const Cone& c : P.cones) w[i++] = std::max(c.n.dot(x.segment<3>(c.offset)), 1e-3);
-    for (const Ray& r : P.rays) w[i++] = std::max(x(r.offset), 1e-3);
-  };
-  for (int k = 0; k < 60 && hi > 0.0; ++k) {
-    weights(best);
-    PhaseOne d = Decide(P, hi, w, best, false);
-    out.newton_steps += d.steps;
-    ++out.outer_steps;
-    const double used = fraction_of(forces(d.y), nullptr);
-    if (d.verdict != Verdict::kFeasible || !(used < hi)) break;
-    best = d.y;
-    const double gain = hi - used;
-    hi = used;
-    if (gain <= opt.rho_tolerance) break;
-  }
-  out.force_N = forces(best);
-  for (Vector3d& f : out.force_N) f *= scale;
-  const double rho = fraction_of(out.force_N, &out.fraction);
+  const VectorXd best = MinimiseFraction(P, in, opt, top.y, &w, &out);
+  out.force_N = Forces(P, in, best);
+  for (Vector3d& f : out.force_N) f *= ls.scale;
+  const double rho = FractionOf(in, out.force_N, &out.fraction);
   Vector3d fsum = in.force_N, msum = in.moment_Nm;
   for (size_t i = 0; i < out.force_N.size(); ++i) {
     fsum += out.force_N[i];
     msum += in.contacts[i].point_m.cross(out.force_N[i]);
   }
-  out.residual_N = fsum.norm() + (msum - centroid.cross(fsum)).norm() / L;
+  out.residual_N = fsum.norm() + (msum - ls.centroid.cross(fsum)).norm() / ls.L;
   if (!std::isfinite(rho)) {
     out.status = ContactMarginStatus::kNoEquilibrium;
     out.message = "no contact forces with non-negative normals balance the load";

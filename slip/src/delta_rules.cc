@@ -1,5 +1,5 @@
-// Friction directions δ1, δ2: the angles of eqs 19–22 (spec §6.1) and the selection rules of
-// spec §6.2 with the rule-4 condition of §6.3.
+// Friction directions δ1, δ2: the angles of eqs 19–22 (slip-model.md §6.1) and the selection rules of
+// slip-model.md §6.2 with the rule-4 condition of §6.3.
 
 #include "delta_rules.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// Friction-direction selection of spec §6.2–§6.3 (paper Section 2.3.2). Private.
+// Friction-direction selection of slip-model.md §6.2–§6.3 (paper Section 2.3.2). Private.
 
 #include "model_internal.h"
 

@@ -1,6 +1,6 @@
 // The mechanics model of the four-wheel cases (DeltaModel::kMechanics; docs/mechanics-model.md):
 // δ1, δ2 and the pair loads from the full static balance, closed by the smallest common fraction
-// ρ of the two surfaces' friction cones, in place of the paper's rules (spec §6, H3) and x + y sum
+// ρ of the two surfaces' friction cones, in place of the paper's rules (slip-model.md §6, H3) and x + y sum
 // (§7.5, H4).
 //
 // Robot frame C throughout. The pair resultants F1, F2 balance the external load E (gravity and
@@ -21,6 +21,7 @@
 #include <Eigen/LU>
 
 #include "model_internal.h"
+#include "tolerances.h"
 
 namespace slipnav::slip {
 namespace {
@@ -162,6 +163,101 @@ Eigen::Vector2d Fallback(const PairProblem& P, const Eigen::Vector2d& x1s, const
   return x2s + t * Eigen::Vector2d(std::cos(phi), std::sin(phi));
 }
 
+// The closure (M1–M3): the point x of the pair-resultant plane where the larger of the two cone
+// fractions is smallest — a bisection to the r1 = r2 line, then Newton, then the derivative-free
+// fallback where Newton does not converge. `iterations` is Newton's count, −1 for the fallback.
+Eigen::Vector2d SolveClosure(const PairProblem& P, double W, const Eigen::Vector3d& E_C, int* iterations) {
+  // Where each cone alone would need no friction (r_s = 0): F_s along n_s.
+  const Eigen::Vector2d x2s = (P.L2 / P.n2.z() * P.n2).head<2>();
+  const Eigen::Vector2d x1s = (-E_C - P.L1 / P.n1.z() * P.n1).head<2>();
+  Eigen::Vector2d x = x2s;
+  *iterations = 0;
+  const double gap = (x1s - x2s).norm();
+  if (!(gap > 1e-12 * W)) return x;
+  // Start where r1 = r2 on the segment between the two minimisers (r1 − r2 rises along it).
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 24; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    const Eigen::Vector2d y = x1s + mid * (x2s - x1s);
+    (P.R1(y) < P.R2(y) ? lo : hi) = mid;
+  }
+  x = x1s + 0.5 * (lo + hi) * (x2s - x1s);
+  if (!Newton(P, &x, iterations)) {
+    x = Fallback(P, x1s, x2s);
+    *iterations = -1;
+    int polish = 0;
+    Eigen::Vector2d y = x;
+    if (Newton(P, &y, &polish) && P.Max(y) <= P.Max(x)) x = y;
+  }
+  return x;
+}
+
+// A pair resultant in its surface's frame: δ, μ and the normal sum (eq 5 summed over the pair).
+void InSurface(const Eigen::Matrix3d& Q, const Eigen::Vector3d& F, double* delta, double* mu, double* N) {
+  const Eigen::Vector3d f = Q.transpose() * F;
+  *N = f.z();
+  const double ft = std::hypot(f.x(), f.y());
+  *mu = ft / f.z();
+  *delta = ft > 0.0 ? std::atan2(f.y(), f.x()) : 0.0;  // no friction: any δ; reported as 0
+}
+
+// The pairs' wheels (FL/FR or the S2 pair first) at c ± a·d, and the moment of the load about Oc.
+struct PairGeometry {
+  Eigen::Vector3d M_ext_C, c1, c2, d;
+  double a1, a2;
+};
+
+// Wheel by wheel (M4): the pair resultants leave the moment components normal to the pair axis d
+// open; each pair's two wheels carry F_s/2 ± g_s, and (g1, g2) is the least-norm pair that closes
+// them (equal, isotropic compliance of the wheels): 2·a1·d × g1 + 2·a2·d × g2 = u⊥ with g ⊥ d
+// gives g_s = a_s·(u⊥ × d) / (2·(a1² + a2²)). The remaining force and moment are the residuals.
+struct WheelForces {
+  std::array<Eigen::Vector3d, 4> force;
+  std::array<double, 4> normal{};
+  Eigen::Vector3d residual_force, residual_moment;
+};
+
+WheelForces SplitOverWheels(const PairGeometry& G, const PairProblem& P, const Eigen::Vector3d& E_C,
+                            const Eigen::Vector3d& F1, const Eigen::Vector3d& F2) {
+  const Eigen::Vector3d u = -(G.M_ext_C + G.c1.cross(F1) + G.c2.cross(F2));
+  const Eigen::Vector3d u_perp = u - u.dot(G.d) * G.d;
+  const Eigen::Vector3d w = u_perp.cross(G.d) / (2.0 * (G.a1 * G.a1 + G.a2 * G.a2));
+  const Eigen::Vector3d g1 = G.a1 * w, g2 = G.a2 * w;
+  WheelForces wf;
+  wf.force = {0.5 * F2 + g2, 0.5 * F2 - g2, 0.5 * F1 + g1, 0.5 * F1 - g1};
+  const std::array<Eigen::Vector3d, 4> p_w = {G.c2 + G.a2 * G.d, G.c2 - G.a2 * G.d, G.c1 + G.a1 * G.d,
+                                              G.c1 - G.a1 * G.d};
+  wf.residual_force = E_C;
+  wf.residual_moment = G.M_ext_C;
+  for (int k = 0; k < 4; ++k) {
+    wf.residual_force += wf.force[k];
+    wf.residual_moment += p_w[k].cross(wf.force[k]);
+    wf.normal[k] = (k < 2 ? P.n2 : P.n1).dot(wf.force[k]);
+  }
+  return wf;
+}
+
+// The mechanics model's diagnostics: the fractions of the cones, the pair and wheel forces, the
+// residuals of the six equations and the solver's iterations.
+void RecordMechanics(const PairProblem& P, const Eigen::Vector3d& F1, const Eigen::Vector3d& F2, double mu1, double mu2,
+                     const WheelForces& wf, int iterations, MechanicsDiagnostics* md) {
+  const double mu_s1 = P.mu1, mu_s2 = P.mu2;
+  md->rho = std::max(mu1 / mu_s1, mu2 / mu_s2);
+  md->rho_surface = {mu1 / mu_s1, mu2 / mu_s2};
+  md->F_s1_C = F1;
+  md->F_s2_C = F2;
+  md->wheel_force_C = wf.force;
+  md->wheel_normal_N = wf.normal;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d& n = k < 2 ? P.n2 : P.n1;
+    md->wheel_fraction[k] = EvalRatio(wf.force[k], n, k < 2 ? mu_s2 : mu_s1, false).r;
+  }
+  const Eigen::Vector3d& force = wf.residual_force;
+  const Eigen::Vector3d& moment = wf.residual_moment;
+  md->residuals = {force.x(), force.y(), force.z(), moment.x(), moment.y(), moment.z()};
+  md->iterations = iterations;
+}
+
 }  // namespace
 
 void SlipEvaluator::EvaluateFourWheelMechanics(const FourWheelSetup& S, SlipResult* out) const {
@@ -172,90 +268,31 @@ void SlipEvaluator::EvaluateFourWheelMechanics(const FourWheelSetup& S, SlipResu
     out->status = SlipStatus::kDegenerate;
     return;
   }
-  // Where each cone alone would need no friction (r_s = 0): F_s along n_s.
-  const Eigen::Vector2d x2s = (S.L2 / P.n2.z() * P.n2).head<2>();
-  const Eigen::Vector2d x1s = (-S.E_C - S.L1 / P.n1.z() * P.n1).head<2>();
-  Eigen::Vector2d x = x2s;
   int iterations = 0;
-  const double gap = (x1s - x2s).norm();
-  if (gap > 1e-12 * W) {
-    // Start where r1 = r2 on the segment between the two minimisers (r1 − r2 rises along it).
-    double lo = 0.0, hi = 1.0;
-    for (int k = 0; k < 24; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      const Eigen::Vector2d y = x1s + mid * (x2s - x1s);
-      (P.R1(y) < P.R2(y) ? lo : hi) = mid;
-    }
-    x = x1s + 0.5 * (lo + hi) * (x2s - x1s);
-    if (!Newton(P, &x, &iterations)) {
-      x = Fallback(P, x1s, x2s);
-      iterations = -1;
-      int polish = 0;
-      Eigen::Vector2d y = x;
-      if (Newton(P, &y, &polish) && P.Max(y) <= P.Max(x)) x = y;
-    }
-  }
+  const Eigen::Vector2d x = SolveClosure(P, W, S.E_C, &iterations);
   const Eigen::Vector3d F2 = P.F2(x), F1 = P.F1(x);
-
-  // Per surface, in the surface's frame: δ, μ and the normal sum (eq 5 summed over the pair).
-  auto in_surface = [](const Eigen::Matrix3d& Q, const Eigen::Vector3d& F, double* delta, double* mu, double* N) {
-    const Eigen::Vector3d f = Q.transpose() * F;
-    *N = f.z();
-    const double ft = std::hypot(f.x(), f.y());
-    *mu = ft / f.z();
-    *delta = ft > 0.0 ? std::atan2(f.y(), f.x()) : 0.0;  // no friction: any δ; reported as 0
-  };
   double delta1, mu1, N1, delta2, mu2, N2;
-  in_surface(S.Q1, F1, &delta1, &mu1, &N1);
-  in_surface(S.Q2, F2, &delta2, &mu2, &N2);
-  if (!(N1 > 1e-9 * W) || !(N2 > 1e-9 * W) || !std::isfinite(mu1) || !std::isfinite(mu2)) {
+  InSurface(S.Q1, F1, &delta1, &mu1, &N1);
+  InSurface(S.Q2, F2, &delta2, &mu2, &N2);
+  if (!(N1 > tol::kLiftOffLoad * W) || !(N2 > tol::kLiftOffLoad * W) || !std::isfinite(mu1) || !std::isfinite(mu2)) {
     out->status = SlipStatus::kDegenerate;
     return;
   }
-
-  // Wheel by wheel (M4): the pair resultants leave the moment components normal to the pair axis d
-  // open; each pair's two wheels carry F_s/2 ± g_s, and (g1, g2) is the least-norm pair that closes
-  // them (equal, isotropic compliance of the wheels): 2·a1·d × g1 + 2·a2·d × g2 = u⊥ with g ⊥ d
-  // gives g_s = a_s·(u⊥ × d) / (2·(a1² + a2²)).
-  const Eigen::Vector3d u = -(S.M_ext_C + S.c1.cross(F1) + S.c2.cross(F2));
-  const Eigen::Vector3d u_perp = u - u.dot(S.d) * S.d;
-  const Eigen::Vector3d w = u_perp.cross(S.d) / (2.0 * (S.a1 * S.a1 + S.a2 * S.a2));
-  const Eigen::Vector3d g1 = S.a1 * w, g2 = S.a2 * w;
-  const std::array<Eigen::Vector3d, 4> f_w = {0.5 * F2 + g2, 0.5 * F2 - g2, 0.5 * F1 + g1, 0.5 * F1 - g1};
-  const std::array<Eigen::Vector3d, 4> p_w = {S.c2 + S.a2 * S.d, S.c2 - S.a2 * S.d, S.c1 + S.a1 * S.d,
-                                              S.c1 - S.a1 * S.d};
-  Eigen::Vector3d force = S.E_C, moment = S.M_ext_C;
-  std::array<double, 4> normal{};
-  for (int k = 0; k < 4; ++k) {
-    force += f_w[k];
-    moment += p_w[k].cross(f_w[k]);
-    normal[k] = (k < 2 ? P.n2 : P.n1).dot(f_w[k]);
-  }
+  const WheelForces wf = SplitOverWheels({S.M_ext_C, S.c1, S.c2, S.d, S.a1, S.a2}, P, S.E_C, F1, F2);
+  const Eigen::Vector3d& force = wf.residual_force;
+  const Eigen::Vector3d& moment = wf.residual_moment;
+  const std::array<double, 4>& normal = wf.normal;
   const double res_scale = W * std::max(base_.robot.wheelbase_m(), base_.robot.track_m);
   const bool balanced = force.norm() <= 1e-7 * W && moment.norm() <= 1e-7 * res_scale;
 
   FourWheelDiagnostics* dg = S.dg;
-  if (dg) {
-    MechanicsDiagnostics& md = dg->mechanics.emplace();
-    md.rho = std::max(mu1 / mu_s1, mu2 / mu_s2);
-    md.rho_surface = {mu1 / mu_s1, mu2 / mu_s2};
-    md.F_s1_C = F1;
-    md.F_s2_C = F2;
-    md.wheel_force_C = f_w;
-    md.wheel_normal_N = normal;
-    for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d& n = k < 2 ? P.n2 : P.n1;
-      md.wheel_fraction[k] = EvalRatio(f_w[k], n, k < 2 ? mu_s2 : mu_s1, false).r;
-    }
-    md.residuals = {force.x(), force.y(), force.z(), moment.x(), moment.y(), moment.z()};
-    md.iterations = iterations;
-  }
+  if (dg) RecordMechanics(P, F1, F2, mu1, mu2, wf, iterations, &dg->mechanics.emplace());
   out->delta_rule = DeltaRule::kMechanics;
   out->delta1_rad = Wrap(delta1);
   out->delta2_rad = Wrap(delta2);
   // A wheel would have to pull to carry its pair's share of the open moments: it lifts.
-  const bool lift2 = normal[0] <= 1e-9 * W || normal[1] <= 1e-9 * W;
-  const bool lift1 = normal[2] <= 1e-9 * W || normal[3] <= 1e-9 * W;
+  const bool lift2 = normal[0] <= tol::kLiftOffLoad * W || normal[1] <= tol::kLiftOffLoad * W;
+  const bool lift1 = normal[2] <= tol::kLiftOffLoad * W || normal[3] <= tol::kLiftOffLoad * W;
   if (!balanced || lift1 || lift2) {
     if (dg) {
       dg->lift_s1_pair = lift1;
@@ -271,7 +308,7 @@ void SlipEvaluator::EvaluateFourWheelMechanics(const FourWheelSetup& S, SlipResu
   const double e = t2.z(), f = S.Q2(2, 2), k = t1.z(), l = S.Q1(2, 2);
   const double den2 = mu_s2 * e + f, den1 = mu_s1 * k + l;
   if (dg) dg->limit_den = std::array<double, 2>{den1, den2};
-  if (den2 <= 1e-12 || den1 <= 1e-12) {
+  if (den2 <= tol::kMinDenominator || den1 <= tol::kMinDenominator) {
     out->status = SlipStatus::kLimitInvalid;
     return;
   }

@@ -1,4 +1,4 @@
-// Entry points, input validation (spec §9.1) and dispatch to the four- and two-wheel models.
+// Entry points, input validation (slip-model.md §9.1) and dispatch to the four- and two-wheel models.
 
 #include <cmath>
 #include <sstream>

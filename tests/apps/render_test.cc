@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "render_png.h"
-#include "slipnav/maps/scenes.h"
+#include "slipnav/maps/sim/scenes.h"
 
 namespace slipnav::app {
 namespace {

@@ -1,16 +1,21 @@
-# The public headers of slip/, maps/ and perception/ include only Eigen, the standard library and
-# slipnav itself (the folder tree is the dependency graph: no PCL in any public header); with
-# -DALLOW_OMPL=ON (the planner's) OMPL's headers too. Argument: -DINCLUDE_DIRS=dir1|dir2
+# A module's public headers include only Eigen, the standard library and the slipnav modules it
+# depends on (the folder tree is the dependency graph: slip ← maps ← {perception, traversability}
+# ← planner), and no third-party header (no PCL, FCL, OctoMap, yaml-cpp, nlohmann); with
+# -DALLOW_OMPL=ON (the planner's) OMPL's headers too.
+# Arguments: -DINCLUDE_DIRS=dir1|dir2 -DALLOWED=<regex of the slipnav headers allowed>
 set(bad "")
 string(REPLACE "|" ";" dirs "${INCLUDE_DIRS}")
 foreach(dir IN LISTS dirs)
   file(GLOB_RECURSE headers "${dir}/*.h")
+  if(NOT headers)
+    message(FATAL_ERROR "no header under ${dir}")
+  endif()
   foreach(h IN LISTS headers)
     file(STRINGS "${h}" lines REGEX "^[ \t]*#[ \t]*include")
     foreach(l IN LISTS lines)
       string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*[<\"]([^>\"]+)[>\"].*" "\\1" inc "${l}")
-      if(inc MATCHES "^Eigen/" OR inc MATCHES "^slipnav/(slip|maps|perception|planner)/" OR NOT inc MATCHES "[/.]")
-        continue()  # Eigen, ours, or a standard header (no extension, no folder)
+      if(inc MATCHES "^Eigen/" OR inc MATCHES "${ALLOWED}" OR NOT inc MATCHES "[/.]")
+        continue()  # Eigen, a module it depends on, or a standard header (no extension, no folder)
       endif()
       if(ALLOW_OMPL AND inc MATCHES "^ompl/")
         continue()

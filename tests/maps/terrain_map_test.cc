@@ -1,5 +1,5 @@
-// The terrain map: queries against the analytic ground truth of the scenes, the heading-relative
-// surface angles against the slip core, exact file round trips, friction regions, bad files.
+// The terrain map: queries against the analytic ground truth of the scenes, exact file round trips,
+// friction regions, bad files.
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <random>
 
 #include "slipnav/maps/io/terrain_json.h"
-#include "slipnav/maps/scenes.h"
+#include "slipnav/maps/sim/scenes.h"
 #include "slipnav/maps/terrain_map.h"
 #include "slipnav/slip/slip_index.h"
 
@@ -17,36 +17,6 @@ namespace slipnav::maps {
 namespace {
 
 constexpr double kDeg = slip::kPi / 180.0;
-
-TEST(SurfaceAttitude, RampSeenFromTwoHeadings) {
-  const double s = 12 * kDeg;
-  const Eigen::Vector3d n(-std::sin(s), 0.0, std::cos(s));  // rises along +x
-  const slip::Attitude ahead = SurfaceAttitudeForHeading(n, 0.0);
-  EXPECT_NEAR(ahead.pitch_rad, -s, 1e-15);  // nose up is φ < 0 (conventions.h)
-  EXPECT_NEAR(ahead.roll_rad, 0.0, 1e-15);
-  const slip::Attitude across = SurfaceAttitudeForHeading(n, 90 * kDeg);  // facing +y: rises to the right
-  EXPECT_NEAR(across.roll_rad, -s, 1e-15);  // right side up is α < 0
-  EXPECT_NEAR(across.pitch_rad, 0.0, 1e-15);
-}
-
-TEST(SurfaceAttitude, NormalIsRecoveredInTheHeadingFrame) {
-  std::mt19937_64 rng(71);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int i = 0; i < 1000; ++i) {
-    const Eigen::Vector3d n = Eigen::Vector3d(0.6 * u(rng), 0.6 * u(rng), 1.0).normalized();
-    const double yaw = slip::kPi * u(rng);
-    const slip::Attitude a = SurfaceAttitudeForHeading(n, yaw);
-    // R_z(yaw)·R(α, φ)·e_z must give back n (the slip core's attitude, yawed into the world).
-    const Eigen::Vector3d back = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * slip::NormalInWorld(a);
-    EXPECT_LT((back - n).norm(), 1e-12);
-    // The single-plane slip index does not depend on the heading (spec I4 with combine = load).
-    slip::SlipOptions opt;
-    opt.combine = slip::CombineMode::kLoad;
-    const slip::SlipResult r = slip::EvaluateSlip(slip::MakeSingleSurfaceInput(slip::Surface{a, 0.9}, {}, opt));
-    ASSERT_TRUE(r.ok());
-    EXPECT_NEAR(*r.mu1, std::tan(std::acos(n.z())), 1e-9);
-  }
-}
 
 TEST(RampScene, QueriesMatchTheAnalyticTerrain) {
   const double slope = 15 * kDeg, length = 2.0;
@@ -116,7 +86,7 @@ TEST(TwoPlaneScenes, Tab4ObstaclesHaveTheirAnglesAndExactGeometry) {
     for (int s = 0; s < 2; ++s) {
       const PlanarSurface& surf = map.surfaces()[s];
       const slip::Attitude want = s == 0 ? sc.s1 : sc.s2;
-      const slip::Attitude got = SurfaceAttitudeForHeading(surf.n_W, 0.0);
+      const slip::Attitude got = slip::AttitudeFromNormal(surf.n_W);  // heading +Xw: the frame W itself
       EXPECT_NEAR(got.roll_rad, want.roll_rad, 1e-12) << which << s;
       EXPECT_NEAR(got.pitch_rad, want.pitch_rad, 1e-12) << which << s;
       for (const auto& p : surf.boundary_W) EXPECT_NEAR(surf.n_W.dot(p) + surf.offset_m, 0.0, 1e-12);
@@ -137,7 +107,7 @@ TEST(TwoPlaneScenes, Tab4ObstaclesHaveTheirAnglesAndExactGeometry) {
     EXPECT_EQ(map.SurfaceAt(probe.x(), probe.y()), 1) << which;
     EXPECT_EQ(map.SurfaceAt(-probe.x(), -probe.y()), 0) << which;
   }
-  // A is convex along the crossing (spec §13.1 worked example: Δσ = −0.2579); C is a step.
+  // A is convex along the crossing (slip-model.md §13.1 worked example: Δσ = −0.2579); C is a step.
   EXPECT_EQ(MakeTwoPlaneScene(Tab4Scene('A')).edges()[0].shape, EdgeShape::kConvex);
   EXPECT_EQ(MakeTwoPlaneScene(Tab4Scene('C')).edges()[0].shape, EdgeShape::kStep);
   EXPECT_THROW(Tab4Scene('D'), std::invalid_argument);
@@ -196,7 +166,7 @@ TEST(TerrainJson, BadFilesNameTheField) {
 
 TEST(Friction, RegionsOverrideTheDefault) {
   TerrainMap map = MakeRampScene(10 * kDeg, 2.0);
-  const io::FrictionLabels labels = io::FrictionLabelsFromJson(R"({
+  const FrictionLabels labels = io::FrictionLabelsFromJson(R"({
     "format": "slipnav-friction/1", "default_mu_s": 0.7,
     "regions": [
       {"name": "wet ramp", "mu_s": 0.3, "polygon_m": [[0.2, -5], [1.8, -5], [1.8, 5], [0.2, 5]]},

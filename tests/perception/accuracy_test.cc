@@ -14,7 +14,7 @@
 
 #include <Eigen/Geometry>
 
-#include "slipnav/maps/lidar_sim.h"
+#include "slipnav/maps/sim/lidar_sim.h"
 #include "slipnav/perception/pipeline.h"
 #include "slipnav/slip/conventions.h"
 

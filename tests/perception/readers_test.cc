@@ -11,7 +11,7 @@
 
 #include "slipnav/maps/io/occupancy.h"
 #include "slipnav/maps/io/terrain_json.h"
-#include "slipnav/maps/lidar_sim.h"
+#include "slipnav/maps/sim/lidar_sim.h"
 #include "slipnav/perception/pipeline.h"
 
 namespace slipnav::perception {
@@ -134,7 +134,9 @@ TEST_F(Readers, PerPointFrictionFieldAndFrictionLabels) {
   WriteText("labels.json", R"({"format": "slipnav-friction/1", "default_mu_s": 0.5,
       "regions": [{"name": "ice", "mu_s": 0.1, "polygon_m": [[0, -5], [5, -5], [5, 5], [0, 5]]}]})");
   PerceptionConfig pc;
-  pc.friction_labels = Path("labels.json");
+  const maps::FrictionLabels labels = maps::io::LoadFrictionLabels(Path("labels.json"));
+  pc.default_mu_s = labels.default_mu_s;
+  pc.friction_regions = labels.regions;
   const SegmentResult l = SegmentCloud(cloud_, pc);
   EXPECT_DOUBLE_EQ(l.map.surfaces()[l.map.SurfaceAt(2.0, 0.0)].mu_s, 0.1);
   EXPECT_DOUBLE_EQ(l.map.surfaces()[l.map.SurfaceAt(-2.0, 0.0)].mu_s, 0.5);
@@ -142,10 +144,10 @@ TEST_F(Readers, PerPointFrictionFieldAndFrictionLabels) {
 
 TEST_F(Readers, OctoMapHoldsTheOccupiedCells) {
   const std::vector<Eigen::Vector3d> occ = {{1.0, 1.0, 0.5}, {1.02, 1.01, 0.51}, {-2.0, 0.5, 1.2}};
-  maps::io::WriteOccupancyBt(Path("o.bt"), occ, 0.1);
-  double res = 0;
-  const auto back = maps::io::ReadOccupancyBt(Path("o.bt"), &res);
-  EXPECT_DOUBLE_EQ(res, 0.1);
+  maps::io::WriteOccupancyBt(Path("o.bt"), {0.1, occ});
+  const maps::OccupancyMap read = maps::io::ReadOccupancyBt(Path("o.bt"));
+  const std::vector<Eigen::Vector3d>& back = read.occupied_W;
+  EXPECT_DOUBLE_EQ(read.resolution_m, 0.1);
   ASSERT_EQ(back.size(), 2u);  // the first two share a cell
   for (const auto& p : occ) {
     bool covered = false;

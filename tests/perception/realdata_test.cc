@@ -66,7 +66,7 @@ TEST(RealData, DrcTiltedStepsLevelledLab) {
     sides += z0 < 0.05 && z1 > 0.15 && z1 < 0.5 && x > 0.3 && x < 1.9 && y > -0.9 && y < 0.4;
   }
   EXPECT_GE(sides, 1) << "the step block's sides as risers";
-  EXPECT_FALSE(r.occupied_world.empty());
+  EXPECT_FALSE(r.occupancy.occupied_W.empty());
 }
 
 TEST(RealData, DrcTerrainFieldNeedsLevelling) {

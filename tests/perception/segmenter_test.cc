@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "slipnav/maps/io/terrain_json.h"
-#include "slipnav/maps/lidar_sim.h"
+#include "slipnav/maps/sim/lidar_sim.h"
 #include "slipnav/perception/pipeline.h"
 
 namespace slipnav::perception {
@@ -30,7 +30,7 @@ void ExpectSame(const SegmentResult& a, const SegmentResult& b) {
   EXPECT_EQ(maps::io::TerrainMapToJson(a.map), maps::io::TerrainMapToJson(b.map));
   EXPECT_EQ(a.point_surface, b.point_surface);
   EXPECT_EQ(a.points_world, b.points_world);
-  EXPECT_EQ(a.occupied_world, b.occupied_world);
+  EXPECT_EQ(a.occupancy.occupied_W, b.occupancy.occupied_W);
   EXPECT_EQ(a.voxels, b.voxels);
   EXPECT_EQ(a.outlier_voxels, b.outlier_voxels);
   EXPECT_EQ(a.cropped_points, b.cropped_points);

@@ -1,4 +1,4 @@
-// Frames and angles (spec §1, §2) and the exact projections I1–I3 (spec §11).
+// Frames and angles (slip-model.md §1, §2) and the exact projections I1–I3 (slip-model.md §11).
 
 #include <gtest/gtest.h>
 

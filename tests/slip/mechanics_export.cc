@@ -1,6 +1,6 @@
-// Writes plausible random four-wheel states (spec §11) as the physics of the mechanics model's pair
+// Writes plausible random four-wheel states (slip-model.md §11) as the physics of the mechanics model's pair
 // problem — pair midpoints and axis, surface normals, friction, external force and moment, all in
-// the robot frame C and computed here from the spec's formulas (test_util.h), not by the library —
+// the robot frame C and computed here from the formulas of slip-model.md (test_util.h), not by the library —
 // with the library's ρ*, for tests/slip/mechanics_reference.py to solve independently (CVXOPT).
 // Usage: mechanics_export COUNT SEED > cases.json
 

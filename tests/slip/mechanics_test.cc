@@ -21,7 +21,7 @@ SlipInput Mechanics(SlipInput in) {
   return in;
 }
 
-// Wheel contact points in C, written from the spec (§3.2, §3.6): S2 pair first, +side first.
+// Wheel contact points in C, written from slip-model.md §3.2, §3.6: S2 pair first, +side first.
 std::array<Eigen::Vector3d, 4> Wheels(const SlipInput& in) {
   const RobotModel& r = in.robot;
   const double phic = in.robot_attitude.pitch_rad, h = r.track_m / 2;
@@ -95,7 +95,7 @@ TEST(Mechanics, SinglePlaneClosedFormIncludingThePapersBlindDirection) {
   }
 }
 
-// Plausible random two-surface states (spec §11): every six equations hold wheel by wheel, every
+// Plausible random two-surface states (slip-model.md §11): every six equations hold wheel by wheel, every
 // wheel pushes and stays in its cone at the fraction ρ*; the mirror image gives the same indices
 // and the mirrored δ; and a solution exists wherever both pair loads are positive.
 TEST(Mechanics, EquilibriumMirrorSymmetryAndExistenceOnPlausibleRandomStates) {

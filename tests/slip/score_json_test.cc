@@ -1,4 +1,4 @@
-// The JSON interface of spec §13: the worked examples of §13.1 compared as §13.2 prescribes, the
+// The JSON interface of slip-model.md §13: the worked examples of §13.1 compared as §13.2 prescribes, the
 // validation of §9.1 (one test per kind of bad input), the fill pattern of §9.3, and round trips.
 
 #include <gtest/gtest.h>
@@ -111,7 +111,7 @@ TEST(ScoreJsonBadInput, NotAnObject) {
 TEST(ScoreJsonBadInput, UnknownKeys) {
   ExpectInvalid(WithPatch({{"robot_pose", {{"rol_deg", 3}}}}), "robot_pose.rol_deg");
   ExpectInvalid(WithPatch({{"colour", "red"}}), "colour");
-  // The spec's own rule (§9.1) ignores them, on request.
+  // The format's own rule (slip-model.md §9.1) ignores them, on request.
   io::ParseOptions lenient;
   lenient.reject_unknown_keys = false;
   json cfg = json::parse(kBase);

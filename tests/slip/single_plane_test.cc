@@ -1,4 +1,4 @@
-// All four wheels (or two wheels and the end effector) on one plane: closed forms of spec §11
+// All four wheels (or two wheels and the end effector) on one plane: closed forms of slip-model.md §11
 // (I4–I8, I12, I18, I22) and the friction-measurement oracle of §12.1.
 
 #include <gtest/gtest.h>
@@ -103,7 +103,7 @@ TEST(Invariants, I6_ArmPressingOnThePlane) {
   }
 }
 
-// I7 and spec §12.1: pure roll at α = atan μs gives Isg = 0; 1° less > 0; 1° more = 0 with beyond_limit.
+// I7 and slip-model.md §12.1: pure roll at α = atan μs gives Isg = 0; 1° less > 0; 1° more = 0 with beyond_limit.
 TEST(Invariants, I7_RollOracle) {
   const double mu_s = 0.522;
   const double alpha_lim = std::atan(mu_s);

@@ -1,4 +1,4 @@
-// Every status of spec §7.9 and §8.4, each on a configuration that produces it, with the failing
+// Every status of slip-model.md §7.9 and §8.4, each on a configuration that produces it, with the failing
 // condition re-derived independently (world-frame rotations, not the library's process variables),
 // and the §7.9 rule that a failure leaves every index field undefined.
 

@@ -1,6 +1,6 @@
 #pragma once
 // Test helpers for slip/: an independent statics check in the world frame (Eigen AngleAxis and
-// cross products, no process variables), and the random configurations of spec §11 / §13.3.
+// cross products, no process variables), and the random configurations of slip-model.md §11 / §13.3.
 
 #include <cmath>
 #include <random>
@@ -22,7 +22,7 @@ inline Eigen::Matrix3d RotationAA(const Attitude& a) {
       .toRotationMatrix();
 }
 
-// CoG (eq 4) and end-effector point (§3.3) in the robot frame, written from the spec text.
+// CoG (eq 4) and end-effector point (§3.3) in the robot frame, written from slip-model.md.
 inline Eigen::Vector3d CogC(const SlipInput& in) {
   const double d2 = in.arm.d2_m.value_or(in.robot.arm_d2c_m);
   const auto& k = in.robot.cog;
@@ -93,7 +93,7 @@ inline WorldBalance FourWheelWorldBalance(const SlipInput& in, const SlipResult&
 }
 
 // Draws a surface attitude: the robot tilted by tilt_axle about `axle_C` and tilt_other about
-// the other in-plane axis, then expressed by its normal (spec §2.3).
+// the other in-plane axis, then expressed by its normal (slip-model.md §2.3).
 inline Attitude TiltedFrom(const Attitude& robot, const Eigen::Vector3d& axle_C, const Eigen::Vector3d& other_C,
                            double tilt_axle, double tilt_other) {
   const Eigen::Matrix3d Rc = RotationAA(robot);
@@ -102,7 +102,7 @@ inline Attitude TiltedFrom(const Attitude& robot, const Eigen::Vector3d& axle_C,
   return AttitudeFromNormal(n_W);
 }
 
-// A "plausible random" configuration of spec §11 for a four-wheel case.
+// A "plausible random" configuration of slip-model.md §11 for a four-wheel case.
 inline SlipInput PlausibleRandom(std::mt19937_64& rng, ContactCase cc, bool with_f5 = true, bool random_kb = false) {
   std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
   SlipInput in;
@@ -124,7 +124,7 @@ inline SlipInput PlausibleRandom(std::mt19937_64& rng, ContactCase cc, bool with
   return in;
 }
 
-// Mirror image y → −y (spec I13): rolls negated, θ1 → −θ1, kb → −kb, lateral side swapped.
+// Mirror image y → −y (slip-model.md I13): rolls negated, θ1 → −θ1, kb → −kb, lateral side swapped.
 inline SlipInput Mirror(SlipInput in) {
   for (auto& s : in.surfaces) s.attitude.roll_rad = -s.attitude.roll_rad;
   in.robot_attitude.roll_rad = -in.robot_attitude.roll_rad;

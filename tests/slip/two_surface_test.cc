@@ -1,7 +1,7 @@
-// Four wheels on two surfaces: invariants I9–I11, I13, I14, I16, I17, I19, I23, I24 of spec §11.
+// Four wheels on two surfaces: invariants I9–I11, I13, I14, I16, I17, I19, I23, I24 of slip-model.md §11.
 // Where the paper's model violates an invariant, the test checks the violation against the amount
-// the spec documents (plausible random configurations, §11), and its absence with combine = load
-// where the spec says so.
+// slip-model.md §11 documents (plausible random configurations), and its absence with combine = load
+// where it says so.
 
 #include <gtest/gtest.h>
 
@@ -161,7 +161,7 @@ TEST(Invariants, I13_MirrorSymmetry) {
   }
   EXPECT_GT(load_checked, 6000);
   ASSERT_GT(d_sum.size(), 6000u);
-  // Bands around the spec's figures, wide enough for a different random draw of §11's ranges.
+  // Bands around the documented figures, wide enough for a different random draw of §11's ranges.
   EXPECT_GT(testing::Median(d_sum), 0.02);
   EXPECT_LT(testing::Median(d_sum), 0.07);
   EXPECT_GT(testing::Quantile(d_sum, 0.9), 0.25);

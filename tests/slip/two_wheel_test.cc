@@ -1,4 +1,4 @@
-// Two wheels plus the end effector (spec §8): I21 statics, the 4 → 2 wheel transition I15 and
+// Two wheels plus the end effector (slip-model.md §8): I21 statics, the 4 → 2 wheel transition I15 and
 // its failure with the printed signs I20.
 
 #include <gtest/gtest.h>
@@ -109,7 +109,7 @@ TEST(Invariants, I15_I20_FourToTwoWheelTransition) {
   EXPECT_GE(checked, 300);
   ASSERT_GT(literal_mismatch.size(), 50u);
   // With the reconstructed signs the residual S2 load is < 1e-5 W (above); with the printed ones
-  // it stays finite (the spec measured 0.15 W in its test case, where F5x is large).
+  // it stays finite (0.15 W in the documented test case, where F5x is large).
   std::printf("literal signs: residual S2 load / W: p10 %.2e median %.2e max %.2e\n",
               testing::Quantile(literal_mismatch, 0.1), testing::Median(literal_mismatch),
               testing::Quantile(literal_mismatch, 1.0));

@@ -1,4 +1,4 @@
-// The validation harness itself, on a reduced set of runs: the single-surface oracle (spec §12.1)
+// The validation harness itself, on a reduced set of runs: the single-surface oracle (slip-model.md §12.1)
 // in MuJoCo, one two-surface run whose statics the engine and the core share, and the beyond-the-
 // paper models on a compound slope and on planes turned in two directions.
 
@@ -23,7 +23,7 @@ TEST(Validation, SingleSurfaceOracle) {
   EXPECT_NEAR(start + *r.sim_onset_deg, alpha_lim, 1.0);
   ASSERT_TRUE(r.variants[0].onset_deg.has_value());
   EXPECT_NEAR(start + *r.variants[0].onset_deg, alpha_lim, 0.05);  // sampled every 0.005°
-  // Before the onset the engine's contact forces are the single-plane statics (spec I4):
+  // Before the onset the engine's contact forces are the single-plane statics (slip-model.md I4):
   // N = W cos α over the four wheels, μ = tan α.
   const SimSample& s = r.sim.samples[r.sim.samples.size() / 4];
   ASSERT_FALSE(r.sim.onset && *r.sim.onset <= r.sim.samples.size() / 4);

@@ -44,7 +44,6 @@ edges:
   min_length_m: 0.25           # shorter edges (surfaces touching at a corner) are dropped
 friction:
   default_mu_s: 0.6            # mu_s of every surface without a per-point field or a label
-  labels: ""                   # a slipnav-friction/1 file of polygons with their own mu_s
 octomap:
   resolution_m: 0.05
   min_height_m: 0.05           # points this close above the ground under them are ground, not obstacle

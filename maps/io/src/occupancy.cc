@@ -1,6 +1,7 @@
 // OctoMap `.bt` files.
 
 #include "slipnav/maps/io/occupancy.h"
+#include "slipnav/common/errors.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -42,7 +43,7 @@ struct HeaderReader : octomap::AbstractOcTree {
 
 void CheckOccupancyBt(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the OctoMap");
+  if (!in) throw DataError(path + ": cannot open the OctoMap");
   auto bad = [&](const std::string& what) { return std::runtime_error(path + ": not a valid OctoMap .bt file: " + what); };
   std::string line;
   const std::string magic = "# Octomap OcTree binary file";
@@ -90,22 +91,22 @@ void CheckOccupancyBt(const std::string& path) {
   if (nodes != size) throw bad(std::to_string(nodes) + " nodes, the header says " + std::to_string(size));
 }
 
-void WriteOccupancyBt(const std::string& path, const std::vector<Eigen::Vector3d>& occupied_W, double resolution_m) {
-  if (!(resolution_m > 0.0)) throw std::runtime_error(path + ": OctoMap resolution must be > 0");
+void WriteOccupancyBt(const std::string& path, const OccupancyMap& occupancy) {
+  if (!(occupancy.resolution_m > 0.0)) throw DataError(path + ": OctoMap resolution must be > 0");
   QuietStdout quiet_all;
-  octomap::OcTree tree(resolution_m);
-  for (const auto& p : occupied_W) tree.updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
+  octomap::OcTree tree(occupancy.resolution_m);
+  for (const auto& p : occupancy.occupied_W) tree.updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
                                                                     static_cast<float>(p.z())), true, true);
   tree.updateInnerOccupancy();
   tree.toMaxLikelihood();
   tree.prune();
   std::ofstream out(path, std::ios::binary);
   const bool ok = out && tree.writeBinary(out) && out.flush();
-  if (!ok) throw std::runtime_error(path + ": cannot write the OctoMap");
+  if (!ok) throw DataError(path + ": cannot write the OctoMap");
 }
 
-std::vector<Eigen::Vector3d> ReadOccupancyBt(const std::string& path, double* resolution_m) {
-  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
+OccupancyMap ReadOccupancyBt(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw DataError(path + ": no such file");
   CheckOccupancyBt(path);
   octomap::OcTree tree(0.1);
   std::ifstream in(path, std::ios::binary);
@@ -114,11 +115,10 @@ std::vector<Eigen::Vector3d> ReadOccupancyBt(const std::string& path, double* re
     QuietStdout quiet;
     ok = in && tree.readBinary(in);
   }
-  if (!ok) throw std::runtime_error(path + ": not a readable OctoMap .bt file");
+  if (!ok) throw DataError(path + ": not a readable OctoMap .bt file");
   const double res = tree.getResolution();
   if (!(res >= 1e-4 && res <= 100.0))
-    throw std::runtime_error(path + ": OctoMap resolution " + std::to_string(res) + " m outside [1e-4, 100] m");
-  if (resolution_m) *resolution_m = res;
+    throw DataError(path + ": OctoMap resolution " + std::to_string(res) + " m outside [1e-4, 100] m");
   // A pruned leaf stands for a cube of n³ finest cells, listed one by one below: count them first,
   // so that a file whose leaves stand for more cells than memory holds is refused, not expanded
   // (a 16-level tree has up to 2^48 cells; found by fuzz/targets).
@@ -130,9 +130,11 @@ std::vector<Eigen::Vector3d> ReadOccupancyBt(const std::string& path, double* re
     cells += n * n * n;
   }
   if (cells > kMaxCells)
-    throw std::runtime_error(path + ": the OctoMap's occupied leaves stand for more than " + std::to_string(kMaxCells) +
+    throw DataError(path + ": the OctoMap's occupied leaves stand for more than " + std::to_string(kMaxCells) +
                              " cells at its resolution of " + std::to_string(tree.getResolution()) + " m");
-  std::vector<Eigen::Vector3d> out;
+  OccupancyMap occupancy;
+  occupancy.resolution_m = res;
+  std::vector<Eigen::Vector3d>& out = occupancy.occupied_W;
   out.reserve(cells);
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
@@ -145,7 +147,7 @@ std::vector<Eigen::Vector3d> ReadOccupancyBt(const std::string& path, double* re
           out.emplace_back(c.x() - size / 2 + (i + 0.5) * res, c.y() - size / 2 + (j + 0.5) * res,
                            c.z() - size / 2 + (k + 0.5) * res);
   }
-  return out;
+  return occupancy;
 }
 
 }  // namespace slipnav::maps::io

@@ -1,6 +1,8 @@
 // slipnav-terrain/1 and slipnav-friction/1 (JSON).
 
 #include "slipnav/maps/io/terrain_json.h"
+#include "slipnav/common/read_file.h"
+#include "slipnav/common/errors.h"
 
 #include <cmath>
 #include <fstream>
@@ -35,7 +37,7 @@ class Reader {
  public:
   explicit Reader(std::string_view source) : source_(source) {}
   [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
-    throw std::runtime_error(source_ + ": " + field + ": " + what);
+    throw DataError(source_ + ": " + field + ": " + what);
   }
   void Keys(const json& obj, const std::string& path, const std::set<std::string>& allowed) const {
     if (!obj.is_object()) Fail(path.empty() ? "document" : path, "must be an object");
@@ -79,17 +81,10 @@ json Parse(std::string_view text, std::string_view source) {
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::exception& e) {
-    throw std::runtime_error(std::string(source) + ": malformed JSON: " + e.what());
+    throw DataError(std::string(source) + ": malformed JSON: " + e.what());
   }
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 }  // namespace
 
@@ -122,6 +117,77 @@ std::string TerrainMapToJson(const TerrainMap& map) {
   return doc.dump(1) + "\n";
 }
 
+namespace {
+
+PlanarSurface ReadSurface(const Reader& rd, const json& o, const std::string& f) {
+  rd.Keys(o, f, {"normal", "offset_m", "boundary_m", "area_m2", "inlier_count", "fit_rms_m", "normal_covariance",
+                 "mu_s", "traversable"});
+  PlanarSurface s;
+  s.n_W = rd.Vec3(rd.At(o, f + ".", "normal"), f + ".normal");
+  s.offset_m = rd.Number(rd.At(o, f + ".", "offset_m"), f + ".offset_m");
+  const json& b = rd.At(o, f + ".", "boundary_m");
+  if (!b.is_array()) rd.Fail(f + ".boundary_m", "must be an array of points");
+  for (size_t k = 0; k < b.size(); ++k) s.boundary_W.push_back(rd.Vec3(b[k], f + ".boundary_m[" + std::to_string(k) + "]"));
+  if (o.contains("area_m2")) s.area_m2 = rd.Number(o["area_m2"], f + ".area_m2");
+  if (o.contains("inlier_count")) s.inlier_count = rd.Integer(o["inlier_count"], f + ".inlier_count");
+  if (o.contains("fit_rms_m")) s.fit_rms_m = rd.Number(o["fit_rms_m"], f + ".fit_rms_m");
+  if (o.contains("normal_covariance")) {
+    const json& c = o["normal_covariance"];
+    if (!c.is_array() || c.size() != 9) rd.Fail(f + ".normal_covariance", "must be 9 numbers (row-major 3 x 3)");
+    for (int k = 0; k < 9; ++k) s.normal_covariance(k / 3, k % 3) = rd.Number(c[k], f + ".normal_covariance");
+  }
+  s.mu_s = rd.Number(rd.At(o, f + ".", "mu_s"), f + ".mu_s");
+  if (o.contains("traversable")) {
+    if (!o["traversable"].is_boolean()) rd.Fail(f + ".traversable", "must be true or false");
+    s.traversable = o["traversable"].get<bool>();
+  }
+  return s;
+}
+
+Edge ReadEdge(const Reader& rd, const json& o, const std::string& f) {
+  rd.Keys(o, f, {"a_m", "b_m", "surfaces", "dihedral_rad", "shape", "step_height_m"});
+  Edge e;
+  e.a_W = rd.Vec3(rd.At(o, f + ".", "a_m"), f + ".a_m");
+  e.b_W = rd.Vec3(rd.At(o, f + ".", "b_m"), f + ".b_m");
+  const json& ids = rd.At(o, f + ".", "surfaces");
+  if (!ids.is_array() || ids.size() != 2) rd.Fail(f + ".surfaces", "must be two surface indices");
+  e.surface1 = static_cast<SurfaceId>(rd.Integer(ids[0], f + ".surfaces[0]"));
+  e.surface2 = static_cast<SurfaceId>(rd.Integer(ids[1], f + ".surfaces[1]"));
+  if (o.contains("dihedral_rad")) e.dihedral_rad = rd.Number(o["dihedral_rad"], f + ".dihedral_rad");
+  if (o.contains("step_height_m")) e.step_height_m = rd.Number(o["step_height_m"], f + ".step_height_m");
+  const json& sh = rd.At(o, f + ".", "shape");
+  const std::string name = sh.is_string() ? sh.get<std::string>() : "";
+  if (name == "convex") e.shape = EdgeShape::kConvex;
+  else if (name == "concave") e.shape = EdgeShape::kConcave;
+  else if (name == "step") e.shape = EdgeShape::kStep;
+  else rd.Fail(f + ".shape", sh.dump() + ": must be \"convex\", \"concave\" or \"step\"");
+  return e;
+}
+
+SurfacePair ReadPair(const Reader& rd, const json& o, const std::string& f) {
+  rd.Keys(o, f, {"surfaces", "edge"});
+  const json& ids = rd.At(o, f + ".", "surfaces");
+  if (!ids.is_array() || ids.size() != 2) rd.Fail(f + ".surfaces", "must be two surface indices");
+  SurfacePair p;
+  p.surface1 = static_cast<SurfaceId>(rd.Integer(ids[0], f + ".surfaces[0]"));
+  p.surface2 = static_cast<SurfaceId>(rd.Integer(ids[1], f + ".surfaces[1]"));
+  p.edge = o.contains("edge") ? static_cast<EdgeId>(rd.Integer(o["edge"], f + ".edge")) : -1;
+  return p;
+}
+
+// The optional array `key` of the document, each element read by `read` as "key[i]".
+template <class T, class ReadOne>
+std::vector<T> ReadArray(const Reader& rd, const json& doc, const std::string& key, ReadOne read) {
+  std::vector<T> out;
+  auto it = doc.find(key);
+  if (it == doc.end()) return out;
+  if (!it->is_array()) rd.Fail(key, "must be an array");
+  for (size_t i = 0; i < it->size(); ++i) out.push_back(read(rd, (*it)[i], key + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+}  // namespace
+
 TerrainMap TerrainMapFromJson(std::string_view text, std::string_view source) {
   const json doc = Parse(text, source);
   const Reader rd(source);
@@ -133,91 +199,25 @@ TerrainMap TerrainMapFromJson(std::string_view text, std::string_view source) {
     if (it->contains("resolution_m")) index.resolution_m = rd.Number((*it)["resolution_m"], "index.resolution_m");
     if (it->contains("min_normal_z")) index.min_normal_z = rd.Number((*it)["min_normal_z"], "index.min_normal_z");
   }
-  std::vector<PlanarSurface> surfaces;
-  const json& js = rd.At(doc, "", "surfaces");
-  if (!js.is_array()) rd.Fail("surfaces", "must be an array");
-  for (size_t i = 0; i < js.size(); ++i) {
-    const std::string f = "surfaces[" + std::to_string(i) + "]";
-    const json& o = js[i];
-    rd.Keys(o, f, {"normal", "offset_m", "boundary_m", "area_m2", "inlier_count", "fit_rms_m", "normal_covariance",
-                   "mu_s", "traversable"});
-    PlanarSurface s;
-    s.n_W = rd.Vec3(rd.At(o, f + ".", "normal"), f + ".normal");
-    s.offset_m = rd.Number(rd.At(o, f + ".", "offset_m"), f + ".offset_m");
-    const json& b = rd.At(o, f + ".", "boundary_m");
-    if (!b.is_array()) rd.Fail(f + ".boundary_m", "must be an array of points");
-    for (size_t k = 0; k < b.size(); ++k) s.boundary_W.push_back(rd.Vec3(b[k], f + ".boundary_m[" + std::to_string(k) + "]"));
-    if (o.contains("area_m2")) s.area_m2 = rd.Number(o["area_m2"], f + ".area_m2");
-    if (o.contains("inlier_count")) s.inlier_count = rd.Integer(o["inlier_count"], f + ".inlier_count");
-    if (o.contains("fit_rms_m")) s.fit_rms_m = rd.Number(o["fit_rms_m"], f + ".fit_rms_m");
-    if (o.contains("normal_covariance")) {
-      const json& c = o["normal_covariance"];
-      if (!c.is_array() || c.size() != 9) rd.Fail(f + ".normal_covariance", "must be 9 numbers (row-major 3 x 3)");
-      for (int k = 0; k < 9; ++k) s.normal_covariance(k / 3, k % 3) = rd.Number(c[k], f + ".normal_covariance");
-    }
-    s.mu_s = rd.Number(rd.At(o, f + ".", "mu_s"), f + ".mu_s");
-    if (o.contains("traversable")) {
-      if (!o["traversable"].is_boolean()) rd.Fail(f + ".traversable", "must be true or false");
-      s.traversable = o["traversable"].get<bool>();
-    }
-    surfaces.push_back(std::move(s));
-  }
-  std::vector<Edge> edges;
-  if (auto it = doc.find("edges"); it != doc.end()) {
-    if (!it->is_array()) rd.Fail("edges", "must be an array");
-    for (size_t i = 0; i < it->size(); ++i) {
-      const std::string f = "edges[" + std::to_string(i) + "]";
-      const json& o = (*it)[i];
-      rd.Keys(o, f, {"a_m", "b_m", "surfaces", "dihedral_rad", "shape", "step_height_m"});
-      Edge e;
-      e.a_W = rd.Vec3(rd.At(o, f + ".", "a_m"), f + ".a_m");
-      e.b_W = rd.Vec3(rd.At(o, f + ".", "b_m"), f + ".b_m");
-      const json& ids = rd.At(o, f + ".", "surfaces");
-      if (!ids.is_array() || ids.size() != 2) rd.Fail(f + ".surfaces", "must be two surface indices");
-      e.surface1 = static_cast<SurfaceId>(rd.Integer(ids[0], f + ".surfaces[0]"));
-      e.surface2 = static_cast<SurfaceId>(rd.Integer(ids[1], f + ".surfaces[1]"));
-      if (o.contains("dihedral_rad")) e.dihedral_rad = rd.Number(o["dihedral_rad"], f + ".dihedral_rad");
-      if (o.contains("step_height_m")) e.step_height_m = rd.Number(o["step_height_m"], f + ".step_height_m");
-      const json& sh = rd.At(o, f + ".", "shape");
-      const std::string name = sh.is_string() ? sh.get<std::string>() : "";
-      if (name == "convex") e.shape = EdgeShape::kConvex;
-      else if (name == "concave") e.shape = EdgeShape::kConcave;
-      else if (name == "step") e.shape = EdgeShape::kStep;
-      else rd.Fail(f + ".shape", sh.dump() + ": must be \"convex\", \"concave\" or \"step\"");
-      edges.push_back(e);
-    }
-  }
-  std::vector<SurfacePair> pairs;
-  if (auto it = doc.find("pairs"); it != doc.end()) {
-    if (!it->is_array()) rd.Fail("pairs", "must be an array");
-    for (size_t i = 0; i < it->size(); ++i) {
-      const std::string f = "pairs[" + std::to_string(i) + "]";
-      const json& o = (*it)[i];
-      rd.Keys(o, f, {"surfaces", "edge"});
-      const json& ids = rd.At(o, f + ".", "surfaces");
-      if (!ids.is_array() || ids.size() != 2) rd.Fail(f + ".surfaces", "must be two surface indices");
-      SurfacePair p;
-      p.surface1 = static_cast<SurfaceId>(rd.Integer(ids[0], f + ".surfaces[0]"));
-      p.surface2 = static_cast<SurfaceId>(rd.Integer(ids[1], f + ".surfaces[1]"));
-      p.edge = o.contains("edge") ? static_cast<EdgeId>(rd.Integer(o["edge"], f + ".edge")) : -1;
-      pairs.push_back(p);
-    }
-  }
+  rd.At(doc, "", "surfaces");  // required
+  std::vector<PlanarSurface> surfaces = ReadArray<PlanarSurface>(rd, doc, "surfaces", ReadSurface);
+  std::vector<Edge> edges = ReadArray<Edge>(rd, doc, "edges", ReadEdge);
+  std::vector<SurfacePair> pairs = ReadArray<SurfacePair>(rd, doc, "pairs", ReadPair);
   try {
     return TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), index);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string(source) + ": " + e.what());
+    throw DataError(std::string(source) + ": " + e.what());
   }
 }
 
 void SaveTerrainMap(const TerrainMap& map, const std::string& path) {
   std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot write");
+  if (!f) throw DataError(path + ": cannot write");
   f << TerrainMapToJson(map);
-  if (!f) throw std::runtime_error(path + ": write failed");
+  if (!f) throw DataError(path + ": write failed");
 }
 
-TerrainMap LoadTerrainMap(const std::string& path) { return TerrainMapFromJson(ReadFile(path), path); }
+TerrainMap LoadTerrainMap(const std::string& path) { return TerrainMapFromJson(ReadFileToString(path), path); }
 
 FrictionLabels FrictionLabelsFromJson(std::string_view text, std::string_view source) {
   const json doc = Parse(text, source);
@@ -250,6 +250,6 @@ FrictionLabels FrictionLabelsFromJson(std::string_view text, std::string_view so
   return out;
 }
 
-FrictionLabels LoadFrictionLabels(const std::string& path) { return FrictionLabelsFromJson(ReadFile(path), path); }
+FrictionLabels LoadFrictionLabels(const std::string& path) { return FrictionLabelsFromJson(ReadFileToString(path), path); }
 
 }  // namespace slipnav::maps::io

@@ -1,6 +1,8 @@
 // Robot description files (YAML, SI units). Format: data/robots/lazaro.yaml.
 
 #include "slipnav/slip/io/robot_yaml.h"
+#include "slipnav/common/read_file.h"
+#include "slipnav/common/errors.h"
 
 #include <cmath>
 #include <fstream>
@@ -15,7 +17,7 @@ namespace slipnav::slip::io {
 namespace {
 
 [[noreturn]] void Fail(std::string_view source, const std::string& msg) {
-  throw std::runtime_error(std::string(source) + ": " + msg);
+  throw DataError(std::string(source) + ": " + msg);
 }
 
 void CheckKeys(std::string_view source, const YAML::Node& node, const std::string& path,
@@ -111,11 +113,7 @@ RobotModel ParseRobotYaml(std::string_view text, std::string_view source) {
 }
 
 RobotModel LoadRobotYaml(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open robot description");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return ParseRobotYaml(ss.str(), path);
+  return ParseRobotYaml(ReadFileToString(path, "robot description"), path);
 }
 
 std::string RobotToYaml(const RobotModel& r) {

@@ -1,11 +1,11 @@
-// The field reference printed by `slipnav score --help` (spec §13.1 and §9.3).
+// The field reference printed by `slipnav score --help` (slip-model.md §13.1 and §9.3).
 
 #include "slipnav/slip/io/score_json.h"
 
 namespace slipnav::slip::io {
 
 std::string_view ConfigFieldHelp() {
-  return R"(CONFIGURATION (one JSON object; spec slip-model.md §13.1). Units at this edge: mm, N, degrees.
+  return R"(CONFIGURATION (one JSON object; docs/slip-model.md §13.1). Units at this edge: mm, N, degrees.
 A key that is absent or null takes its default. Unknown keys are an error (--allow-unknown-keys: ignored).
   case                      "front" | "lateral" (= "right") | "rear" | "left" | "two_wheel"   [front]
                             which pair stands on S2 (front/rear/right/left), or two wheels + end effector
@@ -30,12 +30,12 @@ A key that is absent or null takes its default. Unknown keys are an error (--all
   options.horizontal_tol_deg  tol_h of the delta rules, >= 0                        [1.0]
   options.rule4             "conditional" | "always"                                [conditional]
   options.combine           "sum" (the paper: x + y) | "load" (projected on the load)  [sum]
-  options.delta             "rules" (the paper, spec §6) | "mechanics" (the static balance,
+  options.delta             "rules" (the paper, slip-model.md §6) | "mechanics" (the static balance,
                             docs/mechanics-model.md; four-wheel cases)               [rules]
   options.delta_override_deg  null | [delta1, delta2], degrees, each in its surface's frame  [null]
   options.literal_signs     true | false: the printed signs of eq 30 m and eq 37 (study only)  [false]
 
-RESULT (one JSON object per configuration; spec §9.3). Every key is present; null = undefined.
+RESULT (one JSON object per configuration; slip-model.md §9.3). Every key is present; null = undefined.
   case, status              status: ok | invalid_input | lift_off | degenerate | no_real_root |
                             no_admissible_root | limit_invalid | ee_tension
   flags                     "friction_reversed", "beyond_limit" (ok only)

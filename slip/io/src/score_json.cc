@@ -1,8 +1,9 @@
-// JSON configuration (spec §13.1) → SlipInput, and SlipResult → JSON (spec §9.3).
+// JSON configuration (slip-model.md §13.1) → SlipInput, and SlipResult → JSON (slip-model.md §9.3).
 
 #include "slipnav/slip/io/score_json.h"
 
 #include <cmath>
+#include <optional>
 #include <initializer_list>
 #include <sstream>
 
@@ -125,14 +126,16 @@ class Reader {
 
 }  // namespace
 
-ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
-  ParsedConfig out;
+namespace {
+
+// The document; empty, with the problem in *out, when the text is not JSON or not an object.
+std::optional<json> ParseDocument(std::string_view text, ParsedConfig* out) {
   json doc;
   try {
     doc = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
-    out.problems.push_back(std::string("malformed JSON: ") + e.what() + " (numbers must be finite)");
-    return out;
+    out->problems.push_back(std::string("malformed JSON: ") + e.what() + " (numbers must be finite)");
+    return std::nullopt;
   }
   if (doc.is_discarded()) {
     // Locate the error for the message: parse again with exceptions (only on the failure path).
@@ -143,30 +146,30 @@ ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
     } catch (const json::parse_error& e) {
       what = std::string("malformed JSON: ") + e.what();
     }
-    out.problems.push_back(what);
-    return out;
+    out->problems.push_back(what);
+    return std::nullopt;
   }
   if (!doc.is_object()) {
-    out.problems.push_back("configuration = " + Show(doc) + ": must be a JSON object");
-    return out;
+    out->problems.push_back("configuration = " + Show(doc) + ": must be a JSON object");
+    return std::nullopt;
   }
-  Reader rd(options);
-  rd.CheckKeys(&doc, "", {"case", "robot", "s1", "s2", "robot_pose", "arm", "ee", "two_wheel", "options"});
+  return doc;
+}
 
-  // case
+void ReadCase(Reader& rd, json& doc, ParsedConfig* out) {
   static constexpr std::initializer_list<const char*> kCases = {"front", "lateral", "right", "rear", "left",
                                                                 "two_wheel"};
   auto case_it = doc.find("case");
-  out.case_json = (case_it == doc.end() || case_it->is_null()) ? "\"front\"" : case_it->dump();
+  out->case_json = (case_it == doc.end() || case_it->is_null()) ? "\"front\"" : case_it->dump();
   const int case_index = rd.Enum(&doc, "case", "", kCases, 0);
   static constexpr ContactCase kCaseValues[] = {ContactCase::kFront, ContactCase::kRight, ContactCase::kRight,
                                                 ContactCase::kRear,  ContactCase::kLeft,  ContactCase::kTwoWheel};
-  SlipInput& in = out.input;
-  in.contact_case = kCaseValues[case_index];
+  out->input.contact_case = kCaseValues[case_index];
+}
 
-  // robot (mm and N at the edge, defaults from options.default_robot)
-  const RobotModel& dr = options.default_robot;
-  RobotModel& r = in.robot;
+// The robot block (mm and N at the edge, defaults from the default robot) and its hard limits.
+void ReadRobot(Reader& rd, json& doc, const RobotModel& dr, RobotModel* robot) {
+  RobotModel& r = *robot;
   r = dr;
   if (const json* rb = rd.Block(doc, "robot", "robot")) {
     rd.CheckKeys(rb, "robot", {"W", "x_f", "x_r", "y_t", "a1", "d2c", "R_c", "cog"});
@@ -188,9 +191,9 @@ ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
     }
     if (any) r.name = "json";
   }
-  // Hard limits on the values as given (mm and N), §9.1.
-  // The spec's JSON always describes the paper's arm; a robot file may describe a robot without one,
-  // unless this configuration gives the arm's reach.
+  // Hard limits on the values as given (mm and N), §9.1. The JSON exchange format (§13) always
+  // describes the paper's arm; a robot file may describe a robot without one, unless this
+  // configuration gives the arm's reach.
   r.has_arm = dr.has_arm || (doc.contains("robot") && doc["robot"].is_object() && doc["robot"].contains("a1"));
   rd.Positive("robot.W", r.weight_N);
   rd.Positive("robot.x_f", MToMm(r.x_front_m));
@@ -198,8 +201,10 @@ ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
   rd.Positive("robot.y_t", MToMm(r.track_m));
   if (r.has_arm) rd.Positive("robot.a1", MToMm(r.arm_a1_m));
   rd.NonNegative("robot.R_c", MToMm(r.wheel_radius_m));
+}
 
-  // s1, s2: required, with a required mu_s
+// s1, s2: required, with a required mu_s.
+void ReadSurfaces(Reader& rd, json& doc, SlipInput* in) {
   for (int s = 0; s < 2; ++s) {
     const char* key = s == 0 ? "s1" : "s2";
     const std::string path = key;
@@ -219,55 +224,62 @@ ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
     const double mu = rd.Number(sb, "mu_s", path, 0.0, &given);
     if (!given && rd.problems.size() == before) rd.problems.push_back(path + ".mu_s: missing (required)");
     else if (given) rd.Positive(path + ".mu_s", mu);
-    in.surfaces[s].attitude = {DegToRad(roll_deg), DegToRad(pitch_deg)};
-    in.surfaces[s].mu_s = mu;
+    in->surfaces[s].attitude = {DegToRad(roll_deg), DegToRad(pitch_deg)};
+    in->surfaces[s].mu_s = mu;
   }
 
-  // robot_pose, arm, ee
+}
+
+// robot_pose, arm, ee.
+void ReadPoseArmAndEndEffector(Reader& rd, json& doc, SlipInput* in) {
+  const RobotModel& r = in->robot;
   const json* pb = rd.Block(doc, "robot_pose", "robot_pose");
   rd.CheckKeys(pb, "robot_pose", {"roll_deg", "pitch_deg"});
   const double rc_deg = rd.Number(pb, "roll_deg", "robot_pose", 0.0);
   const double pc_deg = rd.Number(pb, "pitch_deg", "robot_pose", 0.0);
   rd.Angle("robot_pose.roll_deg", rc_deg);
   rd.Angle("robot_pose.pitch_deg", pc_deg);
-  in.robot_attitude = {DegToRad(rc_deg), DegToRad(pc_deg)};
+  in->robot_attitude = {DegToRad(rc_deg), DegToRad(pc_deg)};
 
   const json* ab = rd.Block(doc, "arm", "arm");
   rd.CheckKeys(ab, "arm", {"theta1_deg", "d2"});
-  in.arm.theta1_rad = DegToRad(rd.Number(ab, "theta1_deg", "arm", 0.0));
+  in->arm.theta1_rad = DegToRad(rd.Number(ab, "theta1_deg", "arm", 0.0));
   bool d2_given = false;
   const double d2_mm = rd.Number(ab, "d2", "arm", MToMm(r.arm_d2c_m), &d2_given);
-  if (d2_given) in.arm.d2_m = MmToM(d2_mm);
+  if (d2_given) in->arm.d2_m = MmToM(d2_mm);
 
   const json* eb = rd.Block(doc, "ee", "ee");
   rd.CheckKeys(eb, "ee", {"Fs", "surface"});
-  in.ee.force_N = rd.Number(eb, "Fs", "ee", 0.0);
-  rd.NonNegative("ee.Fs", in.ee.force_N);
-  in.ee.surface = rd.SurfaceIndex(eb, "surface", "ee", 1);
+  in->ee.force_N = rd.Number(eb, "Fs", "ee", 0.0);
+  rd.NonNegative("ee.Fs", in->ee.force_N);
+  in->ee.surface = rd.SurfaceIndex(eb, "surface", "ee", 1);
 
-  // two_wheel: read and validated only for case two_wheel
-  if (in.contact_case == ContactCase::kTwoWheel) {
-    const json* tb = rd.Block(doc, "two_wheel", "two_wheel");
-    rd.CheckKeys(tb, "two_wheel", {"support", "surface"});
-    static constexpr SupportPair kPairs[] = {SupportPair::kRear, SupportPair::kFront, SupportPair::kRight,
-                                             SupportPair::kLeft};
-    in.two_wheel.pair = kPairs[rd.Enum(tb, "support", "two_wheel", {"rear", "front", "right", "left"}, 0)];
-    in.two_wheel.surface = rd.SurfaceIndex(tb, "surface", "two_wheel", 1);
-  }
+}
 
-  // options
+// two_wheel: read and validated only for case two_wheel.
+void ReadTwoWheel(Reader& rd, json& doc, SlipInput* in) {
+  if (in->contact_case != ContactCase::kTwoWheel) return;
+  const json* tb = rd.Block(doc, "two_wheel", "two_wheel");
+  rd.CheckKeys(tb, "two_wheel", {"support", "surface"});
+  static constexpr SupportPair kPairs[] = {SupportPair::kRear, SupportPair::kFront, SupportPair::kRight,
+                                           SupportPair::kLeft};
+  in->two_wheel.pair = kPairs[rd.Enum(tb, "support", "two_wheel", {"rear", "front", "right", "left"}, 0)];
+  in->two_wheel.surface = rd.SurfaceIndex(tb, "surface", "two_wheel", 1);
+}
+
+void ReadModelOptions(Reader& rd, json& doc, SlipInput* in) {
   const json* ob = rd.Block(doc, "options", "options");
   rd.CheckKeys(ob, "options",
                {"horizontal_tol_deg", "rule4", "combine", "delta", "delta_override_deg", "literal_signs"});
   const double tol_deg = rd.Number(ob, "horizontal_tol_deg", "options", 1.0);
   rd.NonNegative("options.horizontal_tol_deg", tol_deg);
-  in.options.horizontal_tol_rad = DegToRad(tol_deg);
-  in.options.rule4 = rd.Enum(ob, "rule4", "options", {"conditional", "always"}, 0) == 0 ? Rule4Mode::kConditional
+  in->options.horizontal_tol_rad = DegToRad(tol_deg);
+  in->options.rule4 = rd.Enum(ob, "rule4", "options", {"conditional", "always"}, 0) == 0 ? Rule4Mode::kConditional
                                                                                         : Rule4Mode::kAlways;
-  in.options.combine =
+  in->options.combine =
       rd.Enum(ob, "combine", "options", {"sum", "load"}, 0) == 0 ? CombineMode::kSum : CombineMode::kLoad;
   // slipnav's extension (docs/mechanics-model.md): δ from the rules (the paper) or from mechanics.
-  in.options.delta_model = rd.Enum(ob, "delta", "options", {"rules", "mechanics"}, 0) == 0 ? DeltaModel::kRules
+  in->options.delta_model = rd.Enum(ob, "delta", "options", {"rules", "mechanics"}, 0) == 0 ? DeltaModel::kRules
                                                                                           : DeltaModel::kMechanics;
   if (ob) {
     auto it = ob->find("delta_override_deg");
@@ -279,7 +291,7 @@ ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
         rd.problems.push_back("options.delta_override_deg = " + Show(*it) +
                               ": must be null or an array of two finite numbers [delta1, delta2] in degrees");
       } else {
-        in.options.delta_override_rad =
+        in->options.delta_override_rad =
             std::array<double, 2>{DegToRad((*it)[0].get<double>()), DegToRad((*it)[1].get<double>())};
       }
     }
@@ -288,10 +300,27 @@ ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
       if (!ls->is_boolean()) {
         rd.problems.push_back("options.literal_signs = " + Show(*ls) + ": must be true or false");
       } else {
-        in.options.literal_signs = ls->get<bool>();
+        in->options.literal_signs = ls->get<bool>();
       }
     }
   }
+}
+
+}  // namespace
+
+ParsedConfig ParseConfig(std::string_view text, const ParseOptions& options) {
+  ParsedConfig out;
+  std::optional<json> parsed = ParseDocument(text, &out);
+  if (!parsed) return out;
+  json& doc = *parsed;
+  Reader rd(options);
+  rd.CheckKeys(&doc, "", {"case", "robot", "s1", "s2", "robot_pose", "arm", "ee", "two_wheel", "options"});
+  ReadCase(rd, doc, &out);
+  ReadRobot(rd, doc, options.default_robot, &out.input.robot);
+  ReadSurfaces(rd, doc, &out.input);
+  ReadPoseArmAndEndEffector(rd, doc, &out.input);
+  ReadTwoWheel(rd, doc, &out.input);
+  ReadModelOptions(rd, doc, &out.input);
   out.problems = std::move(rd.problems);
   return out;
 }
@@ -353,6 +382,46 @@ ojson Primary(const SlipResult* r, const std::vector<std::string>& problems, std
   return j;
 }
 
+ojson DeltaDiagJson(const DeltaDiagnostics& g) {
+  ojson dd = ojson::object();
+  dd["theta1_deg"] = RadToDeg(g.theta1_rad);
+  dd["theta2_deg"] = RadToDeg(g.theta2_rad);
+  dd["beta1_deg"] = RadToDeg(g.beta1_rad);
+  dd["beta2_deg"] = RadToDeg(g.beta2_rad);
+  dd["eps1_deg"] = RadToDeg(g.eps1_rad);
+  dd["eps2_deg"] = RadToDeg(g.eps2_rad);
+  dd["dbeta_deg"] = Deg(g.dbeta_rad);
+  dd["concavity"] = Opt(g.concavity);
+  dd["slides_toward"] = g.slides_toward ? ojson(*g.slides_toward) : ojson(nullptr);
+  dd["shape"] = g.concave ? ojson(*g.concave ? "concave" : "convex") : ojson(nullptr);
+  return dd;
+}
+
+ojson QuadraticJson(const QuadraticDiagnostics& q) {
+  constexpr double kMm = 1000.0;
+  static constexpr const char* kKinds[] = {"quadratic", "linear", "degenerate", "complex"};
+  ojson roots = ojson::array(), adm = ojson::array();
+  for (int i = 0; i < q.root_count; ++i) roots.push_back(q.roots[i]);
+  for (int i = 0; i < q.admissible_count; ++i) adm.push_back(q.admissible[i]);
+  return {{"A", q.A * kMm}, {"B", q.B * kMm}, {"C", q.C * kMm}, {"kind", kKinds[static_cast<int>(q.kind)]},
+          {"roots", roots}, {"admissible", adm}, {"chosen", Opt(q.chosen)}};
+}
+
+ojson MechanicsJson(const MechanicsDiagnostics& md) {
+  auto vec = [](const Eigen::Vector3d& v) { return ojson::array({v.x(), v.y(), v.z()}); };
+  ojson wheels = ojson::array();
+  for (int k = 0; k < 4; ++k)
+    wheels.push_back({{"force_c", vec(md.wheel_force_C[k])}, {"normal", md.wheel_normal_N[k]},
+                      {"fraction", md.wheel_fraction[k]}});
+  return {{"rho", md.rho},
+          {"rho_s1", md.rho_surface[0]},
+          {"rho_s2", md.rho_surface[1]},
+          {"F_s1_c", vec(md.F_s1_C)},
+          {"F_s2_c", vec(md.F_s2_C)},
+          {"wheels", wheels},
+          {"iterations", md.iterations}};
+}
+
 void FourWheelDiag(const FourWheelDiagnostics& d, ojson* j) {
   constexpr double kMm = 1000.0;  // lengths and moments to mm, N·mm
   (*j)["W_c"] = Vec(d.W_c);
@@ -367,23 +436,7 @@ void FourWheelDiag(const FourWheelDiagnostics& d, ojson* j) {
   (*j)["load_z_s1"] = d.load_z_s1;
   (*j)["dx_s2_pair"] = Opt(d.dx_s2_pair, kMm);
   (*j)["dx_s1_pair"] = Opt(d.dx_s1_pair, kMm);
-  if (d.delta) {
-    const DeltaDiagnostics& g = *d.delta;
-    ojson dd = ojson::object();
-    dd["theta1_deg"] = RadToDeg(g.theta1_rad);
-    dd["theta2_deg"] = RadToDeg(g.theta2_rad);
-    dd["beta1_deg"] = RadToDeg(g.beta1_rad);
-    dd["beta2_deg"] = RadToDeg(g.beta2_rad);
-    dd["eps1_deg"] = RadToDeg(g.eps1_rad);
-    dd["eps2_deg"] = RadToDeg(g.eps2_rad);
-    dd["dbeta_deg"] = Deg(g.dbeta_rad);
-    dd["concavity"] = Opt(g.concavity);
-    dd["slides_toward"] = g.slides_toward ? ojson(*g.slides_toward) : ojson(nullptr);
-    dd["shape"] = g.concave ? ojson(*g.concave ? "concave" : "convex") : ojson(nullptr);
-    (*j)["delta_diag"] = std::move(dd);
-  } else {
-    (*j)["delta_diag"] = nullptr;
-  }
+  (*j)["delta_diag"] = d.delta ? DeltaDiagJson(*d.delta) : ojson(nullptr);
   ojson lift = ojson::array();
   if (d.lift_s2_pair) lift.push_back("s2_pair");
   if (d.lift_s1_pair) lift.push_back("s1_pair");
@@ -398,18 +451,7 @@ void FourWheelDiag(const FourWheelDiagnostics& d, ojson* j) {
   } else {
     (*j)["process"] = nullptr;
   }
-  if (d.quadratic) {
-    const QuadraticDiagnostics& q = *d.quadratic;
-    static constexpr const char* kKinds[] = {"quadratic", "linear", "degenerate", "complex"};
-    ojson roots = ojson::array(), adm = ojson::array();
-    for (int i = 0; i < q.root_count; ++i) roots.push_back(q.roots[i]);
-    for (int i = 0; i < q.admissible_count; ++i) adm.push_back(q.admissible[i]);
-    (*j)["quadratic"] = {{"A", q.A * kMm}, {"B", q.B * kMm}, {"C", q.C * kMm},
-                         {"kind", kKinds[static_cast<int>(q.kind)]}, {"roots", roots}, {"admissible", adm},
-                         {"chosen", Opt(q.chosen)}};
-  } else {
-    (*j)["quadratic"] = nullptr;
-  }
+  (*j)["quadratic"] = d.quadratic ? QuadraticJson(*d.quadratic) : ojson(nullptr);
   (*j)["limit_den"] =
       d.limit_den ? ojson{{"s1", (*d.limit_den)[0]}, {"s2", (*d.limit_den)[1]}} : ojson(nullptr);
   if (d.residuals) {
@@ -421,23 +463,7 @@ void FourWheelDiag(const FourWheelDiagnostics& d, ojson* j) {
     for (const char* k : {"residual_x", "residual_y", "residual_z", "residual_M"}) (*j)[k] = nullptr;
   }
   // slipnav's extension: the mechanics model's solution (options.delta = "mechanics"), else null.
-  if (d.mechanics) {
-    const MechanicsDiagnostics& md = *d.mechanics;
-    auto vec = [](const Eigen::Vector3d& v) { return ojson::array({v.x(), v.y(), v.z()}); };
-    ojson wheels = ojson::array();
-    for (int k = 0; k < 4; ++k)
-      wheels.push_back({{"force_c", vec(md.wheel_force_C[k])}, {"normal", md.wheel_normal_N[k]},
-                        {"fraction", md.wheel_fraction[k]}});
-    (*j)["mechanics"] = {{"rho", md.rho},
-                         {"rho_s1", md.rho_surface[0]},
-                         {"rho_s2", md.rho_surface[1]},
-                         {"F_s1_c", vec(md.F_s1_C)},
-                         {"F_s2_c", vec(md.F_s2_C)},
-                         {"wheels", wheels},
-                         {"iterations", md.iterations}};
-  } else {
-    (*j)["mechanics"] = nullptr;
-  }
+  (*j)["mechanics"] = d.mechanics ? MechanicsJson(*d.mechanics) : ojson(nullptr);
 }
 
 void TwoWheelDiag(const TwoWheelDiagnostics& d, ojson* j) {

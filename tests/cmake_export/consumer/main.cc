@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include <slipnav/maps/io/terrain_json.h>
-#include <slipnav/maps/scenes.h>
+#include <slipnav/maps/sim/scenes.h>
 #include <slipnav/slip/io/score_json.h>
 #include <slipnav/slip/slip_index.h>
 

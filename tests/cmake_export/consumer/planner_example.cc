@@ -10,9 +10,10 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 
-#include <slipnav/maps/lidar_sim.h>
+#include <slipnav/maps/sim/lidar_sim.h>
 #include <slipnav/perception/pipeline.h>
 #include <slipnav/planner/ompl_adapters.h>
+#include <slipnav/traversability/pose_evaluator.h>
 
 int main() {
   namespace ob = ompl::base;
@@ -25,11 +26,11 @@ int main() {
   auto map = std::make_shared<const slipnav::maps::TerrainMap>(seg.map);
 
   // 2. The evaluator: robot, Isg threshold, body collision against the cloud's occupied cells.
-  slipnav::planner::PoseEvaluatorOptions options;
+  slipnav::traversability::PoseEvaluatorOptions options;
   options.isg_threshold = 0.2;
-  options.collision = std::make_shared<const slipnav::planner::BodyCollision>(
-      seg.occupied_world, 0.05, slipnav::planner::BodyBoxFor(slipnav::slip::LazaroRobot()));
-  auto evaluator = std::make_shared<const slipnav::planner::PoseEvaluator>(map, slipnav::slip::LazaroRobot(), options);
+  options.collision = std::make_shared<const slipnav::traversability::BodyCollision>(
+      seg.occupancy, slipnav::traversability::BodyBoxFor(slipnav::slip::LazaroRobot()));
+  auto evaluator = std::make_shared<const slipnav::traversability::PoseEvaluator>(map, slipnav::slip::LazaroRobot(), options);
 
   // 3. Your OMPL problem: SE(2) over the map, slipnav's checker, motion validator and objective.
   auto space = std::make_shared<ob::SE2StateSpace>();
@@ -47,8 +48,8 @@ int main() {
   ss.setPlanner(std::make_shared<ompl::geometric::RRTConnect>(si));
 
   // 4. Isg of one pose, and a plan.
-  const slipnav::planner::PoseVerdict v = evaluator->Evaluate(-2.0, -1.5, 0.0);
-  std::printf("Isg at the start: %.3f (%s)\n", v.isg, std::string(slipnav::planner::ToString(v.rejection)).c_str());
+  const slipnav::traversability::PoseVerdict v = evaluator->Evaluate(-2.0, -1.5, 0.0);
+  std::printf("Isg at the start: %.3f (%s)\n", v.isg, std::string(slipnav::traversability::ToString(v.rejection)).c_str());
   ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
   start->setXY(-2.0, -1.5);
   start->setYaw(0.0);
@@ -61,5 +62,5 @@ int main() {
   if (!v.valid() || v.isg < 0.99) return 1;  // level ground: full grip
   if (!(solved == ob::PlannerStatus::EXACT_SOLUTION)) return 1;
   // The steep ramp straight ahead (26°, μs 0.6): Isg < 0.2 there.
-  return evaluator->Evaluate(2.9, -1.5, 0.0).rejection == slipnav::planner::Rejection::kBelowThreshold ? 0 : 1;
+  return evaluator->Evaluate(2.9, -1.5, 0.0).rejection == slipnav::traversability::Rejection::kBelowThreshold ? 0 : 1;
 }

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// The terrain map: planar surfaces, the edges between them and the surface pairs a wheeled robot
-/// can straddle — what perception writes and the planner reads. World frame W of
-/// slip/conventions.h (Z up), metres, radians. Depends on Eigen and slip/'s conventions only.
+/// can straddle — what perception writes and traversability reads. World frame W: Z up, the frame
+/// of the cloud once levelled (docs/slip-model.md §2.1); metres, radians. Depends on Eigen only.
 ///
 /// Queries are answered through a 2.5D index: a grid over the XY footprint of the surfaces whose
 /// cells list the surfaces that overlap them, so that "which surface is under (x, y)" is one cell
@@ -14,8 +14,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-
-#include "slipnav/slip/conventions.h"
 
 namespace slipnav::maps {
 
@@ -63,16 +61,17 @@ struct SurfacePair {
   EdgeId edge{-1};
 };
 
-/// Roll and pitch (conventions.h) of a plane with normal n_W as seen by a robot heading `yaw_rad`
-/// (about Zw, 0 = along Xw): the normal expressed in the heading-aligned frame, then
-/// α = −asin(n_y), φ = atan2(n_x, n_z) (spec §2.3). This is what the slip core takes as a surface.
-slip::Attitude SurfaceAttitudeForHeading(const Eigen::Vector3d& n_W, double yaw_rad);
-
 /// A friction region: surfaces whose centroid lies inside `polygon_xy` get `mu_s`.
 struct FrictionRegion {
   std::string name;
   double mu_s{0.6};
   std::vector<Eigen::Vector2d> polygon_xy;  ///< [m], any orientation
+};
+
+/// Friction labels: a default μs and polygons with their own (later ones win).
+struct FrictionLabels {
+  double default_mu_s{0.6};
+  std::vector<FrictionRegion> regions;
 };
 
 /// Settings of the 2.5D index.

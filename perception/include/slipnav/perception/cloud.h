@@ -16,13 +16,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "slipnav/common/errors.h"
+
 namespace slipnav::perception {
 
 /// Bad input: the message names the file and what is wrong with it.
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using InputError = DataError;
 
 /// A point cloud in the frame it was recorded in [m].
 struct Cloud {

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "slipnav/maps/occupancy.h"
 #include "slipnav/maps/terrain_map.h"
 #include "slipnav/perception/cloud.h"
 
@@ -75,8 +76,10 @@ struct PerceptionConfig {
   double step_min_height_m{0.04};    ///< a height jump above this across an edge makes it a step
   double min_edge_length_m{0.25};    ///< shorter edges (where surfaces touch at a corner) are dropped
   // friction
-  double default_mu_s{0.6};
-  std::string friction_labels;       ///< a slipnav-friction/1 file; empty: none
+  double default_mu_s{0.6};          ///< μs of a surface without a per-point field or a region
+  /// Surfaces whose centroid lies inside a region get its μs (later regions win), per-point μs
+  /// fields notwithstanding. A slipnav-friction/1 file: maps::io::LoadFrictionLabels().
+  std::vector<maps::FrictionRegion> friction_regions;
   // occupancy (OctoMap)
   double octomap_resolution_m{0.05};
   double octomap_min_height_m{0.05};  ///< points closer than this above the ground under them are ground
@@ -104,7 +107,9 @@ struct SegmentResult {
   Eigen::Vector3d up_in_cloud{Eigen::Vector3d::UnitZ()};        ///< the up axis used, in the cloud's frame
   std::vector<std::int32_t> point_surface;       ///< per input point: surface id, −1 none (cropped, outlier, unsegmented)
   std::vector<Eigen::Vector3f> points_world;     ///< the input points, levelled
-  std::vector<Eigen::Vector3d> occupied_world;   ///< centres of occupied voxels off the traversable surfaces
+  /// The occupied voxels off the traversable surfaces (their points' centroids), at the config's
+  /// octomap_resolution_m: what body collision tests the chassis against.
+  maps::OccupancyMap occupancy;
   std::int64_t voxels{0}, outlier_voxels{0}, cropped_points{0};
   double voxel_m{0.0};  ///< the voxel size the pipeline ran at (after any coarsening)
   StageTimes times;

@@ -12,7 +12,7 @@ namespace slipnav::planner {
 
 struct BenchmarkScene {
   std::string name;
-  std::shared_ptr<const PoseEvaluator> evaluator;
+  std::shared_ptr<const PoseModel> model;
   Pose2 start, goal;
 };
 

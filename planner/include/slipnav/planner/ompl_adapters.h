@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// Thin OMPL adapters over PoseEvaluator for an SE(2) state space: a thread-safe state-validity
-/// checker, a motion validator with separate position and heading resolutions, and a slip-risk
-/// optimisation objective.
+/// Thin OMPL adapters over a traversability::PoseModel for an SE(2) state space: a thread-safe
+/// state-validity checker, a motion validator with separate position and heading resolutions, and a
+/// slip-risk optimisation objective. No physics here: every verdict comes from the model.
 
 #include <array>
 #include <atomic>
@@ -12,9 +12,13 @@
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/objectives/StateCostIntegralObjective.h>
 
-#include "slipnav/planner/pose_evaluator.h"
+#include "slipnav/traversability/pose_model.h"
 
 namespace slipnav::planner {
+
+using traversability::PoseModel;
+using traversability::PoseVerdict;
+using traversability::Rejection;
 
 /// Counts of rejected states by reason (thread-safe).
 class RejectionCounts {
@@ -30,14 +34,14 @@ class RejectionCounts {
 /// `clearance()` is Isg − threshold (negative, or −threshold, where invalid).
 class SlipValidityChecker final : public ompl::base::StateValidityChecker {
  public:
-  SlipValidityChecker(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PoseEvaluator> evaluator,
+  SlipValidityChecker(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PoseModel> model,
                       std::shared_ptr<RejectionCounts> counts = nullptr);
   bool isValid(const ompl::base::State* state) const override;
   double clearance(const ompl::base::State* state) const override;
   PoseVerdict Verdict(const ompl::base::State* state) const;
 
  private:
-  std::shared_ptr<const PoseEvaluator> evaluator_;
+  std::shared_ptr<const PoseModel> model_;
   std::shared_ptr<RejectionCounts> counts_;
 };
 
@@ -59,12 +63,12 @@ class SlipMotionValidator final : public ompl::base::MotionValidator {
 /// Slip risk integrated along motions: state cost = weight · (1 − Isg).
 class SlipRiskObjective final : public ompl::base::StateCostIntegralObjective {
  public:
-  SlipRiskObjective(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PoseEvaluator> evaluator,
+  SlipRiskObjective(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PoseModel> model,
                     double weight = 1.0);
   ompl::base::Cost stateCost(const ompl::base::State* s) const override;
 
  private:
-  std::shared_ptr<const PoseEvaluator> evaluator_;
+  std::shared_ptr<const PoseModel> model_;
   double weight_;
 };
 

@@ -4,13 +4,17 @@
 /// re-check of the returned path, and a plain-data report.
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "slipnav/planner/pose_evaluator.h"
+#include "slipnav/traversability/pose_model.h"
 
 namespace slipnav::planner {
+
+using traversability::PoseModel;
+using traversability::PoseVerdict;
 
 struct Pose2 {
   double x{0.0}, y{0.0}, yaw_rad{0.0};
@@ -54,8 +58,8 @@ struct PlanReport {
   PoseVerdict start_verdict, goal_verdict;
 };
 
-/// Plans. Never reports a path that fails the dense re-check as found.
-PlanReport Plan(std::shared_ptr<const PoseEvaluator> evaluator, const PlanRequest& request);
+/// Plans over the model's bounds. Never reports a path that fails the dense re-check as found.
+PlanReport Plan(std::shared_ptr<const PoseModel> model, const PlanRequest& request);
 
 /// The planner names accepted by PlanRequest::planner.
 std::vector<std::string> PlannerNames();

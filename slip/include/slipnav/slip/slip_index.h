@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The slip index Is of Garcia & Duarte (2025), as specified in `slip-model.md` (the "spec").
-/// Equation numbers "eq N" are the paper's; "§n" are sections of the spec. SI units, radians;
+/// The slip index Is of Garcia & Duarte (2025), as docs/slip-model.md describes it.
+/// Equation numbers "eq N" are the paper's; "§n" are sections of docs/slip-model.md. SI units, radians;
 /// frames and angle conventions in conventions.h.
 ///
 /// Plain data in, plain result out: no I/O, no globals, no hidden state. Two entry points:
@@ -24,7 +24,7 @@
 
 namespace slipnav::slip {
 
-/// Which wheels stand on which surface (spec §7, §8).
+/// Which wheels stand on which surface (slip-model.md §7, §8).
 enum class ContactCase {
   kFront,     ///< front pair on S2, rear pair on S1 (paper eqs 23–35).
   kRight,     ///< right pair on S2, left on S1: the paper's lateral crossing (eq 36). JSON "lateral" or "right".
@@ -33,7 +33,7 @@ enum class ContactCase {
   kTwoWheel,  ///< one pair plus the end effector, the other pair lifted (eqs 37–45).
 };
 
-/// The wheel pair that stays on the ground in the two-wheel case (spec §8).
+/// The wheel pair that stays on the ground in the two-wheel case (slip-model.md §8).
 enum class SupportPair { kRear, kFront, kRight, kLeft };
 
 /// A planar surface: its attitude (conventions.h) and static friction coefficient μs (> 0).
@@ -42,35 +42,35 @@ struct Surface {
   double mu_s{0.5};
 };
 
-/// Arm state: revolute joint θ1 about Zc (0 = along +Xc) and prismatic joint d2 (spec §3.3, §3.4).
+/// Arm state: revolute joint θ1 about Zc (0 = along +Xc) and prismatic joint d2 (slip-model.md §3.3, §3.4).
 struct ArmState {
   double theta1_rad{0.0};
   std::optional<double> d2_m{};  ///< [m]; empty = d2c (end effector in the contact plane).
 };
 
-/// End-effector contact (spec §4.3). In the four-wheel cases force_N is the measured F5;
+/// End-effector contact (slip-model.md §4.3). In the four-wheel cases force_N is the measured F5;
 /// in the two-wheel case it is ignored (F5 is computed) and only surface is used.
 struct EndEffectorContact {
   double force_N{0.0};  ///< F5 ≥ 0 [N].
   int surface{1};       ///< surface touched by the end effector, s_e ∈ {1, 2}.
 };
 
-/// Two-wheel case: the support pair and the surface it stands on, s_p ∈ {1, 2} (spec §8).
+/// Two-wheel case: the support pair and the surface it stands on, s_p ∈ {1, 2} (slip-model.md §8).
 struct TwoWheelSupport {
   SupportPair pair{SupportPair::kRear};
   int surface{1};
 };
 
-enum class Rule4Mode { kConditional, kAlways };  ///< spec §6.3
+enum class Rule4Mode { kConditional, kAlways };  ///< slip-model.md §6.3
 /// Where δ1, δ2 come from in the four-wheel cases (docs/mechanics-model.md).
-///  - kRules: the paper's selection rules (spec §6, heuristic H3) and the x + y sum (H4). Default:
+///  - kRules: the paper's selection rules (slip-model.md §6, heuristic H3) and the x + y sum (H4). Default:
 ///    it reproduces the paper.
 ///  - kMechanics: the full static balance (three force and three moment equations, wheel by wheel)
 ///    closed by the smallest common fraction of the friction cones; no rules, no sum.
 enum class DeltaModel { kRules, kMechanics };
-enum class CombineMode { kSum, kLoad };          ///< spec §7.5: kSum is the paper's x + y.
+enum class CombineMode { kSum, kLoad };          ///< slip-model.md §7.5: kSum is the paper's x + y.
 
-/// Options of spec §13.1.
+/// Options of slip-model.md §13.1.
 struct SlipOptions {
   double horizontal_tol_rad{DegToRad(1.0)};  ///< tol_h ≥ 0 (§6.2).
   Rule4Mode rule4{Rule4Mode::kConditional};
@@ -97,7 +97,7 @@ struct SlipInput {
   SlipOptions options{};
 };
 
-/// Outcome of one evaluation (spec §7.9, §8.4, §9.1).
+/// Outcome of one evaluation (slip-model.md §7.9, §8.4, §9.1).
 enum class SlipStatus {
   kOk,
   kInvalidInput,      ///< §9.1; `problems` says which field and value.
@@ -116,7 +116,7 @@ enum class DeltaRule {
   kMechanics,  ///< DeltaModel::kMechanics: δ from the static balance
 };
 
-/// Diagnostics of the δ selection (spec §9.3 `delta_diag`); angles in radians, as atan2 returns them.
+/// Diagnostics of the δ selection (slip-model.md §9.3 `delta_diag`); angles in radians, as atan2 returns them.
 struct DeltaDiagnostics {
   double theta1_rad{}, theta2_rad{};     ///< inclinations θ1, θ2
   double beta1_rad{}, beta2_rad{};       ///< fall lines, eq 19
@@ -127,7 +127,7 @@ struct DeltaDiagnostics {
   std::optional<bool> concave{};         ///< shape: true = concave, false = convex
 };
 
-/// The quadratic of eq 35 as solved, with the rule δ (spec §9.3 `quadratic`).
+/// The quadratic of eq 35 as solved, with the rule δ (slip-model.md §9.3 `quadratic`).
 struct QuadraticDiagnostics {
   enum class Kind { kQuadratic, kLinear, kDegenerate, kComplex };
   double A{}, B{}, C{};                  ///< [N·m]
@@ -159,7 +159,7 @@ struct MechanicsDiagnostics {
   int iterations{0};                             ///< Newton steps (0: closed form; −1: fallback search)
 };
 
-/// Four-wheel diagnostics (spec §9.3). Lengths in m, moments in N·m.
+/// Four-wheel diagnostics (slip-model.md §9.3). Lengths in m, moments in N·m.
 struct FourWheelDiagnostics {
   Eigen::Vector3d W_c{Eigen::Vector3d::Zero()};     ///< (Wx, Wy, Wz) of eq 3 (not the gravity force)
   Eigen::Vector3d cog_C{Eigen::Vector3d::Zero()};   ///< (xg, yg, zg), eq 4 [m]
@@ -177,7 +177,7 @@ struct FourWheelDiagnostics {
   std::optional<MechanicsDiagnostics> mechanics{};  ///< DeltaModel::kMechanics only
 };
 
-/// Two-wheel diagnostics (spec §9.3).
+/// Two-wheel diagnostics (slip-model.md §9.3).
 struct TwoWheelDiagnostics {
   SupportPair support{SupportPair::kRear};
   int support_surface{1};
@@ -189,7 +189,7 @@ struct TwoWheelDiagnostics {
   std::optional<Eigen::Vector3d> F_pair_C{}, F_pair_S{};  ///< eq 41, eq 43 [N]: kLiftOff, kOk
 };
 
-/// Result of one evaluation (spec §9.3). Never holds NaN or inf. Fields that a status leaves
+/// Result of one evaluation (slip-model.md §9.3). Never holds NaN or inf. Fields that a status leaves
 /// undefined are std::nullopt; Is values, where defined, are in [0, 1].
 struct SlipResult {
   ContactCase contact_case{ContactCase::kFront};
@@ -212,11 +212,11 @@ struct SlipResult {
   double SafeIsg() const { return (ok() && Isg) ? *Isg : 0.0; }
 };
 
-/// Checks the hard limits of spec §9.1 on a configuration; returns one message per problem
+/// Checks the hard limits of slip-model.md §9.1 on a configuration; returns one message per problem
 /// (empty when valid). Messages name the field and its value.
 std::vector<std::string> ValidateInput(const SlipInput& input);
 
-/// Evaluates one configuration from scratch (spec §7 or §8, with §9.1 validation first).
+/// Evaluates one configuration from scratch (slip-model.md §7 or §8, with §9.1 validation first).
 SlipResult EvaluateSlip(const SlipInput& input);
 
 /// Varying part of a configuration for SlipEvaluator.
@@ -275,7 +275,7 @@ class SlipEvaluator {
   std::array<SurfaceCache, 2> cache_{};
 };
 
-/// Friction-direction angles of spec §6.1, in the plane of the surface with attitude `s`.
+/// Friction-direction angles of slip-model.md §6.1, in the plane of the surface with attitude `s`.
 double FallLine(const Attitude& s);   ///< βs, eq 19: gravity projected onto the surface
 double RiseLine(const Attitude& s);   ///< εs, eq 20: straight up the slope (βs + π)
 /// ˢβc, eq 21: the robot's horizontal fall direction h_c expressed in the frame of surface s.
@@ -283,7 +283,7 @@ double RobotFallLineInSurface(const Attitude& s, const Attitude& robot);
 /// ˢεc, eq 22: the opposite of ˢβc.
 double RobotRiseLineInSurface(const Attitude& s, const Attitude& robot);
 
-/// Names used by the JSON interface (spec §9.3, §13.1).
+/// Names used by the JSON interface (slip-model.md §9.3, §13.1).
 std::string_view ToString(ContactCase c);
 std::string_view ToString(SupportPair p);
 std::string_view ToString(SlipStatus s);
@@ -293,7 +293,7 @@ std::string_view ToString(DeltaRule r);
 
 namespace slipnav::slip {
 
-/// All four wheels on one surface (spec I4–I7): the front-crossing equations with S1 = S2 =
+/// All four wheels on one surface (slip-model.md I4–I7): the front-crossing equations with S1 = S2 =
 /// `surface` and the robot parallel to it (robot attitude = surface attitude). With the paper's
 /// `combine = sum` the model is degenerate on the blind line of I12; `combine = load` is not.
 inline SlipInput MakeSingleSurfaceInput(const Surface& surface, const RobotModel& robot = {},

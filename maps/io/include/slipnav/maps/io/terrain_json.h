@@ -21,11 +21,6 @@ TerrainMap TerrainMapFromJson(std::string_view json_text, std::string_view sourc
 void SaveTerrainMap(const TerrainMap& map, const std::string& path);  ///< @throws std::runtime_error
 TerrainMap LoadTerrainMap(const std::string& path);                    ///< @throws std::runtime_error
 
-/// Friction labels: a default μs and polygons with their own (later ones win).
-struct FrictionLabels {
-  double default_mu_s{0.6};
-  std::vector<FrictionRegion> regions;
-};
 FrictionLabels FrictionLabelsFromJson(std::string_view json_text, std::string_view source = "<friction labels>");
 FrictionLabels LoadFrictionLabels(const std::string& path);  ///< @throws std::runtime_error
 

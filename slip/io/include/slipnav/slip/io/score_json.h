@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The JSON exchange format of the specification (`slip-model.md` §13.1 configuration, §9.3
+/// The JSON exchange format (docs/slip-model.md §13.1 configuration, §9.3
 /// result). The file edge uses the paper's units: millimetres, newtons and degrees; the library
 /// inside uses SI (conventions.h). nlohmann-json stays private to this target.
 
@@ -14,8 +14,8 @@
 namespace slipnav::slip::io {
 
 struct ParseOptions {
-  /// The spec (§9.1) ignores unknown keys. slipnav rejects them by default, naming the key, since a
-  /// misspelt key (`"rol_deg"`) would otherwise silently take its default. false = the spec's rule.
+  /// The exchange format's own rule (slip-model.md §9.1) ignores unknown keys. slipnav rejects them by default, naming the key, since a
+  /// misspelt key (`"rol_deg"`) would otherwise silently take its default. false = that rule.
   bool reject_unknown_keys{true};
   /// Defaults for the `robot` block (e.g. from a robot YAML file); the JSON keys override them.
   RobotModel default_robot{};

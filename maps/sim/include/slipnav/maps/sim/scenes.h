@@ -1,10 +1,11 @@
 #pragma once
 /// @file
-/// Analytic terrain scenes with exact ground truth: the paper's Tab. 4 obstacles (spec §12.3), ramps,
+/// Analytic terrain scenes with exact ground truth: the paper's Tab. 4 obstacles (slip-model.md §12.3), ramps,
 /// ridges, valleys and steps. Each is a TerrainMap whose surfaces, edges and pairs are exact, so tests
 /// and the planner can run on them without a point cloud. Robot heading +Xw crosses the obstacle.
 
 #include "slipnav/maps/terrain_map.h"
+#include "slipnav/slip/conventions.h"
 
 namespace slipnav::maps {
 
@@ -25,7 +26,7 @@ struct TwoPlaneScene {
 /// that do not cross inside the rectangle.
 TerrainMap MakeTwoPlaneScene(const TwoPlaneScene& scene);
 
-/// The paper's Tab. 4 obstacles (spec §12.3): 'A' frontal ascent, 'B' lateral descent, 'C' lateral
+/// The paper's Tab. 4 obstacles (slip-model.md §12.3): 'A' frontal ascent, 'B' lateral descent, 'C' lateral
 /// trench (parallel planes, with a 0.1 m step). @throws std::invalid_argument for another letter.
 TwoPlaneScene Tab4Scene(char which);
 
@@ -35,7 +36,7 @@ TerrainMap MakeRampScene(double slope_rad, double length_m, double mu_s = 0.6, I
 
 /// The planner's default scene: level ground, a plateau `height_m` up, and two ramps leading to it
 /// side by side — a gentle one (y > 0) and a steep one (y < 0) straight ahead of the start. With
-/// μs = `mu_s` the steep ramp is below Isg 0.2 when tan(steep) > 0.8 μs (spec §12.2).
+/// μs = `mu_s` the steep ramp is below Isg 0.2 when tan(steep) > 0.8 μs (slip-model.md §12.2).
 struct TwoRampScene {
   double gentle_rad{0.13962634015954636};  ///< 8°
   double steep_rad{0.4537856055185257};    ///< 26°

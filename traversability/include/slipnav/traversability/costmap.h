@@ -9,9 +9,9 @@
 
 #include <Eigen/Core>
 
-#include "slipnav/planner/pose_evaluator.h"
+#include "slipnav/traversability/pose_evaluator.h"
 
-namespace slipnav::planner {
+namespace slipnav::traversability {
 
 struct CostmapOptions {
   double resolution_m{0.05};
@@ -37,4 +37,4 @@ struct Costmap {
 /// @throws std::invalid_argument for resolution ≤ 0, headings < 1, or more than 50 M cells.
 Costmap ComputeCostmap(const PoseEvaluator& evaluator, const CostmapOptions& options);
 
-}  // namespace slipnav::planner
+}  // namespace slipnav::traversability

@@ -1,19 +1,20 @@
 #pragma once
 /// @file
-/// Body collision: the robot's chassis as a box against the occupied space of the terrain (the
-/// OctoMap that perception writes), through FCL's box-vs-fcl::OcTree query. FCL and OctoMap stay in
-/// the .cc: this header is Eigen and std only. Immutable after construction, so thread safe.
+/// Body collision: the robot's chassis as a box against the occupied space of the terrain
+/// (maps::OccupancyMap: what perception finds, or a `.bt` read by maps::io::ReadOccupancyBt),
+/// through FCL's box-vs-fcl::OcTree query. FCL and OctoMap stay in the .cc: this header is Eigen
+/// and std only. Immutable after construction, so thread safe.
 
+#include <cstddef>
 #include <memory>
-#include <string>
-#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "slipnav/maps/occupancy.h"
 #include "slipnav/slip/robot_model.h"
 
-namespace slipnav::planner {
+namespace slipnav::traversability {
 
 /// The chassis as a box in the robot frame C (Xc forward, Zc along the support plane's normal).
 struct BodyBox {
@@ -28,10 +29,9 @@ BodyBox BodyBoxFor(const slip::RobotModel& robot);
 
 class BodyCollision {
  public:
-  /// An occupancy tree of `resolution_m` with every cell holding a point of `occupied_W` occupied.
-  BodyCollision(const std::vector<Eigen::Vector3d>& occupied_W, double resolution_m, BodyBox box);
-  /// Reads an OctoMap `.bt`. @throws std::runtime_error naming the file.
-  static std::shared_ptr<const BodyCollision> FromBt(const std::string& path, BodyBox box);
+  /// An occupancy tree of the map's resolution with every cell holding one of its points occupied.
+  /// @throws std::invalid_argument for a resolution that is not > 0.
+  BodyCollision(const maps::OccupancyMap& occupancy, BodyBox box);
 
   /// The pose of the box's centre for a robot whose support plane has unit normal `n_W` through
   /// `on_plane_W` (a point under Oc), heading `yaw_rad`.
@@ -40,7 +40,7 @@ class BodyCollision {
   bool InCollision(const Eigen::Isometry3d& T_W_box) const;
 
   const BodyBox& box() const { return box_; }
-  std::size_t occupied_cells() const { return cells_; }
+  std::size_t occupied_cells() const { return cells_; }  ///< distinct occupied cells
 
   struct Impl;  ///< opaque: the FCL objects
 
@@ -50,4 +50,4 @@ class BodyCollision {
   std::size_t cells_{0};
 };
 
-}  // namespace slipnav::planner
+}  // namespace slipnav::traversability

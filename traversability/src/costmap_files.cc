@@ -1,6 +1,7 @@
 // Costmap files.
 
-#include "costmap_files.h"
+#include "slipnav/traversability/costmap_files.h"
+#include "slipnav/common/errors.h"
 
 #include <cmath>
 #include <cstdio>
@@ -8,12 +9,12 @@
 #include <fstream>
 #include <sstream>
 
-namespace slipnav::app {
+namespace slipnav::traversability {
 namespace {
 
-void WritePgm(const std::string& path, const planner::Costmap& cm, int heading) {
+void WritePgm(const std::string& path, const Costmap& cm, int heading) {
   std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  if (!out) throw DataError(path + ": cannot write");
   out << "P5\n# slipnav costmap: 255 * Isg, 0 where there is no ground\n" << cm.width << " " << cm.height << "\n255\n";
   std::string row(static_cast<size_t>(cm.width), '\0');
   for (int r = cm.height - 1; r >= 0; --r) {  // the image's first row is the highest y
@@ -21,19 +22,19 @@ void WritePgm(const std::string& path, const planner::Costmap& cm, int heading) 
       row[static_cast<size_t>(c)] = static_cast<char>(CostmapPixel(heading < 0 ? cm.WorstAt(r, c) : cm.At(heading, r, c)));
     out.write(row.data(), static_cast<std::streamsize>(row.size()));
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  if (!out) throw DataError(path + ": write failed");
 }
 
-void WriteYaml(const std::string& path, const std::string& image, const planner::Costmap& cm, double threshold,
+void WriteYaml(const std::string& path, const std::string& image, const Costmap& cm, double threshold,
                const std::string& what) {
   std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  if (!out) throw DataError(path + ": cannot write");
   out.precision(10);
   out << "# slipnav costmap (" << what << "): lethal where Isg < " << threshold << "\n"
       << "image: " << image << "\nresolution: " << cm.resolution_m << "\norigin: [" << cm.origin_xy.x() << ", "
       << cm.origin_xy.y() << ", 0.0]\nnegate: 0\noccupied_thresh: " << 1.0 - threshold
       << "\nfree_thresh: 0.1\nmode: scale\n";
-  if (!out) throw std::runtime_error(path + ": write failed");
+  if (!out) throw DataError(path + ": write failed");
 }
 
 }  // namespace
@@ -43,7 +44,7 @@ int CostmapPixel(float isg) {
   return static_cast<int>(std::lround(255.0 * std::clamp(static_cast<double>(isg), 0.0, 1.0)));
 }
 
-void WriteCostmapFiles(const planner::Costmap& cm, double threshold, const std::string& dir) {
+void WriteCostmapFiles(const Costmap& cm, double threshold, const std::string& dir) {
   std::filesystem::create_directories(dir);
   const std::filesystem::path d(dir);
   WritePgm((d / "worst.pgm").string(), cm, -1);
@@ -59,10 +60,10 @@ void WriteCostmapFiles(const planner::Costmap& cm, double threshold, const std::
   // Raw layers: float32, little-endian (x86/ARM), layer-major, row 0 at the lowest y, NaN unknown.
   const std::string f32 = (d / "layers.f32").string();
   std::ofstream raw(f32, std::ios::binary);
-  if (!raw) throw std::runtime_error(f32 + ": cannot write");
+  if (!raw) throw DataError(f32 + ": cannot write");
   raw.write(reinterpret_cast<const char*>(cm.worst.data()), static_cast<std::streamsize>(cm.worst.size() * sizeof(float)));
   raw.write(reinterpret_cast<const char*>(cm.isg.data()), static_cast<std::streamsize>(cm.isg.size() * sizeof(float)));
-  if (!raw) throw std::runtime_error(f32 + ": write failed");
+  if (!raw) throw DataError(f32 + ": write failed");
   std::ofstream js((d / "layers.json").string());
   js.precision(10);
   js << "{\n  \"format\": \"slipnav-costmap/1\",\n  \"file\": \"layers.f32\",\n  \"dtype\": \"float32 little-endian\",\n"
@@ -74,7 +75,7 @@ void WriteCostmapFiles(const planner::Costmap& cm, double threshold, const std::
      << "  \"threshold\": " << threshold << ",\n  \"layers\": [\"worst\"";
   for (int k = 0; k < cm.headings; ++k) js << ", \"yaw_deg " << slip::RadToDeg(cm.YawRad(k)) << "\"";
   js << "]\n}\n";
-  if (!js) throw std::runtime_error((d / "layers.json").string() + ": write failed");
+  if (!js) throw DataError((d / "layers.json").string() + ": write failed");
 }
 
-}  // namespace slipnav::app
+}  // namespace slipnav::traversability

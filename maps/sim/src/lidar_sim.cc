@@ -1,6 +1,6 @@
 // LiDAR simulation over analytic terrain, and the catalogue of generated scenes.
 
-#include "slipnav/maps/lidar_sim.h"
+#include "slipnav/maps/sim/lidar_sim.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include <Eigen/Geometry>
 
-#include "slipnav/maps/scenes.h"
+#include "slipnav/maps/sim/scenes.h"
 
 namespace slipnav::maps {
 namespace {
@@ -225,7 +225,7 @@ SampledCloud SampleLidar(const TerrainMap& truth, const std::vector<SensorPose>&
 }
 
 std::vector<std::pair<std::string, std::string>> GeneratedSceneCatalogue() {
-  return {{"tab4-a", "Tab. 4 obstacle A: frontal ascent (spec 12.3), mu 1.0 / 0.2"},
+  return {{"tab4-a", "Tab. 4 obstacle A: frontal ascent (slip-model.md §12), mu 1.0 / 0.2"},
           {"tab4-b", "Tab. 4 obstacle B: lateral descent, mu 0.4"},
           {"tab4-c", "Tab. 4 obstacle C: lateral trench, 0.1 m step, both rolled 10 deg"},
           {"fig9-front", "Fig. 9 hinge, S2 pitched 15 deg ahead of the robot"},

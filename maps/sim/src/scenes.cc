@@ -1,6 +1,6 @@
 // Analytic scenes with exact ground truth.
 
-#include "slipnav/maps/scenes.h"
+#include "slipnav/maps/sim/scenes.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -41,7 +41,7 @@ PlanarSurface Surface(const Eigen::Vector3d& n, double d, const std::vector<Eige
   return s;
 }
 
-// Shape of the edge from S1 to S2 along the horizontal direction u (spec §6.3: Δσ > 0 is concave).
+// Shape of the edge from S1 to S2 along the horizontal direction u (slip-model.md §6.3: Δσ > 0 is concave).
 EdgeShape ShapeAcross(const Eigen::Vector3d& n1, const Eigen::Vector3d& n2, const Eigen::Vector2d& u) {
   const double sigma1 = -(n1.x() * u.x() + n1.y() * u.y()) / n1.z();
   const double sigma2 = -(n2.x() * u.x() + n2.y() * u.y()) / n2.z();

@@ -1,12 +1,12 @@
 // Slip costmaps.
 
-#include "slipnav/planner/costmap.h"
+#include "slipnav/traversability/costmap.h"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-namespace slipnav::planner {
+namespace slipnav::traversability {
 
 double Costmap::YawRad(int k) const { return 2.0 * slip::kPi * k / headings; }
 
@@ -45,4 +45,4 @@ Costmap ComputeCostmap(const PoseEvaluator& ev, const CostmapOptions& o) {
   return cm;
 }
 
-}  // namespace slipnav::planner
+}  // namespace slipnav::traversability

@@ -10,11 +10,11 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "costmap_files.h"
-#include "slipnav/maps/lidar_sim.h"
-#include "slipnav/maps/scenes.h"
+#include "slipnav/traversability/costmap_files.h"
+#include "slipnav/maps/sim/lidar_sim.h"
+#include "slipnav/maps/sim/scenes.h"
 
-namespace slipnav::app {
+namespace slipnav::traversability {
 namespace {
 
 struct Pgm {
@@ -46,11 +46,11 @@ Pgm ReadPgm(const std::string& path) {
 
 TEST(Costmap, MapServerFilesMatchDirectEvaluations) {
   auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
-  const planner::PoseEvaluator ev(map, slip::LazaroRobot());
-  planner::CostmapOptions o;
+  const traversability::PoseEvaluator ev(map, slip::LazaroRobot());
+  traversability::CostmapOptions o;
   o.resolution_m = 0.25;
   o.headings = 8;
-  const planner::Costmap cm = planner::ComputeCostmap(ev, o);
+  const traversability::Costmap cm = traversability::ComputeCostmap(ev, o);
   const std::string dir = (std::filesystem::temp_directory_path() / "slipnav_costmap_test").string();
   std::filesystem::remove_all(dir);
   WriteCostmapFiles(cm, 0.2, dir);
@@ -81,8 +81,8 @@ TEST(Costmap, MapServerFilesMatchDirectEvaluations) {
       }
       double min_isg = 1.0;
       for (int k = 0; k < 8; ++k) {
-        const planner::PoseVerdict v = ev.Evaluate(x, yw, 2.0 * slip::kPi * k / 8);
-        const double isg = v.valid() || v.rejection == planner::Rejection::kBelowThreshold ? v.isg : 0.0;
+        const traversability::PoseVerdict v = ev.Evaluate(x, yw, 2.0 * slip::kPi * k / 8);
+        const double isg = v.valid() || v.rejection == traversability::Rejection::kBelowThreshold ? v.isg : 0.0;
         min_isg = std::min(min_isg, isg);
         if (k == 0) {
           EXPECT_NEAR(h0.At(r, c), 255.0 * isg, 0.5 + 1e-3) << x << " " << yw;
@@ -124,31 +124,31 @@ TEST(Costmap, MapServerFilesMatchDirectEvaluations) {
 // model evaluates (docs/mechanics-model.md, M7).
 TEST(Costmap, VerdictCountsAndTheMechanicsModelEvaluatesWhatThePapersCannot) {
   auto map = std::make_shared<const maps::TerrainMap>(maps::MakeGeneratedScene("tab4-a").truth);
-  planner::CostmapOptions co;
+  traversability::CostmapOptions co;
   co.resolution_m = 0.05;
   co.headings = 16;
-  std::array<planner::Costmap, 2> cm;
+  std::array<traversability::Costmap, 2> cm;
   for (int m = 0; m < 2; ++m) {
-    planner::PoseEvaluatorOptions eo;
+    traversability::PoseEvaluatorOptions eo;
     eo.slip.delta_model = m ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
-    cm[m] = planner::ComputeCostmap(planner::PoseEvaluator(map, slip::LazaroRobot(), eo), co);
+    cm[m] = traversability::ComputeCostmap(traversability::PoseEvaluator(map, slip::LazaroRobot(), eo), co);
     long ground = 0, total = 0;
     for (float v : cm[m].worst) ground += std::isfinite(v);
     for (long n : cm[m].verdicts) total += n;
     EXPECT_EQ(total, ground * co.headings);
   }
-  const auto failures = [](const planner::Costmap& c) {
-    return c.verdicts[static_cast<size_t>(planner::Rejection::kModelFailure)];
+  const auto failures = [](const traversability::Costmap& c) {
+    return c.verdicts[static_cast<size_t>(traversability::Rejection::kModelFailure)];
   };
   EXPECT_GT(failures(cm[0]), 0);
   EXPECT_LT(failures(cm[1]), failures(cm[0]));
   std::printf("tab4-a truth, 0.05 m x 16 headings: model_failure %ld (rules) vs %ld (mechanics)\n", failures(cm[0]),
               failures(cm[1]));
   // The geometric rejections do not depend on the slip model.
-  for (auto r : {planner::Rejection::kOffMap, planner::Rejection::kWheelOverGap, planner::Rejection::kUnsupportedSplit,
-                 planner::Rejection::kLiftedWheel})
-    EXPECT_EQ(cm[0].verdicts[static_cast<size_t>(r)], cm[1].verdicts[static_cast<size_t>(r)]) << planner::ToString(r);
+  for (auto r : {traversability::Rejection::kOffMap, traversability::Rejection::kWheelOverGap, traversability::Rejection::kUnsupportedSplit,
+                 traversability::Rejection::kLiftedWheel})
+    EXPECT_EQ(cm[0].verdicts[static_cast<size_t>(r)], cm[1].verdicts[static_cast<size_t>(r)]) << ToString(r);
 }
 
 }  // namespace
-}  // namespace slipnav::app
+}  // namespace slipnav::traversability

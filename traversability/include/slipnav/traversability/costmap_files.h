@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "slipnav/planner/costmap.h"
+#include "slipnav/traversability/costmap.h"
 
-namespace slipnav::app {
+namespace slipnav::traversability {
 
 /// PGM value of a cell: round(255·Isg); unknown (no ground) is 0, lethal — a PGM has no alpha for
 /// map_server's "unknown" in mode scale, and a navigation stack must not drive where there is no ground.
@@ -16,6 +16,6 @@ int CostmapPixel(float isg);
 /// DIR/layers.{f32,json}. In the YAML (negate 0, mode scale) occupied_thresh = 1 − threshold, so a
 /// cell is lethal exactly where Isg < threshold; free_thresh = 0.1 (Isg > 0.9 is free).
 /// @throws std::runtime_error naming the file that cannot be written.
-void WriteCostmapFiles(const planner::Costmap& costmap, double threshold, const std::string& dir);
+void WriteCostmapFiles(const Costmap& costmap, double threshold, const std::string& dir);
 
-}  // namespace slipnav::app
+}  // namespace slipnav::traversability

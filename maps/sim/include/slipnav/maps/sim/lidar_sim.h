@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "slipnav/maps/terrain_map.h"
+#include "slipnav/slip/conventions.h"
 
 namespace slipnav::maps {
 
@@ -56,7 +57,7 @@ struct GeneratedScene {
 /// Names accepted by MakeGeneratedScene(), each with a one-line description.
 std::vector<std::pair<std::string, std::string>> GeneratedSceneCatalogue();
 
-/// Builds a scene of the catalogue: "tab4-a", "tab4-b", "tab4-c" (spec §12.3), "fig9-front",
+/// Builds a scene of the catalogue: "tab4-a", "tab4-b", "tab4-c" (slip-model.md §12.3), "fig9-front",
 /// "fig9-lateral", "fig9-oblique" (the paper's Fig. 9 hinge shapes, S2 at 15°), "ramp", "ridge",
 /// "valley", "step", "two-ramp" (the planner's default scene). @throws std::invalid_argument for an
 /// unknown name, listing the known ones.

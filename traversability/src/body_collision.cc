@@ -1,10 +1,10 @@
 // FCL box against fcl::OcTree.
 
-#include "slipnav/planner/body_collision.h"
+#include "slipnav/traversability/body_collision.h"
 
-#include <fstream>
-#include <iostream>
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
@@ -12,9 +12,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <octomap/OcTree.h>
 
-#include "slipnav/maps/io/occupancy.h"
-
-namespace slipnav::planner {
+namespace slipnav::traversability {
 
 struct BodyCollision::Impl {
   std::shared_ptr<fcl::CollisionGeometryd> tree_geometry;
@@ -38,39 +36,17 @@ BodyBox BodyBoxFor(const slip::RobotModel& r) {
   return b;
 }
 
-BodyCollision::BodyCollision(const std::vector<Eigen::Vector3d>& occupied_W, double resolution_m, BodyBox box)
-    : box_(box) {
-  if (!(resolution_m > 0.0)) throw std::invalid_argument("body collision: resolution must be > 0");
-  auto tree = std::make_shared<octomap::OcTree>(resolution_m);
-  for (const auto& p : occupied_W)
+BodyCollision::BodyCollision(const maps::OccupancyMap& occupancy, BodyBox box) : box_(box) {
+  const double res = occupancy.resolution_m;
+  if (!(res > 0.0) || !std::isfinite(res))
+    throw std::invalid_argument("body collision: resolution " + std::to_string(res) + " m must be > 0");
+  auto tree = std::make_shared<octomap::OcTree>(res);
+  for (const auto& p : occupancy.occupied_W)
     tree->updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())),
                      true, true);
   tree->updateInnerOccupancy();
-  cells_ = occupied_W.empty() ? 0 : tree->getNumLeafNodes();
+  cells_ = occupancy.occupied_W.empty() ? 0 : tree->getNumLeafNodes();
   impl_ = Make(std::move(tree), box_);
-}
-
-std::shared_ptr<const BodyCollision> BodyCollision::FromBt(const std::string& path, BodyBox box) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the OctoMap");
-  maps::io::CheckOccupancyBt(path);  // OctoMap's reader trusts the file
-  auto tree = std::make_shared<octomap::OcTree>(0.1);
-  bool ok;
-  {
-    // OctoMap reports progress on std::cout / std::cerr.
-    std::streambuf* out = std::cout.rdbuf(nullptr);
-    std::streambuf* err = std::cerr.rdbuf(nullptr);
-    ok = tree->readBinary(in);
-    std::cout.rdbuf(out);
-    std::cout.clear();
-    std::cerr.rdbuf(err);
-    std::cerr.clear();
-  }
-  if (!ok) throw std::runtime_error(path + ": not a readable OctoMap .bt file");
-  auto c = std::shared_ptr<BodyCollision>(new BodyCollision({}, tree->getResolution(), box));
-  c->cells_ = tree->getNumLeafNodes();
-  c->impl_ = Make(std::move(tree), box);
-  return c;
 }
 
 namespace {
@@ -110,4 +86,4 @@ bool BodyCollision::InCollision(const Eigen::Isometry3d& T_W_box) const {
   return result.isCollision();
 }
 
-}  // namespace slipnav::planner
+}  // namespace slipnav::traversability

@@ -1,0 +1,88 @@
+// The scene and model options shared by plan, benchmark and costmap.
+
+#include "scene.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "segment_support.h"
+#include "slipnav/maps/io/occupancy.h"
+#include "slipnav/maps/io/terrain_json.h"
+#include "slipnav/slip/io/robot_yaml.h"
+
+namespace slipnav::app {
+
+void AddSceneOptions(CLI::App* cmd, SceneOptions* o, const std::string& default_text) {
+  cmd->add_option("--map", o->map_path, "terrain map (slipnav-terrain/1 JSON); " + default_text)
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--cloud", o->cloud_path,
+                  "recorded point cloud (PCD, PLY, text, ROS bag), segmented into a terrain map first")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--config", o->perception_config, "with --cloud: perception parameters (YAML)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--up", o->up, "with --cloud: gravity (none, auto, x,y,z, rpy:r,p,y deg, quat:w,x,y,z)");
+  cmd->add_option("--topic", o->topic, "with a bag: the sensor_msgs/PointCloud2 topic");
+  cmd->add_option("--octomap", o->octomap_path, "the occupied space (OctoMap .bt) for body collision")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--no-collision", o->no_collision, "no body collision");
+}
+
+void AddModelOptions(CLI::App* cmd, ModelOptions* o) {
+  cmd->add_option("--delta", o->delta,
+                  "the slip model's friction directions: rules (the paper's, default) or mechanics (the static "
+                  "balance, docs/mechanics-model.md)")
+      ->check(CLI::IsMember({"rules", "mechanics"}))
+      ->capture_default_str();
+  cmd->add_flag("--contact-set", o->contact_set,
+                "evaluate the states the paper's cases do not cover (a diagonal split, three or more surfaces, a "
+                "lifted wheel) with the general contact-set margin (docs/contact-margin.md) instead of rejecting them");
+}
+
+Scene LoadScene(const SceneOptions& o, const slip::RobotModel& robot, bool embedded_default,
+                const std::string& command) {
+  if (!o.cloud_path.empty() && !o.map_path.empty()) throw std::invalid_argument("give --cloud or --map, not both");
+  Scene scene;
+  // With neither, the embedded scene: the two-ramp scene as a LiDAR saw it (maps/data/scenes), so
+  // that the default jobs run the whole chain, cloud → terrain map → plan or costmap.
+  std::string cloud = o.cloud_path;
+  if (cloud.empty() && o.map_path.empty() && embedded_default) cloud = DefaultScenePath("two-ramp.pcd");
+  scene.embedded = o.map_path.empty() && !cloud.empty() && std::filesystem::path(cloud).stem() == "two-ramp";
+  perception::SegmentResult segmented;
+  perception::PerceptionConfig config;
+  if (!cloud.empty()) {
+    SegmentOptions so;
+    so.config_path = o.perception_config;
+    so.up = o.up;
+    so.topic = o.topic;
+    perception::ReadReport report;
+    segmented = SegmentForCommand(cloud, so, &report, &config);
+    std::fprintf(stderr, "slipnav %s: %zu surfaces, %zu edges from %s (%.2f s)\n", command.c_str(),
+                 segmented.map.surfaces().size(), segmented.map.edges().size(), cloud.c_str(), segmented.times.total);
+    scene.map = std::make_shared<const maps::TerrainMap>(segmented.map);
+    scene.source = cloud;
+  } else if (!o.map_path.empty()) {
+    scene.map = std::make_shared<const maps::TerrainMap>(maps::io::LoadTerrainMap(o.map_path));
+    scene.source = o.map_path;
+  }
+  if (o.no_collision) return scene;
+  const traversability::BodyBox box = traversability::BodyBoxFor(robot);
+  if (!o.octomap_path.empty())
+    scene.collision = std::make_shared<const traversability::BodyCollision>(maps::io::ReadOccupancyBt(o.octomap_path), box);
+  else if (!segmented.occupancy.occupied_W.empty())
+    scene.collision = std::make_shared<const traversability::BodyCollision>(segmented.occupancy, box);
+  return scene;
+}
+
+void ApplyModelOptions(const ModelOptions& o, traversability::PoseEvaluatorOptions* eo) {
+  eo->slip.delta_model = o.delta == "mechanics" ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
+  eo->contact_set = o.contact_set;
+}
+
+slip::RobotModel LoadRobot(const std::string& path) {
+  return path.empty() ? slip::LazaroRobot() : slip::io::LoadRobotYaml(path);
+}
+
+}  // namespace slipnav::app

@@ -1,0 +1,224 @@
+// Poses over analytic scenes against their ground truth: the settled chassis, the slip core's
+// case, the slope-only baseline, the contact-set margin, model failures, thread safety.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "slipnav/maps/sim/scenes.h"
+#include "slipnav/traversability/pose_evaluator.h"
+
+namespace slipnav::traversability {
+namespace {
+
+constexpr double kDeg = slip::kPi / 180.0;
+
+std::shared_ptr<const PoseEvaluator> RampEvaluator(double slope_deg, PoseEvaluatorOptions opt = {}) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeRampScene(slope_deg * kDeg, 2.0, 0.6));
+  return std::make_shared<const PoseEvaluator>(map, slip::LazaroRobot(), opt);
+}
+
+TEST(PoseEvaluator, LevelGroundIsFullGripInEveryHeading) {
+  const auto ev = RampEvaluator(12);
+  for (double yaw = -170; yaw <= 180; yaw += 10) {
+    const PoseVerdict v = ev->Evaluate(-1.5, 0.3, yaw * kDeg);
+    ASSERT_TRUE(v.valid()) << ToString(v.rejection);
+    EXPECT_TRUE(v.single_surface);
+    EXPECT_EQ(v.isg, 1.0);
+  }
+}
+
+TEST(PoseEvaluator, OnTheRampTheSinglePlaneClosedForm) {
+  const auto ev = RampEvaluator(12);
+  const double expected = 1.0 - std::tan(12 * kDeg) / 0.6;  // slip-model.md I4
+  for (double yaw : {0.0, 30.0, 90.0, 150.0, 180.0, -100.0}) {
+    const PoseVerdict v = ev->Evaluate(1.0, 0.0, yaw * kDeg);
+    ASSERT_TRUE(v.single_surface) << yaw;
+    ASSERT_TRUE(v.slip.ok()) << yaw << " " << slip::ToString(v.slip.status);
+    EXPECT_NEAR(v.isg, expected, 1e-9) << yaw;
+  }
+  // Facing up the ramp the robot is pitched nose up by the slope (φ < 0, conventions.h).
+  EXPECT_NEAR(ev->Evaluate(1.0, 0.0, 0.0).robot.pitch_rad, -12 * kDeg, 1e-12);
+  EXPECT_NEAR(ev->Evaluate(1.0, 0.0, 90 * kDeg).robot.roll_rad, -12 * kDeg, 1e-12);  // rises to the right
+}
+
+// The slope-only baseline agrees with the slip index where the slip index is the single-plane
+// closed form, and tests nothing else.
+TEST(PoseEvaluator, SlopeOnlyBaseline) {
+  PoseEvaluatorOptions opt;
+  opt.slope_only = true;
+  const auto slope = RampEvaluator(12, opt), full = RampEvaluator(12);
+  EXPECT_NEAR(slope->Evaluate(1.0, 0.0, 0.3).isg, full->Evaluate(1.0, 0.0, 0.3).isg, 1e-9);
+  EXPECT_EQ(slope->Evaluate(-1.5, 0.0, 0.0).isg, 1.0);
+  EXPECT_EQ(RampEvaluator(26, opt)->Evaluate(1.0, 0.0, 0.0).rejection, Rejection::kBelowThreshold);
+  EXPECT_FALSE(slope->Evaluate(1.0, 0.0, 0.3).slip.four_wheel.has_value());  // the slip core never ran
+}
+
+TEST(PoseEvaluator, CrossingTheFootOfTheRamp) {
+  const auto ev = RampEvaluator(12);
+  // Heading +x with the front pair on the ramp and the rear pair on the ground: a front crossing.
+  const PoseVerdict front = ev->Evaluate(0.0, 0.0, 0.0);
+  ASSERT_TRUE(front.valid()) << ToString(front.rejection);
+  EXPECT_EQ(front.contact_case, slip::ContactCase::kFront);
+  EXPECT_EQ(front.wheel_surface[0], 1);  // FL on the ramp
+  EXPECT_EQ(front.wheel_surface[2], 0);  // RL on the ground
+  // The chassis rests on both: pitch = −atan(z_front / wheelbase).
+  const double z_front = 0.209 * std::tan(12 * kDeg);
+  EXPECT_NEAR(front.robot.pitch_rad, -std::atan(z_front / 0.400), 1e-12);
+  // Heading +y: the right pair is on the ramp — the paper's lateral crossing.
+  const PoseVerdict lateral = ev->Evaluate(0.0, 0.0, 90 * kDeg);
+  ASSERT_TRUE(lateral.valid()) << ToString(lateral.rejection);
+  EXPECT_EQ(lateral.contact_case, slip::ContactCase::kRight);
+  // Heading 45°, placed so that only the front-right wheel is on the ramp: a diagonal split.
+  EXPECT_EQ(ev->Evaluate(-0.2, 0.0, -45 * kDeg).rejection, Rejection::kUnsupportedSplit);
+  // Outside the map.
+  EXPECT_EQ(ev->Evaluate(-2.9, 0.0, 0.0).rejection, Rejection::kOffMap);
+}
+
+// Crossing the foot of the ramp slightly off square: the two front wheels reach the edge
+// y_t·tan(angle) apart. Within edge_snap_m (5 cm) that is still the paper's front crossing;
+// far off square the robot passes through a diagonal split, which the model does not cover.
+TEST(PoseEvaluator, CrossingAnEdgeOffSquare) {
+  const auto ev = RampEvaluator(12);
+  // Counts the poses along the crossing that the model does not cover (a split it has no case for,
+  // or a wheel in the air: the chassis on three wheels); any other rejection fails the test.
+  auto uncovered = [&](double yaw_deg) {
+    int n = 0;
+    for (double x = -0.6; x <= 0.6; x += 0.005) {
+      const PoseVerdict v = ev->Evaluate(x, 0.0, yaw_deg * kDeg);
+      if (v.rejection == Rejection::kUnsupportedSplit || v.rejection == Rejection::kLiftedWheel) ++n;
+      else if (!v.valid()) ADD_FAILURE() << "yaw " << yaw_deg << ", x " << x << ": " << ToString(v.rejection);
+    }
+    return n;
+  };
+  EXPECT_EQ(uncovered(0.0), 0);
+  EXPECT_EQ(uncovered(10.0), 0);  // the front wheels reach the edge 0.398·tan 10° = 7 cm apart: within the snap
+  EXPECT_GT(uncovered(40.0), 0);  // 33 cm apart: the robot passes through poses the model does not cover
+  // Without snapping, any angle off square passes through a diagonal split.
+  PoseEvaluatorOptions strict;
+  strict.edge_snap_m = 0.0;
+  const auto ev0 = RampEvaluator(12, strict);
+  bool split = false;
+  for (double x = -0.6; x <= 0.6; x += 0.002)
+    split |= ev0->Evaluate(x, 0.0, 3 * kDeg).rejection == Rejection::kUnsupportedSplit;
+  EXPECT_TRUE(split);
+}
+
+// The contact-set margin (PoseEvaluatorOptions::contact_set) evaluates what the paper's cases do
+// not: a split along a diagonal of one tilted plane (two coplanar surfaces with the same μs) is the
+// single-plane closed form, 1 − tan θ/μs, whichever wheels stand on which part.
+TEST(PoseEvaluator, ContactSetEvaluatesADiagonalSplit) {
+  const double theta = 14 * kDeg;
+  const Eigen::Vector3d n = slip::NormalInWorld({0.3 * theta, 0.95 * theta});
+  const double tilt = std::acos(n.z());
+  std::vector<maps::PlanarSurface> parts(2);
+  // Below and above the line y = x.
+  const std::vector<std::vector<Eigen::Vector2d>> polys = {{{-3, -3}, {3, -3}, {3, 3}}, {{-3, -3}, {3, 3}, {-3, 3}}};
+  for (int k = 0; k < 2; ++k) {
+    parts[k].n_W = n;
+    parts[k].mu_s = 0.7;
+    for (const auto& q : polys[k]) parts[k].boundary_W.push_back({q.x(), q.y(), parts[k].HeightAt(q.x(), q.y())});
+  }
+  auto map = std::make_shared<const maps::TerrainMap>(parts, std::vector<maps::Edge>{}, std::vector<maps::SurfacePair>{});
+  PoseEvaluatorOptions strict;
+  strict.edge_snap_m = 0.0;
+  // Heading +x at the origin: FL, FR and RR below the line, RL above it.
+  const PoseVerdict paper = PoseEvaluator(map, slip::LazaroRobot(), strict).Evaluate(0.0, 0.0, 0.0);
+  EXPECT_EQ(paper.rejection, Rejection::kUnsupportedSplit);
+  PoseEvaluatorOptions with_sets = strict;
+  with_sets.contact_set = true;
+  const PoseEvaluator ev(map, slip::LazaroRobot(), with_sets);
+  int general = 0;
+  for (double yaw_deg = -180.0; yaw_deg < 180.0; yaw_deg += 10.0) {
+    const PoseVerdict v = ev.Evaluate(0.05, -0.02, yaw_deg * kDeg);
+    ASSERT_TRUE(v.valid()) << yaw_deg << ": " << ToString(v.rejection);
+    // A pair split goes to the paper's model (I4: the same closed form on coplanar surfaces).
+    EXPECT_NEAR(v.isg, 1.0 - std::tan(tilt) / 0.7, 1e-6) << yaw_deg;
+    if (v.contact_set) ++general;
+  }
+  EXPECT_GE(general, 6);  // 8 of the 36 headings split the wheels other than by pairs
+}
+
+// On the ramp's foot the robot passes through diagonal splits and three-wheel rests (a wheel in
+// the air) when it crosses far off square: with the contact-set margin none is rejected for it,
+// every one is balanced, and some rest on three wheels.
+TEST(PoseEvaluator, ContactSetEvaluatesTheCrossingFarOffSquare) {
+  PoseEvaluatorOptions opt;
+  opt.contact_set = true;
+  const auto ev = RampEvaluator(12, opt);
+  int three = 0, general = 0;
+  for (double x = -0.6; x <= 0.6; x += 0.005) {
+    const PoseVerdict v = ev->Evaluate(x, 0.0, 40 * kDeg);
+    EXPECT_NE(v.rejection, Rejection::kUnsupportedSplit) << x;
+    EXPECT_NE(v.rejection, Rejection::kLiftedWheel) << x;
+    EXPECT_TRUE(v.valid()) << x << ": " << ToString(v.rejection);
+    if (!v.contact_set) continue;
+    ++general;
+    EXPECT_LT(v.contact_set->residual_N, 1e-6 * 255.1) << x;
+    // The ramp is 12° with μs 0.6: no rest can need less friction than the ground alone (0) or
+    // more than the ramp alone needs, 1 − tan 12°/0.6 = 0.646 ≤ margin.
+    EXPECT_GE(v.isg, 1.0 - std::tan(12 * kDeg) / 0.6 - 1e-6) << x << [&] {
+      std::string d = " rho " + std::to_string(v.contact_set->rho.value_or(-1)) + " robot " + std::to_string(v.robot.roll_rad / kDeg) + " " + std::to_string(v.robot.pitch_rad / kDeg) + " touch";
+      for (int w = 0; w < 4; ++w) d += " " + std::to_string(v.wheel_touching[w]) + "/" + std::to_string(v.wheel_surface[w]);
+      for (size_t i = 0; i < v.contact_set->force_N.size(); ++i) d += "\n f " + std::to_string(v.contact_set->force_N[i].x()) + " " + std::to_string(v.contact_set->force_N[i].y()) + " " + std::to_string(v.contact_set->force_N[i].z()) + " frac " + std::to_string(v.contact_set->fraction[i]);
+      return d;
+    }();
+    EXPECT_LE(v.isg, 1.0) << x;
+    if (std::count(v.wheel_touching.begin(), v.wheel_touching.end(), false) == 1) ++three;
+  }
+  EXPECT_GT(general, 10);
+  EXPECT_GT(three, 0);
+}
+
+TEST(PoseEvaluator, TooSteepIsBelowThreshold) {
+  const auto ev = RampEvaluator(26);  // tan 26° / 0.6 = 0.81: Isg 0.19
+  const PoseVerdict v = ev->Evaluate(1.0, 0.0, 0.0);
+  EXPECT_EQ(v.rejection, Rejection::kBelowThreshold);
+  EXPECT_NEAR(v.isg, 1.0 - std::tan(26 * kDeg) / 0.6, 1e-9);
+}
+
+TEST(PoseEvaluator, ModelFailuresAreUnsafe) {
+  // Exactly on the blind line of the paper's sum (slip-model.md I12) the model is degenerate: rejected.
+  const double alpha = 14 * kDeg, phi = std::atan(std::sin(alpha));
+  const Eigen::Vector3d n = slip::NormalInWorld({alpha, phi});
+  maps::PlanarSurface s;
+  s.n_W = n;
+  s.boundary_W = {{-3, -3, 0}, {3, -3, 0}, {3, 3, 0}, {-3, 3, 0}};
+  for (auto& p : s.boundary_W) p.z() = s.HeightAt(p.x(), p.y());
+  auto map = std::make_shared<const maps::TerrainMap>(std::vector<maps::PlanarSurface>{s}, std::vector<maps::Edge>{},
+                                                      std::vector<maps::SurfacePair>{});
+  const PoseEvaluator ev(map, slip::LazaroRobot());
+  const PoseVerdict v = ev.Evaluate(0.0, 0.0, 0.0);
+  EXPECT_EQ(v.rejection, Rejection::kModelFailure);
+  EXPECT_EQ(v.isg, 0.0);
+}
+
+// The checker is called from several threads by OMPL's parallel planners: same answers.
+TEST(PoseEvaluator, ThreadSafe) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+  const PoseEvaluator ev(map, slip::LazaroRobot());
+  std::vector<std::array<double, 3>> poses;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(-2.5, 7.0), uy(-2.8, 2.8), ut(-slip::kPi, slip::kPi);
+  for (int i = 0; i < 4000; ++i) poses.push_back({ux(rng), uy(rng), ut(rng)});
+  std::vector<double> serial;
+  for (const auto& p : poses) serial.push_back(ev.Evaluate(p[0], p[1], p[2]).isg);
+  std::vector<std::vector<double>> par(4, std::vector<double>(poses.size()));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (size_t i = 0; i < poses.size(); ++i) {
+        const size_t k = (i * 7 + static_cast<size_t>(t) * 1013) % poses.size();
+        par[t][k] = ev.Evaluate(poses[k][0], poses[k][1], poses[k][2]).isg;
+      }
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(par[t], serial);
+}
+
+
+}  // namespace
+}  // namespace slipnav::traversability

@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// What happens to a robot standing at (x, y, yaw) on a terrain map: the verdict (why a pose is
+/// rejected, or its Isg), and PoseModel, the interface every model of it implements — PoseEvaluator
+/// over a terrain map, or a fake in a test. The planner's OMPL adapters take a PoseModel.
+/// Frames and angles: slip/conventions.h; the heading frame H is W turned by yaw about Zw.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include <Eigen/Geometry>
+
+#include "slipnav/maps/terrain_map.h"
+#include "slipnav/slip/contact_margin.h"
+#include "slipnav/slip/slip_index.h"
+
+namespace slipnav::traversability {
+
+/// Why a state is rejected. Everything the paper's model does not cover is unsafe, never safe.
+enum class Rejection : std::uint8_t {
+  kNone = 0,          ///< accepted: Isg ≥ threshold
+  kOffMap,            ///< a wheel is outside the map
+  kWheelOverGap,      ///< a wheel has no surface under it inside the map
+  kObstacleSurface,   ///< a wheel is on a surface marked non-traversable
+  kUnsupportedSplit,  ///< a diagonal split, or three or more surfaces under the wheels
+  kLiftedWheel,       ///< the four contacts are not coplanar within the compliance tolerance
+  kModelFailure,      ///< the slip model has no index for this state (any status but ok)
+  kBelowThreshold,    ///< Isg < threshold
+  kCollision,         ///< the body box overlaps the occupied space (checked last: the costliest test)
+  kCount
+};
+std::string_view ToString(Rejection r);
+
+/// Result of evaluating one pose.
+struct PoseVerdict {
+  Rejection rejection{Rejection::kNone};
+  slip::ContactCase contact_case{slip::ContactCase::kFront};
+  bool single_surface{false};
+  std::array<maps::SurfaceId, 4> wheel_surface{};  ///< FL, FR, RL, RR
+  slip::Attitude robot{};                          ///< settled roll and pitch in the heading frame
+  slip::SlipResult slip{};                         ///< filled when the paper's (or the mechanics) model was run
+  std::optional<slip::ContactMarginResult> contact_set{};  ///< filled when the contact-set margin was run
+  std::array<bool, 4> wheel_touching{true, true, true, true};  ///< false: lifted (contact-set states)
+  double isg{0.0};                                 ///< SafeIsg(): 0 wherever the model could not evaluate
+  bool valid() const { return rejection == Rejection::kNone; }
+};
+
+/// A model of the robot standing on the ground: one verdict per pose. Implementations are
+/// immutable after construction and thread safe (the planner evaluates from several threads).
+class PoseModel {
+ public:
+  virtual ~PoseModel() = default;
+  /// The verdict for the robot's origin at (x_m, y_m) in W, heading yaw_rad about Zw.
+  virtual PoseVerdict Evaluate(double x_m, double y_m, double yaw_rad) const = 0;
+  /// The Isg below which a pose is rejected (kBelowThreshold).
+  virtual double isg_threshold() const = 0;
+  /// Where poses can lie: the XY box the planner samples [m].
+  virtual Eigen::AlignedBox2d bounds_xy() const = 0;
+};
+
+}  // namespace slipnav::traversability

@@ -1,0 +1,445 @@
+// Pose → wheel contacts → surfaces under them → settled chassis → the slip core's case → Isg,
+// then body collision. Each stage is a function below, in that order.
+
+#include "slipnav/traversability/pose_evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "slipnav/traversability/surface_attitude.h"
+#include "tolerances.h"
+
+namespace slipnav::traversability {
+
+std::string_view ToString(Rejection r) {
+  switch (r) {
+    case Rejection::kNone: return "valid";
+    case Rejection::kOffMap: return "off_map";
+    case Rejection::kWheelOverGap: return "wheel_over_gap";
+    case Rejection::kObstacleSurface: return "obstacle_surface";
+    case Rejection::kUnsupportedSplit: return "unsupported_split";
+    case Rejection::kLiftedWheel: return "lifted_wheel";
+    case Rejection::kModelFailure: return "model_failure";
+    case Rejection::kBelowThreshold: return "isg_below_threshold";
+    case Rejection::kCollision: return "collision";
+    case Rejection::kCount: break;
+  }
+  return "?";
+}
+
+namespace {
+
+// The support plane of four contacts: z = a·x + b·y + c by least squares (3 × 3 normal equations,
+// relative to the centroid so that c drops out); returns the largest perpendicular distance of a
+// contact from it.
+double SupportPlane(const std::array<Eigen::Vector3d, 4>& p_W, Eigen::Vector3d* centroid, Eigen::Vector3d* n) {
+  *centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : p_W) *centroid += p / 4.0;
+  double sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
+  for (const auto& p : p_W) {
+    const Eigen::Vector3d d = p - *centroid;
+    sxx += d.x() * d.x(); sxy += d.x() * d.y(); syy += d.y() * d.y();
+    sxz += d.x() * d.z(); syz += d.y() * d.z();
+  }
+  const double det = sxx * syy - sxy * sxy;  // > 0: the contacts span a rectangle
+  const double a = (sxz * syy - syz * sxy) / det, b = (syz * sxx - sxz * sxy) / det;
+  *n = Eigen::Vector3d(-a, -b, 1.0).normalized();
+  double worst = 0.0;
+  for (const auto& p : p_W) worst = std::max(worst, std::abs(n->dot(p - *centroid)));
+  return worst;
+}
+
+
+// The wheels' contact points in W and, per wheel, the surface under it ([0]) and the surfaces
+// within the edge-snap distance in ±x and ±y ([1..4], the wheel's own where there is none).
+struct WheelContacts {
+  std::array<Eigen::Vector2d, 4> q_W;
+  std::array<std::array<maps::SurfaceId, 5>, 4> cand;
+  std::array<maps::SurfaceId, 4> Under() const { return {cand[0][0], cand[1][0], cand[2][0], cand[3][0]}; }
+  bool Has(int w, maps::SurfaceId id) const { return std::find(cand[w].begin(), cand[w].end(), id) != cand[w].end(); }
+  int Agree(int w, maps::SurfaceId id) const { return cand[w][0] == id ? 1 : 0; }
+};
+
+// Places the four wheels; kNone, or why the pose is rejected (off the map, a gap, an obstacle).
+Rejection PlaceWheels(const maps::TerrainMap& map, const std::array<Eigen::Vector2d, 4>& contacts_C, double snap,
+                      double x, double y, double yaw, WheelContacts* wc) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector2d lo = map.min_xy(), hi = map.max_xy();
+  for (int w = 0; w < 4; ++w) {
+    const Eigen::Vector2d& q = contacts_C[w];
+    const double px = x + c * q.x() - s * q.y(), py = y + s * q.x() + c * q.y();
+    if (!(px >= lo.x() && px <= hi.x() && py >= lo.y() && py <= hi.y())) return Rejection::kOffMap;
+    wc->q_W[w] = {px, py};
+    auto& cand = wc->cand[w];
+    cand[0] = map.SurfaceAt(px, py);
+    if (cand[0] == maps::kNoSurface) return Rejection::kWheelOverGap;
+    if (!map.surfaces()[cand[0]].traversable) return Rejection::kObstacleSurface;
+    static constexpr double kDirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    // Far from its surface's boundary a wheel has no other surface within the snap distance.
+    const bool near_boundary =
+        snap > 0.0 && maps::DistanceToBoundaryXY(map.surfaces()[cand[0]].boundary_W, px, py) <= snap;
+    for (int k = 0; k < 4; ++k) {
+      if (!near_boundary) {
+        cand[k + 1] = cand[0];
+        continue;
+      }
+      const maps::SurfaceId id = map.SurfaceAt(px + snap * kDirs[k][0], py + snap * kDirs[k][1]);
+      cand[k + 1] = (id != maps::kNoSurface && map.surfaces()[id].traversable) ? id : cand[0];
+    }
+  }
+  return Rejection::kNone;
+}
+
+// Which wheels share a surface — one surface, a front/rear split, a left/right split — choosing,
+// among the surfaces within edge_snap_m of each wheel, the assignment that keeps the most wheels
+// on the surface actually under them (slip-model.md §7: the cases the paper's model covers). Sets
+// the verdict's case and single_surface; false when no case fits (a diagonal split, three or more
+// surfaces).
+bool AssignSurfaces(const WheelContacts& wc, maps::SurfaceId* s1, maps::SurfaceId* s2, PoseVerdict* v) {
+  int best = -1;
+  *s1 = *s2 = wc.cand[0][0];
+  for (int w = 0; w < 4; ++w)
+    for (maps::SurfaceId id : wc.cand[w]) {
+      if (wc.Has(0, id) && wc.Has(1, id) && wc.Has(2, id) && wc.Has(3, id)) {
+        const int score = 2 * (wc.Agree(0, id) + wc.Agree(1, id) + wc.Agree(2, id) + wc.Agree(3, id)) + 1;  // prefer one surface
+        if (score > best) { best = score; *s1 = *s2 = id; v->single_surface = true; v->contact_case = slip::ContactCase::kFront; }
+      }
+    }
+  for (maps::SurfaceId f : wc.cand[0])
+    for (maps::SurfaceId r : wc.cand[2]) {
+      if (f == r || !wc.Has(1, f) || !wc.Has(3, r)) continue;
+      const int score = 2 * (wc.Agree(0, f) + wc.Agree(1, f) + wc.Agree(2, r) + wc.Agree(3, r));
+      if (score > best) { best = score; *s1 = r; *s2 = f; v->single_surface = false; v->contact_case = slip::ContactCase::kFront; }
+    }
+  for (maps::SurfaceId l : wc.cand[0])
+    for (maps::SurfaceId r : wc.cand[1]) {
+      if (l == r || !wc.Has(2, l) || !wc.Has(3, r)) continue;
+      const int score = 2 * (wc.Agree(0, l) + wc.Agree(2, l) + wc.Agree(1, r) + wc.Agree(3, r));
+      if (score > best) { best = score; *s1 = l; *s2 = r; v->single_surface = false; v->contact_case = slip::ContactCase::kRight; }
+    }
+  return best >= 0;
+}
+
+// The contact points on the terrain actually under the wheels (the surface at each point), whatever
+// surface the model assigns a wheel within edge_snap_m of an edge.
+std::array<Eigen::Vector3d, 4> GroundPoints(const maps::TerrainMap& map, const std::array<Eigen::Vector2d, 4>& q_W,
+                                            const std::array<maps::SurfaceId, 4>& under) {
+  std::array<Eigen::Vector3d, 4> p_W;
+  for (int w = 0; w < 4; ++w)
+    p_W[w] = {q_W[w].x(), q_W[w].y(), map.surfaces()[under[w]].HeightAt(q_W[w].x(), q_W[w].y())};
+  return p_W;
+}
+
+// A chassis rest for the contact-set margin: its plane and which wheels touch.
+struct Rest {
+  Eigen::Vector3d n, centroid;
+  std::array<bool, 4> touching;
+};
+
+// The chassis on all four (their plane within the compliance tolerance of each), or on three with
+// the fourth wheel's ground below their plane: every such rest is a candidate.
+std::vector<Rest> FindRests(const std::array<Eigen::Vector3d, 4>& p_W, double compliance_tol_m) {
+  std::vector<Rest> rests;
+  {
+    Eigen::Vector3d c, n;
+    if (SupportPlane(p_W, &c, &n) <= compliance_tol_m) rests.push_back({n, c, {true, true, true, true}});
+  }
+  if (!rests.empty()) return rests;
+  for (int drop = 0; drop < 4; ++drop) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (int w = 0; w < 4; ++w)
+      if (w != drop) t[k++] = w;
+    Eigen::Vector3d n = (p_W[t[1]] - p_W[t[0]]).cross(p_W[t[2]] - p_W[t[0]]).normalized();
+    if (n.z() < 0) n = -n;
+    if (!(n.z() > tol::kMinRestNormalZ)) continue;
+    if (n.dot(p_W[drop] - p_W[t[0]]) >= 0.0) continue;  // the fourth wheel's ground is above: not a rest
+    std::array<bool, 4> touching{true, true, true, true};
+    touching[drop] = false;
+    rests.push_back({n, (p_W[t[0]] + p_W[t[1]] + p_W[t[2]]) / 3.0, touching});
+  }
+  return rests;
+}
+
+// A wheel pair that can carry the chassis with the end effector (slip-model.md §8), and the wheels
+// it lifts; indices into FL, FR, RL, RR.
+struct SupportPairWheels {
+  slip::SupportPair pair;
+  int a, b, lifted1, lifted2;
+};
+constexpr SupportPairWheels kSupportPairs[] = {{slip::SupportPair::kRear, 2, 3, 0, 1},
+                                               {slip::SupportPair::kFront, 0, 1, 2, 3},
+                                               {slip::SupportPair::kRight, 1, 3, 0, 2},
+                                               {slip::SupportPair::kLeft, 0, 2, 1, 3}};
+
+}  // namespace
+
+PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::RobotModel robot,
+                             PoseEvaluatorOptions options)
+    : map_(std::move(map)), robot_(std::move(robot)), options_(options) {
+  const double y = 0.5 * robot_.track_m;
+  contacts_C_ = {Eigen::Vector2d(robot_.x_front_m, y), Eigen::Vector2d(robot_.x_front_m, -y),
+                 Eigen::Vector2d(-robot_.x_rear_m, y), Eigen::Vector2d(-robot_.x_rear_m, -y)};
+}
+
+PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) const {
+  const double yaw = yaw_rad;
+  PoseVerdict v;
+  WheelContacts wc;
+  v.rejection = PlaceWheels(*map_, contacts_C_, options_.edge_snap_m, x_m, y_m, yaw, &wc);
+  if (v.rejection != Rejection::kNone) return v;
+  maps::SurfaceId s1, s2;
+  if (!AssignSurfaces(wc, &s1, &s2, &v)) {
+    v.wheel_surface = wc.Under();
+    if (options_.contact_set && !options_.slope_only) {
+      EvaluateContactSet(yaw, wc.q_W, v.wheel_surface, &v);
+      return v;
+    }
+    v.rejection = Rejection::kUnsupportedSplit;
+    return v;
+  }
+  // Front case: front pair (FL, FR) on S2; right case: right pair (FR, RR) on S2.
+  if (v.single_surface) v.wheel_surface = {s1, s1, s1, s1};
+  else if (v.contact_case == slip::ContactCase::kFront) v.wheel_surface = {s2, s2, s1, s1};
+  else v.wheel_surface = {s1, s2, s1, s2};
+  const std::array<Eigen::Vector3d, 4> p_W = GroundPoints(*map_, wc.q_W, wc.Under());
+  // Support plane through the four contacts; a contact farther than the compliance tolerance means
+  // a wheel is lifted (the rigid chassis rests on three).
+  Eigen::Vector3d centroid, n;
+  if (SupportPlane(p_W, &centroid, &n) > options_.compliance_tol_m) {
+    EvaluateLiftedWheel(yaw, wc.q_W, wc.Under(), &v);
+    return v;
+  }
+  v.robot = SurfaceAttitudeForHeading(n, yaw);
+  if (options_.arm_support && robot_.has_arm && EndEffectorInGround(yaw, centroid, n)) {
+    // The lowered end effector touches the ground before the wheels do: the chassis rests on a pair
+    // and the end effector instead (or, when no pair can carry it there, the pose is not covered).
+    if (!SettleOnArm(yaw, wc.q_W, wc.Under(), &v)) v.rejection = Rejection::kLiftedWheel;
+    return v;
+  }
+  if (options_.slope_only) EvaluateSlopeOnly(s1, s2, &v);
+  else EvaluateTwoSurfaces(s1, s2, yaw, &v);
+  CheckCollision(centroid, n, yaw, &v);
+  return v;
+}
+
+void PoseEvaluator::EvaluateLiftedWheel(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
+                                        const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const {
+  if (options_.arm_support && robot_.has_arm && SettleOnArm(yaw, q_W, under, v)) return;
+  if (options_.contact_set && !options_.slope_only) {
+    *v = PoseVerdict{};
+    EvaluateContactSet(yaw, q_W, under, v);
+    return;
+  }
+  v->rejection = Rejection::kLiftedWheel;
+}
+
+bool PoseEvaluator::EndEffectorInGround(double yaw, const Eigen::Vector3d& centroid, const Eigen::Vector3d& n) const {
+  // With the chassis on the four contacts, is the lowered end effector below the ground under it?
+  const slip::ArmState& arm = *options_.arm_support;
+  const Eigen::Vector3d h(std::cos(yaw), std::sin(yaw), 0.0);
+  const Eigen::Vector3d xa = (h - h.dot(n) * n).normalized(), ya = n.cross(xa);
+  const Eigen::Vector3d oc = centroid - 0.5 * (robot_.x_front_m - robot_.x_rear_m) * xa;
+  const Eigen::Vector3d e = oc + robot_.arm_a1_m * (std::cos(arm.theta1_rad) * xa + std::sin(arm.theta1_rad) * ya) +
+                            (arm.d2_m.value_or(robot_.arm_d2c_m) - robot_.arm_d2c_m) * n;
+  const auto ground = map_->HeightAt(e.x(), e.y());
+  return ground && e.z() < *ground - options_.compliance_tol_m;
+}
+
+void PoseEvaluator::EvaluateSlopeOnly(maps::SurfaceId s1, maps::SurfaceId s2, PoseVerdict* v) const {
+  v->isg = 1.0;
+  for (maps::SurfaceId id : {s1, s2}) {
+    const maps::PlanarSurface& sf = map_->surfaces()[id];
+    const double isg_plane = 1.0 - std::tan(sf.InclinationRad()) / sf.mu_s;  // single-plane closed form (I4)
+    v->isg = std::min(v->isg, std::max(0.0, isg_plane));
+  }
+  if (v->isg < options_.isg_threshold) v->rejection = Rejection::kBelowThreshold;
+}
+
+void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, double yaw, PoseVerdict* v) const {
+  slip::SlipInput in;
+  in.contact_case = v->contact_case;
+  in.robot = robot_;
+  in.robot_attitude = v->robot;
+  in.options = options_.slip;
+  const maps::PlanarSurface& surf1 = map_->surfaces()[s1];
+  const maps::PlanarSurface& surf2 = map_->surfaces()[s2];
+  in.surfaces[0] = slip::Surface{SurfaceAttitudeForHeading(surf1.n_W, yaw), surf1.mu_s};
+  in.surfaces[1] = slip::Surface{SurfaceAttitudeForHeading(surf2.n_W, yaw), surf2.mu_s};
+  if (v->single_surface) in.robot_attitude = in.surfaces[0].attitude;  // the chassis lies on the plane
+  v->slip = slip::EvaluateSlip(in);
+  v->isg = v->slip.SafeIsg();
+  if (!v->slip.ok()) {
+    v->rejection = Rejection::kModelFailure;
+  } else if (v->isg < options_.isg_threshold) {
+    v->rejection = Rejection::kBelowThreshold;
+  }
+}
+
+void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
+                                       const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const {
+  v->wheel_surface = under;
+  v->single_surface = false;
+  const std::array<Eigen::Vector3d, 4> p_W = GroundPoints(*map_, q_W, under);
+  const std::vector<Rest> rests = FindRests(p_W, options_.compliance_tol_m);
+  if (rests.empty()) {
+    v->rejection = Rejection::kLiftedWheel;
+    return;
+  }
+  std::optional<double> lowest;
+  const Rest* chosen = nullptr;
+  bool any_beyond = false;
+  for (const Rest& r : rests) {
+    slip::RobotContactState st;
+    st.robot = robot_;
+    st.robot_attitude = SurfaceAttitudeForHeading(r.n, yaw);
+    if (options_.arm_support) st.arm = *options_.arm_support;
+    for (int w = 0; w < 4; ++w) {
+      if (!r.touching[w]) continue;
+      const maps::PlanarSurface& sf = map_->surfaces()[under[w]];
+      st.wheel_surface[w] = slip::Surface{SurfaceAttitudeForHeading(sf.n_W, yaw), sf.mu_s};
+      st.wheel_surface_id[w] = static_cast<int>(under[w]);
+    }
+    slip::ContactMarginOptions mo;
+    mo.rho_tolerance = tol::kContactMarginRho;
+    const slip::ContactMarginResult m = slip::EvaluateContactMargin(slip::RobotContacts(st), mo);
+    // A rest the robot cannot hold even with the whole of every cone (ρ* > 1: it would tip onto
+    // another rest, or over — only fictitious internal forces balance it there) is not where it
+    // stands; if no rest holds, the state is unsafe.
+    if (!m.ok() || m.beyond_limit) {
+      any_beyond |= m.ok();
+      continue;
+    }
+    if (!lowest || *m.margin < *lowest) {
+      lowest = *m.margin;
+      chosen = &r;
+      v->contact_set = m;
+      v->robot = st.robot_attitude;
+      v->wheel_touching = r.touching;
+    }
+  }
+  if (!lowest) {
+    // No rest holds: slip (some rest balances with more than the cones) or tipping (none at all).
+    v->rejection = any_beyond ? Rejection::kBelowThreshold : Rejection::kModelFailure;
+    v->isg = 0.0;
+    return;
+  }
+  v->isg = *lowest;
+  v->rejection = *lowest < options_.isg_threshold ? Rejection::kBelowThreshold : Rejection::kNone;
+  // The four contacts' centroid on the rest plane (the lifted wheel's point projected onto it).
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : p_W) c += (p - (chosen->n.dot(p - chosen->centroid) / chosen->n.z()) * Eigen::Vector3d::UnitZ()) / 4.0;
+  CheckCollision(c, chosen->n, yaw, v);
+}
+
+bool PoseEvaluator::SettleOnArm(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
+                                const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const {
+  for (const SupportPairWheels& pr : kSupportPairs) {
+    const maps::SurfaceId sp = under[pr.a];
+    if (sp != under[pr.b]) continue;
+    const std::optional<ArmRest> rest = TurnOntoEndEffector(yaw, q_W, pr.a, pr.b, sp);
+    if (!rest || !PairClear(*rest, pr.lifted1, pr.lifted2)) continue;
+    EvaluateOnArm(yaw, under, pr.pair, *rest, v);
+    return true;
+  }
+  return false;
+}
+
+std::optional<PoseEvaluator::ArmRest> PoseEvaluator::TurnOntoEndEffector(double yaw,
+                                                                          const std::array<Eigen::Vector2d, 4>& q_W,
+                                                                          int a, int b, maps::SurfaceId sp) const {
+  const slip::ArmState& arm = *options_.arm_support;
+  const double d2 = arm.d2_m.value_or(robot_.arm_d2c_m);
+  // The end effector in the robot frame (slip-model.md §3.3): a1 ahead at θ1, d2 − d2c above the contact plane.
+  const Eigen::Vector3d e_C(robot_.arm_a1_m * std::cos(arm.theta1_rad), robot_.arm_a1_m * std::sin(arm.theta1_rad),
+                            d2 - robot_.arm_d2c_m);
+  const Eigen::Vector3d h(std::cos(yaw), std::sin(yaw), 0.0);
+  ArmRest r;
+  r.support = sp;
+  const maps::PlanarSurface& Sp = map_->surfaces()[sp];
+  // The chassis frame resting on S_p: z its normal, x the heading projected on it.
+  r.R_ref.col(2) = Sp.n_W;
+  r.R_ref.col(0) = (h - h.dot(Sp.n_W) * Sp.n_W).normalized();
+  r.R_ref.col(1) = r.R_ref.col(2).cross(r.R_ref.col(0));
+  auto on_sp = [&](int w) { return Eigen::Vector3d(q_W[w].x(), q_W[w].y(), Sp.HeightAt(q_W[w].x(), q_W[w].y())); };
+  r.m_W = 0.5 * (on_sp(a) + on_sp(b));
+  const Eigen::Vector2d m2 = 0.5 * (contacts_C_[a] + contacts_C_[b]);
+  r.m_C = Eigen::Vector3d(m2.x(), m2.y(), 0.0);
+  const Eigen::Vector2d ab = contacts_C_[b] - contacts_C_[a];
+  const Eigen::Vector3d u = (r.R_ref * Eigen::Vector3d(ab.x(), ab.y(), 0.0)).normalized();
+  const Eigen::Vector3d d = r.R_ref * (e_C - r.m_C);
+  // The surface under the end effector with the chassis on S_p, then the turn ψ about u that puts
+  // the end effector on its plane: n·Rot(u, ψ)d + n·m + d_e = A cos ψ + B sin ψ + C = 0 (Rodrigues).
+  const Eigen::Vector3d e0 = r.m_W + d;
+  r.end_effector = map_->SurfaceAt(e0.x(), e0.y());
+  if (r.end_effector == maps::kNoSurface || !map_->surfaces()[r.end_effector].traversable) return std::nullopt;
+  const maps::PlanarSurface& Se = map_->surfaces()[r.end_effector];
+  const Eigen::Vector3d& n = Se.n_W;
+  const double A = n.dot(d) - n.dot(u) * u.dot(d), B = n.dot(u.cross(d));
+  const double C = n.dot(r.m_W) + Se.offset_m + n.dot(u) * u.dot(d);
+  const double Rm = std::hypot(A, B);
+  if (!(Rm > tol::kMinTurnAmplitude_m) || std::abs(C) > Rm) return std::nullopt;
+  const double base = std::atan2(B, A), off = std::acos(std::clamp(-C / Rm, -1.0, 1.0));
+  double psi = std::remainder(base + off, 2.0 * slip::kPi);
+  const double psi2 = std::remainder(base - off, 2.0 * slip::kPi);
+  if (std::abs(psi2) < std::abs(psi)) psi = psi2;
+  if (std::abs(psi) > tol::kMaxArmTurn_rad) return std::nullopt;
+  r.Rot = Eigen::AngleAxisd(psi, u).toRotationMatrix();
+  const Eigen::Vector3d e_W = r.m_W + r.Rot * d;
+  if (map_->SurfaceAt(e_W.x(), e_W.y()) != r.end_effector) return std::nullopt;
+  return r;
+}
+
+bool PoseEvaluator::PairClear(const ArmRest& r, int lifted1, int lifted2) const {
+  // The other pair must be clear of the ground (else the chassis rests on it).
+  for (int w : {lifted1, lifted2}) {
+    const Eigen::Vector2d c2 = contacts_C_[w];
+    const Eigen::Vector3d w_W = r.m_W + r.Rot * (r.R_ref * (Eigen::Vector3d(c2.x(), c2.y(), 0.0) - r.m_C));
+    const auto ground = map_->HeightAt(w_W.x(), w_W.y());
+    if (ground && w_W.z() - *ground <= options_.compliance_tol_m) return false;
+  }
+  return true;
+}
+
+void PoseEvaluator::EvaluateOnArm(double yaw, const std::array<maps::SurfaceId, 4>& under, slip::SupportPair pair,
+                                  const ArmRest& r, PoseVerdict* v) const {
+  const maps::PlanarSurface& Sp = map_->surfaces()[r.support];
+  const maps::PlanarSurface& Se = map_->surfaces()[r.end_effector];
+  const Eigen::Vector3d n_c = r.Rot * Sp.n_W;
+  v->contact_case = slip::ContactCase::kTwoWheel;
+  v->single_surface = false;
+  v->wheel_surface = under;
+  v->robot = SurfaceAttitudeForHeading(n_c, yaw);
+  slip::SlipInput in;
+  in.contact_case = slip::ContactCase::kTwoWheel;
+  in.robot = robot_;
+  in.robot_attitude = v->robot;
+  in.arm = *options_.arm_support;
+  in.options = options_.slip;
+  in.surfaces[0] = slip::Surface{SurfaceAttitudeForHeading(Sp.n_W, yaw), Sp.mu_s};
+  in.surfaces[1] = slip::Surface{SurfaceAttitudeForHeading(Se.n_W, yaw), Se.mu_s};
+  in.two_wheel = {pair, 1};
+  in.ee.surface = 2;
+  v->slip = slip::EvaluateSlip(in);
+  v->isg = v->slip.SafeIsg();
+  v->rejection = !v->slip.ok() ? Rejection::kModelFailure
+                 : v->isg < options_.isg_threshold ? Rejection::kBelowThreshold
+                                                   : Rejection::kNone;
+  const Eigen::Vector2d cc(0.5 * (robot_.x_front_m - robot_.x_rear_m), 0.0);
+  CheckCollision(r.m_W + r.Rot * (r.R_ref * (Eigen::Vector3d(cc.x(), cc.y(), 0.0) - r.m_C)), n_c, yaw, v);
+}
+
+void PoseEvaluator::CheckCollision(const Eigen::Vector3d& contacts_centroid_W, const Eigen::Vector3d& n_W, double yaw,
+                                   PoseVerdict* v) const {
+  if (!v->valid() || !options_.collision) return;
+  // The contacts' centroid lies (x_f − x_r)/2 ahead of Oc on the support plane.
+  const Eigen::Vector3d h(std::cos(yaw), std::sin(yaw), 0.0);
+  const Eigen::Vector3d x = (h - h.dot(n_W) * n_W).normalized();
+  const Eigen::Vector3d under_oc = contacts_centroid_W - 0.5 * (robot_.x_front_m - robot_.x_rear_m) * x;
+  if (options_.collision->InCollision(options_.collision->BoxPose(under_oc, n_W, yaw)))
+    v->rejection = Rejection::kCollision;
+}
+
+}  // namespace slipnav::traversability

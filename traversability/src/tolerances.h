@@ -1,0 +1,21 @@
+#pragma once
+// Traversability's numerical tolerances and fixed limits, each with what it guards. The physical
+// settings a user may change (compliance, edge snapping, the threshold) are PoseEvaluatorOptions.
+
+#include "slipnav/slip/conventions.h"
+
+namespace slipnav::traversability::tol {
+
+/// A rest on three wheels needs a plane that is not steeper than acos(0.1) ≈ 84°: steeper, the
+/// chassis would be standing on its side, which no model here describes.
+inline constexpr double kMinRestNormalZ = 0.1;
+/// The contact-set margin's ρ* to this absolute precision: far below the threshold's resolution.
+inline constexpr double kContactMarginRho = 1e-6;
+/// The end effector's turn equation A cos ψ + B sin ψ + C = 0 needs |(A, B)| above this [m]: below,
+/// the turn about the pair's line does not move the end effector towards its plane.
+inline constexpr double kMinTurnAmplitude_m = 1e-12;
+/// The chassis turned onto a pair and the end effector by more than this is not a state the
+/// two-wheel model is meant for (its tilt relative to the ground) [rad].
+inline constexpr double kMaxArmTurn_rad = slip::DegToRad(35.0);
+
+}  // namespace slipnav::traversability::tol
