@@ -25,8 +25,11 @@ for scene in two-ramp step tab4-a; do
     for f in "cm-$scene-$model"/* "cm-$scene-$model.txt"; do digest "$f" "$f"; done
   done
 done
+# The path's shortcutting has a time budget (a quarter of --time): the contact-set model, a few
+# hundred times slower per state, gets a budget long enough to converge, so that its path does not
+# depend on how fast the machine is at the moment.
 for model in rules mechanics contact-set; do
-  opt=(--delta "$model"); [ "$model" = contact-set ] && opt=(--contact-set)
+  opt=(--delta "$model"); [ "$model" = contact-set ] && opt=(--contact-set --time 20)
   "$bin" plan --seed 7 "${opt[@]}" -o "plan-$model" | untimed >"plan-$model.txt" || true
   grep -v '"planning_time_s"' "plan-$model.json" >"plan-$model.untimed.json" || true
   for f in "plan-$model.untimed.json" "plan-$model.csv" "plan-$model.txt"; do digest "$f" "$f"; done

@@ -208,11 +208,11 @@ int main(int argc, char** argv) {
   for (size_t v = 0; v < variants.size(); ++v)
     md << "- " << variants[v].name << ": " << within[v] << " of " << four_wheel_slid << " ("
        << F(four_wheel_slid ? 100.0 * within[v] / four_wheel_slid : 0.0, "%.0f") << " %)\n";
-  // The mechanics issue's targets, over every run: the onset within 1 deg (or neither the engine nor
+  // The requirements, over every run: the onset within 1 deg (or neither the engine nor
   // the variant slides within the run), and no missed warning (the engine slides while the
   // variant's margin — 0 where it cannot evaluate — is above 0.05).
   md << "\n## Targets over all " << results.size()
-     << " runs (mechanics issue)\n\nOnset within 1.0 deg of the engine, or no onset in either (target ≥ 90 % of the runs); "
+     << " runs\n\nOnset within 1.0 deg of the engine, or no onset in either (target ≥ 90 % of the runs); "
         "missed warnings: runs where the engine slides while the variant's Isg (0 where it cannot evaluate) is above 0.05 "
         "(target: none).\n\n| variant | onset within 1 deg | missed warnings | runs missed |\n|---|---|---|---|\n";
   for (size_t v = 0; v < variants.size(); ++v) {

@@ -196,7 +196,7 @@ void BM_PlainPclChain(benchmark::State& state) {
 
 }  // namespace
 
-// 2 M and 8 M besides the three sizes: the cost per point across a factor of 80 in size, and
+// 100 k, 1 M and 4 M, and 2 M and 8 M between and beyond them: the cost per point across a factor of 80 in size, and
 // Google Benchmark's least-squares fit of time = a·N (BigO, with its relative RMS).
 void Sizes(benchmark::internal::Benchmark* b) {
   for (const long n : {100000L, 1000000L, 2000000L, 4000000L, 8000000L}) b->Arg(n);

@@ -51,7 +51,7 @@ void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, con
     bench.addPlanner(p);
   }
   // Per-run slip properties: reset the counts before a run, read them and the path after it.
-  std::array<long, static_cast<size_t>(Rejection::kCount)> before{};
+  std::array<std::int64_t, static_cast<size_t>(Rejection::kCount)> before{};
   bench.setPreRunEvent([&](const ob::PlannerPtr&) {
     for (size_t r = 0; r < before.size(); ++r) before[r] = counts->Get(static_cast<Rejection>(r));
   });

@@ -28,6 +28,7 @@
 #include <Eigen/SVD>
 
 #include "model_internal.h"
+#include "tolerances.h"
 
 namespace slipnav::slip {
 namespace {
@@ -272,7 +273,7 @@ std::string InputProblem(const ContactMarginInput& in, const ContactMarginOption
     const PointContact& c = in.contacts[i];
     const std::string who = "contact " + std::to_string(i) + ": ";
     if (!finite(c.point_m)) return who + "point is not finite";
-    if (!finite(c.normal) || std::abs(c.normal.norm() - 1.0) > 1e-6) return who + "normal is not a unit vector";
+    if (!finite(c.normal) || std::abs(c.normal.norm() - 1.0) > tol::kUnitNormal) return who + "normal is not a unit vector";
     if (!std::isfinite(c.mu_s) || c.mu_s < 0.0 || c.mu_s > 1e3) return who + "mu_s must be in [0, 1000]";
   }
   return {};
@@ -337,12 +338,12 @@ bool BuildProblem(const ContactMarginInput& in, const ContactMarginOptions& opt,
   const Eigen::VectorXd& sv = svd.singularValues();
   int rank = 0;
   for (int i = 0; i < sv.size(); ++i)
-    if (sv(i) > 1e-10 * std::max(1.0, sv(0))) ++rank;
+    if (sv(i) > tol::kRank * std::max(1.0, sv(0))) ++rank;
   Eigen::VectorXd utb = svd.matrixU().leftCols(rank).transpose() * b;
   for (int i = 0; i < rank; ++i) utb(i) /= sv(i);
   P->x0 = svd.matrixV().leftCols(rank) * utb;
   P->Z = svd.matrixV().rightCols(nx - rank);
-  return (Aeq * P->x0 - b).norm() <= 1e-9;
+  return (Aeq * P->x0 - b).norm() <= tol::kEquilibriumResidual;
 }
 
 // The contact forces of an iterate y (scaled units).
@@ -365,7 +366,7 @@ double FractionOf(const ContactMarginInput& in, const std::vector<Vector3d>& f, 
     const Vector3d n = in.contacts[i].normal.normalized();
     const double a = n.dot(f[i]);
     double r = 0.0;
-    if (in.contacts[i].mu_s > 0.0 && f[i].norm() > 1e-12 * total)
+    if (in.contacts[i].mu_s > 0.0 && f[i].norm() > tol::kNegligibleForce * total)
       r = a > 0.0 ? (f[i] - a * n).norm() / (in.contacts[i].mu_s * a) : std::numeric_limits<double>::infinity();
     if (each) each->push_back(r);
     worst = std::max(worst, r);
@@ -377,8 +378,8 @@ double FractionOf(const ContactMarginInput& in, const std::vector<Vector3d>& f, 
 void NormalWeights(const Problem& P, const VectorXd& y, std::vector<double>* w) {
   const VectorXd x = P.x0 + P.Z * y.head(P.k());
   int i = 0;
-  for (const Cone& c : P.cones) (*w)[i++] = std::max(c.n.dot(x.segment<3>(c.offset)), 1e-3);
-  for (const Ray& r : P.rays) (*w)[i++] = std::max(x(r.offset), 1e-3);
+  for (const Cone& c : P.cones) (*w)[i++] = std::max(c.n.dot(x.segment<3>(c.offset)), tol::kMinWeight);
+  for (const Ray& r : P.rays) (*w)[i++] = std::max(x(r.offset), tol::kMinWeight);
 }
 
 // ρ* (G4) from a feasible point: the generalised Dinkelbach iteration of fractional programming

@@ -2,6 +2,7 @@
 // slip-model.md §6.2 with the rule-4 condition of §6.3.
 
 #include "delta_rules.h"
+#include "tolerances.h"
 
 #include <cmath>
 
@@ -86,7 +87,7 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
   // Rules 0 and 0′: both surfaces level (θs ≤ 1e−12).
   if (s1.level && s2.level) {
     const double theta_c = Inclination(robot);
-    if (theta_c > 1e-12) return set(RobotRise(s1, rs), RobotRise(s2, rs), DeltaRule::kBothLevel);
+    if (theta_c > tol::kLevel) return set(RobotRise(s1, rs), RobotRise(s2, rs), DeltaRule::kBothLevel);
     return set({0.0, 1.0, 0.0}, {0.0, 1.0, 0.0}, DeltaRule::kAllLevel);
   }
   // Rule 2a: S1 horizontal and S2 not, or S1 level and S2 within tol_h: δ1 = δ2 = ε2 (copy, §6.2).
@@ -104,7 +105,7 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
   // Rule 4 (Δβ > 90°), §6.3. Item 6: the robot must have a sliding direction.
   const double hx = rs.sp * rs.ca, hy = -rs.sa;  // h_c = horizontal part of Zc in W, |h_c| = sin θc
   const double h_norm = std::sqrt(hx * hx + hy * hy);
-  if (h_norm < 1e-9) return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
+  if (h_norm < tol::kNoDirection) return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
   if (options.rule4 == Rule4Mode::kAlways)
     return set(RobotRise(s1, rs), RobotRise(s2, rs), DeltaRule::kOpposedRobot);
 
@@ -118,7 +119,7 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
     case ContactCase::kTwoWheel: break;                                    // not reached
   }
   const double u_norm = std::sqrt(ux * ux + uy * uy);
-  if (u_norm < 1e-9) return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
+  if (u_norm < tol::kNoDirection) return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
   ux /= u_norm;
   uy /= u_norm;
   // Item 2: directional slopes σi = −(n_ix·u_x + n_iy·u_y)/n_iz and the concavity Δσ = σ2 − σ1.
@@ -131,7 +132,7 @@ DeltaChoice SelectDeltas(const std::array<SlipEvaluator::SurfaceCache, 2>& surf,
     dg->concavity = dsigma;
     dg->slides_toward = slides_toward;
   }
-  if (std::abs(dsigma) < 1e-12 || std::abs(s1.theta_rad - s2.theta_rad) < 1e-12)
+  if (std::abs(dsigma) < tol::kNoShape || std::abs(s1.theta_rad - s2.theta_rad) < tol::kNoShape)
     return set(Rise(s1), Rise(s2), DeltaRule::kOpposedFallback);
   const bool concave = dsigma > 0.0;
   if (dg) dg->concave = concave;

@@ -264,7 +264,7 @@ void SlipEvaluator::EvaluateFourWheelMechanics(const FourWheelSetup& S, SlipResu
   const double W = base_.robot.weight_N;
   const double mu_s1 = base_.surfaces[0].mu_s, mu_s2 = base_.surfaces[1].mu_s;
   PairProblem P{S.Q1.col(2), S.Q2.col(2), S.E_C, S.L1, S.L2, mu_s1, mu_s2};
-  if (!(P.n1.z() > 1e-9) || !(P.n2.z() > 1e-9)) {  // a surface at 90° or more to the robot's plane
+  if (!(P.n1.z() > tol::kMinNormalZ) || !(P.n2.z() > tol::kMinNormalZ)) {  // a surface at 90° or more to the robot's plane
     out->status = SlipStatus::kDegenerate;
     return;
   }
@@ -283,7 +283,7 @@ void SlipEvaluator::EvaluateFourWheelMechanics(const FourWheelSetup& S, SlipResu
   const Eigen::Vector3d& moment = wf.residual_moment;
   const std::array<double, 4>& normal = wf.normal;
   const double res_scale = W * std::max(base_.robot.wheelbase_m(), base_.robot.track_m);
-  const bool balanced = force.norm() <= 1e-7 * W && moment.norm() <= 1e-7 * res_scale;
+  const bool balanced = force.norm() <= tol::kBalanced * W && moment.norm() <= tol::kBalanced * res_scale;
 
   FourWheelDiagnostics* dg = S.dg;
   if (dg) RecordMechanics(P, F1, F2, mu1, mu2, wf, iterations, &dg->mechanics.emplace());

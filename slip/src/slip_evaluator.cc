@@ -6,6 +6,7 @@
 #include "delta_rules.h"
 #include "model_internal.h"
 #include "slipnav/slip/slip_index.h"
+#include "tolerances.h"
 
 namespace slipnav::slip {
 namespace {
@@ -111,7 +112,7 @@ SlipEvaluator::SlipEvaluator(const SlipInput& base, bool diagnostics)
     c.cos_roll = std::cos(att.roll_rad);
     c.sin_pitch = std::sin(att.pitch_rad);
     c.cos_pitch = std::cos(att.pitch_rad);
-    c.level = c.theta_rad <= 1e-12;                               // §6.2
+    c.level = c.theta_rad <= tol::kLevel;                               // §6.2
     c.horizontal = c.theta_rad <= base_.options.horizontal_tol_rad;
   }
   base_arm_trig_[0] = std::sin(base_.arm.theta1_rad);

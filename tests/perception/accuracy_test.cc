@@ -1,4 +1,5 @@
-// Perception accuracy on generated scenes, against the generator's exact ground truth (issue 3 §5):
+// Perception accuracy on generated scenes, against the generator's exact ground truth (the
+// requirements of docs/perception.md):
 // with 1 cm range noise, every true surface over 0.25 m² is found (ground as ground, risers and walls
 // as obstacles), its normal within 0.5°;
 // every true edge between found surfaces is found within 2 cm and 1°; spurious surfaces cover at

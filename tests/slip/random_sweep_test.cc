@@ -1,4 +1,4 @@
-// Seeded random sweep over every case, status and option (issue: ≥ 10^6 configurations): no NaN
+// Seeded random sweep over every case, status and option (≥ 10^6 configurations): no NaN
 // or inf anywhere, Is in [0, 1], statuses consistent with the fields they fill (§7.9, §8.4, §9.3),
 // the z and moment equations satisfied by every four-wheel ok result.
 //

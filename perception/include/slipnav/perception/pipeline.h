@@ -23,6 +23,7 @@
 #include "slipnav/maps/occupancy.h"
 #include "slipnav/maps/terrain_map.h"
 #include "slipnav/perception/cloud.h"
+#include "slipnav/common/angles.h"
 
 namespace slipnav::perception {
 
@@ -32,7 +33,7 @@ struct Gravity {
   Mode mode{Mode::kNone};               ///< kNone: the cloud is already levelled (Z up)
   Eigen::Vector3d up{Eigen::Vector3d::UnitZ()};  ///< kUp: the up direction in the cloud's frame
   Eigen::Quaterniond rotation{Eigen::Quaterniond::Identity()};  ///< kRotation: cloud → world
-  double auto_max_tilt_rad{0.7853981633974483};  ///< kAuto: the floor's normal within 45° of `up`
+  double auto_max_tilt_rad{DegToRad(45.0)};  ///< kAuto: the floor's normal within 45° of `up`
 };
 
 /// Parses "none", "auto", "x,y,z" (an up vector), "rpy:r,p,y" (degrees: cloud → world rotation
@@ -53,14 +54,14 @@ struct PerceptionConfig {
   int outlier_min_neighbours{4};     ///< voxels with fewer occupied neighbours are outliers
   int min_points_per_voxel{1};
   // region growing
-  double grow_angle_rad{0.08726646259971647};  ///< 5°: voxel normal vs the region's plane
+  double grow_angle_rad{DegToRad(5.0)};  ///< voxel normal vs the region's plane
   double grow_distance_m{0.025};     ///< voxel centroid to the region's plane
   double seed_max_curvature{0.02};   ///< λ0 / (λ0 + λ1 + λ2) of a seed voxel
   double grow_max_curvature{0.05};   ///< voxels above it join a region but do not grow it
   int refine_iterations{2};          ///< reassignment of voxels to the best-fitting plane, then refit
   double assign_rms_m{0.025};        ///< a voxel joins a plane when its points' RMS distance is below
   // merging and filtering
-  double merge_angle_rad{0.03490658503988659};  ///< 2°
+  double merge_angle_rad{DegToRad(2.0)};
   double merge_distance_m{0.03};
   double min_area_m2{0.1};
   double obstacle_slope_rad{1.0471975511965976};  ///< 60°: steeper surfaces are obstacles
@@ -68,7 +69,7 @@ struct PerceptionConfig {
   /// obstacle face too thin for the neighbourhood normals (a 0.1 m riser); 0 disables the pass.
   int thin_obstacle_min_voxels{12};
   /// Faces within this of vertical are reported vertical (walls, risers, kerbs); 0 disables it.
-  double vertical_snap_rad{0.17453292519943295};  // 10°
+  double vertical_snap_rad{DegToRad(10.0)};
   // boundaries and edges
   double boundary_simplify_m{0.04};  ///< Douglas–Peucker tolerance
   int boundary_close_cells{2};       ///< morphological closing (bridges ring gaps) [cells]

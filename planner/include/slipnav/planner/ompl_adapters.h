@@ -6,6 +6,7 @@
 
 #include <array>
 #include <atomic>
+#include <cstdint>
 #include <memory>
 
 #include <ompl/base/MotionValidator.h>
@@ -24,10 +25,10 @@ using traversability::Rejection;
 class RejectionCounts {
  public:
   void Add(Rejection r) { counts_[static_cast<size_t>(r)].fetch_add(1, std::memory_order_relaxed); }
-  long Get(Rejection r) const { return counts_[static_cast<size_t>(r)].load(std::memory_order_relaxed); }
+  std::int64_t Get(Rejection r) const { return counts_[static_cast<size_t>(r)].load(std::memory_order_relaxed); }
 
  private:
-  std::array<std::atomic<long>, static_cast<size_t>(Rejection::kCount)> counts_{};
+  std::array<std::atomic<std::int64_t>, static_cast<size_t>(Rejection::kCount)> counts_{};
 };
 
 /// A state is valid iff it is on the map, supported as the paper's model covers, and Isg ≥ threshold.

@@ -3,6 +3,7 @@
 /// One planning query over a terrain map: OMPL SE(2) set-up, a planner chosen by name, the dense
 /// re-check of the returned path, and a plain-data report.
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "slipnav/traversability/pose_model.h"
+#include "slipnav/common/angles.h"
 
 namespace slipnav::planner {
 
@@ -29,9 +31,9 @@ struct PlanRequest {
   /// Motion checking: at most this far apart in position and in heading. The defaults equal the
   /// dense re-check's, so that a motion the planner accepted is not refused by the re-check.
   double position_step_m{0.01};
-  double heading_step_rad{0.017453292519943295};
+  double heading_step_rad{DegToRad(1.0)};
   double recheck_position_m{0.01};    ///< the dense re-check of the returned path (≤ 1 cm, ≤ 1°)
-  double recheck_heading_rad{0.017453292519943295};
+  double recheck_heading_rad{DegToRad(1.0)};
   double goal_tolerance{0.05};
   bool simplify{true};                ///< shortcut the planner's path (OMPL PathSimplifier) before the re-check
   std::map<std::string, std::string> planner_params;  ///< set through OMPL's ParamSet (e.g. "range" = "0.5")
@@ -54,7 +56,7 @@ struct PlanReport {
   std::optional<double> min_isg{};
   std::optional<size_t> min_isg_index{};
   double planning_time_s{0.0};
-  std::map<std::string, long> rejected;        ///< states rejected during planning, by reason
+  std::map<std::string, std::int64_t> rejected;       ///< states rejected during planning, by reason
   PoseVerdict start_verdict, goal_verdict;
 };
 

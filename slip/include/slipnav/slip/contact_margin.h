@@ -72,8 +72,6 @@ struct ContactMarginResult {
   int outer_steps{0};               ///< phase-I solves of the Dinkelbach iteration
 
   bool ok() const { return status == ContactMarginStatus::kOk; }
-  /// The margin where evaluated, 0 (unsafe) wherever not.
-  double SafeMargin() const { return ok() && margin ? *margin : 0.0; }
 };
 
 /// Solves G1 for ρ* (see the file comment). Never throws; never returns NaN.

@@ -36,6 +36,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "slipnav/common/angles.h"
+
 namespace slipnav::slip {
 
 /// Roll and pitch of a frame relative to W, with the convention above. [rad]
@@ -44,12 +46,9 @@ struct Attitude {
   double pitch_rad{0.0};  ///< φ, positive = nose down.
 };
 
-inline constexpr double kPi = std::numbers::pi;
-
-/// Degrees → radians (for file and command-line edges only).
-constexpr double DegToRad(double deg) { return deg * (kPi / 180.0); }
-/// Radians → degrees (for file and command-line edges only).
-constexpr double RadToDeg(double rad) { return rad * (180.0 / kPi); }
+using slipnav::DegToRad;  // slipnav/common/angles.h
+using slipnav::kPi;
+using slipnav::RadToDeg;
 
 /// Wraps an angle to (−π, π] exactly as slip-model.md §1 defines it: y = fmod(x + π, 2π); y += 2π if y ≤ 0;
 /// result y − π. Both π and −π give π.

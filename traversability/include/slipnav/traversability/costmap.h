@@ -4,6 +4,7 @@
 /// worst case over headings. Plain data out; `slipnav costmap` writes them as map_server maps.
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -28,7 +29,7 @@ struct Costmap {
   std::vector<float> isg;    ///< [heading][row][column]
   std::vector<float> worst;  ///< [row][column]: the minimum over the headings
   /// States (cell × heading, cells with ground) by verdict: [kNone] accepted, the rest by reason.
-  std::array<long, static_cast<size_t>(Rejection::kCount)> verdicts{};
+  std::array<std::int64_t, static_cast<size_t>(Rejection::kCount)> verdicts{};
   double YawRad(int k) const;
   float At(int heading, int row, int col) const { return isg[(static_cast<size_t>(heading) * height + row) * width + col]; }
   float WorstAt(int row, int col) const { return worst[static_cast<size_t>(row) * width + col]; }

@@ -24,7 +24,7 @@ struct LidarModel {
   int beams{128};
   double min_elevation_rad{-1.0471975511965976};  ///< −60°
   double max_elevation_rad{-0.17453292519943295}; ///< −10°
-  double azimuth_step_rad{0.012217304763960306};  ///< 0.7°
+  double azimuth_step_rad{DegToRad(0.7)};
   double min_range_m{0.3}, max_range_m{25.0};
   double range_noise_m{0.01};     ///< σ of the Gaussian range noise [m]
   double outlier_fraction{0.002}; ///< returns replaced by a uniformly random range in [min, hit]

@@ -38,8 +38,8 @@ TerrainMap MakeRampScene(double slope_rad, double length_m, double mu_s = 0.6, I
 /// side by side — a gentle one (y > 0) and a steep one (y < 0) straight ahead of the start. With
 /// μs = `mu_s` the steep ramp is below Isg 0.2 when tan(steep) > 0.8 μs (slip-model.md §12.2).
 struct TwoRampScene {
-  double gentle_rad{0.13962634015954636};  ///< 8°
-  double steep_rad{0.4537856055185257};    ///< 26°
+  double gentle_rad{DegToRad(8.0)};
+  double steep_rad{DegToRad(26.0)};
   double height_m{0.5};
   double mu_s{0.6};
   double half_width_m{3.0};
