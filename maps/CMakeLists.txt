@@ -7,7 +7,7 @@ set_target_properties(slipnav_maps PROPERTIES EXPORT_NAME maps POSITION_INDEPEND
 target_include_directories(slipnav_maps PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(slipnav_maps PUBLIC Eigen3::Eigen slipnav::common PRIVATE $<BUILD_INTERFACE:slipnav_warnings>)
+target_link_libraries(slipnav_maps PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:slipnav_warnings>)
 
 find_package(octomap 1.9 REQUIRED)
 add_library(slipnav_maps_io io/src/terrain_json.cc io/src/occupancy.cc)
@@ -16,7 +16,7 @@ set_target_properties(slipnav_maps_io PROPERTIES EXPORT_NAME maps_io POSITION_IN
 target_include_directories(slipnav_maps_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(slipnav_maps_io PUBLIC slipnav::maps
+target_link_libraries(slipnav_maps_io PUBLIC slipnav::maps slipnav::common
   PRIVATE nlohmann_json::nlohmann_json octomap $<BUILD_INTERFACE:slipnav_warnings>)
 
 add_library(slipnav_maps_sim sim/src/scenes.cc sim/src/lidar_sim.cc)

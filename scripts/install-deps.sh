@@ -18,8 +18,12 @@ packages=(
   # installation (rosbag_storage's headers also include rcpputils and ament_index_cpp)
   libpcl-dev liboctomap-dev librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev
   libbz2-dev libroslz4-dev  # the bag check decompresses chunks as rosbag will
-  # body collision (planner/)
+  # body collision (traversability/)
   libfcl-dev
+  # the ROS 1 node (ros/): roscpp, the message packages and tf2 with plain CMake (no catkin); a real
+  # rosmaster for its tests, roslaunch for its launch file
+  libroscpp-dev libnav-msgs-dev libvisualization-msgs-dev libgeometry-msgs-dev libtf2-ros-dev
+  python3-rosmaster python3-roslaunch
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-cvxopt  # the independent convex solver the mechanics model is checked against

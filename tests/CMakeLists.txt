@@ -116,3 +116,20 @@ if(EXISTS "${SLIPNAV_REALDATA_DIR}/drc_tilted_steps")
   target_compile_definitions(realdata_tests PRIVATE SLIPNAV_REALDATA_DIR="${SLIPNAV_REALDATA_DIR}")
   gtest_discover_tests(realdata_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+
+# The ROS node against a real rosmaster on a free port (run_node_test.sh starts and stops both).
+if(SLIPNAV_HAVE_ROS AND SLIPNAV_ROSMASTER)
+  add_executable(ros_node_test ros/node_test.cc)
+  set_source_files_properties(ros/node_test.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
+  target_link_libraries(ros_node_test PRIVATE slipnav_roscpp slipnav::perception slipnav::traversability GTest::gtest
+                                              $<BUILD_INTERFACE:slipnav_warnings>)
+  target_compile_definitions(ros_node_test PRIVATE SLIPNAV_SCENE_DIR="${PROJECT_SOURCE_DIR}/maps/data/scenes")
+  add_test(NAME ros.costmap_and_make_plan
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_node_test.sh $<TARGET_FILE:slipnav_ros>
+                   $<TARGET_FILE:ros_node_test> "NodeTest.CostmapMatchesDirectEvaluationsAndMakePlanAvoidsTheSteepRamp")
+  add_test(NAME ros.bad_messages
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_node_test.sh $<TARGET_FILE:slipnav_ros>
+                   $<TARGET_FILE:ros_node_test> "NodeTest.BadMessagesAreDroppedAndTheNextGoodCloudIsProcessed"
+                   _max_points:=200000)
+  set_tests_properties(ros.costmap_and_make_plan ros.bad_messages PROPERTIES TIMEOUT 400)
+endif()

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -153,6 +154,73 @@ TEST_F(Readers, OctoMapHoldsTheOccupiedCells) {
     bool covered = false;
     for (const auto& q : back) covered = covered || ((p - q).cwiseAbs().maxCoeff() <= 0.05 + 1e-6);
     EXPECT_TRUE(covered) << p.transpose();
+  }
+}
+
+// A PointCloud2 as plain data: organized rows with padding, float64 x/y/z among other fields,
+// NaN and zero returns dropped, a transform applied; every inconsistent layout refused by name.
+TEST(PointCloud2, OrganizedPaddedFloat64AndBadLayouts) {
+  // 2 rows of 3 points; a record: intensity (float32) then x, y, z (float64) = 28 bytes; rows of 96.
+  PointCloud2View v;
+  v.height = 2;
+  v.width = 3;
+  v.point_step = 28;
+  v.row_step = 96;
+  v.fields = {{"intensity", 0, 7, 1}, {"x", 4, 8, 1}, {"y", 12, 8, 1}, {"z", 20, 8, 1}};
+  std::vector<std::uint8_t> data(2 * 96, 0xAB);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double pts[6][3] = {{1, 2, 3}, {4, 5, 6}, {nan, 0, 0}, {0, 0, 0}, {7, 8, 9}, {-1, -2, -3}};
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 3; ++c)
+      std::memcpy(&data[static_cast<size_t>(r * 96 + c * 28 + 4)], pts[r * 3 + c], 24);
+  v.data = data.data();
+  v.data_size = data.size();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(10, 0, 0);
+  ReadReport report;
+  const Cloud c = DecodePointCloud2(v, T, {}, "msg", &report);
+  ASSERT_EQ(c.points.size(), 4u);
+  EXPECT_EQ(c.points[0], Eigen::Vector3f(11, 2, 3));
+  EXPECT_EQ(c.points[1], Eigen::Vector3f(14, 5, 6));
+  EXPECT_EQ(c.points[2], Eigen::Vector3f(17, 8, 9));
+  EXPECT_EQ(c.points[3], Eigen::Vector3f(9, -2, -3));
+  EXPECT_EQ(report.dropped_non_finite, 1);
+  EXPECT_EQ(report.dropped_zero, 1);
+  EXPECT_TRUE(report.organized);
+  auto refused = [&](PointCloud2View bad, const std::string& needle) {
+    try {
+      DecodePointCloud2(bad, T, {}, "msg");
+      ADD_FAILURE() << "accepted: expected '" << needle << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  PointCloud2View b = v;
+  b.is_bigendian = true;
+  refused(b, "big-endian");
+  b = v;
+  b.row_step = 80;
+  refused(b, "row_step = 80 is less than width x point_step = 84");
+  b = v;
+  b.height = 3;
+  refused(b, "3 rows of row_step 96 bytes need more than the data's 192 bytes");
+  b = v;
+  b.fields.pop_back();
+  refused(b, "no 'z' field");
+  b = v;
+  b.point_step = 20;
+  b.row_step = 96;
+  refused(b, "field 'z' lies outside the point record");
+  b = v;
+  b.width = 0;
+  refused(b, "empty");
+  ReadOptions few;
+  few.max_points = 5;
+  try {
+    DecodePointCloud2(v, T, few, "msg");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("6 points: above the limit of 5"), std::string::npos) << e.what();
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "slipnav/maps/sim/scenes.h"
+#include "../traversability/wall_scene.h"
 #include "slipnav/planner/planning.h"
 #include "slipnav/traversability/body_collision.h"
 #include "slipnav/traversability/pose_evaluator.h"
@@ -22,22 +23,8 @@ using traversability::Rejection;
 
 constexpr double kDeg = slip::kPi / 180.0;
 
-// A wall 0.5 m thick and 0.6 m high across y ∈ [−3, 0.5] at x ∈ [0.75, 1.25] on level ground (the
-// two-plane scene with both planes level), cells every 5 cm: a gap for y > 0.5.
-std::vector<Eigen::Vector3d> Wall(double y_max = 0.5) {
-  std::vector<Eigen::Vector3d> pts;
-  for (double x = 0.775; x < 1.25; x += 0.05)
-    for (double y = -2.975; y < y_max; y += 0.05)
-      for (double z = 0.025; z < 0.6; z += 0.05) pts.emplace_back(x, y, z);
-  return pts;
-}
-
-std::shared_ptr<const maps::TerrainMap> LevelGround() {
-  maps::TwoPlaneScene sc;  // both planes level: one flat floor in two halves (x < 0, x > 0)
-  sc.s2 = sc.s1;
-  sc.s2.pitch_rad = 1e-9;
-  return std::make_shared<const maps::TerrainMap>(maps::MakeTwoPlaneScene(sc));
-}
+using testing::LevelGround;
+using testing::Wall;
 
 TEST(BodyCollision, PlanGoesRoundTheWall) {
   PoseEvaluatorOptions opt;

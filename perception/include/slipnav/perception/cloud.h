@@ -58,6 +58,32 @@ struct ReadOptions {
 /// unknown format, no x/y/z fields, empty or all-invalid, absurd coordinates, bag without the topic.
 Cloud ReadCloud(const std::string& path, const ReadOptions& options = {}, ReadReport* report = nullptr);
 
+/// A sensor_msgs/PointCloud2 as plain data (no ROS type): the layout of its packed records and its
+/// bytes. Datatypes as sensor_msgs numbers them: 1 INT8, 2 UINT8, 3 INT16, 4 UINT16, 5 INT32,
+/// 6 UINT32, 7 FLOAT32, 8 FLOAT64.
+struct PointCloud2View {
+  struct Field {
+    std::string name;
+    std::uint32_t offset{0};
+    std::uint8_t datatype{0};
+    std::uint32_t count{1};
+  };
+  std::uint32_t height{1}, width{0}, point_step{0}, row_step{0};
+  bool is_bigendian{false};
+  std::vector<Field> fields;
+  const std::uint8_t* data{nullptr};
+  std::size_t data_size{0};
+};
+
+/// The valid points of a PointCloud2 (any numeric x, y, z, extra fields and padding; organized or
+/// not; rows of row_step bytes), transformed by `T` into the frame the caller wants. NaN and
+/// (0, 0, 0) returns are dropped and counted in `report`. @throws InputError naming `source` and
+/// the problem: big-endian data, no x, y or z, point_step or row_step that disagree with each other
+/// or with the data's size, width·height beyond the data, more points than options.max_points, or no
+/// valid point at all.
+Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, const ReadOptions& options,
+                        const std::string& source, ReadReport* report = nullptr);
+
 /// Writes x y z (and mu_s when present) as a PCD: "binary_compressed" (default), "binary" or "ascii".
 void WritePcd(const std::string& path, const Cloud& cloud, const std::string& encoding = "binary_compressed");
 

@@ -1,0 +1,45 @@
+// sensor_msgs/PointCloud2 as plain data → a cloud, every length checked before it is used.
+
+#include <string>
+
+#include "point_fields.h"
+#include "slipnav/perception/cloud.h"
+
+namespace slipnav::perception {
+
+Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, const ReadOptions& options,
+                        const std::string& source, ReadReport* report) {
+  ReadReport local;
+  ReadReport& r = report ? *report : local;
+  r.format = "PointCloud2";
+  if (msg.is_bigendian)
+    throw InputError(source + ": big-endian PointCloud2 data (is_bigendian = true) is not read: convert it first");
+  const std::uint64_t n = static_cast<std::uint64_t>(msg.width) * msg.height;
+  internal::CheckPointBudget(static_cast<std::int64_t>(n), options.max_points, source);
+  if (n == 0) throw InputError(source + ": the cloud is empty (width x height = 0)");
+  if (msg.point_step == 0) throw InputError(source + ": point_step = 0");
+  const std::uint64_t row_bytes = static_cast<std::uint64_t>(msg.width) * msg.point_step;
+  if (msg.row_step < row_bytes)
+    throw InputError(source + ": row_step = " + std::to_string(msg.row_step) + " is less than width x point_step = " +
+                     std::to_string(row_bytes));
+  if (static_cast<std::uint64_t>(msg.row_step) * (msg.height - 1) + row_bytes > msg.data_size)
+    throw InputError(source + ": " + std::to_string(msg.height) + " rows of row_step " + std::to_string(msg.row_step) +
+                     " bytes need more than the data's " + std::to_string(msg.data_size) + " bytes");
+  r.organized = msg.height > 1;
+  internal::PackedCloud pc;
+  pc.point_step = msg.point_step;
+  pc.n_points = msg.width;
+  for (const auto& f : msg.fields) pc.fields.push_back({f.name, f.offset, f.datatype, f.count});
+  Cloud out;
+  // Row by row: a row may end in padding (row_step > width·point_step).
+  for (std::uint32_t row = 0; row < msg.height; ++row) {
+    pc.data = msg.data + static_cast<std::size_t>(row) * msg.row_step;
+    pc.data_size = static_cast<std::size_t>(row_bytes);
+    r.fields.clear();
+    internal::AppendPacked(pc, T, options.max_abs_coordinate_m, source, &out, &r);
+  }
+  internal::RequireSomePoints(out, r, source);
+  return out;
+}
+
+}  // namespace slipnav::perception
