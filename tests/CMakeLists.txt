@@ -118,12 +118,13 @@ if(EXISTS "${SLIPNAV_REALDATA_DIR}/drc_tilted_steps")
 endif()
 
 # The ROS node against a real rosmaster on a free port (run_node_test.sh starts and stops both).
-if(SLIPNAV_HAVE_ROS AND SLIPNAV_ROSMASTER)
+if(SLIPNAV_HAVE_ROS AND SLIPNAV_ROSMASTER AND SLIPNAV_BUILD_APPS)
   add_executable(ros_node_test ros/node_test.cc)
   set_source_files_properties(ros/node_test.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
-  target_link_libraries(ros_node_test PRIVATE slipnav_roscpp slipnav::perception slipnav::traversability GTest::gtest
-                                              $<BUILD_INTERFACE:slipnav_warnings>)
-  target_compile_definitions(ros_node_test PRIVATE SLIPNAV_SCENE_DIR="${PROJECT_SOURCE_DIR}/maps/data/scenes")
+  target_link_libraries(ros_node_test PRIVATE slipnav_roscpp slipnav_rosbag slipnav::perception slipnav::traversability
+                                              GTest::gtest $<BUILD_INTERFACE:slipnav_warnings>)
+  target_compile_definitions(ros_node_test PRIVATE SLIPNAV_SCENE_DIR="${PROJECT_SOURCE_DIR}/maps/data/scenes"
+                                                   SLIPNAV_CLI="$<TARGET_FILE:slipnav>")
   add_test(NAME ros.costmap_and_make_plan
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_node_test.sh $<TARGET_FILE:slipnav_ros>
                    $<TARGET_FILE:ros_node_test> "NodeTest.CostmapMatchesDirectEvaluationsAndMakePlanAvoidsTheSteepRamp")
@@ -131,5 +132,10 @@ if(SLIPNAV_HAVE_ROS AND SLIPNAV_ROSMASTER)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_node_test.sh $<TARGET_FILE:slipnav_ros>
                    $<TARGET_FILE:ros_node_test> "NodeTest.BadMessagesAreDroppedAndTheNextGoodCloudIsProcessed"
                    _max_points:=200000)
-  set_tests_properties(ros.costmap_and_make_plan ros.bad_messages PROPERTIES TIMEOUT 400)
+  add_test(NAME ros.bag_gives_the_cli_costmap
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_node_test.sh $<TARGET_FILE:slipnav_ros>
+                   $<TARGET_FILE:ros_node_test> "NodeTest.BagPlayedIntoTheNodeGivesTheCostmapOfTheCommandLine")
+  add_test(NAME ros.bad_parameters COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/bad_param_test.sh $<TARGET_FILE:slipnav_ros>)
+  set_tests_properties(ros.costmap_and_make_plan ros.bad_messages ros.bag_gives_the_cli_costmap ros.bad_parameters
+                       PROPERTIES TIMEOUT 400)
 endif()

@@ -1,7 +1,8 @@
 // The slipnav ROS node against a real rosmaster (started by run_node_test.sh on a free port): the
 // embedded two-ramp cloud published in a sensor frame with its transform gives a costmap that agrees
 // with direct pose evaluations of the same terrain map, with map_server's reading of the thresholds;
-// make_plan avoids the steep ramp; bad messages are dropped and the node goes on.
+// make_plan avoids the steep ramp; bad messages are dropped and the node goes on; a bag played into
+// it gives the command line's costmap.
 
 #include <gtest/gtest.h>
 
@@ -10,9 +11,15 @@
 #include <cstring>
 #include <thread>
 
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
 #include <nav_msgs/GetPlan.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 
@@ -219,6 +226,34 @@ TEST_F(NodeTest, BadMessagesAreDroppedAndTheNextGoodCloudIsProcessed) {
   bad_then_good("more points than ~max_points", m);
   ros::ServiceClient make_plan = nh_.serviceClient<nav_msgs::GetPlan>("/slipnav/make_plan");
   EXPECT_TRUE(make_plan.waitForExistence(ros::Duration(5.0))) << "the node is gone";
+}
+
+// A ROS 1 bag of the scene, written here and played into the node message by message (a C++
+// player over rosbag's own reader), gives the costmap `slipnav costmap` computes from the same cloud.
+TEST_F(NodeTest, BagPlayedIntoTheNodeGivesTheCostmapOfTheCommandLine) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("slipnav_bag_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  const Cloud cloud = slipnav::perception::ReadCloud(SLIPNAV_SCENE_DIR "/two-ramp.pcd");
+  slipnav::perception::WritePointCloud2Bag(dir + "/scene.bag", "/points", {cloud}, "map");
+  rosbag::Bag bag(dir + "/scene.bag", rosbag::bagmode::Read);
+  nav_msgs::OccupancyGridConstPtr grid;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery("/points"))) {
+    sensor_msgs::PointCloud2ConstPtr msg = m.instantiate<sensor_msgs::PointCloud2>();
+    ASSERT_TRUE(msg);
+    grid = PublishAndWait(*msg);
+  }
+  ASSERT_TRUE(grid) << "no costmap for the bag's message";
+  const std::string cmd = std::string(SLIPNAV_CLI) + " costmap --cloud " SLIPNAV_SCENE_DIR "/two-ramp.pcd --resolution " +
+                          std::to_string(kResolution) + " --headings " + std::to_string(kHeadings) + " -o " + dir +
+                          "/cm > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream raw(dir + "/cm/layers.f32", std::ios::binary);
+  std::vector<float> worst(static_cast<std::size_t>(grid->info.width) * grid->info.height);
+  raw.read(reinterpret_cast<char*>(worst.data()), static_cast<std::streamsize>(worst.size() * sizeof(float)));
+  ASSERT_TRUE(raw) << "layers.f32 smaller than the node's grid";
+  for (std::size_t i = 0; i < worst.size(); ++i)
+    ASSERT_EQ(grid->data[i], MapServerValue(worst[i])) << "cell " << i << " of " << grid->info.width << " x " << grid->info.height;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
