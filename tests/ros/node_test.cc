@@ -256,6 +256,29 @@ TEST_F(NodeTest, BagPlayedIntoTheNodeGivesTheCostmapOfTheCommandLine) {
   std::filesystem::remove_all(dir);
 }
 
+// With ~window_m the map keeps a square of that side around the robot (base_link from tf).
+TEST_F(NodeTest, RollingWindowAroundTheRobot) {
+  geometry_msgs::TransformStamped t;
+  t.header.frame_id = "map";
+  t.header.stamp = ros::Time::now();
+  t.child_frame_id = "base_link";
+  t.transform.translation.x = -1.0;
+  t.transform.translation.y = -1.5;
+  t.transform.rotation.w = 1.0;
+  tf2_ros::StaticTransformBroadcaster base_tf;
+  base_tf.sendTransform(t);
+  Spin(0.5);
+  const nav_msgs::OccupancyGridConstPtr grid = PublishAndWait(Message(SensorPoints(), ros::Time(3000.0)));
+  ASSERT_TRUE(grid);
+  const double w = grid->info.width * kResolution, h = grid->info.height * kResolution;
+  EXPECT_LE(w, 4.0 + 2 * kResolution);
+  EXPECT_LE(h, 4.0 + 2 * kResolution);
+  EXPECT_GE(grid->info.origin.position.x, -1.0 - 2.0 - kResolution);
+  EXPECT_LE(grid->info.origin.position.x + w, -1.0 + 2.0 + 2 * kResolution);
+  EXPECT_GE(grid->info.origin.position.y, -1.5 - 2.0 - kResolution);
+  EXPECT_GT(w, 3.0);  // the ground around the robot is there
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
