@@ -7,6 +7,7 @@ set_target_properties(slipnav_maps PROPERTIES EXPORT_NAME maps POSITION_INDEPEND
 target_include_directories(slipnav_maps PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(slipnav_maps PUBLIC cxx_std_20)
 target_link_libraries(slipnav_maps PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:slipnav_warnings>)
 
 find_package(octomap 1.9 REQUIRED)
