@@ -40,3 +40,16 @@ add_executable(slipnav_ros src/main.cc)
 target_link_libraries(slipnav_ros PRIVATE slipnav_ros_node $<BUILD_INTERFACE:slipnav_warnings>)
 set_target_properties(slipnav_ros PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 install(TARGETS slipnav_ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# A ROS package folder (package.xml, the launch file, the RViz config and the node) in the build
+# tree, so that `ROS_PACKAGE_PATH=build/<preset>/ros_package roslaunch slipnav slipnav.launch` works
+# without catkin. The launch file and the RViz config are installed under share/slipnav/ros_package.
+set(SLIPNAV_ROS_PACKAGE_DIR ${PROJECT_BINARY_DIR}/ros_package/slipnav)
+set(SLIPNAV_ROS_PACKAGE_DIR ${SLIPNAV_ROS_PACKAGE_DIR} PARENT_SCOPE)
+foreach(f package.xml launch/slipnav.launch rviz/slipnav.rviz)
+  configure_file(${f} ${SLIPNAV_ROS_PACKAGE_DIR}/${f} COPYONLY)
+endforeach()
+add_custom_command(TARGET slipnav_ros POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:slipnav_ros> ${SLIPNAV_ROS_PACKAGE_DIR}/slipnav_ros)
+install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/slipnav/ros_package/slipnav)
+install(DIRECTORY launch rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/slipnav/ros_package/slipnav)

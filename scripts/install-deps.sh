@@ -24,6 +24,8 @@ packages=(
   # rosmaster for its tests, roslaunch for its launch file
   libroscpp-dev libnav-msgs-dev libvisualization-msgs-dev libgeometry-msgs-dev libtf2-ros-dev
   python3-rosmaster python3-roslaunch
+  # RViz and the tools of its picture in docs/ros.md (scripts/ros-rviz-screenshot.sh)
+  rviz xvfb imagemagick python3-rosservice python3-nav-msgs
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-cvxopt  # the independent convex solver the mechanics model is checked against

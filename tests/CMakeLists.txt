@@ -138,6 +138,13 @@ if(SLIPNAV_HAVE_ROS AND SLIPNAV_ROSMASTER AND SLIPNAV_BUILD_APPS)
   add_test(NAME ros.rolling_window
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_node_test.sh $<TARGET_FILE:slipnav_ros>
                    $<TARGET_FILE:ros_node_test> "NodeTest.RollingWindowAroundTheRobot" _window_m:=4.0)
+  find_program(SLIPNAV_ROSLAUNCH roslaunch)
+  if(SLIPNAV_ROSLAUNCH)
+    add_test(NAME ros.launch_file
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/launch_test.sh ${PROJECT_BINARY_DIR}/ros_package
+                     $<TARGET_FILE:ros_node_test> ${PROJECT_SOURCE_DIR}/maps/data/scenes/two-ramp.pcd)
+    set_tests_properties(ros.launch_file PROPERTIES TIMEOUT 400)
+  endif()
   add_test(NAME ros.bad_parameters COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/bad_param_test.sh $<TARGET_FILE:slipnav_ros>)
   set_tests_properties(ros.costmap_and_make_plan ros.bad_messages ros.bag_gives_the_cli_costmap ros.rolling_window
                        ros.bad_parameters

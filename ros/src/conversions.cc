@@ -178,7 +178,18 @@ visualization_msgs::MarkerArray TerrainMarkers(const maps::TerrainMap& map, cons
   return out;
 }
 
-nav_msgs::Path PathFromPlan(const planner::PlanReport& plan, const std::string& frame, const ros::Time& stamp) {
+visualization_msgs::Marker ObstacleMarker(const maps::OccupancyMap& occupancy, const std::string& frame,
+                                          const ros::Time& stamp) {
+  visualization_msgs::Marker m = BaseMarker("obstacles", 0, visualization_msgs::Marker::CUBE_LIST, frame, stamp);
+  m.scale.x = m.scale.y = m.scale.z = occupancy.resolution_m;
+  m.color = Colour(0.35, 0.35, 0.38, 0.9);
+  for (const Eigen::Vector3d& p : occupancy.occupied_W) m.points.push_back(Point(p));
+  if (m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
+  return m;
+}
+
+nav_msgs::Path PathFromPlan(const planner::PlanReport& plan, const maps::TerrainMap& map, const std::string& frame,
+                            const ros::Time& stamp) {
   nav_msgs::Path path;
   path.header.frame_id = frame;
   path.header.stamp = stamp;
@@ -187,6 +198,7 @@ nav_msgs::Path PathFromPlan(const planner::PlanReport& plan, const std::string& 
     p.header = path.header;
     p.pose.position.x = s.pose.x;
     p.pose.position.y = s.pose.y;
+    p.pose.position.z = map.HeightAt(s.pose.x, s.pose.y).value_or(0.0) + 0.05;
     tf2::Quaternion q;
     q.setRPY(0.0, 0.0, s.pose.yaw_rad);
     p.pose.orientation.x = q.x();
@@ -198,8 +210,8 @@ nav_msgs::Path PathFromPlan(const planner::PlanReport& plan, const std::string& 
   return path;
 }
 
-visualization_msgs::MarkerArray IsgMarkers(const planner::PlanReport& plan, const std::string& frame,
-                                           const ros::Time& stamp) {
+visualization_msgs::MarkerArray IsgMarkers(const planner::PlanReport& plan, const maps::TerrainMap& map,
+                                           const std::string& frame, const ros::Time& stamp) {
   visualization_msgs::MarkerArray out;
   visualization_msgs::Marker m = BaseMarker("plan_isg", 0, visualization_msgs::Marker::SPHERE_LIST, frame, stamp);
   m.scale.x = m.scale.y = m.scale.z = 0.08;
@@ -207,7 +219,7 @@ visualization_msgs::MarkerArray IsgMarkers(const planner::PlanReport& plan, cons
     geometry_msgs::Point p;
     p.x = s.pose.x;
     p.y = s.pose.y;
-    p.z = 0.05;
+    p.z = map.HeightAt(s.pose.x, s.pose.y).value_or(0.0) + 0.05;
     m.points.push_back(p);
     m.colors.push_back(IsgColour(s.verdict.isg));
   }

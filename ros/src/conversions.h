@@ -10,6 +10,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "slipnav/maps/occupancy.h"
 #include "slipnav/maps/terrain_map.h"
 #include "slipnav/perception/cloud.h"
 #include "slipnav/planner/planning.h"
@@ -35,9 +36,15 @@ nav_msgs::OccupancyGrid GridFromCostmap(const traversability::Costmap& costmap, 
 visualization_msgs::MarkerArray TerrainMarkers(const maps::TerrainMap& map, const std::string& frame,
                                                const ros::Time& stamp);
 
-/// The plan's states as a Path, and its per-state Isg as spheres coloured red (0) … green (1).
-nav_msgs::Path PathFromPlan(const planner::PlanReport& plan, const std::string& frame, const ros::Time& stamp);
-visualization_msgs::MarkerArray IsgMarkers(const planner::PlanReport& plan, const std::string& frame,
-                                           const ros::Time& stamp);
+/// The occupied cells (body collision's obstacles) as cubes of the occupancy's resolution.
+visualization_msgs::Marker ObstacleMarker(const maps::OccupancyMap& occupancy, const std::string& frame,
+                                          const ros::Time& stamp);
+
+/// The plan's states as a Path, and its per-state Isg as spheres coloured red (0) … green (1), at the
+/// height of the ground under them (5 cm above it, so that they are seen).
+nav_msgs::Path PathFromPlan(const planner::PlanReport& plan, const maps::TerrainMap& map, const std::string& frame,
+                            const ros::Time& stamp);
+visualization_msgs::MarkerArray IsgMarkers(const planner::PlanReport& plan, const maps::TerrainMap& map,
+                                           const std::string& frame, const ros::Time& stamp);
 
 }  // namespace slipnav::ros_node

@@ -175,6 +175,8 @@ void SlipnavNode::Rebuild(const ros::Time& stamp) {
 }
 
 void SlipnavNode::UseTerrain(perception::SegmentResult seg, const ros::Time& stamp) {
+  visualization_msgs::MarkerArray markers;  // published with the costmap below
+  markers.markers.push_back(ObstacleMarker(seg.occupancy, params_.fixed_frame, stamp));
   traversability::PoseEvaluatorOptions eo = evaluator_options_;
   if (params_.collision && !seg.occupancy.occupied_W.empty())
     eo.collision = std::make_shared<const traversability::BodyCollision>(seg.occupancy, traversability::BodyBoxFor(robot_));
@@ -200,7 +202,9 @@ void SlipnavNode::UseTerrain(perception::SegmentResult seg, const ros::Time& sta
       verdicts += " " + std::string(r == 0 ? "accepted" : traversability::ToString(static_cast<traversability::Rejection>(r))) +
                   " " + std::to_string(cm.verdicts[r]) + ";";
   ROS_INFO("slipnav: costmap %d x %d x %d headings; states by verdict:%s", cm.width, cm.height, cm.headings, verdicts.c_str());
-  terrain_pub_.publish(TerrainMarkers(*map, params_.fixed_frame, stamp));
+  const visualization_msgs::MarkerArray terrain = TerrainMarkers(*map, params_.fixed_frame, stamp);
+  markers.markers.insert(markers.markers.begin(), terrain.markers.begin(), terrain.markers.end());
+  terrain_pub_.publish(markers);
   for (int k = 0; k < cm.headings; ++k)
     heading_pubs_[static_cast<std::size_t>(k)].publish(GridFromCostmap(cm, k, params_.threshold, params_.fixed_frame, stamp));
   costmap_pub_.publish(GridFromCostmap(cm, -1, params_.threshold, params_.fixed_frame, stamp));
@@ -251,9 +255,9 @@ bool SlipnavNode::OnMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan:
     ROS_WARN("slipnav: make_plan: %s: %s", std::string(planner::ToString(rep.status)).c_str(), rep.message.c_str());
     return true;
   }
-  res.plan = PathFromPlan(rep, params_.fixed_frame, res.plan.header.stamp);
+  res.plan = PathFromPlan(rep, evaluator->map(), params_.fixed_frame, res.plan.header.stamp);
   plan_pub_.publish(res.plan);
-  plan_isg_pub_.publish(IsgMarkers(rep, params_.fixed_frame, res.plan.header.stamp));
+  plan_isg_pub_.publish(IsgMarkers(rep, evaluator->map(), params_.fixed_frame, res.plan.header.stamp));
   ROS_INFO("slipnav: make_plan: %zu states, %.2f m, minimum Isg %.3f", rep.path.size(), rep.length_m, *rep.min_isg);
   return true;
 }

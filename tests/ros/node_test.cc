@@ -279,6 +279,17 @@ TEST_F(NodeTest, RollingWindowAroundTheRobot) {
   EXPECT_GT(w, 3.0);  // the ground around the robot is there
 }
 
+// Started by roslaunch with a cloud file: the costmap is there (latched) without any message, and
+// so is make_plan.
+TEST_F(NodeTest, CostmapFromTheCloudFileAtStart) {
+  for (int i = 0; i < 1200 && !last_; ++i) Spin(0.05);
+  ASSERT_TRUE(last_) << "no latched costmap from ~cloud_file";
+  EXPECT_EQ(last_->header.frame_id, "map");
+  EXPECT_GT(last_->info.width * last_->info.height, 1000u);
+  ros::ServiceClient make_plan = nh_.serviceClient<nav_msgs::GetPlan>("/slipnav/make_plan");
+  EXPECT_TRUE(make_plan.waitForExistence(ros::Duration(5.0)));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
