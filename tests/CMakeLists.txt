@@ -138,6 +138,11 @@ if(SLIPNAV_HAVE_ROS AND SLIPNAV_ROSMASTER AND SLIPNAV_BUILD_APPS)
   add_test(NAME ros.rolling_window
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_node_test.sh $<TARGET_FILE:slipnav_ros>
                    $<TARGET_FILE:ros_node_test> "NodeTest.RollingWindowAroundTheRobot" _window_m:=4.0)
+  add_test(NAME ros.map_file
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_node_test.sh $<TARGET_FILE:slipnav_ros>
+                   $<TARGET_FILE:ros_node_test> "NodeTest.CostmapFromTheCloudFileAtStart"
+                   _map_file:=${PROJECT_SOURCE_DIR}/maps/data/scenes/two-ramp.truth.json)
+  set_tests_properties(ros.map_file PROPERTIES TIMEOUT 400)
   find_program(SLIPNAV_ROSLAUNCH roslaunch)
   if(SLIPNAV_ROSLAUNCH)
     add_test(NAME ros.launch_file

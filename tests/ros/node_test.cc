@@ -222,6 +222,9 @@ TEST_F(NodeTest, BadMessagesAreDroppedAndTheNextGoodCloudIsProcessed) {
   m = good;
   m.is_bigendian = 1;
   bad_then_good("big-endian", m);
+  m = good;
+  m.header.frame_id = "nowhere";  // no transform to the fixed frame: skipped after ~tf_timeout
+  bad_then_good("a frame tf2 cannot resolve", m);
   m = Message(std::vector<Eigen::Vector3f>(200001, Eigen::Vector3f(1, 2, 3)), ros::Time(0));
   bad_then_good("more points than ~max_points", m);
   ros::ServiceClient make_plan = nh_.serviceClient<nav_msgs::GetPlan>("/slipnav/make_plan");
@@ -279,11 +282,11 @@ TEST_F(NodeTest, RollingWindowAroundTheRobot) {
   EXPECT_GT(w, 3.0);  // the ground around the robot is there
 }
 
-// Started by roslaunch with a cloud file: the costmap is there (latched) without any message, and
-// so is make_plan.
+// Started with a cloud file or a terrain map (by roslaunch, or directly): the costmap is there
+// (latched) without any message, and so is make_plan.
 TEST_F(NodeTest, CostmapFromTheCloudFileAtStart) {
   for (int i = 0; i < 1200 && !last_; ++i) Spin(0.05);
-  ASSERT_TRUE(last_) << "no latched costmap from ~cloud_file";
+  ASSERT_TRUE(last_) << "no latched costmap from ~cloud_file or ~map_file";
   EXPECT_EQ(last_->header.frame_id, "map");
   EXPECT_GT(last_->info.width * last_->info.height, 1000u);
   ros::ServiceClient make_plan = nh_.serviceClient<nav_msgs::GetPlan>("/slipnav/make_plan");
