@@ -45,18 +45,6 @@ void Text(cairo_t* cr, double x, double y, const std::string& s, double size = 1
 
 }  // namespace
 
-Rgb SlopeColour(double slope_rad, bool traversable) {
-  if (!traversable) return {0.45, 0.45, 0.48};
-  const double t = std::clamp(slope_rad / slip::DegToRad(35.0), 0.0, 1.0);
-  return {0.80 + 0.10 * t, 0.90 - 0.55 * t, 0.78 - 0.68 * t};
-}
-
-Rgb IsgColour(double isg) {
-  const double v = std::clamp(isg, 0.0, 1.0);
-  if (v < 0.4) return {0.85, 0.10 + 1.9 * v, 0.05};      // red → yellow
-  return {0.85 - 1.3 * (v - 0.4), 0.86, 0.05 + 0.2 * (v - 0.4)};  // yellow → green
-}
-
 void WorldToPixel(const maps::TerrainMap& map, const PictureOptions& o, double x, double y, double* px, double* py) {
   const Layout l = MakeLayout(map, o);
   *px = l.x0 + x * l.scale;

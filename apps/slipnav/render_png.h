@@ -7,6 +7,7 @@
 
 #include "slipnav/maps/terrain_map.h"
 #include "slipnav/planner/planning.h"
+#include "slipnav/traversability/colours.h"
 
 namespace slipnav::app {
 
@@ -19,13 +20,10 @@ struct PictureOptions {
   double threshold{0.2};
 };
 
-/// The colour of a surface of inclination `slope_rad` (level: pale green, 35° and steeper: dark
-/// orange), of an obstacle (grey), and of a path state of index `isg` (red 0, yellow 0.4, green 1).
-struct Rgb {
-  double r, g, b;
-};
-Rgb SlopeColour(double slope_rad, bool traversable);
-Rgb IsgColour(double isg);
+// The colours of surfaces by slope and of path states by Isg (shared with the ROS markers).
+using traversability::IsgColour;
+using traversability::Rgb;
+using traversability::SlopeColour;
 
 /// Writes the PNG. @throws std::runtime_error naming the file when it cannot be written.
 void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, const PictureOptions& options);

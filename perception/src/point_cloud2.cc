@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "big_vector.h"
 #include "point_fields.h"
 #include "slipnav/perception/cloud.h"
 
@@ -28,13 +29,17 @@ Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, 
   r.organized = msg.height > 1;
   internal::PackedCloud pc;
   pc.point_step = msg.point_step;
-  pc.n_points = msg.width;
   for (const auto& f : msg.fields) pc.fields.push_back({f.name, f.offset, f.datatype, f.count});
   Cloud out;
-  // Row by row: a row may end in padding (row_step > width·point_step).
-  for (std::uint32_t row = 0; row < msg.height; ++row) {
+  internal::ReserveOnHugePages(&out.points, static_cast<std::size_t>(n));  // once: rows append into it
+  // Contiguous rows are one block of records; rows that end in padding (row_step > width·point_step)
+  // are decoded row by row.
+  const bool contiguous = msg.row_step == row_bytes;
+  const std::uint32_t blocks = contiguous ? 1 : msg.height;
+  pc.n_points = contiguous ? static_cast<std::size_t>(n) : msg.width;
+  for (std::uint32_t row = 0; row < blocks; ++row) {
     pc.data = msg.data + static_cast<std::size_t>(row) * msg.row_step;
-    pc.data_size = static_cast<std::size_t>(row_bytes);
+    pc.data_size = static_cast<std::size_t>(pc.n_points * msg.point_step);
     r.fields.clear();
     internal::AppendPacked(pc, T, options.max_abs_coordinate_m, source, &out, &r);
   }

@@ -109,13 +109,12 @@ ob::ProblemDefinitionPtr MakeProblem(const ob::SpaceInformationPtr& si, const ob
   return pdef;
 }
 
-// The planner by name with the request's parameters set through OMPL's ParamSet; null, with the
-// report's status and message, for an unknown planner or a parameter it refuses.
-ob::PlannerPtr MakeConfiguredPlanner(const PlanRequest& req, const ob::SpaceInformationPtr& si, PlanReport* rep) {
+// The planner by name with the request's parameters set through OMPL's ParamSet; null, with why in
+// *why, for an unknown planner or a parameter it refuses.
+ob::PlannerPtr MakeConfiguredPlanner(const PlanRequest& req, const ob::SpaceInformationPtr& si, std::string* why) {
   ob::PlannerPtr planner = internal::MakePlanner(req.planner, si);
-  rep->status = PlanStatus::kBadRequest;
   if (!planner) {
-    rep->message = "unknown planner '" + req.planner + "'";
+    *why = "unknown planner '" + req.planner + "'";
     return nullptr;
   }
   for (const auto& [name, value] : req.planner_params) {
@@ -124,15 +123,14 @@ ob::PlannerPtr MakeConfiguredPlanner(const PlanRequest& req, const ob::SpaceInfo
       planner->params().getParamNames(names);
       std::string known;
       for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      rep->message = req.planner + " has no parameter '" + name + "' (it has: " + known + ")";
+      *why = req.planner + " has no parameter '" + name + "' (it has: " + known + ")";
       return nullptr;
     }
     if (!planner->params().setParam(name, value)) {
-      rep->message = req.planner + ": parameter " + name + " = '" + value + "' was refused";
+      *why = req.planner + ": parameter " + name + " = '" + value + "' was refused";
       return nullptr;
     }
   }
-  rep->status = PlanStatus::kNoPath;
   return planner;
 }
 
@@ -156,8 +154,11 @@ PlanReport Plan(std::shared_ptr<const PoseModel> model, const PlanRequest& req) 
   auto counts = std::make_shared<RejectionCounts>();
   internal::Configure(si, model, req, counts);
   const ob::ProblemDefinitionPtr pdef = MakeProblem(si, space, model, req);
-  const ob::PlannerPtr planner = MakeConfiguredPlanner(req, si, &rep);
-  if (!planner) return rep;
+  const ob::PlannerPtr planner = MakeConfiguredPlanner(req, si, &rep.message);
+  if (!planner) {
+    rep.status = PlanStatus::kBadRequest;
+    return rep;
+  }
   planner->setProblemDefinition(pdef);
   planner->setup();
   const auto t0 = std::chrono::steady_clock::now();

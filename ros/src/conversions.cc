@@ -7,6 +7,7 @@
 
 #include <tf2/LinearMath/Quaternion.h>
 
+#include "slipnav/traversability/colours.h"
 #include "slipnav/traversability/costmap_files.h"
 
 namespace slipnav::ros_node {
@@ -21,18 +22,7 @@ std_msgs::ColorRGBA Colour(double r, double g, double b, double a = 1.0) {
   return c;
 }
 
-// The slope colours of the pictures: green (level) to red (35° and steeper); obstacles grey.
-std_msgs::ColorRGBA SlopeColour(double slope_rad, bool traversable) {
-  if (!traversable) return Colour(0.45, 0.45, 0.48);
-  const double t = std::clamp(slope_rad / DegToRad(35.0), 0.0, 1.0);
-  return Colour(0.80 + 0.10 * t, 0.90 - 0.55 * t, 0.78 - 0.68 * t);
-}
-
-std_msgs::ColorRGBA IsgColour(double isg) {
-  const double v = std::clamp(isg, 0.0, 1.0);
-  if (v < 0.4) return Colour(0.85, 0.10 + 1.9 * v, 0.05);
-  return Colour(0.85 - 1.3 * (v - 0.4), 0.86, 0.05 + 0.2 * (v - 0.4));
-}
+std_msgs::ColorRGBA Colour(const traversability::Rgb& c) { return Colour(c.r, c.g, c.b); }
 
 geometry_msgs::Point Point(const Eigen::Vector3d& p) {
   geometry_msgs::Point q;
@@ -155,7 +145,7 @@ visualization_msgs::MarkerArray TerrainMarkers(const maps::TerrainMap& map, cons
   visualization_msgs::Marker tri = BaseMarker("surfaces", 0, visualization_msgs::Marker::TRIANGLE_LIST, frame, stamp);
   for (const maps::PlanarSurface& s : map.surfaces()) {
     if (s.n_W.z() < 0.2) continue;  // a wall: no area seen from above
-    const std_msgs::ColorRGBA colour = SlopeColour(s.InclinationRad(), s.traversable);
+    const std_msgs::ColorRGBA colour = Colour(traversability::SlopeColour(s.InclinationRad(), s.traversable));
     for (const auto& t : Triangulate(s.boundary_W))
       for (std::size_t i : t) {
         tri.points.push_back(Point(s.boundary_W[i]));
@@ -221,7 +211,7 @@ visualization_msgs::MarkerArray IsgMarkers(const planner::PlanReport& plan, cons
     p.y = s.pose.y;
     p.z = map.HeightAt(s.pose.x, s.pose.y).value_or(0.0) + 0.05;
     m.points.push_back(p);
-    m.colors.push_back(IsgColour(s.verdict.isg));
+    m.colors.push_back(Colour(traversability::IsgColour(s.verdict.isg)));
   }
   if (m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
   out.markers.push_back(m);

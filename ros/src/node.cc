@@ -101,15 +101,16 @@ SlipnavNode::SlipnavNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeParams par
   cloud_sub_ = pnh_.subscribe("cloud", 2, &SlipnavNode::OnCloud, this);
 }
 
-bool SlipnavNode::ToFixed(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d* T) const {
+bool SlipnavNode::ToFixed(const std::string& frame, const ros::Time& stamp, const char* consequence,
+                          Eigen::Isometry3d* T) const {
   if (frame.empty() || frame == params_.fixed_frame) {
     *T = Eigen::Isometry3d::Identity();
     return true;
   }
   std::string why;
   if (!tf_.canTransform(params_.fixed_frame, frame, stamp, ros::Duration(params_.tf_timeout_s), &why)) {
-    ROS_WARN_THROTTLE(2.0, "slipnav: no transform %s <- %s at %.3f (%s): cloud skipped", params_.fixed_frame.c_str(),
-                      frame.c_str(), stamp.toSec(), why.c_str());
+    ROS_WARN_THROTTLE(2.0, "slipnav: no transform %s <- %s at %.3f (%s): %s", params_.fixed_frame.c_str(),
+                      frame.c_str(), stamp.toSec(), why.c_str(), consequence);
     return false;
   }
   *T = ToEigen(tf_.lookupTransform(params_.fixed_frame, frame, stamp).transform);
@@ -118,7 +119,7 @@ bool SlipnavNode::ToFixed(const std::string& frame, const ros::Time& stamp, Eige
 
 void SlipnavNode::OnCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   Eigen::Isometry3d T;
-  if (!ToFixed(msg->header.frame_id, msg->header.stamp, &T)) return;
+  if (!ToFixed(msg->header.frame_id, msg->header.stamp, "cloud skipped", &T)) return;
   perception::ReadOptions ro;
   ro.max_points = params_.max_points;
   perception::Cloud cloud;
@@ -140,7 +141,7 @@ void SlipnavNode::OnCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
 
 void SlipnavNode::CropToWindow(const ros::Time& stamp) {
   Eigen::Isometry3d T;
-  if (!ToFixed(params_.base_frame, stamp, &T)) return;
+  if (!ToFixed(params_.base_frame, stamp, "the window is not applied to this cloud", &T)) return;
   const Eigen::Vector3d c = T.translation();
   const double half = 0.5 * params_.window_m;
   perception::Cloud kept;

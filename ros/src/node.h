@@ -45,7 +45,9 @@ class SlipnavNode {
   /// Segments the accumulated points, evaluates the costmap and publishes everything.
   void Rebuild(const ros::Time& stamp);
   void UseTerrain(perception::SegmentResult segment, const ros::Time& stamp);
-  bool ToFixed(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d* T) const;
+  /// The transform fixed ← frame at the stamp; false, with a throttled warning saying `consequence`,
+  /// when tf2 has none within ~tf_timeout.
+  bool ToFixed(const std::string& frame, const ros::Time& stamp, const char* consequence, Eigen::Isometry3d* T) const;
   bool PoseInFixed(const geometry_msgs::PoseStamped& in, planner::Pose2* out, std::string* why) const;
   void CropToWindow(const ros::Time& stamp);
 

@@ -34,7 +34,6 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "slipnav/common/angles.h"
 
