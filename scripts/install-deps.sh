@@ -26,6 +26,9 @@ packages=(
   python3-rosmaster python3-roslaunch
   # RViz and the tools of its picture in docs/ros.md (scripts/ros-rviz-screenshot.sh)
   rviz xvfb imagemagick python3-rosservice python3-nav-msgs
+  # the Python package (python/): pybind11 and Debian's python3 with numpy; Dask for the distributed
+  # costmaps and benchmark campaigns; pytest for its tests
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-distributed python3-pytest
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-cvxopt  # the independent convex solver the mechanics model is checked against

@@ -155,3 +155,25 @@ if(SLIPNAV_HAVE_ROS AND SLIPNAV_ROSMASTER AND SLIPNAV_BUILD_APPS)
                        ros.bad_parameters
                        PROPERTIES TIMEOUT 400)
 endif()
+
+# The Python package (pytest, Debian's python3): against closed forms, the C++ results and the
+# CLI's files; Dask on a LocalCluster and on a real dask-scheduler with two dask-worker processes.
+if(SLIPNAV_BUILD_PYTHON AND SLIPNAV_BUILD_APPS)
+  set(_slipnav_pytest_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python"
+                          "SLIPNAV_CLI=$<TARGET_FILE:slipnav>" "OMP_NUM_THREADS=1")
+  foreach(t slip maps_perception traversability_planner distributed)
+    add_test(NAME python.${t}
+             COMMAND ${SLIPNAV_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
+    set_tests_properties(python.${t} PROPERTIES ENVIRONMENT "${_slipnav_pytest_env}" TIMEOUT 600)
+  endforeach()
+  # The example of docs/python.md, as a reader runs it.
+  add_test(NAME python.example COMMAND ${SLIPNAV_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/docs/python_example.py)
+  set_tests_properties(python.example PROPERTIES ENVIRONMENT "${_slipnav_pytest_env}" TIMEOUT 300
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # `cmake --install` into a fresh prefix, then `import slipnav` from there (no build tree on the path).
+  add_test(NAME python.installed
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/installed_test.sh ${PROJECT_BINARY_DIR}
+                   ${SLIPNAV_DEBIAN_PYTHON})
+  set_tests_properties(python.installed PROPERTIES TIMEOUT 300)
+endif()

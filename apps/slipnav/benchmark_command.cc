@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -39,13 +40,23 @@ std::vector<planner::BenchmarkScene> MakeScenes(const BenchmarkOptions& opt) {
     return scenes;
   }
   auto analytic = [](maps::TerrainMap map) { return std::make_shared<const maps::TerrainMap>(std::move(map)); };
+  const std::vector<std::string> known{"two_ramps", "tab4_A_mu1", "ramp_12deg"};
+  for (const std::string& name : opt.scenes)
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw std::invalid_argument("--scenes: unknown scene '" + name + "' (known: two_ramps, tab4_A_mu1, ramp_12deg)");
+  auto wanted = [&](const std::string& name) {
+    return opt.scenes.empty() || std::find(opt.scenes.begin(), opt.scenes.end(), name) != opt.scenes.end();
+  };
   const double Lg = 0.5 / std::tan(slip::DegToRad(8.0));  // the gentle ramp's run to its 0.5 m plateau
-  add("two_ramps", analytic(maps::MakeTwoRampScene()), {-2.0, -1.5, 0.0}, {Lg + 1.5, -1.5, 0.0}, nullptr);
+  if (wanted("two_ramps"))
+    add("two_ramps", analytic(maps::MakeTwoRampScene()), {-2.0, -1.5, 0.0}, {Lg + 1.5, -1.5, 0.0}, nullptr);
   maps::TwoPlaneScene a = maps::Tab4Scene('A');
   a.mu_s2 = 1.0;
-  add("tab4_A_mu1", analytic(maps::MakeTwoPlaneScene(a)), {-1.5, 0.0, 0.0}, {1.5, 0.0, 0.0}, nullptr);
-  add("ramp_12deg", analytic(maps::MakeRampScene(slip::DegToRad(12.0), 2.0)), {-2.0, 0.5, 0.0}, {4.0, -0.5, 0.0},
-      nullptr);
+  if (wanted("tab4_A_mu1"))
+    add("tab4_A_mu1", analytic(maps::MakeTwoPlaneScene(a)), {-1.5, 0.0, 0.0}, {1.5, 0.0, 0.0}, nullptr);
+  if (wanted("ramp_12deg"))
+    add("ramp_12deg", analytic(maps::MakeRampScene(slip::DegToRad(12.0), 2.0)), {-2.0, 0.5, 0.0}, {4.0, -0.5, 0.0},
+        nullptr);
   return scenes;
 }
 
@@ -59,6 +70,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& opt) {
     if (!opt.planners.empty()) req.planners = opt.planners;
     req.time_s = opt.time_s;
     req.runs = opt.runs;
+    req.seed = opt.seed;
     for (const auto& sc : scenes) {
       const std::string log = (std::filesystem::path(opt.output_dir) / (sc.name + ".log")).string();
       std::fprintf(stderr, "benchmark %s: %zu planners x %u runs, %.1f s each\n", sc.name.c_str(), req.planners.size(),
@@ -86,6 +98,8 @@ Command AddBenchmark(CLI::App& app) {
   cmd->add_option("--planners", opt->planners, "planners (default RRTConnect RRTstar PRMstar LazyPRMstar)");
   cmd->add_option("--time", opt->time_s, "time per run [s]")->capture_default_str();
   cmd->add_option("--runs", opt->runs, "runs per planner")->capture_default_str();
+  cmd->add_option("--scenes", opt->scenes, "embedded scenes to run (two_ramps tab4_A_mu1 ramp_12deg; default all)");
+  cmd->add_option("--seed", opt->seed, "OMPL's random seed for the runs");
   cmd->add_option("-o,--output", opt->output_dir, "folder for the logs")->capture_default_str();
   return {cmd, [opt] { return RunBenchmarkCommand(*opt); }};
 }

@@ -85,8 +85,10 @@ struct BenchmarkOptions {
   ModelOptions model;
   std::string start, goal, output_dir{"slipnav_benchmark"};
   std::vector<std::string> planners;
+  std::vector<std::string> scenes;  // of the embedded ones; empty: all
   double time_s{1.0};
   unsigned runs{10};
+  std::optional<unsigned> seed;
 };
 int RunBenchmarkCommand(const BenchmarkOptions& options);
 

@@ -363,4 +363,36 @@ void TerrainMap::ApplyFriction(double default_mu_s, const std::vector<FrictionRe
   }
 }
 
+TerrainMap CropTerrainMap(const TerrainMap& map, const Eigen::AlignedBox2d& box_xy) {
+  const auto& all = map.surfaces();
+  std::vector<SurfaceId> new_id(all.size(), kNoSurface);
+  std::vector<PlanarSurface> surfaces;
+  for (size_t i = 0; i < all.size(); ++i) {
+    Eigen::AlignedBox2d bb;
+    for (const Eigen::Vector3d& p : all[i].boundary_W) bb.extend(p.head<2>());
+    if (!bb.intersects(box_xy)) continue;
+    new_id[i] = static_cast<SurfaceId>(surfaces.size());
+    surfaces.push_back(all[i]);
+  }
+  std::vector<EdgeId> new_edge(map.edges().size(), -1);
+  std::vector<Edge> edges;
+  for (size_t e = 0; e < map.edges().size(); ++e) {
+    Edge ed = map.edges()[e];
+    if (new_id[ed.surface1] == kNoSurface || new_id[ed.surface2] == kNoSurface) continue;
+    ed.surface1 = new_id[ed.surface1];
+    ed.surface2 = new_id[ed.surface2];
+    new_edge[e] = static_cast<EdgeId>(edges.size());
+    edges.push_back(ed);
+  }
+  std::vector<SurfacePair> pairs;
+  for (SurfacePair pr : map.pairs()) {
+    if (new_id[pr.surface1] == kNoSurface || new_id[pr.surface2] == kNoSurface) continue;
+    pr.surface1 = new_id[pr.surface1];
+    pr.surface2 = new_id[pr.surface2];
+    pr.edge = pr.edge >= 0 ? new_edge[pr.edge] : -1;
+    pairs.push_back(pr);
+  }
+  return TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), map.index_options());
+}
+
 }  // namespace slipnav::maps

@@ -9,6 +9,7 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include "setup.h"
 
@@ -18,6 +19,7 @@ namespace og = ompl::geometric;
 
 void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, const std::string& log_path) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  if (breq.seed) ompl::RNG::setSeed(*breq.seed);
   const PoseModel& model = *scene.model;
   for (const Pose2* p : {&scene.start, &scene.goal}) {
     const PoseVerdict v = model.Evaluate(p->x, p->y, p->yaw_rad);

@@ -10,29 +10,52 @@ namespace slipnav::traversability {
 
 double Costmap::YawRad(int k) const { return 2.0 * slip::kPi * k / headings; }
 
-Costmap ComputeCostmap(const PoseEvaluator& ev, const CostmapOptions& o) {
-  if (!(o.resolution_m > 0.0) || !std::isfinite(o.resolution_m))
+CostmapGrid CostmapGridFor(const maps::TerrainMap& map, double resolution_m) {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m))
     throw std::invalid_argument("costmap: resolution must be > 0");
-  if (o.headings < 1 || o.headings > 360) throw std::invalid_argument("costmap: headings must be in [1, 360]");
+  CostmapGrid g;
+  g.origin_xy = map.min_xy();
+  g.resolution_m = resolution_m;
+  const Eigen::Vector2d ext = map.max_xy() - map.min_xy();
+  const double w = std::ceil(ext.x() / resolution_m), h = std::ceil(ext.y() / resolution_m);
+  if (w * h > 5e7) throw std::invalid_argument("costmap: more than 50 M cells: coarser resolution");
+  g.width = std::max(1, static_cast<int>(w));
+  g.height = std::max(1, static_cast<int>(h));
+  return g;
+}
+
+Costmap ComputeCostmap(const PoseEvaluator& ev, const CostmapOptions& o) {
+  const CostmapGrid g = CostmapGridFor(ev.map(), o.resolution_m);
+  return ComputeCostmapWindow(ev, o.headings, g, {0, 0, g.height, g.width});
+}
+
+Costmap ComputeCostmapWindow(const PoseEvaluator& ev, int headings, const CostmapGrid& g, const CellWindow& win) {
+  if (!(g.resolution_m > 0.0) || !std::isfinite(g.resolution_m))
+    throw std::invalid_argument("costmap: resolution must be > 0");
+  if (headings < 1 || headings > 360) throw std::invalid_argument("costmap: headings must be in [1, 360]");
+  if (win.row0 < 0 || win.col0 < 0 || win.rows < 0 || win.cols < 0 || win.row0 + win.rows > g.height ||
+      win.col0 + win.cols > g.width)
+    throw std::invalid_argument("costmap: window outside the grid");
+  if (static_cast<double>(win.rows) * win.cols * headings > 5e7)
+    throw std::invalid_argument("costmap: more than 50 M cells x headings: coarser resolution");
   const maps::TerrainMap& map = ev.map();
   Costmap cm;
-  cm.origin_xy = map.min_xy();
-  cm.resolution_m = o.resolution_m;
-  const Eigen::Vector2d ext = map.max_xy() - map.min_xy();
-  const double w = std::ceil(ext.x() / o.resolution_m), h = std::ceil(ext.y() / o.resolution_m);
-  if (w * h * o.headings > 5e7) throw std::invalid_argument("costmap: more than 50 M cells x headings: coarser resolution");
-  cm.width = std::max(1, static_cast<int>(w));
-  cm.height = std::max(1, static_cast<int>(h));
-  cm.headings = o.headings;
+  cm.resolution_m = g.resolution_m;
+  cm.origin_xy = g.origin_xy + g.resolution_m * Eigen::Vector2d(win.col0, win.row0);
+  cm.width = win.cols;
+  cm.height = win.rows;
+  cm.headings = headings;
   const size_t cells = static_cast<size_t>(cm.width) * cm.height;
-  cm.isg.assign(cells * o.headings, std::numeric_limits<float>::quiet_NaN());
+  cm.isg.assign(cells * headings, std::numeric_limits<float>::quiet_NaN());
   cm.worst.assign(cells, std::numeric_limits<float>::quiet_NaN());
   for (int r = 0; r < cm.height; ++r)
     for (int c = 0; c < cm.width; ++c) {
-      const double x = cm.origin_xy.x() + (c + 0.5) * o.resolution_m, y = cm.origin_xy.y() + (r + 0.5) * o.resolution_m;
+      // Cell centres from the grid's indices, so that a window's cells are the whole grid's.
+      const double x = g.origin_xy.x() + (win.col0 + c + 0.5) * g.resolution_m;
+      const double y = g.origin_xy.y() + (win.row0 + r + 0.5) * g.resolution_m;
       if (map.SurfaceAt(x, y) == maps::kNoSurface) continue;  // unknown: no ground
       float worst = 1.0f;
-      for (int k = 0; k < o.headings; ++k) {
+      for (int k = 0; k < headings; ++k) {
         const PoseVerdict v = ev.Evaluate(x, y, cm.YawRad(k));
         ++cm.verdicts[static_cast<size_t>(v.rejection)];
         const bool isg_verdict = v.valid() || v.rejection == Rejection::kBelowThreshold;

@@ -63,10 +63,11 @@ struct WheelContacts {
 };
 
 // Places the four wheels; kNone, or why the pose is rejected (off the map, a gap, an obstacle).
-Rejection PlaceWheels(const maps::TerrainMap& map, const std::array<Eigen::Vector2d, 4>& contacts_C, double snap,
-                      double x, double y, double yaw, WheelContacts* wc) {
+Rejection PlaceWheels(const maps::TerrainMap& map, const Eigen::AlignedBox2d& bounds,
+                      const std::array<Eigen::Vector2d, 4>& contacts_C, double snap, double x, double y, double yaw,
+                      WheelContacts* wc) {
   const double c = std::cos(yaw), s = std::sin(yaw);
-  const Eigen::Vector2d lo = map.min_xy(), hi = map.max_xy();
+  const Eigen::Vector2d lo = bounds.min(), hi = bounds.max();
   for (int w = 0; w < 4; ++w) {
     const Eigen::Vector2d& q = contacts_C[w];
     const double px = x + c * q.x() - s * q.y(), py = y + s * q.x() + c * q.y();
@@ -182,13 +183,28 @@ PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::
   const double y = 0.5 * robot_.track_m;
   contacts_C_ = {Eigen::Vector2d(robot_.x_front_m, y), Eigen::Vector2d(robot_.x_front_m, -y),
                  Eigen::Vector2d(-robot_.x_rear_m, y), Eigen::Vector2d(-robot_.x_rear_m, -y)};
+  bounds_ = options_.map_bounds_xy.value_or(Eigen::AlignedBox2d(map_->min_xy(), map_->max_xy()));
+}
+
+double PoseEvaluator::reach_xy_m() const {
+  // Wheels (and the snap probes around them); the end effector, a1 from Oc at most a wheelbase
+  // off the origin once the chassis turns onto a pair; the body box's corners.
+  const double wheels = std::hypot(std::max(robot_.x_front_m, robot_.x_rear_m), 0.5 * robot_.track_m) +
+                        options_.edge_snap_m;
+  const double arm = robot_.has_arm ? robot_.arm_a1_m + robot_.wheelbase_m() : 0.0;
+  double body = 0.0;
+  if (options_.collision) {
+    const BodyBox& b = options_.collision->box();
+    body = std::hypot(std::abs(b.x_offset_m) + 0.5 * b.length_m, 0.5 * b.width_m) + b.clearance_m + b.height_m;
+  }
+  return std::max({wheels, arm, body});
 }
 
 PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) const {
   const double yaw = yaw_rad;
   PoseVerdict v;
   WheelContacts wc;
-  v.rejection = PlaceWheels(*map_, contacts_C_, options_.edge_snap_m, x_m, y_m, yaw, &wc);
+  v.rejection = PlaceWheels(*map_, bounds_, contacts_C_, options_.edge_snap_m, x_m, y_m, yaw, &wc);
   if (v.rejection != Rejection::kNone) return v;
   maps::SurfaceId s1, s2;
   if (!AssignSurfaces(wc, &s1, &s2, &v)) {

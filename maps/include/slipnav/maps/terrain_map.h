@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace slipnav::maps {
 
@@ -127,6 +128,11 @@ class TerrainMap {
   std::vector<std::int32_t> cell_start_, cell_surfaces_;
   std::vector<std::int32_t> edge_cell_start_, cell_edges_;
 };
+
+/// The part of `map` a tile needs: the surfaces whose boundary's XY bounding box meets `box_xy`
+/// (whole, with their ids renumbered in their order), the edges and pairs between two of them, and
+/// the same index options. Within `box_xy`, SurfaceAt() and HeightAt() answer as on `map`.
+TerrainMap CropTerrainMap(const TerrainMap& map, const Eigen::AlignedBox2d& box_xy);
 
 /// Area-weighted centroid of a planar polygon [m].
 Eigen::Vector3d PolygonCentroid(const std::vector<Eigen::Vector3d>& polygon_W);

@@ -21,6 +21,9 @@ struct BenchmarkRequest {
   double time_s{1.0};
   unsigned runs{10};
   bool progress{true};  ///< OMPL's progress display on stdout
+  /// OMPL's random seed for the runs (it is process-wide and takes effect only before OMPL's first
+  /// random draw: one seeded benchmark per process). Empty: OMPL's own.
+  std::optional<unsigned> seed{};
 };
 
 /// Runs every planner `runs` times on the scene and writes OMPL's log to `log_path`. Each run also

@@ -35,7 +35,33 @@ struct Costmap {
   float WorstAt(int row, int col) const { return worst[static_cast<size_t>(row) * width + col]; }
 };
 
-/// @throws std::invalid_argument for resolution ≤ 0, headings < 1, or more than 50 M cells.
+/// The grid of a costmap: cell (r, c) centred at origin + ((c + ½)·res, (r + ½)·res).
+struct CostmapGrid {
+  Eigen::Vector2d origin_xy{Eigen::Vector2d::Zero()};
+  double resolution_m{0.05};
+  int width{0}, height{0};
+};
+/// Cells [row0, row0 + rows) × [col0, col0 + cols) of a grid.
+struct CellWindow {
+  int row0{0}, col0{0}, rows{0}, cols{0};
+};
+
+/// The grid ComputeCostmap() covers a map with: from the map's lower corner, enough cells of the
+/// resolution to cover its extent. @throws std::invalid_argument for resolution ≤ 0 or not finite.
+CostmapGrid CostmapGridFor(const maps::TerrainMap& map, double resolution_m);
+
+/// The costmap of the whole map on CostmapGridFor()'s grid.
+/// @throws std::invalid_argument for resolution ≤ 0, headings outside [1, 360], or more than 50 M
+/// cells × headings.
 Costmap ComputeCostmap(const PoseEvaluator& evaluator, const CostmapOptions& options);
+
+/// The costmap of a window of `grid` (options.resolution_m is the grid's): its origin is the
+/// window's lower corner and every cell's value is the one ComputeCostmap() gives it on the whole
+/// grid, bit for bit — also when the evaluator's map is a tile of the whole map holding every
+/// surface within PoseEvaluator::reach_xy_m() of the window, with the whole map's bounds
+/// (PoseEvaluatorOptions::map_bounds_xy). What tiled and distributed runs are made of.
+/// @throws std::invalid_argument for a window outside the grid, or the cases of ComputeCostmap().
+Costmap ComputeCostmapWindow(const PoseEvaluator& evaluator, int headings, const CostmapGrid& grid,
+                             const CellWindow& window);
 
 }  // namespace slipnav::traversability

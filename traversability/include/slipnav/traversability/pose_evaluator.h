@@ -46,6 +46,10 @@ struct PoseEvaluatorOptions {
   /// chassis could rest on either of two wheel triples, the lower margin counts. With arm_support,
   /// the two-wheel settling is tried first. Off by default: the paper's model alone.
   bool contact_set{false};
+  /// The XY extent of the whole map where `map` is one tile of it (maps::CropTerrainMap): a wheel
+  /// outside it is off the map, one inside it but over no surface of the tile is over a gap, as on
+  /// the whole map. Empty: the map's own bounds.
+  std::optional<Eigen::AlignedBox2d> map_bounds_xy;
 };
 
 /// Evaluates poses over a terrain map. Immutable after construction, so thread safe.
@@ -55,8 +59,12 @@ class PoseEvaluator final : public PoseModel {
 
   PoseVerdict Evaluate(double x_m, double y_m, double yaw_rad) const override;
   double isg_threshold() const override { return options_.isg_threshold; }
-  /// The terrain map's XY bounds.
-  Eigen::AlignedBox2d bounds_xy() const override { return {map_->min_xy(), map_->max_xy()}; }
+  /// The terrain map's XY bounds (PoseEvaluatorOptions::map_bounds_xy where set).
+  Eigen::AlignedBox2d bounds_xy() const override { return bounds_; }
+  /// How far from the robot's origin (x, y) an evaluation can look at the map, in XY [m]: the
+  /// wheels with the edge snap, the end effector, the body box. A tile of the map that holds every
+  /// surface within this of its cells gives each cell the verdicts of the whole map.
+  double reach_xy_m() const;
 
   const maps::TerrainMap& map() const { return *map_; }
   const slip::RobotModel& robot() const { return robot_; }
@@ -104,6 +112,7 @@ class PoseEvaluator final : public PoseModel {
   slip::RobotModel robot_;
   PoseEvaluatorOptions options_;
   std::array<Eigen::Vector2d, 4> contacts_C_;
+  Eigen::AlignedBox2d bounds_;
 };
 
 }  // namespace slipnav::traversability

@@ -1,0 +1,128 @@
+// perception: clouds as (N, 3) arrays in and out, and the pipeline from a cloud to the terrain map.
+
+#include <memory>
+
+#include "bindings.h"
+#include "slipnav/perception/cloud.h"
+#include "slipnav/perception/pipeline.h"
+
+namespace slipnav::python {
+namespace {
+
+/// What segment() returns: the terrain map (shared with the evaluators built on it) and the
+/// per-point and occupancy arrays.
+struct Segmented {
+  std::shared_ptr<maps::TerrainMap> map;
+  perception::SegmentResult rest;  // everything but the map
+};
+
+py::dict ReportToDict(const perception::ReadReport& r) {
+  py::dict d;
+  d["format"] = r.format;
+  d["points_in_file"] = r.points_in_file;
+  d["dropped_non_finite"] = r.dropped_non_finite;
+  d["dropped_zero"] = r.dropped_zero;
+  d["messages"] = r.messages;
+  d["organized"] = r.organized;
+  d["fields"] = r.fields;
+  return d;
+}
+
+py::object ReadCloud(const std::string& path, const std::string& topic, const std::string& format, int max_messages,
+                     std::int64_t max_points, bool return_report) {
+  perception::ReadOptions o;
+  o.topic = topic;
+  o.format = format;
+  o.max_messages = max_messages;
+  o.max_points = max_points;
+  perception::ReadReport report;
+  perception::Cloud cloud;
+  {
+    py::gil_scoped_release release;
+    cloud = perception::ReadCloud(path, o, &report);
+  }
+  py::array_t<float> points = PointsToArray(cloud.points);
+  if (!return_report) return points;
+  py::dict d = ReportToDict(report);
+  d["mu_s"] = cloud.mu_s.empty() ? py::object(py::none())
+                                 : py::object(py::array_t<float>(static_cast<py::ssize_t>(cloud.mu_s.size()), cloud.mu_s.data()));
+  return py::make_tuple(points, d);
+}
+
+perception::PerceptionConfig ConfigOf(const std::string& config_path, const std::string& config_yaml,
+                                      const std::string& up) {
+  perception::PerceptionConfig c;
+  if (!config_path.empty() && !config_yaml.empty())
+    throw py::value_error("segment: give config_path or config_yaml, not both");
+  if (!config_path.empty()) c = perception::LoadPerceptionConfig(config_path);
+  if (!config_yaml.empty()) c = perception::PerceptionConfigFromYaml(config_yaml, "config_yaml");
+  if (!up.empty()) {
+    const double tilt = c.gravity.auto_max_tilt_rad;
+    c.gravity = perception::ParseGravity(up);
+    c.gravity.auto_max_tilt_rad = tilt;
+  }
+  return c;
+}
+
+Segmented Segment(const py::object& points, const std::string& up, const std::string& config_path,
+                  const std::string& config_yaml, const py::object& mu_s) {
+  perception::Cloud cloud;
+  cloud.points = ArrayToPoints<float>(points, "points");
+  if (!mu_s.is_none()) {
+    const std::vector<double> mu = BroadcastDoubles(mu_s, cloud.points.size(), "mu_s");
+    cloud.mu_s.assign(mu.begin(), mu.end());
+  }
+  const perception::PerceptionConfig config = ConfigOf(config_path, config_yaml, up);
+  Segmented s;
+  {
+    py::gil_scoped_release release;
+    s.rest = perception::SegmentCloud(cloud, config);
+  }
+  s.map = std::make_shared<maps::TerrainMap>(std::move(s.rest.map));
+  s.rest.map = {};
+  return s;
+}
+
+}  // namespace
+
+void BindPerception(py::module_& m) {
+  m.def("read_cloud", &ReadCloud, py::arg("path"), py::kw_only(), py::arg("topic") = "", py::arg("format") = "",
+        py::arg("max_messages") = 0, py::arg("max_points") = 60'000'000, py::arg("return_report") = false,
+        "Reads a PCD, PLY, text file or ROS 1 bag (with `topic`): the valid points as an (N, 3) float32 "
+        "array, or (points, report) with return_report, the report holding the per-point mu_s where the "
+        "file has one. Raises DataError naming the file and the problem.");
+  m.def(
+      "write_pcd",
+      [](const std::string& path, const py::object& points, const std::string& encoding) {
+        perception::Cloud c;
+        c.points = ArrayToPoints<float>(points, "points");
+        perception::WritePcd(path, c, encoding);
+      },
+      py::arg("path"), py::arg("points"), py::arg("encoding") = "binary_compressed");
+  py::class_<Segmented>(m, "SegmentResult", "The terrain map of a cloud, with what perception found per point")
+      .def_readonly("map", &Segmented::map)
+      .def_property_readonly("point_surface",
+                             [](const Segmented& s) {
+                               const auto& v = s.rest.point_surface;
+                               return py::array_t<std::int32_t>(static_cast<py::ssize_t>(v.size()), v.data());
+                             })
+      .def_property_readonly("points_world", [](const Segmented& s) { return PointsToArray(s.rest.points_world); })
+      .def_property_readonly("occupancy", [](const Segmented& s) { return PointsToArray(s.rest.occupancy.occupied_W); })
+      .def_property_readonly("occupancy_resolution_m", [](const Segmented& s) { return s.rest.occupancy.resolution_m; })
+      .def_property_readonly("R_world_cloud", [](const Segmented& s) { return s.rest.R_world_cloud; })
+      .def_property_readonly("up_in_cloud", [](const Segmented& s) { return s.rest.up_in_cloud; })
+      .def_property_readonly("voxel_m", [](const Segmented& s) { return s.rest.voxel_m; })
+      .def_property_readonly("times_s", [](const Segmented& s) {
+        const auto& t = s.rest.times;
+        py::dict d;
+        d["level"] = t.level, d["voxelize"] = t.voxelize, d["normals"] = t.normals, d["grow"] = t.grow;
+        d["refine"] = t.refine, d["boundaries"] = t.boundaries, d["edges"] = t.edges, d["total"] = t.total;
+        return d;
+      });
+  m.def("segment", &Segment, py::arg("points"), py::kw_only(), py::arg("up") = "", py::arg("config_path") = "",
+        py::arg("config_yaml") = "", py::arg("mu_s") = py::none(),
+        "The perception pipeline on an (N, 3) cloud: up as `slipnav segment --up` takes it (none, auto, "
+        "x,y,z, rpy:..., quat:...; empty: the config's), the configuration from a YAML file or text.");
+}
+
+}  // namespace slipnav::python
