@@ -67,19 +67,27 @@ class CostmapJob:
                                  edge_snap_m=self.edge_snap_m, map_bounds=self.map_bounds)
 
 
-def compute_tile(job, window, tile_map, occupancy):
-    """One tile: (window, isg (headings, rows, cols), worst (rows, cols), verdict counts)."""
+def compute_tile(job, window, tile_json, occupancy):
+    """One tile: (window, isg (headings, rows, cols), worst (rows, cols), verdict counts).
+
+    The tile's map comes as its JSON text and is read here, in the worker's compute thread: a
+    TerrainMap argument would be unpickled by the worker between tasks, serially with them."""
     ox, oy, res, width, height = job.grid
     grid = slipnav.CostmapGrid((ox, oy), res, width, height)
     row0, col0, rows, cols = window
+    tile_map = slipnav.TerrainMap.from_json(tile_json)
     cm = job.evaluator(tile_map, occupancy).costmap_window(job.headings, grid, row0, col0, rows, cols)
     return window, cm.isg, cm.worst, cm.verdicts
 
 
 def tile_windows(width, height, tile_cells):
-    """The windows (row0, col0, rows, cols) of square tiles of `tile_cells` covering the grid."""
-    return [(r, c, min(tile_cells, height - r), min(tile_cells, width - c))
-            for r in range(0, height, tile_cells) for c in range(0, width, tile_cells)]
+    """Windows (row0, col0, rows, cols) of at most `tile_cells` a side covering the grid, as even as
+    the grid allows (so that no worker is left with a sliver at the end)."""
+    def split(n):
+        parts = max(1, -(-n // tile_cells))
+        edges = [round(k * n / parts) for k in range(parts + 1)]
+        return [(edges[k], edges[k + 1] - edges[k]) for k in range(parts)]
+    return [(r, c, rows, cols) for r, rows in split(height) for c, cols in split(width)]
 
 
 def tile_inputs(terrain, occupancy, occupancy_resolution_m, grid, window, halo_m):
@@ -146,8 +154,8 @@ def tiled_costmap(client, terrain, robot=None, *, resolution_m=0.05, headings=16
     futures = []
     for i, w in enumerate(windows):
         tile_map, tile_occ = tile_inputs(terrain, occ, occupancy_resolution_m, job.grid, w, halo_m)
-        futures.append(client.submit(compute_tile, job_future, w, tile_map, tile_occ, key=f"slipnav-tile-{i}-{w}",
-                                     pure=False))
+        futures.append(client.submit(compute_tile, job_future, w, tile_map.to_json(), tile_occ,
+                                     key=f"slipnav-tile-{i}-{w}", pure=False))
     return assemble(futures, g, headings, Progress(len(windows), "tiles") if progress else None)
 
 
@@ -253,12 +261,25 @@ def run_campaign(client, scenes, planners, seeds, *, runs=1, time_s=1.0, logs_di
 # Command line
 
 
+def configure_dask():
+    """Dask settings for slipnav's tasks, before a LocalCluster starts. Dask's nannies start workers
+    with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc give memory back on nearly every free: the
+    pose evaluations, which allocate and free small results by the million, then ran 1.5x slower in
+    a worker than in one process. slipnav's workers keep glibc's own threshold."""
+    import dask
+
+    environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+    environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+    dask.config.set({"distributed.nanny.pre-spawn-environ": environ})
+
+
 def connect(args):
     """A client of --scheduler, or of a LocalCluster of --workers processes (one thread each)."""
     from distributed import Client, LocalCluster
 
     if args.scheduler:
         return Client(args.scheduler), None
+    configure_dask()
     cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None)
     return Client(cluster), cluster
 

@@ -107,16 +107,19 @@ void BindTerrainMap(py::module_& m) {
           [](const TerrainMap& t, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
             return std::make_shared<TerrainMap>(maps::CropTerrainMap(t, BoxOf(lo, hi)));
           },
-          py::arg("min_xy"), py::arg("max_xy"), "the tile of the map that answers as the map inside the box")
-      .def("to_json", [](const TerrainMap& t) { return maps::io::TerrainMapToJson(t); })
+          py::arg("min_xy"), py::arg("max_xy"), py::call_guard<py::gil_scoped_release>(),
+          "the tile of the map that answers as the map inside the box")
+      .def("to_json", [](const TerrainMap& t) { return maps::io::TerrainMapToJson(t); },
+           py::call_guard<py::gil_scoped_release>())
       .def_static(
           "from_json",
           [](const std::string& text) { return std::make_shared<TerrainMap>(maps::io::TerrainMapFromJson(text)); },
-          py::arg("text"))
+          py::arg("text"), py::call_guard<py::gil_scoped_release>())
       .def("save", [](const TerrainMap& t, const std::string& path) { maps::io::SaveTerrainMap(t, path); },
            py::arg("path"))
       .def(py::pickle([](const TerrainMap& t) { return maps::io::TerrainMapToJson(t); },
                       [](const std::string& text) {
+                        py::gil_scoped_release release;
                         return std::make_shared<TerrainMap>(maps::io::TerrainMapFromJson(text, "<pickled map>"));
                       }))
       .def("__repr__", [](const TerrainMap& t) {
@@ -153,6 +156,10 @@ void BindScenes(py::module_& m) {
         return std::make_shared<TerrainMap>(maps::MakeRampScene(slope_rad, length_m, mu_s));
       },
       py::arg("slope_rad"), py::arg("length_m"), py::arg("mu_s") = 0.6);
+  s.def(
+      "terrain_field", [](double length_m) { return std::make_shared<TerrainMap>(maps::MakeTerrainField(length_m).truth); },
+      py::arg("length_m"),
+      "The benchmark field's terrain: level ground, ramps, ridges, valleys and steps along +x, 12 m wide");
   s.def("catalogue", &maps::GeneratedSceneCatalogue, "(name, description) of every generated scene");
   s.def(
       "generated",

@@ -6,7 +6,6 @@ import signal
 import sqlite3
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -128,19 +127,25 @@ def test_real_cluster_survives_a_killed_worker(cli, tmp_path, segmented, real_cl
     proc = subprocess.Popen(distributed_cmd(map_path, bt, tmp_path / "dask", "--scheduler", real_cluster.address,
                                             "--tile", "0.6"),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    first = proc.stderr.readline()  # the first tenth of the tiles is done
-    assert first.startswith("tiles: "), first
+    seen = []
+    while not (seen and seen[-1].startswith("tiles: ")):  # the first tile is done
+        seen.append(proc.stderr.readline())
+        assert seen[-1], "".join(seen)  # not the end of the output
+    done, total = seen[-1].split()[1].rstrip(",").split("/")
+    assert int(done) < int(total) / 4, seen[-1]  # early in the run
     victim = real_cluster.workers[0]
     victim.send_signal(signal.SIGKILL)
     victim.wait(timeout=10)
     out, err = proc.communicate(timeout=600)
-    assert proc.returncode == 0, first + err
+    assert proc.returncode == 0, "".join(seen) + err
     last = [line for line in err.splitlines() if line.startswith("tiles: ")][-1]
     done, total = last.split()[1].rstrip(",").split("/")
     assert done == total and int(total) > 20
     names, differ = same_files(tmp_path / "cli", tmp_path / "dask")
     assert len(names) == 2 * 9 + 2 and not differ
     assert real_cluster.workers[1].poll() is None  # the other worker finished the job
+    with open(tmp_path / "cluster.log") as f:
+        assert "Remove worker" in f.read()  # the scheduler saw the worker go
 
 
 def test_benchmark_campaign_into_one_database(cli, tmp_path, real_cluster):

@@ -1,0 +1,112 @@
+"""Tiled costmaps on Dask against one process, on a generated 200 m x 200 m field.
+
+The field is the benchmark field's terrain (slipnav.scenes.terrain_field: level ground, ramps,
+ridges, valleys and steps, 12 m wide) laid side by side until it is 200 m x 204 m. The costmap
+(0.25 m cells, 8 headings: 5.2 M states) is computed in one process (Evaluator.costmap), then by
+slipnav.distributed.tiled_costmap on a LocalCluster of 1 and of 2 worker processes of one thread
+each; every result is checked equal, cell for cell, to the one-process costmap. Medians of
+--repeats runs; the per-tile overhead is (1-worker time - one-process time) / tiles.
+
+    PYTHONPATH=build/release/python python3 bench/distributed_costmap.py
+"""
+
+import argparse
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+import slipnav
+import slipnav.distributed as sd
+
+
+def shifted(surface, dy):
+    s = slipnav.Surface()
+    s.normal = surface.normal
+    s.offset_m = surface.offset_m - surface.normal[1] * dy  # n·(p − (0, dy, 0)) + d = 0
+    b = surface.boundary
+    b[:, 1] += dy
+    s.boundary = b
+    s.area_m2, s.mu_s, s.traversable = surface.area_m2, surface.mu_s, surface.traversable
+    s.inlier_count, s.fit_rms_m = surface.inlier_count, surface.fit_rms_m
+    return s
+
+
+def field(size_m):
+    """Strips of the benchmark field, 12 m apart in y, until the field is at least size_m square."""
+    strip = slipnav.scenes.terrain_field(size_m)
+    width = strip.max_xy[1] - strip.min_xy[1]
+    surfaces, edges, pairs = [], [], []
+    for k in range(int(np.ceil(size_m / width))):
+        base = len(surfaces)
+        surfaces += [shifted(s, k * width) for s in strip.surfaces]
+        for e in strip.edges:
+            f = slipnav.Edge()
+            f.a, f.b = e.a + [0, k * width, 0], e.b + [0, k * width, 0]
+            f.surface1, f.surface2 = e.surface1 + base, e.surface2 + base
+            f.dihedral_rad, f.shape, f.step_height_m = e.dihedral_rad, e.shape, e.step_height_m
+            edges.append(f)
+        for p in strip.pairs:
+            q = slipnav.SurfacePair()
+            q.surface1, q.surface2 = p.surface1 + base, p.surface2 + base
+            q.edge = p.edge + k * len(strip.edges) if p.edge >= 0 else -1
+            pairs.append(q)
+    # the 2.5D index holds at most 10 M cells: 0.1 m over 200 m
+    return slipnav.TerrainMap(surfaces, edges, pairs, index_resolution_m=0.1)
+
+
+def timed(fn, repeats):
+    times, result = [], None
+    for _ in range(repeats):
+        t = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times), times, result
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--size", type=float, default=200.0, help="field side [m]")
+    ap.add_argument("--resolution", type=float, default=0.25)
+    ap.add_argument("--headings", type=int, default=8)
+    ap.add_argument("--tile", type=float, default=25.0, help="tile side [m]")
+    ap.add_argument("--repeats", type=int, default=3)
+    args = ap.parse_args()
+    from distributed import Client, LocalCluster
+
+    sd.configure_dask()
+
+    terrain = field(args.size)
+    ev = slipnav.Evaluator(terrain)
+    grid = slipnav.costmap_grid(terrain, args.resolution)
+    tiles = len(sd.tile_windows(grid.width, grid.height, max(1, int(round(args.tile / args.resolution)))))
+    states = grid.width * grid.height * args.headings
+    print(f"field {terrain.max_xy[0] - terrain.min_xy[0]:.0f} m x {terrain.max_xy[1] - terrain.min_xy[1]:.0f} m, "
+          f"{len(terrain.surfaces)} surfaces; {grid.width} x {grid.height} cells x {args.headings} headings "
+          f"= {states / 1e6:.2f} M states; {tiles} tiles of {args.tile:g} m; {os.cpu_count()} cores")
+    t1, all1, whole = timed(lambda: ev.costmap(args.resolution, args.headings), args.repeats)
+    print(f"one process          : {t1:7.2f} s  ({states / t1 / 1e3:.0f} k states/s)  runs {np.round(all1, 2)}")
+    results = {}
+    for workers in (1, 2):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+        tw, allw, cm = timed(lambda: sd.tiled_costmap(client, terrain, resolution_m=args.resolution,
+                                                      headings=args.headings, tile_m=args.tile, progress=False),
+                             args.repeats)
+        client.close()
+        cluster.close()
+        same = np.array_equal(cm.isg, whole.isg, equal_nan=True) and cm.verdicts == whole.verdicts
+        results[workers] = tw
+        print(f"Dask, {workers} worker{'s' if workers > 1 else ' '}       : {tw:7.2f} s  identical: {same}  "
+              f"runs {np.round(allw, 2)}")
+        if not same:
+            sys.exit("tiled costmap differs from the one-process costmap")
+    print(f"2 workers / 1 worker : {results[1] / results[2]:.2f}x")
+    print(f"per-tile overhead    : {(results[1] - t1) / tiles * 1e3:.0f} ms "
+          f"(1-worker time - one-process time, over {tiles} tiles)")
+
+
+if __name__ == "__main__":
+    main()
