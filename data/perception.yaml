@@ -35,6 +35,11 @@ surfaces:
   obstacle_slope_deg: 60       # steeper surfaces are obstacles (never under a wheel)
   thin_obstacle_min_voxels: 12 # leftover voxels on one steep plane: a thin obstacle face (a riser); 0: off
   vertical_snap_deg: 10        # faces this close to vertical are reported vertical (walls, risers); 0: off
+scan_gaps:                     # a single scan's rings, seen from the sensor at the cloud's origin
+  per_range: 0.3               # ground voxels consecutive along a ray, at most this x range apart, are
+                               # neighbours across a ring gap: one plane, the gap its ground; 0: off
+  max_m: 4.0                   # ... and at most this far apart
+  azimuth_step_deg: 0.5        # the rays' azimuth bins
 boundary:
   simplify_m: 0.04             # Douglas-Peucker tolerance of the boundary polygons
   close_cells: 2               # morphological closing of each surface's cells (bridges ring gaps)

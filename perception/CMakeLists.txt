@@ -23,7 +23,7 @@ target_link_libraries(slipnav_rosbag INTERFACE ${_slipnav_ros_paths})
 find_package(Boost REQUIRED COMPONENTS filesystem)
 add_library(slipnav_perception SHARED
   src/point_fields.cc src/read_cloud.cc src/read_text.cc src/read_pcd.cc src/read_ply.cc src/write_pcl.cc src/bag.cc
-  src/point_cloud2.cc src/config.cc src/level.cc src/big_vector.cc src/voxel_grid.cc src/regions.cc src/boundary.cc src/edges.cc src/pipeline.cc)
+  src/point_cloud2.cc src/config.cc src/level.cc src/big_vector.cc src/voxel_grid.cc src/regions.cc src/scan_gaps.cc src/boundary.cc src/edges.cc src/pipeline.cc)
 add_library(slipnav::perception ALIAS slipnav_perception)
 set_target_properties(slipnav_perception PROPERTIES EXPORT_NAME perception POSITION_INDEPENDENT_CODE ON)
 target_include_directories(slipnav_perception PUBLIC

@@ -12,6 +12,7 @@
 #include "edges.h"
 #include "level.h"
 #include "regions.h"
+#include "scan_gaps.h"
 #include "slipnav/perception/pipeline.h"
 #include "voxel_grid.h"
 
@@ -180,6 +181,7 @@ void GrowAndRefine(const internal::VoxelGrid& g, const PerceptionConfig& cc, con
 // The boundary polygon of region k's voxels: traced in XY, or in its own plane for a vertical one.
 std::vector<Eigen::Vector3d> RegionBoundary(const internal::VoxelGrid& g, const PerceptionConfig& cc,
                                             const internal::PlaneFit& f, const std::vector<std::int32_t>& members,
+                                            const std::vector<Eigen::Vector2i>& gap_cells,
                                             const maps::PlanarSurface& s) {
   const bool vertical = f.n.z() < kVerticalNz;
   Eigen::Vector3d e1 = Eigen::Vector3d::UnitX(), e2 = Eigen::Vector3d::UnitY();
@@ -197,6 +199,7 @@ std::vector<Eigen::Vector3d> RegionBoundary(const internal::VoxelGrid& g, const 
       cells.emplace_back(static_cast<int>(std::floor(m.dot(e1) / g.size)), static_cast<int>(std::floor(m.dot(e2) / g.size)));
     }
   }
+  if (!vertical) cells.insert(cells.end(), gap_cells.begin(), gap_cells.end());  // ring gaps bridged
   const auto contour = internal::OuterContour(cells, cc.boundary_close_cells, cc.boundary_simplify_m / g.size);
   std::vector<Eigen::Vector3d> boundary_W;
   if (contour.size() < 3) return boundary_W;
@@ -216,13 +219,13 @@ std::vector<Eigen::Vector3d> RegionBoundary(const internal::VoxelGrid& g, const 
 // when it has no boundary or less than the minimum area.
 bool MakeSurface(const internal::VoxelGrid& g, const internal::Regions& rg, const PerceptionConfig& c,
                  const PerceptionConfig& cc, std::size_t k, const std::vector<std::int32_t>& members,
-                 maps::PlanarSurface* out) {
+                 const std::vector<Eigen::Vector2i>& gap_cells, maps::PlanarSurface* out) {
   const internal::PlaneFit& f = rg.plane[k];
   if (!f.valid || members.size() < 3) return false;
   maps::PlanarSurface s;
   s.n_W = f.n;
   s.offset_m = f.d - f.n.dot(g.origin);
-  s.boundary_W = RegionBoundary(g, cc, f, members, s);
+  s.boundary_W = RegionBoundary(g, cc, f, members, gap_cells, s);
   if (s.boundary_W.empty()) return false;
   s.area_m2 = internal::PolygonArea3D(s.boundary_W);
   if (s.area_m2 < c.min_area_m2) return false;
@@ -248,7 +251,8 @@ bool MakeSurface(const internal::VoxelGrid& g, const internal::Regions& rg, cons
 
 // The surfaces of the regions, and each voxel's surface (−1: none) into *voxel_surface.
 std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, const internal::Regions& rg,
-                                               const PerceptionConfig& c, const PerceptionConfig& cc,
+                                               const internal::GapFill& fill, const PerceptionConfig& c,
+                                               const PerceptionConfig& cc,
                                                internal::BigVector<std::int32_t>* voxel_surface) {
   const std::size_t nr = rg.plane.size();
   std::vector<std::vector<std::int32_t>> members(nr);
@@ -258,7 +262,7 @@ std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, con
   std::vector<std::int32_t> region_surface(nr, -1);
   for (std::size_t k = 0; k < nr; ++k) {
     maps::PlanarSurface s;
-    if (!MakeSurface(g, rg, c, cc, k, members[k], &s)) continue;
+    if (!MakeSurface(g, rg, c, cc, k, members[k], fill.cells[k], &s)) continue;
     region_surface[k] = static_cast<std::int32_t>(surfaces.size());
     surfaces.push_back(std::move(s));
   }
@@ -360,11 +364,12 @@ void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress
   internal::Regions rg;
   VoxelsAndNormals(cloud, keep, report, &cc, &g, &rg, &out);
   GrowAndRefine(g, cc, report, &rg, &out);
+  const internal::GapFill fill = internal::BridgeScanGaps(g, cc, &rg);
 
   t = Clock::now();
   report("boundaries", 0.75);
   internal::BigVector<std::int32_t> voxel_surface(g.Size(), -1);
-  std::vector<maps::PlanarSurface> surfaces = BuildSurfaces(g, rg, c, cc, &voxel_surface);
+  std::vector<maps::PlanarSurface> surfaces = BuildSurfaces(g, rg, fill, c, cc, &voxel_surface);
   out.times.boundaries = Since(t);
 
   t = Clock::now();

@@ -23,19 +23,11 @@ void BindPerception(py::module_& m);
 void BindTraversability(py::module_& m);
 void BindPlanner(py::module_& m);
 
-/// An (N, 3) float32 array of points.
-inline py::array_t<float> PointsToArray(const std::vector<Eigen::Vector3f>& points) {
-  py::array_t<float> a({static_cast<py::ssize_t>(points.size()), static_cast<py::ssize_t>(3)});
-  auto v = a.mutable_unchecked<2>();
-  for (size_t i = 0; i < points.size(); ++i)
-    for (int k = 0; k < 3; ++k) v(static_cast<py::ssize_t>(i), k) = points[i][k];
-  return a;
-}
-
-/// An (N, 3) float64 array of points.
-inline py::array_t<double> PointsToArray(const std::vector<Eigen::Vector3d>& points) {
-  py::array_t<double> a({static_cast<py::ssize_t>(points.size()), static_cast<py::ssize_t>(3)});
-  auto v = a.mutable_unchecked<2>();
+/// An (N, 3) array of points (float32 or float64, as the points are).
+template <typename Scalar>
+py::array_t<Scalar> PointsToArray(const std::vector<Eigen::Matrix<Scalar, 3, 1>>& points) {
+  py::array_t<Scalar> a({static_cast<py::ssize_t>(points.size()), static_cast<py::ssize_t>(3)});
+  auto v = a.template mutable_unchecked<2>();
   for (size_t i = 0; i < points.size(); ++i)
     for (int k = 0; k < 3; ++k) v(static_cast<py::ssize_t>(i), k) = points[i][k];
   return a;

@@ -19,6 +19,18 @@ def cli():
     return path
 
 
+@pytest.fixture(scope="module")
+def segmented(tmp_path_factory, cli):
+    """The embedded cloud's terrain map and occupied space, as `slipnav segment` writes them."""
+    d = tmp_path_factory.mktemp("segmented")
+    m = d / "two-ramp.json"
+    done = run([cli, "segment", os.path.join(SCENES_DIR, "two-ramp.pcd"), "-o", str(m)])
+    assert done.returncode == 0, done.stderr
+    bt = [f for f in os.listdir(d) if f.endswith(".bt")]
+    assert bt, os.listdir(d)
+    return str(m), str(d / bt[0])
+
+
 def run(cmd, **kw):
     """Runs a command; returns the CompletedProcess (text)."""
     return subprocess.run(cmd, capture_output=True, text=True, **kw)

@@ -12,19 +12,9 @@ import pytest
 
 import slipnav
 import slipnav.distributed as sd
-from conftest import SCENES_DIR, free_port, run, same_files
+from conftest import free_port, run, same_files
 
 from distributed import Client, LocalCluster
-
-
-@pytest.fixture(scope="module")
-def segmented(tmp_path_factory, cli):
-    d = tmp_path_factory.mktemp("segmented")
-    m = d / "two-ramp.json"
-    done = run([cli, "segment", os.path.join(SCENES_DIR, "two-ramp.pcd"), "-o", str(m)])
-    assert done.returncode == 0, done.stderr
-    bt = [f for f in os.listdir(d) if f.endswith(".bt")][0]
-    return str(m), str(d / bt)
 
 
 @pytest.fixture(scope="module")

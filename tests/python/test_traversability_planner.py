@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import slipnav
-from conftest import SCENES_DIR, run, same_files
+from conftest import run, same_files
 
 
 def test_pose_on_a_ramp_is_the_single_plane_index():
@@ -27,17 +27,6 @@ def test_pose_on_a_ramp_is_the_single_plane_index():
     assert not far.valid and far.rejection == "off_map" and far.isg == 0.0
 
 
-
-
-@pytest.fixture(scope="module")
-def segmented(tmp_path_factory, cli):
-    d = tmp_path_factory.mktemp("segmented")
-    m = d / "two-ramp.json"
-    done = run([cli, "segment", os.path.join(SCENES_DIR, "two-ramp.pcd"), "-o", str(m)])
-    assert done.returncode == 0, done.stderr
-    bt = [f for f in os.listdir(d) if f.endswith(".bt")]
-    assert bt, os.listdir(d)
-    return str(m), str(d / bt[0])
 
 
 def test_costmap_files_equal_the_cli(cli, tmp_path, segmented):

@@ -1,0 +1,156 @@
+// Ring gaps of a single LiDAR scan: BridgeScanGaps() (docs/perception.md, "Single scans").
+
+#include "scan_gaps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace slipnav::perception::internal {
+namespace {
+
+// A voxel along its ray from the sensor.
+struct RayHit {
+  std::int64_t azimuth_bin;
+  double range_m;
+  std::int32_t voxel;
+};
+
+// Two voxels consecutive along a ray, on ground regions, farther apart than a voxel.
+struct GapPair {
+  std::int32_t a, b;
+};
+
+bool GroundRegion(const Regions& r, std::int32_t label, double min_nz) {
+  return label >= 0 && r.plane[label].valid && std::abs(r.plane[label].n.z()) >= min_nz;
+}
+
+// Every non-outlier voxel by azimuth bin and range from the sensor (the world origin).
+std::vector<RayHit> RayHits(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r) {
+  std::vector<RayHit> hits;
+  hits.reserve(g.Size());
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    if (r.outlier[v]) continue;
+    const Eigen::Vector3d p = g.WorldCentroid(static_cast<std::int32_t>(v));
+    const double range = std::hypot(p.x(), p.y());
+    if (range < g.size) continue;
+    const auto bin = static_cast<std::int64_t>(std::floor(std::atan2(p.y(), p.x()) / c.scan_gap_azimuth_step_rad));
+    hits.push_back({bin, range, static_cast<std::int32_t>(v)});
+  }
+  std::sort(hits.begin(), hits.end(), [](const RayHit& x, const RayHit& y) {
+    return x.azimuth_bin != y.azimuth_bin ? x.azimuth_bin < y.azimuth_bin : x.range_m < y.range_m;
+  });
+  return hits;
+}
+
+// Consecutive hits of one ray, both on ground regions, with a gap a ring spacing can explain.
+std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r,
+                              const std::vector<RayHit>& hits) {
+  const double min_nz = std::cos(c.obstacle_slope_rad);
+  std::vector<GapPair> gaps;
+  for (std::size_t i = 0; i + 1 < hits.size(); ++i) {
+    const RayHit &h0 = hits[i], &h1 = hits[i + 1];
+    if (h0.azimuth_bin != h1.azimuth_bin) continue;
+    const double gap = h1.range_m - h0.range_m;
+    if (gap <= 1.5 * g.size || gap > std::min(c.scan_gap_max_m, c.scan_gap_per_range * h0.range_m)) continue;
+    if (!GroundRegion(r, r.label[h0.voxel], min_nz) || !GroundRegion(r, r.label[h1.voxel], min_nz)) continue;
+    gaps.push_back({h0.voxel, h1.voxel});
+  }
+  return gaps;
+}
+
+// Two regions' points are one plane: each side within assign_rms_m of the union's plane, and the
+// union's normal within merge_angle of the normal of each side that is wide enough in two
+// directions for its own normal to mean something (a nearly straight ring arc is not; a landing
+// is, and a tilted plane through it and a tread above it is not one plane).
+bool OnePlane(const PerceptionConfig& c, const Moments& a, const Moments& b, double min_nz) {
+  Moments u = a;
+  u.Add(b);
+  const PlaneFit f = FitPlane(u);
+  const double rms2 = c.assign_rms_m * c.assign_rms_m;
+  if (!f.valid || std::abs(f.n.z()) < min_nz || f.MeanSquaredDistance(a) > rms2 || f.MeanSquaredDistance(b) > rms2)
+    return false;
+  constexpr double kWide2 = 0.05 * 0.05;  // [m²]: the spread across (σ²), below which a normal is not trusted
+  for (const Moments* side : {&a, &b}) {
+    const PlaneFit fs = FitPlane(*side);
+    const bool wide = fs.valid && fs.lambda(1) / side->n > kWide2;
+    if (wide && std::acos(std::clamp(std::abs(fs.n.dot(f.n)), 0.0, 1.0)) > c.merge_angle_rad) return false;
+  }
+  return true;
+}
+
+// Merges the regions on the two sides of ring gaps where their union is one plane within
+// assign_rms_m, the best-supported pairs first. A merged set keeps its lowest id and is refitted;
+// the other ids are left empty. Regions that merge with none keep their plane as it is (their
+// core refits and vertical snapping stay).
+void MergeAcrossGaps(const PerceptionConfig& c, const std::vector<GapPair>& gaps, Regions* r) {
+  std::map<std::pair<std::int32_t, std::int32_t>, int> support;
+  for (const GapPair& p : gaps) {
+    const std::int32_t a = r->label[p.a], b = r->label[p.b];
+    if (a != b) ++support[{std::min(a, b), std::max(a, b)}];
+  }
+  std::vector<std::pair<int, std::pair<std::int32_t, std::int32_t>>> order;
+  for (const auto& [ab, n] : support)
+    if (n >= 2) order.push_back({n, ab});
+  std::stable_sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  const std::size_t nr = r->plane.size();
+  std::vector<std::int32_t> root(nr);
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&](std::int32_t x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  };
+  std::vector<Moments> set = r->moments;
+  const double min_nz = std::cos(c.obstacle_slope_rad);
+  for (const auto& [n, ab] : order) {
+    const std::int32_t a = find(ab.first), b = find(ab.second);
+    if (a == b) continue;
+    if (!OnePlane(c, set[a], set[b], min_nz)) continue;
+    Moments u = set[a];
+    u.Add(set[b]);
+    root[std::max(a, b)] = std::min(a, b);
+    set[std::min(a, b)] = u;
+  }
+  for (auto& l : r->label)
+    if (l >= 0) l = find(l);
+  for (std::size_t k = 0; k < nr; ++k) {
+    const auto id = static_cast<std::int32_t>(k);
+    if (find(id) != id) {
+      r->plane[k] = PlaneFit{};
+      r->moments[k] = Moments{};
+    } else if (set[k].n != r->moments[k].n) {
+      r->moments[k] = set[k];
+      r->plane[k] = FitPlane(set[k]);
+    }
+  }
+}
+
+// The cells of the grid's (i, j) raster on the segment between two voxels' centroids.
+void SegmentCells(const VoxelGrid& g, std::int32_t a, std::int32_t b, std::vector<Eigen::Vector2i>* out) {
+  const Eigen::Vector2d pa = g.moments[a].Mean().head<2>() / g.size, pb = g.moments[b].Mean().head<2>() / g.size;
+  const int steps = static_cast<int>(std::ceil(2.0 * (pb - pa).norm()));
+  for (int s = 1; s < steps; ++s) {
+    const Eigen::Vector2d q = pa + (pb - pa) * (static_cast<double>(s) / steps);
+    out->emplace_back(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
+  }
+}
+
+}  // namespace
+
+GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  GapFill fill;
+  if (c.scan_gap_per_range > 0.0 && !r->plane.empty()) {
+    const std::vector<GapPair> gaps = RingGaps(g, c, *r, RayHits(g, c, *r));
+    MergeAcrossGaps(c, gaps, r);
+    fill.cells.resize(r->plane.size());
+    for (const GapPair& p : gaps) {
+      const std::int32_t k = r->label[p.a];
+      if (k >= 0 && k == r->label[p.b]) SegmentCells(g, p.a, p.b, &fill.cells[k]);
+    }
+  }
+  fill.cells.resize(r->plane.size());
+  return fill;
+}
+
+}  // namespace slipnav::perception::internal

@@ -1,0 +1,28 @@
+#pragma once
+// Ground seen from one place by a spinning LiDAR: the gaps between its rings bridged.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "regions.h"
+
+namespace slipnav::perception::internal {
+
+/// The raster cells (the voxel grid's (i, j) columns) that bridge ring gaps, per region.
+struct GapFill {
+  std::vector<std::vector<Eigen::Vector2i>> cells;  ///< per region
+};
+
+/// A spinning LiDAR sees level ground as rings whose spacing grows with range (0.3–2 m and more
+/// within 20 m), and the growing finds a thin region per ring. Seen from the sensor (the cloud
+/// frame's origin, the world origin once levelled), two voxels that are consecutive along a ray —
+/// nothing returned between them in that azimuth — with a gap of at most
+/// scan_gap_per_range × range (and scan_gap_max_m) are neighbours across a ring gap: their
+/// regions are merged where the union is one plane within assign_rms_m, and the cells between the
+/// two voxels are ground of that region (unobserved, not a hole: a beam that had hit a hole would
+/// have returned from below, between them). A merged set of regions keeps its lowest id; the
+/// others are left empty.
+GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+
+}  // namespace slipnav::perception::internal
