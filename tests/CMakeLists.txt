@@ -161,12 +161,20 @@ endif()
 if(SLIPNAV_BUILD_PYTHON AND SLIPNAV_BUILD_APPS)
   set(_slipnav_pytest_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python"
                           "SLIPNAV_CLI=$<TARGET_FILE:slipnav>" "OMP_NUM_THREADS=1")
-  foreach(t slip maps_perception traversability_planner distributed)
+  foreach(t slip maps_perception traversability_planner distributed single_scans)
     add_test(NAME python.${t}
              COMMAND ${SLIPNAV_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
     set_tests_properties(python.${t} PROPERTIES ENVIRONMENT "${_slipnav_pytest_env}" TIMEOUT 600)
   endforeach()
+  # Coverage of the real single scans, only where ../shared/realdata is (a user's clone passes without).
+  if(EXISTS "${SLIPNAV_REALDATA_DIR}")
+    add_test(NAME python.realdata_coverage
+             COMMAND ${SLIPNAV_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_realdata_coverage.py)
+    set_tests_properties(python.realdata_coverage PROPERTIES
+                         ENVIRONMENT "${_slipnav_pytest_env};SLIPNAV_REALDATA=${SLIPNAV_REALDATA_DIR}" TIMEOUT 600)
+  endif()
   # The example of docs/python.md, as a reader runs it.
   add_test(NAME python.example COMMAND ${SLIPNAV_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/docs/python_example.py)
   set_tests_properties(python.example PROPERTIES ENVIRONMENT "${_slipnav_pytest_env}" TIMEOUT 300

@@ -91,6 +91,10 @@ void WriteSegmentOutputs(const SegmentOptions& o, const std::string& cloud_path,
 void PrintSegmentTables(const perception::SegmentResult& r) {
   const auto& up = r.up_in_cloud;
   std::printf("up axis used (cloud frame): %.4f %.4f %.4f\n", up.x(), up.y(), up.z());
+  // Where the map lies in the levelled frame (the frame of --start and --goal; the sensor of a
+  // single scan at its origin).
+  const Eigen::Vector2d lo = r.map.min_xy(), hi = r.map.max_xy();
+  std::printf("map extent (levelled frame): x %.2f .. %.2f m, y %.2f .. %.2f m\n", lo.x(), hi.x(), lo.y(), hi.y());
   std::printf("voxel %.3f m: %lld voxels, %lld outliers, %lld points cropped; %.3f s (voxels %.3f, normals %.3f, growing %.3f, "
               "refits %.3f, boundaries %.3f, edges %.3f)\n",
               r.voxel_m, static_cast<long long>(r.voxels), static_cast<long long>(r.outlier_voxels),

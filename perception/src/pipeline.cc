@@ -141,6 +141,7 @@ void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep,
     report("voxel grid", 0.1);
     internal::BuildVoxelGrid(out->points_world, keep, cloud.mu_s, cc->voxel_m, g);
     internal::BuildNeighbours(cc->neighbour_radius_m, g);
+    internal::AddRingNeighbours(*cc, g);  // a single scan's rings, across their gaps
     out->voxels = static_cast<std::int64_t>(g->Size());
     out->times.voxelize += Since(t);
     t = Clock::now();

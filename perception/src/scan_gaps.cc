@@ -26,12 +26,12 @@ bool GroundRegion(const Regions& r, std::int32_t label, double min_nz) {
   return label >= 0 && r.plane[label].valid && std::abs(r.plane[label].n.z()) >= min_nz;
 }
 
-// Every non-outlier voxel by azimuth bin and range from the sensor (the world origin).
-std::vector<RayHit> RayHits(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r) {
+// Every voxel (but outliers, where given) by azimuth bin and range from the sensor (the world origin).
+std::vector<RayHit> RayHits(const VoxelGrid& g, const PerceptionConfig& c, const BigVector<char>* outlier) {
   std::vector<RayHit> hits;
   hits.reserve(g.Size());
   for (std::size_t v = 0; v < g.Size(); ++v) {
-    if (r.outlier[v]) continue;
+    if (outlier && (*outlier)[v]) continue;
     const Eigen::Vector3d p = g.WorldCentroid(static_cast<std::int32_t>(v));
     const double range = std::hypot(p.x(), p.y());
     if (range < g.size) continue;
@@ -39,9 +39,25 @@ std::vector<RayHit> RayHits(const VoxelGrid& g, const PerceptionConfig& c, const
     hits.push_back({bin, range, static_cast<std::int32_t>(v)});
   }
   std::sort(hits.begin(), hits.end(), [](const RayHit& x, const RayHit& y) {
-    return x.azimuth_bin != y.azimuth_bin ? x.azimuth_bin < y.azimuth_bin : x.range_m < y.range_m;
+    if (x.azimuth_bin != y.azimuth_bin) return x.azimuth_bin < y.azimuth_bin;
+    return x.range_m != y.range_m ? x.range_m < y.range_m : x.voxel < y.voxel;
   });
   return hits;
+}
+
+// Two hits consecutive along one ray, farther apart than neighbours and within a ring gap.
+bool AcrossRingGap(const VoxelGrid& g, const PerceptionConfig& c, const RayHit& h0, const RayHit& h1) {
+  if (h0.azimuth_bin != h1.azimuth_bin) return false;
+  const double gap = h1.range_m - h0.range_m;
+  return gap > 1.5 * g.size && gap <= std::min(c.scan_gap_max_m, c.scan_gap_per_range * h0.range_m);
+}
+
+// A voxel's neighbourhood is a line: no plane, or a spread across it under a quarter voxel.
+bool LineLike(const VoxelGrid& g, std::int32_t v) {
+  Moments m = g.moments[v];
+  for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) m.Add(g.moments[g.nb[k]]);
+  const PlaneFit f = FitPlane(m);
+  return !f.valid || f.lambda(1) / m.n < 0.0625 * g.size * g.size;
 }
 
 // Consecutive hits of one ray, both on ground regions, with a gap a ring spacing can explain.
@@ -51,9 +67,7 @@ std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, con
   std::vector<GapPair> gaps;
   for (std::size_t i = 0; i + 1 < hits.size(); ++i) {
     const RayHit &h0 = hits[i], &h1 = hits[i + 1];
-    if (h0.azimuth_bin != h1.azimuth_bin) continue;
-    const double gap = h1.range_m - h0.range_m;
-    if (gap <= 1.5 * g.size || gap > std::min(c.scan_gap_max_m, c.scan_gap_per_range * h0.range_m)) continue;
+    if (!AcrossRingGap(g, c, h0, h1)) continue;
     if (!GroundRegion(r, r.label[h0.voxel], min_nz) || !GroundRegion(r, r.label[h1.voxel], min_nz)) continue;
     gaps.push_back({h0.voxel, h1.voxel});
   }
@@ -138,10 +152,35 @@ void SegmentCells(const VoxelGrid& g, std::int32_t a, std::int32_t b, std::vecto
 
 }  // namespace
 
+void AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g) {
+  if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return;
+  const std::vector<RayHit> hits = RayHits(*g, c, nullptr);
+  std::vector<std::vector<std::int32_t>> extra(g->Size());
+  bool any = false;
+  for (std::size_t i = 0; i + 1 < hits.size(); ++i) {
+    const RayHit &h0 = hits[i], &h1 = hits[i + 1];
+    if (!AcrossRingGap(*g, c, h0, h1)) continue;
+    const double dz = std::abs(g->WorldCentroid(h1.voxel).z() - g->WorldCentroid(h0.voxel).z());
+    if (dz > 0.5 * (h1.range_m - h0.range_m)) continue;  // a face, not ground between two rings
+    if (LineLike(*g, h0.voxel)) extra[h0.voxel].push_back(h1.voxel), any = true;
+    if (LineLike(*g, h1.voxel)) extra[h1.voxel].push_back(h0.voxel), any = true;
+  }
+  if (!any) return;
+  BigVector<std::int32_t> start(g->Size() + 1, 0), nb;
+  nb.reserve(g->nb.size() + hits.size());
+  for (std::size_t v = 0; v < g->Size(); ++v) {
+    for (int k = g->nb_start[v]; k < g->nb_start[v + 1]; ++k) nb.push_back(g->nb[k]);
+    for (const std::int32_t u : extra[v]) nb.push_back(u);
+    start[v + 1] = static_cast<std::int32_t>(nb.size());
+  }
+  g->nb_start = std::move(start);
+  g->nb = std::move(nb);
+}
+
 GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   GapFill fill;
   if (c.scan_gap_per_range > 0.0 && !r->plane.empty()) {
-    const std::vector<GapPair> gaps = RingGaps(g, c, *r, RayHits(g, c, *r));
+    const std::vector<GapPair> gaps = RingGaps(g, c, *r, RayHits(g, c, &r->outlier));
     MergeAcrossGaps(c, gaps, r);
     fill.cells.resize(r->plane.size());
     for (const GapPair& p : gaps) {

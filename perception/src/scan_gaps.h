@@ -14,6 +14,13 @@ struct GapFill {
   std::vector<std::vector<Eigen::Vector2i>> cells;  ///< per region
 };
 
+/// The range-adaptive neighbourhood of a single scan: a voxel whose neighbourhood is a line (a ring
+/// arc, its spread across under a quarter voxel) also has the voxels consecutive to it along its ray
+/// from the sensor, across a ring gap of at most scan_gap_per_range × range (and scan_gap_max_m)
+/// and at most half as high as it is long, as neighbours: the two rings then give it a plane's
+/// normal and let the growing cross the gap. Appends them to the grid's neighbour lists.
+void AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g);
+
 /// A spinning LiDAR sees level ground as rings whose spacing grows with range (0.3–2 m and more
 /// within 20 m), and the growing finds a thin region per ring. Seen from the sensor (the cloud
 /// frame's origin, the world origin once levelled), two voxels that are consecutive along a ray —

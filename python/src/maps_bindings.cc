@@ -176,19 +176,27 @@ void BindScenes(py::module_& m) {
       py::arg("name"), "A generated scene: {'name', 'truth' (TerrainMap), 'sensors' [(position, yaw_rad)]}");
   s.def(
       "sample_lidar",
-      [](const std::string& name, std::uint64_t seed) {
+      [](const std::string& name, std::uint64_t seed, const std::string& sensor, const py::object& poses) {
         const maps::GeneratedScene g = maps::MakeGeneratedScene(name);
+        const maps::LidarModel model = sensor.empty() ? g.lidar : maps::RealLidarModel(sensor);
+        std::vector<maps::SensorPose> at = g.sensors;
+        if (!poses.is_none()) {
+          at.clear();
+          for (const auto& p : poses.cast<std::vector<std::pair<Eigen::Vector3d, double>>>()) at.push_back({p.first, p.second});
+        }
         maps::SampledCloud c;
         {
           py::gil_scoped_release release;
-          c = maps::SampleLidar(g.truth, g.sensors, g.lidar, seed);
+          c = maps::SampleLidar(g.truth, at, model, seed);
         }
         return py::make_tuple(PointsToArray(c.points_W),
                               py::array_t<std::int32_t>(static_cast<py::ssize_t>(c.truth_surface.size()),
                                                         c.truth_surface.data()));
       },
-      py::arg("name"), py::arg("seed") = 1,
-      "The scene's simulated LiDAR returns from its sensor poses: (points (N, 3), truth surface per point)");
+      py::arg("name"), py::arg("seed") = 1, py::arg("sensor") = "", py::arg("poses") = py::none(),
+      "The scene's simulated LiDAR returns: (points (N, 3), truth surface per point). `sensor`: a real "
+      "spinning LiDAR (vlp16, hdl32, os1-64, os1-128) instead of the scene's own; `poses`: [(position, "
+      "yaw_rad)] instead of the scene's own");
 }
 
 }  // namespace

@@ -33,6 +33,9 @@ head -c 8 seg.png | od -An -c | grep -q 'P   N   G' || { echo "FAIL seg.png is n
 check "print the default configuration" 0 "grow_max_curvature" "$bin" segment --print-config
 "$bin" segment --print-config > p.yaml
 check "a configuration file" 0 "wrote" "$bin" segment --config p.yaml -o cfg.json
+# The extent of the embedded scene's ground truth (maps/data/scenes/two-ramp.truth.json): x −3 … 6.56 m,
+# y −3 … 3 m; the segmented map's boundary lies on the voxels, within a voxel of it.
+check "segment prints the map's extent" 0 "map extent \(levelled frame\): x -3\.0[0-9] \.\. 6\.[56][0-9] m, y -3\.0[0-9] \.\. 3\.0[0-9] m" "$bin" segment -o ext.json
 check "a gravity option" 0 "up axis used \(cloud frame\): 0\.0000 0\.0000 1\.0000" "$bin" segment --up 0,0,1 -o up.json
 
 # Costmaps for navigation stacks, from the embedded scene and from a terrain map.

@@ -316,4 +316,33 @@ GeneratedScene MakeGeneratedScene(const std::string& name) {
   return g;
 }
 
+LidarModel RealLidarModel(const std::string& name) {
+  LidarModel m;
+  m.range_noise_m = 0.02;
+  m.outlier_fraction = 0.0;
+  m.min_range_m = 0.5;
+  if (name == "vlp16") {
+    m.beams = 16;
+    m.min_elevation_rad = slip::DegToRad(-15.0);
+    m.max_elevation_rad = slip::DegToRad(15.0);
+    m.azimuth_step_rad = slip::DegToRad(0.2);
+    m.max_range_m = 100.0;
+  } else if (name == "hdl32") {
+    m.beams = 32;
+    m.min_elevation_rad = slip::DegToRad(-30.67);
+    m.max_elevation_rad = slip::DegToRad(10.67);
+    m.azimuth_step_rad = slip::DegToRad(0.16);
+    m.max_range_m = 100.0;
+  } else if (name == "os1-64" || name == "os1-128") {
+    m.beams = name == "os1-64" ? 64 : 128;
+    m.min_elevation_rad = slip::DegToRad(-22.5);
+    m.max_elevation_rad = slip::DegToRad(22.5);
+    m.azimuth_step_rad = slip::DegToRad(0.35);
+    m.max_range_m = 120.0;
+  } else {
+    throw std::invalid_argument("unknown LiDAR model '" + name + "' (known: vlp16, hdl32, os1-64, os1-128)");
+  }
+  return m;
+}
+
 }  // namespace slipnav::maps

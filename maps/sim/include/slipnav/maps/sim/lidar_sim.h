@@ -30,6 +30,13 @@ struct LidarModel {
   double outlier_fraction{0.002}; ///< returns replaced by a uniformly random range in [min, hit]
 };
 
+/// Spinning LiDARs as robots carry them, their beams spread evenly over the real sensors'
+/// elevation ranges (a sensor's own spacing is not quite even; its spread and count are what set the
+/// ring spacing on the ground): "vlp16" (16 beams, −15°…+15°, 0.2° steps, 100 m), "hdl32" (32,
+/// −30.67°…+10.67°, 0.16°, 100 m), "os1-64" and "os1-128" (64 and 128, −22.5°…+22.5°, 0.35°,
+/// 120 m). Range noise 2 cm (1σ), no outliers. @throws std::invalid_argument for another name.
+LidarModel RealLidarModel(const std::string& name);
+
 /// A sensor pose: position in W and heading about Zw (the beams' azimuth 0).
 struct SensorPose {
   Eigen::Vector3d position_W{Eigen::Vector3d::Zero()};
