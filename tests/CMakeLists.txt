@@ -115,6 +115,12 @@ if(EXISTS "${SLIPNAV_REALDATA_DIR}/drc_tilted_steps")
   target_link_libraries(realdata_tests PRIVATE slipnav::perception slipnav::slip GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
   target_compile_definitions(realdata_tests PRIVATE SLIPNAV_REALDATA_DIR="${SLIPNAV_REALDATA_DIR}")
   gtest_discover_tests(realdata_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(SLIPNAV_BUILD_APPS)
+    add_test(NAME cli.plan_on_a_real_scan
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/real_scan_plan_test.sh $<TARGET_FILE:slipnav>
+                     ${SLIPNAV_REALDATA_DIR}/ouster128_campus_road/000002.pcd)
+    set_tests_properties(cli.plan_on_a_real_scan PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 
 # The ROS node against a real rosmaster on a free port (run_node_test.sh starts and stops both).

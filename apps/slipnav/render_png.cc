@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include <cairo.h>
@@ -45,6 +46,14 @@ void Text(cairo_t* cr, double x, double y, const std::string& s, double size = 1
 
 }  // namespace
 
+double MetricGridStep(double extent_m) {
+  const double raw = std::max(extent_m, 1e-6) / 8.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0})
+    if (m * decade >= raw) return m * decade;
+  return 10.0 * decade;
+}
+
 void WorldToPixel(const maps::TerrainMap& map, const PictureOptions& o, double x, double y, double* px, double* py) {
   const Layout l = MakeLayout(map, o);
   *px = l.x0 + x * l.scale;
@@ -79,6 +88,38 @@ void DrawSurfaces(cairo_t* cr, const maps::TerrainMap& map, const Layout& l) {
     cairo_set_line_width(cr, 0.8);
     cairo_stroke(cr);
   }
+}
+
+// A metric grid over the top view every 1, 2 or 5 × 10^k m (eight lines or so across the map),
+// its coordinates in the margins: what a user reads --start and --goal off. Lines on pixel centres.
+void DrawGrid(cairo_t* cr, const maps::TerrainMap& map, const Layout& l) {
+  const Eigen::Vector2d lo = map.min_xy(), hi = map.max_xy();
+  const double step = MetricGridStep(std::max(hi.x() - lo.x(), hi.y() - lo.y()));
+  const auto [left, top] = ToPixel(l, lo.x(), hi.y());
+  const auto [right, bottom] = ToPixel(l, hi.x(), lo.y());
+  cairo_set_line_width(cr, 1.0);
+  char label[32];
+  for (double x = std::ceil(lo.x() / step) * step; x <= hi.x(); x += step) {
+    const double px = std::round(ToPixel(l, x, 0.0).first) + 0.5;
+    SetColour(cr, kGridColour);
+    cairo_move_to(cr, px, top);
+    cairo_line_to(cr, px, bottom);
+    cairo_stroke(cr);
+    std::snprintf(label, sizeof label, "%g", std::abs(x) < 1e-9 ? 0.0 : x);
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    Text(cr, px - 3.0 * static_cast<double>(std::strlen(label)), top - 5.0, label, 11.0);
+  }
+  for (double y = std::ceil(lo.y() / step) * step; y <= hi.y(); y += step) {
+    const double py = std::round(ToPixel(l, 0.0, y).second) + 0.5;
+    SetColour(cr, kGridColour);
+    cairo_move_to(cr, left, py);
+    cairo_line_to(cr, right, py);
+    cairo_stroke(cr);
+    std::snprintf(label, sizeof label, "%g", std::abs(y) < 1e-9 ? 0.0 : y);
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    Text(cr, left - 6.0 - 6.0 * static_cast<double>(std::strlen(label)), py + 4.0, label, 11.0);
+  }
+  Text(cr, right + 4.0, top - 5.0, "m", 11.0);
 }
 
 // Edges: convex red, concave blue, step black.
@@ -213,6 +254,7 @@ void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, c
   cairo_set_source_rgb(cr, 0, 0, 0);
   Text(cr, kMargin, 28, o.title, 15);
   DrawSurfaces(cr, map, l);
+  DrawGrid(cr, map, l);
   DrawEdges(cr, map, l);
   DrawPath(cr, o, l);
   DrawLegend(cr, map, l);

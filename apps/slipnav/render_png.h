@@ -25,7 +25,12 @@ using traversability::IsgColour;
 using traversability::Rgb;
 using traversability::SlopeColour;
 
-/// Writes the PNG. @throws std::runtime_error naming the file when it cannot be written.
+/// The colour of the top view's metric grid lines (drawn over the surfaces, one pixel wide).
+inline constexpr Rgb kGridColour{0.45, 0.45, 0.45};
+/// The metric grid's spacing for a map `extent_m` across: 1, 2 or 5 × 10^k m, eight lines or so.
+double MetricGridStep(double extent_m);
+
+/// Writes the PNG: the top view with a metric grid and its coordinates [m]. @throws std::runtime_error naming the file when it cannot be written.
 void WriteTerrainPng(const std::string& png_path, const maps::TerrainMap& map, const PictureOptions& options);
 
 /// Where the top view puts a world point (x, y) in pixels, for the same map and options.

@@ -52,13 +52,13 @@ TEST(Picture, TerrainBySlopeAndThePathByIsg) {
   ASSERT_EQ(cairo_surface_status(png.s), CAIRO_STATUS_SUCCESS);
   EXPECT_EQ(cairo_image_surface_get_width(png.s), 1000);
   double px, py;
-  WorldToPixel(map, o, -2.0, 1.0, &px, &py);  // level ground, off the path
+  WorldToPixel(map, o, -2.3, 1.3, &px, &py);  // level ground, off the path and the grid
   ExpectColour(png.At(px, py), SlopeColour(0.0, true));
-  WorldToPixel(map, o, 1.0, 1.0, &px, &py);  // on the ramp
+  WorldToPixel(map, o, 1.3, 1.3, &px, &py);  // on the ramp
   ExpectColour(png.At(px, py), SlopeColour(slope, true));
-  WorldToPixel(map, o, -1.5, -1.0, &px, &py);  // on the first half of the path
+  WorldToPixel(map, o, -1.7, -1.0, &px, &py);  // on the first half of the path
   ExpectColour(png.At(px, py), IsgColour(1.0));
-  WorldToPixel(map, o, 2.5, -1.0, &px, &py);  // on the second half
+  WorldToPixel(map, o, 2.3, -1.0, &px, &py);  // on the second half
   ExpectColour(png.At(px, py), IsgColour(0.3));
   // The colour scales: level pale, steep dark; Isg 0 red, 1 green.
   EXPECT_GT(SlopeColour(0.0, true).g, SlopeColour(slip::DegToRad(30.0), true).g + 0.3);
@@ -66,6 +66,34 @@ TEST(Picture, TerrainBySlopeAndThePathByIsg) {
   EXPECT_LT(IsgColour(0.0).g, 0.2);
   EXPECT_GT(IsgColour(1.0).g, 0.8);
   EXPECT_LT(IsgColour(1.0).r, 0.2);
+  std::filesystem::remove(file);
+}
+
+TEST(Picture, MetricGridAtRoundCoordinates) {
+  // Spacing: 1, 2 or 5 × 10^k m, eight lines or so across.
+  EXPECT_DOUBLE_EQ(MetricGridStep(8.5), 2.0);
+  EXPECT_DOUBLE_EQ(MetricGridStep(40.0), 5.0);
+  EXPECT_DOUBLE_EQ(MetricGridStep(0.7), 0.1);
+  EXPECT_DOUBLE_EQ(MetricGridStep(150.0), 20.0);
+  const maps::TerrainMap map = maps::MakeRampScene(slip::DegToRad(12.0), 2.0);
+  const double step = MetricGridStep(std::max(map.max_xy().x() - map.min_xy().x(), map.max_xy().y() - map.min_xy().y()));
+  PictureOptions o;
+  const std::string file = (std::filesystem::temp_directory_path() / "slipnav_grid_test.png").string();
+  WriteTerrainPng(file, map, o);
+  const Png png(file);
+  // Halfway between two horizontal grid lines, on the level ground (x < 0; the ramp's foot, an
+  // edge drawn over the grid, is at x = 0): the second vertical line from the left is there, and the
+  // ground colour three pixels beside it.
+  const double y_mid = (std::floor(0.5 * (map.min_xy().y() + map.max_xy().y()) / step) + 0.5) * step;
+  const double x_line = (std::ceil(map.min_xy().x() / step) + 1.0) * step;
+  ASSERT_LT(x_line, 0.0);
+  double px, py;
+  WorldToPixel(map, o, x_line, y_mid, &px, &py);
+  ExpectColour(png.At(std::round(px), py), kGridColour);
+  ExpectColour(png.At(std::round(px) - 3, py), SlopeColour(0.0, true));
+  // ... and the line through y = 0, halfway between two vertical ones on the level ground.
+  WorldToPixel(map, o, x_line - 0.5 * step, 0.0, &px, &py);
+  ExpectColour(png.At(px, std::round(py)), kGridColour);
   std::filesystem::remove(file);
 }
 
