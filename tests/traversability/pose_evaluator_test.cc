@@ -196,6 +196,45 @@ TEST(PoseEvaluator, ModelFailuresAreUnsafe) {
   EXPECT_EQ(v.isg, 0.0);
 }
 
+// Two rectangles x ∈ [−2, 0] and [gap, 2] of the plane through the origin with normal n, lowered
+// by `drop` for the second; y ∈ [−2, 2].
+std::shared_ptr<const maps::TerrainMap> TwoPiecesOfAPlane(const Eigen::Vector3d& n, double gap, double drop) {
+  std::vector<maps::PlanarSurface> pieces(2);
+  for (int k = 0; k < 2; ++k) {
+    maps::PlanarSurface& s = pieces[k];
+    s.n_W = n;
+    s.offset_m = k == 1 ? drop * n.z() : 0.0;
+    const double x0 = k == 0 ? -2.0 : gap, x1 = k == 0 ? 0.0 : 2.0;
+    s.boundary_W = {{x0, -2, 0}, {x1, -2, 0}, {x1, 2, 0}, {x0, 2, 0}};
+    for (auto& p : s.boundary_W) p.z() = s.HeightAt(p.x(), p.y());
+  }
+  return std::make_shared<const maps::TerrainMap>(pieces, std::vector<maps::Edge>{}, std::vector<maps::SurfacePair>{});
+}
+
+// A wheel over a gap narrower than bridge_gap_m between two parts of one plane stands on it: the
+// pose is the single-plane closed form; a wider gap, a step between the parts, or no bridging
+// leaves the wheel over the gap.
+TEST(PoseEvaluator, AWheelSpansANarrowGapInOnePlane) {
+  const double theta = 10 * kDeg;  // rising towards +y, so that both pieces are one tilted plane
+  const Eigen::Vector3d n(0.0, -std::sin(theta), std::cos(theta));
+  const slip::RobotModel robot = slip::LazaroRobot();
+  const double x = 0.025 - robot.x_front_m;  // the front wheels in the middle of a 5 cm gap
+  const PoseEvaluator bridged(TwoPiecesOfAPlane(n, 0.05, 0.0), robot);
+  const PoseVerdict v = bridged.Evaluate(x, 0.0, 0.0);
+  ASSERT_TRUE(v.valid()) << ToString(v.rejection);
+  // Front wheels on the far piece, rear on the near one: two surfaces of one plane, whose index is
+  // the single-plane closed form (slip-model.md I4).
+  EXPECT_NEAR(v.isg, 1.0 - std::tan(theta) / 0.6, 1e-9);
+  EXPECT_EQ(PoseEvaluator(TwoPiecesOfAPlane(n, 0.2, 0.0), robot).Evaluate(x + 0.075, 0.0, 0.0).rejection,
+            Rejection::kWheelOverGap);  // a 20 cm gap, the wheels in its middle
+  EXPECT_EQ(PoseEvaluator(TwoPiecesOfAPlane(n, 0.05, 0.03), robot).Evaluate(x, 0.0, 0.0).rejection,
+            Rejection::kWheelOverGap);  // a 3 cm step down across the gap
+  PoseEvaluatorOptions off;
+  off.bridge_gap_m = 0.0;
+  EXPECT_EQ(PoseEvaluator(TwoPiecesOfAPlane(n, 0.05, 0.0), robot, off).Evaluate(x, 0.0, 0.0).rejection,
+            Rejection::kWheelOverGap);
+}
+
 // The checker is called from several threads by OMPL's parallel planners: same answers.
 TEST(PoseEvaluator, ThreadSafe) {
   auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());

@@ -62,10 +62,37 @@ struct WheelContacts {
   int Agree(int w, maps::SurfaceId id) const { return cand[w][0] == id ? 1 : 0; }
 };
 
+// The plane a wheel at (x, y) over no surface spans a gap on: along any of four directions, the
+// surfaces first met on the two sides within `span` in all, where they are one plane (tolerances.h).
+maps::SurfaceId BridgedSurface(const maps::TerrainMap& map, double x, double y, double span) {
+  static constexpr double kDirs[4][2] = {{1, 0}, {0, 1}, {0.7071067811865476, 0.7071067811865476},
+                                         {0.7071067811865476, -0.7071067811865476}};
+  const double step = std::min(0.5 * map.index_options().resolution_m, 0.25 * span);
+  for (const auto& d : kDirs) {
+    maps::SurfaceId side[2] = {maps::kNoSurface, maps::kNoSurface};
+    double reach[2] = {0.0, 0.0};
+    for (int k = 0; k < 2; ++k) {
+      const double sign = k == 0 ? 1.0 : -1.0;
+      for (double t = step; t <= span && side[k] == maps::kNoSurface; t += step) {
+        side[k] = map.SurfaceAt(x + sign * t * d[0], y + sign * t * d[1]);
+        reach[k] = t;
+      }
+    }
+    if (side[0] == maps::kNoSurface || side[1] == maps::kNoSurface || reach[0] + reach[1] > span) continue;
+    const maps::PlanarSurface &a = map.surfaces()[side[0]], &b = map.surfaces()[side[1]];
+    if (!a.traversable || !b.traversable) continue;
+    if (side[0] == side[1]) return side[0];
+    const double angle = std::acos(std::clamp(a.n_W.dot(b.n_W), -1.0, 1.0));
+    if (angle <= tol::kBridgeAngle_rad && std::abs(a.HeightAt(x, y) - b.HeightAt(x, y)) <= tol::kBridgeOffset_m)
+      return side[0];
+  }
+  return maps::kNoSurface;
+}
+
 // Places the four wheels; kNone, or why the pose is rejected (off the map, a gap, an obstacle).
 Rejection PlaceWheels(const maps::TerrainMap& map, const Eigen::AlignedBox2d& bounds,
-                      const std::array<Eigen::Vector2d, 4>& contacts_C, double snap, double x, double y, double yaw,
-                      WheelContacts* wc) {
+                      const std::array<Eigen::Vector2d, 4>& contacts_C, double snap, double bridge, double x, double y,
+                      double yaw, WheelContacts* wc) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   const Eigen::Vector2d lo = bounds.min(), hi = bounds.max();
   for (int w = 0; w < 4; ++w) {
@@ -75,6 +102,7 @@ Rejection PlaceWheels(const maps::TerrainMap& map, const Eigen::AlignedBox2d& bo
     wc->q_W[w] = {px, py};
     auto& cand = wc->cand[w];
     cand[0] = map.SurfaceAt(px, py);
+    if (cand[0] == maps::kNoSurface && bridge > 0.0) cand[0] = BridgedSurface(map, px, py, bridge);
     if (cand[0] == maps::kNoSurface) return Rejection::kWheelOverGap;
     if (!map.surfaces()[cand[0]].traversable) return Rejection::kObstacleSurface;
     static constexpr double kDirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
@@ -190,7 +218,7 @@ double PoseEvaluator::reach_xy_m() const {
   // Wheels (and the snap probes around them); the end effector, a1 from Oc at most a wheelbase
   // off the origin once the chassis turns onto a pair; the body box's corners.
   const double wheels = std::hypot(std::max(robot_.x_front_m, robot_.x_rear_m), 0.5 * robot_.track_m) +
-                        options_.edge_snap_m;
+                        std::max(options_.edge_snap_m, options_.bridge_gap_m);
   const double arm = robot_.has_arm ? robot_.arm_a1_m + robot_.wheelbase_m() : 0.0;
   double body = 0.0;
   if (options_.collision) {
@@ -204,7 +232,7 @@ PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) cons
   const double yaw = yaw_rad;
   PoseVerdict v;
   WheelContacts wc;
-  v.rejection = PlaceWheels(*map_, bounds_, contacts_C_, options_.edge_snap_m, x_m, y_m, yaw, &wc);
+  v.rejection = PlaceWheels(*map_, bounds_, contacts_C_, options_.edge_snap_m, options_.bridge_gap_m, x_m, y_m, yaw, &wc);
   if (v.rejection != Rejection::kNone) return v;
   maps::SurfaceId s1, s2;
   if (!AssignSurfaces(wc, &s1, &s2, &v)) {

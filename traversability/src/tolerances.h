@@ -18,4 +18,10 @@ inline constexpr double kMinTurnAmplitude_m = 1e-12;
 /// two-wheel model is meant for (its tilt relative to the ground) [rad].
 inline constexpr double kMaxArmTurn_rad = slip::DegToRad(35.0);
 
+/// Two surfaces on either side of a narrow gap are one plane for a wheel spanning it when their
+/// normals agree within this and their heights under the wheel within kBridgeOffset_m: what the
+/// perception's merge of coplanar neighbours would have joined (data/perception.yaml, merge).
+inline constexpr double kBridgeAngle_rad = slip::DegToRad(2.0);
+inline constexpr double kBridgeOffset_m = 0.01;
+
 }  // namespace slipnav::traversability::tol

@@ -24,6 +24,11 @@ struct PoseEvaluatorOptions {
   /// patch of a real wheel, and what lets a robot cross an edge that is not exactly square to its
   /// heading (two wheels of a pair reach the edge y_t·tan(angle) apart). 0 disables it.
   double edge_snap_m{0.05};
+  /// A wheel over a gap narrower than this between two parts of one plane (one surface, or two
+  /// within 2° and 1 cm of each other under the wheel) stands on that plane: the unobserved ground
+  /// between a single scan's rings, the few centimetres between two blocks [m]. A hole with ground
+  /// seen in it is no gap (the surface there is under the wheel); 0 disables bridging.
+  double bridge_gap_m{0.1};
   slip::SlipOptions slip{};           ///< options of the slip core (default: the paper's)
   /// Baseline for comparisons (and the validity-check benchmark): the same lookups and settled pose,
   /// but instead of the slip core only each surface's inclination is tested, against the slope at
