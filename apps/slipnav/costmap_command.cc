@@ -23,7 +23,8 @@ void PrintSummary(const traversability::Costmap& cm, const CostmapCommandOptions
     lethal += std::isfinite(v) && v < o.threshold;
   }
   std::printf("%d x %d cells of %.3f m, %d headings: %d unknown (no ground), %d lethal in the worst case "
-              "(Isg < %.2f)\nwrote %s/worst.{pgm,yaml}, heading_00..%02d.{pgm,yaml}, layers.{f32,json}\n",
+              "(Isg < %.2f)\nwrote %s/worst.{pgm,yaml}, worst_trinary.{pgm,yaml}, heading_00..%02d.{pgm,yaml}, "
+              "layers.{f32,json}\n",
               cm.width, cm.height, cm.resolution_m, cm.headings, unknown, lethal, o.threshold, o.output_dir.c_str(),
               cm.headings - 1);
   // Every evaluated state (cell with ground × heading) by verdict: what the slip model (--delta)

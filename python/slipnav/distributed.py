@@ -325,7 +325,7 @@ def costmap_command(args):
             cluster.close()
     slipnav.write_costmap_files(cm, args.threshold, args.output)
     print(summary(cm, args.threshold))
-    print(f"wrote {args.output}/worst.{{pgm,yaml}}, heading_00..{cm.headings - 1:02d}.{{pgm,yaml}}, "
+    print(f"wrote {args.output}/worst.{{pgm,yaml}}, worst_trinary.{{pgm,yaml}}, heading_00..{cm.headings - 1:02d}.{{pgm,yaml}}, "
           f"layers.{{f32,json}} ({elapsed:.1f} s on the cluster)")
 
 

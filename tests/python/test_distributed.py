@@ -57,7 +57,7 @@ def test_command_on_a_local_cluster_writes_the_cli_files(cli, tmp_path, segmente
     done = run(distributed_cmd(map_path, bt, tmp_path / "dask", "--workers", "2", "--tile", "2"))
     assert done.returncode == 0, done.stderr
     names, differ = same_files(tmp_path / "cli", tmp_path / "dask")
-    assert len(names) == 2 * 9 + 2 and not differ
+    assert len(names) == 2 * 10 + 2 and not differ
     assert "tiles: " in done.stderr  # the progress
 
 
@@ -132,7 +132,7 @@ def test_real_cluster_survives_a_killed_worker(cli, tmp_path, segmented, real_cl
     done, total = last.split()[1].rstrip(",").split("/")
     assert done == total and int(total) > 20
     names, differ = same_files(tmp_path / "cli", tmp_path / "dask")
-    assert len(names) == 2 * 9 + 2 and not differ
+    assert len(names) == 2 * 10 + 2 and not differ
     assert real_cluster.workers[1].poll() is None  # the other worker finished the job
     with open(tmp_path / "cluster.log") as f:
         assert "Remove worker" in f.read()  # the scheduler saw the worker go

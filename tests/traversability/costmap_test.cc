@@ -107,6 +107,24 @@ TEST(Costmap, MapServerFilesMatchDirectEvaluations) {
   EXPECT_TRUE(lethal(pixel_of(h0, 3.0, -1.5)));
   EXPECT_FALSE(lethal(pixel_of(h0, -2.0, -1.5)));
   EXPECT_EQ(pixel_of(h0, -2.0, -1.5), 255);  // level: Isg 1
+  // The three-valued map: as map_server reads it in mode trinary (negate 0, p = (255 − v) / 255:
+  // occupied above occupied_thresh, free below free_thresh, unknown between), unknown exactly where
+  // there is no ground, lethal exactly where the worst heading is below the threshold.
+  const YAML::Node yt = YAML::LoadFile(dir + "/worst_trinary.yaml");
+  EXPECT_EQ(yt["mode"].as<std::string>(), "trinary");
+  const double t_occ = yt["occupied_thresh"].as<double>(), t_free = yt["free_thresh"].as<double>();
+  const Pgm tri = ReadPgm(dir + "/worst_trinary.pgm");
+  int tri_unknown = 0;
+  for (int r = 0; r < tri.h; ++r)
+    for (int c = 0; c < tri.w; ++c) {
+      const double p = (255.0 - tri.At(r, c)) / 255.0;
+      const int occupancy = p > t_occ ? 100 : (p < t_free ? 0 : -1);
+      const float w = cm.WorstAt(tri.h - 1 - r, c);
+      const int expected = !std::isfinite(w) ? -1 : (w < 0.2f ? 100 : 0);
+      EXPECT_EQ(occupancy, expected) << r << " " << c;
+      tri_unknown += occupancy == -1;
+    }
+  EXPECT_GT(tri_unknown, 0);
   // The raw layers: (1 + headings) float layers, row 0 at the lowest y, NaN unknown.
   EXPECT_EQ(std::filesystem::file_size(dir + "/layers.f32"),
             static_cast<std::uintmax_t>((1 + cm.headings) * cm.width * cm.height) * sizeof(float));

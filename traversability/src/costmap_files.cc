@@ -37,7 +37,35 @@ void WriteYaml(const std::string& path, const std::string& image, const Costmap&
   if (!out) throw DataError(path + ": write failed");
 }
 
+// The worst case in map_saver's three values: lethal 0, free 254, unknown 205 (no ground).
+void WriteTrinary(const std::string& dir, const Costmap& cm, double threshold) {
+  const std::string pgm = dir + "/worst_trinary.pgm", yaml = dir + "/worst_trinary.yaml";
+  std::ofstream out(pgm, std::ios::binary);
+  if (!out) throw DataError(pgm + ": cannot write");
+  out << "P5\n# slipnav costmap, worst case: 0 lethal (Isg < " << threshold << "), 254 free, 205 unknown (no ground)\n"
+      << cm.width << " " << cm.height << "\n255\n";
+  std::string row(static_cast<size_t>(cm.width), '\0');
+  for (int r = cm.height - 1; r >= 0; --r) {
+    for (int c = 0; c < cm.width; ++c) row[static_cast<size_t>(c)] = static_cast<char>(TrinaryPixel(cm.WorstAt(r, c), threshold));
+    out.write(row.data(), static_cast<std::streamsize>(row.size()));
+  }
+  if (!out) throw DataError(pgm + ": write failed");
+  std::ofstream y(yaml);
+  if (!y) throw DataError(yaml + ": cannot write");
+  y.precision(10);
+  y << "# slipnav costmap (worst case over headings, three values): lethal where Isg < " << threshold
+    << ", unknown where there is no ground\nimage: worst_trinary.pgm\nresolution: " << cm.resolution_m << "\norigin: ["
+    << cm.origin_xy.x() << ", " << cm.origin_xy.y() << ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    << "mode: trinary\n";
+  if (!y) throw DataError(yaml + ": write failed");
+}
+
 }  // namespace
+
+int TrinaryPixel(float isg, double threshold) {
+  if (!std::isfinite(isg)) return 205;
+  return isg < threshold ? 0 : 254;
+}
 
 int CostmapPixel(float isg) {
   if (!std::isfinite(isg)) return 0;
@@ -49,6 +77,7 @@ void WriteCostmapFiles(const Costmap& cm, double threshold, const std::string& d
   const std::filesystem::path d(dir);
   WritePgm((d / "worst.pgm").string(), cm, -1);
   WriteYaml((d / "worst.yaml").string(), "worst.pgm", cm, threshold, "worst case over headings");
+  WriteTrinary(d.string(), cm, threshold);
   for (int k = 0; k < cm.headings; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "heading_%02d", k);
