@@ -35,6 +35,9 @@ surfaces:
   obstacle_slope_deg: 60       # steeper surfaces are obstacles (never under a wheel)
   thin_obstacle_min_voxels: 12 # leftover voxels on one steep plane: a thin obstacle face (a riser); 0: off
   vertical_snap_deg: 10        # faces this close to vertical are reported vertical (walls, risers); 0: off
+  rough_max_rms_m: 0.08        # leftover voxels on one plane within this RMS: rough ground (grass, gravel),
+                               # its RMS the surface's roughness; 0: off
+  rough_min_voxels: 20         # ... at least this many, 26-connected
 scan_gaps:                     # a single scan's rings, seen from the sensor at the cloud's origin
   per_range: 0.3               # ground voxels consecutive along a ray, at most this x range apart, are
                                # neighbours across a ring gap: one plane, the gap its ground; 0: off

@@ -48,6 +48,8 @@ std::vector<Entry> Table(PerceptionConfig& c) {
           {"surfaces", "obstacle_slope_deg", Kind::kDeg, &c.obstacle_slope_rad},
           {"surfaces", "thin_obstacle_min_voxels", Kind::kInt, &c.thin_obstacle_min_voxels},
           {"surfaces", "vertical_snap_deg", Kind::kDeg, &c.vertical_snap_rad},
+          {"surfaces", "rough_max_rms_m", Kind::kDouble, &c.rough_max_rms_m},
+          {"surfaces", "rough_min_voxels", Kind::kInt, &c.rough_min_voxels},
           {"scan_gaps", "per_range", Kind::kDouble, &c.scan_gap_per_range},
           {"scan_gaps", "max_m", Kind::kDouble, &c.scan_gap_max_m},
           {"scan_gaps", "azimuth_step_deg", Kind::kDeg, &c.scan_gap_azimuth_step_rad},
@@ -161,6 +163,10 @@ void ValidatePerceptionConfig(const PerceptionConfig& c) {
     throw std::invalid_argument("perception config: refine.iterations must be in [0, 20]");
   if (!(c.obstacle_slope_rad > 0.0 && c.obstacle_slope_rad < slip::kPi / 2))
     throw std::invalid_argument("perception config: surfaces.obstacle_slope_deg must be in (0, 90)");
+  if (!(c.rough_max_rms_m >= 0.0 && c.rough_max_rms_m <= 0.5))
+    throw std::invalid_argument("perception config: surfaces.rough_max_rms_m must be in [0, 0.5]");
+  if (c.rough_min_voxels < 3)
+    throw std::invalid_argument("perception config: surfaces.rough_min_voxels must be >= 3");
   if (!(c.scan_gap_per_range >= 0.0 && c.scan_gap_per_range <= 1.0))
     throw std::invalid_argument("perception config: scan_gaps.per_range must be in [0, 1]");
   positive(c.scan_gap_max_m, "scan_gaps.max_m");

@@ -175,6 +175,7 @@ void GrowAndRefine(const internal::VoxelGrid& g, const PerceptionConfig& cc, con
   internal::MergeRegions(g, cc, rg);  // renumbers without the dissolved regions
   internal::RefitCores(g, cc, rg);
   internal::FindThinObstacles(g, cc, rg);
+  internal::FindRoughGround(g, cc, rg);
   internal::SnapVerticalObstacles(cc, rg);
   out->times.refine = Since(t);
 }

@@ -289,32 +289,41 @@ void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
 
 namespace slipnav::perception::internal {
 
+namespace {
+
+// The 26-connected component of unlabelled, non-outlier voxels from v0 (marking them seen).
+void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, BigVector<char>* seen,
+                         std::vector<std::int32_t>* comp) {
+  comp->clear();
+  std::vector<std::int32_t> queue(1, v0);
+  (*seen)[v0] = 1;
+  while (!queue.empty()) {
+    const std::int32_t v = queue.back();
+    queue.pop_back();
+    comp->push_back(v);
+    const Eigen::Vector3i& k = g.ijk[v];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::int32_t u = g.Find(k.x() + dx, k.y() + dy, k.z() + dz);
+          if (u < 0 || (*seen)[u] || r.label[u] >= 0 || r.outlier[u]) continue;
+          (*seen)[u] = 1;
+          queue.push_back(u);
+        }
+  }
+}
+
+}  // namespace
+
 void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t n = g.Size();
   const double cos_obstacle = std::cos(c.obstacle_slope_rad);
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
   BigVector<char> seen(n, 0);
-  std::vector<std::int32_t> comp, queue, kept;
+  std::vector<std::int32_t> comp, kept;
   for (std::size_t v0 = 0; v0 < n; ++v0) {
     if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
-    // The 26-connected component of unlabelled voxels.
-    comp.clear();
-    queue.assign(1, static_cast<std::int32_t>(v0));
-    seen[v0] = 1;
-    while (!queue.empty()) {
-      const std::int32_t v = queue.back();
-      queue.pop_back();
-      comp.push_back(v);
-      const Eigen::Vector3i& k = g.ijk[v];
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const std::int32_t u = g.Find(k.x() + dx, k.y() + dy, k.z() + dz);
-            if (u < 0 || seen[u] || r->label[u] >= 0 || r->outlier[u]) continue;
-            seen[u] = 1;
-            queue.push_back(u);
-          }
-    }
+    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp);
     if (c.thin_obstacle_min_voxels == 0 || comp.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels)) continue;
     // A plane through it, refitted without the voxels off it (the corners where the face meets
     // the ground hold points of both).
@@ -336,6 +345,27 @@ void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r
     if (f.MeanSquaredDistance(m) > max_ms) continue;
     const std::int32_t label = static_cast<std::int32_t>(r->plane.size());
     for (const std::int32_t v : kept) r->label[v] = label;
+    r->plane.push_back(f);
+    r->moments.push_back(m);
+  }
+}
+
+void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  if (!(c.rough_max_rms_m > 0.0)) return;
+  const double cos_obstacle = std::cos(c.obstacle_slope_rad);
+  const double max_ms = c.rough_max_rms_m * c.rough_max_rms_m;
+  BigVector<char> seen(g.Size(), 0);
+  std::vector<std::int32_t> comp;
+  for (std::size_t v0 = 0; v0 < g.Size(); ++v0) {
+    if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
+    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp);
+    if (comp.size() < static_cast<std::size_t>(c.rough_min_voxels)) continue;
+    Moments m;
+    for (const std::int32_t v : comp) m.Add(g.moments[v]);
+    const PlaneFit f = FitPlane(m);
+    if (!f.valid || f.n.z() < cos_obstacle || f.MeanSquaredDistance(m) > max_ms) continue;
+    const std::int32_t label = static_cast<std::int32_t>(r->plane.size());
+    for (const std::int32_t v : comp) r->label[v] = label;
     r->plane.push_back(f);
     r->moments.push_back(m);
   }

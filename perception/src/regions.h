@@ -44,6 +44,10 @@ void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// region took, at least thin_obstacle_min_voxels, whose plane (refitted without the voxels off it)
 /// is steeper than obstacle_slope within assign_rms_m becomes a region.
 void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Rough ground: each 26-connected set of the voxels no region took, at least rough_min_voxels,
+/// whose plane is no steeper than obstacle_slope and fits them within rough_max_rms_m becomes a
+/// region (its plane's RMS, the surface's fit_rms_m, is its roughness).
+void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// Planes within vertical_snap of vertical are made vertical (the normal's horizontal part, through
 /// the same centroid): in a levelled cloud such a face is a wall, a riser or a kerb, and its points
 /// (a few voxels tall, seen at a grazing angle) resolve its tilt worse than that.

@@ -20,7 +20,8 @@ std::shared_ptr<tr::PoseEvaluator> MakeEvaluator(std::shared_ptr<const maps::Ter
                                                  double threshold, const std::string& delta_model, bool contact_set,
                                                  const py::object& occupancy, double occupancy_resolution_m,
                                                  double edge_snap_m, bool slope_only, const py::object& arm_support,
-                                                 const py::object& map_bounds) {
+                                                 const py::object& map_bounds, double max_roughness_m,
+                                                 double bridge_gap_m) {
   if (!map) throw py::value_error("map: None");
   tr::PoseEvaluatorOptions o;
   o.isg_threshold = threshold;
@@ -30,6 +31,8 @@ std::shared_ptr<tr::PoseEvaluator> MakeEvaluator(std::shared_ptr<const maps::Ter
   o.contact_set = contact_set;
   o.edge_snap_m = edge_snap_m;
   o.slope_only = slope_only;
+  o.max_roughness_m = max_roughness_m;
+  o.bridge_gap_m = bridge_gap_m;
   if (!occupancy.is_none()) {
     const maps::OccupancyMap occ{occupancy_resolution_m, ArrayToPoints<double>(occupancy, "occupancy")};
     o.collision = std::make_shared<const tr::BodyCollision>(occ, tr::BodyBoxFor(robot));
@@ -50,9 +53,9 @@ py::dict EvaluateMany(const tr::PoseEvaluator& ev, const py::handle& x, const py
   const std::vector<double> xs = BroadcastDoubles(x, n, "x"), ys = BroadcastDoubles(y, n, "y"),
                             yaws = BroadcastDoubles(yaw, n, "yaw");
   py::array_t<double> isg(static_cast<py::ssize_t>(n)), roll(static_cast<py::ssize_t>(n)),
-      pitch(static_cast<py::ssize_t>(n));
+      pitch(static_cast<py::ssize_t>(n)), rough(static_cast<py::ssize_t>(n));
   py::array_t<std::uint8_t> rejection(static_cast<py::ssize_t>(n)), contact_case(static_cast<py::ssize_t>(n));
-  double *pi = isg.mutable_data(), *pr = roll.mutable_data(), *pp = pitch.mutable_data();
+  double *pi = isg.mutable_data(), *pr = roll.mutable_data(), *pp = pitch.mutable_data(), *ph = rough.mutable_data();
   std::uint8_t *pj = rejection.mutable_data(), *pc = contact_case.mutable_data();
   {
     py::gil_scoped_release release;
@@ -63,11 +66,12 @@ py::dict EvaluateMany(const tr::PoseEvaluator& ev, const py::handle& x, const py
       pc[i] = static_cast<std::uint8_t>(v.contact_case);
       pr[i] = v.robot.roll_rad;
       pp[i] = v.robot.pitch_rad;
+      ph[i] = v.roughness_m;
     }
   }
   py::dict d;
   d["isg"] = isg, d["rejection"] = rejection, d["contact_case"] = contact_case, d["roll_rad"] = roll,
-  d["pitch_rad"] = pitch;
+  d["pitch_rad"] = pitch, d["roughness_m"] = rough;
   return d;
 }
 
@@ -108,6 +112,7 @@ void BindVerdict(py::module_& m) {
       .def_property_readonly("valid", &tr::PoseVerdict::valid)
       .def_property_readonly("rejection", [](const tr::PoseVerdict& v) { return std::string(tr::ToString(v.rejection)); })
       .def_readonly("isg", &tr::PoseVerdict::isg)
+      .def_readonly("roughness_m", &tr::PoseVerdict::roughness_m)
       .def_property_readonly("contact_case",
                              [](const tr::PoseVerdict& v) { return std::string(slip::ToString(v.contact_case)); })
       .def_readonly("single_surface", &tr::PoseVerdict::single_surface)
@@ -167,7 +172,8 @@ void BindTraversability(py::module_& m) {
       .def(py::init(&MakeEvaluator), py::arg("map"), py::arg("robot") = slip::RobotModel{}, py::kw_only(),
            py::arg("threshold") = 0.2, py::arg("delta_model") = "rules", py::arg("contact_set") = false,
            py::arg("occupancy") = py::none(), py::arg("occupancy_resolution_m") = 0.05, py::arg("edge_snap_m") = 0.05,
-           py::arg("slope_only") = false, py::arg("arm_support") = py::none(), py::arg("map_bounds") = py::none())
+           py::arg("slope_only") = false, py::arg("arm_support") = py::none(), py::arg("map_bounds") = py::none(),
+           py::arg("max_roughness_m") = 0.05, py::arg("bridge_gap_m") = 0.1)
       .def("evaluate", &tr::PoseEvaluator::Evaluate, py::arg("x"), py::arg("y"), py::arg("yaw"),
            py::call_guard<py::gil_scoped_release>())
       .def("evaluate_many", &EvaluateMany, py::arg("x"), py::arg("y"), py::arg("yaw"),

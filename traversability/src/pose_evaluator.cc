@@ -21,6 +21,7 @@ std::string_view ToString(Rejection r) {
     case Rejection::kObstacleSurface: return "obstacle_surface";
     case Rejection::kUnsupportedSplit: return "unsupported_split";
     case Rejection::kLiftedWheel: return "lifted_wheel";
+    case Rejection::kRoughGround: return "rough_ground";
     case Rejection::kModelFailure: return "model_failure";
     case Rejection::kBelowThreshold: return "isg_below_threshold";
     case Rejection::kCollision: return "collision";
@@ -234,6 +235,12 @@ PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) cons
   WheelContacts wc;
   v.rejection = PlaceWheels(*map_, bounds_, contacts_C_, options_.edge_snap_m, options_.bridge_gap_m, x_m, y_m, yaw, &wc);
   if (v.rejection != Rejection::kNone) return v;
+  for (const maps::SurfaceId id : wc.Under()) v.roughness_m = std::max(v.roughness_m, map_->surfaces()[id].fit_rms_m);
+  if (v.roughness_m > options_.max_roughness_m) {
+    v.wheel_surface = wc.Under();
+    v.rejection = Rejection::kRoughGround;
+    return v;
+  }
   maps::SurfaceId s1, s2;
   if (!AssignSurfaces(wc, &s1, &s2, &v)) {
     v.wheel_surface = wc.Under();

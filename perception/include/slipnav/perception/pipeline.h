@@ -68,6 +68,12 @@ struct PerceptionConfig {
   /// Voxels left over by growing that form a steep plane of at least this many voxels are an
   /// obstacle face too thin for the neighbourhood normals (a 0.1 m riser); 0 disables the pass.
   int thin_obstacle_min_voxels{12};
+  /// Rough ground (grass, gravel, a broken verge): voxels left over by growing whose 26-connected
+  /// set (at least rough_min_voxels) fits one plane no steeper than obstacle_slope within this RMS
+  /// become a surface with that plane, its RMS its roughness (PlanarSurface::fit_rms_m), which
+  /// traversability weighs (PoseEvaluatorOptions::max_roughness_m); 0 disables the pass [m].
+  double rough_max_rms_m{0.08};
+  int rough_min_voxels{20};
   /// Faces within this of vertical are reported vertical (walls, risers, kerbs); 0 disables it.
   double vertical_snap_rad{DegToRad(10.0)};
   // single scans: ring gaps (docs/perception.md, "Single scans")

@@ -29,6 +29,10 @@ struct PoseEvaluatorOptions {
   /// between a single scan's rings, the few centimetres between two blocks [m]. A hole with ground
   /// seen in it is no gap (the surface there is under the wheel); 0 disables bridging.
   double bridge_gap_m{0.1};
+  /// Ground rougher than this under a wheel — a surface whose points' RMS about its plane is above
+  /// it, such as the rough ground perception keeps (grass, gravel) — rejects the pose as
+  /// rough_ground: its plane alone does not say where the wheel rests [m].
+  double max_roughness_m{0.05};
   slip::SlipOptions slip{};           ///< options of the slip core (default: the paper's)
   /// Baseline for comparisons (and the validity-check benchmark): the same lookups and settled pose,
   /// but instead of the slip core only each surface's inclination is tested, against the slope at

@@ -26,6 +26,7 @@ enum class Rejection : std::uint8_t {
   kObstacleSurface,   ///< a wheel is on a surface marked non-traversable
   kUnsupportedSplit,  ///< a diagonal split, or three or more surfaces under the wheels
   kLiftedWheel,       ///< the four contacts are not coplanar within the compliance tolerance
+  kRoughGround,       ///< a wheel on ground rougher than the evaluator's max_roughness_m
   kModelFailure,      ///< the slip model has no index for this state (any status but ok)
   kBelowThreshold,    ///< Isg < threshold
   kCollision,         ///< the body box overlaps the occupied space (checked last: the costliest test)
@@ -44,6 +45,9 @@ struct PoseVerdict {
   std::optional<slip::ContactMarginResult> contact_set{};  ///< filled when the contact-set margin was run
   std::array<bool, 4> wheel_touching{true, true, true, true};  ///< false: lifted (contact-set states)
   double isg{0.0};                                 ///< SafeIsg(): 0 wherever the model could not evaluate
+  /// The roughest ground under a wheel: the largest RMS of the points of the wheels' surfaces about
+  /// their planes (PlanarSurface::fit_rms_m; 0 for analytic maps) [m].
+  double roughness_m{0.0};
   bool valid() const { return rejection == Rejection::kNone; }
 };
 
