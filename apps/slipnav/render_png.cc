@@ -98,26 +98,26 @@ void DrawGrid(cairo_t* cr, const maps::TerrainMap& map, const Layout& l) {
   const auto [left, top] = ToPixel(l, lo.x(), hi.y());
   const auto [right, bottom] = ToPixel(l, hi.x(), lo.y());
   cairo_set_line_width(cr, 1.0);
-  char label[32];
+  // One grid line from (x0, y0) to (x1, y1) [px] and its coordinate `value` [m], its label's
+  // right or centre end at (lx, ly).
+  auto line = [&](double x0, double y0, double x1, double y1, double value, double lx, double ly, bool centred) {
+    SetColour(cr, kGridColour);
+    cairo_move_to(cr, x0, y0);
+    cairo_line_to(cr, x1, y1);
+    cairo_stroke(cr);
+    char label[32];
+    std::snprintf(label, sizeof label, "%g", std::abs(value) < 1e-9 ? 0.0 : value);
+    const double width = 6.0 * static_cast<double>(std::strlen(label));
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    Text(cr, lx - (centred ? 0.5 : 1.0) * width, ly, label, 11.0);
+  };
   for (double x = std::ceil(lo.x() / step) * step; x <= hi.x(); x += step) {
     const double px = std::round(ToPixel(l, x, 0.0).first) + 0.5;
-    SetColour(cr, kGridColour);
-    cairo_move_to(cr, px, top);
-    cairo_line_to(cr, px, bottom);
-    cairo_stroke(cr);
-    std::snprintf(label, sizeof label, "%g", std::abs(x) < 1e-9 ? 0.0 : x);
-    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    Text(cr, px - 3.0 * static_cast<double>(std::strlen(label)), top - 5.0, label, 11.0);
+    line(px, top, px, bottom, x, px, top - 5.0, true);
   }
   for (double y = std::ceil(lo.y() / step) * step; y <= hi.y(); y += step) {
     const double py = std::round(ToPixel(l, 0.0, y).second) + 0.5;
-    SetColour(cr, kGridColour);
-    cairo_move_to(cr, left, py);
-    cairo_line_to(cr, right, py);
-    cairo_stroke(cr);
-    std::snprintf(label, sizeof label, "%g", std::abs(y) < 1e-9 ? 0.0 : y);
-    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    Text(cr, left - 6.0 - 6.0 * static_cast<double>(std::strlen(label)), py + 4.0, label, 11.0);
+    line(left, py, right, py, y, left - 6.0, py + 4.0, false);
   }
   Text(cr, right + 4.0, top - 5.0, "m", 11.0);
 }

@@ -135,13 +135,14 @@ void LevelAndCrop(const Cloud& cloud, const PerceptionConfig& c, SegmentResult* 
 // neighbourhood are doubled, up to voxel.max_size_m, and the whole pipeline runs at that scale
 // (the configuration it runs with goes to *cc).
 void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep, const Report& report,
-                      PerceptionConfig* cc, internal::VoxelGrid* g, internal::Regions* rg, SegmentResult* out) {
+                      PerceptionConfig* cc, internal::VoxelGrid* g, internal::Regions* rg,
+                      std::vector<internal::RayHit>* ray_hits, SegmentResult* out) {
   for (;;) {
     auto t = Clock::now();
     report("voxel grid", 0.1);
     internal::BuildVoxelGrid(out->points_world, keep, cloud.mu_s, cc->voxel_m, g);
     internal::BuildNeighbours(cc->neighbour_radius_m, g);
-    internal::AddRingNeighbours(*cc, g);  // a single scan's rings, across their gaps
+    *ray_hits = internal::AddRingNeighbours(*cc, g);  // a single scan's rings, across their gaps
     out->voxels = static_cast<std::int64_t>(g->Size());
     out->times.voxelize += Since(t);
     t = Clock::now();
@@ -364,9 +365,10 @@ void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress
   PerceptionConfig cc = c;
   internal::VoxelGrid g;
   internal::Regions rg;
-  VoxelsAndNormals(cloud, keep, report, &cc, &g, &rg, &out);
+  std::vector<internal::RayHit> ray_hits;
+  VoxelsAndNormals(cloud, keep, report, &cc, &g, &rg, &ray_hits, &out);
   GrowAndRefine(g, cc, report, &rg, &out);
-  const internal::GapFill fill = internal::BridgeScanGaps(g, cc, &rg);
+  const internal::GapFill fill = internal::BridgeScanGaps(g, cc, std::move(ray_hits), &rg);
 
   t = Clock::now();
   report("boundaries", 0.75);

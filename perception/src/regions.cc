@@ -15,24 +15,6 @@
 namespace slipnav::perception::internal {
 namespace {
 
-struct UnionFind {
-  std::vector<std::int32_t> p;
-  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
-  std::int32_t Find(std::int32_t x) {
-    while (p[x] != x) x = p[x] = p[p[x]];
-    return x;
-  }
-  void Unite(std::int32_t a, std::int32_t b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) p[std::max(a, b)] = std::min(a, b);
-  }
-};
-
-double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::clamp(std::abs(a.dot(b)), 0.0, 1.0));  // unsigned: normals of either sign
-}
-
 // The bits of a curvature (≥ 0, finite) as an unsigned key: for non-negative floats the bit
 // patterns order as the values do, and equal values have equal bits (−0 is not a curvature).
 std::uint32_t CurvatureKey(float curvature) {
@@ -41,13 +23,17 @@ std::uint32_t CurvatureKey(float curvature) {
   return bits;
 }
 
+}  // namespace
+
+double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(std::abs(a.dot(b)), 0.0, 1.0));  // unsigned: normals of either sign
+}
+
 Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v) {
   Moments m = g.moments[v];
   for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) m.Add(g.moments[g.nb[k]]);
   return m;
 }
-
-}  // namespace
 
 void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t n = g.Size();

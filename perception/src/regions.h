@@ -1,6 +1,9 @@
 #pragma once
 // Normals, region growing, refits and merging over the shared voxel grid.
 
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
 #include <vector>
 
 #include "slipnav/perception/pipeline.h"
@@ -15,6 +18,26 @@ struct VoxelNormal {
   bool valid{false};
   double Curvature() const { return curvature; }
 };
+
+/// Disjoint sets of region ids (path halving); a set's representative is its lowest id.
+struct UnionFind {
+  std::vector<std::int32_t> p;
+  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  std::int32_t Find(std::int32_t x) {
+    while (p[x] != x) x = p[x] = p[p[x]];
+    return x;
+  }
+  void Unite(std::int32_t a, std::int32_t b) {
+    a = Find(a);
+    b = Find(b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+/// The unsigned angle between two normals (of either sign) [rad].
+double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+/// A voxel's moments with its neighbours' (its neighbourhood, as the normals see it).
+Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v);
 
 struct Regions {
   BigVector<char> outlier;          ///< per voxel

@@ -5,17 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <numeric>
 
 namespace slipnav::perception::internal {
 namespace {
-
-// A voxel along its ray from the sensor.
-struct RayHit {
-  std::int64_t azimuth_bin;
-  double range_m;
-  std::int32_t voxel;
-};
 
 // Two voxels consecutive along a ray, on ground regions, farther apart than a voxel.
 struct GapPair {
@@ -26,12 +18,11 @@ bool GroundRegion(const Regions& r, std::int32_t label, double min_nz) {
   return label >= 0 && r.plane[label].valid && std::abs(r.plane[label].n.z()) >= min_nz;
 }
 
-// Every voxel (but outliers, where given) by azimuth bin and range from the sensor (the world origin).
-std::vector<RayHit> RayHits(const VoxelGrid& g, const PerceptionConfig& c, const BigVector<char>* outlier) {
+// Every voxel by azimuth bin and range from the sensor (the world origin).
+std::vector<RayHit> RayHits(const VoxelGrid& g, const PerceptionConfig& c) {
   std::vector<RayHit> hits;
   hits.reserve(g.Size());
   for (std::size_t v = 0; v < g.Size(); ++v) {
-    if (outlier && (*outlier)[v]) continue;
     const Eigen::Vector3d p = g.WorldCentroid(static_cast<std::int32_t>(v));
     const double range = std::hypot(p.x(), p.y());
     if (range < g.size) continue;
@@ -54,8 +45,7 @@ bool AcrossRingGap(const VoxelGrid& g, const PerceptionConfig& c, const RayHit& 
 
 // A voxel's neighbourhood is a line: no plane, or a spread across it under a quarter voxel.
 bool LineLike(const VoxelGrid& g, std::int32_t v) {
-  Moments m = g.moments[v];
-  for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) m.Add(g.moments[g.nb[k]]);
+  const Moments m = NeighbourhoodMoments(g, v);
   const PlaneFit f = FitPlane(m);
   return !f.valid || f.lambda(1) / m.n < 0.0625 * g.size * g.size;
 }
@@ -74,13 +64,12 @@ std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, con
   return gaps;
 }
 
-// Two regions' points are one plane: each side within assign_rms_m of the union's plane, and the
-// union's normal within merge_angle of the normal of each side that is wide enough in two
-// directions for its own normal to mean something (a nearly straight ring arc is not; a landing
-// is, and a tilted plane through it and a tread above it is not one plane).
-bool OnePlane(const PerceptionConfig& c, const Moments& a, const Moments& b, double min_nz) {
-  Moments u = a;
-  u.Add(b);
+// Two regions' points, `a` and `b` with their union `u`, are one plane: each side within
+// assign_rms_m of the union's plane, and the union's normal within merge_angle of the normal of
+// each side that is wide enough in two directions for its own normal to mean something (a nearly
+// straight ring arc is not; a landing is, and a tilted plane through it and a tread above it is
+// not one plane).
+bool OnePlane(const PerceptionConfig& c, const Moments& a, const Moments& b, const Moments& u, double min_nz) {
   const PlaneFit f = FitPlane(u);
   const double rms2 = c.assign_rms_m * c.assign_rms_m;
   if (!f.valid || std::abs(f.n.z()) < min_nz || f.MeanSquaredDistance(a) > rms2 || f.MeanSquaredDistance(b) > rms2)
@@ -89,7 +78,7 @@ bool OnePlane(const PerceptionConfig& c, const Moments& a, const Moments& b, dou
   for (const Moments* side : {&a, &b}) {
     const PlaneFit fs = FitPlane(*side);
     const bool wide = fs.valid && fs.lambda(1) / side->n > kWide2;
-    if (wide && std::acos(std::clamp(std::abs(fs.n.dot(f.n)), 0.0, 1.0)) > c.merge_angle_rad) return false;
+    if (wide && AngleBetween(fs.n, f.n) > c.merge_angle_rad) return false;
   }
   return true;
 }
@@ -109,28 +98,23 @@ void MergeAcrossGaps(const PerceptionConfig& c, const std::vector<GapPair>& gaps
     if (n >= 2) order.push_back({n, ab});
   std::stable_sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
   const std::size_t nr = r->plane.size();
-  std::vector<std::int32_t> root(nr);
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&](std::int32_t x) {
-    while (root[x] != x) x = root[x] = root[root[x]];
-    return x;
-  };
-  std::vector<Moments> set = r->moments;
+  UnionFind sets(nr);
+  std::vector<Moments> set = r->moments;  // per representative: the moments of its set
   const double min_nz = std::cos(c.obstacle_slope_rad);
   for (const auto& [n, ab] : order) {
-    const std::int32_t a = find(ab.first), b = find(ab.second);
+    const std::int32_t a = sets.Find(ab.first), b = sets.Find(ab.second);
     if (a == b) continue;
-    if (!OnePlane(c, set[a], set[b], min_nz)) continue;
     Moments u = set[a];
     u.Add(set[b]);
-    root[std::max(a, b)] = std::min(a, b);
+    if (!OnePlane(c, set[a], set[b], u, min_nz)) continue;
+    sets.Unite(a, b);
     set[std::min(a, b)] = u;
   }
   for (auto& l : r->label)
-    if (l >= 0) l = find(l);
+    if (l >= 0) l = sets.Find(l);
   for (std::size_t k = 0; k < nr; ++k) {
     const auto id = static_cast<std::int32_t>(k);
-    if (find(id) != id) {
+    if (sets.Find(id) != id) {
       r->plane[k] = PlaneFit{};
       r->moments[k] = Moments{};
     } else if (set[k].n != r->moments[k].n) {
@@ -152,9 +136,9 @@ void SegmentCells(const VoxelGrid& g, std::int32_t a, std::int32_t b, std::vecto
 
 }  // namespace
 
-void AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g) {
-  if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return;
-  const std::vector<RayHit> hits = RayHits(*g, c, nullptr);
+std::vector<RayHit> AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g) {
+  if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return {};
+  std::vector<RayHit> hits = RayHits(*g, c);
   std::vector<std::vector<std::int32_t>> extra(g->Size());
   bool any = false;
   for (std::size_t i = 0; i + 1 < hits.size(); ++i) {
@@ -165,7 +149,7 @@ void AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g) {
     if (LineLike(*g, h0.voxel)) extra[h0.voxel].push_back(h1.voxel), any = true;
     if (LineLike(*g, h1.voxel)) extra[h1.voxel].push_back(h0.voxel), any = true;
   }
-  if (!any) return;
+  if (!any) return hits;
   BigVector<std::int32_t> start(g->Size() + 1, 0), nb;
   nb.reserve(g->nb.size() + hits.size());
   for (std::size_t v = 0; v < g->Size(); ++v) {
@@ -175,12 +159,16 @@ void AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g) {
   }
   g->nb_start = std::move(start);
   g->nb = std::move(nb);
+  return hits;
 }
 
-GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, std::vector<RayHit> hits, Regions* r) {
   GapFill fill;
   if (c.scan_gap_per_range > 0.0 && !r->plane.empty()) {
-    const std::vector<GapPair> gaps = RingGaps(g, c, *r, RayHits(g, c, &r->outlier));
+    // Outliers are no returns: along a ray the voxels on either side of one are consecutive.
+    hits.erase(std::remove_if(hits.begin(), hits.end(), [&](const RayHit& h) { return r->outlier[h.voxel] != 0; }),
+               hits.end());
+    const std::vector<GapPair> gaps = RingGaps(g, c, *r, hits);
     MergeAcrossGaps(c, gaps, r);
     fill.cells.resize(r->plane.size());
     for (const GapPair& p : gaps) {

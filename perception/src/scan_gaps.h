@@ -1,6 +1,7 @@
 #pragma once
 // Ground seen from one place by a spinning LiDAR: the gaps between its rings bridged.
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -8,6 +9,13 @@
 #include "regions.h"
 
 namespace slipnav::perception::internal {
+
+/// A voxel along its ray from the sensor: the azimuth bin it falls in, its range in XY.
+struct RayHit {
+  std::int64_t azimuth_bin;
+  double range_m;
+  std::int32_t voxel;
+};
 
 /// The raster cells (the voxel grid's (i, j) columns) that bridge ring gaps, per region.
 struct GapFill {
@@ -18,8 +26,9 @@ struct GapFill {
 /// arc, its spread across under a quarter voxel) also has the voxels consecutive to it along its ray
 /// from the sensor, across a ring gap of at most scan_gap_per_range × range (and scan_gap_max_m)
 /// and at most half as high as it is long, as neighbours: the two rings then give it a plane's
-/// normal and let the growing cross the gap. Appends them to the grid's neighbour lists.
-void AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g);
+/// normal and let the growing cross the gap. Appends them to the grid's neighbour lists, and
+/// returns every voxel along its ray, sorted by azimuth bin then range (BridgeScanGaps' input).
+std::vector<RayHit> AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g);
 
 /// A spinning LiDAR sees level ground as rings whose spacing grows with range (0.3–2 m and more
 /// within 20 m), and the growing finds a thin region per ring. Seen from the sensor (the cloud
@@ -30,6 +39,7 @@ void AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g);
 /// two voxels are ground of that region (unobserved, not a hole: a beam that had hit a hole would
 /// have returned from below, between them). A merged set of regions keeps its lowest id; the
 /// others are left empty.
-GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// `hits`: AddRingNeighbours()' for this grid.
+GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, std::vector<RayHit> hits, Regions* r);
 
 }  // namespace slipnav::perception::internal

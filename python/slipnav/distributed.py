@@ -24,6 +24,7 @@ tcp://HOST:PORT`` for a running cluster (whose workers import this package).
 """
 
 import argparse
+import contextlib
 import os
 import shutil
 import subprocess
@@ -273,15 +274,20 @@ def configure_dask():
     dask.config.set({"distributed.nanny.pre-spawn-environ": environ})
 
 
+@contextlib.contextmanager
 def connect(args):
-    """A client of --scheduler, or of a LocalCluster of --workers processes (one thread each)."""
+    """A client of --scheduler, or of a LocalCluster of --workers processes (one thread each),
+    closed (with the cluster) on leaving."""
     from distributed import Client, LocalCluster
 
     if args.scheduler:
-        return Client(args.scheduler), None
+        with Client(args.scheduler) as client:
+            yield client
+        return
     configure_dask()
-    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None)
-    return Client(cluster), cluster
+    with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            yield client
 
 
 def load_terrain(args):
@@ -312,17 +318,12 @@ def costmap_command(args):
         raise ValueError(f"--tile {args.tile}: must be > 0")
     robot = slipnav.load_robot(args.robot) if args.robot else slipnav.Robot()
     terrain, occupancy, occ_res = load_terrain(args)
-    client, cluster = connect(args)
-    try:
+    with connect(args) as client:
         start = time.monotonic()
         cm = tiled_costmap(client, terrain, robot, resolution_m=args.resolution, headings=args.headings,
                            threshold=args.threshold, delta_model=args.delta, contact_set=args.contact_set,
                            occupancy=occupancy, occupancy_resolution_m=occ_res, tile_m=args.tile)
         elapsed = time.monotonic() - start
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
     slipnav.write_costmap_files(cm, args.threshold, args.output)
     print(summary(cm, args.threshold))
     print(f"wrote {args.output}/worst.{{pgm,yaml}}, worst_trinary.{{pgm,yaml}}, heading_00..{cm.headings - 1:02d}.{{pgm,yaml}}, "
@@ -331,15 +332,10 @@ def costmap_command(args):
 
 def benchmark_command(args):
     model_args = ["--delta", args.delta] + (["--contact-set"] if args.contact_set else [])
-    client, cluster = connect(args)
-    try:
+    with connect(args) as client:
         logs = run_campaign(client, args.scenes, args.planners, args.seeds, runs=args.runs, time_s=args.time,
                             logs_dir=args.logs or os.path.splitext(args.output)[0] + "_logs", database=args.output,
                             map_path=args.map, start=args.start, goal=args.goal, model_args=model_args)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
     print(f"{len(logs)} benchmark logs read into {args.output} (ompl_benchmark_statistics; Planner Arena reads it)")
 
 

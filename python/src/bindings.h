@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "slipnav/slip/slip_index.h"
+
 namespace slipnav::python {
 
 namespace py = pybind11;
@@ -43,6 +45,13 @@ std::vector<Eigen::Matrix<Scalar, 3, 1>> ArrayToPoints(const py::handle& array, 
   std::vector<Eigen::Matrix<Scalar, 3, 1>> out(static_cast<size_t>(a.shape(0)));
   for (py::ssize_t i = 0; i < a.shape(0); ++i) out[static_cast<size_t>(i)] = {v(i, 0), v(i, 1), v(i, 2)};
   return out;
+}
+
+/// The slip model's δ by name: "rules" (the paper) or "mechanics"; `what` names the argument.
+inline slip::DeltaModel DeltaModelOf(const std::string& name, const std::string& what = "delta_model") {
+  if (name == "rules") return slip::DeltaModel::kRules;
+  if (name == "mechanics") return slip::DeltaModel::kMechanics;
+  throw py::value_error(what + ": unknown value '" + name + "' (known: rules, mechanics)");
 }
 
 /// A 1-D float64 array of `n` values from a scalar or an array of length n (broadcast); `what`

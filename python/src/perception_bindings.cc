@@ -115,8 +115,10 @@ void BindPerception(py::module_& m) {
       .def_property_readonly("times_s", [](const Segmented& s) {
         const auto& t = s.rest.times;
         py::dict d;
-        d["level"] = t.level, d["voxelize"] = t.voxelize, d["normals"] = t.normals, d["grow"] = t.grow;
-        d["refine"] = t.refine, d["boundaries"] = t.boundaries, d["edges"] = t.edges, d["total"] = t.total;
+        for (const auto& [name, seconds] : {std::pair<const char*, double>{"level", t.level}, {"voxelize", t.voxelize},
+                                            {"normals", t.normals}, {"grow", t.grow}, {"refine", t.refine},
+                                            {"boundaries", t.boundaries}, {"edges", t.edges}, {"total", t.total}})
+          d[name] = seconds;
         return d;
       });
   m.def("segment", &Segment, py::arg("points"), py::kw_only(), py::arg("up") = "", py::arg("config_path") = "",

@@ -27,9 +27,7 @@ Enum EnumByName(const std::string& name, const std::string& what) {
 slip::SlipOptions ParseOptions(const std::string& delta_model, const std::string& combine, const std::string& rule4,
                                double horizontal_tol_rad) {
   slip::SlipOptions o;
-  if (delta_model != "rules" && delta_model != "mechanics")
-    throw py::value_error("delta_model: unknown value '" + delta_model + "' (known: rules, mechanics)");
-  o.delta_model = delta_model == "mechanics" ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
+  o.delta_model = DeltaModelOf(delta_model);
   if (combine != "sum" && combine != "load") throw py::value_error("combine: unknown value '" + combine + "' (known: sum, load)");
   o.combine = combine == "load" ? slip::CombineMode::kLoad : slip::CombineMode::kSum;
   if (rule4 != "conditional" && rule4 != "always")

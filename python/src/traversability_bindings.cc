@@ -25,9 +25,7 @@ std::shared_ptr<tr::PoseEvaluator> MakeEvaluator(std::shared_ptr<const maps::Ter
   if (!map) throw py::value_error("map: None");
   tr::PoseEvaluatorOptions o;
   o.isg_threshold = threshold;
-  if (delta_model != "rules" && delta_model != "mechanics")
-    throw py::value_error("delta_model: unknown value '" + delta_model + "' (known: rules, mechanics)");
-  o.slip.delta_model = delta_model == "mechanics" ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
+  o.slip.delta_model = DeltaModelOf(delta_model);
   o.contact_set = contact_set;
   o.edge_snap_m = edge_snap_m;
   o.slope_only = slope_only;
@@ -70,8 +68,12 @@ py::dict EvaluateMany(const tr::PoseEvaluator& ev, const py::handle& x, const py
     }
   }
   py::dict d;
-  d["isg"] = isg, d["rejection"] = rejection, d["contact_case"] = contact_case, d["roll_rad"] = roll,
-  d["pitch_rad"] = pitch, d["roughness_m"] = rough;
+  d["isg"] = isg;
+  d["rejection"] = rejection;
+  d["contact_case"] = contact_case;
+  d["roll_rad"] = roll;
+  d["pitch_rad"] = pitch;
+  d["roughness_m"] = rough;
   return d;
 }
 
