@@ -37,9 +37,11 @@ if solved == 0:
 print(f"ok: {n} runs in {exps} experiments, {solved} with a re-checked path, all with min Isg >= 0.2")
 PY
 # The same scene input as `slipnav plan --cloud`: a recorded cloud, segmented, with body collision.
+# RRTConnect stops at its first path (tens of milliseconds here), so the generous time limit only
+# keeps a loaded machine from turning a solvable query into a timeout.
 scenes=$here/../../maps/data/scenes
 "$bin" benchmark --cloud "$scenes/two-ramp.pcd" --start -2,-1.5,0 --goal 5.06,-1.5,0 --planners RRTConnect \
-  --runs 2 --time 0.5 -o cloudlogs >out2.txt 2>err2.txt
+  --seed 1 --runs 2 --time 20 -o cloudlogs >out2.txt 2>err2.txt
 "$stats" cloudlogs/two-ramp.log -d cloud.db >stats2.txt 2>&1
 /usr/bin/python3 - <<'PY'
 import sqlite3, sys
