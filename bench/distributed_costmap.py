@@ -4,8 +4,10 @@ The field is the benchmark field's terrain (slipnav.scenes.terrain_field: level 
 ridges, valleys and steps, 12 m wide) laid side by side until it is 200 m x 204 m. The costmap
 (0.25 m cells, 8 headings: 5.2 M states) is computed in one process (Evaluator.costmap), then by
 slipnav.distributed.tiled_costmap on a LocalCluster of 1 and of 2 worker processes of one thread
-each; every result is checked equal, cell for cell, to the one-process costmap. Medians of
---repeats runs; the per-tile overhead is (1-worker time - one-process time) / tiles.
+each; every result is checked equal, cell for cell, to the one-process costmap. The three run in
+turn for --repeats rounds (each Dask run on a fresh cluster after a warm-up job); the speed-up is
+the median of the rounds' ratios; the per-tile overhead is (1-worker time - one-process time) /
+tiles.
 
     PYTHONPATH=build/release/python python3 bench/distributed_costmap.py
 """
@@ -57,13 +59,32 @@ def field(size_m):
     return slipnav.TerrainMap(surfaces, edges, pairs, index_resolution_m=0.1)
 
 
-def timed(fn, repeats):
-    times, result = [], None
-    for _ in range(repeats):
-        t = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), times, result
+def timed_once(fn):
+    t = time.perf_counter()
+    result = fn()
+    return time.perf_counter() - t, result
+
+
+def timed_with_cpu(fn):
+    """(wall seconds, this process's CPU seconds over all its threads, result)."""
+    c, t = time.process_time(), time.perf_counter()
+    result = fn()
+    return time.perf_counter() - t, time.process_time() - c, result
+
+
+def dask_run(workers, terrain, args):
+    """A fresh LocalCluster of `workers` processes: one warm-up job (imports, first allocations),
+    then the timed one. Returns (seconds, CPU seconds of this process: the client and the
+    LocalCluster's scheduler, costmap)."""
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        def job():
+            return sd.tiled_costmap(client, terrain, resolution_m=args.resolution, headings=args.headings,
+                                    tile_m=args.tile, progress=False)
+        job()
+        return timed_with_cpu(job)
 
 
 def main():
@@ -71,10 +92,9 @@ def main():
     ap.add_argument("--size", type=float, default=200.0, help="field side [m]")
     ap.add_argument("--resolution", type=float, default=0.25)
     ap.add_argument("--headings", type=int, default=8)
-    ap.add_argument("--tile", type=float, default=25.0, help="tile side [m]")
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--tile", type=float, default=34.0, help="tile side [m]")
+    ap.add_argument("--repeats", type=int, default=5, help="rounds of (one process, 1 worker, 2 workers)")
     args = ap.parse_args()
-    from distributed import Client, LocalCluster
 
     sd.configure_dask()
 
@@ -86,26 +106,33 @@ def main():
     print(f"field {terrain.max_xy[0] - terrain.min_xy[0]:.0f} m x {terrain.max_xy[1] - terrain.min_xy[1]:.0f} m, "
           f"{len(terrain.surfaces)} surfaces; {grid.width} x {grid.height} cells x {args.headings} headings "
           f"= {states / 1e6:.2f} M states; {tiles} tiles of {args.tile:g} m; {os.cpu_count()} cores")
-    t1, all1, whole = timed(lambda: ev.costmap(args.resolution, args.headings), args.repeats)
-    print(f"one process          : {t1:7.2f} s  ({states / t1 / 1e3:.0f} k states/s)  runs {np.round(all1, 2)}")
-    results = {}
-    for workers in (1, 2):
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
-        client = Client(cluster)
-        tw, allw, cm = timed(lambda: sd.tiled_costmap(client, terrain, resolution_m=args.resolution,
-                                                      headings=args.headings, tile_m=args.tile, progress=False),
-                             args.repeats)
-        client.close()
-        cluster.close()
-        same = np.array_equal(cm.isg, whole.isg, equal_nan=True) and cm.verdicts == whole.verdicts
-        results[workers] = tw
-        print(f"Dask, {workers} worker{'s' if workers > 1 else ' '}       : {tw:7.2f} s  identical: {same}  "
-              f"runs {np.round(allw, 2)}")
-        if not same:
-            sys.exit("tiled costmap differs from the one-process costmap")
-    print(f"2 workers / 1 worker : {results[1] / results[2]:.2f}x")
-    print(f"per-tile overhead    : {(results[1] - t1) / tiles * 1e3:.0f} ms "
-          f"(1-worker time - one-process time, over {tiles} tiles)")
+    # The three configurations run in turn, round after round, so that each round's ratios compare
+    # runs a few seconds apart: a shared machine's speed drifts more from minute to minute than
+    # between neighbouring runs.
+    one, w1, w2, cpu2 = [], [], [], []
+    _, whole = timed_once(lambda: ev.costmap(args.resolution, args.headings))  # warm-up
+    for r in range(args.repeats):
+        t1, _ = timed_once(lambda: ev.costmap(args.resolution, args.headings))
+        tw1, _, cm1 = dask_run(1, terrain, args)
+        tw2, c2, cm2 = dask_run(2, terrain, args)
+        for cm in (cm1, cm2):
+            if not (np.array_equal(cm.isg, whole.isg, equal_nan=True) and cm.verdicts == whole.verdicts):
+                sys.exit("tiled costmap differs from the one-process costmap")
+        one.append(t1), w1.append(tw1), w2.append(tw2), cpu2.append(c2)
+        print(f"round {r + 1}: one process {t1:5.2f} s, 1 worker {tw1:5.2f} s, 2 workers {tw2:5.2f} s: "
+              f"2 workers / 1 worker {tw1 / tw2:.2f}x; client and scheduler CPU with 2 workers {c2:.2f} s; "
+              f"every costmap identical to the one-process one", flush=True)
+    med = statistics.median
+    ratios = [a / b for a, b in zip(w1, w2)]
+    print(f"one process          : {med(one):7.2f} s  ({states / med(one) / 1e3:.0f} k states/s)")
+    print(f"Dask, 1 worker       : {med(w1):7.2f} s")
+    print(f"Dask, 2 workers      : {med(w2):7.2f} s")
+    print(f"2 workers / 1 worker : median {med(ratios):.2f}x of the rounds' ratios "
+          f"(min {min(ratios):.2f}x, max {max(ratios):.2f}x)")
+    print(f"client + scheduler   : {med(cpu2):7.2f} s of CPU while 2 workers run ({med(cpu2) / (2 * med(w2)):.0%} "
+          f"of the two cores)")
+    print(f"per-tile overhead    : {med([b - a for a, b in zip(one, w1)]) / tiles * 1e3:.0f} ms "
+          f"(1-worker time - one-process time, median of the rounds, over {tiles} tiles)")
 
 
 if __name__ == "__main__":

@@ -363,7 +363,7 @@ void TerrainMap::ApplyFriction(double default_mu_s, const std::vector<FrictionRe
   }
 }
 
-TerrainMap CropTerrainMap(const TerrainMap& map, const Eigen::AlignedBox2d& box_xy) {
+TerrainMapParts CropTerrainMapParts(const TerrainMap& map, const Eigen::AlignedBox2d& box_xy) {
   const auto& all = map.surfaces();
   std::vector<SurfaceId> new_id(all.size(), kNoSurface);
   std::vector<PlanarSurface> surfaces;
@@ -392,7 +392,12 @@ TerrainMap CropTerrainMap(const TerrainMap& map, const Eigen::AlignedBox2d& box_
     pr.edge = pr.edge >= 0 ? new_edge[pr.edge] : -1;
     pairs.push_back(pr);
   }
-  return TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), map.index_options());
+  return {std::move(surfaces), std::move(edges), std::move(pairs), map.index_options()};
+}
+
+TerrainMap CropTerrainMap(const TerrainMap& map, const Eigen::AlignedBox2d& box_xy) {
+  TerrainMapParts parts = CropTerrainMapParts(map, box_xy);
+  return TerrainMap(std::move(parts.surfaces), std::move(parts.edges), std::move(parts.pairs), parts.index);
 }
 
 }  // namespace slipnav::maps

@@ -92,20 +92,21 @@ def tile_windows(width, height, tile_cells):
 
 
 def tile_inputs(terrain, occupancy, occupancy_resolution_m, grid, window, halo_m):
-    """The part of the map and of the occupied space the cells of `window` can see."""
+    """The part of the map (as JSON text: the client never builds the tile's index) and of the
+    occupied space that the cells of `window` can see."""
     ox, oy, res = grid[0], grid[1], grid[2]
     row0, col0, rows, cols = window
     # Cell centres of the window, widened by the reach and one cell for rounding.
     lo = np.array([ox + (col0 + 0.5) * res, oy + (row0 + 0.5) * res]) - (halo_m + res)
     hi = np.array([ox + (col0 + cols - 0.5) * res, oy + (row0 + rows - 0.5) * res]) + (halo_m + res)
-    tile_map = terrain.crop(lo, hi)
+    tile_json = terrain.crop_json(lo, hi)
     tile_occ = None
     if occupancy is not None:
         # An occupied cell can overlap the box when its point is within a cell of it.
         pad = 2.0 * occupancy_resolution_m
         inside = np.all((occupancy[:, :2] >= lo - pad) & (occupancy[:, :2] <= hi + pad), axis=1)
         tile_occ = occupancy[inside]
-    return tile_map, tile_occ
+    return tile_json, tile_occ
 
 
 class Progress:
@@ -154,8 +155,8 @@ def tiled_costmap(client, terrain, robot=None, *, resolution_m=0.05, headings=16
     [job_future] = client.scatter([job], broadcast=True)
     futures = []
     for i, w in enumerate(windows):
-        tile_map, tile_occ = tile_inputs(terrain, occ, occupancy_resolution_m, job.grid, w, halo_m)
-        futures.append(client.submit(compute_tile, job_future, w, tile_map.to_json(), tile_occ,
+        tile_json, tile_occ = tile_inputs(terrain, occ, occupancy_resolution_m, job.grid, w, halo_m)
+        futures.append(client.submit(compute_tile, job_future, w, tile_json, tile_occ,
                                      key=f"slipnav-tile-{i}-{w}", pure=False))
     return assemble(futures, g, headings, Progress(len(windows), "tiles") if progress else None)
 

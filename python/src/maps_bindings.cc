@@ -109,6 +109,13 @@ void BindTerrainMap(py::module_& m) {
           },
           py::arg("min_xy"), py::arg("max_xy"), py::call_guard<py::gil_scoped_release>(),
           "the tile of the map that answers as the map inside the box")
+      .def(
+          "crop_json",
+          [](const TerrainMap& t, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+            return maps::io::TerrainMapToJson(maps::CropTerrainMapParts(t, BoxOf(lo, hi)));
+          },
+          py::arg("min_xy"), py::arg("max_xy"), py::call_guard<py::gil_scoped_release>(),
+          "crop(min_xy, max_xy).to_json() without building the crop's index: a tile to send")
       .def("to_json", [](const TerrainMap& t) { return maps::io::TerrainMapToJson(t); },
            py::call_guard<py::gil_scoped_release>())
       .def_static(

@@ -104,6 +104,7 @@ def test_terrain_map_queries_and_files(tmp_path):
     assert pickle.loads(pickle.dumps(m)).to_json() == m.to_json()
     tile = m.crop([0.0, 0.0], [0.5, 0.5])
     assert len(tile.surfaces) == 1 and tile.surface_at(0.25, 0.25) == 0
+    assert m.crop_json([0.0, 0.0], [0.5, 0.5]) == tile.to_json()  # the text a distributed tile carries
     with pytest.raises(ValueError, match="surface 0: normal must be a unit vector"):
         bad = square()
         bad.normal = [0, 0, 2]

@@ -85,17 +85,14 @@ json Parse(std::string_view text, std::string_view source) {
   }
 }
 
-
-}  // namespace
-
-std::string TerrainMapToJson(const TerrainMap& map) {
+std::string WriteTerrainJson(const IndexOptions& index, const std::vector<PlanarSurface>& map_surfaces,
+                             const std::vector<Edge>& map_edges, const std::vector<SurfacePair>& map_pairs) {
   ordered_json doc;
   doc["format"] = kTerrainFormat;
   doc["frame"] = "world: z up, metres, radians";
-  doc["index"] = {{"resolution_m", map.index_options().resolution_m},
-                  {"min_normal_z", map.index_options().min_normal_z}};
+  doc["index"] = {{"resolution_m", index.resolution_m}, {"min_normal_z", index.min_normal_z}};
   ordered_json surfaces = ordered_json::array();
-  for (const PlanarSurface& s : map.surfaces()) {
+  for (const PlanarSurface& s : map_surfaces) {
     ordered_json b = ordered_json::array();
     for (const auto& p : s.boundary_W) b.push_back(Vec(p));
     ordered_json cov = ordered_json::array();
@@ -106,15 +103,25 @@ std::string TerrainMapToJson(const TerrainMap& map) {
   }
   doc["surfaces"] = std::move(surfaces);
   ordered_json edges = ordered_json::array();
-  for (const Edge& e : map.edges())
+  for (const Edge& e : map_edges)
     edges.push_back({{"a_m", Vec(e.a_W)}, {"b_m", Vec(e.b_W)}, {"surfaces", {e.surface1, e.surface2}},
                      {"dihedral_rad", e.dihedral_rad}, {"shape", ShapeName(e.shape)},
                      {"step_height_m", e.step_height_m}});
   doc["edges"] = std::move(edges);
   ordered_json pairs = ordered_json::array();
-  for (const SurfacePair& p : map.pairs()) pairs.push_back({{"surfaces", {p.surface1, p.surface2}}, {"edge", p.edge}});
+  for (const SurfacePair& p : map_pairs) pairs.push_back({{"surfaces", {p.surface1, p.surface2}}, {"edge", p.edge}});
   doc["pairs"] = std::move(pairs);
   return doc.dump(1) + "\n";
+}
+
+}  // namespace
+
+std::string TerrainMapToJson(const TerrainMap& map) {
+  return WriteTerrainJson(map.index_options(), map.surfaces(), map.edges(), map.pairs());
+}
+
+std::string TerrainMapToJson(const TerrainMapParts& parts) {
+  return WriteTerrainJson(parts.index, parts.surfaces, parts.edges, parts.pairs);
 }
 
 namespace {

@@ -129,10 +129,21 @@ class TerrainMap {
   std::vector<std::int32_t> edge_cell_start_, cell_edges_;
 };
 
+/// What a TerrainMap is built from, before its index is: plain data.
+struct TerrainMapParts {
+  std::vector<PlanarSurface> surfaces;
+  std::vector<Edge> edges;
+  std::vector<SurfacePair> pairs;
+  IndexOptions index;
+};
+
 /// The part of `map` a tile needs: the surfaces whose boundary's XY bounding box meets `box_xy`
 /// (whole, with their ids renumbered in their order), the edges and pairs between two of them, and
 /// the same index options. Within `box_xy`, SurfaceAt() and HeightAt() answer as on `map`.
 TerrainMap CropTerrainMap(const TerrainMap& map, const Eigen::AlignedBox2d& box_xy);
+/// The parts of CropTerrainMap(), without building the crop's index (for a tile that is only
+/// written out, to be read where it is evaluated).
+TerrainMapParts CropTerrainMapParts(const TerrainMap& map, const Eigen::AlignedBox2d& box_xy);
 
 /// Area-weighted centroid of a planar polygon [m].
 Eigen::Vector3d PolygonCentroid(const std::vector<Eigen::Vector3d>& polygon_W);

@@ -15,6 +15,9 @@ namespace slipnav::maps::io {
 
 /// Writes the map (surfaces, edges, pairs and the index options).
 std::string TerrainMapToJson(const TerrainMap& map);
+/// The same text for the map that `parts` would make (a crop sent elsewhere is read there, and its
+/// index built there only).
+std::string TerrainMapToJson(const TerrainMapParts& parts);
 /// Reads a map. @throws std::runtime_error naming `source`, the field and the value on any problem.
 TerrainMap TerrainMapFromJson(std::string_view json_text, std::string_view source = "<terrain map>");
 
