@@ -167,7 +167,7 @@ endif()
 if(SLIPNAV_BUILD_PYTHON AND SLIPNAV_BUILD_APPS)
   set(_slipnav_pytest_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python"
                           "SLIPNAV_CLI=$<TARGET_FILE:slipnav>" "OMP_NUM_THREADS=1")
-  foreach(t slip maps_perception traversability_planner distributed single_scans rough_ground)
+  foreach(t slip maps_perception traversability_planner distributed single_scans rough_ground cloud_frames)
     add_test(NAME python.${t}
              COMMAND ${SLIPNAV_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)

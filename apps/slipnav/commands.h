@@ -53,7 +53,16 @@ int RunMargin(const MarginOptions& options);
 /// Where the terrain comes from (plan, benchmark, costmap): a terrain map (--map, with --octomap for
 /// body collision) or a recorded cloud segmented first (--cloud; its occupied cells give body
 /// collision), or neither (the command's default).
+/// How a cloud file's coordinates become the map's metres (segment, and --cloud of plan, benchmark,
+/// costmap): --units or --scale, and --origin.
+struct CloudFrameOptions {
+  std::string units;      // m, cm or mm (default m)
+  double scale{0.0};      // metres per file unit (instead of --units); 0: not given
+  std::string origin{"auto"};  // auto, none or x,y,z (metres, in the file's frame after the units)
+};
+
 struct SceneOptions {
+  CloudFrameOptions frame;
   std::string map_path, cloud_path;
   std::string perception_config, up, topic;  // with --cloud
   std::string octomap_path;                  // body collision against an OctoMap
@@ -93,6 +102,7 @@ struct BenchmarkOptions {
 int RunBenchmarkCommand(const BenchmarkOptions& options);
 
 struct SegmentOptions {
+  CloudFrameOptions frame;
   std::string cloud, config_path, up, topic, format, friction_labels, output{"slipnav_terrain.json"};
   std::string png_path;  // a top view of the terrain
   long long max_points{60'000'000};

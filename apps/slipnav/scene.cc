@@ -25,6 +25,7 @@ void AddSceneOptions(CLI::App* cmd, SceneOptions* o, const std::string& default_
       ->check(CLI::ExistingFile);
   cmd->add_option("--up", o->up, "with --cloud: gravity (none, auto, x,y,z, rpy:r,p,y deg, quat:w,x,y,z)");
   cmd->add_option("--topic", o->topic, "with a bag: the sensor_msgs/PointCloud2 topic");
+  AddCloudFrameOptions(cmd, &o->frame);
   cmd->add_option("--octomap", o->octomap_path, "the occupied space (OctoMap .bt) for body collision")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-collision", o->no_collision, "no body collision");
@@ -57,6 +58,7 @@ Scene LoadScene(const SceneOptions& o, const slip::RobotModel& robot, bool embed
     so.config_path = o.perception_config;
     so.up = o.up;
     so.topic = o.topic;
+    so.frame = o.frame;
     perception::ReadReport report;
     segmented = SegmentForCommand(cloud, so, &report, &config);
     std::fprintf(stderr, "slipnav %s: %zu surfaces, %zu edges from %s (%.2f s)\n", command.c_str(),

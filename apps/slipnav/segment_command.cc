@@ -3,9 +3,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
+#include <stdexcept>
 
 #include "commands.h"
 #include "render_png.h"
@@ -38,6 +41,43 @@ std::string DefaultScenePath(const std::string& name) {
   return std::string(SLIPNAV_SCENE_DIR) + "/" + name;
 }
 
+void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o) {
+  auto* units = cmd->add_option("--units", o->units, "the cloud file's length unit: m (default), cm or mm")
+                    ->check(CLI::IsMember({"m", "cm", "mm"}));
+  cmd->add_option("--scale", o->scale, "metres per unit of the cloud file's coordinates (instead of --units)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(units);
+  cmd->add_option("--origin", o->origin,
+                  "subtracted from every point before it becomes float: auto (a round kilometre near the data, when "
+                  "a coordinate is beyond 10 km: georeferenced clouds), none, or x,y,z [m]")
+      ->capture_default_str();
+}
+
+namespace {
+
+// --units/--scale/--origin into the reader's options. @throws std::invalid_argument on a bad --origin.
+void ApplyCloudFrame(const CloudFrameOptions& o, perception::ReadOptions* ro) {
+  if (o.scale > 0.0) ro->metres_per_unit = o.scale;
+  else if (o.units == "cm") ro->metres_per_unit = 0.01;
+  else if (o.units == "mm") ro->metres_per_unit = 0.001;
+  if (o.origin == "auto") {
+    ro->origin = perception::OriginMode::kAuto;
+  } else if (o.origin == "none") {
+    ro->origin = perception::OriginMode::kNone;
+  } else {
+    double x, y, z;
+    char c1, c2, extra;
+    std::istringstream is(o.origin);
+    if (!(is >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',' || (is >> extra) || !std::isfinite(x) ||
+        !std::isfinite(y) || !std::isfinite(z))
+      throw std::invalid_argument("--origin '" + o.origin + "': expected auto, none or x,y,z (metres)");
+    ro->origin = perception::OriginMode::kGiven;
+    ro->origin_m = {x, y, z};
+  }
+}
+
+}  // namespace
+
 perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const SegmentOptions& o,
                                             perception::ReadReport* read_report,
                                             perception::PerceptionConfig* config_used) {
@@ -58,16 +98,32 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   ro.format = o.format;
   ro.max_messages = o.max_messages;
   ro.max_points = o.max_points;
+  ApplyCloudFrame(o.frame, &ro);
   std::fprintf(stderr, "slipnav: reading %s\n", cloud_path.c_str());
   const perception::Cloud cloud = perception::ReadCloud(cloud_path, ro, read_report);
   std::fprintf(stderr, "slipnav: %zu points (%lld in the file; dropped %lld non-finite, %lld at (0,0,0))\n",
                cloud.points.size(), static_cast<long long>(read_report->points_in_file),
                static_cast<long long>(read_report->dropped_non_finite), static_cast<long long>(read_report->dropped_zero));
+  const Eigen::Vector3d& origin = read_report->origin_m;
+  if (!origin.isZero())
+    std::fprintf(stderr,
+                 "slipnav: origin %.3f,%.3f,%.3f m subtracted from every point: the map's frame is the file's frame "
+                 "shifted by it (--origin)\n",
+                 origin.x(), origin.y(), origin.z());
+  // A terrain scan spans metres to a few kilometres: a thousand times that is a cloud in millimetres.
+  const Eigen::Vector3d extent = read_report->extent_m.sizes();
+  if (extent.head<2>().maxCoeff() > 5.0e3 && ro.metres_per_unit == 1.0)
+    std::fprintf(stderr, "slipnav: warning: %s spans %.0f x %.0f m: not in metres? give the units (--units mm|cm)\n",
+                 cloud_path.c_str(), extent.x(), extent.y());
   auto progress = [](std::string_view stage, double f) {
     std::fprintf(stderr, "slipnav: [%3.0f%%] %.*s\n", 100.0 * f, static_cast<int>(stage.size()), stage.data());
   };
   if (config_used) *config_used = config;
-  return perception::SegmentCloud(cloud, config, progress);
+  try {
+    return perception::SegmentCloud(cloud, config, progress);
+  } catch (const perception::InputError& e) {
+    throw perception::InputError(cloud_path + ": " + e.what());
+  }
 }
 
 namespace {
@@ -157,6 +213,7 @@ Command AddSegment(CLI::App& app) {
   cmd->add_option("--friction", seg->friction_labels, "friction labels (slipnav-friction/1 JSON)");
   cmd->add_option("-o,--output", seg->output, "terrain map; the PLY and .bt go beside it")->capture_default_str();
   cmd->add_flag("--print-config", seg->print_config, "print the default perception configuration (YAML) and exit");
+  AddCloudFrameOptions(cmd, &seg->frame);
   cmd->add_option("--max-points", seg->max_points, "refuse clouds with more points (about 120 B each at the peak)")
       ->capture_default_str();
   cmd->add_option("--png", seg->png_path, "write a top view of the terrain map (surfaces by slope, edges)");

@@ -5,6 +5,10 @@
 #include <string>
 
 #include "commands.h"
+
+namespace CLI {
+class App;
+}
 #include "slipnav/perception/pipeline.h"
 
 namespace slipnav::app {
@@ -15,6 +19,9 @@ namespace slipnav::app {
 perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const SegmentOptions& options,
                                             perception::ReadReport* read_report,
                                             perception::PerceptionConfig* config_used = nullptr);
+
+/// --units, --scale and --origin on `cmd`.
+void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o);
 
 /// A shipped sample scene file (maps/data/scenes), from the source tree or the installed data.
 std::string DefaultScenePath(const std::string& name);

@@ -354,7 +354,7 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
                        opt.max_points, path);
       if (report->messages == 0) report->organized = msg.height > 1;
       report->fields.clear();
-      AppendPacked(pc, opt.T_fixed, opt.max_abs_coordinate_m,
+      AppendPacked(pc, opt.T_fixed, opt,
                    path + " (message " + std::to_string(report->messages) + ")", &out, report);
       ++report->messages;
     }

@@ -1,8 +1,10 @@
 // The perception pipeline: SegmentCloud().
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <string_view>
 
 #include <Eigen/Geometry>
@@ -108,6 +110,40 @@ void FindUp(const Cloud& cloud, const Gravity& gravity, Eigen::Vector3d* up, Eig
   }
 }
 
+// "spans 12.0 x 8.5 x 1.2 m (x -6.0 .. 6.0, ...), 10000 points about 0.10 m apart": what a user
+// needs to see that the cloud is not what the configuration expects (units, a crop, a sparse scan).
+std::string DescribePoints(const std::vector<Eigen::Vector3f>& points, const internal::BigVector<char>* keep) {
+  Eigen::AlignedBox3d box;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!keep || (*keep)[i]) {
+      box.extend(points[i].cast<double>());
+      ++n;
+    }
+  if (n == 0) return "no points";
+  const Eigen::Vector3d e = box.sizes();
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "spans %.3g x %.3g x %.3g m (x %.6g .. %.6g, y %.6g .. %.6g, z %.6g .. %.6g), %zu points about %.2g m "
+                "apart",
+                e.x(), e.y(), e.z(), box.min().x(), box.max().x(), box.min().y(), box.max().y(), box.min().z(),
+                box.max().z(), n, std::sqrt(std::max(e.x() * e.y(), 1e-12) / static_cast<double>(n)));
+  std::string out = text;
+  // A terrain scan spans metres to a few kilometres; a thousand times that is a cloud in millimetres.
+  const double side = e.head<2>().maxCoeff();
+  if (side > 5.0e3 && side < 5.0e6) out += " (in millimetres? give the units: --units mm)";
+  return out;
+}
+
+std::string FormatCropMiss(const PerceptionConfig& c, const std::string& cloud) {
+  char box[240];
+  std::snprintf(box, sizeof box, "the crop box x %.6g .. %.6g, y %.6g .. %.6g, z %.6g .. %.6g m and the range %.6g m",
+                c.crop_min.x(), c.crop_max.x(), c.crop_min.y(), c.crop_max.y(), c.crop_min.z(), c.crop_max.z(),
+                c.max_range_m);
+  return "every point lies outside " + std::string(box) + " (crop_min, crop_max, max_range_m); the levelled cloud " +
+         cloud;
+}
+
 // Levels the points into out->points_world and marks those inside the crop box and range.
 void LevelAndCrop(const Cloud& cloud, const PerceptionConfig& c, SegmentResult* out, internal::BigVector<char>* keep) {
   Eigen::Vector3d up;
@@ -127,7 +163,7 @@ void LevelAndCrop(const Cloud& cloud, const PerceptionConfig& c, SegmentResult* 
     if (!(*keep)[i]) ++out->cropped_points;
   }
   if (out->cropped_points == static_cast<std::int64_t>(cloud.points.size()))
-    throw InputError("every one of the " + std::to_string(cloud.points.size()) + " points lies outside the crop box / range");
+    throw InputError(FormatCropMiss(c, DescribePoints(out->points_world, nullptr)));
 }
 
 // Voxels and their neighbourhoods, searched once, and the normals. A sparse cloud (a spinning
@@ -373,14 +409,19 @@ void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress
   t = Clock::now();
   report("boundaries", 0.75);
   internal::BigVector<std::int32_t> voxel_surface(g.Size(), -1);
-  std::vector<maps::PlanarSurface> surfaces = BuildSurfaces(g, rg, fill, c, cc, &voxel_surface);
-  out.times.boundaries = Since(t);
-
-  t = Clock::now();
-  report("edges", 0.85);
+  std::vector<maps::PlanarSurface> surfaces;
   std::vector<maps::Edge> edges;
   std::vector<maps::SurfacePair> pairs;
-  EdgesWithoutSlivers(g, c, cc, &surfaces, &voxel_surface, &edges, &pairs);
+  try {
+    surfaces = BuildSurfaces(g, rg, fill, c, cc, &voxel_surface);
+    out.times.boundaries = Since(t);
+    t = Clock::now();
+    report("edges", 0.85);
+    EdgesWithoutSlivers(g, c, cc, &surfaces, &voxel_surface, &edges, &pairs);
+  } catch (const InputError& e) {  // no surface: say what the cloud is like
+    throw InputError(std::string(e.what()) + "; the levelled cloud inside the crop box " +
+                     DescribePoints(out.points_world, &keep));
+  }
   const maps::IndexOptions index = IndexFor(surfaces, c);
   out.map = maps::TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), index);
   out.times.edges = Since(t);

@@ -41,7 +41,7 @@ Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, 
     pc.data = msg.data + static_cast<std::size_t>(row) * msg.row_step;
     pc.data_size = static_cast<std::size_t>(pc.n_points * msg.point_step);
     r.fields.clear();
-    internal::AppendPacked(pc, T, options.max_abs_coordinate_m, source, &out, &r);
+    internal::AppendPacked(pc, T, options, source, &out, &r);
   }
   internal::RequireSomePoints(out, r, source);
   return out;

@@ -64,27 +64,53 @@ bool ParseNumber(std::string_view w, double* v) {
 }
 
 
-bool AcceptPoint(const Eigen::Vector3d& p, double max_abs, const std::string& source, ReadReport* report) {
-  if (!p.allFinite()) {
+namespace {
+
+// The kilometre nearest to each coordinate of p: an origin that reads well in every output.
+Eigen::Vector3d RoundOrigin(const Eigen::Vector3d& p) { return (p / 1000.0).array().round().matrix() * 1000.0; }
+
+}  // namespace
+
+bool ConditionPoint(Eigen::Vector3d* p, const Eigen::Isometry3d* T, const ReadOptions& options, bool first,
+                    const std::string& source, ReadReport* report) {
+  if (!p->allFinite()) {
     ++report->dropped_non_finite;
     return false;
   }
   // Exactly (0, 0, 0) once stored as float (a coordinate below 1e−45 m becomes 0 there too).
-  if (static_cast<float>(p.x()) == 0.0f && static_cast<float>(p.y()) == 0.0f && static_cast<float>(p.z()) == 0.0f) {
+  if (static_cast<float>(p->x()) == 0.0f && static_cast<float>(p->y()) == 0.0f && static_cast<float>(p->z()) == 0.0f) {
     ++report->dropped_zero;
     return false;
   }
-  if (p.cwiseAbs().maxCoeff() > max_abs) {
+  if (options.metres_per_unit != 1.0) *p *= options.metres_per_unit;
+  if (T) *p = *T * *p;
+  if (first) {
+    if (options.origin == OriginMode::kGiven) report->origin_m = options.origin_m;
+    // Beyond 10^8 m (farther than any coordinate on Earth: UTM, ECEF, web Mercator) a coordinate
+    // is corrupt, not georeferenced, and stays absurd.
+    const double far = p->cwiseAbs().maxCoeff();
+    if (options.origin == OriginMode::kAuto && far > options.float_safe_m && far <= 1.0e8)
+      report->origin_m = RoundOrigin(*p);
+  }
+  *p -= report->origin_m;
+  if (p->cwiseAbs().maxCoeff() > options.max_abs_coordinate_m) {
+    const Eigen::Vector3d raw = *p + report->origin_m;
     std::ostringstream os;
-    os << source << ": absurd coordinate (" << p.x() << ", " << p.y() << ", " << p.z() << "): beyond "
-       << max_abs << " m (a corrupt file, or not metres?)";
+    os.precision(12);
+    os << source << ": absurd coordinate (" << raw.x() << ", " << raw.y() << ", " << raw.z() << ") m";
+    if (!report->origin_m.isZero())
+      os << ", (" << p->x() << ", " << p->y() << ", " << p->z() << ") m from the origin (" << report->origin_m.x()
+         << ", " << report->origin_m.y() << ", " << report->origin_m.z() << ")";
+    os << ": beyond " << options.max_abs_coordinate_m
+       << " m (a corrupt file? not metres: --units mm|cm? far from the rest of the cloud: --origin x,y,z)";
     throw InputError(os.str());
   }
+  report->extent_m.extend(*p);
   return true;
 }
 
-void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_abs, const std::string& source,
-                  Cloud* out, ReadReport* report) {
+void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, const ReadOptions& options,
+                  const std::string& source, Cloud* out, ReadReport* report) {
   const PackedField* f[3] = {nullptr, nullptr, nullptr};
   const PackedField* mu = nullptr;
   for (const auto& field : in.fields) {
@@ -108,7 +134,7 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_
                      std::to_string(in.point_step) + " bytes need " + std::to_string(in.n_points * in.point_step) +
                      " bytes, the data has " + std::to_string(in.data_size));
   report->points_in_file += static_cast<std::int64_t>(in.n_points);
-  const bool identity = T.matrix().isIdentity(0.0);
+  const Eigen::Isometry3d* moved = T.matrix().isIdentity(0.0) ? nullptr : &T;
   if (mu && out->mu_s.size() != out->points.size()) mu = nullptr;  // mixed inputs: keep it consistent
   ReserveOnHugePages(&out->points, out->points.size() + in.n_points);
   // Where field `fd` of point i lies (records, or columns: see PackedCloud::columnar).
@@ -120,8 +146,7 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_
     Eigen::Vector3d p(DecodeValue(at(*f[0], i), f[0]->datatype, in.big_endian),
                       DecodeValue(at(*f[1], i), f[1]->datatype, in.big_endian),
                       DecodeValue(at(*f[2], i), f[2]->datatype, in.big_endian));
-    if (!AcceptPoint(p, max_abs, source, report)) continue;
-    if (!identity) p = T * p;
+    if (!ConditionPoint(&p, moved, options, out->points.empty(), source, report)) continue;
     out->points.push_back(p.cast<float>());
     if (mu) {
       const double m = DecodeValue(at(*mu, i), mu->datatype, in.big_endian);

@@ -44,8 +44,8 @@ bool ParseNumber(std::string_view word, double* value);
 /// Appends the valid points of `in` (transformed by T) to `out`, counting dropped ones in `report`.
 /// @throws InputError naming `source` when x, y or z is missing or of a non-numeric type, when the
 /// record size does not fit the data, or for a coordinate beyond `max_abs`.
-void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, double max_abs, const std::string& source,
-                  Cloud* out, ReadReport* report);
+void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, const ReadOptions& options,
+                  const std::string& source, Cloud* out, ReadReport* report);
 
 /// Refuses a cloud that would hold more than `max_points` points. @throws InputError naming `source`.
 void CheckPointBudget(std::int64_t points, std::int64_t max_points, const std::string& source);
@@ -53,7 +53,10 @@ void CheckPointBudget(std::int64_t points, std::int64_t max_points, const std::s
 /// After all input: throws InputError naming `source` when no valid point is left.
 void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source);
 
-/// Keeps only the finite, nonzero points; drops, counts, and checks their magnitude.
-bool AcceptPoint(const Eigen::Vector3d& p, double max_abs, const std::string& source, ReadReport* report);
+/// Keeps only the finite, nonzero points (dropping and counting the others); brings a kept one into
+/// the frame it is returned in — units, then `T` (null: none), then the origin shift (chosen at the cloud's first
+/// kept point, `first`, under OriginMode::kAuto) — and checks its magnitude there.
+bool ConditionPoint(Eigen::Vector3d* p, const Eigen::Isometry3d* T, const ReadOptions& options, bool first,
+                    const std::string& source, ReadReport* report);
 
 }  // namespace slipnav::perception::internal

@@ -201,7 +201,7 @@ void ReadAscii(std::ifstream& f, const PackedCloud& pc, const std::vector<std::u
   }
   dc.data = buffer.data();
   dc.data_size = buffer.size();
-  AppendPacked(dc, Eigen::Isometry3d::Identity(), opt.max_abs_coordinate_m, path, out, report);
+  AppendPacked(dc, Eigen::Isometry3d::Identity(), opt, path, out, report);
 }
 
 // binary (array of structs) or binary_compressed (an LZF block of struct of arrays) data.
@@ -234,7 +234,7 @@ void ReadBinary(std::ifstream& f, PackedCloud pc, bool compressed, std::uint64_t
   }
   pc.data = buffer.data();
   pc.data_size = buffer.size();
-  AppendPacked(pc, Eigen::Isometry3d::Identity(), opt.max_abs_coordinate_m, path, out, report);
+  AppendPacked(pc, Eigen::Isometry3d::Identity(), opt, path, out, report);
 }
 
 }  // namespace

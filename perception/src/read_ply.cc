@@ -190,7 +190,7 @@ void ReadVertices(const Element& e, const ReadOptions& opt, const std::string& p
   pc.data = reinterpret_cast<const std::uint8_t*>(rec.data());
   pc.data_size = rec.size() * sizeof(double);
   pc.n_points = static_cast<std::size_t>(e.count);
-  AppendPacked(pc, Eigen::Isometry3d::Identity(), opt.max_abs_coordinate_m, path, out, report);
+  AppendPacked(pc, Eigen::Isometry3d::Identity(), opt, path, out, report);
 }
 
 }  // namespace

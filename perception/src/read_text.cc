@@ -92,8 +92,10 @@ Cloud ReadText(const std::string& path, const ReadOptions& opt, ReadReport* repo
                        " columns where the first line had " + std::to_string(columns));
     ++report->points_in_file;
     if (report->points_in_file > opt.max_points) CheckPointBudget(report->points_in_file, opt.max_points, path);
-    const Eigen::Vector3d p(v[ix], v[iy], v[iz]);
-    if (!AcceptPoint(p, opt.max_abs_coordinate_m, path + ":" + std::to_string(line_no), report)) continue;
+    Eigen::Vector3d p(v[ix], v[iy], v[iz]);
+    if (!ConditionPoint(&p, nullptr, opt, out.points.empty(), path + ":" + std::to_string(line_no),
+                        report))
+      continue;
     out.points.push_back(p.cast<float>());
     if (imu >= 0) out.mu_s.push_back(static_cast<float>(v[imu]));
   }

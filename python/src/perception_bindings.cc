@@ -1,5 +1,6 @@
 // perception: clouds as (N, 3) arrays in and out, and the pipeline from a cloud to the terrain map.
 
+#include <cmath>
 #include <memory>
 
 #include "bindings.h"
@@ -25,16 +26,37 @@ py::dict ReportToDict(const perception::ReadReport& r) {
   d["messages"] = r.messages;
   d["organized"] = r.organized;
   d["fields"] = r.fields;
+  d["origin_m"] = Eigen::Vector3d(r.origin_m);
   return d;
 }
 
+// origin: "auto", "none" or three numbers [m].
+void SetOrigin(const py::object& origin, perception::ReadOptions* o) {
+  if (py::isinstance<py::str>(origin)) {
+    const std::string mode = origin.cast<std::string>();
+    if (mode == "auto") o->origin = perception::OriginMode::kAuto;
+    else if (mode == "none") o->origin = perception::OriginMode::kNone;
+    else throw py::value_error("origin '" + mode + "': expected 'auto', 'none' or (x, y, z) in metres");
+    return;
+  }
+  const std::vector<double> xyz = origin.cast<std::vector<double>>();
+  if (xyz.size() != 3 || !std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2]))
+    throw py::value_error("origin: expected 'auto', 'none' or (x, y, z) in metres");
+  o->origin = perception::OriginMode::kGiven;
+  o->origin_m = {xyz[0], xyz[1], xyz[2]};
+}
+
 py::object ReadCloud(const std::string& path, const std::string& topic, const std::string& format, int max_messages,
-                     std::int64_t max_points, bool return_report) {
+                     std::int64_t max_points, bool return_report, double metres_per_unit, const py::object& origin) {
   perception::ReadOptions o;
   o.topic = topic;
   o.format = format;
   o.max_messages = max_messages;
   o.max_points = max_points;
+  if (!(metres_per_unit > 0.0) || !std::isfinite(metres_per_unit))
+    throw py::value_error("metres_per_unit = " + std::to_string(metres_per_unit) + ": must be > 0");
+  o.metres_per_unit = metres_per_unit;
+  SetOrigin(origin, &o);
   perception::ReadReport report;
   perception::Cloud cloud;
   {
@@ -88,9 +110,13 @@ Segmented Segment(const py::object& points, const std::string& up, const std::st
 void BindPerception(py::module_& m) {
   m.def("read_cloud", &ReadCloud, py::arg("path"), py::kw_only(), py::arg("topic") = "", py::arg("format") = "",
         py::arg("max_messages") = 0, py::arg("max_points") = 60'000'000, py::arg("return_report") = false,
+        py::arg("metres_per_unit") = 1.0, py::arg("origin") = "auto",
         "Reads a PCD, PLY, text file or ROS 1 bag (with `topic`): the valid points as an (N, 3) float32 "
         "array, or (points, report) with return_report, the report holding the per-point mu_s where the "
-        "file has one. Raises DataError naming the file and the problem.");
+        "file has one and the origin_m subtracted. Coordinates are scaled by metres_per_unit (0.001 for "
+        "millimetres) and shifted by `origin` ('auto': a round kilometre near the data when a coordinate is "
+        "beyond 10 km; 'none'; or (x, y, z) [m]) in double, before they become float. Raises DataError naming "
+        "the file and the problem.");
   m.def(
       "write_pcd",
       [](const std::string& path, const py::object& points, const std::string& encoding) {

@@ -95,7 +95,9 @@ SlipnavNode::SlipnavNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeParams par
     seg.map = maps::io::LoadTerrainMap(params_.map_file);
     UseTerrain(std::move(seg), ros::Time::now());
   } else if (!params_.cloud_file.empty()) {
-    accumulated_ = perception::ReadCloud(params_.cloud_file);
+    perception::ReadOptions ro;
+    ro.origin = perception::OriginMode::kNone;  // the costmap is published in the cloud's own frame
+    accumulated_ = perception::ReadCloud(params_.cloud_file, ro);
     Rebuild(ros::Time::now());
   }
   cloud_sub_ = pnh_.subscribe("cloud", 2, &SlipnavNode::OnCloud, this);
@@ -122,6 +124,7 @@ void SlipnavNode::OnCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   if (!ToFixed(msg->header.frame_id, msg->header.stamp, "cloud skipped", &T)) return;
   perception::ReadOptions ro;
   ro.max_points = params_.max_points;
+  ro.origin = perception::OriginMode::kNone;  // messages accumulate in the fixed frame: one frame for all
   perception::Cloud cloud;
   try {
     cloud = CloudFromMessage(*msg, T, ro);

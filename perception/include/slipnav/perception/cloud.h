@@ -38,6 +38,20 @@ struct ReadReport {
   std::int64_t messages{0};           ///< bag messages read
   bool organized{false};
   std::vector<std::string> fields;    ///< field names in the file
+  /// The shift subtracted from every point (after the units and T_fixed), in metres: zero unless
+  /// ReadOptions::origin asked for one or chose one.
+  Eigen::Vector3d origin_m{Eigen::Vector3d::Zero()};
+  /// The points' extent in the frame they are returned in (the shifted frame) [m].
+  Eigen::AlignedBox3d extent_m;
+};
+
+/// How a reader shifts a cloud's frame before its coordinates become float (a float holds about 7
+/// digits: a millimetre at 10 km, 6 cm at a UTM northing of 5·10^6 m).
+enum class OriginMode {
+  kAuto,   ///< shift only when the first valid point lies beyond ReadOptions::float_safe_m (and
+           ///< within 10^8 m, the reach of coordinates on Earth): by that point rounded to the kilometre
+  kGiven,  ///< shift by ReadOptions::origin_m
+  kNone,   ///< never shift
 };
 
 /// Options of ReadCloud().
@@ -47,7 +61,13 @@ struct ReadOptions {
   std::string topic;                  ///< the sensor_msgs/PointCloud2 topic (required for a bag)
   int max_messages{0};                ///< 0: every message on the topic
   Eigen::Isometry3d T_fixed{Eigen::Isometry3d::Identity()};  ///< applied to every message's points
-  /// Coordinates beyond this magnitude are refused as absurd (a corrupt file or wrong units) [m].
+  /// Metres per unit of the file's coordinates (0.001 for millimetres), applied to every point first.
+  double metres_per_unit{1.0};
+  OriginMode origin{OriginMode::kAuto};
+  Eigen::Vector3d origin_m{Eigen::Vector3d::Zero()};  ///< with OriginMode::kGiven [m]
+  double float_safe_m{1.0e4};  ///< OriginMode::kAuto shifts a cloud with a coordinate beyond this [m]
+  /// Coordinates (after the shift) beyond this magnitude are refused as absurd (a corrupt file or
+  /// wrong units) [m].
   double max_abs_coordinate_m{1.0e5};
   /// Clouds with more points are refused before they are decoded: the pipeline needs about 120 bytes
   /// a point at its peak (478 MB for 4 M points), so the default, 60 M, bounds it near 7 GB.
