@@ -31,7 +31,10 @@ std::string CaseName(const traversability::PoseVerdict& v) {
   return v.single_surface ? "single" : std::string(slip::ToString(v.contact_case));
 }
 
-void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& req, const std::string& prefix) {
+// The path in the terrain map's frame; frame_origin_m is where that frame's origin lies in the
+// recording's (georeferenced) frame.
+void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& req, const Eigen::Vector3d& frame_origin_m,
+                  const std::string& prefix) {
   std::ofstream csv(prefix + ".csv");
   csv << "distance_m,x_m,y_m,yaw_deg,robot_roll_deg,robot_pitch_deg,case,surface_fl,surface_fr,surface_rl,surface_rr,"
          "Is1,Is2,Isg,status\n";
@@ -46,7 +49,9 @@ void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& re
   }
   std::ofstream js(prefix + ".json");
   js << "{\n  \"format\": \"slipnav-plan/1\",\n  \"status\": \"" << planner::ToString(rep.status) << "\",\n"
-     << "  \"planner\": \"" << req.planner << "\",\n  \"length_m\": " << Num(rep.length_m, 9) << ",\n"
+     << "  \"planner\": \"" << req.planner << "\",\n"
+     << "  \"frame_origin_m\": [" << Num(frame_origin_m.x(), 15) << ", " << Num(frame_origin_m.y(), 15) << ", "
+     << Num(frame_origin_m.z(), 15) << "],\n  \"length_m\": " << Num(rep.length_m, 9) << ",\n"
      << "  \"min_isg\": " << (rep.min_isg ? Num(*rep.min_isg, 9) : "null") << ",\n"
      << "  \"planning_time_s\": " << Num(rep.planning_time_s, 6) << ",\n  \"rejected\": {";
   bool first = true;
@@ -186,7 +191,7 @@ int RunPlan(const PlanOptions& opt) {
     if (rep.status == PlanStatus::kBadRequest) throw std::invalid_argument(rep.message);
     PrintResult(rep);
     if (!opt.output_prefix.empty()) {
-      WriteOutputs(rep, req, opt.output_prefix);
+      WriteOutputs(rep, req, scene.map->frame_origin_m(), opt.output_prefix);
       std::printf("wrote %s.json and %s.csv\n", opt.output_prefix.c_str(), opt.output_prefix.c_str());
     }
     if (!opt.png_path.empty()) WritePicture(opt.png_path, *scene.map, rep, req, opt.threshold);

@@ -85,8 +85,13 @@ Eigen::Vector3d PolygonCentroid(const std::vector<Eigen::Vector3d>& poly) {
 }
 
 TerrainMap::TerrainMap(std::vector<PlanarSurface> surfaces, std::vector<Edge> edges, std::vector<SurfacePair> pairs,
-                       IndexOptions index)
-    : surfaces_(std::move(surfaces)), edges_(std::move(edges)), pairs_(std::move(pairs)), index_(index) {
+                       IndexOptions index, const Eigen::Vector3d& frame_origin_m)
+    : surfaces_(std::move(surfaces)),
+      edges_(std::move(edges)),
+      pairs_(std::move(pairs)),
+      index_(index),
+      frame_origin_m_(frame_origin_m) {
+  if (!Finite(frame_origin_m_)) Invalid("frame_origin_m must be finite");
   if (!(index_.resolution_m > 0.0) || !std::isfinite(index_.resolution_m))
     Invalid("index resolution_m = " + std::to_string(index_.resolution_m) + ": must be > 0");
   const SurfaceId ns = static_cast<SurfaceId>(surfaces_.size());
@@ -392,12 +397,13 @@ TerrainMapParts CropTerrainMapParts(const TerrainMap& map, const Eigen::AlignedB
     pr.edge = pr.edge >= 0 ? new_edge[pr.edge] : -1;
     pairs.push_back(pr);
   }
-  return {std::move(surfaces), std::move(edges), std::move(pairs), map.index_options()};
+  return {std::move(surfaces), std::move(edges), std::move(pairs), map.index_options(), map.frame_origin_m()};
 }
 
 TerrainMap CropTerrainMap(const TerrainMap& map, const Eigen::AlignedBox2d& box_xy) {
   TerrainMapParts parts = CropTerrainMapParts(map, box_xy);
-  return TerrainMap(std::move(parts.surfaces), std::move(parts.edges), std::move(parts.pairs), parts.index);
+  return TerrainMap(std::move(parts.surfaces), std::move(parts.edges), std::move(parts.pairs), parts.index,
+                    parts.frame_origin_m);
 }
 
 }  // namespace slipnav::maps

@@ -423,7 +423,7 @@ void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress
                      DescribePoints(out.points_world, &keep));
   }
   const maps::IndexOptions index = IndexFor(surfaces, c);
-  out.map = maps::TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), index);
+  out.map = maps::TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), index, cloud.origin_m);
   out.times.edges = Since(t);
 
   report("occupancy", 0.95);

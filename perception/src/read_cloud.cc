@@ -29,11 +29,14 @@ Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport*
       throw InputError(path + ": unknown cloud format '" + ext +
                        "' (known: .pcd, .ply, .txt/.csv/.xyz/.pts text, .bag; or name the format)");
   }
-  if (format == "pcd") return internal::ReadPcd(path, options, r);
-  if (format == "ply") return internal::ReadPly(path, options, r);
-  if (format == "text") return internal::ReadText(path, options, r);
-  if (format == "bag") return internal::ReadBag(path, options, r);
-  throw InputError(path + ": unknown format '" + format + "' (known: pcd, ply, text, bag)");
+  Cloud cloud;
+  if (format == "pcd") cloud = internal::ReadPcd(path, options, r);
+  else if (format == "ply") cloud = internal::ReadPly(path, options, r);
+  else if (format == "text") cloud = internal::ReadText(path, options, r);
+  else if (format == "bag") cloud = internal::ReadBag(path, options, r);
+  else throw InputError(path + ": unknown format '" + format + "' (known: pcd, ply, text, bag)");
+  cloud.origin_m = r->origin_m;
+  return cloud;
 }
 
 }  // namespace slipnav::perception

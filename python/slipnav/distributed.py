@@ -158,10 +158,11 @@ def tiled_costmap(client, terrain, robot=None, *, resolution_m=0.05, headings=16
         tile_json, tile_occ = tile_inputs(terrain, occ, occupancy_resolution_m, job.grid, w, halo_m)
         futures.append(client.submit(compute_tile, job_future, w, tile_json, tile_occ,
                                      key=f"slipnav-tile-{i}-{w}", pure=False))
-    return assemble(futures, g, headings, Progress(len(windows), "tiles") if progress else None)
+    return assemble(futures, g, headings, Progress(len(windows), "tiles") if progress else None,
+                    frame_origin_m=tuple(terrain.frame_origin_m))
 
 
-def assemble(futures, grid, headings, progress):
+def assemble(futures, grid, headings, progress, frame_origin_m=(0.0, 0.0, 0.0)):
     """The whole costmap from its tiles, as they complete."""
     from distributed import as_completed
 
@@ -177,7 +178,7 @@ def assemble(futures, grid, headings, progress):
         future.release()
         if progress:
             progress.step()
-    return slipnav.Costmap(tuple(grid.origin_xy), grid.resolution_m, isg, worst, verdicts)
+    return slipnav.Costmap(tuple(grid.origin_xy), grid.resolution_m, isg, worst, verdicts, frame_origin_m)
 
 
 def summary(cm, threshold):

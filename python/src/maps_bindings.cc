@@ -86,13 +86,16 @@ void BindTerrainMap(py::module_& m) {
   py::class_<TerrainMap, std::shared_ptr<TerrainMap>>(m, "TerrainMap",
                                                       "Planar surfaces, edges and pairs, with a 2.5D index")
       .def(py::init([](std::vector<maps::PlanarSurface> s, std::vector<maps::Edge> e, std::vector<maps::SurfacePair> p,
-                       double index_resolution_m) {
+                       double index_resolution_m, const Eigen::Vector3d& frame_origin_m) {
              maps::IndexOptions io;
              io.resolution_m = index_resolution_m;
-             return std::make_shared<TerrainMap>(std::move(s), std::move(e), std::move(p), io);
+             return std::make_shared<TerrainMap>(std::move(s), std::move(e), std::move(p), io, frame_origin_m);
            }),
            py::arg("surfaces"), py::arg("edges") = std::vector<maps::Edge>{},
-           py::arg("pairs") = std::vector<maps::SurfacePair>{}, py::arg("index_resolution_m") = 0.05)
+           py::arg("pairs") = std::vector<maps::SurfacePair>{}, py::arg("index_resolution_m") = 0.05,
+           py::arg("frame_origin_m") = Eigen::Vector3d::Zero())
+      .def_property_readonly("frame_origin_m", &TerrainMap::frame_origin_m,
+                             "the shift subtracted from the recording's coordinates (a georeferenced cloud's origin)")
       .def_property_readonly("surfaces", &TerrainMap::surfaces)
       .def_property_readonly("edges", &TerrainMap::edges)
       .def_property_readonly("pairs", &TerrainMap::pairs)

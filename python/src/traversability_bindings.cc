@@ -85,7 +85,7 @@ py::dict VerdictCounts(const tr::Costmap& c) {
 
 // A costmap from arrays: isg (headings, height, width) and worst (height, width), float32.
 tr::Costmap CostmapFromArrays(const Eigen::Vector2d& origin_xy, double resolution_m, const py::object& isg,
-                              const py::object& worst, const py::dict& verdicts) {
+                              const py::object& worst, const py::dict& verdicts, const Eigen::Vector3d& frame_origin_m) {
   const auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(isg);
   const auto w = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(worst);
   if (!a || a.ndim() != 3) throw py::value_error("isg: expected a (headings, height, width) array");
@@ -93,6 +93,7 @@ tr::Costmap CostmapFromArrays(const Eigen::Vector2d& origin_xy, double resolutio
     throw py::value_error("worst: expected a (height, width) array matching isg");
   tr::Costmap c;
   c.origin_xy = origin_xy;
+  c.frame_origin_m = frame_origin_m;
   c.resolution_m = resolution_m;
   c.headings = static_cast<int>(a.shape(0));
   c.height = static_cast<int>(a.shape(1));
@@ -146,7 +147,8 @@ void BindCostmap(py::module_& m) {
         "The grid `slipnav costmap` covers the map with");
   py::class_<tr::Costmap>(m, "Costmap", "Isg per heading and cell (NaN: no ground), and the worst case over headings")
       .def(py::init(&CostmapFromArrays), py::arg("origin_xy"), py::arg("resolution_m"), py::arg("isg"), py::arg("worst"),
-           py::arg("verdicts") = py::dict())
+           py::arg("verdicts") = py::dict(), py::arg("frame_origin_m") = Eigen::Vector3d::Zero())
+      .def_readonly("frame_origin_m", &tr::Costmap::frame_origin_m)
       .def_readonly("origin_xy", &tr::Costmap::origin_xy)
       .def_readonly("resolution_m", &tr::Costmap::resolution_m)
       .def_readonly("width", &tr::Costmap::width)

@@ -9,6 +9,7 @@ import json
 import os
 
 import numpy as np
+import pytest
 
 import slipnav
 from conftest import SCENES_DIR, run
@@ -49,11 +50,18 @@ def test_utm_cloud_gives_the_original_map(cli, tmp_path):
     utm = write_text(tmp_path / "utm.xyz", p + UTM)
     shifted, err = segment(cli, utm, tmp_path / "utm.json")
     assert "origin 512000.000,5403000.000,0.000 m subtracted" in err
+    # The map keeps its frame's origin (format version 2); a map without one stays version 1.
+    assert original["format"] == "slipnav-terrain/1" and "frame_origin_m" not in original
+    assert shifted.pop("format") == "slipnav-terrain/2" and shifted.pop("frame_origin_m") == UTM.tolist()
+    original.pop("format")
     assert same_map(shifted, original) and len(shifted["surfaces"]) == len(original["surfaces"]) >= 5
     # A given origin, with the height too.
     high = write_text(tmp_path / "high.xyz", p + UTM + [0.0, 0.0, 312.0])
     given, err = segment(cli, high, tmp_path / "high.json", "--origin", "512000,5403000,312")
-    assert "origin 512000.000,5403000.000,312.000 m subtracted" in err and same_map(given, original)
+    assert "origin 512000.000,5403000.000,312.000 m subtracted" in err
+    assert given.pop("frame_origin_m") == [512000.0, 5403000.0, 312.0]
+    given.pop("format")
+    assert same_map(given, original)
     # Without the shift the reader refuses, and says what to do.
     done = run([cli, "segment", utm, "--origin", "none", "-o", str(tmp_path / "none.json")])
     assert done.returncode == 1
@@ -98,3 +106,33 @@ def test_no_surface_says_the_extent_and_spacing(cli, tmp_path):
     assert done.returncode == 1
     assert "sparse.xyz" in done.stderr and "no planar surface found" in done.stderr
     assert "40 points about" in done.stderr
+
+
+def test_outputs_say_their_frame(cli, tmp_path):
+    """The costmap's layers and map_server YAML, and the plan, of a georeferenced cloud carry the
+    shift from the recording's frame; the map file reads back with it."""
+    utm = write_text(tmp_path / "utm.xyz", scene_points() + UTM)
+    done = run([cli, "costmap", "--cloud", utm, "--resolution", "0.2", "--headings", "4", "-o", str(tmp_path / "cm")])
+    assert done.returncode == 0, done.stderr
+    with open(tmp_path / "cm" / "layers.json") as f:
+        assert json.load(f)["frame_origin_m"] == UTM.tolist()
+    with open(tmp_path / "cm" / "worst.yaml") as f:
+        assert "frame_origin_m = [512000, 5403000, 0]" in f.read()
+    done = run([cli, "plan", "--cloud", utm, "--start", "-2,-1.5,0", "--goal", "5.06,-1.5,0", "--seed", "1",
+                "--time", "20", "-o", str(tmp_path / "plan")])
+    assert done.returncode == 0, done.stdout + done.stderr
+    with open(tmp_path / "plan.json") as f:
+        assert json.load(f)["frame_origin_m"] == UTM.tolist()
+    segment(cli, utm, tmp_path / "utm.json")
+    back = slipnav.load_terrain_map(str(tmp_path / "utm.json"))
+    np.testing.assert_array_equal(back.frame_origin_m, UTM)
+    ev = slipnav.Evaluator(back)
+    np.testing.assert_array_equal(ev.costmap(0.2, 4).frame_origin_m, UTM)
+    # frame_origin_m belongs to version 2 only
+    with open(tmp_path / "utm.json") as f:
+        doc = json.load(f)
+    doc["format"] = "slipnav-terrain/1"
+    with open(tmp_path / "v1.json", "w") as f:
+        json.dump(doc, f)
+    with pytest.raises(slipnav.DataError, match="frame_origin_m: needs format slipnav-terrain/2"):
+        slipnav.load_terrain_map(str(tmp_path / "v1.json"))

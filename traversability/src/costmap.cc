@@ -42,6 +42,7 @@ Costmap ComputeCostmapWindow(const PoseEvaluator& ev, int headings, const Costma
   Costmap cm;
   cm.resolution_m = g.resolution_m;
   cm.origin_xy = g.origin_xy + g.resolution_m * Eigen::Vector2d(win.col0, win.row0);
+  cm.frame_origin_m = map.frame_origin_m();
   cm.width = win.cols;
   cm.height = win.rows;
   cm.headings = headings;

@@ -30,8 +30,12 @@ void WriteYaml(const std::string& path, const std::string& image, const Costmap&
   std::ofstream out(path);
   if (!out) throw DataError(path + ": cannot write");
   out.precision(10);
-  out << "# slipnav costmap (" << what << "): lethal where Isg < " << threshold << "\n"
-      << "image: " << image << "\nresolution: " << cm.resolution_m << "\norigin: [" << cm.origin_xy.x() << ", "
+  out << "# slipnav costmap (" << what << "): lethal where Isg < " << threshold << "\n";
+  if (!cm.frame_origin_m.isZero(0.0))
+    out << "# origin in the map's frame, which is the recording's frame shifted by frame_origin_m = ["
+        << cm.frame_origin_m.x() << ", " << cm.frame_origin_m.y() << ", " << cm.frame_origin_m.z()
+        << "] (layers.json)\n";
+  out << "image: " << image << "\nresolution: " << cm.resolution_m << "\norigin: [" << cm.origin_xy.x() << ", "
       << cm.origin_xy.y() << ", 0.0]\nnegate: 0\noccupied_thresh: " << 1.0 - threshold
       << "\nfree_thresh: 0.1\nmode: scale\n";
   if (!out) throw DataError(path + ": write failed");
@@ -98,6 +102,9 @@ void WriteCostmapFiles(const Costmap& cm, double threshold, const std::string& d
   js << "{\n  \"format\": \"slipnav-costmap/1\",\n  \"file\": \"layers.f32\",\n  \"dtype\": \"float32 little-endian\",\n"
      << "  \"width\": " << cm.width << ",\n  \"height\": " << cm.height << ",\n  \"resolution_m\": " << cm.resolution_m
      << ",\n  \"origin_m\": [" << cm.origin_xy.x() << ", " << cm.origin_xy.y() << "],\n"
+     << "  \"frame_origin_m\": [" << cm.frame_origin_m.x() << ", " << cm.frame_origin_m.y() << ", "
+     << cm.frame_origin_m.z() << "],\n"
+     << "  \"frame\": \"the terrain map's: the recording's frame shifted by frame_origin_m (zero: not shifted)\",\n"
      << "  \"layout\": \"layer-major; row 0 at the lowest y, column 0 at the lowest x; cell (r, c) centred at "
         "origin + ((c + 0.5), (r + 0.5)) * resolution\",\n"
      << "  \"values\": \"Isg in [0, 1]; NaN where there is no ground; 0 for a pose rejected for another reason\",\n"

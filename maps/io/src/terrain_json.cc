@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -18,7 +19,9 @@ namespace {
 using nlohmann::ordered_json;
 using json = nlohmann::json;
 
+// Version 2 adds the frame's origin; a map without one is written as version 1, as before.
 constexpr const char* kTerrainFormat = "slipnav-terrain/1";
+constexpr const char* kTerrainFormatWithOrigin = "slipnav-terrain/2";
 constexpr const char* kFrictionFormat = "slipnav-friction/1";
 
 ordered_json Vec(const Eigen::Vector3d& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
@@ -72,6 +75,19 @@ class Reader {
     if (!f.is_string() || f.get<std::string>() != expected)
       Fail("format", f.dump() + ": expected \"" + expected + "\"");
   }
+  /// The format's version among `versions` (1-based index into them).
+  int FormatOf(const json& doc, std::initializer_list<const char*> versions) const {
+    const json& f = At(doc, "", "format");
+    int k = 1;
+    for (const char* v : versions) {
+      if (f.is_string() && f.get<std::string>() == v) return k;
+      ++k;
+    }
+    std::string known;
+    for (const char* v : versions) known += (known.empty() ? "\"" : " or \"") + std::string(v) + "\"";
+    Fail("format", f.dump() + ": expected " + known);
+    return 0;
+  }
 
  private:
   std::string source_;
@@ -85,11 +101,14 @@ json Parse(std::string_view text, std::string_view source) {
   }
 }
 
-std::string WriteTerrainJson(const IndexOptions& index, const std::vector<PlanarSurface>& map_surfaces,
-                             const std::vector<Edge>& map_edges, const std::vector<SurfacePair>& map_pairs) {
+std::string WriteTerrainJson(const IndexOptions& index, const Eigen::Vector3d& frame_origin_m,
+                             const std::vector<PlanarSurface>& map_surfaces, const std::vector<Edge>& map_edges,
+                             const std::vector<SurfacePair>& map_pairs) {
   ordered_json doc;
-  doc["format"] = kTerrainFormat;
+  const bool shifted = !frame_origin_m.isZero(0.0);
+  doc["format"] = shifted ? kTerrainFormatWithOrigin : kTerrainFormat;
   doc["frame"] = "world: z up, metres, radians";
+  if (shifted) doc["frame_origin_m"] = Vec(frame_origin_m);
   doc["index"] = {{"resolution_m", index.resolution_m}, {"min_normal_z", index.min_normal_z}};
   ordered_json surfaces = ordered_json::array();
   for (const PlanarSurface& s : map_surfaces) {
@@ -117,11 +136,11 @@ std::string WriteTerrainJson(const IndexOptions& index, const std::vector<Planar
 }  // namespace
 
 std::string TerrainMapToJson(const TerrainMap& map) {
-  return WriteTerrainJson(map.index_options(), map.surfaces(), map.edges(), map.pairs());
+  return WriteTerrainJson(map.index_options(), map.frame_origin_m(), map.surfaces(), map.edges(), map.pairs());
 }
 
 std::string TerrainMapToJson(const TerrainMapParts& parts) {
-  return WriteTerrainJson(parts.index, parts.surfaces, parts.edges, parts.pairs);
+  return WriteTerrainJson(parts.index, parts.frame_origin_m, parts.surfaces, parts.edges, parts.pairs);
 }
 
 namespace {
@@ -198,8 +217,11 @@ std::vector<T> ReadArray(const Reader& rd, const json& doc, const std::string& k
 TerrainMap TerrainMapFromJson(std::string_view text, std::string_view source) {
   const json doc = Parse(text, source);
   const Reader rd(source);
-  rd.Keys(doc, "", {"format", "frame", "index", "surfaces", "edges", "pairs"});
-  rd.Format(doc, kTerrainFormat);
+  rd.Keys(doc, "", {"format", "frame", "frame_origin_m", "index", "surfaces", "edges", "pairs"});
+  const int version = rd.FormatOf(doc, {kTerrainFormat, kTerrainFormatWithOrigin});
+  Eigen::Vector3d frame_origin_m = Eigen::Vector3d::Zero();
+  if (version == 2) frame_origin_m = rd.Vec3(rd.At(doc, "", "frame_origin_m"), "frame_origin_m");
+  else if (doc.contains("frame_origin_m")) rd.Fail("frame_origin_m", std::string("needs format ") + kTerrainFormatWithOrigin);
   IndexOptions index;
   if (auto it = doc.find("index"); it != doc.end()) {
     rd.Keys(*it, "index", {"resolution_m", "min_normal_z"});
@@ -211,7 +233,7 @@ TerrainMap TerrainMapFromJson(std::string_view text, std::string_view source) {
   std::vector<Edge> edges = ReadArray<Edge>(rd, doc, "edges", ReadEdge);
   std::vector<SurfacePair> pairs = ReadArray<SurfacePair>(rd, doc, "pairs", ReadPair);
   try {
-    return TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), index);
+    return TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), index, frame_origin_m);
   } catch (const std::invalid_argument& e) {
     throw DataError(std::string(source) + ": " + e.what());
   }

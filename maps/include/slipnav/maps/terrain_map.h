@@ -88,12 +88,16 @@ class TerrainMap {
   /// Builds the index. @throws std::invalid_argument naming the surface or edge that is malformed
   /// (non-unit normal, fewer than 3 boundary points, ids out of range, non-finite values).
   TerrainMap(std::vector<PlanarSurface> surfaces, std::vector<Edge> edges, std::vector<SurfacePair> pairs,
-             IndexOptions index = {});
+             IndexOptions index = {}, const Eigen::Vector3d& frame_origin_m = Eigen::Vector3d::Zero());
 
   const std::vector<PlanarSurface>& surfaces() const { return surfaces_; }
   const std::vector<Edge>& edges() const { return edges_; }
   const std::vector<SurfacePair>& pairs() const { return pairs_; }
   const IndexOptions& index_options() const { return index_; }
+  /// The shift subtracted from the recording's coordinates before the map was made from them (a
+  /// georeferenced cloud's round origin; zero for most maps) [m]: the map's frame is the recording's
+  /// frame moved by it (and levelled).
+  const Eigen::Vector3d& frame_origin_m() const { return frame_origin_m_; }
 
   /// XY bounds of all surfaces [m]: min and max corner.
   Eigen::Vector2d min_xy() const { return origin_; }
@@ -121,6 +125,7 @@ class TerrainMap {
   std::vector<Edge> edges_;
   std::vector<SurfacePair> pairs_;
   IndexOptions index_{};
+  Eigen::Vector3d frame_origin_m_{Eigen::Vector3d::Zero()};
   Eigen::Vector2d origin_{Eigen::Vector2d::Zero()}, max_xy_{Eigen::Vector2d::Zero()};
   int nx_{0}, ny_{0};
   // Compressed cell lists: cell c lists surfaces cell_surfaces_[cell_start_[c] .. cell_start_[c+1]),
@@ -135,6 +140,7 @@ struct TerrainMapParts {
   std::vector<Edge> edges;
   std::vector<SurfacePair> pairs;
   IndexOptions index;
+  Eigen::Vector3d frame_origin_m{Eigen::Vector3d::Zero()};
 };
 
 /// The part of `map` a tile needs: the surfaces whose boundary's XY bounding box meets `box_xy`

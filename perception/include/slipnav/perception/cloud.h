@@ -27,6 +27,9 @@ using InputError = DataError;
 struct Cloud {
   std::vector<Eigen::Vector3f> points;
   std::vector<float> mu_s;  ///< per-point static friction (a field named mu_s), empty when absent
+  /// The shift the reader subtracted from the file's coordinates (ReadOptions::origin) [m]; the
+  /// terrain map made from the cloud keeps it as its frame_origin_m.
+  Eigen::Vector3d origin_m{Eigen::Vector3d::Zero()};
 };
 
 /// What a reader saw.

@@ -26,6 +26,8 @@ struct Costmap {
   Eigen::Vector2d origin_xy{Eigen::Vector2d::Zero()};
   double resolution_m{0.05};
   int width{0}, height{0}, headings{0};
+  /// The terrain map's frame_origin_m: the map frame's origin in the recording's frame [m].
+  Eigen::Vector3d frame_origin_m{Eigen::Vector3d::Zero()};
   std::vector<float> isg;    ///< [heading][row][column]
   std::vector<float> worst;  ///< [row][column]: the minimum over the headings
   /// States (cell × heading, cells with ground) by verdict: [kNone] accepted, the rest by reason.
