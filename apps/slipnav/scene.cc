@@ -16,7 +16,7 @@
 namespace slipnav::app {
 
 void AddSceneOptions(CLI::App* cmd, SceneOptions* o, const std::string& default_text) {
-  cmd->add_option("--map", o->map_path, "terrain map (slipnav-terrain/1 JSON); " + default_text)
+  cmd->add_option("--map", o->map_path, "terrain map (slipnav-terrain JSON); " + default_text)
       ->check(CLI::ExistingFile);
   cmd->add_option("--cloud", o->cloud_path,
                   "recorded point cloud (PCD, PLY, text, ROS bag), segmented into a terrain map first")
