@@ -6,7 +6,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io sample_consensus segmentatio
 # Debian's rosbag_storage (ROS 1) without a ROS installation: its catkin config does not give
 # usable targets, so the libraries and include folders are found one by one.
 set(_slipnav_ros_libs rosbag_storage roscpp_serialization rostime cpp_common console_bridge class_loader
-    ament_index_cpp rcutils roslz4 bz2)
+    ament_index_cpp rcutils roslz4 bz2 tf2)
 set(_slipnav_ros_paths)
 foreach(lib IN LISTS _slipnav_ros_libs)
   find_library(SLIPNAV_ROS_${lib} NAMES ${lib} REQUIRED)
@@ -22,7 +22,7 @@ target_link_libraries(slipnav_rosbag INTERFACE ${_slipnav_ros_paths})
 
 find_package(Boost REQUIRED COMPONENTS filesystem)
 add_library(slipnav_perception SHARED
-  src/point_fields.cc src/read_cloud.cc src/read_text.cc src/read_pcd.cc src/read_ply.cc src/write_pcl.cc src/bag.cc
+  src/point_fields.cc src/read_cloud.cc src/read_text.cc src/read_pcd.cc src/read_ply.cc src/write_pcl.cc src/bag.cc src/bag_tf.cc
   src/point_cloud2.cc src/config.cc src/level.cc src/big_vector.cc src/voxel_grid.cc src/regions.cc src/scan_gaps.cc src/boundary.cc src/edges.cc src/pipeline.cc)
 add_library(slipnav::perception ALIAS slipnav_perception)
 set_target_properties(slipnav_perception PROPERTIES EXPORT_NAME perception POSITION_INDEPENDENT_CODE ON)
@@ -35,8 +35,8 @@ target_link_libraries(slipnav_perception
 target_include_directories(slipnav_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(slipnav_perception PRIVATE ${PCL_DEFINITIONS})
 
-# The ROS 1 message headers use std::allocator<void>::rebind, removed in C++20: this one file is C++17.
-set_source_files_properties(src/bag.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
+# The ROS 1 message headers use std::allocator<void>::rebind, removed in C++20: these files are C++17.
+set_source_files_properties(src/bag.cc src/bag_tf.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
 
 install(TARGETS slipnav_perception EXPORT slipnavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

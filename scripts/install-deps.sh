@@ -18,6 +18,7 @@ packages=(
   # installation (rosbag_storage's headers also include rcpputils and ament_index_cpp)
   libpcl-dev liboctomap-dev librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev
   libbz2-dev libroslz4-dev  # the bag check decompresses chunks as rosbag will
+  libtf2-dev libgeometry-msgs-dev  # a bag's /tf and /tf_static bring each cloud into the fixed frame
   # body collision (traversability/)
   libfcl-dev
   # the ROS 1 node (ros/): roscpp, the message packages and tf2 with plain CMake (no catkin); a real

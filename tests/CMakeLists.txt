@@ -106,6 +106,12 @@ target_link_libraries(perception_tests PRIVATE slipnav::perception slipnav::maps
                                                $<BUILD_INTERFACE:slipnav_warnings>)
 target_compile_definitions(perception_tests PRIVATE SLIPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(perception_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# Writes its bag with rosbag and the ROS message types (C++17, as the ROS 1 headers need).
+add_executable(bag_tf_tests perception/bag_tf_test.cc)
+target_link_libraries(bag_tf_tests PRIVATE slipnav::perception slipnav::maps_sim slipnav_rosbag GTest::gtest_main
+                                           $<BUILD_INTERFACE:slipnav_warnings>)
+set_source_files_properties(perception/bag_tf_test.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
+gtest_discover_tests(bag_tf_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Real recorded clouds from ../shared/realdata: registered only where that folder exists, so that a
 # user's clone without it still passes.

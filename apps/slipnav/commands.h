@@ -59,6 +59,8 @@ struct CloudFrameOptions {
   std::string units;      // m, cm or mm (default m)
   double scale{0.0};      // metres per file unit (instead of --units); 0: not given
   std::string origin{"auto"};  // auto, none or x,y,z (metres, in the file's frame after the units)
+  std::string fixed_frame;     // a bag with /tf: the frame its clouds are brought into (default: the root)
+  bool no_tf{false};           // a bag's clouds as recorded, ignoring its /tf
 };
 
 struct SceneOptions {

@@ -51,12 +51,19 @@ void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o) {
                   "subtracted from every point before it becomes float: auto (a round kilometre near the data, when "
                   "a coordinate is beyond 10 km: georeferenced clouds), none, or x,y,z [m]")
       ->capture_default_str();
+  auto* fixed = cmd->add_option("--fixed-frame", o->fixed_frame,
+                                "a bag with /tf: bring each cloud into this frame at its stamp (default: the root "
+                                "of the TF tree)");
+  cmd->add_flag("--no-tf", o->no_tf, "a bag with /tf: read the clouds as recorded, each in its own frame")
+      ->excludes(fixed);
 }
 
 namespace {
 
 // --units/--scale/--origin into the reader's options. @throws std::invalid_argument on a bad --origin.
 void ApplyCloudFrame(const CloudFrameOptions& o, perception::ReadOptions* ro) {
+  ro->use_tf = !o.no_tf;
+  ro->fixed_frame = o.fixed_frame;
   if (o.scale > 0.0) ro->metres_per_unit = o.scale;
   else if (o.units == "cm") ro->metres_per_unit = 0.01;
   else if (o.units == "mm") ro->metres_per_unit = 0.001;
@@ -104,6 +111,14 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   std::fprintf(stderr, "slipnav: %zu points (%lld in the file; dropped %lld non-finite, %lld at (0,0,0))\n",
                cloud.points.size(), static_cast<long long>(read_report->points_in_file),
                static_cast<long long>(read_report->dropped_non_finite), static_cast<long long>(read_report->dropped_zero));
+  if (read_report->format == "bag") {
+    std::fprintf(stderr, "slipnav: %lld of the %lld messages on '%s'", static_cast<long long>(read_report->messages),
+                 static_cast<long long>(read_report->messages_in_topic), ro.topic.c_str());
+    if (!read_report->fixed_frame.empty())
+      std::fprintf(stderr, ", brought into '%s' by the bag's /tf (%lld without a transform at their stamp, skipped)",
+                   read_report->fixed_frame.c_str(), static_cast<long long>(read_report->skipped_no_transform));
+    std::fprintf(stderr, "\n");
+  }
   const Eigen::Vector3d& origin = read_report->origin_m;
   if (!origin.isZero())
     std::fprintf(stderr,

@@ -15,6 +15,7 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "bag_tf.h"
 #include "point_fields.h"
 #include "slipnav/common/errors.h"
 #include "readers.h"
@@ -253,6 +254,8 @@ void CheckBagStructure(const std::string& path) { BagChecker(path).Check(); }
 
 // sensor_msgs/PointCloud2 in its ROS 1 serialisation, every length checked against the message.
 struct RawPointCloud2 {
+  std::uint32_t stamp_sec{0}, stamp_nsec{0};
+  std::string frame_id;
   std::uint32_t height{0}, width{0}, point_step{0};
   bool big_endian{false};
   std::vector<PackedField> fields;
@@ -274,7 +277,7 @@ bool ParsePointCloud2(const std::uint8_t* p, std::uint64_t size, RawPointCloud2*
     *b = *r.p;
     return r.Skip(1);
   };
-  if (!r.U32(&v) || !r.U32(&v) || !r.U32(&v) || !string(nullptr)) return false;  // header
+  if (!r.U32(&v) || !r.U32(&m->stamp_sec) || !r.U32(&m->stamp_nsec) || !string(&m->frame_id)) return false;
   if (!r.U32(&m->height) || !r.U32(&m->width)) return false;
   std::uint32_t n_fields = 0;
   if (!r.U32(&n_fields) || n_fields > r.left / 13) return false;  // a field takes ≥ 13 bytes
@@ -320,7 +323,10 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
   }
   Cloud out;
   try {
+    BagTransforms tf;
+    if (opt.use_tf) tf.Read(bag, path);
     rosbag::View view(bag, rosbag::TopicQuery(opt.topic));
+    report->messages_in_topic = static_cast<std::int64_t>(view.size());
     if (view.size() == 0) {
       rosbag::View all(bag);
       std::set<std::string> topics;
@@ -352,10 +358,21 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
       pc.fields = std::move(msg.fields);
       CheckPointBudget(static_cast<std::int64_t>(out.points.size()) + static_cast<std::int64_t>(pc.n_points),
                        opt.max_points, path);
-      if (report->messages == 0) report->organized = msg.height > 1;
+      Eigen::Isometry3d T = opt.T_fixed;
+      if (!tf.empty()) {
+        if (report->fixed_frame.empty())
+          report->fixed_frame = opt.fixed_frame.empty() ? tf.RootOf(msg.frame_id) : opt.fixed_frame;
+        Eigen::Isometry3d T_fixed_cloud;
+        if (!tf.Lookup(report->fixed_frame, msg.frame_id, msg.stamp_sec, msg.stamp_nsec, &T_fixed_cloud)) {
+          ++report->skipped_no_transform;
+          ++report->messages;
+          continue;
+        }
+        T = opt.T_fixed * T_fixed_cloud;
+      }
+      if (out.points.empty()) report->organized = msg.height > 1;
       report->fields.clear();
-      AppendPacked(pc, opt.T_fixed, opt,
-                   path + " (message " + std::to_string(report->messages) + ")", &out, report);
+      AppendPacked(pc, T, opt, path + " (message " + std::to_string(report->messages) + ")", &out, report);
       ++report->messages;
     }
   } catch (const InputError&) {
@@ -363,6 +380,10 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
   } catch (const std::exception& e) {
     throw InputError(path + ": bag data unreadable (" + e.what() + ")");
   }
+  if (out.points.empty() && report->skipped_no_transform > 0)
+    throw InputError(path + ": none of the " + std::to_string(report->skipped_no_transform) + " clouds on '" +
+                     opt.topic + "' has a transform to '" + report->fixed_frame +
+                     "' at its stamp in the bag's /tf (--fixed-frame, or --no-tf to read them as recorded)");
   RequireSomePoints(out, *report, path);
   return out;
 }

@@ -27,6 +27,9 @@ py::dict ReportToDict(const perception::ReadReport& r) {
   d["organized"] = r.organized;
   d["fields"] = r.fields;
   d["origin_m"] = Eigen::Vector3d(r.origin_m);
+  d["messages_in_topic"] = r.messages_in_topic;
+  d["fixed_frame"] = r.fixed_frame;
+  d["skipped_no_transform"] = r.skipped_no_transform;
   return d;
 }
 
@@ -47,7 +50,8 @@ void SetOrigin(const py::object& origin, perception::ReadOptions* o) {
 }
 
 py::object ReadCloud(const std::string& path, const std::string& topic, const std::string& format, int max_messages,
-                     std::int64_t max_points, bool return_report, double metres_per_unit, const py::object& origin) {
+                     std::int64_t max_points, bool return_report, double metres_per_unit, const py::object& origin,
+                     bool use_tf, const std::string& fixed_frame) {
   perception::ReadOptions o;
   o.topic = topic;
   o.format = format;
@@ -57,6 +61,8 @@ py::object ReadCloud(const std::string& path, const std::string& topic, const st
     throw py::value_error("metres_per_unit = " + std::to_string(metres_per_unit) + ": must be > 0");
   o.metres_per_unit = metres_per_unit;
   SetOrigin(origin, &o);
+  o.use_tf = use_tf;
+  o.fixed_frame = fixed_frame;
   perception::ReadReport report;
   perception::Cloud cloud;
   {
@@ -110,13 +116,15 @@ Segmented Segment(const py::object& points, const std::string& up, const std::st
 void BindPerception(py::module_& m) {
   m.def("read_cloud", &ReadCloud, py::arg("path"), py::kw_only(), py::arg("topic") = "", py::arg("format") = "",
         py::arg("max_messages") = 0, py::arg("max_points") = 60'000'000, py::arg("return_report") = false,
-        py::arg("metres_per_unit") = 1.0, py::arg("origin") = "auto",
+        py::arg("metres_per_unit") = 1.0, py::arg("origin") = "auto", py::arg("use_tf") = true,
+        py::arg("fixed_frame") = "",
         "Reads a PCD, PLY, text file or ROS 1 bag (with `topic`): the valid points as an (N, 3) float32 "
         "array, or (points, report) with return_report, the report holding the per-point mu_s where the "
         "file has one and the origin_m subtracted. Coordinates are scaled by metres_per_unit (0.001 for "
         "millimetres) and shifted by `origin` ('auto': a round kilometre near the data when a coordinate is "
-        "beyond 10 km; 'none'; or (x, y, z) [m]) in double, before they become float. Raises DataError naming "
-        "the file and the problem.");
+        "beyond 10 km; 'none'; or (x, y, z) [m]) in double, before they become float. A bag with /tf brings "
+        "each cloud into `fixed_frame` (default: the TF tree's root) at its stamp, unless use_tf is False. "
+        "Raises DataError naming the file and the problem.");
   m.def(
       "write_pcd",
       [](const std::string& path, const py::object& points, const std::string& encoding) {

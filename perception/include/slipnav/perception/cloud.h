@@ -39,6 +39,9 @@ struct ReadReport {
   std::int64_t dropped_non_finite{0}; ///< NaN or infinite coordinates
   std::int64_t dropped_zero{0};       ///< exactly (0, 0, 0)
   std::int64_t messages{0};           ///< bag messages read
+  std::int64_t messages_in_topic{0};  ///< bag messages on the topic
+  std::string fixed_frame;            ///< the frame the bag's TF brought the clouds into (empty: no TF)
+  std::int64_t skipped_no_transform{0};  ///< bag clouds without a transform to fixed_frame at their stamp
   bool organized{false};
   std::vector<std::string> fields;    ///< field names in the file
   /// The shift subtracted from every point (after the units and T_fixed), in metres: zero unless
@@ -64,6 +67,11 @@ struct ReadOptions {
   std::string topic;                  ///< the sensor_msgs/PointCloud2 topic (required for a bag)
   int max_messages{0};                ///< 0: every message on the topic
   Eigen::Isometry3d T_fixed{Eigen::Isometry3d::Identity()};  ///< applied to every message's points
+  /// Where the bag has /tf or /tf_static: each cloud is brought into `fixed_frame` (empty: the root
+  /// of the TF tree above the first cloud's frame) at its stamp, interpolated, before T_fixed; a
+  /// cloud with no transform there is skipped and counted. false: the clouds as recorded.
+  bool use_tf{true};
+  std::string fixed_frame;
   /// Metres per unit of the file's coordinates (0.001 for millimetres), applied to every point first.
   double metres_per_unit{1.0};
   OriginMode origin{OriginMode::kAuto};

@@ -1,0 +1,131 @@
+// BagTransforms: /tf and /tf_static of a ROS 1 bag into a tf2::BufferCore.
+
+#include "bag_tf.h"
+
+#include <cstring>
+#include <vector>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <tf2/buffer_core.h>
+#include <tf2/exceptions.h>
+
+#include "slipnav/perception/cloud.h"
+
+namespace slipnav::perception::internal {
+namespace {
+
+// A bounded reader of ROS 1 serialisation: every length is checked against what is left before it
+// is used (ROS's own deserialisation resizes to a declared length first).
+struct Cursor {
+  const std::uint8_t* p;
+  std::uint64_t left;
+  template <class T>
+  bool Pod(T* v) {
+    if (left < sizeof(T)) return false;
+    std::memcpy(v, p, sizeof(T));
+    p += sizeof(T);
+    left -= sizeof(T);
+    return true;
+  }
+  bool String(std::string* s) {
+    std::uint32_t len = 0;
+    if (!Pod(&len) || len > left) return false;
+    s->assign(reinterpret_cast<const char*>(p), len);
+    p += len;
+    left -= len;
+    return true;
+  }
+};
+
+// tf2_msgs/TFMessage: TransformStamped[] (header: seq, stamp, frame_id; child_frame_id; translation
+// x y z; rotation x y z w).
+bool ParseTfMessage(const std::uint8_t* data, std::uint64_t size, std::vector<geometry_msgs::TransformStamped>* out) {
+  Cursor c{data, size};
+  std::uint32_t n = 0;
+  if (!c.Pod(&n) || n > c.left / 76) return false;  // a transform takes ≥ 76 bytes
+  for (std::uint32_t k = 0; k < n; ++k) {
+    geometry_msgs::TransformStamped t;
+    double v[7];
+    if (!c.Pod(&t.header.seq) || !c.Pod(&t.header.stamp.sec) || !c.Pod(&t.header.stamp.nsec) ||
+        !c.String(&t.header.frame_id) || !c.String(&t.child_frame_id))
+      return false;
+    for (double& x : v)
+      if (!c.Pod(&x)) return false;
+    t.transform.translation.x = v[0];
+    t.transform.translation.y = v[1];
+    t.transform.translation.z = v[2];
+    t.transform.rotation.x = v[3];
+    t.transform.rotation.y = v[4];
+    t.transform.rotation.z = v[5];
+    t.transform.rotation.w = v[6];
+    out->push_back(std::move(t));
+  }
+  return true;
+}
+
+std::string StripSlash(const std::string& f) { return !f.empty() && f.front() == '/' ? f.substr(1) : f; }
+
+}  // namespace
+
+BagTransforms::BagTransforms() = default;
+
+void BagTransforms::Read(rosbag::Bag& bag, const std::string& path) {
+  rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static", "tf", "tf_static"}));
+  if (view.size() == 0) return;
+  // The whole bag's transforms stay: the buffer's cache spans the recording.
+  const double span_s = (view.getEndTime() - view.getBeginTime()).toSec();
+  buffer_ = std::make_unique<tf2::BufferCore>(ros::Duration(span_s + 10.0));
+  std::vector<std::uint8_t> raw;
+  std::vector<geometry_msgs::TransformStamped> transforms;
+  for (const rosbag::MessageInstance& m : view) {
+    if (m.getDataType() != "tf2_msgs/TFMessage" && m.getDataType() != "tf/tfMessage") continue;
+    raw.resize(m.size());
+    ros::serialization::OStream stream(raw.data(), static_cast<std::uint32_t>(raw.size()));
+    m.write(stream);
+    transforms.clear();
+    if (!ParseTfMessage(raw.data(), raw.size(), &transforms))
+      throw InputError(path + ": a message on '" + m.getTopic() + "' is not a well-formed TFMessage");
+    const bool is_static = StripSlash(m.getTopic()) == "tf_static";
+    for (geometry_msgs::TransformStamped& t : transforms) {
+      t.header.frame_id = StripSlash(t.header.frame_id);
+      t.child_frame_id = StripSlash(t.child_frame_id);
+      // tf2 refuses (and logs) a non-finite or zero quaternion and a frame named after itself.
+      if (buffer_->setTransform(t, "bag", is_static)) parent_[t.child_frame_id] = t.header.frame_id;
+    }
+  }
+}
+
+BagTransforms::~BagTransforms() = default;
+
+std::string BagTransforms::RootOf(const std::string& frame) const {
+  std::string f = StripSlash(frame);
+  for (std::size_t hops = 0; hops <= parent_.size(); ++hops) {  // bounded: a cycle cannot loop
+    auto it = parent_.find(f);
+    if (it == parent_.end()) return f;
+    f = it->second;
+  }
+  return f;
+}
+
+bool BagTransforms::Lookup(const std::string& fixed, const std::string& frame, std::uint32_t sec,
+                           std::uint32_t nsec, Eigen::Isometry3d* T) const {
+  const std::string target = StripSlash(fixed), source = StripSlash(frame);
+  if (target == source) {
+    *T = Eigen::Isometry3d::Identity();
+    return true;
+  }
+  if (!buffer_) return false;
+  try {
+    const geometry_msgs::TransformStamped t = buffer_->lookupTransform(target, source, ros::Time(sec, nsec));
+    const auto& q = t.transform.rotation;
+    const auto& p = t.transform.translation;
+    *T = Eigen::Translation3d(p.x, p.y, p.z) * Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized();
+    return true;
+  } catch (const tf2::TransformException&) {
+    return false;
+  }
+}
+
+}  // namespace slipnav::perception::internal
