@@ -108,8 +108,9 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   ApplyCloudFrame(o.frame, &ro);
   std::fprintf(stderr, "slipnav: reading %s\n", cloud_path.c_str());
   const perception::Cloud cloud = perception::ReadCloud(cloud_path, ro, read_report);
-  std::fprintf(stderr, "slipnav: %zu points (%lld in the file; dropped %lld non-finite, %lld at (0,0,0))\n",
+  std::fprintf(stderr, "slipnav: %zu points (%lld in the %s; dropped %lld non-finite, %lld at (0,0,0))\n",
                cloud.points.size(), static_cast<long long>(read_report->points_in_file),
+               read_report->format == "bag" ? "messages read" : "file",
                static_cast<long long>(read_report->dropped_non_finite), static_cast<long long>(read_report->dropped_zero));
   if (read_report->format == "bag") {
     std::fprintf(stderr, "slipnav: %lld of the %lld messages on '%s'", static_cast<long long>(read_report->messages),

@@ -298,10 +298,27 @@ bool ParsePointCloud2(const std::uint8_t* p, std::uint64_t size, RawPointCloud2*
   return true;
 }
 
+// "the bag's PointCloud2 topics: /points (263 messages), ..." or, without one, every topic and type.
+std::string PointCloud2Topics(rosbag::Bag& bag) {
+  rosbag::View all(bag);
+  std::map<std::string, std::string> type_of;
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) type_of[c->topic] = c->datatype;
+  std::string clouds, others;
+  for (const auto& [topic, type] : type_of) {
+    if (type == "sensor_msgs/PointCloud2") {
+      const std::size_t n = rosbag::View(bag, rosbag::TopicQuery(topic)).size();
+      clouds += (clouds.empty() ? "" : ", ") + topic + " (" + std::to_string(n) + (n == 1 ? " message)" : " messages)");
+    } else {
+      others += (others.empty() ? "" : ", ") + topic + " [" + type + "]";
+    }
+  }
+  if (!clouds.empty()) return "the bag's PointCloud2 topics: " + clouds;
+  return "the bag has no PointCloud2 topic (" + (others.empty() ? std::string("no topics") : others) + ")";
+}
+
 }  // namespace
 
 Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* report) {
-  if (opt.topic.empty()) throw InputError(path + ": a bag needs a topic (--topic NAME)");
   report->format = "bag";
   CheckBagStructure(path);
   // One rosbag::Bag per thread, opened and closed for each file: constructing one loads its
@@ -323,25 +340,19 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
   }
   Cloud out;
   try {
+    if (opt.topic.empty()) throw InputError(path + ": a bag needs a topic (--topic NAME); " + PointCloud2Topics(bag));
     BagTransforms tf;
     if (opt.use_tf) tf.Read(bag, path);
     rosbag::View view(bag, rosbag::TopicQuery(opt.topic));
     report->messages_in_topic = static_cast<std::int64_t>(view.size());
-    if (view.size() == 0) {
-      rosbag::View all(bag);
-      std::set<std::string> topics;
-      for (const rosbag::ConnectionInfo* c : all.getConnections()) topics.insert(c->topic + " [" + c->datatype + "]");
-      std::string list;
-      for (const auto& t : topics) list += (list.empty() ? "" : ", ") + t;
-      throw InputError(path + ": no messages on topic '" + opt.topic + "' (the bag has: " +
-                       (list.empty() ? "no topics" : list) + ")");
-    }
+    if (view.size() == 0)
+      throw InputError(path + ": no messages on topic '" + opt.topic + "'; " + PointCloud2Topics(bag));
     for (const rosbag::MessageInstance& m : view) {
       if (opt.max_messages > 0 && report->messages >= opt.max_messages) break;
       if (m.getDataType() != ros::message_traits::DataType<sensor_msgs::PointCloud2>::value() ||
           m.getMD5Sum() != ros::message_traits::MD5Sum<sensor_msgs::PointCloud2>::value())
         throw InputError(path + ": topic '" + opt.topic + "' carries " + m.getDataType() +
-                         ", not sensor_msgs/PointCloud2");
+                         ", not sensor_msgs/PointCloud2; " + PointCloud2Topics(bag));
       std::vector<std::uint8_t> raw(m.size());
       ros::serialization::OStream stream(raw.data(), static_cast<std::uint32_t>(raw.size()));
       m.write(stream);

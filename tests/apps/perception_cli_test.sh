@@ -81,7 +81,7 @@ check "absurd coordinates" 1 "absurd\.txt:2: absurd coordinate" "$bin" segment a
 printf '1 2 3\n4 5 6\n7 8 9\n' > tiny.txt
 check "too few points for a surface" 1 "no planar surface found" "$bin" segment tiny.txt
 printf '#ROSBAG V2.0\nnot really a bag' > junk.bag
-check "bag without topic option" 1 "junk\.bag: a bag needs a topic" "$bin" segment junk.bag
+check "corrupt bag without topic option" 1 "junk\.bag: corrupt ROS bag" "$bin" segment junk.bag
 check "corrupt bag" 1 "junk\.bag: corrupt ROS bag: a record header runs past the end" "$bin" segment junk.bag --topic /points
 check "a cloud above the point budget" 1 "two-ramp\.pcd: 152165 points: above the limit of 1000" "$bin" segment --max-points 1000
 check "bad gravity" 1 "gravity 'sideways'" "$bin" segment --up sideways

@@ -275,10 +275,10 @@ TEST_F(Readers, BadInputsNameTheFileAndTheProblem) {
   ExpectBad(Path("c.ply"), "above the limit of 1000", small);
   WritePointCloud2Bag(Path("b.bag"), "/points", {cloud_});
   ReadOptions o;
-  ExpectBad(Path("b.bag"), "needs a topic", o);
+  ExpectBad(Path("b.bag"), "needs a topic (--topic NAME); the bag's PointCloud2 topics: /points (1 message)", o);
   ExpectBad(Path("b.bag"), "above the limit of 1000", small);
   o.topic = "/velodyne_points";
-  ExpectBad(Path("b.bag"), "no messages on topic '/velodyne_points' (the bag has: /points", o);
+  ExpectBad(Path("b.bag"), "no messages on topic '/velodyne_points'; the bag's PointCloud2 topics: /points (1 message)", o);
   WriteText("junk.bag", "#ROSBAG V2.0\nthis is not a bag");
   o.topic = "/points";
   ExpectBad(Path("junk.bag"), "bag", o);
