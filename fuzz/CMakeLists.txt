@@ -36,7 +36,7 @@ function(slipnav_fuzz_target name source)
   endif()
 endfunction()
 
-foreach(format pcd ply text bag)
+foreach(format pcd ply text bag mcap)
   slipnav_fuzz_target(${format} cloud_fuzz.cc LIBS slipnav::perception DEFINES SLIPNAV_FUZZ_FORMAT="${format}")
 endforeach()
 slipnav_fuzz_target(perception_yaml perception_yaml_fuzz.cc LIBS slipnav::perception)

@@ -19,6 +19,7 @@ packages=(
   libpcl-dev liboctomap-dev librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev
   libbz2-dev libroslz4-dev  # the bag check decompresses chunks as rosbag will
   libtf2-dev libgeometry-msgs-dev  # a bag's /tf and /tf_static bring each cloud into the fixed frame
+  liblz4-dev libzstd-dev  # ROS 2 bags: MCAP chunks compressed with lz4 or zstd
   # body collision (traversability/)
   libfcl-dev
   # the ROS 1 node (ros/): roscpp, the message packages and tf2 with plain CMake (no catkin); a real
@@ -30,6 +31,7 @@ packages=(
   # the Python package (python/): pybind11 and Debian's python3 with numpy; Dask for the distributed
   # costmaps and benchmark campaigns; pytest for its tests
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-distributed python3-pytest
+  python3-lz4 python3-zstandard  # the tests write MCAP bags with compressed chunks
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-cvxopt  # the independent convex solver the mechanics model is checked against

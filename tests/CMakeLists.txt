@@ -173,7 +173,7 @@ endif()
 if(SLIPNAV_BUILD_PYTHON AND SLIPNAV_BUILD_APPS)
   set(_slipnav_pytest_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python"
                           "SLIPNAV_CLI=$<TARGET_FILE:slipnav>" "OMP_NUM_THREADS=1")
-  foreach(t slip maps_perception traversability_planner distributed single_scans rough_ground cloud_frames)
+  foreach(t slip maps_perception traversability_planner distributed single_scans rough_ground cloud_frames ros2_bags)
     add_test(NAME python.${t}
              COMMAND ${SLIPNAV_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
@@ -185,6 +185,12 @@ if(SLIPNAV_BUILD_PYTHON AND SLIPNAV_BUILD_APPS)
              COMMAND ${SLIPNAV_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_realdata_coverage.py)
     set_tests_properties(python.realdata_coverage PROPERTIES
+                         ENVIRONMENT "${_slipnav_pytest_env};SLIPNAV_REALDATA=${SLIPNAV_REALDATA_DIR}" TIMEOUT 600)
+    # The ROS 2 bags ROS 2's own tools wrote.
+    add_test(NAME python.ros2_realdata
+             COMMAND ${SLIPNAV_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ros2_realdata.py)
+    set_tests_properties(python.ros2_realdata PROPERTIES
                          ENVIRONMENT "${_slipnav_pytest_env};SLIPNAV_REALDATA=${SLIPNAV_REALDATA_DIR}" TIMEOUT 600)
   endif()
   # The example of docs/python.md, as a reader runs it.

@@ -19,7 +19,7 @@ void AddSceneOptions(CLI::App* cmd, SceneOptions* o, const std::string& default_
   cmd->add_option("--map", o->map_path, "terrain map (slipnav-terrain JSON); " + default_text)
       ->check(CLI::ExistingFile);
   cmd->add_option("--cloud", o->cloud_path,
-                  "recorded point cloud (PCD, PLY, text, ROS bag), segmented into a terrain map first")
+                  "recorded point cloud (PCD, PLY, text, ROS 1 bag, ROS 2 bag in MCAP), segmented into a terrain map first")
       ->check(CLI::ExistingFile);
   cmd->add_option("--config", o->perception_config, "with --cloud: perception parameters (YAML)")
       ->check(CLI::ExistingFile);

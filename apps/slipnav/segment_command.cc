@@ -110,9 +110,10 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   const perception::Cloud cloud = perception::ReadCloud(cloud_path, ro, read_report);
   std::fprintf(stderr, "slipnav: %zu points (%lld in the %s; dropped %lld non-finite, %lld at (0,0,0))\n",
                cloud.points.size(), static_cast<long long>(read_report->points_in_file),
-               read_report->format == "bag" ? "messages read" : "file",
+               read_report->format == "bag" || read_report->format == "mcap" ? "messages read" : "file",
                static_cast<long long>(read_report->dropped_non_finite), static_cast<long long>(read_report->dropped_zero));
-  if (read_report->format == "bag") {
+  for (const std::string& w : read_report->warnings) std::fprintf(stderr, "slipnav: warning: %s\n", w.c_str());
+  if (read_report->format == "bag" || read_report->format == "mcap") {
     std::fprintf(stderr, "slipnav: %lld of the %lld messages on '%s'", static_cast<long long>(read_report->messages),
                  static_cast<long long>(read_report->messages_in_topic), ro.topic.c_str());
     if (!read_report->fixed_frame.empty())
@@ -218,14 +219,14 @@ int RunSegment(const SegmentOptions& o) {
 Command AddSegment(CLI::App& app) {
   auto seg = std::make_shared<SegmentOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "segment", "Recorded cloud (PCD, PLY, text, ROS bag) -> terrain map JSON, PLY coloured by surface, OctoMap .bt");
+      "segment", "Recorded cloud (PCD, PLY, text, ROS 1 bag, ROS 2 bag in MCAP) -> terrain map JSON, PLY coloured by surface, OctoMap .bt");
   cmd->add_option("cloud", seg->cloud, "the cloud; default: the embedded two-ramp scene (maps/data/scenes)");
   cmd->add_option("--config", seg->config_path, "perception parameters (YAML; see --print-config)");
   cmd->add_option("--up", seg->up,
                   "gravity: none (levelled), auto, x,y,z (up in the cloud frame), rpy:r,p,y (deg) or quat:w,x,y,z");
   cmd->add_option("--topic", seg->topic, "bag: the sensor_msgs/PointCloud2 topic");
   cmd->add_option("--max-messages", seg->max_messages, "bag: read at most this many messages (0: all)");
-  cmd->add_option("--format", seg->format, "pcd, ply, text or bag (default: from the extension)");
+  cmd->add_option("--format", seg->format, "pcd, ply, text, bag or mcap (default: from the extension)");
   cmd->add_option("--friction", seg->friction_labels, "friction labels (slipnav-friction/1 JSON)");
   cmd->add_option("-o,--output", seg->output, "terrain map; the PLY and .bt go beside it")->capture_default_str();
   cmd->add_flag("--print-config", seg->print_config, "print the default perception configuration (YAML) and exit");

@@ -8,15 +8,15 @@
 
 namespace slipnav::perception {
 
-Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, const ReadOptions& options,
-                        const std::string& source, ReadReport* report) {
-  ReadReport local;
-  ReadReport& r = report ? *report : local;
-  r.format = "PointCloud2";
+namespace internal {
+
+void AppendPointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, const ReadOptions& options,
+                       const std::string& source, Cloud* out, ReadReport* report) {
+  ReadReport& r = *report;
   if (msg.is_bigendian)
     throw InputError(source + ": big-endian PointCloud2 data (is_bigendian = true) is not read: convert it first");
   const std::uint64_t n = static_cast<std::uint64_t>(msg.width) * msg.height;
-  internal::CheckPointBudget(static_cast<std::int64_t>(n), options.max_points, source);
+  CheckPointBudget(static_cast<std::int64_t>(n), options.max_points, source);
   if (n == 0) throw InputError(source + ": the cloud is empty (width x height = 0)");
   if (msg.point_step == 0) throw InputError(source + ": point_step = 0");
   const std::uint64_t row_bytes = static_cast<std::uint64_t>(msg.width) * msg.point_step;
@@ -26,12 +26,10 @@ Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, 
   if (static_cast<std::uint64_t>(msg.row_step) * (msg.height - 1) + row_bytes > msg.data_size)
     throw InputError(source + ": " + std::to_string(msg.height) + " rows of row_step " + std::to_string(msg.row_step) +
                      " bytes need more than the data's " + std::to_string(msg.data_size) + " bytes");
-  r.organized = msg.height > 1;
-  internal::PackedCloud pc;
+  PackedCloud pc;
   pc.point_step = msg.point_step;
   for (const auto& f : msg.fields) pc.fields.push_back({f.name, f.offset, f.datatype, f.count});
-  Cloud out;
-  internal::ReserveOnHugePages(&out.points, static_cast<std::size_t>(n));  // once: rows append into it
+  ReserveOnHugePages(&out->points, out->points.size() + static_cast<std::size_t>(n));  // once: rows append into it
   // Contiguous rows are one block of records; rows that end in padding (row_step > width·point_step)
   // are decoded row by row.
   const bool contiguous = msg.row_step == row_bytes;
@@ -41,9 +39,22 @@ Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, 
     pc.data = msg.data + static_cast<std::size_t>(row) * msg.row_step;
     pc.data_size = static_cast<std::size_t>(pc.n_points * msg.point_step);
     r.fields.clear();
-    internal::AppendPacked(pc, T, options, source, &out, &r);
+    AppendPacked(pc, T, options, source, out, &r);
   }
+}
+
+}  // namespace internal
+
+Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, const ReadOptions& options,
+                        const std::string& source, ReadReport* report) {
+  ReadReport local;
+  ReadReport& r = report ? *report : local;
+  r.format = "PointCloud2";
+  r.organized = msg.height > 1;
+  Cloud out;
+  internal::AppendPointCloud2(msg, T, options, source, &out, &r);
   internal::RequireSomePoints(out, r, source);
+  out.origin_m = r.origin_m;
   return out;
 }
 

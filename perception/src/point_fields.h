@@ -53,6 +53,11 @@ void CheckPointBudget(std::int64_t points, std::int64_t max_points, const std::s
 /// After all input: throws InputError naming `source` when no valid point is left.
 void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source);
 
+/// Appends the valid points of a PointCloud2 (rows of row_step bytes, padding skipped), checked as
+/// DecodePointCloud2() documents, to `out`.
+void AppendPointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, const ReadOptions& options,
+                       const std::string& source, Cloud* out, ReadReport* report);
+
 /// Keeps only the finite, nonzero points (dropping and counting the others); brings a kept one into
 /// the frame it is returned in — units, then `T` (null: none), then the origin shift (chosen at the cloud's first
 /// kept point, `first`, under OriginMode::kAuto) — and checks its magnitude there.

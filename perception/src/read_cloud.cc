@@ -5,9 +5,40 @@
 #include <filesystem>
 #include <system_error>
 
+#include <yaml-cpp/yaml.h>
+
 #include "readers.h"
 
 namespace slipnav::perception {
+namespace {
+
+// A rosbag2 folder: its metadata.yaml names the storage and the files of a split bag in order.
+std::vector<std::string> Rosbag2Files(const std::filesystem::path& folder) {
+  const std::string meta = (folder / "metadata.yaml").string();
+  YAML::Node info;
+  try {
+    info = YAML::LoadFile(meta)["rosbag2_bagfile_information"];
+  } catch (const std::exception& e) {
+    throw InputError(meta + ": not a readable rosbag2 metadata.yaml (" + e.what() + ")");
+  }
+  if (!info || !info.IsMap()) throw InputError(meta + ": no rosbag2_bagfile_information");
+  std::string storage;
+  std::vector<std::string> files;
+  try {
+    storage = info["storage_identifier"].as<std::string>("");
+    for (const auto& f : info["relative_file_paths"]) files.push_back((folder / f.as<std::string>()).string());
+  } catch (const std::exception& e) {
+    throw InputError(meta + ": malformed storage_identifier or relative_file_paths (" + e.what() + ")");
+  }
+  if (storage != "mcap")
+    throw InputError(meta + ": storage '" + storage + "': ROS 2 bags are read in MCAP (convert with `ros2 bag convert`)");
+  if (files.empty()) throw InputError(meta + ": relative_file_paths lists no file");
+  for (const auto& f : files)
+    if (!std::filesystem::is_regular_file(f)) throw InputError(meta + ": lists " + f + ", which is missing");
+  return files;
+}
+
+}  // namespace
 
 Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport* report) {
   ReadReport local;
@@ -15,7 +46,13 @@ Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport*
   *r = ReadReport{};
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a cloud file");
+  if (std::filesystem::is_directory(path, ec)) {
+    if (!std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml", ec))
+      throw InputError(path + ": is a directory, not a cloud file (nor a ROS 2 bag folder with a metadata.yaml)");
+    Cloud cloud = internal::ReadMcap(Rosbag2Files(path), options, r);
+    cloud.origin_m = r->origin_m;
+    return cloud;
+  }
   if (std::filesystem::file_size(path, ec) == 0) throw InputError(path + ": the file is empty (0 bytes)");
   std::string format = options.format;
   if (format.empty()) {
@@ -25,16 +62,19 @@ Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport*
     else if (ext == ".ply") format = "ply";
     else if (ext == ".txt" || ext == ".csv" || ext == ".xyz" || ext == ".pts") format = "text";
     else if (ext == ".bag") format = "bag";
+    else if (ext == ".mcap") format = "mcap";
     else
       throw InputError(path + ": unknown cloud format '" + ext +
-                       "' (known: .pcd, .ply, .txt/.csv/.xyz/.pts text, .bag; or name the format)");
+                       "' (known: .pcd, .ply, .txt/.csv/.xyz/.pts text, .bag, .mcap or a ROS 2 bag folder; or name "
+                       "the format)");
   }
   Cloud cloud;
   if (format == "pcd") cloud = internal::ReadPcd(path, options, r);
   else if (format == "ply") cloud = internal::ReadPly(path, options, r);
   else if (format == "text") cloud = internal::ReadText(path, options, r);
   else if (format == "bag") cloud = internal::ReadBag(path, options, r);
-  else throw InputError(path + ": unknown format '" + format + "' (known: pcd, ply, text, bag)");
+  else if (format == "mcap") cloud = internal::ReadMcap({path}, options, r);
+  else throw InputError(path + ": unknown format '" + format + "' (known: pcd, ply, text, bag, mcap)");
   cloud.origin_m = r->origin_m;
   return cloud;
 }

@@ -30,6 +30,7 @@ py::dict ReportToDict(const perception::ReadReport& r) {
   d["messages_in_topic"] = r.messages_in_topic;
   d["fixed_frame"] = r.fixed_frame;
   d["skipped_no_transform"] = r.skipped_no_transform;
+  d["warnings"] = r.warnings;
   return d;
 }
 

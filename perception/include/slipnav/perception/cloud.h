@@ -49,6 +49,7 @@ struct ReadReport {
   Eigen::Vector3d origin_m{Eigen::Vector3d::Zero()};
   /// The points' extent in the frame they are returned in (the shifted frame) [m].
   Eigen::AlignedBox3d extent_m;
+  std::vector<std::string> warnings;  ///< what was read but not as recorded (a bag cut off mid-record)
 };
 
 /// How a reader shifts a cloud's frame before its coordinates become float (a float holds about 7
