@@ -63,6 +63,9 @@ Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport*
     else if (ext == ".txt" || ext == ".csv" || ext == ".xyz" || ext == ".pts") format = "text";
     else if (ext == ".bag") format = "bag";
     else if (ext == ".mcap") format = "mcap";
+    else if (ext == ".db3")
+      throw InputError(path + ": a ROS 2 bag in sqlite3 storage: ROS 2 bags are read in MCAP (convert with "
+                       "`ros2 bag convert`)");
     else
       throw InputError(path + ": unknown cloud format '" + ext +
                        "' (known: .pcd, .ply, .txt/.csv/.xyz/.pts text, .bag, .mcap or a ROS 2 bag folder; or name "

@@ -159,35 +159,73 @@ bool ParseCdrPointCloud2(const std::uint8_t* msg, std::uint64_t size, PointCloud
   return true;  // is_dense and any padding after it are not needed
 }
 
+// Grows `out` while a decompressor fills it, never past `size`: a chunk's declared size bounds the
+// allocation but is not allocated up front (a corrupt chunk may declare a gigabyte for a few bytes).
+// `step(dst, capacity, &written)` returns 1 when the stream is complete, 0 for more, -1 on an error
+// or an input that ends before the stream does (so that every call makes progress or stops).
+template <class Step>
+bool Inflate(std::uint64_t size, std::vector<std::uint8_t>* out, Step step) {
+  std::uint64_t have = 0;
+  out->clear();
+  for (;;) {
+    if (have == out->size()) {
+      if (out->size() >= size) {
+        // Full at the declared size: the stream must end here, with nothing more to give.
+        std::uint8_t probe = 0;
+        std::size_t extra = 0;
+        const int r = step(&probe, 1, &extra);
+        return r == 1 && extra == 0;
+      }
+      out->resize(std::min<std::uint64_t>(size, std::max<std::uint64_t>(64 * 1024, 2 * out->size())));
+    }
+    std::size_t written = 0;
+    const int r = step(out->data() + have, out->size() - have, &written);
+    if (r < 0) return false;
+    have += written;
+    if (r == 1) {
+      out->resize(have);
+      return have == size;
+    }
+  }
+}
+
 // Decompresses a chunk's records into `out` (exactly `size` bytes, as the chunk declares).
 bool Decompress(const std::string& compression, const std::uint8_t* in, std::uint64_t n, std::uint64_t size,
                 std::vector<std::uint8_t>* out, std::string* why) {
-  out->resize(size);
   if (compression.empty()) {
     if (n != size) return *why = "an uncompressed chunk's size disagrees with its records", false;
-    std::memcpy(out->data(), in, n);
+    out->assign(in, in + n);
     return true;
   }
   if (compression == "zstd") {
-    const std::size_t got = ZSTD_decompress(out->data(), size, in, n);
-    if (ZSTD_isError(got) || got != size) return *why = "a zstd chunk does not decompress to its size", false;
+    std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> ctx(ZSTD_createDCtx(), ZSTD_freeDCtx);
+    ZSTD_inBuffer src{in, static_cast<std::size_t>(n), 0};
+    const bool ok = ctx && Inflate(size, out, [&](std::uint8_t* dst, std::size_t cap, std::size_t* written) {
+      ZSTD_outBuffer o{dst, cap, 0};
+      const std::size_t r = ZSTD_decompressStream(ctx.get(), &o, &src);
+      *written = o.pos;
+      if (ZSTD_isError(r)) return -1;
+      if (r == 0) return 1;
+      return src.pos == src.size && o.pos < o.size ? -1 : 0;  // input ended mid-frame
+    });
+    if (!ok) return *why = "a zstd chunk does not decompress to its declared size", false;
     return true;
   }
   if (compression == "lz4") {
-    LZ4F_dctx* ctx = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) return *why = "lz4 context", false;
-    std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> guard(ctx, LZ4F_freeDecompressionContext);
-    std::size_t done_in = 0, done_out = 0;
-    while (done_in < n) {
-      std::size_t src = n - done_in, dst = size - done_out;
-      const std::size_t hint = LZ4F_decompress(ctx, out->data() + done_out, &dst, in + done_in, &src, nullptr);
-      if (LZ4F_isError(hint)) return *why = "an lz4 chunk is corrupt", false;
+    LZ4F_dctx* raw = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) return *why = "lz4 context", false;
+    std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> ctx(raw, LZ4F_freeDecompressionContext);
+    std::size_t done_in = 0;
+    const bool ok = Inflate(size, out, [&](std::uint8_t* dst, std::size_t cap, std::size_t* written) {
+      std::size_t src = static_cast<std::size_t>(n) - done_in, dst_size = cap;
+      const std::size_t hint = LZ4F_decompress(ctx.get(), dst, &dst_size, in + done_in, &src, nullptr);
       done_in += src;
-      done_out += dst;
-      if (hint == 0) break;
-      if (src == 0 && dst == 0) return *why = "an lz4 chunk is corrupt", false;
-    }
-    if (done_out != size) return *why = "an lz4 chunk does not decompress to its size", false;
+      *written = dst_size;
+      if (LZ4F_isError(hint)) return -1;
+      if (hint == 0) return 1;
+      return done_in == n && dst_size == 0 ? -1 : 0;  // input ended mid-frame
+    });
+    if (!ok) return *why = "an lz4 chunk does not decompress to its declared size", false;
     return true;
   }
   return *why = "a chunk compressed with '" + compression + "' (known: none, lz4, zstd)", false;

@@ -46,3 +46,10 @@ def test_ros2_bag_record_of_a_depth_camera(tmp_path, cli):
                 "-o", str(tmp_path / "camera.json")])
     assert done.returncode == 0, done.stderr
     assert "3 of the 263 messages on '/point_cloud'" in done.stderr
+
+
+@pytest.mark.parametrize("bag", ["rosbag2_tests/resources/sqlite3/cdr_test",
+                                 "rosbag2_tests/resources/sqlite3/cdr_test/cdr_test_0.db3"])
+def test_sqlite3_bags_are_told_to_convert(bag):
+    with pytest.raises(slipnav.DataError, match=r"ROS 2 bags are read in MCAP \(convert with `ros2 bag convert`\)"):
+        slipnav.read_cloud(os.path.join(REALDATA, "rosbag2_test_bags", bag), topic="/test_topic")
