@@ -16,6 +16,7 @@
 #include <sensor_msgs/PointCloud2.h>
 
 #include "bag_tf.h"
+#include "byte_reader.h"
 #include "point_fields.h"
 #include "slipnav/common/errors.h"
 #include "readers.h"
@@ -41,23 +42,7 @@ namespace {
 constexpr std::uint64_t kMaxChunkBytes = 1ull << 30;  // 1 GiB uncompressed; rosbag writes ~768 KB
 constexpr std::uint64_t kMaxRecordHeaderBytes = 1ull << 20;
 
-struct Reader {
-  const std::uint8_t* p;
-  std::uint64_t left;
-  bool U32(std::uint32_t* v) {
-    if (left < 4) return false;
-    std::memcpy(v, p, 4);  // bags are little-endian, like the machines Debian's ROS targets
-    p += 4;
-    left -= 4;
-    return true;
-  }
-  bool Skip(std::uint64_t n) {
-    if (left < n) return false;
-    p += n;
-    left -= n;
-    return true;
-  }
-};
+using Reader = ByteReader;
 
 using Fields = std::map<std::string, std::string, std::less<>>;
 

@@ -11,48 +11,26 @@
 #include <tf2/buffer_core.h>
 #include <tf2/exceptions.h>
 
+#include "byte_reader.h"
 #include "slipnav/perception/cloud.h"
 
 namespace slipnav::perception::internal {
 namespace {
 
-// A bounded reader of ROS 1 serialisation: every length is checked against what is left before it
-// is used (ROS's own deserialisation resizes to a declared length first).
-struct Cursor {
-  const std::uint8_t* p;
-  std::uint64_t left;
-  template <class T>
-  bool Pod(T* v) {
-    if (left < sizeof(T)) return false;
-    std::memcpy(v, p, sizeof(T));
-    p += sizeof(T);
-    left -= sizeof(T);
-    return true;
-  }
-  bool String(std::string* s) {
-    std::uint32_t len = 0;
-    if (!Pod(&len) || len > left) return false;
-    s->assign(reinterpret_cast<const char*>(p), len);
-    p += len;
-    left -= len;
-    return true;
-  }
-};
-
 // tf2_msgs/TFMessage: TransformStamped[] (header: seq, stamp, frame_id; child_frame_id; translation
 // x y z; rotation x y z w).
 bool ParseTfMessage(const std::uint8_t* data, std::uint64_t size, std::vector<geometry_msgs::TransformStamped>* out) {
-  Cursor c{data, size};
+  ByteReader c{data, size};
   std::uint32_t n = 0;
-  if (!c.Pod(&n) || n > c.left / 76) return false;  // a transform takes ≥ 76 bytes
+  if (!c.Int(&n) || n > c.left / 76) return false;  // a transform takes ≥ 76 bytes
   for (std::uint32_t k = 0; k < n; ++k) {
     geometry_msgs::TransformStamped t;
     double v[7];
-    if (!c.Pod(&t.header.seq) || !c.Pod(&t.header.stamp.sec) || !c.Pod(&t.header.stamp.nsec) ||
+    if (!c.Int(&t.header.seq) || !c.Int(&t.header.stamp.sec) || !c.Int(&t.header.stamp.nsec) ||
         !c.String(&t.header.frame_id) || !c.String(&t.child_frame_id))
       return false;
     for (double& x : v)
-      if (!c.Pod(&x)) return false;
+      if (!c.Int(&x)) return false;
     t.transform.translation.x = v[0];
     t.transform.translation.y = v[1];
     t.transform.translation.z = v[2];

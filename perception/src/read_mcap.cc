@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "byte_reader.h"
 #include "point_fields.h"
 #include "readers.h"
 
@@ -35,35 +36,7 @@ enum Opcode : std::uint8_t {
   kDataEnd = 0x0F,
 };
 
-// A bounded little-endian reader of MCAP's fields.
-struct Fields {
-  const std::uint8_t* p;
-  std::uint64_t left;
-  template <class T>
-  bool Int(T* v) {
-    if (left < sizeof(T)) return false;
-    std::memcpy(v, p, sizeof(T));  // MCAP is little-endian, as the machines Debian targets
-    p += sizeof(T);
-    left -= sizeof(T);
-    return true;
-  }
-  bool Skip(std::uint64_t n) {
-    if (left < n) return false;
-    p += n;
-    left -= n;
-    return true;
-  }
-  bool String(std::string* s) {
-    std::uint32_t n = 0;
-    if (!Int(&n) || n > left) return false;
-    s->assign(reinterpret_cast<const char*>(p), n);
-    return Skip(n);
-  }
-  bool SkipPrefixed32() {
-    std::uint32_t n = 0;
-    return Int(&n) && Skip(n);
-  }
-};
+using Fields = ByteReader;  // MCAP is little-endian
 
 struct Channel {
   std::string topic, message_encoding;
