@@ -9,13 +9,18 @@
 
 namespace slipnav::app {
 
+// Parses "a,b,c": three finite numbers.
+inline bool ParseTriple(const std::string& text, double* a, double* b, double* c) {
+  char c1, c2, extra;
+  std::istringstream is(text);
+  return (is >> *a >> c1 >> *b >> c2 >> *c) && c1 == ',' && c2 == ',' && !(is >> extra) && std::isfinite(*a) &&
+         std::isfinite(*b) && std::isfinite(*c);
+}
+
 // Parses "x,y,yaw_deg" (metres, metres, degrees); on failure says why in *why.
 inline bool ParsePose(const std::string& text, planner::Pose2* out, std::string* why) {
   double x, y, yaw_deg;
-  char c1, c2, extra;
-  std::istringstream is(text);
-  if (!(is >> x >> c1 >> y >> c2 >> yaw_deg) || c1 != ',' || c2 != ',' || (is >> extra) || !std::isfinite(x) ||
-      !std::isfinite(y) || !std::isfinite(yaw_deg)) {
+  if (!ParseTriple(text, &x, &y, &yaw_deg)) {
     *why = "'" + text + "': expected x,y,yaw_deg (metres, metres, degrees)";
     return false;
   }

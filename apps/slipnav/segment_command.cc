@@ -3,14 +3,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <stdexcept>
 
 #include "commands.h"
+#include "pose_arg.h"
 #include "render_png.h"
 #include "segment_support.h"
 #include "slipnav/maps/io/occupancy.h"
@@ -73,10 +72,7 @@ void ApplyCloudFrame(const CloudFrameOptions& o, perception::ReadOptions* ro) {
     ro->origin = perception::OriginMode::kNone;
   } else {
     double x, y, z;
-    char c1, c2, extra;
-    std::istringstream is(o.origin);
-    if (!(is >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',' || (is >> extra) || !std::isfinite(x) ||
-        !std::isfinite(y) || !std::isfinite(z))
+    if (!ParseTriple(o.origin, &x, &y, &z))
       throw std::invalid_argument("--origin '" + o.origin + "': expected auto, none or x,y,z (metres)");
     ro->origin = perception::OriginMode::kGiven;
     ro->origin_m = {x, y, z};
@@ -108,12 +104,13 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   ApplyCloudFrame(o.frame, &ro);
   std::fprintf(stderr, "slipnav: reading %s\n", cloud_path.c_str());
   const perception::Cloud cloud = perception::ReadCloud(cloud_path, ro, read_report);
+  const bool from_bag = read_report->format == "bag" || read_report->format == "mcap";
   std::fprintf(stderr, "slipnav: %zu points (%lld in the %s; dropped %lld non-finite, %lld at (0,0,0))\n",
                cloud.points.size(), static_cast<long long>(read_report->points_in_file),
-               read_report->format == "bag" || read_report->format == "mcap" ? "messages read" : "file",
+               from_bag ? "messages read" : "file",
                static_cast<long long>(read_report->dropped_non_finite), static_cast<long long>(read_report->dropped_zero));
   for (const std::string& w : read_report->warnings) std::fprintf(stderr, "slipnav: warning: %s\n", w.c_str());
-  if (read_report->format == "bag" || read_report->format == "mcap") {
+  if (from_bag) {
     std::fprintf(stderr, "slipnav: %lld of the %lld messages on '%s'", static_cast<long long>(read_report->messages),
                  static_cast<long long>(read_report->messages_in_topic), ro.topic.c_str());
     if (!read_report->fixed_frame.empty())
@@ -127,11 +124,6 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
                  "slipnav: origin %.3f,%.3f,%.3f m subtracted from every point: the map's frame is the file's frame "
                  "shifted by it (--origin)\n",
                  origin.x(), origin.y(), origin.z());
-  // A terrain scan spans metres to a few kilometres: a thousand times that is a cloud in millimetres.
-  const Eigen::Vector3d extent = read_report->extent_m.sizes();
-  if (extent.head<2>().maxCoeff() > 5.0e3 && ro.metres_per_unit == 1.0)
-    std::fprintf(stderr, "slipnav: warning: %s spans %.0f x %.0f m: not in metres? give the units (--units mm|cm)\n",
-                 cloud_path.c_str(), extent.x(), extent.y());
   auto progress = [](std::string_view stage, double f) {
     std::fprintf(stderr, "slipnav: [%3.0f%%] %.*s\n", 100.0 * f, static_cast<int>(stage.size()), stage.data());
   };

@@ -285,20 +285,15 @@ bool ParsePointCloud2(const std::uint8_t* p, std::uint64_t size, RawPointCloud2*
 
 // "the bag's PointCloud2 topics: /points (263 messages), ..." or, without one, every topic and type.
 std::string PointCloud2Topics(rosbag::Bag& bag) {
+  constexpr const char* kCloud = "sensor_msgs/PointCloud2";
   rosbag::View all(bag);
   std::map<std::string, std::string> type_of;
   for (const rosbag::ConnectionInfo* c : all.getConnections()) type_of[c->topic] = c->datatype;
-  std::string clouds, others;
-  for (const auto& [topic, type] : type_of) {
-    if (type == "sensor_msgs/PointCloud2") {
-      const std::size_t n = rosbag::View(bag, rosbag::TopicQuery(topic)).size();
-      clouds += (clouds.empty() ? "" : ", ") + topic + " (" + std::to_string(n) + (n == 1 ? " message)" : " messages)");
-    } else {
-      others += (others.empty() ? "" : ", ") + topic + " [" + type + "]";
-    }
-  }
-  if (!clouds.empty()) return "the bag's PointCloud2 topics: " + clouds;
-  return "the bag has no PointCloud2 topic (" + (others.empty() ? std::string("no topics") : others) + ")";
+  std::vector<TopicSummary> topics;
+  for (const auto& [topic, type] : type_of)  // counted only where they are listed with a count
+    topics.push_back({topic, type,
+                      type == kCloud ? static_cast<std::int64_t>(rosbag::View(bag, rosbag::TopicQuery(topic)).size()) : 0});
+  return DescribeBagTopics(topics, kCloud);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "boundary.h"
 #include "edges.h"
 #include "level.h"
+#include "point_fields.h"
 #include "regions.h"
 #include "scan_gaps.h"
 #include "slipnav/perception/pipeline.h"
@@ -129,9 +130,9 @@ std::string DescribePoints(const std::vector<Eigen::Vector3f>& points, const int
                 e.x(), e.y(), e.z(), box.min().x(), box.max().x(), box.min().y(), box.max().y(), box.min().z(),
                 box.max().z(), n, std::sqrt(std::max(e.x() * e.y(), 1e-12) / static_cast<double>(n)));
   std::string out = text;
-  // A terrain scan spans metres to a few kilometres; a thousand times that is a cloud in millimetres.
   const double side = e.head<2>().maxCoeff();
-  if (side > 5.0e3 && side < 5.0e6) out += " (in millimetres? give the units: --units mm)";
+  if (side > internal::kMillimetreCloudSpan_m && side < 1000.0 * internal::kMillimetreCloudSpan_m)
+    out += " (in millimetres? give the units: --units mm)";
   return out;
 }
 

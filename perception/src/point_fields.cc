@@ -165,6 +165,19 @@ void CheckPointBudget(std::int64_t points, std::int64_t max_points, const std::s
                    "the limit (--max-points)");
 }
 
+std::string DescribeBagTopics(const std::vector<TopicSummary>& topics, std::string_view cloud_type) {
+  std::string clouds, others;
+  for (const TopicSummary& t : topics) {
+    if (t.type == cloud_type)
+      clouds += (clouds.empty() ? "" : ", ") + t.topic + " (" + std::to_string(t.messages) +
+                (t.messages == 1 ? " message)" : " messages)");
+    else
+      others += (others.empty() ? "" : ", ") + t.topic + " [" + t.type + "]";
+  }
+  if (!clouds.empty()) return "the bag's PointCloud2 topics: " + clouds;
+  return "the bag has no PointCloud2 topic (" + (others.empty() ? std::string("no topics") : others) + ")";
+}
+
 void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source) {
   if (!cloud.points.empty()) return;
   if (report.points_in_file == 0) throw InputError(source + ": the cloud is empty (0 points)");

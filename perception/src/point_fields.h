@@ -51,6 +51,19 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, const ReadO
 void CheckPointBudget(std::int64_t points, std::int64_t max_points, const std::string& source);
 
 /// After all input: throws InputError naming `source` when no valid point is left.
+/// A bag's topic: its message type and how many messages it has.
+struct TopicSummary {
+  std::string topic, type;
+  std::int64_t messages{0};
+};
+/// "the bag's PointCloud2 topics: /points (263 messages), ..." (those of `cloud_type`) or, where the
+/// bag has none, every topic with its type: what a user is told on a missing or wrong topic.
+std::string DescribeBagTopics(const std::vector<TopicSummary>& topics, std::string_view cloud_type);
+
+/// A cloud whose XY extent passes this is likely not in metres (a terrain scan spans metres to a few
+/// kilometres; a thousand times that is a cloud in millimetres) [m].
+constexpr double kMillimetreCloudSpan_m = 5.0e3;
+
 void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source);
 
 /// Appends the valid points of a PointCloud2 (rows of row_step bytes, padding skipped), checked as

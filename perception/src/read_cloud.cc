@@ -1,12 +1,14 @@
 // ReadCloud(): the format from the extension (or the option), then its reader.
 
 #include <algorithm>
+#include <cstdio>
 #include <cctype>
 #include <filesystem>
 #include <system_error>
 
 #include <yaml-cpp/yaml.h>
 
+#include "point_fields.h"
 #include "readers.h"
 
 namespace slipnav::perception {
@@ -38,6 +40,17 @@ std::vector<std::string> Rosbag2Files(const std::filesystem::path& folder) {
   return files;
 }
 
+// A cloud read as metres that spans more than a terrain does is likely in millimetres.
+void WarnOfUnits(const std::string& path, const ReadOptions& options, ReadReport* r) {
+  const Eigen::Vector3d extent = r->extent_m.sizes();
+  if (options.metres_per_unit != 1.0 || r->extent_m.isEmpty() || extent.head<2>().maxCoeff() <= internal::kMillimetreCloudSpan_m)
+    return;
+  char text[160];
+  std::snprintf(text, sizeof text, " spans %.0f x %.0f m: not in metres? give the units (--units mm|cm)", extent.x(),
+                extent.y());
+  r->warnings.push_back(path + text);
+}
+
 }  // namespace
 
 Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport* report) {
@@ -51,6 +64,7 @@ Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport*
       throw InputError(path + ": is a directory, not a cloud file (nor a ROS 2 bag folder with a metadata.yaml)");
     Cloud cloud = internal::ReadMcap(Rosbag2Files(path), options, r);
     cloud.origin_m = r->origin_m;
+    WarnOfUnits(path, options, r);
     return cloud;
   }
   if (std::filesystem::file_size(path, ec) == 0) throw InputError(path + ": the file is empty (0 bytes)");
@@ -79,6 +93,7 @@ Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport*
   else if (format == "mcap") cloud = internal::ReadMcap({path}, options, r);
   else throw InputError(path + ": unknown format '" + format + "' (known: pcd, ply, text, bag, mcap)");
   cloud.origin_m = r->origin_m;
+  WarnOfUnits(path, options, r);
   return cloud;
 }
 

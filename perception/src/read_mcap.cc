@@ -50,20 +50,11 @@ struct TopicCount {
 };
 using TopicCounts = std::map<std::string, TopicCount>;
 
-// The bag's PointCloud2 topics with their message counts (or every topic, when none is).
-std::string ListTopics(const TopicCounts& topics) {
-  std::string clouds, others;
-  for (const auto& [topic, t] : topics) {
-    if (t.type == kPointCloud2)
-      clouds += (clouds.empty() ? "" : ", ") + topic + " (" + std::to_string(t.messages) +
-                (t.messages == 1 ? " message)" : " messages)");
-    else
-      others += (others.empty() ? "" : ", ") + topic + " [" + t.type + "]";
-  }
-  if (!clouds.empty()) return "the bag's PointCloud2 topics: " + clouds;
-  return "the bag has no PointCloud2 topic (" + (others.empty() ? std::string("no topics") : others) + ")";
+std::string ListTopics(const TopicCounts& counts) {
+  std::vector<TopicSummary> topics;
+  for (const auto& [topic, t] : counts) topics.push_back({topic, t.type, t.messages});
+  return DescribeBagTopics(topics, kPointCloud2);
 }
-
 // CDR (XCDR1, as ROS 2's rmw writes it): a 4-byte encapsulation header (0x00 0x01 little-endian,
 // 0x00 0x00 big-endian), then the fields, each aligned to its size from the end of that header.
 class Cdr {
