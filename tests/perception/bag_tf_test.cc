@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -176,6 +177,10 @@ TEST(BagWithTf, AMovingRobotsScansBecomeOneMap) {
   const SegmentResult smeared = SegmentCloud(smear, config);
   const auto [accurate_smeared, considered_smeared] = AccurateSurfaces(scene.truth, labels, smeared);
   EXPECT_LT(accurate_smeared, considered_smeared) << "without the bag's TF the map misses the targets";
+  std::printf("with TF: points within %.2g m of the truth, %d of %d surfaces within 0.5 deg; as recorded: %zu "
+              "surfaces for %zu, %d of %d within 0.5 deg\n",
+              worst_m, accurate, considered, smeared.map.surfaces().size(), scene.truth.surfaces().size(),
+              accurate_smeared, considered_smeared);
 
   // A fixed frame the tree does not have: every cloud skipped, and the message says so.
   ReadOptions elsewhere = with_tf;
