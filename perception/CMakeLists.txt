@@ -24,8 +24,11 @@ find_package(Boost REQUIRED COMPONENTS filesystem)
 # ROS 2 bags: MCAP chunks compressed with lz4 (frame format) or zstd.
 find_library(SLIPNAV_LZ4 NAMES lz4 REQUIRED)
 find_library(SLIPNAV_ZSTD NAMES zstd REQUIRED)
+# ROS 2 bags in sqlite3 storage.
+find_package(SQLite3 REQUIRED)
 add_library(slipnav_perception SHARED
   src/point_fields.cc src/read_cloud.cc src/read_text.cc src/read_pcd.cc src/read_ply.cc src/write_pcl.cc src/bag.cc src/bag_tf.cc src/read_mcap.cc
+  src/read_sqlite.cc src/cdr.cc src/ros2_bag.cc
   src/point_cloud2.cc src/config.cc src/level.cc src/big_vector.cc src/voxel_grid.cc src/regions.cc src/scan_gaps.cc src/boundary.cc src/edges.cc src/pipeline.cc)
 add_library(slipnav::perception ALIAS slipnav_perception)
 set_target_properties(slipnav_perception PROPERTIES EXPORT_NAME perception POSITION_INDEPENDENT_CODE ON)
@@ -34,7 +37,7 @@ target_include_directories(slipnav_perception PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(slipnav_perception
   PUBLIC slipnav::maps slipnav::common
-  PRIVATE slipnav::slip yaml-cpp Boost::filesystem ${SLIPNAV_LZ4} ${SLIPNAV_ZSTD} $<BUILD_INTERFACE:slipnav_rosbag> ${PCL_LIBRARIES} $<BUILD_INTERFACE:slipnav_warnings>)
+  PRIVATE slipnav::slip yaml-cpp Boost::filesystem ${SLIPNAV_LZ4} ${SLIPNAV_ZSTD} SQLite::SQLite3 $<BUILD_INTERFACE:slipnav_rosbag> ${PCL_LIBRARIES} $<BUILD_INTERFACE:slipnav_warnings>)
 target_include_directories(slipnav_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(slipnav_perception PRIVATE ${PCL_DEFINITIONS})
 

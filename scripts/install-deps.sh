@@ -20,6 +20,7 @@ packages=(
   libbz2-dev libroslz4-dev  # the bag check decompresses chunks as rosbag will
   libtf2-dev libgeometry-msgs-dev  # a bag's /tf and /tf_static bring each cloud into the fixed frame
   liblz4-dev libzstd-dev  # ROS 2 bags: MCAP chunks compressed with lz4 or zstd
+  libsqlite3-dev  # ROS 2 bags in sqlite3 storage
   # body collision (traversability/)
   libfcl-dev
   # the ROS 1 node (ros/): roscpp, the message packages and tf2 with plain CMake (no catkin); a real

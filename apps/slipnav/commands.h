@@ -3,6 +3,7 @@
 // CLI11 application (Add<Name>) and returns what runs it; main() only parses and dispatches.
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,6 +62,8 @@ struct CloudFrameOptions {
   std::string origin{"auto"};  // auto, none or x,y,z (metres, in the file's frame after the units)
   std::string fixed_frame;     // a bag with /tf: the frame its clouds are brought into (default: the root)
   bool no_tf{false};           // a bag's clouds as recorded, ignoring its /tf
+  double start_s{0.0};         // a bag: the window of recording time read, from its first message [s]
+  double end_s{std::numeric_limits<double>::infinity()};
 };
 
 struct SceneOptions {

@@ -19,13 +19,14 @@ void AddSceneOptions(CLI::App* cmd, SceneOptions* o, const std::string& default_
   cmd->add_option("--map", o->map_path, "terrain map (slipnav-terrain JSON); " + default_text)
       ->check(CLI::ExistingFile);
   cmd->add_option("--cloud", o->cloud_path,
-                  "recorded point cloud (PCD, PLY, text, ROS 1 bag, ROS 2 bag in MCAP), segmented into a terrain map first")
-      ->check(CLI::ExistingFile);
+                  "recorded point cloud (PCD, PLY, text, ROS 1 bag, ROS 2 bag: .mcap, .db3 or its folder), segmented "
+                  "into a terrain map first")
+      ->check(CLI::ExistingPath);
   cmd->add_option("--config", o->perception_config, "with --cloud: perception parameters (YAML)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--up", o->up, "with --cloud: gravity (none, auto, x,y,z, rpy:r,p,y deg, quat:w,x,y,z)");
   cmd->add_option("--topic", o->topic, "with a bag: the sensor_msgs/PointCloud2 topic");
-  AddCloudFrameOptions(cmd, &o->frame);
+  AddCloudFrameOptions(cmd, &o->frame, /*window_as_start_end=*/false);
   cmd->add_option("--octomap", o->octomap_path, "the occupied space (OctoMap .bt) for body collision")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-collision", o->no_collision, "no body collision");

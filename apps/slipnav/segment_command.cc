@@ -40,7 +40,7 @@ std::string DefaultScenePath(const std::string& name) {
   return std::string(SLIPNAV_SCENE_DIR) + "/" + name;
 }
 
-void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o) {
+void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o, bool window_as_start_end) {
   auto* units = cmd->add_option("--units", o->units, "the cloud file's length unit: m (default), cm or mm")
                     ->check(CLI::IsMember({"m", "cm", "mm"}));
   cmd->add_option("--scale", o->scale, "metres per unit of the cloud file's coordinates (instead of --units)")
@@ -55,6 +55,14 @@ void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o) {
                                 "of the TF tree)");
   cmd->add_flag("--no-tf", o->no_tf, "a bag with /tf: read the clouds as recorded, each in its own frame")
       ->excludes(fixed);
+  // --start and --end name the start and goal poses of plan and benchmark: there the window is
+  // --bag-start and --bag-end only.
+  cmd->add_option(window_as_start_end ? "--start,--bag-start" : "--bag-start", o->start_s,
+                  "a bag: read the messages recorded from this many seconds after its first [s]")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option(window_as_start_end ? "--end,--bag-end" : "--bag-end", o->end_s,
+                  "a bag: ... up to this many seconds after its first (default: to its end) [s]")
+      ->check(CLI::PositiveNumber);
 }
 
 namespace {
@@ -63,6 +71,8 @@ namespace {
 void ApplyCloudFrame(const CloudFrameOptions& o, perception::ReadOptions* ro) {
   ro->use_tf = !o.no_tf;
   ro->fixed_frame = o.fixed_frame;
+  ro->start_s = o.start_s;
+  ro->end_s = o.end_s;
   if (o.scale > 0.0) ro->metres_per_unit = o.scale;
   else if (o.units == "cm") ro->metres_per_unit = 0.01;
   else if (o.units == "mm") ro->metres_per_unit = 0.001;
@@ -104,7 +114,8 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   ApplyCloudFrame(o.frame, &ro);
   std::fprintf(stderr, "slipnav: reading %s\n", cloud_path.c_str());
   const perception::Cloud cloud = perception::ReadCloud(cloud_path, ro, read_report);
-  const bool from_bag = read_report->format == "bag" || read_report->format == "mcap";
+  const bool from_bag =
+      read_report->format == "bag" || read_report->format == "mcap" || read_report->format == "sqlite3";
   std::fprintf(stderr, "slipnav: %zu points (%lld in the %s; dropped %lld non-finite, %lld at (0,0,0))\n",
                cloud.points.size(), static_cast<long long>(read_report->points_in_file),
                from_bag ? "messages read" : "file",
@@ -211,18 +222,18 @@ int RunSegment(const SegmentOptions& o) {
 Command AddSegment(CLI::App& app) {
   auto seg = std::make_shared<SegmentOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "segment", "Recorded cloud (PCD, PLY, text, ROS 1 bag, ROS 2 bag in MCAP) -> terrain map JSON, PLY coloured by surface, OctoMap .bt");
+      "segment", "Recorded cloud (PCD, PLY, text, ROS 1 bag, ROS 2 bag in MCAP or sqlite3) -> terrain map JSON, PLY coloured by surface, OctoMap .bt");
   cmd->add_option("cloud", seg->cloud, "the cloud; default: the embedded two-ramp scene (maps/data/scenes)");
   cmd->add_option("--config", seg->config_path, "perception parameters (YAML; see --print-config)");
   cmd->add_option("--up", seg->up,
                   "gravity: none (levelled), auto, x,y,z (up in the cloud frame), rpy:r,p,y (deg) or quat:w,x,y,z");
-  cmd->add_option("--topic", seg->topic, "bag: the sensor_msgs/PointCloud2 topic");
+  cmd->add_option("--topic", seg->topic, "bag: the sensor_msgs/PointCloud2 topic (without: the bag's topics are listed)");
   cmd->add_option("--max-messages", seg->max_messages, "bag: read at most this many messages (0: all)");
-  cmd->add_option("--format", seg->format, "pcd, ply, text, bag or mcap (default: from the extension)");
+  cmd->add_option("--format", seg->format, "pcd, ply, text, bag, mcap or sqlite3 (default: from the extension)");
   cmd->add_option("--friction", seg->friction_labels, "friction labels (slipnav-friction/1 JSON)");
   cmd->add_option("-o,--output", seg->output, "terrain map; the PLY and .bt go beside it")->capture_default_str();
   cmd->add_flag("--print-config", seg->print_config, "print the default perception configuration (YAML) and exit");
-  AddCloudFrameOptions(cmd, &seg->frame);
+  AddCloudFrameOptions(cmd, &seg->frame, /*window_as_start_end=*/true);
   cmd->add_option("--max-points", seg->max_points, "refuse clouds with more points (about 120 B each at the peak)")
       ->capture_default_str();
   cmd->add_option("--png", seg->png_path, "write a top view of the terrain map (surfaces by slope, edges)");

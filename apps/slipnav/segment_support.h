@@ -20,8 +20,9 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
                                             perception::ReadReport* read_report,
                                             perception::PerceptionConfig* config_used = nullptr);
 
-/// --units, --scale and --origin on `cmd`.
-void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o);
+/// --units, --scale, --origin, the bag's TF and its window of time on `cmd`;
+/// `window_as_start_end`: the bag window is also --start/--end (where those do not name poses).
+void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o, bool window_as_start_end);
 
 /// A shipped sample scene file (maps/data/scenes), from the source tree or the installed data.
 std::string DefaultScenePath(const std::string& name);

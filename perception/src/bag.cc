@@ -1,7 +1,10 @@
 // ROS 1 bags through Debian's rosbag_storage (no ROS installation needed): sensor_msgs/PointCloud2
 // messages on one topic, accumulated under one fixed transform.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -323,10 +326,23 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
     if (opt.topic.empty()) throw InputError(path + ": a bag needs a topic (--topic NAME); " + PointCloud2Topics(bag));
     BagTransforms tf;
     if (opt.use_tf) tf.Read(bag, path);
-    rosbag::View view(bag, rosbag::TopicQuery(opt.topic));
-    report->messages_in_topic = static_cast<std::int64_t>(view.size());
-    if (view.size() == 0)
+    if (rosbag::View(bag, rosbag::TopicQuery(opt.topic)).size() == 0)
       throw InputError(path + ": no messages on topic '" + opt.topic + "'; " + PointCloud2Topics(bag));
+    // The window, in seconds from the bag's first message (ros::Time holds 2^32 s: clamped there).
+    rosbag::View whole(bag);
+    const ros::Time first = whole.getBeginTime();
+    auto after = [&](double s) {
+      const double t = std::min(first.toSec() + s, 4.0e9);
+      return std::isfinite(t) ? ros::Time(t) : ros::TIME_MAX;
+    };
+    rosbag::View view(bag, rosbag::TopicQuery(opt.topic), after(opt.start_s), after(opt.end_s));
+    report->messages_in_topic = static_cast<std::int64_t>(view.size());
+    if (view.size() == 0) {
+      char window[160];
+      std::snprintf(window, sizeof window, "' from %g s to %g s (--start, --end): the recording spans %.3f s",
+                    opt.start_s, opt.end_s, (whole.getEndTime() - first).toSec());
+      throw InputError(path + ": no messages on topic '" + opt.topic + window);
+    }
     for (const rosbag::MessageInstance& m : view) {
       if (opt.max_messages > 0 && report->messages >= opt.max_messages) break;
       if (m.getDataType() != ros::message_traits::DataType<sensor_msgs::PointCloud2>::value() ||

@@ -2,6 +2,7 @@
 
 #include "bag_tf.h"
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -54,7 +55,7 @@ void BagTransforms::Read(rosbag::Bag& bag, const std::string& path) {
   if (view.size() == 0) return;
   // The whole bag's transforms stay: the buffer's cache spans the recording.
   const double span_s = (view.getEndTime() - view.getBeginTime()).toSec();
-  buffer_ = std::make_unique<tf2::BufferCore>(ros::Duration(span_s + 10.0));
+  Begin(span_s);
   std::vector<std::uint8_t> raw;
   std::vector<geometry_msgs::TransformStamped> transforms;
   for (const rosbag::MessageInstance& m : view) {
@@ -76,6 +77,27 @@ void BagTransforms::Read(rosbag::Bag& bag, const std::string& path) {
 }
 
 BagTransforms::~BagTransforms() = default;
+
+void BagTransforms::Begin(double span_s) {
+  // ros::Duration holds ±2^31 s; a longer (or corrupt) span keeps everything anyway.
+  buffer_ = std::make_unique<tf2::BufferCore>(ros::Duration(std::clamp(span_s, 0.0, 2.0e9) + 10.0));
+}
+
+void BagTransforms::Add(const StampedTransform& s, bool is_static) {
+  if (!buffer_ || s.nsec >= 1'000'000'000u) return;  // not a time (ros::Time would throw)
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = ros::Time(s.sec, s.nsec);
+  t.header.frame_id = StripSlash(s.parent);
+  t.child_frame_id = StripSlash(s.child);
+  t.transform.translation.x = s.translation[0];
+  t.transform.translation.y = s.translation[1];
+  t.transform.translation.z = s.translation[2];
+  t.transform.rotation.x = s.rotation_xyzw[0];
+  t.transform.rotation.y = s.rotation_xyzw[1];
+  t.transform.rotation.z = s.rotation_xyzw[2];
+  t.transform.rotation.w = s.rotation_xyzw[3];
+  if (buffer_->setTransform(t, "bag", is_static)) parent_[t.child_frame_id] = t.header.frame_id;
+}
 
 std::string BagTransforms::RootOf(const std::string& frame) const {
   std::string f = StripSlash(frame);
@@ -101,7 +123,7 @@ bool BagTransforms::Lookup(const std::string& fixed, const std::string& frame, s
     const auto& p = t.transform.translation;
     *T = Eigen::Translation3d(p.x, p.y, p.z) * Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized();
     return true;
-  } catch (const tf2::TransformException&) {
+  } catch (const std::exception&) {  // tf2::TransformException, or a stamp ros::Time cannot hold
     return false;
   }
 }

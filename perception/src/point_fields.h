@@ -50,7 +50,6 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, const ReadO
 /// Refuses a cloud that would hold more than `max_points` points. @throws InputError naming `source`.
 void CheckPointBudget(std::int64_t points, std::int64_t max_points, const std::string& source);
 
-/// After all input: throws InputError naming `source` when no valid point is left.
 /// A bag's topic: its message type and how many messages it has.
 struct TopicSummary {
   std::string topic, type;
@@ -64,6 +63,7 @@ std::string DescribeBagTopics(const std::vector<TopicSummary>& topics, std::stri
 /// kilometres; a thousand times that is a cloud in millimetres) [m].
 constexpr double kMillimetreCloudSpan_m = 5.0e3;
 
+/// After all input: throws InputError naming `source` when no valid point is left.
 void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source);
 
 /// Appends the valid points of a PointCloud2 (rows of row_step bytes, padding skipped), checked as

@@ -1,8 +1,11 @@
-// ROS 2 bags in MCAP (ROS 2's default storage since Iron): sensor_msgs/msg/PointCloud2 in CDR on one
-// topic, accumulated as ROS 1 bags are. Our own reader of the MCAP records (mcap.dev/spec) and of
-// CDR, every length checked against what is left before it is used; chunks uncompressed, lz4
-// (frame format) or zstd. The file is scanned linearly (the summary is not needed for that), so a
-// bag cut off mid-recording is read up to its last whole message, with a warning.
+// ROS 2 bags in MCAP (ROS 2's default storage since Iron): our own reader of the MCAP records
+// (mcap.dev/spec), every length checked against what is left before it is used; chunks
+// uncompressed, lz4 (frame format) or zstd.
+//  - With a summary (a Statistics record and a Chunk Index for every chunk, as rosbag2's writer
+//    leaves), the topics and counts come from it and only the chunks holding a wanted topic in the
+//    wanted time are decompressed.
+//  - Without one (a bag cut off mid-recording, or a writer that leaves none) every record is
+//    scanned, and a cut-off bag is read up to its last whole message, with a warning.
 
 #include <lz4frame.h>
 #include <zstd.h>
@@ -10,21 +13,24 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <map>
 #include <memory>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "byte_reader.h"
-#include "point_fields.h"
 #include "readers.h"
+#include "ros2_bag.h"
 
 namespace slipnav::perception::internal {
 namespace {
 
 constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 constexpr std::uint64_t kMaxChunkBytes = 1ull << 30;  // 1 GiB uncompressed; recorders write a few MB
-constexpr const char* kPointCloud2 = "sensor_msgs/msg/PointCloud2";
 
 enum Opcode : std::uint8_t {
   kHeader = 0x01,
@@ -33,95 +39,29 @@ enum Opcode : std::uint8_t {
   kChannel = 0x04,
   kMessage = 0x05,
   kChunk = 0x06,
+  kChunkIndex = 0x08,
+  kStatistics = 0x0B,
   kDataEnd = 0x0F,
 };
 
 using Fields = ByteReader;  // MCAP is little-endian
 
 struct Channel {
+  std::uint16_t id{0}, schema_id{0};
   std::string topic, message_encoding;
-  std::uint16_t schema_id{0};
 };
 
-// Per topic over every file of a bag: its message type and count.
-struct TopicCount {
-  std::string type;
-  std::int64_t messages{0};
-};
-using TopicCounts = std::map<std::string, TopicCount>;
-
-std::string ListTopics(const TopicCounts& counts) {
-  std::vector<TopicSummary> topics;
-  for (const auto& [topic, t] : counts) topics.push_back({topic, t.type, t.messages});
-  return DescribeBagTopics(topics, kPointCloud2);
-}
-// CDR (XCDR1, as ROS 2's rmw writes it): a 4-byte encapsulation header (0x00 0x01 little-endian,
-// 0x00 0x00 big-endian), then the fields, each aligned to its size from the end of that header.
-class Cdr {
- public:
-  Cdr(const std::uint8_t* data, std::uint64_t size) : base_(data + 4), size_(size >= 4 ? size - 4 : 0) {
-    ok_ = size >= 4 && data[0] == 0x00 && (data[1] == 0x00 || data[1] == 0x01);
-    big_endian_ = ok_ && data[1] == 0x00;
-  }
-  bool ok() const { return ok_; }
-  bool big_endian() const { return big_endian_; }
-  bool U8(std::uint8_t* v) {
-    if (!ok_ || pos_ >= size_) return ok_ = false;
-    *v = base_[pos_++];
-    return true;
-  }
-  bool U32(std::uint32_t* v) {
-    pos_ = (pos_ + 3) & ~std::uint64_t{3};
-    if (!ok_ || pos_ > size_ || size_ - pos_ < 4) return ok_ = false;
-    std::memcpy(v, base_ + pos_, 4);
-    if (big_endian_) *v = __builtin_bswap32(*v);
-    pos_ += 4;
-    return true;
-  }
-  // A string: its length with the terminating NUL, then the bytes.
-  bool String(std::string* s) {
-    std::uint32_t n = 0;
-    if (!U32(&n) || n > size_ - pos_) return ok_ = false;
-    s->assign(reinterpret_cast<const char*>(base_ + pos_), n > 0 ? n - 1 : 0);
-    pos_ += n;
-    return true;
-  }
-  // A sequence<uint8>: its length, then the bytes (not copied).
-  bool Bytes(const std::uint8_t** data, std::uint32_t* n) {
-    if (!U32(n) || *n > size_ - pos_) return ok_ = false;
-    *data = base_ + pos_;
-    pos_ += *n;
-    return true;
-  }
-  std::uint64_t left() const { return size_ - pos_; }
-
- private:
-  const std::uint8_t* base_;
-  std::uint64_t size_, pos_{0};
-  bool ok_{false}, big_endian_{false};
+// What the summary says of a chunk: where it is, its time range, the channels in it.
+struct ChunkIndex {
+  std::uint64_t first_ns{0}, last_ns{0}, offset{0}, length{0};
+  std::set<std::uint16_t> channels;  // empty: the writer left no message index (any channel)
 };
 
-// sensor_msgs/msg/PointCloud2 in CDR → the plain view (its data pointing into `msg`).
-bool ParseCdrPointCloud2(const std::uint8_t* msg, std::uint64_t size, PointCloud2View* out, std::string* frame_id) {
-  Cdr c(msg, size);
-  std::uint32_t sec = 0, nanosec = 0, n_fields = 0;
-  if (!c.U32(&sec) || !c.U32(&nanosec) || !c.String(frame_id) || !c.U32(&out->height) || !c.U32(&out->width) ||
-      !c.U32(&n_fields) || n_fields > c.left() / 13)  // a field takes ≥ 13 bytes
-    return false;
-  for (std::uint32_t k = 0; k < n_fields; ++k) {
-    PointCloud2View::Field f;
-    std::uint8_t datatype = 0;
-    if (!c.String(&f.name) || !c.U32(&f.offset) || !c.U8(&datatype) || !c.U32(&f.count)) return false;
-    f.datatype = datatype;
-    out->fields.push_back(std::move(f));
-  }
-  std::uint8_t big = 0;
-  std::uint32_t n_data = 0;
-  if (!c.U8(&big) || !c.U32(&out->point_step) || !c.U32(&out->row_step) || !c.Bytes(&out->data, &n_data)) return false;
-  out->is_bigendian = big != 0;
-  out->data_size = n_data;
-  return true;  // is_dense and any padding after it are not needed
-}
+struct Statistics {
+  std::uint64_t messages{0}, first_ns{0}, last_ns{0};
+  std::uint32_t chunks{0};
+  std::map<std::uint16_t, std::uint64_t> per_channel;
+};
 
 // Grows `out` while a decompressor fills it, never past `size`: a chunk's declared size bounds the
 // allocation but is not allocated up front (a corrupt chunk may declare a gigabyte for a few bytes).
@@ -195,42 +135,107 @@ bool Decompress(const std::string& compression, const std::uint8_t* in, std::uin
   return *why = "a chunk compressed with '" + compression + "' (known: none, lz4, zstd)", false;
 }
 
-class McapReader {
- public:
-  McapReader(const std::string& path, const ReadOptions& opt, ReadReport* report, Cloud* out, TopicCounts* topics)
-      : path_(path), opt_(opt), report_(report), out_(out), topics_(topics) {}
+std::vector<std::uint8_t> ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw InputError(path + ": cannot open");
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(in.tellg()));
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size())))
+    throw InputError(path + ": read error");
+  return bytes;
+}
 
-  void Read(const std::vector<std::uint8_t>& file) {
-    if (file.size() < 8 || std::memcmp(file.data(), kMagic, 8) != 0)
+// A record visitor: every message with its channel.
+using OnMessage = std::function<void(const Channel&, std::uint64_t time_ns, const std::uint8_t*, std::uint64_t)>;
+
+class McapStorage : public Ros2Storage {
+ public:
+  explicit McapStorage(const std::string& path) : path_(path), file_(ReadBytes(path)) {
+    if (file_.size() < 8 || std::memcmp(file_.data(), kMagic, 8) != 0)
       throw InputError(path_ + ": not an MCAP file (no MCAP magic)");
-    Records(file.data() + 8, file.size() - 8, /*top_level=*/true);
+    ReadSummary();
   }
 
-  bool truncated() const { return truncated_; }
+  bool indexed() const override { return stats_.has_value(); }
+
+  void Survey(Ros2Survey* survey) override {
+    std::map<std::uint16_t, std::uint64_t> counts;
+    std::uint64_t first = std::numeric_limits<std::uint64_t>::max(), last = 0;
+    if (stats_) {
+      counts = stats_->per_channel;
+      if (stats_->messages > 0) first = stats_->first_ns, last = stats_->last_ns;
+    } else {
+      ScanFile([&](const Channel& ch, std::uint64_t t, const std::uint8_t*, std::uint64_t) {
+        ++counts[ch.id];
+        first = std::min(first, t);
+        last = std::max(last, t);
+      });
+    }
+    for (const auto& [id, ch] : channels_) {
+      Ros2Topic& topic = survey->topics[ch.topic];
+      topic.type = TypeOf(ch);
+      topic.encoding = ch.message_encoding;
+      const auto n = counts.find(id);
+      if (n != counts.end()) topic.messages += static_cast<std::int64_t>(n->second);
+    }
+    survey->first_ns = std::min(survey->first_ns, first);
+    survey->last_ns = std::max(survey->last_ns, last);
+  }
+
+  void Messages(const std::set<std::string>& topics, std::uint64_t begin_ns, std::uint64_t end_ns,
+                const Ros2MessageFn& fn) override {
+    const OnMessage on = [&](const Channel& ch, std::uint64_t t, const std::uint8_t* data, std::uint64_t size) {
+      if (t >= begin_ns && t <= end_ns && topics.count(ch.topic)) fn(ch.topic, t, data, size);
+    };
+    if (!stats_) return ScanFile(on);
+    std::set<std::uint16_t> wanted;
+    for (const auto& [id, ch] : channels_)
+      if (topics.count(ch.topic)) wanted.insert(id);
+    for (const ChunkIndex& c : chunks_) {
+      if (c.last_ns < begin_ns || c.first_ns > end_ns) continue;
+      if (!c.channels.empty() &&
+          std::none_of(wanted.begin(), wanted.end(), [&](std::uint16_t id) { return c.channels.count(id) > 0; }))
+        continue;
+      Chunk(file_.data() + c.offset + 9, c.length - 9, on);  // past the record's opcode and length
+    }
+  }
 
  private:
-  // The records of the file (top level: a cut-off file ends the scan with a warning) or of a chunk.
-  void Records(const std::uint8_t* p, std::uint64_t n, bool top_level) {
+  std::string TypeOf(const Channel& ch) const {
+    const auto s = schemas_.find(ch.schema_id);
+    return s == schemas_.end() ? "no schema" : s->second;
+  }
+
+  void Bad(const std::string& what) const { throw InputError(path_ + ": corrupt MCAP " + what); }
+
+  // Every record after the magic; a file cut off mid-record ends the scan with a warning.
+  void ScanFile(const OnMessage& on) {
+    if (Records(file_.data() + 8, file_.size() - 8, /*top_level=*/true, on) && !warned_cut_) {
+      warnings.push_back(path_ + ": cut off mid-record: read up to its last whole record");
+      warned_cut_ = true;
+    }
+  }
+
+  // The records of the file (top level) or of a chunk. Returns true when the top level is cut off.
+  bool Records(const std::uint8_t* p, std::uint64_t n, bool top_level, const OnMessage& on) {
     Fields f{p, n};
     while (f.left > 0) {
       std::uint8_t op = 0;
       std::uint64_t len = 0;
       if (!f.Int(&op) || !f.Int(&len) || len > f.left) {
-        if (!top_level) throw InputError(path_ + ": corrupt MCAP chunk: a record runs past the chunk");
-        truncated_ = true;  // cut off mid-record: what came before stands
-        return;
+        if (!top_level) Bad("chunk: a record runs past the chunk");
+        return true;  // cut off mid-record: what came before stands
       }
       const std::uint8_t* body = f.p;
       f.Skip(len);
-      if (op == kDataEnd || op == kFooter) return;
+      if (op == kDataEnd || op == kFooter) return false;
       if (op == kSchema) Schema(body, len);
       else if (op == kChannel) ChannelRecord(body, len);
-      else if (op == kMessage) Message(body, len);
-      else if (op == kChunk && top_level) Chunk(body, len);
+      else if (op == kMessage) Message(body, len, on);
+      else if (op == kChunk && top_level) Chunk(body, len, on);
     }
+    return false;
   }
-
-  void Bad(const std::string& what) const { throw InputError(path_ + ": corrupt MCAP " + what); }
 
   void Schema(const std::uint8_t* p, std::uint64_t n) {
     Fields f{p, n};
@@ -242,17 +247,14 @@ class McapReader {
 
   void ChannelRecord(const std::uint8_t* p, std::uint64_t n) {
     Fields f{p, n};
-    std::uint16_t id = 0;
     Channel ch;
-    if (!f.Int(&id) || !f.Int(&ch.schema_id) || !f.String(&ch.topic) || !f.String(&ch.message_encoding) ||
+    if (!f.Int(&ch.id) || !f.Int(&ch.schema_id) || !f.String(&ch.topic) || !f.String(&ch.message_encoding) ||
         !f.SkipPrefixed32())
       Bad("channel record");
-    const auto s = schemas_.find(ch.schema_id);
-    (*topics_)[ch.topic].type = s == schemas_.end() ? "no schema" : s->second;
-    channels_[id] = std::move(ch);
+    channels_[ch.id] = std::move(ch);
   }
 
-  void Chunk(const std::uint8_t* p, std::uint64_t n) {
+  void Chunk(const std::uint8_t* p, std::uint64_t n, const OnMessage& on) {
     Fields f{p, n};
     std::uint64_t start = 0, end = 0, size = 0, records = 0;
     std::uint32_t crc = 0;
@@ -265,10 +267,10 @@ class McapReader {
     std::string why;
     std::vector<std::uint8_t> inner;
     if (!Decompress(compression, f.p, records, size, &inner, &why)) Bad("chunk: " + why);
-    Records(inner.data(), inner.size(), /*top_level=*/false);
+    Records(inner.data(), inner.size(), /*top_level=*/false, on);
   }
 
-  void Message(const std::uint8_t* p, std::uint64_t n) {
+  void Message(const std::uint8_t* p, std::uint64_t n, const OnMessage& on) {
     Fields f{p, n};
     std::uint16_t channel = 0;
     std::uint32_t sequence = 0;
@@ -276,67 +278,96 @@ class McapReader {
     if (!f.Int(&channel) || !f.Int(&sequence) || !f.Int(&log_time) || !f.Int(&publish_time)) Bad("message record");
     const auto ch = channels_.find(channel);
     if (ch == channels_.end()) Bad("message record: channel " + std::to_string(channel) + " was never declared");
-    ++(*topics_)[ch->second.topic].messages;
-    if (opt_.topic.empty() || ch->second.topic != opt_.topic) return;
-    ++report_->messages_in_topic;
-    if (opt_.max_messages > 0 && report_->messages >= opt_.max_messages) return;
-    const auto s = schemas_.find(ch->second.schema_id);
-    const std::string type = s == schemas_.end() ? "no schema" : s->second;
-    if (type != kPointCloud2 || ch->second.message_encoding != "cdr")
-      throw InputError(path_ + ": topic '" + opt_.topic + "' carries " + type + " (" + ch->second.message_encoding +
-                       "), not sensor_msgs/msg/PointCloud2 in CDR; " + ListTopics(*topics_));
-    const std::string source = path_ + " (message " + std::to_string(report_->messages) + ")";
-    PointCloud2View view;
-    std::string frame_id;
-    if (!ParseCdrPointCloud2(f.p, f.left, &view, &frame_id))
-      throw InputError(source + ": not a well-formed CDR PointCloud2 (a length runs past the message)");
-    CheckPointBudget(static_cast<std::int64_t>(out_->points.size()) +
-                         static_cast<std::int64_t>(static_cast<std::uint64_t>(view.width) * view.height),
-                     opt_.max_points, path_);
-    if (out_->points.empty()) report_->organized = view.height > 1;
-    report_->fields.clear();
-    AppendPointCloud2(view, opt_.T_fixed, opt_, source, out_, report_);
-    ++report_->messages;
+    on(ch->second, log_time, f.p, f.left);
   }
 
-  const std::string& path_;
-  const ReadOptions& opt_;
-  ReadReport* report_;
-  Cloud* out_;
+  // The summary section, when the footer points at one: schemas, channels, statistics and chunk
+  // indexes. The index is used only when it is whole (one Chunk Index per chunk the statistics
+  // count, each pointing at a chunk record of the file); otherwise the file is scanned.
+  void ReadSummary() {
+    constexpr std::uint64_t kFooterRecord = 1 + 8 + 20;
+    if (file_.size() < 8 + kFooterRecord + 8 || std::memcmp(file_.data() + file_.size() - 8, kMagic, 8) != 0) return;
+    const std::uint64_t footer_at = file_.size() - 8 - kFooterRecord;
+    Fields footer{file_.data() + footer_at, kFooterRecord};
+    std::uint8_t op = 0;
+    std::uint64_t len = 0, summary_at = 0;
+    if (!footer.Int(&op) || !footer.Int(&len) || op != kFooter || len != 20 || !footer.Int(&summary_at)) return;
+    if (summary_at < 8 || summary_at >= footer_at) return;
+    Statistics stats;
+    bool have_stats = false;
+    std::vector<ChunkIndex> chunks;
+    try {
+      Fields f{file_.data() + summary_at, footer_at - summary_at};
+      while (f.left > 0) {
+        if (!f.Int(&op) || !f.Int(&len) || len > f.left) return;
+        const std::uint8_t* body = f.p;
+        f.Skip(len);
+        if (op == kSchema) Schema(body, len);
+        else if (op == kChannel) ChannelRecord(body, len);
+        else if (op == kStatistics) have_stats = ParseStatistics(body, len, &stats);
+        else if (op == kChunkIndex) {
+          chunks.emplace_back();
+          if (!ParseChunkIndex(body, len, summary_at, &chunks.back())) return;
+        }
+      }
+    } catch (const InputError&) {
+      return;  // a corrupt summary: the records themselves are scanned (and judged) instead
+    }
+    if (!have_stats || chunks.size() != stats.chunks || (stats.chunks == 0 && stats.messages > 0)) return;
+    std::sort(chunks.begin(), chunks.end(), [](const ChunkIndex& a, const ChunkIndex& b) { return a.offset < b.offset; });
+    stats_ = std::move(stats);
+    chunks_ = std::move(chunks);
+  }
+
+  static bool ParseStatistics(const std::uint8_t* p, std::uint64_t n, Statistics* s) {
+    Fields f{p, n};
+    std::uint16_t schemas = 0;
+    std::uint32_t channels = 0, attachments = 0, metadata = 0, map_bytes = 0;
+    if (!f.Int(&s->messages) || !f.Int(&schemas) || !f.Int(&channels) || !f.Int(&attachments) || !f.Int(&metadata) ||
+        !f.Int(&s->chunks) || !f.Int(&s->first_ns) || !f.Int(&s->last_ns) || !f.Int(&map_bytes) ||
+        map_bytes > f.left || map_bytes % 10 != 0)
+      return false;
+    for (std::uint32_t k = 0; k < map_bytes / 10; ++k) {
+      std::uint16_t id = 0;
+      std::uint64_t count = 0;
+      f.Int(&id);
+      f.Int(&count);
+      s->per_channel[id] += count;
+    }
+    return true;
+  }
+
+  // A Chunk Index whose chunk lies before the summary and is a chunk record of exactly its length.
+  bool ParseChunkIndex(const std::uint8_t* p, std::uint64_t n, std::uint64_t summary_at, ChunkIndex* c) const {
+    Fields f{p, n};
+    std::uint32_t map_bytes = 0;
+    if (!f.Int(&c->first_ns) || !f.Int(&c->last_ns) || !f.Int(&c->offset) || !f.Int(&c->length) ||
+        !f.Int(&map_bytes) || map_bytes > f.left || map_bytes % 10 != 0)
+      return false;
+    for (std::uint32_t k = 0; k < map_bytes / 10; ++k) {
+      std::uint16_t id = 0;
+      std::uint64_t offset = 0;
+      f.Int(&id);
+      f.Int(&offset);
+      c->channels.insert(id);
+    }
+    if (c->offset < 8 || c->length < 9 || c->offset > summary_at || c->length > summary_at - c->offset) return false;
+    std::uint64_t record_len = 0;
+    std::memcpy(&record_len, file_.data() + c->offset + 1, 8);
+    return file_[c->offset] == kChunk && record_len == c->length - 9;
+  }
+
+  std::string path_;
+  std::vector<std::uint8_t> file_;
   std::map<std::uint16_t, std::string> schemas_;
   std::map<std::uint16_t, Channel> channels_;
-  TopicCounts* topics_;
-  bool truncated_{false};
+  std::optional<Statistics> stats_;
+  std::vector<ChunkIndex> chunks_;
+  bool warned_cut_{false};
 };
-
-std::vector<std::uint8_t> ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(path + ": cannot open");
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(in.tellg()));
-  in.seekg(0);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size())))
-    throw InputError(path + ": read error");
-  return bytes;
-}
 
 }  // namespace
 
-Cloud ReadMcap(const std::vector<std::string>& paths, const ReadOptions& opt, ReadReport* report) {
-  report->format = "mcap";
-  Cloud out;
-  TopicCounts topics;
-  for (const std::string& path : paths) {
-    McapReader reader(path, opt, report, &out, &topics);
-    reader.Read(ReadBytes(path));
-    if (reader.truncated())
-      report->warnings.push_back(path + ": cut off mid-record: read up to its last whole record");
-  }
-  const std::string& name = paths.front();
-  if (opt.topic.empty()) throw InputError(name + ": a bag needs a topic (--topic NAME); " + ListTopics(topics));
-  if (report->messages_in_topic == 0)
-    throw InputError(name + ": no messages on topic '" + opt.topic + "'; " + ListTopics(topics));
-  RequireSomePoints(out, *report, name);
-  return out;
-}
+std::unique_ptr<Ros2Storage> OpenMcap(const std::string& path) { return std::make_unique<McapStorage>(path); }
 
 }  // namespace slipnav::perception::internal

@@ -12,8 +12,6 @@ Cloud ReadPcd(const std::string& path, const ReadOptions& opt, ReadReport* repor
 Cloud ReadPly(const std::string& path, const ReadOptions& opt, ReadReport* report);
 Cloud ReadText(const std::string& path, const ReadOptions& opt, ReadReport* report);
 Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* report);
-/// A ROS 2 bag in MCAP: its files in order (a split bag), accumulated as one.
-Cloud ReadMcap(const std::vector<std::string>& paths, const ReadOptions& opt, ReadReport* report);
 void QuietPcl();
 
 }  // namespace slipnav::perception::internal

@@ -1,6 +1,7 @@
 // perception: clouds as (N, 3) arrays in and out, and the pipeline from a cloud to the terrain map.
 
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "bindings.h"
@@ -30,6 +31,7 @@ py::dict ReportToDict(const perception::ReadReport& r) {
   d["messages_in_topic"] = r.messages_in_topic;
   d["fixed_frame"] = r.fixed_frame;
   d["skipped_no_transform"] = r.skipped_no_transform;
+  d["used_index"] = r.used_index;
   d["warnings"] = r.warnings;
   return d;
 }
@@ -52,7 +54,7 @@ void SetOrigin(const py::object& origin, perception::ReadOptions* o) {
 
 py::object ReadCloud(const std::string& path, const std::string& topic, const std::string& format, int max_messages,
                      std::int64_t max_points, bool return_report, double metres_per_unit, const py::object& origin,
-                     bool use_tf, const std::string& fixed_frame) {
+                     bool use_tf, const std::string& fixed_frame, double start_s, double end_s) {
   perception::ReadOptions o;
   o.topic = topic;
   o.format = format;
@@ -64,6 +66,8 @@ py::object ReadCloud(const std::string& path, const std::string& topic, const st
   SetOrigin(origin, &o);
   o.use_tf = use_tf;
   o.fixed_frame = fixed_frame;
+  o.start_s = start_s;
+  o.end_s = end_s;
   perception::ReadReport report;
   perception::Cloud cloud;
   {
@@ -118,13 +122,15 @@ void BindPerception(py::module_& m) {
   m.def("read_cloud", &ReadCloud, py::arg("path"), py::kw_only(), py::arg("topic") = "", py::arg("format") = "",
         py::arg("max_messages") = 0, py::arg("max_points") = 60'000'000, py::arg("return_report") = false,
         py::arg("metres_per_unit") = 1.0, py::arg("origin") = "auto", py::arg("use_tf") = true,
-        py::arg("fixed_frame") = "",
-        "Reads a PCD, PLY, text file or ROS 1 bag (with `topic`): the valid points as an (N, 3) float32 "
+        py::arg("fixed_frame") = "", py::arg("start_s") = 0.0,
+        py::arg("end_s") = std::numeric_limits<double>::infinity(),
+        "Reads a PCD, PLY, text file, ROS 1 bag or ROS 2 bag (.mcap, .db3 or its folder; with `topic`): the valid points as an (N, 3) float32 "
         "array, or (points, report) with return_report, the report holding the per-point mu_s where the "
         "file has one and the origin_m subtracted. Coordinates are scaled by metres_per_unit (0.001 for "
         "millimetres) and shifted by `origin` ('auto': a round kilometre near the data when a coordinate is "
         "beyond 10 km; 'none'; or (x, y, z) [m]) in double, before they become float. A bag with /tf brings "
-        "each cloud into `fixed_frame` (default: the TF tree's root) at its stamp, unless use_tf is False. "
+        "each cloud into `fixed_frame` (default: the TF tree's root) at its stamp, unless use_tf is False; "
+        "start_s and end_s choose the messages recorded that many seconds after the bag's first one. "
         "Raises DataError naming the file and the problem.");
   m.def(
       "write_pcd",

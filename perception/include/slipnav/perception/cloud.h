@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Point clouds in, point clouds out: the readers (PCD, PLY, whitespace/CSV text, ROS 1 bags) and
+/// Point clouds in, point clouds out: the readers (PCD, PLY, whitespace/CSV text, ROS 1 and ROS 2 bags) and
 /// the writers the tools need (PCD, a PLY coloured by surface, a PointCloud2 bag). Plain data: a
 /// cloud is its points and, when the file has one, a per-point static friction field. PCL and the
 /// ROS libraries stay in the .cc files.
@@ -9,6 +9,7 @@
 /// which several sensors write for "no return" — and counts them in the report.
 
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,7 +35,7 @@ struct Cloud {
 
 /// What a reader saw.
 struct ReadReport {
-  std::string format;                 ///< "pcd", "ply", "text", "bag"
+  std::string format;                 ///< "pcd", "ply", "text", "bag", "mcap", "sqlite3"
   std::int64_t points_in_file{0};     ///< every point, valid or not
   std::int64_t dropped_non_finite{0}; ///< NaN or infinite coordinates
   std::int64_t dropped_zero{0};       ///< exactly (0, 0, 0)
@@ -42,6 +43,9 @@ struct ReadReport {
   std::int64_t messages_in_topic{0};  ///< bag messages on the topic
   std::string fixed_frame;            ///< the frame the bag's TF brought the clouds into (empty: no TF)
   std::int64_t skipped_no_transform{0};  ///< bag clouds without a transform to fixed_frame at their stamp
+  /// A ROS 2 bag's own index located its messages (an MCAP summary with chunk indexes, SQLite's
+  /// table); false: every record of the file was scanned.
+  bool used_index{false};
   bool organized{false};
   std::vector<std::string> fields;    ///< field names in the file
   /// The shift subtracted from every point (after the units and T_fixed), in metres: zero unless
@@ -63,10 +67,17 @@ enum class OriginMode {
 
 /// Options of ReadCloud().
 struct ReadOptions {
-  std::string format;  ///< "pcd", "ply", "text", "bag", or empty: from the extension
+  /// "pcd", "ply", "text", "bag" (ROS 1), "mcap" or "sqlite3" (a ROS 2 bag's storage file), or
+  /// empty: from the extension (a folder with a metadata.yaml is a ROS 2 bag)
+  std::string format;
   // ROS bags
   std::string topic;                  ///< the sensor_msgs/PointCloud2 topic (required for a bag)
   int max_messages{0};                ///< 0: every message on the topic
+  /// The part of the recording read: messages recorded from start_s to end_s seconds after the bag's
+  /// first message (by the time the recorder received them, as `rosbag play --start` and
+  /// `ros2 bag play --start-offset` count it).
+  double start_s{0.0};
+  double end_s{std::numeric_limits<double>::infinity()};
   Eigen::Isometry3d T_fixed{Eigen::Isometry3d::Identity()};  ///< applied to every message's points
   /// Where the bag has /tf or /tf_static: each cloud is brought into `fixed_frame` (empty: the root
   /// of the TF tree above the first cloud's frame) at its stamp, interpolated, before T_fixed; a
