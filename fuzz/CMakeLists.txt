@@ -36,10 +36,13 @@ function(slipnav_fuzz_target name source)
   endif()
 endfunction()
 
-foreach(format pcd ply text bag mcap)
+foreach(format pcd ply text bag mcap sqlite3)
   slipnav_fuzz_target(${format} cloud_fuzz.cc LIBS slipnav::perception DEFINES SLIPNAV_FUZZ_FORMAT="${format}")
 endforeach()
 slipnav_fuzz_target(perception_yaml perception_yaml_fuzz.cc LIBS slipnav::perception)
+# The CDR decoders of ROS 2 messages, on the message bytes themselves (internal: perception/src).
+slipnav_fuzz_target(cdr cdr_fuzz.cc LIBS slipnav::perception)
+target_include_directories(fuzz_cdr PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
 # The whole pipeline on every input: far slower than a reader, so fewer runs in its short test.
 slipnav_fuzz_target(segment segment_fuzz.cc LIBS slipnav::perception RUNS 600)
 slipnav_fuzz_target(terrain_json terrain_json_fuzz.cc LIBS slipnav::maps_io)

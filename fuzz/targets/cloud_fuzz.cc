@@ -1,4 +1,4 @@
-// Fuzz target of one cloud reader (SLIPNAV_FUZZ_FORMAT: pcd, ply, text, bag or mcap): any bytes are
+// Fuzz target of one cloud reader (SLIPNAV_FUZZ_FORMAT: pcd, ply, text, bag, mcap or sqlite3): any bytes are
 // either a cloud that keeps the reader's promises or an InputError; never a crash, a leak, a hang,
 // an unbounded allocation or a NaN.
 

@@ -106,3 +106,16 @@ bool ParseCdrTfMessage(const std::uint8_t* msg, std::uint64_t size, std::vector<
 }
 
 }  // namespace slipnav::perception::internal
+
+namespace slipnav::perception {
+
+Cloud DecodeCdrPointCloud2(const std::uint8_t* data, std::size_t size, const Eigen::Isometry3d& T,
+                           const ReadOptions& options, const std::string& source, ReadReport* report) {
+  PointCloud2View view;
+  internal::CdrHeader header;
+  if (!internal::ParseCdrPointCloud2(data, size, &view, &header))
+    throw InputError(source + ": not a well-formed CDR PointCloud2 (a length runs past the message)");
+  return DecodePointCloud2(view, T, options, source, report);
+}
+
+}  // namespace slipnav::perception

@@ -284,6 +284,31 @@ TEST_F(Readers, BadInputsNameTheFileAndTheProblem) {
   ExpectBad(Path("junk.bag"), "bag", o);
 }
 
+// A window of recording time: rosbag records the messages at 1, 2, 3 and 4 s; the window counts
+// from the first of them.
+TEST_F(Readers, RosBagWindowOfRecordingTimePicksItsMessages) {
+  std::vector<Cloud> parts(4);
+  for (std::size_t i = 0; i < 40; ++i) parts[i / 10].points.push_back(cloud_.points[i]);
+  WritePointCloud2Bag(Path("drive.bag"), "/points", parts);
+  ReadOptions o;
+  o.topic = "/points";
+  o.start_s = 1.0;
+  o.end_s = 2.0;
+  ReadReport rr;
+  const Cloud middle = ReadCloud(Path("drive.bag"), o, &rr);
+  EXPECT_EQ(rr.messages, 2);
+  EXPECT_EQ(rr.messages_in_topic, 2);
+  ASSERT_EQ(middle.points.size(), 20u);
+  EXPECT_EQ(middle.points.front(), parts[1].points.front());
+  EXPECT_EQ(middle.points.back(), parts[2].points.back());
+  o.start_s = 3.5;
+  o.end_s = std::numeric_limits<double>::infinity();
+  ExpectBad(Path("drive.bag"), "no messages on topic '/points' from 3.5 s to inf s (--start, --end): the recording spans 3.000 s", o);
+  o.start_s = 2.0;
+  o.end_s = 1.0;
+  EXPECT_THROW(ReadCloud(Path("drive.bag"), o), std::invalid_argument);
+}
+
 // PLY written by hand: the three encodings, any numeric type, elements before the vertices and
 // list properties are read to the same values; a PCD with COUNT > 1 and integer fields too.
 TEST_F(Readers, PlyEncodingsTypesAndListsAndPcdCountsGiveTheWrittenValues) {

@@ -127,6 +127,12 @@ struct PointCloud2View {
 Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, const ReadOptions& options,
                         const std::string& source, ReadReport* report = nullptr);
 
+/// A sensor_msgs/msg/PointCloud2 serialised in CDR, as ROS 2 sends and records it (the bytes of an
+/// rclcpp::SerializedMessage, either byte order), decoded and checked as DecodePointCloud2() does.
+/// @throws InputError naming `source` also when a length runs past the message.
+Cloud DecodeCdrPointCloud2(const std::uint8_t* data, std::size_t size, const Eigen::Isometry3d& T,
+                           const ReadOptions& options, const std::string& source, ReadReport* report = nullptr);
+
 /// Writes x y z (and mu_s when present) as a PCD: "binary_compressed" (default), "binary" or "ascii".
 void WritePcd(const std::string& path, const Cloud& cloud, const std::string& encoding = "binary_compressed");
 
