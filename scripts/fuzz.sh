@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 runs=${1:-1000000}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(pcd ply text bag mcap perception_yaml segment terrain_json friction_labels octomap_bt robot_yaml score_json contact_json)
+[ ${#targets[@]} -gt 0 ] || targets=(pcd ply text bag mcap sqlite3 cdr perception_yaml segment terrain_json friction_labels octomap_bt robot_yaml score_json contact_json)
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 status=0

@@ -62,6 +62,7 @@ struct CloudFrameOptions {
   std::string origin{"auto"};  // auto, none or x,y,z (metres, in the file's frame after the units)
   std::string fixed_frame;     // a bag with /tf: the frame its clouds are brought into (default: the root)
   bool no_tf{false};           // a bag's clouds as recorded, ignoring its /tf
+  std::string transform;       // a bag: x,y,z,roll_deg,pitch_deg,yaw_deg of its clouds in the fixed frame
   double start_s{0.0};         // a bag: the window of recording time read, from its first message [s]
   double end_s{std::numeric_limits<double>::infinity()};
 };

@@ -17,6 +17,17 @@ inline bool ParseTriple(const std::string& text, double* a, double* b, double* c
          std::isfinite(*b) && std::isfinite(*c);
 }
 
+// Parses "a,b,...": exactly `n` finite numbers, comma-separated.
+inline bool ParseNumbers(const std::string& text, std::size_t n, double* out) {
+  std::istringstream is(text);
+  for (std::size_t k = 0; k < n; ++k) {
+    char comma = ',';
+    if ((k > 0 && (!(is >> comma) || comma != ',')) || !(is >> out[k]) || !std::isfinite(out[k])) return false;
+  }
+  char extra;
+  return !(is >> extra);
+}
+
 // Parses "x,y,yaw_deg" (metres, metres, degrees); on failure says why in *why.
 inline bool ParsePose(const std::string& text, planner::Pose2* out, std::string* why) {
   double x, y, yaw_deg;

@@ -55,14 +55,15 @@ void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o, bool window_as_st
                                 "of the TF tree)");
   cmd->add_flag("--no-tf", o->no_tf, "a bag with /tf: read the clouds as recorded, each in its own frame")
       ->excludes(fixed);
+  cmd->add_option("--transform", o->transform,
+                  "a bag: the pose of its clouds in the map's frame, x,y,z,roll_deg,pitch_deg,yaw_deg (m, degrees; "
+                  "R = Rz(yaw) Ry(pitch) Rx(roll)), for bags without /tf; applied after the TF where there is one");
   // --start and --end name the start and goal poses of plan and benchmark: there the window is
   // --bag-start and --bag-end only.
   cmd->add_option(window_as_start_end ? "--start,--bag-start" : "--bag-start", o->start_s,
-                  "a bag: read the messages recorded from this many seconds after its first [s]")
-      ->check(CLI::NonNegativeNumber);
+                  "a bag: read the messages recorded from this many seconds after its first [s]");
   cmd->add_option(window_as_start_end ? "--end,--bag-end" : "--bag-end", o->end_s,
-                  "a bag: ... up to this many seconds after its first (default: to its end) [s]")
-      ->check(CLI::PositiveNumber);
+                  "a bag: ... up to this many seconds after its first (default: to its end) [s]");
 }
 
 namespace {
@@ -73,6 +74,16 @@ void ApplyCloudFrame(const CloudFrameOptions& o, perception::ReadOptions* ro) {
   ro->fixed_frame = o.fixed_frame;
   ro->start_s = o.start_s;
   ro->end_s = o.end_s;
+  if (!o.transform.empty()) {
+    double v[6];
+    if (!ParseNumbers(o.transform, 6, v))
+      throw std::invalid_argument("--transform '" + o.transform +
+                                  "': expected x,y,z,roll_deg,pitch_deg,yaw_deg (metres, degrees)");
+    ro->T_fixed = Eigen::Translation3d(v[0], v[1], v[2]) *
+                  Eigen::AngleAxisd(slip::DegToRad(v[5]), Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(slip::DegToRad(v[4]), Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(slip::DegToRad(v[3]), Eigen::Vector3d::UnitX());
+  }
   if (o.scale > 0.0) ro->metres_per_unit = o.scale;
   else if (o.units == "cm") ro->metres_per_unit = 0.01;
   else if (o.units == "mm") ro->metres_per_unit = 0.001;
@@ -116,6 +127,9 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   const perception::Cloud cloud = perception::ReadCloud(cloud_path, ro, read_report);
   const bool from_bag =
       read_report->format == "bag" || read_report->format == "mcap" || read_report->format == "sqlite3";
+  if (!from_bag && !o.frame.transform.empty())
+    throw std::invalid_argument("--transform applies to the clouds of a bag; " + cloud_path + " is a " +
+                                read_report->format + " file");
   std::fprintf(stderr, "slipnav: %zu points (%lld in the %s; dropped %lld non-finite, %lld at (0,0,0))\n",
                cloud.points.size(), static_cast<long long>(read_report->points_in_file),
                from_bag ? "messages read" : "file",

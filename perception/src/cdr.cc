@@ -11,7 +11,7 @@ namespace {
 // fields, each aligned to its size counted from the end of that header.
 class Cdr {
  public:
-  Cdr(const std::uint8_t* data, std::uint64_t size) : base_(data + 4), size_(size >= 4 ? size - 4 : 0) {
+  Cdr(const std::uint8_t* data, std::uint64_t size) : base_(size >= 4 ? data + 4 : data), size_(size >= 4 ? size - 4 : 0) {
     ok_ = size >= 4 && data[0] == 0x00 && (data[1] == 0x00 || data[1] == 0x01);
     big_endian_ = ok_ && data[1] == 0x00;
   }

@@ -368,6 +368,7 @@ void LabelsAndOccupancy(const Cloud& cloud, const internal::VoxelGrid& g, const 
                         const internal::BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                         SegmentResult* out) {
   out->occupancy.resolution_m = c.octomap_resolution_m;
+  out->occupancy.frame_origin_m = cloud.origin_m;
   out->point_surface.assign(cloud.points.size(), -1);
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     const std::int32_t v = g.point_voxel[i];

@@ -98,10 +98,11 @@ class SqliteStorage : public Ros2Storage {
     while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) {
       const auto topic = topics_.find(sqlite3_column_int64(q.get(), 0));
       if (topic == topics_.end()) continue;
-      const void* blob = sqlite3_column_blob(q.get(), 2);
-      const int size = sqlite3_column_bytes(q.get(), 2);
-      fn(topic->second.name, AsTime(sqlite3_column_int64(q.get(), 1)), static_cast<const std::uint8_t*>(blob),
-         static_cast<std::uint64_t>(std::max(size, 0)));
+      static const std::uint8_t kEmpty = 0;
+      const void* blob = sqlite3_column_blob(q.get(), 2);  // null for an empty (or NULL) blob
+      const int size = blob ? sqlite3_column_bytes(q.get(), 2) : 0;
+      fn(topic->second.name, AsTime(sqlite3_column_int64(q.get(), 1)),
+         blob ? static_cast<const std::uint8_t*>(blob) : &kEmpty, static_cast<std::uint64_t>(std::max(size, 0)));
     }
     if (rc != SQLITE_DONE) Fail("its messages cannot be read");
   }

@@ -55,6 +55,17 @@ def test_utm_cloud_gives_the_original_map(cli, tmp_path):
     assert shifted.pop("format") == "slipnav-terrain/2" and shifted.pop("frame_origin_m") == UTM.tolist()
     original.pop("format")
     assert same_map(shifted, original) and len(shifted["surfaces"]) == len(original["surfaces"]) >= 5
+    # The OctoMap beside it says its frame in a header comment, which OctoMap's reader skips: its
+    # cells are those of the unshifted cloud's.
+    with open(tmp_path / "utm.bt", "rb") as f:
+        header = f.read(400)
+    assert header.startswith(b"# Octomap OcTree binary file\n# slipnav frame_origin_m 512000 5403000 0\n")
+    with open(tmp_path / "local.bt", "rb") as f:
+        assert b"frame_origin_m" not in f.read(400)
+    cells_utm, res_utm = slipnav.read_occupancy_bt(str(tmp_path / "utm.bt"))
+    cells_local, res_local = slipnav.read_occupancy_bt(str(tmp_path / "local.bt"))
+    assert res_utm == res_local and len(cells_local) > 10
+    np.testing.assert_array_equal(cells_utm, cells_local)
     # A given origin, with the height too.
     high = write_text(tmp_path / "high.xyz", p + UTM + [0.0, 0.0, 312.0])
     given, err = segment(cli, high, tmp_path / "high.json", "--origin", "512000,5403000,312")
@@ -136,3 +147,19 @@ def test_outputs_say_their_frame(cli, tmp_path):
         json.dump(doc, f)
     with pytest.raises(slipnav.DataError, match="frame_origin_m: needs format slipnav-terrain/2"):
         slipnav.load_terrain_map(str(tmp_path / "v1.json"))
+
+
+def test_a_bag_without_tf_placed_by_transform(cli, tmp_path):
+    """The scene as a sensor mounted upside down and turned 90° sees it (x, y, z → y, x, -z: exact
+    in float), in a ROS 2 bag without /tf: --transform with the sensor's pose gives the scene's map."""
+    from test_ros2_bags import POINTCLOUD2, pointcloud2, write_db3
+    p = scene_points()
+    original, _ = segment(cli, write_text(tmp_path / "local.xyz", p), tmp_path / "local.json")
+    in_sensor = np.stack([p[:, 1], p[:, 0], -p[:, 2]], axis=1).astype(np.float32)
+    bag = write_db3(tmp_path / "mounted.db3", [("/points", POINTCLOUD2, 10**9, pointcloud2(in_sensor, 1.0))], 4)
+    placed, _ = segment(cli, bag, tmp_path / "placed.json", "--topic", "/points", "--transform", "0,0,0,180,0,90")
+    assert same_map(placed, original)
+    as_recorded, _ = segment(cli, bag, tmp_path / "recorded.json", "--topic", "/points")
+    assert not same_map(as_recorded, original, tol=0.01)
+    done = run([cli, "segment", bag, "--topic", "/points", "--transform", "0,0,0,180", "-o", str(tmp_path / "x.json")])
+    assert done.returncode == 1 and "--transform '0,0,0,180': expected x,y,z,roll_deg,pitch_deg,yaw_deg" in done.stderr

@@ -4,16 +4,36 @@
 #include "slipnav/common/errors.h"
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <sstream>
 #include <stdexcept>
 
 #include <octomap/OcTree.h>
 
 namespace slipnav::maps::io {
 namespace {
+
+constexpr const char* kFrameOriginComment = "# slipnav frame_origin_m";
+
+// The frame_origin_m comment among the header's lines (before "data"), or zero.
+Eigen::Vector3d ReadFrameOrigin(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  const std::string key = kFrameOriginComment;
+  for (int k = 0; k < 64 && std::getline(in, line) && line.rfind("data", 0) != 0; ++k) {
+    if (line.rfind(key, 0) != 0) continue;
+    std::istringstream values(line.substr(key.size()));
+    Eigen::Vector3d o;
+    if (!(values >> o.x() >> o.y() >> o.z()) || !o.allFinite())
+      throw DataError(path + ": malformed '" + key + "' line: expected three finite numbers [m]");
+    return o;
+  }
+  return Eigen::Vector3d::Zero();
+}
 
 // OctoMap reports progress ("Writing N nodes to output stream... done.") on std::cout and std::cerr.
 class QuietStdout {
@@ -100,8 +120,18 @@ void WriteOccupancyBt(const std::string& path, const OccupancyMap& occupancy) {
   tree.updateInnerOccupancy();
   tree.toMaxLikelihood();
   tree.prune();
+  std::ostringstream bt;
+  if (!tree.writeBinary(bt)) throw DataError(path + ": cannot write the OctoMap");
+  std::string bytes = bt.str();
+  if (!occupancy.frame_origin_m.isZero(0.0)) {
+    // OctoMap's header invites comments after its first line ("feel free to add / change comments").
+    char line[160];
+    std::snprintf(line, sizeof line, "%s %.17g %.17g %.17g\n", kFrameOriginComment, occupancy.frame_origin_m.x(),
+                  occupancy.frame_origin_m.y(), occupancy.frame_origin_m.z());
+    bytes.insert(bytes.find('\n') + 1, line);
+  }
   std::ofstream out(path, std::ios::binary);
-  const bool ok = out && tree.writeBinary(out) && out.flush();
+  const bool ok = out && out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())) && out.flush();
   if (!ok) throw DataError(path + ": cannot write the OctoMap");
 }
 
@@ -134,6 +164,7 @@ OccupancyMap ReadOccupancyBt(const std::string& path) {
                              " cells at its resolution of " + std::to_string(tree.getResolution()) + " m");
   OccupancyMap occupancy;
   occupancy.resolution_m = res;
+  occupancy.frame_origin_m = ReadFrameOrigin(path);
   std::vector<Eigen::Vector3d>& out = occupancy.occupied_W;
   out.reserve(cells);
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {

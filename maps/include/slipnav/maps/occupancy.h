@@ -14,6 +14,9 @@ namespace slipnav::maps {
 struct OccupancyMap {
   double resolution_m{0.05};
   std::vector<Eigen::Vector3d> occupied_W;
+  /// Where W's origin lies in the recorded cloud's own frame (the shift a georeferenced cloud was
+  /// read with; the terrain map's frame_origin_m) [m]. Zero when the cloud was not shifted.
+  Eigen::Vector3d frame_origin_m{Eigen::Vector3d::Zero()};
 };
 
 }  // namespace slipnav::maps

@@ -11,7 +11,10 @@
 namespace slipnav::maps::io {
 
 /// Marks the cell of every point occupied (endpoint updates, no ray casting: the free space of a
-/// terrain cloud is not needed for body collision) and writes the tree. @throws std::runtime_error
+/// terrain cloud is not needed for body collision) and writes the tree. A nonzero frame_origin_m is
+/// written as a comment line of the header, which OctoMap's readers skip:
+///   # slipnav frame_origin_m X Y Z
+/// @throws std::runtime_error
 void WriteOccupancyBt(const std::string& path, const OccupancyMap& occupancy);
 
 /// Checks that a file is a well-formed OctoMap binary tree before OctoMap reads it: OctoMap's own
@@ -20,8 +23,9 @@ void WriteOccupancyBt(const std::string& path, const OccupancyMap& occupancy);
 /// @throws std::runtime_error naming the file and what is wrong.
 void CheckOccupancyBt(const std::string& path);
 
-/// Reads a `.bt` (checked first): its resolution and the centre of every occupied cell at that
-/// resolution (a pruned leaf is listed cell by cell). @throws std::runtime_error naming the file.
+/// Reads a `.bt` (checked first): its resolution, the centre of every occupied cell at that
+/// resolution (a pruned leaf is listed cell by cell) and the frame_origin_m comment where the header
+/// has one. @throws std::runtime_error naming the file.
 OccupancyMap ReadOccupancyBt(const std::string& path);
 
 }  // namespace slipnav::maps::io
