@@ -5,7 +5,8 @@ ridges, valleys and steps, 12 m wide) laid side by side until it is 200 m x 204 
 (0.25 m cells, 8 headings: 5.2 M states) is computed in one process (Evaluator.costmap), then by
 slipnav.distributed.tiled_costmap on a LocalCluster of 1 and of 2 worker processes of one thread
 each; every result is checked equal, cell for cell, to the one-process costmap. The three run in
-turn for --repeats rounds (each Dask run on a fresh cluster after a warm-up job); the speed-up is
+turn for --repeats rounds, in the reverse order every other round (each Dask run on a fresh
+cluster after a warm-up job); the speed-up is
 the median of the rounds' ratios; the per-tile overhead is (1-worker time - one-process time) /
 tiles.
 
@@ -112,9 +113,16 @@ def main():
     one, w1, w2, cpu2 = [], [], [], []
     _, whole = timed_once(lambda: ev.costmap(args.resolution, args.headings))  # warm-up
     for r in range(args.repeats):
-        t1, _ = timed_once(lambda: ev.costmap(args.resolution, args.headings))
-        tw1, _, cm1 = dask_run(1, terrain, args)
-        tw2, c2, cm2 = dask_run(2, terrain, args)
+        # Even rounds run (one process, 1 worker, 2 workers), odd rounds the reverse: a drift of the
+        # machine's speed across a round then favours neither side of the ratio over two rounds.
+        if r % 2 == 0:
+            t1, _ = timed_once(lambda: ev.costmap(args.resolution, args.headings))
+            tw1, _, cm1 = dask_run(1, terrain, args)
+            tw2, c2, cm2 = dask_run(2, terrain, args)
+        else:
+            tw2, c2, cm2 = dask_run(2, terrain, args)
+            tw1, _, cm1 = dask_run(1, terrain, args)
+            t1, _ = timed_once(lambda: ev.costmap(args.resolution, args.headings))
         for cm in (cm1, cm2):
             if not (np.array_equal(cm.isg, whole.isg, equal_nan=True) and cm.verdicts == whole.verdicts):
                 sys.exit("tiled costmap differs from the one-process costmap")
