@@ -1,6 +1,7 @@
 // Validity checks per second (Google Benchmark) on the two-ramp scene: the slip-aware check, the
 // same with FCL body collision, and a slope-only baseline (the same terrain lookups and settled
-// pose, only the inclination tested).
+// pose, only the inclination tested); and the costmap of the scene on 1 and 2 threads (states per
+// second of wall time).
 // Run: cmake --workflow --preset bench && build/bench/bench/planner_bench
 
 #include <benchmark/benchmark.h>
@@ -8,6 +9,7 @@
 #include <random>
 
 #include "slipnav/maps/sim/scenes.h"
+#include "slipnav/traversability/costmap.h"
 #include "slipnav/traversability/pose_evaluator.h"
 
 namespace {
@@ -71,12 +73,31 @@ void Check(benchmark::State& st, bool slope_only, bool collision = false) {
   if (collision) st.counters["occupied_cells"] = static_cast<double>(cells);
 }
 
+// The whole scene's costmap at 0.05 m x 16 headings, on st.range(0) threads.
+void BM_Costmap(benchmark::State& st) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+  const traversability::PoseEvaluator ev(map, slip::LazaroRobot());
+  traversability::CostmapOptions o;
+  o.resolution_m = 0.05;
+  o.headings = 16;
+  o.threads = static_cast<int>(st.range(0));
+  std::int64_t states = 0;
+  for (auto _ : st) {
+    const traversability::Costmap cm = traversability::ComputeCostmap(ev, o);
+    states = static_cast<std::int64_t>(cm.width) * cm.height * cm.headings;
+    benchmark::DoNotOptimize(cm.isg.data());
+  }
+  st.SetItemsProcessed(st.iterations() * states);
+  st.counters["states"] = static_cast<double>(states);
+}
+
 void BM_SlipCheck(benchmark::State& st) { Check(st, false); }
 void BM_SlopeOnlyCheck(benchmark::State& st) { Check(st, true); }
 void BM_SlipCheckWithCollision(benchmark::State& st) { Check(st, false, true); }
 BENCHMARK(BM_SlipCheck);
 BENCHMARK(BM_SlipCheckWithCollision);
 BENCHMARK(BM_SlopeOnlyCheck);
+BENCHMARK(BM_Costmap)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

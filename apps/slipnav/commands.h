@@ -130,6 +130,7 @@ struct CostmapCommandOptions {
   std::string robot_path, output_dir{"slipnav_costmap"};
   double resolution_m{0.05};
   int headings{16};
+  int threads{0};  // 0: one per core
   double threshold{0.2};
 };
 int RunCostmap(const CostmapCommandOptions& options);

@@ -54,6 +54,7 @@ int RunCostmap(const CostmapCommandOptions& o) {
     traversability::CostmapOptions co;
     co.resolution_m = o.resolution_m;
     co.headings = o.headings;
+    co.threads = o.threads;
     std::fprintf(stderr, "slipnav costmap: %d headings over the map at %.3f m\n", o.headings, o.resolution_m);
     const traversability::Costmap cm = traversability::ComputeCostmap(ev, co);
     traversability::WriteCostmapFiles(cm, o.threshold, o.output_dir);
@@ -74,6 +75,9 @@ Command AddCostmap(CLI::App& app) {
   cmd->add_option("--robot", opt->robot_path, "robot description (YAML)")->check(CLI::ExistingFile);
   cmd->add_option("--resolution", opt->resolution_m, "cell size [m]")->capture_default_str();
   cmd->add_option("--headings", opt->headings, "heading bins over 360 deg")->capture_default_str();
+  cmd->add_option("--threads", opt->threads, "threads evaluating the cells, 0: one per core (the same costmap for any)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--threshold", opt->threshold, "Isg below this is lethal")->capture_default_str();
   cmd->add_option("-o,--output", opt->output_dir, "output folder")->capture_default_str();
   return {cmd, [opt] { return RunCostmap(*opt); }};

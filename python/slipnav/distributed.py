@@ -273,7 +273,9 @@ def configure_dask():
 
     environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     environ.pop("MALLOC_TRIM_THRESHOLD_", None)
-    dask.config.set({"distributed.nanny.pre-spawn-environ": environ})
+    # The workers' statistical profiler samples every 10 ms and sends its profiles to the scheduler
+    # each second: CPU taken from the tiles on a machine whose cores all compute.
+    dask.config.set({"distributed.nanny.pre-spawn-environ": environ, "distributed.worker.profile.enabled": False})
 
 
 @contextlib.contextmanager

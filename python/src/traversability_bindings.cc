@@ -190,10 +190,13 @@ void BindTraversability(py::module_& m) {
       .def_property_readonly("reach_xy_m", &tr::PoseEvaluator::reach_xy_m)
       .def(
           "costmap",
-          [](const tr::PoseEvaluator& e, double res, int headings) {
-            return tr::ComputeCostmap(e, {res, headings});
+          [](const tr::PoseEvaluator& e, double res, int headings, int threads) {
+            if (threads < 0) throw py::value_error("threads = " + std::to_string(threads) + ": must be >= 0 (0: one per core)");
+            return tr::ComputeCostmap(e, {res, headings, threads});
           },
-          py::arg("resolution_m") = 0.05, py::arg("headings") = 16, py::call_guard<py::gil_scoped_release>())
+          py::arg("resolution_m") = 0.05, py::arg("headings") = 16, py::kw_only(), py::arg("threads") = 0,
+          py::call_guard<py::gil_scoped_release>(),
+          "The costmap of the whole map, on `threads` threads (0: one per core; the same costmap for any count)")
       .def(
           "costmap_window",
           [](const tr::PoseEvaluator& e, int headings, const tr::CostmapGrid& g, int row0, int col0, int rows, int cols) {

@@ -49,6 +49,7 @@ NodeParams ReadParams(const ros::NodeHandle& pnh) {
   p.threshold = Param(pnh, "threshold", p.threshold);
   p.resolution_m = Param(pnh, "resolution", p.resolution_m);
   p.headings = Param(pnh, "headings", p.headings);
+  p.threads = Param(pnh, "threads", p.threads);
   p.delta = Param(pnh, "delta", p.delta);
   p.contact_set = Param(pnh, "contact_set", p.contact_set);
   p.collision = Param(pnh, "collision", p.collision);
@@ -61,6 +62,7 @@ NodeParams ReadParams(const ros::NodeHandle& pnh) {
   if (!(p.threshold >= 0.0 && p.threshold <= 1.0)) Refuse("threshold", num(p.threshold), "must be in [0, 1]");
   if (!(p.resolution_m > 0.0)) Refuse("resolution", num(p.resolution_m), "must be > 0");
   if (p.headings < 1 || p.headings > 360) Refuse("headings", std::to_string(p.headings), "must be in [1, 360]");
+  if (p.threads < 0) Refuse("threads", std::to_string(p.threads), "must be >= 0 (0: one per core)");
   if (p.delta != "rules" && p.delta != "mechanics") Refuse("delta", "'" + p.delta + "'", "must be rules or mechanics");
   if (!(p.window_m >= 0.0)) Refuse("window_m", num(p.window_m), "must be >= 0 (0: the whole map)");
   if (p.max_points < 1) Refuse("max_points", std::to_string(p.max_points), "must be >= 1");
@@ -189,6 +191,7 @@ void SlipnavNode::UseTerrain(perception::SegmentResult seg, const ros::Time& sta
   traversability::CostmapOptions co;
   co.resolution_m = params_.resolution_m;
   co.headings = params_.headings;
+  co.threads = params_.threads;
   traversability::Costmap cm;
   try {
     cm = traversability::ComputeCostmap(*evaluator, co);

@@ -25,6 +25,7 @@ struct NodeParams {
   std::string planner{"RRTConnect"};
   double planning_time_s{2.0}, threshold{0.2}, resolution_m{0.1};
   int headings{8};
+  int threads{0};  ///< threads of the costmap evaluation, 0: one per core
   std::string delta{"rules"};
   bool contact_set{false}, collision{true};
   double window_m{0.0};  ///< 0: accumulate the whole map; else a square of this side around base_frame

@@ -33,11 +33,11 @@ def test_costmap_files_equal_the_cli(cli, tmp_path, segmented):
     map_path, bt = segmented
     out_cli = tmp_path / "cli"
     done = run([cli, "costmap", "--map", map_path, "--octomap", bt, "--resolution", "0.1", "--headings", "4",
-                "-o", str(out_cli)])
+                "--threads", "3", "-o", str(out_cli)])
     assert done.returncode == 0, done.stderr
     occ, res = slipnav.read_occupancy_bt(bt)
     ev = slipnav.Evaluator(slipnav.load_terrain_map(map_path), occupancy=occ, occupancy_resolution_m=res)
-    cm = ev.costmap(0.1, 4)
+    cm = ev.costmap(0.1, 4, threads=1)  # the files of 3 threads (the CLI's) and of one: the same bytes
     assert cm.isg.shape == (4, cm.height, cm.width) and cm.worst.shape == (cm.height, cm.width)
     np.testing.assert_array_equal(np.nanmin(cm.isg, axis=0), cm.worst)
     out_py = tmp_path / "py"

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -166,6 +167,44 @@ TEST(Costmap, VerdictCountsAndTheMechanicsModelEvaluatesWhatThePapersCannot) {
   for (auto r : {traversability::Rejection::kOffMap, traversability::Rejection::kWheelOverGap, traversability::Rejection::kUnsupportedSplit,
                  traversability::Rejection::kLiftedWheel})
     EXPECT_EQ(cm[0].verdicts[static_cast<size_t>(r)], cm[1].verdicts[static_cast<size_t>(r)]) << ToString(r);
+}
+
+}  // namespace
+}  // namespace slipnav::traversability
+
+namespace slipnav::traversability {
+namespace {
+
+// The same costmap, bit for bit, for any thread count: each cell is computed whole by one thread
+// and the verdict counts are integer sums. Compared against one thread, on the two-ramp scene
+// (lethal, valid, unknown and off-map cells) and on a window of it.
+TEST(Costmap, AnyThreadCountGivesTheSameCostmapBitForBit) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+  const PoseEvaluator ev(map, slip::LazaroRobot());
+  CostmapOptions o;
+  o.resolution_m = 0.2;
+  o.headings = 6;
+  o.threads = 1;
+  const Costmap one = ComputeCostmap(ev, o);
+  std::int64_t states = 0;
+  for (std::int64_t v : one.verdicts) states += v;
+  ASSERT_GT(states, 1000);
+  ASSERT_GT(one.verdicts[static_cast<size_t>(Rejection::kNone)], 0);
+  ASSERT_GT(one.verdicts[static_cast<size_t>(Rejection::kBelowThreshold)], 0);
+  for (int threads : {2, 3, 8, 0}) {
+    o.threads = threads;
+    const Costmap many = ComputeCostmap(ev, o);
+    ASSERT_EQ(many.isg.size(), one.isg.size());
+    EXPECT_EQ(std::memcmp(many.isg.data(), one.isg.data(), one.isg.size() * sizeof(float)), 0) << threads;
+    EXPECT_EQ(std::memcmp(many.worst.data(), one.worst.data(), one.worst.size() * sizeof(float)), 0) << threads;
+    EXPECT_EQ(many.verdicts, one.verdicts) << threads;
+  }
+  const CostmapGrid g = CostmapGridFor(*map, o.resolution_m);
+  const CellWindow win{3, 5, g.height - 6, g.width - 9};
+  const Costmap w1 = ComputeCostmapWindow(ev, o.headings, g, win, 1);
+  const Costmap w4 = ComputeCostmapWindow(ev, o.headings, g, win, 4);
+  EXPECT_EQ(std::memcmp(w1.isg.data(), w4.isg.data(), w1.isg.size() * sizeof(float)), 0);
+  EXPECT_EQ(w1.verdicts, w4.verdicts);
 }
 
 }  // namespace

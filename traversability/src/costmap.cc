@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
+
+#include "slipnav/common/parallel.h"
 
 namespace slipnav::traversability {
 
@@ -26,10 +29,39 @@ CostmapGrid CostmapGridFor(const maps::TerrainMap& map, double resolution_m) {
 
 Costmap ComputeCostmap(const PoseEvaluator& ev, const CostmapOptions& o) {
   const CostmapGrid g = CostmapGridFor(ev.map(), o.resolution_m);
-  return ComputeCostmapWindow(ev, o.headings, g, {0, 0, g.height, g.width});
+  return ComputeCostmapWindow(ev, o.headings, g, {0, 0, g.height, g.width}, o.threads);
 }
 
-Costmap ComputeCostmapWindow(const PoseEvaluator& ev, int headings, const CostmapGrid& g, const CellWindow& win) {
+namespace {
+
+using Verdicts = std::array<std::int64_t, static_cast<size_t>(Rejection::kCount)>;
+
+// One row of a window: each cell's Isg per heading and their minimum, the verdicts counted.
+void CostmapRow(const PoseEvaluator& ev, const CostmapGrid& g, const CellWindow& win, int r, Costmap* cm,
+                Verdicts* verdicts) {
+  const maps::TerrainMap& map = ev.map();
+  for (int c = 0; c < cm->width; ++c) {
+    // Cell centres from the grid's indices, so that a window's cells are the whole grid's.
+    const double x = g.origin_xy.x() + (win.col0 + c + 0.5) * g.resolution_m;
+    const double y = g.origin_xy.y() + (win.row0 + r + 0.5) * g.resolution_m;
+    if (map.SurfaceAt(x, y) == maps::kNoSurface) continue;  // unknown: no ground
+    float worst = 1.0f;
+    for (int k = 0; k < cm->headings; ++k) {
+      const PoseVerdict v = ev.Evaluate(x, y, cm->YawRad(k));
+      ++(*verdicts)[static_cast<size_t>(v.rejection)];
+      const bool isg_verdict = v.valid() || v.rejection == Rejection::kBelowThreshold;
+      const float value = isg_verdict ? static_cast<float>(v.isg) : 0.0f;
+      cm->isg[(static_cast<size_t>(k) * cm->height + r) * cm->width + c] = value;
+      worst = std::min(worst, value);
+    }
+    cm->worst[static_cast<size_t>(r) * cm->width + c] = worst;
+  }
+}
+
+}  // namespace
+
+Costmap ComputeCostmapWindow(const PoseEvaluator& ev, int headings, const CostmapGrid& g, const CellWindow& win,
+                             int threads) {
   if (!(g.resolution_m > 0.0) || !std::isfinite(g.resolution_m))
     throw std::invalid_argument("costmap: resolution must be > 0");
   if (headings < 1 || headings > 360) throw std::invalid_argument("costmap: headings must be in [1, 360]");
@@ -49,23 +81,14 @@ Costmap ComputeCostmapWindow(const PoseEvaluator& ev, int headings, const Costma
   const size_t cells = static_cast<size_t>(cm.width) * cm.height;
   cm.isg.assign(cells * headings, std::numeric_limits<float>::quiet_NaN());
   cm.worst.assign(cells, std::numeric_limits<float>::quiet_NaN());
-  for (int r = 0; r < cm.height; ++r)
-    for (int c = 0; c < cm.width; ++c) {
-      // Cell centres from the grid's indices, so that a window's cells are the whole grid's.
-      const double x = g.origin_xy.x() + (win.col0 + c + 0.5) * g.resolution_m;
-      const double y = g.origin_xy.y() + (win.row0 + r + 0.5) * g.resolution_m;
-      if (map.SurfaceAt(x, y) == maps::kNoSurface) continue;  // unknown: no ground
-      float worst = 1.0f;
-      for (int k = 0; k < headings; ++k) {
-        const PoseVerdict v = ev.Evaluate(x, y, cm.YawRad(k));
-        ++cm.verdicts[static_cast<size_t>(v.rejection)];
-        const bool isg_verdict = v.valid() || v.rejection == Rejection::kBelowThreshold;
-        const float value = isg_verdict ? static_cast<float>(v.isg) : 0.0f;
-        cm.isg[(static_cast<size_t>(k) * cm.height + r) * cm.width + c] = value;
-        worst = std::min(worst, value);
-      }
-      cm.worst[static_cast<size_t>(r) * cm.width + c] = worst;
-    }
+  // Rows to threads as they free up; each row's cells are written by its thread alone.
+  const int n_threads = ThreadCount(threads);
+  std::vector<Verdicts> verdicts(static_cast<size_t>(n_threads), Verdicts{});
+  ParallelFor(cm.height, n_threads, [&](std::int64_t r, int worker) {
+    CostmapRow(ev, g, win, static_cast<int>(r), &cm, &verdicts[static_cast<size_t>(worker)]);
+  });
+  for (const Verdicts& v : verdicts)
+    for (size_t k = 0; k < v.size(); ++k) cm.verdicts[k] += v[k];
   return cm;
 }
 

@@ -17,6 +17,9 @@ namespace slipnav::traversability {
 struct CostmapOptions {
   double resolution_m{0.05};
   int headings{16};  ///< bins of 360°/headings, bin k at yaw = k·360°/headings
+  /// Threads evaluating the cells, 0: one per core. Every count gives the same costmap, bit for bit
+  /// (each cell is computed by one thread, whole; the verdict counts are sums of integers).
+  int threads{0};
 };
 
 /// Isg per cell: row 0 is the lowest y (cell (r, c) centred at origin + ((c + ½)·res, (r + ½)·res)).
@@ -62,8 +65,9 @@ Costmap ComputeCostmap(const PoseEvaluator& evaluator, const CostmapOptions& opt
 /// grid, bit for bit — also when the evaluator's map is a tile of the whole map holding every
 /// surface within PoseEvaluator::reach_xy_m() of the window, with the whole map's bounds
 /// (PoseEvaluatorOptions::map_bounds_xy). What tiled and distributed runs are made of.
+/// `threads` as CostmapOptions::threads (one, by default: a tile of a distributed run is one task).
 /// @throws std::invalid_argument for a window outside the grid, or the cases of ComputeCostmap().
 Costmap ComputeCostmapWindow(const PoseEvaluator& evaluator, int headings, const CostmapGrid& grid,
-                             const CellWindow& window);
+                             const CellWindow& window, int threads = 1);
 
 }  // namespace slipnav::traversability
