@@ -111,18 +111,18 @@ def main():
     # runs a few seconds apart: a shared machine's speed drifts more from minute to minute than
     # between neighbouring runs.
     one, w1, w2, cpu2 = [], [], [], []
-    _, whole = timed_once(lambda: ev.costmap(args.resolution, args.headings))  # warm-up
+    _, whole = timed_once(lambda: ev.costmap(args.resolution, args.headings, threads=1))  # warm-up
     for r in range(args.repeats):
         # Even rounds run (one process, 1 worker, 2 workers), odd rounds the reverse: a drift of the
         # machine's speed across a round then favours neither side of the ratio over two rounds.
         if r % 2 == 0:
-            t1, _ = timed_once(lambda: ev.costmap(args.resolution, args.headings))
+            t1, _ = timed_once(lambda: ev.costmap(args.resolution, args.headings, threads=1))
             tw1, _, cm1 = dask_run(1, terrain, args)
             tw2, c2, cm2 = dask_run(2, terrain, args)
         else:
             tw2, c2, cm2 = dask_run(2, terrain, args)
             tw1, _, cm1 = dask_run(1, terrain, args)
-            t1, _ = timed_once(lambda: ev.costmap(args.resolution, args.headings))
+            t1, _ = timed_once(lambda: ev.costmap(args.resolution, args.headings, threads=1))
         for cm in (cm1, cm2):
             if not (np.array_equal(cm.isg, whole.isg, equal_nan=True) and cm.verdicts == whole.verdicts):
                 sys.exit("tiled costmap differs from the one-process costmap")

@@ -153,11 +153,15 @@ def tiled_costmap(client, terrain, robot=None, *, resolution_m=0.05, headings=16
     tile_cells = max(1, int(round(tile_m / resolution_m)))
     windows = tile_windows(g.width, g.height, tile_cells)
     [job_future] = client.scatter([job], broadcast=True)
+    tiles = [tile_inputs(terrain, occ, occupancy_resolution_m, job.grid, w, halo_m) for w in windows]
+    # The costliest tiles first (the size of a tile's map stands for its cost), so that the last
+    # tiles to run are cheap ones and the workers finish together.
+    order = sorted(range(len(windows)), key=lambda i: -len(tiles[i][0]))
     futures = []
-    for i, w in enumerate(windows):
-        tile_json, tile_occ = tile_inputs(terrain, occ, occupancy_resolution_m, job.grid, w, halo_m)
-        futures.append(client.submit(compute_tile, job_future, w, tile_json, tile_occ,
-                                     key=f"slipnav-tile-{i}-{w}", pure=False))
+    for rank, i in enumerate(order):
+        tile_json, tile_occ = tiles[i]
+        futures.append(client.submit(compute_tile, job_future, windows[i], tile_json, tile_occ,
+                                     key=f"slipnav-tile-{i}-{windows[i]}", pure=False, priority=len(order) - rank))
     return assemble(futures, g, headings, Progress(len(windows), "tiles") if progress else None,
                     frame_origin_m=tuple(terrain.frame_origin_m))
 
@@ -273,9 +277,12 @@ def configure_dask():
 
     environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     environ.pop("MALLOC_TRIM_THRESHOLD_", None)
-    # The workers' statistical profiler samples every 10 ms and sends its profiles to the scheduler
-    # each second: CPU taken from the tiles on a machine whose cores all compute.
-    dask.config.set({"distributed.nanny.pre-spawn-environ": environ, "distributed.worker.profile.enabled": False})
+    # Housekeeping at a slower pace: the workers' statistical profiler (a sample every 10 ms, sent
+    # to the scheduler each second), the event loops' health ticks (every 20 ms) and the system
+    # monitor (every 0.5 s) took 0.2 s of CPU in 4 idle seconds of a LocalCluster's client process
+    # (0.07 s with these settings): CPU taken from the tiles where every core computes.
+    dask.config.set({"distributed.nanny.pre-spawn-environ": environ, "distributed.worker.profile.enabled": False,
+                     "distributed.admin.tick.interval": "500ms", "distributed.admin.system-monitor.interval": "2s"})
 
 
 @contextlib.contextmanager
