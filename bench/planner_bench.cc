@@ -48,7 +48,10 @@ std::shared_ptr<const traversability::BodyCollision> Obstacles(const maps::Terra
       pts.emplace_back(hi.x() + 0.05, y, z);
     }
   }
-  auto c = std::make_shared<const traversability::BodyCollision>(pts, 0.05, traversability::BodyBoxFor(slip::LazaroRobot()));
+  maps::OccupancyMap occupancy;
+  occupancy.resolution_m = 0.05;
+  occupancy.occupied_W = std::move(pts);
+  auto c = std::make_shared<const traversability::BodyCollision>(occupancy, traversability::BodyBoxFor(slip::LazaroRobot()));
   *cells = c->occupied_cells();
   return c;
 }
