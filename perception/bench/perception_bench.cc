@@ -103,7 +103,7 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
     const auto t1 = std::chrono::steady_clock::now();
     const slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, {});
     const auto t2 = std::chrono::steady_clock::now();
-    slipnav::maps::io::WriteOccupancyBt(bt, r.occupied_world, 0.05);
+    slipnav::maps::io::WriteOccupancyBt(bt, r.occupancy);
     const auto t3 = std::chrono::steady_clock::now();
     read_s += std::chrono::duration<double>(t1 - t0).count();
     octomap_s += std::chrono::duration<double>(t3 - t2).count();
@@ -141,7 +141,7 @@ void BM_SlipnavStream(benchmark::State& state) {
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     segmenter.Segment(c, &r);
-    slipnav::maps::io::WriteOccupancyBt(bt, r.occupied_world, 0.05);
+    slipnav::maps::io::WriteOccupancyBt(bt, r.occupancy);
     total_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stages.Add(r.times);
   }
