@@ -42,6 +42,7 @@ struct ScoreOptions {
   bool pretty{false};
   bool allow_unknown_keys{false};
   std::string robot_path;
+  int threads{0};  // --batch: threads scoring the lines, 0: one per core
 };
 int RunScore(const ScoreOptions& options);
 

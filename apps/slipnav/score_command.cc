@@ -7,8 +7,10 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.h"
+#include "slipnav/common/parallel.h"
 #include "slipnav/slip/io/robot_yaml.h"
 #include "slipnav/slip/io/score_json.h"
 
@@ -55,23 +57,40 @@ int RunScore(const ScoreOptions& opt) {
     return kExitOk;
   }
 
-  // Batch: one configuration per line, one result per line; output buffered in large blocks.
+  // Batch: one configuration per line, one result per line, in the input's order. Lines are read
+  // in blocks; a block's lines are scored on the threads (each result in its own slot), then
+  // written in order, so that any thread count gives the same output.
   std::ios::sync_with_stdio(false);
-  std::string line, buffer;
+  constexpr std::size_t kBlockLines = 4096;
+  const int threads = ThreadCount(opt.threads);
+  std::vector<std::string> lines, results;
+  std::vector<char> valid;
+  std::string buffer;
   buffer.reserve(1 << 20);
   long line_no = 0, invalid = 0;
-  while (std::getline(*in, line)) {
-    ++line_no;
-    if (IsBlank(line)) continue;
-    bool valid = false;
-    buffer += slip::io::ScoreJson(line, parse, &valid, false);
-    buffer += '\n';
-    if (!valid) {
-      if (++invalid <= 20) std::cerr << "slipnav score: " << name << ":" << line_no << ": invalid configuration\n";
-    }
-    if (buffer.size() > (1 << 20) - 8192) {
-      std::fwrite(buffer.data(), 1, buffer.size(), stdout);
-      buffer.clear();
+  for (bool more = true; more;) {
+    lines.clear();
+    std::string line;
+    while (lines.size() < kBlockLines && (more = static_cast<bool>(std::getline(*in, line)))) lines.push_back(line);
+    results.assign(lines.size(), std::string());
+    valid.assign(lines.size(), 1);
+    ParallelFor(static_cast<std::int64_t>(lines.size()), threads, [&](std::int64_t i, int) {
+      if (IsBlank(lines[static_cast<std::size_t>(i)])) return;
+      bool ok = false;
+      results[static_cast<std::size_t>(i)] = slip::io::ScoreJson(lines[static_cast<std::size_t>(i)], parse, &ok, false);
+      valid[static_cast<std::size_t>(i)] = ok;
+    });
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      ++line_no;
+      if (IsBlank(lines[i])) continue;
+      buffer += results[i];
+      buffer += '\n';
+      if (!valid[i] && ++invalid <= 20)
+        std::cerr << "slipnav score: " << name << ":" << line_no << ": invalid configuration\n";
+      if (buffer.size() > (1 << 20) - 8192) {
+        std::fwrite(buffer.data(), 1, buffer.size(), stdout);
+        buffer.clear();
+      }
     }
   }
   std::fwrite(buffer.data(), 1, buffer.size(), stdout);
@@ -91,6 +110,9 @@ Command AddScore(CLI::App& app) {
   cmd->add_option("input", opt->input, "configuration file, or - for standard input")->capture_default_str();
   cmd->add_flag("--batch", opt->batch,
                 "one configuration per line; an invalid line gets an invalid_input result and the rest go on");
+  cmd->add_option("--threads", opt->threads, "--batch: threads scoring the lines, 0: one per core (the same output for any)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--pretty", opt->pretty, "indent the JSON result (single configuration)");
   cmd->add_flag("--allow-unknown-keys", opt->allow_unknown_keys,
                 "ignore unknown keys, as the format's own rule does (docs/slip-model.md §9.1; default: reject them)");

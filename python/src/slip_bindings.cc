@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "bindings.h"
+#include "slipnav/common/parallel.h"
 #include "slipnav/slip/contact_margin.h"
 #include "slipnav/slip/io/robot_yaml.h"
 #include "slipnav/slip/slip_index.h"
@@ -83,7 +84,7 @@ py::array_t<T> ToArray(const std::vector<T>& v) {
 
 py::dict Score(const py::dict& config, const std::string& contact_case, const slip::RobotModel& robot,
                const std::string& support_pair, const std::string& delta_model, const std::string& combine,
-               const std::string& rule4, double horizontal_tol_rad) {
+               const std::string& rule4, double horizontal_tol_rad, int threads) {
   std::vector<std::pair<std::string, py::handle>> given;
   for (const auto& item : config) {
     const std::string key = py::str(item.first);
@@ -110,9 +111,12 @@ py::dict Score(const py::dict& config, const std::string& contact_case, const sl
   out.status.resize(n);
   out.beyond.resize(n);
   out.reversed.resize(n);
+  if (threads < 0) throw py::value_error("threads = " + std::to_string(threads) + ": must be >= 0 (0: one per core)");
   {
     py::gil_scoped_release release;
-    for (size_t i = 0; i < n; ++i) ScoreOne(col, i, base, &out);
+    // Each configuration's results in its own slots: the same arrays for any thread count.
+    ParallelFor(static_cast<std::int64_t>(n), n < 1024 ? 1 : ThreadCount(threads),
+                [&](std::int64_t i, int) { ScoreOne(col, static_cast<size_t>(i), base, &out); });
   }
   py::dict d;
   d["Is1"] = ToArray(out.is1);
@@ -188,8 +192,9 @@ void BindSlip(py::module_& m) {
   m.def("score", &Score, py::arg("config"), py::kw_only(), py::arg("contact_case") = "front",
         py::arg("robot") = slip::RobotModel{}, py::arg("support_pair") = "rear", py::arg("delta_model") = "rules",
         py::arg("combine") = "sum", py::arg("rule4") = "conditional",
-        py::arg("horizontal_tol_rad") = slip::DegToRad(1.0),
-        "The slip index of every configuration of `config`, a dict of numbers or equal-length arrays "
+        py::arg("horizontal_tol_rad") = slip::DegToRad(1.0), py::arg("threads") = 0,
+        "The slip index of every configuration of `config`, on `threads` threads (0: one per core; the "
+        "same arrays for any count), a dict of numbers or equal-length arrays "
         "(missing keys take their defaults). Returns a dict of arrays: Is1, Is2, Isg (NaN where the "
         "model gives none), status (an index into SLIP_STATUSES), delta1_rad, delta2_rad, F5_N, "
         "beyond_limit, friction_reversed.");

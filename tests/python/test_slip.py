@@ -87,6 +87,32 @@ def test_score_matches_the_command_line(cli, tmp_path):
                     assert out[key][j] == pytest.approx(r[key], abs=1e-9), (case, i, key)
 
 
+def test_batch_scores_are_the_same_on_any_number_of_threads(cli, tmp_path):
+    """`slipnav score --batch` in blocks on threads, and score() over arrays on threads: the output
+    of one thread, line for line and bit for bit, with the invalid lines reported in their order."""
+    rng = np.random.default_rng(4)
+    configs = random_configs(rng, 9000)  # more than two blocks of lines
+    lines = [json.dumps(c) for c in configs]
+    for k in (17, 4100, 8999):
+        lines[k] = '{"case": "front", "s1": {"roll_deg": "steep"}}'  # invalid: named in stderr
+    lines.insert(50, "")  # blank lines are skipped, and counted
+    path = tmp_path / "configs.jsonl"
+    path.write_text("\n".join(lines) + "\n")
+    one = run([cli, "score", "--batch", "--threads", "1", str(path)])
+    assert one.returncode == 2 and one.stdout.count("\n") == 9000
+    assert ":18: invalid configuration" in one.stderr and ":4102: invalid configuration" in one.stderr
+    for threads in ("2", "3", "0"):
+        many = run([cli, "score", "--batch", "--threads", threads, str(path)])
+        assert (many.returncode, many.stdout, many.stderr) == (one.returncode, one.stdout, one.stderr), threads
+    cols = {"s1_roll_rad": rng.uniform(-0.6, 0.6, 5000), "s1_pitch_rad": rng.uniform(-0.6, 0.6, 5000),
+            "s2_roll_rad": rng.uniform(-0.6, 0.6, 5000), "s2_pitch_rad": rng.uniform(-0.6, 0.6, 5000)}
+    single = slipnav.score(cols, threads=1)
+    for threads in (2, 0):
+        multi = slipnav.score(cols, threads=threads)
+        for key, value in single.items():
+            assert value.tobytes() == multi[key].tobytes(), (threads, key)
+
+
 def test_score_errors_name_the_key():
     with pytest.raises(ValueError, match="unknown key 's1_rol_rad'"):
         slipnav.score({"s1_rol_rad": 0.1})
