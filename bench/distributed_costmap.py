@@ -5,8 +5,8 @@ ridges, valleys and steps, 12 m wide) laid side by side until it is 200 m x 204 
 (0.25 m cells, 8 headings: 5.2 M states) is computed in one process (Evaluator.costmap), then by
 slipnav.distributed.tiled_costmap on a LocalCluster of 1 and of 2 worker processes of one thread
 each; every result is checked equal, cell for cell, to the one-process costmap. The three run in
-turn for --repeats rounds, in the reverse order every other round (each Dask run on a fresh
-cluster after a warm-up job); the speed-up is
+turn for --repeats rounds, in the reverse order every other round; each Dask run is a fresh
+cluster, a warm-up job, then --jobs timed jobs whose median counts; the speed-up is
 the median of the rounds' ratios; the per-tile overhead is (1-worker time - one-process time) /
 tiles.
 
@@ -75,8 +75,8 @@ def timed_with_cpu(fn):
 
 def dask_run(workers, terrain, args):
     """A fresh LocalCluster of `workers` processes: one warm-up job (imports, first allocations),
-    then the timed one. Returns (seconds, CPU seconds of this process: the client and the
-    LocalCluster's scheduler, costmap)."""
+    then --jobs timed ones, as a long-lived cluster runs them. Returns (median seconds, median CPU
+    seconds of this process: the client and the LocalCluster's scheduler, the last costmap)."""
     from distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
@@ -85,7 +85,8 @@ def dask_run(workers, terrain, args):
             return sd.tiled_costmap(client, terrain, resolution_m=args.resolution, headings=args.headings,
                                     tile_m=args.tile, progress=False)
         job()
-        return timed_with_cpu(job)
+        runs = [timed_with_cpu(job) for _ in range(args.jobs)]
+        return statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs), runs[-1][2]
 
 
 def main():
@@ -95,6 +96,7 @@ def main():
     ap.add_argument("--headings", type=int, default=8)
     ap.add_argument("--tile", type=float, default=34.0, help="tile side [m]")
     ap.add_argument("--repeats", type=int, default=5, help="rounds of (one process, 1 worker, 2 workers)")
+    ap.add_argument("--jobs", type=int, default=3, help="timed jobs on each cluster (their median counts)")
     args = ap.parse_args()
 
     sd.configure_dask()
