@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -337,12 +336,7 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
     };
     rosbag::View view(bag, rosbag::TopicQuery(opt.topic), after(opt.start_s), after(opt.end_s));
     report->messages_in_topic = static_cast<std::int64_t>(view.size());
-    if (view.size() == 0) {
-      char window[160];
-      std::snprintf(window, sizeof window, "' from %g s to %g s (--start, --end): the recording spans %.3f s",
-                    opt.start_s, opt.end_s, (whole.getEndTime() - first).toSec());
-      throw InputError(path + ": no messages on topic '" + opt.topic + window);
-    }
+    if (view.size() == 0) ThrowEmptyWindow(path, opt, (whole.getEndTime() - first).toSec());
     for (const rosbag::MessageInstance& m : view) {
       if (opt.max_messages > 0 && report->messages >= opt.max_messages) break;
       if (m.getDataType() != ros::message_traits::DataType<sensor_msgs::PointCloud2>::value() ||
@@ -387,11 +381,7 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
   } catch (const std::exception& e) {
     throw InputError(path + ": bag data unreadable (" + e.what() + ")");
   }
-  if (out.points.empty() && report->skipped_no_transform > 0)
-    throw InputError(path + ": none of the " + std::to_string(report->skipped_no_transform) + " clouds on '" +
-                     opt.topic + "' has a transform to '" + report->fixed_frame +
-                     "' at its stamp in the bag's /tf (--fixed-frame, or --no-tf to read them as recorded)");
-  RequireSomePoints(out, *report, path);
+  RequireSomeBagPoints(out, *report, opt, path);
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <cstring>
 #include <sstream>
@@ -176,6 +177,22 @@ std::string DescribeBagTopics(const std::vector<TopicSummary>& topics, std::stri
   }
   if (!clouds.empty()) return "the bag's PointCloud2 topics: " + clouds;
   return "the bag has no PointCloud2 topic (" + (others.empty() ? std::string("no topics") : others) + ")";
+}
+
+void RequireSomeBagPoints(const Cloud& cloud, const ReadReport& report, const ReadOptions& options,
+                          const std::string& path) {
+  if (cloud.points.empty() && report.skipped_no_transform > 0)
+    throw InputError(path + ": none of the " + std::to_string(report.skipped_no_transform) + " clouds on '" +
+                     options.topic + "' has a transform to '" + report.fixed_frame +
+                     "' at its stamp in the bag's /tf (--fixed-frame, or --no-tf to read them as recorded)");
+  RequireSomePoints(cloud, report, path);
+}
+
+void ThrowEmptyWindow(const std::string& path, const ReadOptions& options, double span_s) {
+  char window[160];
+  std::snprintf(window, sizeof window, "' from %g s to %g s (--start, --end): the recording spans %.3f s",
+                options.start_s, options.end_s, span_s);
+  throw InputError(path + ": no messages on topic '" + options.topic + window);
 }
 
 void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source) {

@@ -66,6 +66,15 @@ constexpr double kMillimetreCloudSpan_m = 5.0e3;
 /// After all input: throws InputError naming `source` when no valid point is left.
 void RequireSomePoints(const Cloud& cloud, const ReadReport& report, const std::string& source);
 
+/// After a bag (ROS 1 or 2): RequireSomePoints(), and first, where the bag's TF left no cloud, an
+/// InputError saying so and what to do.
+void RequireSomeBagPoints(const Cloud& cloud, const ReadReport& report, const ReadOptions& options,
+                          const std::string& path);
+
+/// A bag's window of time (ReadOptions::start_s, end_s) without a message on the topic, in a
+/// recording of `span_s` seconds. @throws InputError naming `path`.
+[[noreturn]] void ThrowEmptyWindow(const std::string& path, const ReadOptions& options, double span_s);
+
 /// Appends the valid points of a PointCloud2 (rows of row_step bytes, padding skipped), checked as
 /// DecodePointCloud2() documents, to `out`.
 void AppendPointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, const ReadOptions& options,

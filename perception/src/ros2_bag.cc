@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 
@@ -115,17 +114,9 @@ Cloud ReadRos2Bag(const std::vector<std::string>& paths, const std::string& stor
     });
     report->warnings.insert(report->warnings.end(), files[i]->warnings.begin(), files[i]->warnings.end());
   }
-  if (report->messages_in_topic == 0) {
-    char window[160];
-    std::snprintf(window, sizeof window, "' from %g s to %g s (--start, --end): the recording spans %.3f s", opt.start_s,
-                  opt.end_s, static_cast<double>(survey.last_ns - survey.first_ns) * 1e-9);
-    throw InputError(name + ": no messages on topic '" + opt.topic + window);
-  }
-  if (out.points.empty() && report->skipped_no_transform > 0)
-    throw InputError(name + ": none of the " + std::to_string(report->skipped_no_transform) + " clouds on '" +
-                     opt.topic + "' has a transform to '" + report->fixed_frame +
-                     "' at its stamp in the bag's /tf (--fixed-frame, or --no-tf to read them as recorded)");
-  RequireSomePoints(out, *report, name);
+  if (report->messages_in_topic == 0)
+    ThrowEmptyWindow(name, opt, static_cast<double>(survey.last_ns - survey.first_ns) * 1e-9);
+  RequireSomeBagPoints(out, *report, opt, name);
   return out;
 }
 
