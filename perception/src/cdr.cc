@@ -86,7 +86,7 @@ bool ParseCdrPointCloud2(const std::uint8_t* msg, std::uint64_t size, PointCloud
 bool ParseCdrTfMessage(const std::uint8_t* msg, std::uint64_t size, std::vector<StampedTransform>* out) {
   Cdr c(msg, size);
   std::uint32_t n = 0;
-  // A TransformStamped takes ≥ 80 bytes: stamp 8, two strings ≥ 8, seven doubles 56.
+  // A TransformStamped takes more than 72 bytes: stamp 8, two strings of ≥ 5, seven doubles 56.
   if (!c.U32(&n) || n > c.left() / 72) return false;
   for (std::uint32_t k = 0; k < n; ++k) {
     CdrHeader h;
