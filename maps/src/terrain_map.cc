@@ -173,10 +173,12 @@ void Flatten(std::size_t cells, std::vector<IndexEntry>* found, std::vector<std:
 }
 
 // Marks the cells of window [x0, x1] × [y0, y1] near the polygon's boundary (1: the centre within
-// half a diagonal of a side, so the polygon test is needed there).
+// half a diagonal of a side, so the polygon test is needed there). The margin is widened by a part
+// in a million: a vertex on a cell's corner (perception's boundaries lie on its voxel grid) is
+// exactly half a diagonal from the centre, and rounding must not leave that cell unmarked.
 void MarkBoundaryCells(const PlanarSurface& s, const IndexGrid& g, int x0, int x1, int y0, int y1, std::vector<char>* mark) {
   const int w = x1 - x0 + 1;
-  const double half_diagonal = 0.5 * std::sqrt(2.0) * g.r;
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * g.r * (1.0 + 1e-6);
   const size_t nv = s.boundary_W.size();
   for (size_t k = 0; k < nv; ++k) {
     const Eigen::Vector2d p = s.boundary_W[k].head<2>(), q = s.boundary_W[(k + 1) % nv].head<2>();
