@@ -38,11 +38,10 @@ surfaces:
   rough_max_rms_m: 0.08        # leftover voxels on one plane within this RMS: rough ground (grass, gravel),
                                # its RMS the surface's roughness; 0: off
   rough_min_voxels: 20         # ... at least this many, 26-connected
-scan_gaps:                     # a single scan's rings, seen from the sensor at the cloud's origin
+scan_gaps:                     # a single scan's rings, seen from its sensor (a file's origin, a bag's TF)
   per_range: 0.3               # ground voxels consecutive along a ray, at most this x range apart, are
                                # neighbours across a ring gap: one plane, the gap its ground; 0: off
   max_m: 4.0                   # ... and at most this far apart
-  azimuth_step_deg: 0.5        # the rays' azimuth bins
 boundary:
   simplify_m: 0.04             # Douglas-Peucker tolerance of the boundary polygons
   close_cells: 2               # morphological closing of each surface's cells (bridges ring gaps)

@@ -374,6 +374,7 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
       if (out.points.empty()) report->organized = msg.height > 1;
       report->fields.clear();
       AppendPacked(pc, T, opt, path + " (message " + std::to_string(report->messages) + ")", &out, report);
+      out.sensor_m = T.translation();  // the last cloud's sensor (a single scan's rays start there)
       ++report->messages;
     }
   } catch (const InputError&) {

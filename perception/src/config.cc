@@ -52,7 +52,6 @@ std::vector<Entry> Table(PerceptionConfig& c) {
           {"surfaces", "rough_min_voxels", Kind::kInt, &c.rough_min_voxels},
           {"scan_gaps", "per_range", Kind::kDouble, &c.scan_gap_per_range},
           {"scan_gaps", "max_m", Kind::kDouble, &c.scan_gap_max_m},
-          {"scan_gaps", "azimuth_step_deg", Kind::kDeg, &c.scan_gap_azimuth_step_rad},
           {"boundary", "simplify_m", Kind::kDouble, &c.boundary_simplify_m},
           {"boundary", "close_cells", Kind::kInt, &c.boundary_close_cells},
           {"edges", "min_support", Kind::kInt, &c.min_edge_support},
@@ -170,8 +169,6 @@ void ValidatePerceptionConfig(const PerceptionConfig& c) {
   if (!(c.scan_gap_per_range >= 0.0 && c.scan_gap_per_range <= 1.0))
     throw std::invalid_argument("perception config: scan_gaps.per_range must be in [0, 1]");
   positive(c.scan_gap_max_m, "scan_gaps.max_m");
-  if (!(c.scan_gap_azimuth_step_rad >= slip::DegToRad(0.01) && c.scan_gap_azimuth_step_rad <= slip::DegToRad(10.0)))
-    throw std::invalid_argument("perception config: scan_gaps.azimuth_step_deg must be in [0.01, 10]");
   if ((c.crop_min.array() >= c.crop_max.array()).any())
     throw std::invalid_argument("perception config: crop.min_m must be below crop.max_m on every axis");
 }

@@ -167,19 +167,24 @@ void LevelAndCrop(const Cloud& cloud, const PerceptionConfig& c, SegmentResult* 
     throw InputError(FormatCropMiss(c, DescribePoints(out->points_world, nullptr)));
 }
 
+// Where the sensor stood, in the levelled frame.
+Eigen::Vector2d SensorXY(const SegmentResult& out, const Cloud& cloud) {
+  return (out.R_world_cloud * cloud.sensor_m).head<2>();
+}
+
 // Voxels and their neighbourhoods, searched once, and the normals. A sparse cloud (a spinning
 // LiDAR's rings far from the sensor) leaves most voxels without neighbours: then the voxel and the
 // neighbourhood are doubled, up to voxel.max_size_m, and the whole pipeline runs at that scale
 // (the configuration it runs with goes to *cc).
 void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep, const Report& report,
                       PerceptionConfig* cc, internal::VoxelGrid* g, internal::Regions* rg,
-                      std::vector<internal::RayHit>* ray_hits, SegmentResult* out) {
+                      SegmentResult* out) {
   for (;;) {
     auto t = Clock::now();
     report("voxel grid", 0.1);
     internal::BuildVoxelGrid(out->points_world, keep, cloud.mu_s, cc->voxel_m, g);
     internal::BuildNeighbours(cc->neighbour_radius_m, g);
-    *ray_hits = internal::AddRingNeighbours(*cc, g);  // a single scan's rings, across their gaps
+    internal::AddRingNeighbours(*cc, SensorXY(*out, cloud), g);  // a single scan's rings, across their gaps
     out->voxels = static_cast<std::int64_t>(g->Size());
     out->times.voxelize += Since(t);
     t = Clock::now();
@@ -403,10 +408,9 @@ void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress
   PerceptionConfig cc = c;
   internal::VoxelGrid g;
   internal::Regions rg;
-  std::vector<internal::RayHit> ray_hits;
-  VoxelsAndNormals(cloud, keep, report, &cc, &g, &rg, &ray_hits, &out);
+  VoxelsAndNormals(cloud, keep, report, &cc, &g, &rg, &out);
   GrowAndRefine(g, cc, report, &rg, &out);
-  const internal::GapFill fill = internal::BridgeScanGaps(g, cc, std::move(ray_hits), &rg);
+  const internal::GapFill fill = internal::BridgeScanGaps(g, cc, SensorXY(out, cloud), &rg);
 
   t = Clock::now();
   report("boundaries", 0.75);

@@ -55,6 +55,7 @@ Cloud DecodePointCloud2(const PointCloud2View& msg, const Eigen::Isometry3d& T, 
   internal::AppendPointCloud2(msg, T, options, source, &out, &r);
   internal::RequireSomePoints(out, r, source);
   out.origin_m = r.origin_m;
+  out.sensor_m = T.translation() - r.origin_m;
   return out;
 }
 

@@ -18,48 +18,65 @@ bool GroundRegion(const Regions& r, std::int32_t label, double min_nz) {
   return label >= 0 && r.plane[label].valid && std::abs(r.plane[label].n.z()) >= min_nz;
 }
 
-// Every voxel by azimuth bin and range from the sensor (the world origin).
-std::vector<RayHit> RayHits(const VoxelGrid& g, const PerceptionConfig& c) {
-  std::vector<RayHit> hits;
-  hits.reserve(g.Size());
-  for (std::size_t v = 0; v < g.Size(); ++v) {
-    const Eigen::Vector3d p = g.WorldCentroid(static_cast<std::int32_t>(v));
-    const double range = std::hypot(p.x(), p.y());
-    if (range < g.size) continue;
-    const auto bin = static_cast<std::int64_t>(std::floor(std::atan2(p.y(), p.x()) / c.scan_gap_azimuth_step_rad));
-    hits.push_back({bin, range, static_cast<std::int32_t>(v)});
+// A ring is at most this many voxels wide along the ray (noise across it, a grazing incidence);
+// occupied columns running on farther are dense ground, with no ring gap to bridge.
+constexpr double kRingWidth = 3.0;
+
+// The next voxel beyond `v` along its ray from the sensor (at sensor_xy, world), found by marching
+// the (i, j) columns on that ray in half-voxel steps, past the width of v's own ring: the first
+// occupied column after an empty stretch of more than 1.5 voxels, within the ring gap
+// (scan_gap_per_range × range, scan_gap_max_m), gives its voxel nearest in height, when the gap
+// rises at most half as much as it runs (a face is no ground between two rings). −1 on dense
+// ground (occupied columns running on past a ring's width), where nothing lies within the gap, or
+// where the gap is a face. Voxels with `skip` set are no returns (outliers).
+// Marching the columns instead of binning the rays by azimuth keeps every ring in reach however
+// far it lies: a bin of fixed angle is narrower than a voxel near the sensor and skips rings.
+std::int32_t NextAlongRay(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy,
+                          std::int32_t v, const BigVector<char>* skip) {
+  const Eigen::Vector3d p = g.moments[v].Mean();  // grid coordinates
+  const Eigen::Vector2d ray = (g.origin + p).head<2>() - sensor_xy;
+  const double range = ray.norm();
+  if (range < g.size) return -1;
+  const Eigen::Vector2d u = ray / range;
+  const double max_gap = std::min(c.scan_gap_max_m, c.scan_gap_per_range * range);
+  const double step = 0.5 * g.size;
+  const Eigen::Vector2i own = g.ijk[v].head<2>();
+  double reached = 0.0;  // how far the occupied columns run on from v without a gap
+  for (double t = step; t <= max_gap + 1e-12; t += step) {
+    const Eigen::Vector2d q = (p.head<2>() + t * u) / g.size;
+    const int ix = static_cast<int>(std::floor(q.x())), iy = static_cast<int>(std::floor(q.y()));
+    if (ix == own.x() && iy == own.y()) continue;
+    const std::int32_t k = g.columns.Find(ix, iy);
+    if (k < 0) continue;
+    std::int32_t best = -1;
+    double best_dz = 0.0;
+    for (std::int32_t w = g.column_first[k]; w < g.column_first[k + 1]; ++w) {
+      if (skip && (*skip)[w]) continue;
+      const double dz = std::abs(g.moments[w].Mean().z() - p.z());
+      if (best < 0 || dz < best_dz) best = w, best_dz = dz;
+    }
+    if (best < 0) continue;
+    const double gap = (g.moments[best].Mean().head<2>() - p.head<2>()).norm();
+    if (gap <= reached + 1.5 * g.size) {  // the ring's own width, or dense ground
+      if (gap > kRingWidth * g.size) return -1;
+      reached = std::max(reached, gap);
+      continue;
+    }
+    return best_dz <= 0.5 * (gap - reached) ? best : -1;
   }
-  std::sort(hits.begin(), hits.end(), [](const RayHit& x, const RayHit& y) {
-    if (x.azimuth_bin != y.azimuth_bin) return x.azimuth_bin < y.azimuth_bin;
-    return x.range_m != y.range_m ? x.range_m < y.range_m : x.voxel < y.voxel;
-  });
-  return hits;
+  return -1;
 }
 
-// Two hits consecutive along one ray, farther apart than neighbours and within a ring gap.
-bool AcrossRingGap(const VoxelGrid& g, const PerceptionConfig& c, const RayHit& h0, const RayHit& h1) {
-  if (h0.azimuth_bin != h1.azimuth_bin) return false;
-  const double gap = h1.range_m - h0.range_m;
-  return gap > 1.5 * g.size && gap <= std::min(c.scan_gap_max_m, c.scan_gap_per_range * h0.range_m);
-}
-
-// A voxel's neighbourhood is a line: no plane, or a spread across it under a quarter voxel.
-bool LineLike(const VoxelGrid& g, std::int32_t v) {
-  const Moments m = NeighbourhoodMoments(g, v);
-  const PlaneFit f = FitPlane(m);
-  return !f.valid || f.lambda(1) / m.n < 0.0625 * g.size * g.size;
-}
-
-// Consecutive hits of one ray, both on ground regions, with a gap a ring spacing can explain.
-std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r,
-                              const std::vector<RayHit>& hits) {
+// Voxels and the next along their ray across a ring gap, both on ground regions.
+std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy,
+                              const Regions& r) {
   const double min_nz = std::cos(c.obstacle_slope_rad);
   std::vector<GapPair> gaps;
-  for (std::size_t i = 0; i + 1 < hits.size(); ++i) {
-    const RayHit &h0 = hits[i], &h1 = hits[i + 1];
-    if (!AcrossRingGap(g, c, h0, h1)) continue;
-    if (!GroundRegion(r, r.label[h0.voxel], min_nz) || !GroundRegion(r, r.label[h1.voxel], min_nz)) continue;
-    gaps.push_back({h0.voxel, h1.voxel});
+  for (std::size_t i = 0; i < g.Size(); ++i) {
+    const auto v = static_cast<std::int32_t>(i);
+    if (r.outlier[v] || !GroundRegion(r, r.label[v], min_nz)) continue;
+    const std::int32_t w = NextAlongRay(g, c, sensor_xy, v, &r.outlier);
+    if (w >= 0 && GroundRegion(r, r.label[w], min_nz)) gaps.push_back({v, w});
   }
   return gaps;
 }
@@ -83,15 +100,32 @@ bool OnePlane(const PerceptionConfig& c, const Moments& a, const Moments& b, con
   return true;
 }
 
+// The two voxels of a gap lie on each other's region plane within assign_rms_m, where that
+// region is wide enough in two directions for its plane to mean something: a ring that continues
+// on the same ground. Behind a drop (a step down seen from above, its riser hidden) the ray's next
+// return lies below the plane it left, and the gap is the drop's shadow, not unobserved ground.
+bool OnEachOthersPlane(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const GapPair& p) {
+  const double rms2 = c.assign_rms_m * c.assign_rms_m;
+  constexpr double kWide2 = 0.05 * 0.05;  // as in OnePlane
+  for (const auto& [from, to] : {std::pair{p.a, p.b}, std::pair{p.b, p.a}}) {
+    const std::int32_t k = r.label[from];
+    if (k < 0 || !r.plane[k].valid || !(r.plane[k].lambda(1) / r.moments[k].n > kWide2)) continue;
+    const Eigen::Vector3d q = g.moments[to].Mean();
+    const double d = r.plane[k].n.dot(q) + r.plane[k].d;
+    if (d * d > rms2) return false;
+  }
+  return true;
+}
+
 // Merges the regions on the two sides of ring gaps where their union is one plane within
 // assign_rms_m, the best-supported pairs first. A merged set keeps its lowest id and is refitted;
 // the other ids are left empty. Regions that merge with none keep their plane as it is (their
 // core refits and vertical snapping stay).
-void MergeAcrossGaps(const PerceptionConfig& c, const std::vector<GapPair>& gaps, Regions* r) {
+void MergeAcrossGaps(const VoxelGrid& g, const PerceptionConfig& c, const std::vector<GapPair>& gaps, Regions* r) {
   std::map<std::pair<std::int32_t, std::int32_t>, int> support;
   for (const GapPair& p : gaps) {
     const std::int32_t a = r->label[p.a], b = r->label[p.b];
-    if (a != b) ++support[{std::min(a, b), std::max(a, b)}];
+    if (a != b && OnEachOthersPlane(g, c, *r, p)) ++support[{std::min(a, b), std::max(a, b)}];
   }
   std::vector<std::pair<int, std::pair<std::int32_t, std::int32_t>>> order;
   for (const auto& [ab, n] : support)
@@ -134,46 +168,49 @@ void SegmentCells(const VoxelGrid& g, std::int32_t a, std::int32_t b, std::vecto
   }
 }
 
+// A voxel's neighbourhood is a line: no plane, or a spread across it (its second eigenvalue's
+// σ) under half a voxel — a ring arc, with the range noise across it.
+bool LineLike(const VoxelGrid& g, std::int32_t v) {
+  const Moments m = NeighbourhoodMoments(g, v);
+  const PlaneFit f = FitPlane(m);
+  return !f.valid || f.lambda(1) / m.n < 0.25 * g.size * g.size;
+}
+
 }  // namespace
 
-std::vector<RayHit> AddRingNeighbours(const PerceptionConfig& c, VoxelGrid* g) {
-  if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return {};
-  std::vector<RayHit> hits = RayHits(*g, c);
+void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g) {
+  if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return;
   std::vector<std::vector<std::int32_t>> extra(g->Size());
   bool any = false;
-  for (std::size_t i = 0; i + 1 < hits.size(); ++i) {
-    const RayHit &h0 = hits[i], &h1 = hits[i + 1];
-    if (!AcrossRingGap(*g, c, h0, h1)) continue;
-    const double dz = std::abs(g->WorldCentroid(h1.voxel).z() - g->WorldCentroid(h0.voxel).z());
-    if (dz > 0.5 * (h1.range_m - h0.range_m)) continue;  // a face, not ground between two rings
-    if (LineLike(*g, h0.voxel)) extra[h0.voxel].push_back(h1.voxel), any = true;
-    if (LineLike(*g, h1.voxel)) extra[h1.voxel].push_back(h0.voxel), any = true;
+  for (std::size_t i = 0; i < g->Size(); ++i) {
+    const auto v = static_cast<std::int32_t>(i);
+    const std::int32_t w = NextAlongRay(*g, c, sensor_xy, v, nullptr);
+    if (w < 0) continue;
+    if (LineLike(*g, v)) extra[v].push_back(w), any = true;
+    if (LineLike(*g, w)) extra[w].push_back(v), any = true;
   }
-  if (!any) return hits;
+  if (!any) return;
   BigVector<std::int32_t> start(g->Size() + 1, 0), nb;
-  nb.reserve(g->nb.size() + hits.size());
+  nb.reserve(g->nb.size() + 2 * g->Size());
   for (std::size_t v = 0; v < g->Size(); ++v) {
     for (int k = g->nb_start[v]; k < g->nb_start[v + 1]; ++k) nb.push_back(g->nb[k]);
-    for (const std::int32_t u : extra[v]) nb.push_back(u);
+    for (const std::int32_t u : extra[v])
+      if (std::find(nb.begin() + start[v], nb.end(), u) == nb.end()) nb.push_back(u);
     start[v + 1] = static_cast<std::int32_t>(nb.size());
   }
   g->nb_start = std::move(start);
   g->nb = std::move(nb);
-  return hits;
 }
 
-GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, std::vector<RayHit> hits, Regions* r) {
+GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, Regions* r) {
   GapFill fill;
   if (c.scan_gap_per_range > 0.0 && !r->plane.empty()) {
-    // Outliers are no returns: along a ray the voxels on either side of one are consecutive.
-    hits.erase(std::remove_if(hits.begin(), hits.end(), [&](const RayHit& h) { return r->outlier[h.voxel] != 0; }),
-               hits.end());
-    const std::vector<GapPair> gaps = RingGaps(g, c, *r, hits);
-    MergeAcrossGaps(c, gaps, r);
+    const std::vector<GapPair> gaps = RingGaps(g, c, sensor_xy, *r);
+    MergeAcrossGaps(g, c, gaps, r);
     fill.cells.resize(r->plane.size());
     for (const GapPair& p : gaps) {
       const std::int32_t k = r->label[p.a];
-      if (k >= 0 && k == r->label[p.b]) SegmentCells(g, p.a, p.b, &fill.cells[k]);
+      if (k >= 0 && k == r->label[p.b] && OnEachOthersPlane(g, c, *r, p)) SegmentCells(g, p.a, p.b, &fill.cells[k]);
     }
   }
   fill.cells.resize(r->plane.size());

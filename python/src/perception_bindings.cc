@@ -79,6 +79,7 @@ py::object ReadCloud(const std::string& path, const std::string& topic, const st
   py::dict d = ReportToDict(report);
   d["mu_s"] = cloud.mu_s.empty() ? py::object(py::none())
                                  : py::object(py::array_t<float>(static_cast<py::ssize_t>(cloud.mu_s.size()), cloud.mu_s.data()));
+  d["sensor_m"] = Eigen::Vector3d(cloud.sensor_m);
   return py::make_tuple(points, d);
 }
 
@@ -98,9 +99,15 @@ perception::PerceptionConfig ConfigOf(const std::string& config_path, const std:
 }
 
 Segmented Segment(const py::object& points, const std::string& up, const std::string& config_path,
-                  const std::string& config_yaml, const py::object& mu_s) {
+                  const std::string& config_yaml, const py::object& mu_s, const py::object& sensor) {
   perception::Cloud cloud;
   cloud.points = ArrayToPoints<float>(points, "points");
+  if (!sensor.is_none()) {
+    const auto xyz = sensor.cast<std::vector<double>>();
+    if (xyz.size() != 3 || !std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2]))
+      throw py::value_error("segment: sensor must be three finite numbers (x, y, z) [m]");
+    cloud.sensor_m = {xyz[0], xyz[1], xyz[2]};
+  }
   if (!mu_s.is_none()) {
     const std::vector<double> mu = BroadcastDoubles(mu_s, cloud.points.size(), "mu_s");
     cloud.mu_s.assign(mu.begin(), mu.end());
@@ -163,9 +170,11 @@ void BindPerception(py::module_& m) {
         return d;
       });
   m.def("segment", &Segment, py::arg("points"), py::kw_only(), py::arg("up") = "", py::arg("config_path") = "",
-        py::arg("config_yaml") = "", py::arg("mu_s") = py::none(),
+        py::arg("config_yaml") = "", py::arg("mu_s") = py::none(), py::arg("sensor") = py::none(),
         "The perception pipeline on an (N, 3) cloud: up as `slipnav segment --up` takes it (none, auto, "
-        "x,y,z, rpy:..., quat:...; empty: the config's), the configuration from a YAML file or text.");
+        "x,y,z, rpy:..., quat:...; empty: the config's), the configuration from a YAML file or text. "
+        "`sensor`: where a single scan's sensor stood, in the points' frame (default: their origin; "
+        "read_cloud's report gives it as sensor_m).");
 }
 
 }  // namespace slipnav::python

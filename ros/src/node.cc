@@ -136,6 +136,7 @@ void SlipnavNode::OnCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   }
   const std::size_t before = accumulated_.points.size();
   accumulated_.points.insert(accumulated_.points.end(), cloud.points.begin(), cloud.points.end());
+  accumulated_.sensor_m = cloud.sensor_m;  // the newest scan's rays (ring gaps) start at its sensor
   if (!cloud.mu_s.empty() && accumulated_.mu_s.size() == before)
     accumulated_.mu_s.insert(accumulated_.mu_s.end(), cloud.mu_s.begin(), cloud.mu_s.end());
   else
@@ -150,6 +151,7 @@ void SlipnavNode::CropToWindow(const ros::Time& stamp) {
   const Eigen::Vector3d c = T.translation();
   const double half = 0.5 * params_.window_m;
   perception::Cloud kept;
+  kept.sensor_m = accumulated_.sensor_m;
   const bool mu = accumulated_.mu_s.size() == accumulated_.points.size();
   for (std::size_t i = 0; i < accumulated_.points.size(); ++i) {
     const Eigen::Vector3f& p = accumulated_.points[i];

@@ -36,3 +36,42 @@ def traversable_somewhere(evaluator, cells_xy, headings=8):
     yaw = np.repeat(np.arange(headings) * 2 * np.pi / headings, n)
     r = evaluator.evaluate_many(np.tile(cells_xy[:, 0], headings), np.tile(cells_xy[:, 1], headings), yaw)
     return (r["rejection"] == 0).reshape(headings, n).any(axis=0)
+
+
+# Elevation spreads of the real spinning LiDARs, from their data sheets [deg].
+SENSOR_ELEVATION_DEG = {"vlp16": (-15.0, 15.0), "hdl32": (-30.67, 10.67), "os1-64": (-22.5, 22.5),
+                        "os1-128": (-22.5, 22.5)}
+
+
+def truth_heights(truth, xy):
+    """The height of the truth's surface over each xy (NaN where it has none), from its planes."""
+    s = truth.surfaces_at(xy)
+    n = np.array([t.normal for t in truth.surfaces])
+    d = np.array([t.offset_m for t in truth.surfaces])
+    z = np.full(len(xy), np.nan)
+    k = s >= 0
+    nk = n[s[k]]
+    z[k] = -(nk[:, 0] * xy[k, 0] + nk[:, 1] * xy[k, 1] + d[s[k]]) / nk[:, 2]
+    return z
+
+
+def visible_from(truth, sensor_position, xy, elevation_deg, step_m=0.02):
+    """Per xy (on the truth's ground): the sensor sees it — the point lies within its elevation
+    spread, and nothing of the truth rises above the line of sight between them (sampled every
+    step_m, up to 5 cm short of the point)."""
+    s = np.asarray(sensor_position, dtype=float)
+    z = truth_heights(truth, xy)
+    d = np.c_[xy - s[:2], z - s[2]]
+    horizontal = np.hypot(d[:, 0], d[:, 1])
+    elevation = np.degrees(np.arctan2(d[:, 2], horizontal))
+    seen = (elevation >= elevation_deg[0]) & (elevation <= elevation_deg[1]) & np.isfinite(z)
+    for i in np.where(seen)[0]:
+        length = np.linalg.norm(d[i])
+        t = np.arange(step_m, max(step_m, length - 0.05), step_m) / length
+        if len(t) == 0:
+            continue
+        q = s + t[:, None] * d[i]
+        h = truth_heights(truth, q[:, :2])
+        if np.any(h > q[:, 2] + 0.01):
+            seen[i] = False
+    return seen

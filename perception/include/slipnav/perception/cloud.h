@@ -31,6 +31,11 @@ struct Cloud {
   /// The shift the reader subtracted from the file's coordinates (ReadOptions::origin) [m]; the
   /// terrain map made from the cloud keeps it as its frame_origin_m.
   Eigen::Vector3d origin_m{Eigen::Vector3d::Zero()};
+  /// Where the sensor stood, in the cloud's frame (after the reader's shift) [m]: a single scan's
+  /// rays start here (the ring gaps of PerceptionConfig::scan_gap_*). The readers give a bag's
+  /// last cloud's sensor (its transform's origin); a file's is zero, the origin of the frame its
+  /// points come out in (the sensor's frame of a scan recorded in it).
+  Eigen::Vector3d sensor_m{Eigen::Vector3d::Zero()};
 };
 
 /// What a reader saw.

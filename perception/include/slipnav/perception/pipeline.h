@@ -77,11 +77,10 @@ struct PerceptionConfig {
   /// Faces within this of vertical are reported vertical (walls, risers, kerbs); 0 disables it.
   double vertical_snap_rad{DegToRad(10.0)};
   // single scans: ring gaps (docs/perception.md, "Single scans")
-  /// Two ground voxels consecutive along a ray from the sensor (the cloud's origin), farther apart
+  /// Two ground voxels consecutive along a ray from the sensor (Cloud::sensor_m), farther apart
   /// than this fraction of their range, are not neighbours across a ring gap; 0 disables bridging.
   double scan_gap_per_range{0.3};
   double scan_gap_max_m{4.0};                      ///< the widest ring gap bridged [m]
-  double scan_gap_azimuth_step_rad{DegToRad(0.5)};  ///< the rays' azimuth bins
   // boundaries and edges
   double boundary_simplify_m{0.04};  ///< Douglas–Peucker tolerance
   int boundary_close_cells{2};       ///< morphological closing (bridges ring gaps) [cells]
