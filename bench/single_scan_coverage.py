@@ -7,9 +7,12 @@ where the robot stands validly in one of 8 headings, with the ring gaps bridged 
 with the rings alone (`scan_gaps: {per_range: 0}`).
 
 Generated scenes: one scan of each from its first sensor position, 1 m above the ground, by each
-real LiDAR model; the share of the true traversable ground within 20 m covered by a surface
-within 1° of the truth, over all of it and beyond the innermost ground return (the blind circle);
-and the worst normal error of a ground surface against the truth surface most of its points hit.
+real LiDAR model (segmented with the sensor's position given); the share of the true traversable
+ground within 20 m covered by a surface within 1° of the truth, over all of it, beyond the
+innermost ground return (the blind circle), and over the ground the sensor sees (within its
+elevation spread, with nothing of the truth across the line of sight:
+tests/python/coverage_measure.py); and the worst normal error of a ground surface against the
+truth surface most of its points hit.
 
     PYTHONPATH=build/release/python python3 bench/single_scan_coverage.py [--realdata DIR]
 """
@@ -25,7 +28,8 @@ import slipnav
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "tests", "python"))
-from coverage_measure import level_ground_cells, traversable_somewhere  # noqa: E402
+from coverage_measure import (SENSOR_ELEVATION_DEG, level_ground_cells, traversable_somewhere,  # noqa: E402
+                              visible_from)
 
 REAL_SCANS = ["hdl32_outdoor_scan/251370668.pcd", "ouster128_campus_road/000002.pcd"]
 RINGS_ALONE = "scan_gaps: {per_range: 0}"
@@ -47,7 +51,7 @@ def generated_scan(name, sensor, height=1.0):
     p0, yaw = slipnav.scenes.generated(name)["sensors"][0]
     pose = np.array([p0[0], p0[1], (truth.height_at(p0[0], p0[1]) or 0.0) + height])
     pts, label = slipnav.scenes.sample_lidar(name, 1, sensor, [(pose, yaw)])
-    seg = slipnav.segment(pts, up="none")
+    seg = slipnav.segment(pts, up="none", sensor=pose)
     lo, hi = truth.min_xy, truth.max_xy
     xs, ys = np.meshgrid(np.arange(lo[0], hi[0], 0.1) + 0.05, np.arange(lo[1], hi[1], 0.1) + 0.05)
     xy = np.c_[xs.ravel(), ys.ravel()]
@@ -69,7 +73,9 @@ def generated_scan(name, sensor, height=1.0):
         if truth.surfaces[tk].traversable:
             worst = max(worst, angle_deg(s.normal, truth.surfaces[tk].normal))
     seen = r >= blind
-    return ok.mean(), ok[seen].mean() if seen.any() else 0.0, blind, worst
+    visible = visible_from(truth, pose, xy, SENSOR_ELEVATION_DEG[sensor])
+    return (ok.mean(), ok[seen].mean() if seen.any() else 0.0, blind, ok[visible].mean() if visible.any() else 0.0,
+            visible.mean(), worst)
 
 
 def main():
@@ -84,16 +90,17 @@ def main():
             _, m1, t1 = real_scan(path, "")
             print(f"{scan:36s} {n:11d}  {100 * m0:5.1f} % -> {100 * m1:5.1f} %              "
                   f"{100 * t0:5.1f} % -> {100 * t1:5.1f} %")
-    print("\ngenerated scene  sensor   covered  beyond the blind circle  worst ground normal")
+    print("\ngenerated scene  sensor   covered  beyond the blind circle  of the ground seen (its share)"
+          "  worst ground normal")
     for name, _ in slipnav.scenes.catalogue():
         for sensor in ("vlp16", "hdl32", "os1-128"):
             try:
-                all_, seen, blind, worst = generated_scan(name, sensor)
+                all_, seen, blind, visible, visible_share, worst = generated_scan(name, sensor)
             except slipnav.DataError as e:  # nothing segmentable in the scan
                 print(f"{name:15s}  {sensor:7s}  {e}")
                 continue
             print(f"{name:15s}  {sensor:7s}  {100 * all_:5.1f} %  {100 * seen:5.1f} % (beyond {blind:.1f} m)"
-                  f"        {worst:5.2f} deg")
+                  f"        {100 * visible:5.1f} % ({100 * visible_share:3.0f} %)           {worst:5.2f} deg")
 
 
 if __name__ == "__main__":

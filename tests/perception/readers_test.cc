@@ -184,6 +184,7 @@ TEST(PointCloud2, OrganizedPaddedFloat64AndBadLayouts) {
   EXPECT_EQ(c.points[1], Eigen::Vector3f(14, 5, 6));
   EXPECT_EQ(c.points[2], Eigen::Vector3f(17, 8, 9));
   EXPECT_EQ(c.points[3], Eigen::Vector3f(9, -2, -3));
+  EXPECT_EQ(c.sensor_m, Eigen::Vector3d(10, 0, 0));  // the message frame's origin: where its rays start
   EXPECT_EQ(report.dropped_non_finite, 1);
   EXPECT_EQ(report.dropped_zero, 1);
   EXPECT_TRUE(report.organized);

@@ -417,6 +417,8 @@ def test_a_moving_sensor_is_brought_into_the_fixed_frame(tmp_path, storage):
     points, report = slipnav.read_cloud(bag, topic="/points", return_report=True)
     assert report["fixed_frame"] == "odom" and report["skipped_no_transform"] == 1 and report["messages"] == 4
     np.testing.assert_allclose(points, np.concatenate(world), atol=2e-6 * 8)
+    # A single scan's rays start at its sensor: the last cloud placed (stamp 3.0) says where it was.
+    np.testing.assert_allclose(report["sensor_m"], t_odom_lidar, atol=1e-6)
     as_recorded = slipnav.read_cloud(bag, topic="/points", use_tf=False)
     assert len(as_recorded) == 4 * 150
     assert np.abs(as_recorded[:450] - np.concatenate(world)).max() > 1.0

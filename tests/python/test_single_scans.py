@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import slipnav
+from coverage_measure import SENSOR_ELEVATION_DEG, visible_from
 
 
 def test_real_lidar_rings_on_level_ground():
@@ -71,3 +72,71 @@ def test_a_32_beam_scan_of_a_step_gives_a_surface_per_level():
     assert max(s.area_m2 for s in level_surfaces(bridged, upper)) > 0.6 * upper.area_m2
     # ... and covers more than twice as much of the true ground
     assert covered(bridged, truth, sensor[:2]) > 2.0 * covered(rings, truth, sensor[:2])
+
+
+def scan_from_first_sensor(name, sensor_model, height=1.0):
+    """A scene's scan by a real LiDAR model from its first sensor position, `height` above the ground."""
+    scene = slipnav.scenes.generated(name)
+    truth = scene["truth"]
+    (x, y, _), yaw = scene["sensors"][0]
+    pose = np.array([x, y, (truth.height_at(x, y) or 0.0) + height])
+    pts, label = slipnav.scenes.sample_lidar(name, 1, sensor_model, [(pose, yaw)])
+    return truth, pose, pts, label
+
+
+def seen_and_covered(seg, truth, pose, sensor_model):
+    """Over the true traversable ground that the sensor sees (coverage_measure.visible_from): the
+    share covered by a surface within 1° of the truth."""
+    lo, hi = truth.min_xy, truth.max_xy
+    xs, ys = np.meshgrid(np.arange(lo[0], hi[0], 0.1) + 0.05, np.arange(lo[1], hi[1], 0.1) + 0.05)
+    xy = np.c_[xs.ravel(), ys.ravel()]
+    t = truth.surfaces_at(xy)
+    keep = np.array([i >= 0 and truth.surfaces[i].traversable for i in t])
+    xy, t = xy[keep], t[keep]
+    seen = visible_from(truth, pose, xy, SENSOR_ELEVATION_DEG[sensor_model])
+    m = seg.map.surfaces_at(xy[seen])
+    ok = [j >= 0 and math.degrees(math.acos(min(1.0, abs(float(np.dot(seg.map.surfaces[j].normal,
+                                                                        truth.surfaces[i].normal)))))) <= 1.0
+          for i, j in zip(t[seen], m)]
+    return float(np.mean(ok))
+
+
+@pytest.mark.parametrize("sensor_model, floor", [("hdl32", 0.80), ("os1-128", 0.90)])
+@pytest.mark.parametrize("name", ["tab4-a", "tab4-c", "fig9-lateral", "valley", "step"])
+def test_the_ground_a_single_scan_sees_is_in_the_map(name, sensor_model, floor):
+    truth, pose, pts, label = scan_from_first_sensor(name, sensor_model)
+    seg = slipnav.segment(pts, up="none", sensor=pose)
+    assert seen_and_covered(seg, truth, pose, sensor_model) >= floor
+    # Every large ground surface lies within 2° of the truth surface most of its points hit.
+    for k, s in enumerate(seg.map.surfaces):
+        hits = label[(seg.point_surface == k) & (label >= 0)]
+        if s.traversable and len(hits) >= 50 and truth.surfaces[np.bincount(hits).argmax()].traversable:
+            n = truth.surfaces[np.bincount(hits).argmax()].normal
+            assert math.degrees(math.acos(min(1.0, abs(float(np.dot(s.normal, n)))))) <= 2.0, (k, s.normal, n)
+
+
+def test_the_rays_start_at_the_sensor():
+    # tab4-a's sensor stands 2 m from the scene's origin: with the rays taken from the origin
+    # instead, the consecutive rings along them are not found and the tilted half stays in rings.
+    truth, pose, pts, _ = scan_from_first_sensor("tab4-a", "hdl32")
+    assert np.hypot(pose[0], pose[1]) > 1.5
+    at_sensor = seen_and_covered(slipnav.segment(pts, up="none", sensor=pose), truth, pose, "hdl32")
+    at_origin = seen_and_covered(slipnav.segment(pts, up="none"), truth, pose, "hdl32")
+    assert at_sensor > 1.5 * at_origin, (at_sensor, at_origin)
+    # The same scan in the sensor's own frame, where the default origin is the sensor, gives the same.
+    local = slipnav.segment(pts - pose.astype(np.float32), up="none")
+    assert len(local.map.surfaces) == len(slipnav.segment(pts, up="none", sensor=pose).map.surfaces)
+    with pytest.raises(ValueError, match="sensor must be three finite numbers"):
+        slipnav.segment(pts, up="none", sensor=(0.0, float("nan"), 1.0))
+
+
+def test_a_drop_seen_from_above_is_not_bridged():
+    # tab4-c: two parallel 10° planes with a 0.1 m step between them, the sensor on the upper one:
+    # the riser faces away, and the rays crossing the edge leave a shadow on the lower plane. Were
+    # the shadow bridged as a ring gap, the two planes would merge into one tilted between them.
+    truth, pose, pts, _ = scan_from_first_sensor("tab4-c", "hdl32")
+    upper, lower = truth.surfaces[0], truth.surfaces[1]
+    assert abs(upper.offset_m - lower.offset_m) > 0.05
+    seg = slipnav.segment(pts, up="none", sensor=pose)
+    assert len(level_surfaces(seg, upper)) >= 1 and len(level_surfaces(seg, lower)) >= 1
+    assert seen_and_covered(seg, truth, pose, "hdl32") >= 0.85
