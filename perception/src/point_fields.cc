@@ -114,12 +114,14 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, const ReadO
                   const std::string& source, Cloud* out, ReadReport* report) {
   const PackedField* f[3] = {nullptr, nullptr, nullptr};
   const PackedField* mu = nullptr;
+  const PackedField* ring = nullptr;
   for (const auto& field : in.fields) {
     report->fields.push_back(field.name);
     if (field.name == "x") f[0] = &field;
     if (field.name == "y") f[1] = &field;
     if (field.name == "z") f[2] = &field;
     if (field.name == "mu_s") mu = &field;
+    if (field.name == "ring") ring = &field;
   }
   for (int k = 0; k < 3; ++k) {
     const char* axis = k == 0 ? "x" : k == 1 ? "y" : "z";
@@ -130,6 +132,7 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, const ReadO
       throw InputError(source + ": field '" + axis + "' lies outside the point record");
   }
   if (mu && (SizeOf(mu->datatype) == 0 || mu->offset + SizeOf(mu->datatype) > in.point_step)) mu = nullptr;
+  if (ring && (SizeOf(ring->datatype) == 0 || ring->offset + SizeOf(ring->datatype) > in.point_step)) ring = nullptr;
   if (in.point_step == 0 || in.n_points > in.data_size / in.point_step)  // (no overflow of n·step)
     throw InputError(source + ": truncated: " + std::to_string(in.n_points) + " points of " +
                      std::to_string(in.point_step) + " bytes need " + std::to_string(in.n_points * in.point_step) +
@@ -137,6 +140,8 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, const ReadO
   report->points_in_file += static_cast<std::int64_t>(in.n_points);
   const Eigen::Isometry3d* moved = T.matrix().isIdentity(0.0) ? nullptr : &T;
   if (mu && out->mu_s.size() != out->points.size()) mu = nullptr;  // mixed inputs: keep it consistent
+  if (ring && out->ring.size() != out->points.size()) ring = nullptr;
+  if (!ring) out->ring.clear();  // a message without the field: no beam for any point
   ReserveOnHugePages(&out->points, out->points.size() + in.n_points);
   // Where field `fd` of point i lies (records, or columns: see PackedCloud::columnar).
   auto at = [&](const PackedField& fd, std::size_t i) {
@@ -155,6 +160,13 @@ void AppendPacked(const PackedCloud& in, const Eigen::Isometry3d& T, const ReadO
         throw InputError(source + ": field 'mu_s' of point " + std::to_string(i) + " is " + std::to_string(m) +
                          ": a static friction coefficient must be a positive finite number");
       out->mu_s.push_back(static_cast<float>(m));
+    }
+    if (ring) {
+      const double b = DecodeValue(at(*ring, i), ring->datatype, in.big_endian);
+      if (!(b >= 0.0 && b <= 65535.0 && b == std::floor(b)))
+        throw InputError(source + ": field 'ring' of point " + std::to_string(i) + " is " + std::to_string(b) +
+                         ": a beam index must be a whole number in [0, 65535]");
+      out->ring.push_back(static_cast<std::uint16_t>(b));
     }
   }
 }

@@ -80,6 +80,9 @@ py::object ReadCloud(const std::string& path, const std::string& topic, const st
   d["mu_s"] = cloud.mu_s.empty() ? py::object(py::none())
                                  : py::object(py::array_t<float>(static_cast<py::ssize_t>(cloud.mu_s.size()), cloud.mu_s.data()));
   d["sensor_m"] = Eigen::Vector3d(cloud.sensor_m);
+  d["ring"] = cloud.ring.empty() ? py::object(py::none())
+                                 : py::object(py::array_t<std::uint16_t>(static_cast<py::ssize_t>(cloud.ring.size()),
+                                                                         cloud.ring.data()));
   return py::make_tuple(points, d);
 }
 
@@ -133,7 +136,7 @@ void BindPerception(py::module_& m) {
         py::arg("end_s") = std::numeric_limits<double>::infinity(),
         "Reads a PCD, PLY, text file, ROS 1 bag or ROS 2 bag (.mcap, .db3 or its folder; with `topic`): the valid points as an (N, 3) float32 "
         "array, or (points, report) with return_report, the report holding the per-point mu_s where the "
-        "file has one and the origin_m subtracted. Coordinates are scaled by metres_per_unit (0.001 for "
+        "file has one, the per-point beam (ring) where it has a ring field, the sensor_m and the origin_m subtracted. Coordinates are scaled by metres_per_unit (0.001 for "
         "millimetres) and shifted by `origin` ('auto': a round kilometre near the data when a coordinate is "
         "beyond 10 km; 'none'; or (x, y, z) [m]) in double, before they become float. A bag with /tf brings "
         "each cloud into `fixed_frame` (default: the TF tree's root) at its stamp, unless use_tf is False; "

@@ -28,6 +28,10 @@ using InputError = DataError;
 struct Cloud {
   std::vector<Eigen::Vector3f> points;
   std::vector<float> mu_s;  ///< per-point static friction (a field named mu_s), empty when absent
+  /// Per point, the beam of a spinning LiDAR that returned it (a field named `ring`, as Velodyne's
+  /// and Ouster's drivers write it), empty when absent: what a user needs to thin a scan to fewer
+  /// beams, or to tell its rings apart.
+  std::vector<std::uint16_t> ring;
   /// The shift the reader subtracted from the file's coordinates (ReadOptions::origin) [m]; the
   /// terrain map made from the cloud keeps it as its frame_origin_m.
   Eigen::Vector3d origin_m{Eigen::Vector3d::Zero()};
