@@ -90,6 +90,15 @@ TEST_F(Readers, OldPcdWithoutViewpointNaNsAndZerosAreDroppedAndCounted) {
   EXPECT_EQ(rr.points_in_file, 5);
   EXPECT_EQ(rr.dropped_non_finite, 1);
   EXPECT_EQ(rr.dropped_zero, 1);
+  // The beam of each point kept, from its ring field; a ring that is no beam index is refused.
+  EXPECT_EQ(c.ring, (std::vector<std::uint16_t>{1, 4, 5}));
+  WriteText("bad_ring.pcd",
+            "VERSION .7\nFIELDS x y z ring\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+            "POINTS 2\nDATA ascii\n1 2 3 7\n4 5 6 1.5\n");
+  ExpectBad(Path("bad_ring.pcd"), "field 'ring' of point 1 is 1.5");
+  WriteText("no_ring.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                           "POINTS 1\nDATA ascii\n1 2 3\n");
+  EXPECT_TRUE(ReadCloud(Path("no_ring.pcd")).ring.empty());
 }
 
 TEST_F(Readers, RosBagRoundTripGivesTheSameTerrainMapAsThePcd) {

@@ -138,6 +138,17 @@ TEST(RealData, Ouster128OrganizedWithZeros) {
   EXPECT_LT(SlopeDeg(floor), 3.0);
   EXPECT_GT(floor.area_m2, 20.0);
   EXPECT_GT(r.voxel_m, 0.05) << "a sparse scan: the pipeline coarsened its voxels";
+  // Its ring field: a beam per valid point, 128 beams, each at most one return per column (one
+  // beam of this scan returns nothing).
+  const Cloud c = ReadCloud(kDir + "/ouster128_campus_road/000002.pcd");
+  ASSERT_EQ(c.ring.size(), c.points.size());
+  std::vector<int> per_ring(128, 0);
+  for (const std::uint16_t b : c.ring) {
+    ASSERT_LT(b, 128);
+    ++per_ring[b];
+  }
+  EXPECT_LE(*std::max_element(per_ring.begin(), per_ring.end()), 1875);
+  EXPECT_EQ(std::count(per_ring.begin(), per_ring.end(), 0), 1);
 }
 
 TEST(RealData, QuadrupedCurbStep) {
