@@ -4,7 +4,8 @@
 Real scans (../shared/realdata, when present): the level-ground cells within 20 m of the sensor
 (tests/python/coverage_measure.py, from the returns alone), the share in the map and the share
 where the robot stands validly in one of 8 headings, with the ring gaps bridged (the default) and
-with the rings alone (`scan_gaps: {per_range: 0}`).
+with the rings alone (`scan_gaps: {per_range: 0}`); the OS1-128 scan also thinned by its ring
+field to 64, 32 and 16 beams (two choices of beams each).
 
 Generated scenes: one scan of each from its first sensor position, 1 m above the ground, by each
 real LiDAR model (segmented with the sensor's position given); the share of the true traversable
@@ -35,8 +36,13 @@ REAL_SCANS = ["hdl32_outdoor_scan/251370668.pcd", "ouster128_campus_road/000002.
 RINGS_ALONE = "scan_gaps: {per_range: 0}"
 
 
-def real_scan(path, config_yaml):
-    seg = slipnav.segment(slipnav.read_cloud(path), up="auto", config_yaml=config_yaml)
+def real_scan(path, config_yaml, every=1, offset=0):
+    """Coverage of a real scan; every > 1 keeps the beams whose ring is offset mod every (the
+    OS1-128 thinned to 64, 32 or 16 beams spread over its own elevation range)."""
+    points, report = slipnav.read_cloud(path, return_report=True)
+    if every > 1:
+        points = points[report["ring"] % every == offset]
+    seg = slipnav.segment(points, up="auto", config_yaml=config_yaml)
     cells = level_ground_cells(seg.points_world, (0.0, 0.0))  # the sensor at the cloud's origin
     ev = slipnav.Evaluator(seg.map, occupancy=seg.occupancy, occupancy_resolution_m=seg.occupancy_resolution_m)
     return len(cells), (seg.map.surfaces_at(cells) >= 0).mean(), traversable_somewhere(ev, cells).mean()
@@ -90,6 +96,14 @@ def main():
             _, m1, t1 = real_scan(path, "")
             print(f"{scan:36s} {n:11d}  {100 * m0:5.1f} % -> {100 * m1:5.1f} %              "
                   f"{100 * t0:5.1f} % -> {100 * t1:5.1f} %")
+        path = os.path.join(args.realdata, "ouster128_campus_road/000002.pcd")
+        for every in (2, 4, 8):
+            for offset in (0, every // 2):
+                n, m0, t0 = real_scan(path, RINGS_ALONE, every, offset)
+                _, m1, t1 = real_scan(path, "", every, offset)
+                name = f"  ... rings {offset} mod {every} ({128 // every} beams)"
+                print(f"{name:36s} {n:11d}  {100 * m0:5.1f} % -> {100 * m1:5.1f} %              "
+                      f"{100 * t0:5.1f} % -> {100 * t1:5.1f} %")
     print("\ngenerated scene  sensor   covered  beyond the blind circle  of the ground seen (its share)"
           "  worst ground normal")
     for name, _ in slipnav.scenes.catalogue():

@@ -7,13 +7,15 @@ import numpy as np
 import pytest
 
 import slipnav
-from coverage_measure import level_ground_cells, traversable_somewhere
+from coverage_measure import flat_cells, level_ground_cells, traversable_somewhere
 
 REALDATA = os.environ.get("SLIPNAV_REALDATA", "")
 
 
-def coverage(name, config_yaml=""):
-    points = slipnav.read_cloud(os.path.join(REALDATA, name))
+def coverage(name, config_yaml="", every=1, offset=0):
+    points, report = slipnav.read_cloud(os.path.join(REALDATA, name), return_report=True)
+    if every > 1:  # the beams whose ring is offset mod every: a sparser sensor's scan
+        points = points[report["ring"] % every == offset]
     seg = slipnav.segment(points, up="auto", config_yaml=config_yaml)
     sensor_xy = (seg.R_world_cloud @ np.zeros(3))[:2]  # the sensor at the cloud's origin
     cells = level_ground_cells(seg.points_world, sensor_xy)
@@ -36,3 +38,25 @@ def test_level_ground_of_a_single_scan_is_in_the_map(name, min_in_map, min_trave
 def test_without_bridging_the_rings_leave_gaps():
     cells, in_map, traversable = coverage("hdl32_outdoor_scan/251370668.pcd", "scan_gaps: {per_range: 0}")
     assert in_map < 0.80 and traversable < 0.55, (in_map, traversable)
+
+
+@pytest.mark.parametrize("offset", [0, 2])
+def test_a_32_beam_scan_keeps_its_ground_across_the_ring_gaps(offset):
+    # The OS1-128 scan thinned by its ring field to every 4th beam (1.4° apart, as an HDL-32's):
+    # ring by ring almost none of its level ground is traversable; across the ring gaps, many
+    # times as much (at least five).
+    name = "ouster128_campus_road/000002.pcd"
+    cells, in_map, traversable = coverage(name, every=4, offset=offset)
+    _, rings_in_map, rings_traversable = coverage(name, "scan_gaps: {per_range: 0}", every=4, offset=offset)
+    assert cells > 200
+    assert in_map > rings_in_map + 0.1, (in_map, rings_in_map)
+    assert traversable > max(0.15, 5.0 * rings_traversable), (traversable, rings_traversable)
+
+
+def test_the_block_tops_of_the_drc_field_are_in_the_map():
+    # The DRC cinder-block field (tilted 6–20° tiles, a pitched sensor frame): the 5 cm cells whose
+    # returns fit a plane within 25° of level to 1 cm RMS are block tops; nine in ten are in the map.
+    seg = slipnav.segment(slipnav.read_cloud(os.path.join(REALDATA, "drc_terrain_med/terrain_med.pcd")), up="auto")
+    tops = flat_cells(seg.points_world, 0.05, 25.0, 0.01)
+    assert len(tops) > 2000
+    assert (seg.map.surfaces_at(tops) >= 0).mean() >= 0.90
