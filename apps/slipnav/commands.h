@@ -66,6 +66,7 @@ struct CloudFrameOptions {
   std::string transform;       // a bag: x,y,z,roll_deg,pitch_deg,yaw_deg of its clouds in the fixed frame
   double start_s{0.0};         // a bag: the window of recording time read, from its first message [s]
   double end_s{std::numeric_limits<double>::infinity()};
+  std::string sensor;          // x,y,z: where a single scan's sensor stood (metres, the file's frame after the units)
 };
 
 struct SceneOptions {

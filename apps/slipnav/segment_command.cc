@@ -64,6 +64,9 @@ void AddCloudFrameOptions(CLI::App* cmd, CloudFrameOptions* o, bool window_as_st
                   "a bag: read the messages recorded from this many seconds after its first [s]");
   cmd->add_option(window_as_start_end ? "--end,--bag-end" : "--bag-end", o->end_s,
                   "a bag: ... up to this many seconds after its first (default: to its end) [s]");
+  cmd->add_option("--sensor", o->sensor,
+                  "x,y,z: where a single scan's sensor stood, in the cloud's frame [m]; its rays start there to "
+                  "bridge the gaps between its rings (default: a file's origin, a bag's last cloud's TF)");
 }
 
 namespace {
@@ -124,7 +127,13 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   ro.max_points = o.max_points;
   ApplyCloudFrame(o.frame, &ro);
   std::fprintf(stderr, "slipnav: reading %s\n", cloud_path.c_str());
-  const perception::Cloud cloud = perception::ReadCloud(cloud_path, ro, read_report);
+  perception::Cloud cloud = perception::ReadCloud(cloud_path, ro, read_report);
+  if (!o.frame.sensor.empty()) {
+    double x, y, z;
+    if (!ParseTriple(o.frame.sensor, &x, &y, &z))
+      throw std::invalid_argument("--sensor '" + o.frame.sensor + "': expected x,y,z (metres)");
+    cloud.sensor_m = Eigen::Vector3d(x, y, z) - read_report->origin_m;
+  }
   const bool from_bag =
       read_report->format == "bag" || read_report->format == "mcap" || read_report->format == "sqlite3";
   if (!from_bag && !o.frame.transform.empty())

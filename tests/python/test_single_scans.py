@@ -1,12 +1,14 @@
 """Single scans of real spinning LiDARs, simulated over generated scenes: the sensor models against
 their geometry, and the ground found as one surface per plane, not one per ring."""
 
+import json
 import math
 
 import numpy as np
 import pytest
 
 import slipnav
+from conftest import run
 from coverage_measure import SENSOR_ELEVATION_DEG, visible_from
 
 
@@ -140,3 +142,19 @@ def test_a_drop_seen_from_above_is_not_bridged():
     seg = slipnav.segment(pts, up="none", sensor=pose)
     assert len(level_surfaces(seg, upper)) >= 1 and len(level_surfaces(seg, lower)) >= 1
     assert seen_and_covered(seg, truth, pose, "hdl32") >= 0.85
+
+
+def test_segment_takes_the_sensor_from_the_command_line(cli, tmp_path):
+    # The CLI's --sensor places the rays as segment(sensor=) does: the same map.
+    truth, pose, pts, _ = scan_from_first_sensor("tab4-a", "hdl32")
+    cloud = str(tmp_path / "scan.pcd")
+    slipnav.write_pcd(cloud, pts)
+    sensor = ",".join(f"{v:.17g}" for v in pose)
+    done = run([cli, "segment", cloud, "--sensor", sensor, "-o", str(tmp_path / "m.json")])
+    assert done.returncode == 0, done.stderr
+    with open(tmp_path / "m.json") as f:
+        surfaces = json.load(f)["surfaces"]
+    assert len(surfaces) == len(slipnav.segment(slipnav.read_cloud(cloud), sensor=pose).map.surfaces)
+    assert len(surfaces) != len(slipnav.segment(slipnav.read_cloud(cloud)).map.surfaces)
+    bad = run([cli, "segment", cloud, "--sensor", "1,2", "-o", str(tmp_path / "b.json")])
+    assert bad.returncode != 0 and "--sensor '1,2': expected x,y,z (metres)" in bad.stderr
