@@ -5,11 +5,11 @@ import math
 import numpy as np
 
 
-def level_ground_cells(points_world, sensor_xy, res=0.2, radius=20.0):
-    """Centres of the res-cells within `radius` of the sensor whose returns, with their eight
-    neighbours' (at least 5), fit a plane within 5° of level with an RMS under 3 cm."""
+def flat_cells(points_world, res, max_tilt_deg, max_rms_m, min_points=8, keep=None):
+    """Centres of the res-cells whose returns, with their eight neighbours' (at least min_points),
+    fit a plane within max_tilt_deg of level with an RMS under max_rms_m; `keep(cx, cy)`, where
+    given, picks the cells looked at."""
     p = np.asarray(points_world, dtype=float)
-    p = p[np.hypot(p[:, 0] - sensor_xy[0], p[:, 1] - sensor_xy[1]) < radius + 2 * res]
     ij = np.floor(p[:, :2] / res).astype(np.int64)
     order = np.lexsort((ij[:, 1], ij[:, 0]))
     p, ij = p[order], ij[order]
@@ -18,38 +18,26 @@ def level_ground_cells(points_world, sensor_xy, res=0.2, radius=20.0):
     out = []
     for (i, j) in cells:
         cx, cy = (i + 0.5) * res, (j + 0.5) * res
-        if math.hypot(cx - sensor_xy[0], cy - sensor_xy[1]) > radius:
+        if keep is not None and not keep(cx, cy):
             continue
-        q = np.concatenate([cells[(i + a, j + b)] for a in (-1, 0, 1) for b in (-1, 0, 1) if (i + a, j + b) in cells])
-        if len(q) < 5:
-            continue
-        w, v = np.linalg.eigh(np.cov((q - q.mean(0)).T, bias=True))
-        n = v[:, 0] * np.sign(v[2, 0] or 1.0)
-        if math.degrees(math.acos(min(1.0, n[2]))) < 5.0 and math.sqrt(max(w[0], 0.0)) < 0.03:
-            out.append((cx, cy))
-    return np.array(out).reshape(-1, 2)
-
-
-
-def flat_cells(points_world, res, max_tilt_deg, max_rms_m, min_points=8):
-    """Centres of the res-cells whose returns, with their eight neighbours' (at least min_points),
-    fit a plane within max_tilt_deg of level with an RMS under max_rms_m: the tops of blocks."""
-    p = np.asarray(points_world, dtype=float)
-    ij = np.floor(p[:, :2] / res).astype(np.int64)
-    order = np.lexsort((ij[:, 1], ij[:, 0]))
-    p, ij = p[order], ij[order]
-    keys, start, count = np.unique(ij, axis=0, return_index=True, return_counts=True)
-    cells = {(int(k[0]), int(k[1])): p[s:s + c] for k, s, c in zip(keys, start, count)}
-    out = []
-    for (i, j) in cells:
         q = np.concatenate([cells[(i + a, j + b)] for a in (-1, 0, 1) for b in (-1, 0, 1) if (i + a, j + b) in cells])
         if len(q) < min_points:
             continue
         w, v = np.linalg.eigh(np.cov((q - q.mean(0)).T, bias=True))
         n = v[:, 0] * np.sign(v[2, 0] or 1.0)
         if math.degrees(math.acos(min(1.0, n[2]))) < max_tilt_deg and math.sqrt(max(w[0], 0.0)) < max_rms_m:
-            out.append(((i + 0.5) * res, (j + 0.5) * res))
+            out.append((cx, cy))
     return np.array(out).reshape(-1, 2)
+
+
+def level_ground_cells(points_world, sensor_xy, res=0.2, radius=20.0):
+    """Centres of the res-cells within `radius` of the sensor whose returns, with their eight
+    neighbours' (at least 5), fit a plane within 5° of level with an RMS under 3 cm."""
+    p = np.asarray(points_world, dtype=float)
+    p = p[np.hypot(p[:, 0] - sensor_xy[0], p[:, 1] - sensor_xy[1]) < radius + 2 * res]
+    return flat_cells(p, res, 5.0, 0.03, min_points=5,
+                      keep=lambda cx, cy: math.hypot(cx - sensor_xy[0], cy - sensor_xy[1]) <= radius)
+
 
 def traversable_somewhere(evaluator, cells_xy, headings=8):
     """Per cell: some heading of `headings` is a valid pose."""
