@@ -6,6 +6,8 @@
 #include <cmath>
 #include <map>
 
+#include <Eigen/Geometry>
+
 namespace slipnav::perception::internal {
 namespace {
 
@@ -17,6 +19,39 @@ struct GapPair {
 bool GroundRegion(const Regions& r, std::int32_t label, double min_nz) {
   return label >= 0 && r.plane[label].valid && std::abs(r.plane[label].n.z()) >= min_nz;
 }
+
+// Which (i, j) columns of the grid hold voxels, one bit each over the grid's XY extent: the march
+// below steps through mostly empty columns, and a bit costs less than a search of the column
+// index. Empty (every lookup falls back to the index) where the extent would need over 2^28 bits.
+class ColumnMask {
+ public:
+  explicit ColumnMask(const VoxelGrid& g) {
+    if (g.Size() == 0) return;
+    Eigen::AlignedBox2i box;
+    for (std::size_t v = 0; v < g.Size(); ++v) box.extend(Eigen::Vector2i(g.ijk[v].head<2>()));
+    x0_ = box.min().x(), y0_ = box.min().y();
+    nx_ = static_cast<std::int64_t>(box.max().x()) - x0_ + 1;
+    ny_ = static_cast<std::int64_t>(box.max().y()) - y0_ + 1;
+    if (nx_ * ny_ > (std::int64_t{1} << 28)) return;
+    bits_.assign(static_cast<std::size_t>((nx_ * ny_ + 63) / 64), 0);
+    for (std::size_t v = 0; v < g.Size(); ++v) {
+      const std::int64_t b = (g.ijk[v].x() - x0_) * ny_ + (g.ijk[v].y() - y0_);
+      bits_[static_cast<std::size_t>(b >> 6)] |= std::uint64_t{1} << (b & 63);
+    }
+  }
+  /// False only where column (ix, iy) certainly holds no voxel.
+  bool MayHold(int ix, int iy) const {
+    if (bits_.empty()) return true;
+    const std::int64_t x = static_cast<std::int64_t>(ix) - x0_, y = static_cast<std::int64_t>(iy) - y0_;
+    if (x < 0 || y < 0 || x >= nx_ || y >= ny_) return false;
+    const std::int64_t b = x * ny_ + y;
+    return (bits_[static_cast<std::size_t>(b >> 6)] >> (b & 63)) & 1;
+  }
+
+ private:
+  std::int64_t x0_{0}, y0_{0}, nx_{0}, ny_{0};
+  std::vector<std::uint64_t> bits_;
+};
 
 // A ring is at most this many voxels wide along the ray (noise across it, a grazing incidence);
 // occupied columns running on farther are dense ground, with no ring gap to bridge.
@@ -31,8 +66,8 @@ constexpr double kRingWidth = 3.0;
 // where the gap is a face. Voxels with `skip` set are no returns (outliers).
 // Marching the columns instead of binning the rays by azimuth keeps every ring in reach however
 // far it lies: a bin of fixed angle is narrower than a voxel near the sensor and skips rings.
-std::int32_t NextAlongRay(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy,
-                          std::int32_t v, const BigVector<char>* skip) {
+std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const PerceptionConfig& c,
+                          const Eigen::Vector2d& sensor_xy, std::int32_t v, const BigVector<char>* skip) {
   const Eigen::Vector3d p = g.moments[v].Mean();  // grid coordinates
   const Eigen::Vector2d ray = (g.origin + p).head<2>() - sensor_xy;
   const double range = ray.norm();
@@ -45,7 +80,7 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const PerceptionConfig& c, const E
   for (double t = step; t <= max_gap + 1e-12; t += step) {
     const Eigen::Vector2d q = (p.head<2>() + t * u) / g.size;
     const int ix = static_cast<int>(std::floor(q.x())), iy = static_cast<int>(std::floor(q.y()));
-    if (ix == own.x() && iy == own.y()) continue;
+    if ((ix == own.x() && iy == own.y()) || !mask.MayHold(ix, iy)) continue;
     const std::int32_t k = g.columns.Find(ix, iy);
     if (k < 0) continue;
     std::int32_t best = -1;
@@ -71,11 +106,12 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const PerceptionConfig& c, const E
 std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy,
                               const Regions& r) {
   const double min_nz = std::cos(c.obstacle_slope_rad);
+  const ColumnMask mask(g);
   std::vector<GapPair> gaps;
   for (std::size_t i = 0; i < g.Size(); ++i) {
     const auto v = static_cast<std::int32_t>(i);
     if (r.outlier[v] || !GroundRegion(r, r.label[v], min_nz)) continue;
-    const std::int32_t w = NextAlongRay(g, c, sensor_xy, v, &r.outlier);
+    const std::int32_t w = NextAlongRay(g, mask, c, sensor_xy, v, &r.outlier);
     if (w >= 0 && GroundRegion(r, r.label[w], min_nz)) gaps.push_back({v, w});
   }
   return gaps;
@@ -182,9 +218,10 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
   if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return;
   std::vector<std::vector<std::int32_t>> extra(g->Size());
   bool any = false;
+  const ColumnMask mask(*g);
   for (std::size_t i = 0; i < g->Size(); ++i) {
     const auto v = static_cast<std::int32_t>(i);
-    const std::int32_t w = NextAlongRay(*g, c, sensor_xy, v, nullptr);
+    const std::int32_t w = NextAlongRay(*g, mask, c, sensor_xy, v, nullptr);
     if (w < 0) continue;
     if (LineLike(*g, v)) extra[v].push_back(w), any = true;
     if (LineLike(*g, w)) extra[w].push_back(v), any = true;
