@@ -62,8 +62,8 @@ def test_a_32_beam_scan_of_a_step_gives_a_surface_per_level():
     truth = slipnav.scenes.generated("step")["truth"]
     sensor = np.array([-1.8, 0.8, 1.0])
     pts, _ = slipnav.scenes.sample_lidar("step", 1, "hdl32", [(sensor, 0.0)])
-    rings = slipnav.segment(pts, up="none", config_yaml="scan_gaps: {per_range: 0}")
-    bridged = slipnav.segment(pts, up="none")
+    rings = slipnav.segment(pts, up="none", config_yaml="scan_gaps: {per_range: 0}", sensor=sensor)
+    bridged = slipnav.segment(pts, up="none", sensor=sensor)
     lower, upper = truth.surfaces[0], truth.surfaces[1]
     # Ring by ring: the two levels break into many thin surfaces.
     assert len(level_surfaces(rings, lower)) + len(level_surfaces(rings, upper)) >= 3
