@@ -374,7 +374,7 @@ Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* repor
       if (out.points.empty()) report->organized = msg.height > 1;
       report->fields.clear();
       AppendPacked(pc, T, opt, path + " (message " + std::to_string(report->messages) + ")", &out, report);
-      out.sensor_m = T.translation();  // the last cloud's sensor (a single scan's rays start there)
+      out.sensor_m = T.translation() - report->origin_m;  // the last cloud's sensor, shifted as its points
       ++report->messages;
     }
   } catch (const InputError&) {

@@ -79,7 +79,6 @@ Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport*
     const std::vector<std::string> files = Rosbag2Files(path, &storage);
     Cloud cloud = internal::ReadRos2Bag(files, storage, options, r);
     cloud.origin_m = r->origin_m;
-    cloud.sensor_m -= r->origin_m;
     WarnOfUnits(path, options, r);
     return cloud;
   }
@@ -108,9 +107,6 @@ Cloud ReadCloud(const std::string& path, const ReadOptions& options, ReadReport*
   else if (format == "mcap" || format == "sqlite3") cloud = internal::ReadRos2Bag({path}, format, options, r);
   else throw InputError(path + ": unknown format '" + format + "' (known: pcd, ply, text, bag, mcap, sqlite3)");
   cloud.origin_m = r->origin_m;
-  // A bag's last cloud's sensor, shifted with the points; a file's scan is taken from the origin of
-  // the frame it comes out in (for a shifted, georeferenced file, a point near its data).
-  if (format == "bag" || format == "mcap" || format == "sqlite3") cloud.sensor_m -= r->origin_m;
   WarnOfUnits(path, options, r);
   return cloud;
 }

@@ -111,7 +111,7 @@ Cloud ReadRos2Bag(const std::vector<std::string>& paths, const std::string& stor
       if (out.points.empty()) report->organized = view.height > 1;
       report->fields.clear();
       AppendPointCloud2(view, T, opt, source, &out, report);
-      out.sensor_m = T.translation();  // the last cloud's sensor (a single scan's rays start there)
+      out.sensor_m = T.translation() - report->origin_m;  // the last cloud's sensor, shifted as its points
     });
     report->warnings.insert(report->warnings.end(), files[i]->warnings.begin(), files[i]->warnings.end());
   }

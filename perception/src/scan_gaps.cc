@@ -117,6 +117,14 @@ std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, con
   return gaps;
 }
 
+// A plane fitted to `n` points is wide enough in two directions for its normal to mean something:
+// their spread across (the σ of its second eigenvalue) is at least 5 cm. A nearly straight ring
+// arc's is not.
+bool Wide(const PlaneFit& f, double n) {
+  constexpr double kWide2 = 0.05 * 0.05;  // [m²]
+  return f.valid && f.lambda(1) / n > kWide2;
+}
+
 // Two regions' points, `a` and `b` with their union `u`, are one plane: each side within
 // assign_rms_m of the union's plane, and the union's normal within merge_angle of the normal of
 // each side that is wide enough in two directions for its own normal to mean something (a nearly
@@ -127,11 +135,9 @@ bool OnePlane(const PerceptionConfig& c, const Moments& a, const Moments& b, con
   const double rms2 = c.assign_rms_m * c.assign_rms_m;
   if (!f.valid || std::abs(f.n.z()) < min_nz || f.MeanSquaredDistance(a) > rms2 || f.MeanSquaredDistance(b) > rms2)
     return false;
-  constexpr double kWide2 = 0.05 * 0.05;  // [m²]: the spread across (σ²), below which a normal is not trusted
   for (const Moments* side : {&a, &b}) {
     const PlaneFit fs = FitPlane(*side);
-    const bool wide = fs.valid && fs.lambda(1) / side->n > kWide2;
-    if (wide && AngleBetween(fs.n, f.n) > c.merge_angle_rad) return false;
+    if (Wide(fs, side->n) && AngleBetween(fs.n, f.n) > c.merge_angle_rad) return false;
   }
   return true;
 }
@@ -142,10 +148,9 @@ bool OnePlane(const PerceptionConfig& c, const Moments& a, const Moments& b, con
 // return lies below the plane it left, and the gap is the drop's shadow, not unobserved ground.
 bool OnEachOthersPlane(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const GapPair& p) {
   const double rms2 = c.assign_rms_m * c.assign_rms_m;
-  constexpr double kWide2 = 0.05 * 0.05;  // as in OnePlane
   for (const auto& [from, to] : {std::pair{p.a, p.b}, std::pair{p.b, p.a}}) {
     const std::int32_t k = r.label[from];
-    if (k < 0 || !r.plane[k].valid || !(r.plane[k].lambda(1) / r.moments[k].n > kWide2)) continue;
+    if (k < 0 || !Wide(r.plane[k], r.moments[k].n)) continue;
     const Eigen::Vector3d q = g.moments[to].Mean();
     const double d = r.plane[k].n.dot(q) + r.plane[k].d;
     if (d * d > rms2) return false;

@@ -28,7 +28,8 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
 /// within 20 m), and the growing finds a thin region per ring. Seen from the sensor
 /// (Cloud::sensor_m, levelled), two voxels that are consecutive along a ray —
 /// nothing returned between them in that azimuth — with a gap of at most
-/// scan_gap_per_range × range (and scan_gap_max_m) are neighbours across a ring gap: their
+/// scan_gap_per_range × range (and scan_gap_max_m) are neighbours across a ring gap, where each
+/// lies on the other's region plane (behind a drop the next return lies below it): their
 /// regions are merged where the union is one plane within assign_rms_m, and the cells between the
 /// two voxels are ground of that region (unobserved, not a hole: a beam that had hit a hole would
 /// have returned from below, between them). A merged set of regions keeps its lowest id; the
