@@ -29,8 +29,8 @@ import slipnav
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "tests", "python"))
-from coverage_measure import (SENSOR_ELEVATION_DEG, level_ground_cells, traversable_somewhere,  # noqa: E402
-                              visible_from)
+from coverage_measure import (SENSOR_ELEVATION_DEG, covered_within, level_ground_cells,  # noqa: E402
+                              traversable_somewhere, true_ground, visible_from)
 
 REAL_SCANS = ["hdl32_outdoor_scan/251370668.pcd", "ouster128_campus_road/000002.pcd"]
 RINGS_ALONE = "scan_gaps: {per_range: 0}"
@@ -58,16 +58,9 @@ def generated_scan(name, sensor, height=1.0):
     pose = np.array([p0[0], p0[1], (truth.height_at(p0[0], p0[1]) or 0.0) + height])
     pts, label = slipnav.scenes.sample_lidar(name, 1, sensor, [(pose, yaw)])
     seg = slipnav.segment(pts, up="none", sensor=pose)
-    lo, hi = truth.min_xy, truth.max_xy
-    xs, ys = np.meshgrid(np.arange(lo[0], hi[0], 0.1) + 0.05, np.arange(lo[1], hi[1], 0.1) + 0.05)
-    xy = np.c_[xs.ravel(), ys.ravel()]
+    xy, t = true_ground(truth, pose[:2])
     r = np.hypot(xy[:, 0] - pose[0], xy[:, 1] - pose[1])
-    t = truth.surfaces_at(xy)
-    keep = np.array([i >= 0 and truth.surfaces[i].traversable for i in t]) & (r <= 20.0)
-    xy, t, r = xy[keep], t[keep], r[keep]
-    m = seg.map.surfaces_at(xy)
-    ok = np.array([j >= 0 and angle_deg(seg.map.surfaces[j].normal, truth.surfaces[i].normal) <= 1.0
-                   for i, j in zip(t, m)])
+    ok = covered_within(seg.map, truth, xy, t)
     ground = np.array([i >= 0 and truth.surfaces[i].traversable for i in label])
     blind = np.hypot(pts[ground, 0] - pose[0], pts[ground, 1] - pose[1]).min() if ground.any() else 0.0
     worst = 0.0

@@ -39,6 +39,27 @@ def level_ground_cells(points_world, sensor_xy, res=0.2, radius=20.0):
                       keep=lambda cx, cy: math.hypot(cx - sensor_xy[0], cy - sensor_xy[1]) <= radius)
 
 
+def true_ground(truth, sensor_xy, step=0.1, radius=20.0):
+    """Centres of the step-cells over the truth's traversable ground within `radius` of the sensor,
+    and the truth surface under each."""
+    lo, hi = truth.min_xy, truth.max_xy
+    xs, ys = np.meshgrid(np.arange(lo[0], hi[0], step) + 0.5 * step, np.arange(lo[1], hi[1], step) + 0.5 * step)
+    xy = np.c_[xs.ravel(), ys.ravel()]
+    xy = xy[np.hypot(xy[:, 0] - sensor_xy[0], xy[:, 1] - sensor_xy[1]) <= radius]
+    t = truth.surfaces_at(xy)
+    keep = np.array([i >= 0 and truth.surfaces[i].traversable for i in t], dtype=bool)
+    return xy[keep], t[keep]
+
+
+def covered_within(terrain, truth, xy, truth_ids, max_deg=1.0):
+    """Per point: a surface of `terrain` lies over it with its normal within max_deg of the truth
+    surface's there."""
+    m = terrain.surfaces_at(xy)
+    return np.array([j >= 0 and math.degrees(math.acos(min(1.0, abs(float(np.dot(terrain.surfaces[j].normal,
+                                                                            truth.surfaces[i].normal)))))) <= max_deg
+                     for i, j in zip(truth_ids, m)], dtype=bool)
+
+
 def traversable_somewhere(evaluator, cells_xy, headings=8):
     """Per cell: some heading of `headings` is a valid pose."""
     n = len(cells_xy)

@@ -9,7 +9,7 @@ import pytest
 
 import slipnav
 from conftest import run
-from coverage_measure import SENSOR_ELEVATION_DEG, visible_from
+from coverage_measure import SENSOR_ELEVATION_DEG, covered_within, true_ground, visible_from
 
 
 def test_real_lidar_rings_on_level_ground():
@@ -44,18 +44,8 @@ def level_surfaces(seg, truth_surface):
 
 def covered(seg, truth, sensor_xy):
     """Share of the true traversable ground within 20 m covered by a surface within 1° of the truth."""
-    lo, hi = truth.min_xy, truth.max_xy
-    xs, ys = np.meshgrid(np.arange(lo[0], hi[0], 0.1) + 0.05, np.arange(lo[1], hi[1], 0.1) + 0.05)
-    xy = np.c_[xs.ravel(), ys.ravel()]
-    xy = xy[np.hypot(xy[:, 0] - sensor_xy[0], xy[:, 1] - sensor_xy[1]) <= 20.0]
-    t = truth.surfaces_at(xy)
-    keep = np.array([i >= 0 and truth.surfaces[i].traversable for i in t])
-    xy, t = xy[keep], t[keep]
-    m = seg.map.surfaces_at(xy)
-    ok = [j >= 0 and math.degrees(math.acos(min(1.0, abs(float(np.dot(seg.map.surfaces[j].normal,
-                                                                        truth.surfaces[i].normal)))))) <= 1.0
-          for i, j in zip(t, m)]
-    return float(np.mean(ok))
+    xy, t = true_ground(truth, sensor_xy)
+    return float(np.mean(covered_within(seg.map, truth, xy, t)))
 
 
 def test_a_32_beam_scan_of_a_step_gives_a_surface_per_level():
@@ -89,18 +79,9 @@ def scan_from_first_sensor(name, sensor_model, height=1.0):
 def seen_and_covered(seg, truth, pose, sensor_model):
     """Over the true traversable ground that the sensor sees (coverage_measure.visible_from): the
     share covered by a surface within 1° of the truth."""
-    lo, hi = truth.min_xy, truth.max_xy
-    xs, ys = np.meshgrid(np.arange(lo[0], hi[0], 0.1) + 0.05, np.arange(lo[1], hi[1], 0.1) + 0.05)
-    xy = np.c_[xs.ravel(), ys.ravel()]
-    t = truth.surfaces_at(xy)
-    keep = np.array([i >= 0 and truth.surfaces[i].traversable for i in t])
-    xy, t = xy[keep], t[keep]
+    xy, t = true_ground(truth, pose[:2])
     seen = visible_from(truth, pose, xy, SENSOR_ELEVATION_DEG[sensor_model])
-    m = seg.map.surfaces_at(xy[seen])
-    ok = [j >= 0 and math.degrees(math.acos(min(1.0, abs(float(np.dot(seg.map.surfaces[j].normal,
-                                                                        truth.surfaces[i].normal)))))) <= 1.0
-          for i, j in zip(t[seen], m)]
-    return float(np.mean(ok))
+    return float(np.mean(covered_within(seg.map, truth, xy[seen], t[seen])))
 
 
 @pytest.mark.parametrize("sensor_model, floor", [("hdl32", 0.80), ("os1-128", 0.90)])
