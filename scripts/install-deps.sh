@@ -13,10 +13,11 @@ packages=(
   # planning (planner/): OMPL 1.5 and the Boost libraries its CMake config links
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
   ompl-demos  # ompl_benchmark_statistics, the reader of OMPL's benchmark logs (tested)
-  # perception (perception/): PCL 1.13 for the cloud readers and the reference chain; OctoMap 1.9
-  # for the occupancy map (maps/io); ROS 1 bag storage and sensor_msgs, which work without a ROS
+  # perception (perception/): liblzf for binary_compressed PCD output; PCL 1.13 for the benchmark's
+  # reference chain and the format tests (the library does not link it); OctoMap 1.9 for the
+  # occupancy map (maps/io); ROS 1 bag storage and sensor_msgs, which work without a ROS
   # installation (rosbag_storage's headers also include rcpputils and ament_index_cpp)
-  libpcl-dev liboctomap-dev librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev
+  liblzf-dev libpcl-dev liboctomap-dev librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev
   libbz2-dev libroslz4-dev  # the bag check decompresses chunks as rosbag will
   libtf2-dev libgeometry-msgs-dev  # a bag's /tf and /tf_static bring each cloud into the fixed frame
   liblz4-dev libzstd-dev  # ROS 2 bags: MCAP chunks compressed with lz4 or zstd

@@ -106,6 +106,10 @@ target_link_libraries(perception_tests PRIVATE slipnav::perception slipnav::maps
                                                $<BUILD_INTERFACE:slipnav_warnings>)
 target_compile_definitions(perception_tests PRIVATE SLIPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(perception_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# The formats against PCL's own readers and writers.
+add_executable(pcl_format_tests perception/pcl_format_test.cc)
+target_link_libraries(pcl_format_tests PRIVATE slipnav::perception slipnav_pcl GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
+gtest_discover_tests(pcl_format_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # Writes its bag with rosbag and the ROS message types (C++17, as the ROS 1 headers need).
 add_executable(bag_tf_tests perception/bag_tf_test.cc)
 target_link_libraries(bag_tf_tests PRIVATE slipnav::perception slipnav::maps_sim slipnav_rosbag GTest::gtest_main

@@ -89,8 +89,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& opt) {
 
 Command AddBenchmark(CLI::App& app) {
   auto opt = std::make_shared<BenchmarkOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "benchmark", "Compare OMPL planners on slip-aware problems; writes OMPL benchmark logs (one per scene)");
+  CLI::App* cmd = app.add_subcommand("benchmark", kBenchmarkSummary);
   AddSceneOptions(cmd, &opt->scene, "default: three embedded scenes");
   AddModelOptions(cmd, &opt->model);
   cmd->add_option("--start", opt->start, "start pose x,y,yaw_deg (with --map or --cloud)");

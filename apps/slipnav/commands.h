@@ -17,6 +17,26 @@ class App;
 
 namespace slipnav::app {
 
+/// What `slipnav --help` says of the tool and of the commands that run in the commands module
+/// (both the tool and the module register them).
+inline constexpr const char* kVersion = SLIPNAV_VERSION;  // the project's, from CMake
+inline constexpr const char* kToolSummary =
+    "slipnav: slip index of a wheeled robot crossing inclined surfaces (Garcia & Duarte 2025).\n"
+    "Run without arguments for the default job (the paper's Tab. 4 obstacles and a roll sweep).";
+inline constexpr const char* kPlanSummary =
+    "Plan a path on which the robot never risks total slip (Isg >= threshold) over a terrain map";
+inline constexpr const char* kBenchmarkSummary =
+    "Compare OMPL planners on slip-aware problems; writes OMPL benchmark logs (one per scene)";
+inline constexpr const char* kSegmentSummary =
+    "Recorded cloud (PCD, PLY, text, ROS 1 bag, ROS 2 bag in MCAP or sqlite3) -> terrain map JSON, PLY coloured by surface, OctoMap .bt";
+inline constexpr const char* kGenerateSummary =
+    "Sample an analytic scene as a LiDAR sees it: SCENE.pcd and its ground truth SCENE.truth.json";
+inline constexpr const char* kCostmapSummary =
+    "Isg over the map per heading bin and in the worst case: map_server maps (PGM + YAML) and raw layers";
+
+/// The whole command line, every command registered: what the commands module runs (full_app.cc).
+int RunCommandLine(int argc, char** argv);
+
 /// A registered sub-command: its CLI11 sub-application and what runs it after parsing.
 struct Command {
   CLI::App* app{nullptr};

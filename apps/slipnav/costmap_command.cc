@@ -68,8 +68,7 @@ int RunCostmap(const CostmapCommandOptions& o) {
 
 Command AddCostmap(CLI::App& app) {
   auto opt = std::make_shared<CostmapCommandOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "costmap", "Isg over the map per heading bin and in the worst case: map_server maps (PGM + YAML) and raw layers");
+  CLI::App* cmd = app.add_subcommand("costmap", kCostmapSummary);
   AddSceneOptions(cmd, &opt->scene, "default: the embedded two-ramp scene");
   AddModelOptions(cmd, &opt->model);
   cmd->add_option("--robot", opt->robot_path, "robot description (YAML)")->check(CLI::ExistingFile);

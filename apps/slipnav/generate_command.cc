@@ -39,8 +39,7 @@ int RunGenerate(const GenerateOptions& o) {
 
 Command AddGenerate(CLI::App& app) {
   auto opt = std::make_shared<GenerateOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "generate", "Sample an analytic scene as a LiDAR sees it: SCENE.pcd and its ground truth SCENE.truth.json");
+  CLI::App* cmd = app.add_subcommand("generate", kGenerateSummary);
   cmd->add_option("scene", opt->scene, "scene name (--list)");
   cmd->add_option("--seed", opt->seed, "noise seed (the same seed gives the same file, bit for bit)")->capture_default_str();
   cmd->add_option("-o,--output", opt->output_dir, "output folder")->capture_default_str();

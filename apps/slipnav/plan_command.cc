@@ -204,8 +204,7 @@ int RunPlan(const PlanOptions& opt) {
 
 Command AddPlan(CLI::App& app) {
   auto opt = std::make_shared<PlanOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "plan", "Plan a path on which the robot never risks total slip (Isg >= threshold) over a terrain map");
+  CLI::App* cmd = app.add_subcommand("plan", kPlanSummary);
   AddSceneOptions(cmd, &opt->scene, "default: the embedded two-ramp scene");
   AddModelOptions(cmd, &opt->model);
   cmd->add_option("--arm", opt->arm,

@@ -244,8 +244,7 @@ int RunSegment(const SegmentOptions& o) {
 
 Command AddSegment(CLI::App& app) {
   auto seg = std::make_shared<SegmentOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "segment", "Recorded cloud (PCD, PLY, text, ROS 1 bag, ROS 2 bag in MCAP or sqlite3) -> terrain map JSON, PLY coloured by surface, OctoMap .bt");
+  CLI::App* cmd = app.add_subcommand("segment", kSegmentSummary);
   cmd->add_option("cloud", seg->cloud, "the cloud; default: the embedded two-ramp scene (maps/data/scenes)");
   cmd->add_option("--config", seg->config_path, "perception parameters (YAML; see --print-config)");
   cmd->add_option("--up", seg->up,

@@ -12,6 +12,5 @@ Cloud ReadPcd(const std::string& path, const ReadOptions& opt, ReadReport* repor
 Cloud ReadPly(const std::string& path, const ReadOptions& opt, ReadReport* report);
 Cloud ReadText(const std::string& path, const ReadOptions& opt, ReadReport* report);
 Cloud ReadBag(const std::string& path, const ReadOptions& opt, ReadReport* report);
-void QuietPcl();
 
 }  // namespace slipnav::perception::internal

@@ -114,5 +114,21 @@ check "margin: negative friction" 2 'contact 0: mu_s must be in \[0, 1000\]' mar
 check "margin: no contacts" 2 'contacts: need 1 to 10' margin_text '{"contacts":[],"force_N":[0,0,-1],"moment_Nm":[0,0,0]}'
 check "margin: missing file" 1 '/nonexistent/c\.json: cannot open' "$bin" margin /nonexistent/c.json
 
+# The light commands run without the commands module (nothing but the slip core is loaded); the
+# others say where they looked for it.
+nomod() { SLIPNAV_COMMANDS_MODULE=/nonexistent/slipnav_commands.so "$@"; }
+check "light: default job without the commands module" 0 "Isg reaches 0 at roll 27\.56" nomod "$bin"
+check "light: score without the commands module" 0 '"status":"ok".*"Isg":' nomod sh -c "printf '%s' '$good' | '$bin' score -"
+check "light: margin without the commands module" 0 '"status":"ok"' nomod sh -c "printf '%s' '$plane' | '$bin' margin -"
+check "light: help lists the module's commands" 0 'costmap +Isg over the map' nomod "$bin" --help
+check "light: version" 0 '^slipnav [0-9]+\.[0-9]+\.[0-9]+$' nomod "$bin" --version
+check "module: a command that needs it names where it looked" 1 "cannot load the commands module that runs 'plan' \\(.*/nonexistent/slipnav_commands\.so: not found" nomod "$bin" plan --help
+check "module: a file that is no module" 1 "runs 'segment' \\($data/spec_example1\.json: " env SLIPNAV_COMMANDS_MODULE="$data/spec_example1.json" "$bin" segment --help
+check "module: the module's help for its command" 0 '--planner TEXT' "$bin" plan --help
+check "module: an unknown option of a module command" 1 'The following argument was not expected: --no-such-option' "$bin" costmap --no-such-option
+libs=$(ldd "$bin" | grep -Eio 'lib(ompl|pcl|vtk|fcl|octo|ros|cairo|boost|tf2|sqlite|zstd|lz4)[^ ]*' | tr '\n' ' ')
+n=$((n + 1))
+if [ -n "$libs" ]; then echo "FAIL the tool links only the slip core, but also: $libs"; fail=1; else echo "ok   the tool links only the slip core"; fi
+
 echo "$n checks"
 exit $fail

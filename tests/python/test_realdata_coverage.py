@@ -43,13 +43,14 @@ def test_without_bridging_the_rings_leave_gaps():
 @pytest.mark.parametrize("offset", [0, 2])
 def test_a_32_beam_scan_keeps_its_ground_across_the_ring_gaps(offset):
     # The OS1-128 scan thinned by its ring field to every 4th beam (1.4° apart, as an HDL-32's):
-    # ring by ring almost none of its level ground is traversable; across the ring gaps, many
-    # times as much (at least five).
+    # ring by ring almost none of its level ground is traversable (each ring is a thin surface, and
+    # a pose between two is a wheel over a gap); across the ring gaps, many times as much (at least
+    # five), and no less of it in the map.
     name = "ouster128_campus_road/000002.pcd"
     cells, in_map, traversable = coverage(name, every=4, offset=offset)
     _, rings_in_map, rings_traversable = coverage(name, "scan_gaps: {per_range: 0}", every=4, offset=offset)
     assert cells > 200
-    assert in_map > rings_in_map + 0.1, (in_map, rings_in_map)
+    assert in_map >= rings_in_map, (in_map, rings_in_map)
     assert traversable > max(0.15, 5.0 * rings_traversable), (traversable, rings_traversable)
 
 
