@@ -101,6 +101,7 @@ struct SceneOptions {
 struct ModelOptions {
   std::string delta{"rules"};  // the slip model's δ: rules (the paper) or mechanics
   bool contact_set{false};     // evaluate the states the paper's cases do not cover with the contact-set margin
+  double tip_threshold{0.2};   // tip-over margin (1 level, 0 at the onset) below which a state is rejected
 };
 
 struct PlanOptions {

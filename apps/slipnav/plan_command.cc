@@ -31,13 +31,18 @@ std::string CaseName(const traversability::PoseVerdict& v) {
   return v.single_surface ? "single" : std::string(slip::ToString(v.contact_case));
 }
 
+// The tip-over margin of a verdict (empty where no slip model ran).
+std::string TipMargin(const traversability::PoseVerdict& v, const char* none = "") {
+  return v.tip && v.tip->result.ok() ? Num(v.tip->margin, 9) : std::string(none);
+}
+
 // The path in the terrain map's frame; frame_origin_m is where that frame's origin lies in the
 // recording's (georeferenced) frame.
 void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& req, const Eigen::Vector3d& frame_origin_m,
                   const std::string& prefix) {
   std::ofstream csv(prefix + ".csv");
   csv << "distance_m,x_m,y_m,yaw_deg,robot_roll_deg,robot_pitch_deg,case,surface_fl,surface_fr,surface_rl,surface_rr,"
-         "Is1,Is2,Isg,status\n";
+         "Is1,Is2,Isg,tip_margin,bound,status\n";
   auto opt = [](const std::optional<double>& x) { return x ? Num(*x, 9) : std::string(); };
   for (const auto& s : rep.path) {
     const auto& v = s.verdict;
@@ -45,7 +50,8 @@ void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& re
         << Num(slip::RadToDeg(s.pose.yaw_rad), 9) << "," << Num(slip::RadToDeg(v.robot.roll_rad), 9) << ","
         << Num(slip::RadToDeg(v.robot.pitch_rad), 9) << "," << CaseName(v) << "," << v.wheel_surface[0] << ","
         << v.wheel_surface[1] << "," << v.wheel_surface[2] << "," << v.wheel_surface[3] << "," << opt(v.slip.Is1) << ","
-        << opt(v.slip.Is2) << "," << Num(v.isg, 9) << "," << traversability::ToString(v.rejection) << "\n";
+        << opt(v.slip.Is2) << "," << Num(v.isg, 9) << "," << TipMargin(v) << "," << traversability::ToString(v.bound) << ","
+        << traversability::ToString(v.rejection) << "\n";
   }
   std::ofstream js(prefix + ".json");
   js << "{\n  \"format\": \"slipnav-plan/1\",\n  \"status\": \"" << planner::ToString(rep.status) << "\",\n"
@@ -64,7 +70,8 @@ void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& re
     const auto& s = rep.path[i];
     js << "    {\"x_m\": " << Num(s.pose.x, 9) << ", \"y_m\": " << Num(s.pose.y, 9)
        << ", \"yaw_deg\": " << Num(slip::RadToDeg(s.pose.yaw_rad), 9) << ", \"case\": \"" << CaseName(s.verdict)
-       << "\", \"Isg\": " << Num(s.verdict.isg, 9) << "}" << (i + 1 < rep.path.size() ? "," : "") << "\n";
+       << "\", \"Isg\": " << Num(s.verdict.isg, 9) << ", \"tip_margin\": " << TipMargin(s.verdict, "null")
+       << ", \"bound\": \"" << traversability::ToString(s.verdict.bound) << "\"}" << (i + 1 < rep.path.size() ? "," : "") << "\n";
   }
   js << "  ]\n}\n";
 }
@@ -142,6 +149,13 @@ void PrintResult(const planner::PlanReport& rep) {
                 rep.path.size(), rep.planning_time_s);
     std::printf("minimum Isg %.3f at (%.2f, %.2f, %.1f deg), case %s\n", *rep.min_isg, w.pose.x, w.pose.y,
                 slip::RadToDeg(w.pose.yaw_rad), CaseName(w.verdict).c_str());
+    const planner::PathState* tip = nullptr;
+    for (const auto& s : rep.path)
+      if (s.verdict.tip && s.verdict.tip->result.ok() && (!tip || s.verdict.tip->margin < tip->verdict.tip->margin))
+        tip = &s;
+    if (tip)
+      std::printf("minimum tip-over margin %.3f at (%.2f, %.2f, %.1f deg)\n", tip->verdict.tip->margin, tip->pose.x,
+                  tip->pose.y, slip::RadToDeg(tip->pose.yaw_rad));
   }
   std::printf("states rejected while planning:");
   if (rep.rejected.empty()) std::printf(" none");

@@ -41,6 +41,11 @@ void AddModelOptions(CLI::App* cmd, ModelOptions* o) {
   cmd->add_flag("--contact-set", o->contact_set,
                 "evaluate the states the paper's cases do not cover (a diagonal split, three or more surfaces, a "
                 "lifted wheel) with the general contact-set margin (docs/contact-margin.md) instead of rejecting them");
+  cmd->add_option("--tip-threshold", o->tip_threshold,
+                  "reject states whose tip-over margin (the force angle over its level-ground value: 1 level, 0 at "
+                  "the onset of tipping; docs/tip-over.md) is below this; negative: report it, never reject")
+      ->check(CLI::Range(-1.0, 1.0))
+      ->capture_default_str();
 }
 
 Scene LoadScene(const SceneOptions& o, const slip::RobotModel& robot, bool embedded_default,
@@ -82,6 +87,7 @@ Scene LoadScene(const SceneOptions& o, const slip::RobotModel& robot, bool embed
 void ApplyModelOptions(const ModelOptions& o, traversability::PoseEvaluatorOptions* eo) {
   eo->slip.delta_model = o.delta == "mechanics" ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
   eo->contact_set = o.contact_set;
+  eo->tip_threshold = o.tip_threshold;
 }
 
 slip::RobotModel LoadRobot(const std::string& path) {

@@ -2,6 +2,8 @@
 
 #include "compare.h"
 
+#include "slipnav/slip/tip_over.h"
+
 #include <chrono>
 #include <map>
 #include <cmath>
@@ -118,6 +120,23 @@ slip::SlipInput ModelInput(const Protocol& p, const SimSample& s, const ModelVar
   if (v.delta_from_sim && s.delta_rad[0] && s.delta_rad[1])
     in.options.delta_override_rad = std::array<double, 2>{*s.delta_rad[0], *s.delta_rad[1]};
   return in;
+}
+
+std::optional<double> EngineTipOnsetDeg(const SimRun& run) {
+  for (const SimSample& s : run.samples) {
+    const bool left_up = !s.wheel_contact[kFrontLeft] && !s.wheel_contact[kRearLeft];
+    const bool right_up = !s.wheel_contact[kFrontRight] && !s.wheel_contact[kRearRight];
+    if (left_up || right_up) return slip::RadToDeg(s.turned_rad);
+  }
+  return std::nullopt;
+}
+
+std::optional<double> ModelTipOnsetDeg(const Protocol& p, const SimRun& run) {
+  for (const SimSample& s : run.samples) {
+    const slip::RobotTipOver t = slip::EvaluateRobotTipOver(slip::ContactStateOf(ModelInput(p, s, Variants()[0])));
+    if (t.result.ok() && t.result.angle_rad <= 0.0) return slip::RadToDeg(s.turned_rad);
+  }
+  return std::nullopt;
 }
 
 RunResult RunProtocol(const Protocol& p) {

@@ -34,6 +34,13 @@ struct Protocol {
   slip::TwoWheelSupport two_wheel{};
 };
 
+// Tip-over: where the engine's robot first lifts its uphill wheels (both of one side more than
+// 1 mm off their plane, SimSample::wheel_contact), and where the model's tip-over margin
+// (slip/tip_over.h), fed the engine's attitude as the slip core is, first reaches 0 — as turned
+// angles [deg]. Empty: never.
+std::optional<double> EngineTipOnsetDeg(const SimRun& run);
+std::optional<double> ModelTipOnsetDeg(const Protocol& p, const SimRun& run);
+
 // The slip core's input for one logged instant.
 slip::SlipInput ModelInput(const Protocol& p, const SimSample& s, const ModelVariant& v);
 

@@ -3,6 +3,10 @@
 
 #include "protocols.h"
 
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
 #include <Eigen/Geometry>
 
 namespace slipnav::validation {
@@ -186,6 +190,44 @@ std::vector<Protocol> CompoundProtocols() {
          nose_up * X, +1, f5);
     make("k" + F, "front pair on S2 turning in two directions (hinge 45 deg off Yw)", true, {}, Yawed(Y, 45.0), +1, f5);
     make("l" + F, "right pair on S2 turning in two directions (hinge 45 deg off Xw)", false, {}, Yawed(X, 45.0), +1, f5);
+  }
+  return out;
+}
+
+std::vector<Protocol> TipOverProtocols() {
+  struct Arm {
+    const char* id;
+    const char* what;
+    double theta1_deg;
+    std::optional<double> d2_m;  // empty: d2c, the end effector in the contact plane
+  };
+  const Arm arms[] = {{"tip-ahead", "arm ahead", 0.0, std::nullopt},
+                      {"tip-downhill", "arm swung downhill", -90.0, std::nullopt},
+                      {"tip-uphill", "arm swung uphill", 90.0, std::nullopt},
+                      {"tip-raised", "arm ahead and raised", 0.0, 0.0}};
+  std::vector<Protocol> out;
+  for (const Arm& a : arms) {
+    Protocol p;
+    p.id = a.id;
+    SimExperiment e = Base(a.id);
+    e.robot.cog.kd_m = 0.30;
+    e.arm = {DegToRad(a.theta1_deg), a.d2_m.value_or(e.robot.arm_d2c_m)};
+    // The closed form: the weight's line crosses the right (downhill) wheels' line.
+    const double yg = e.robot.cog.kb_m + e.robot.cog.kr_m * std::sin(e.arm.theta1_rad);
+    const double zg = e.robot.cog.kc * *e.arm.d2_m + e.robot.cog.kd_m;
+    const double tip_deg = slip::RadToDeg(std::atan((0.5 * e.robot.track_m + yg) / zg));
+    const double rate = 0.5, start = std::floor(tip_deg) - 4.0;
+    e.surfaces = {Plane({-1.5, 1.5}, {-1.5, 1.5}, Eigen::Vector3d::UnitX(), rate, slip::Attitude{DegToRad(start), 0.0})};
+    e.surfaces[0].mu_s = 1.0;
+    e.duration_s = 8.0 / rate;
+    e.wheel_surface = {1, 1, 0, 0};
+    p.contact_case = ContactCase::kFront;
+    char text[160];
+    std::snprintf(text, sizeof text, "tall robot, %s, mu_s 1.0, rolling from %.0f deg: tips at %.2f deg (closed form)", a.what,
+                  start, tip_deg);
+    p.description = text;
+    p.experiment = e;
+    out.push_back(p);
   }
   return out;
 }

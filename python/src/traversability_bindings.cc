@@ -1,6 +1,7 @@
 // traversability: the robot standing on the map (a verdict per pose, or arrays of them) and
 // costmaps as numpy arrays, whole or by windows of a grid, with their map_server files.
 
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -21,7 +22,7 @@ std::shared_ptr<tr::PoseEvaluator> MakeEvaluator(std::shared_ptr<const maps::Ter
                                                  const py::object& occupancy, double occupancy_resolution_m,
                                                  double edge_snap_m, bool slope_only, const py::object& arm_support,
                                                  const py::object& map_bounds, double max_roughness_m,
-                                                 double bridge_gap_m) {
+                                                 double bridge_gap_m, double tip_threshold) {
   if (!map) throw py::value_error("map: None");
   tr::PoseEvaluatorOptions o;
   o.isg_threshold = threshold;
@@ -31,6 +32,7 @@ std::shared_ptr<tr::PoseEvaluator> MakeEvaluator(std::shared_ptr<const maps::Ter
   o.slope_only = slope_only;
   o.max_roughness_m = max_roughness_m;
   o.bridge_gap_m = bridge_gap_m;
+  o.tip_threshold = tip_threshold;
   if (!occupancy.is_none()) {
     const maps::OccupancyMap occ{occupancy_resolution_m, ArrayToPoints<double>(occupancy, "occupancy")};
     o.collision = std::make_shared<const tr::BodyCollision>(occ, tr::BodyBoxFor(robot));
@@ -51,10 +53,12 @@ py::dict EvaluateMany(const tr::PoseEvaluator& ev, const py::handle& x, const py
   const std::vector<double> xs = BroadcastDoubles(x, n, "x"), ys = BroadcastDoubles(y, n, "y"),
                             yaws = BroadcastDoubles(yaw, n, "yaw");
   py::array_t<double> isg(static_cast<py::ssize_t>(n)), roll(static_cast<py::ssize_t>(n)),
-      pitch(static_cast<py::ssize_t>(n)), rough(static_cast<py::ssize_t>(n));
-  py::array_t<std::uint8_t> rejection(static_cast<py::ssize_t>(n)), contact_case(static_cast<py::ssize_t>(n));
-  double *pi = isg.mutable_data(), *pr = roll.mutable_data(), *pp = pitch.mutable_data(), *ph = rough.mutable_data();
-  std::uint8_t *pj = rejection.mutable_data(), *pc = contact_case.mutable_data();
+      pitch(static_cast<py::ssize_t>(n)), rough(static_cast<py::ssize_t>(n)), tip(static_cast<py::ssize_t>(n));
+  py::array_t<std::uint8_t> rejection(static_cast<py::ssize_t>(n)), contact_case(static_cast<py::ssize_t>(n)),
+      bound(static_cast<py::ssize_t>(n));
+  double *pi = isg.mutable_data(), *pr = roll.mutable_data(), *pp = pitch.mutable_data(), *ph = rough.mutable_data(),
+         *pt = tip.mutable_data();
+  std::uint8_t *pj = rejection.mutable_data(), *pc = contact_case.mutable_data(), *pb = bound.mutable_data();
   {
     py::gil_scoped_release release;
     for (size_t i = 0; i < n; ++i) {
@@ -65,6 +69,8 @@ py::dict EvaluateMany(const tr::PoseEvaluator& ev, const py::handle& x, const py
       pr[i] = v.robot.roll_rad;
       pp[i] = v.robot.pitch_rad;
       ph[i] = v.roughness_m;
+      pt[i] = v.tip && v.tip->result.ok() ? v.tip->margin : std::numeric_limits<double>::quiet_NaN();
+      pb[i] = static_cast<std::uint8_t>(v.bound);
     }
   }
   py::dict d;
@@ -74,6 +80,8 @@ py::dict EvaluateMany(const tr::PoseEvaluator& ev, const py::handle& x, const py
   d["roll_rad"] = roll;
   d["pitch_rad"] = pitch;
   d["roughness_m"] = rough;
+  d["tip_margin"] = tip;
+  d["bound"] = bound;
   return d;
 }
 
@@ -124,6 +132,15 @@ void BindVerdict(py::module_& m) {
       .def_property_readonly("roll_rad", [](const tr::PoseVerdict& v) { return v.robot.roll_rad; })
       .def_property_readonly("pitch_rad", [](const tr::PoseVerdict& v) { return v.robot.pitch_rad; })
       .def_property_readonly("slip_status", [](const tr::PoseVerdict& v) { return std::string(slip::ToString(v.slip.status)); })
+      .def_property_readonly("tip_margin", [](const tr::PoseVerdict& v) -> py::object {
+        if (v.tip && v.tip->result.ok()) return py::cast(v.tip->margin);
+        return py::none();
+      })
+      .def_property_readonly("tip_angle_rad", [](const tr::PoseVerdict& v) -> py::object {
+        if (v.tip && v.tip->result.ok()) return py::cast(v.tip->result.angle_rad);
+        return py::none();
+      })
+      .def_property_readonly("bound", [](const tr::PoseVerdict& v) { return std::string(tr::ToString(v.bound)); })
       .def_property_readonly("contact_set_margin", [](const tr::PoseVerdict& v) -> py::object {
         if (v.contact_set && v.contact_set->margin) return py::cast(*v.contact_set->margin);
         return py::none();
@@ -177,12 +194,13 @@ void BindTraversability(py::module_& m) {
            py::arg("threshold") = 0.2, py::arg("delta_model") = "rules", py::arg("contact_set") = false,
            py::arg("occupancy") = py::none(), py::arg("occupancy_resolution_m") = 0.05, py::arg("edge_snap_m") = 0.05,
            py::arg("slope_only") = false, py::arg("arm_support") = py::none(), py::arg("map_bounds") = py::none(),
-           py::arg("max_roughness_m") = 0.05, py::arg("bridge_gap_m") = 0.1)
+           py::arg("max_roughness_m") = 0.05, py::arg("bridge_gap_m") = 0.1, py::arg("tip_threshold") = 0.2)
       .def("evaluate", &tr::PoseEvaluator::Evaluate, py::arg("x"), py::arg("y"), py::arg("yaw"),
            py::call_guard<py::gil_scoped_release>())
       .def("evaluate_many", &EvaluateMany, py::arg("x"), py::arg("y"), py::arg("yaw"),
            "Arrays of poses (numbers broadcast): dict of isg, rejection (index into REJECTIONS), contact_case "
-           "(index into CONTACT_CASES), roll_rad, pitch_rad")
+           "(index into CONTACT_CASES), roll_rad, pitch_rad, roughness_m, tip_margin (NaN where no slip model ran) and "
+           "bound (0: slip, 1: tip-over, the margin nearer its threshold)")
       .def_property_readonly("threshold", &tr::PoseEvaluator::isg_threshold)
       .def_property_readonly("bounds", [](const tr::PoseEvaluator& e) {
         return py::make_tuple(Eigen::Vector2d(e.bounds_xy().min()), Eigen::Vector2d(e.bounds_xy().max()));

@@ -116,3 +116,51 @@ TEST(Validation, TwoDirectionsOnThreeWheels) {
 
 }  // namespace
 }  // namespace slipnav::validation
+
+namespace slipnav::validation {
+namespace {
+
+// A tall robot on a plane of μs = 1.0 tips before it slides, with the arm ahead, swung downhill or
+// uphill, or raised: the engine lifts its uphill wheels within 1° of where the tip-over margin,
+// fed the engine's attitude, reaches 0, which is the closed form atan((y_t/2 ± y_g)/z_g). The
+// paper's index sees nothing there: it is the single-plane value 1 − tan α/μs > 0. The mechanics
+// model reports a lifted pair (lift_off, which the planner treats as unsafe) by then, but early.
+TEST(Validation, TipsBeforeItSlides) {
+  const auto variants = Variants();
+  const auto variant = [&](const std::string& name) {
+    size_t k = 0;
+    while (variants[k].name != name) ++k;
+    return variants[k];
+  };
+  for (const Protocol& p : TipOverProtocols()) {
+    SCOPED_TRACE(p.id + ": " + p.description);
+    const SimExperiment& e = p.experiment;
+    const SimRun run = Simulate(e);
+    const std::optional<double> engine = EngineTipOnsetDeg(run), model = ModelTipOnsetDeg(p, run);
+    ASSERT_TRUE(engine.has_value()) << "the engine's robot never tipped";
+    ASSERT_TRUE(model.has_value()) << "the model never predicted tipping";
+    EXPECT_NEAR(*model, *engine, 1.0);
+    const double start_deg = slip::RadToDeg(e.surfaces[0].initial.roll_rad);
+    const double yg = e.robot.cog.kb_m + e.robot.cog.kr_m * std::sin(e.arm.theta1_rad);
+    const double zg = e.robot.cog.kc * *e.arm.d2_m + e.robot.cog.kd_m;
+    const double closed_deg = slip::RadToDeg(std::atan((0.5 * e.robot.track_m + yg) / zg));
+    EXPECT_NEAR(start_deg + *model, closed_deg, 0.05);  // sampled every 0.005°
+    // No wheel slid on the plane before the uphill wheels lifted.
+    size_t at = 0;
+    while (slip::RadToDeg(run.samples[at].turned_rad) < *engine) ++at;
+    EXPECT_TRUE(!run.onset || *run.onset >= at) << "a wheel slid before the robot tipped";
+    const SimSample& s = run.samples[at];
+    const slip::SlipResult paper = slip::EvaluateSlip(ModelInput(p, s, variant("sum_rules")));
+    ASSERT_TRUE(paper.ok()) << slip::ToString(paper.status);
+    const double alpha = e.surfaces[0].initial.roll_rad + s.turned_rad;
+    EXPECT_NEAR(paper.SafeIsg(), 1.0 - std::tan(alpha) / e.surfaces[0].mu_s, 0.01);
+    EXPECT_GT(paper.SafeIsg(), 0.1);
+    const slip::SlipResult mech = slip::EvaluateSlip(ModelInput(p, s, variant("mechanics")));
+    EXPECT_EQ(mech.status, slip::SlipStatus::kLiftOff) << slip::ToString(mech.status);
+    std::printf("%s: the engine tips at %.2f deg, the tip-over margin says %.2f, the closed form %.2f; Isg there %.3f\n",
+                p.id.c_str(), start_deg + *engine, start_deg + *model, closed_deg, paper.SafeIsg());
+  }
+}
+
+}  // namespace
+}  // namespace slipnav::validation

@@ -25,10 +25,13 @@ std::string_view ToString(Rejection r) {
     case Rejection::kModelFailure: return "model_failure";
     case Rejection::kBelowThreshold: return "isg_below_threshold";
     case Rejection::kCollision: return "collision";
+    case Rejection::kTipOver: return "tip_over";
     case Rejection::kCount: break;
   }
   return "?";
 }
+
+std::string_view ToString(Bound b) { return b == Bound::kTipOver ? "tip_over" : "slip"; }
 
 namespace {
 
@@ -327,6 +330,7 @@ void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, 
   } else if (v->isg < options_.isg_threshold) {
     v->rejection = Rejection::kBelowThreshold;
   }
+  CheckTipOver(slip::ContactStateOf(in), v);
 }
 
 void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
@@ -341,6 +345,7 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
   }
   std::optional<double> lowest;
   const Rest* chosen = nullptr;
+  slip::RobotContactState chosen_state;
   bool any_beyond = false;
   for (const Rest& r : rests) {
     slip::RobotContactState st;
@@ -366,6 +371,7 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
     if (!lowest || *m.margin < *lowest) {
       lowest = *m.margin;
       chosen = &r;
+      chosen_state = st;
       v->contact_set = m;
       v->robot = st.robot_attitude;
       v->wheel_touching = r.touching;
@@ -379,6 +385,7 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
   }
   v->isg = *lowest;
   v->rejection = *lowest < options_.isg_threshold ? Rejection::kBelowThreshold : Rejection::kNone;
+  CheckTipOver(chosen_state, v);
   // The four contacts' centroid on the rest plane (the lifted wheel's point projected onto it).
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const auto& p : p_W) c += (p - (chosen->n.dot(p - chosen->centroid) / chosen->n.z()) * Eigen::Vector3d::UnitZ()) / 4.0;
@@ -478,8 +485,17 @@ void PoseEvaluator::EvaluateOnArm(double yaw, const std::array<maps::SurfaceId, 
   v->rejection = !v->slip.ok() ? Rejection::kModelFailure
                  : v->isg < options_.isg_threshold ? Rejection::kBelowThreshold
                                                    : Rejection::kNone;
+  CheckTipOver(slip::ContactStateOf(in), v);
   const Eigen::Vector2d cc(0.5 * (robot_.x_front_m - robot_.x_rear_m), 0.0);
   CheckCollision(r.m_W + r.Rot * (r.R_ref * (Eigen::Vector3d(cc.x(), cc.y(), 0.0) - r.m_C)), n_c, yaw, v);
+}
+
+void PoseEvaluator::CheckTipOver(const slip::RobotContactState& st, PoseVerdict* v) const {
+  v->tip = slip::EvaluateRobotTipOver(st);
+  const double tip = v->tip->result.ok() ? v->tip->margin : 0.0;
+  // The bound is the margin nearer its threshold; an unevaluable tip-over state counts as tipping.
+  v->bound = tip - options_.tip_threshold < v->isg - options_.isg_threshold ? Bound::kTipOver : Bound::kSlip;
+  if (v->valid() && options_.tip_threshold >= 0.0 && tip < options_.tip_threshold) v->rejection = Rejection::kTipOver;
 }
 
 void PoseEvaluator::CheckCollision(const Eigen::Vector3d& contacts_centroid_W, const Eigen::Vector3d& n_W, double yaw,

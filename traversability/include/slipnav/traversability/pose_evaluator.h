@@ -33,6 +33,10 @@ struct PoseEvaluatorOptions {
   /// it, such as the rough ground perception keeps (grass, gravel) — rejects the pose as
   /// rough_ground: its plane alone does not say where the wheel rests [m].
   double max_roughness_m{0.05};
+  /// A state whose tip-over margin (slip/tip_over.h: θ / θ_level, 1 on level ground, 0 at the
+  /// onset) is below this is rejected as tip_over, whatever its slip margin. Negative: tip-over is
+  /// still reported but never rejects.
+  double tip_threshold{0.2};
   slip::SlipOptions slip{};           ///< options of the slip core (default: the paper's)
   /// Baseline for comparisons (and the validity-check benchmark): the same lookups and settled pose,
   /// but instead of the slip core only each surface's inclination is tested, against the slope at
@@ -112,6 +116,8 @@ class PoseEvaluator final : public PoseModel {
   /// The contact-set margin of a pose with every wheel on the surface under it (options_.contact_set).
   void EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
                           const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const;
+  /// The tip-over margin of the settled state `st`; rejects a verdict still valid below the threshold.
+  void CheckTipOver(const slip::RobotContactState& st, PoseVerdict* v) const;
   /// Body collision, for a verdict still valid: the box on the support plane through the contacts'
   /// centroid.
   void CheckCollision(const Eigen::Vector3d& contacts_centroid_W, const Eigen::Vector3d& n_W, double yaw,

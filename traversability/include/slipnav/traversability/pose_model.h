@@ -15,6 +15,7 @@
 #include "slipnav/maps/terrain_map.h"
 #include "slipnav/slip/contact_margin.h"
 #include "slipnav/slip/slip_index.h"
+#include "slipnav/slip/tip_over.h"
 
 namespace slipnav::traversability {
 
@@ -30,9 +31,14 @@ enum class Rejection : std::uint8_t {
   kModelFailure,      ///< the slip model has no index for this state (any status but ok)
   kBelowThreshold,    ///< Isg < threshold
   kCollision,         ///< the body box overlaps the occupied space (checked last: the costliest test)
+  kTipOver,           ///< the tip-over margin is below its threshold (slip/tip_over.h): it would tip before it slides
   kCount
 };
 std::string_view ToString(Rejection r);
+
+/// Which margin bounds a state: the one closer to (or further below) its threshold.
+enum class Bound : std::uint8_t { kSlip = 0, kTipOver };
+std::string_view ToString(Bound b);
 
 /// Result of evaluating one pose.
 struct PoseVerdict {
@@ -48,6 +54,10 @@ struct PoseVerdict {
   /// The roughest ground under a wheel: the largest RMS of the points of the wheels' surfaces about
   /// their planes (PlanarSurface::fit_rms_m; 0 for analytic maps) [m].
   double roughness_m{0.0};
+  /// The force-angle tip-over margin of the settled state (slip/tip_over.h): filled wherever a slip
+  /// model was run; its `margin` is 1 on level ground and 0 at the onset of tipping.
+  std::optional<slip::RobotTipOver> tip{};
+  Bound bound{Bound::kSlip};                       ///< which margin is nearer its threshold
   bool valid() const { return rejection == Rejection::kNone; }
 };
 
