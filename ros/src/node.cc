@@ -52,6 +52,7 @@ NodeParams ReadParams(const ros::NodeHandle& pnh) {
   p.threads = Param(pnh, "threads", p.threads);
   p.delta = Param(pnh, "delta", p.delta);
   p.contact_set = Param(pnh, "contact_set", p.contact_set);
+  p.tip_threshold = Param(pnh, "tip_threshold", p.tip_threshold);
   p.collision = Param(pnh, "collision", p.collision);
   p.window_m = Param(pnh, "window_m", p.window_m);
   p.max_points = Param(pnh, "max_points", p.max_points);
@@ -60,6 +61,8 @@ NodeParams ReadParams(const ros::NodeHandle& pnh) {
   if (p.fixed_frame.empty()) Refuse("fixed_frame", "''", "must name a frame");
   if (!(p.planning_time_s > 0.0)) Refuse("planning_time", num(p.planning_time_s), "must be > 0");
   if (!(p.threshold >= 0.0 && p.threshold <= 1.0)) Refuse("threshold", num(p.threshold), "must be in [0, 1]");
+  if (!(p.tip_threshold >= -1.0 && p.tip_threshold <= 1.0))
+    Refuse("tip_threshold", num(p.tip_threshold), "must be in [-1, 1] (negative: report tip-over, never reject)");
   if (!(p.resolution_m > 0.0)) Refuse("resolution", num(p.resolution_m), "must be > 0");
   if (p.headings < 1 || p.headings > 360) Refuse("headings", std::to_string(p.headings), "must be in [1, 360]");
   if (p.threads < 0) Refuse("threads", std::to_string(p.threads), "must be >= 0 (0: one per core)");
@@ -82,6 +85,7 @@ SlipnavNode::SlipnavNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeParams par
   evaluator_options_.isg_threshold = params_.threshold;
   evaluator_options_.slip.delta_model = params_.delta == "mechanics" ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
   evaluator_options_.contact_set = params_.contact_set;
+  evaluator_options_.tip_threshold = params_.tip_threshold;
   costmap_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("costmap", 1, /*latch=*/true);
   for (int k = 0; k < params_.headings; ++k) {
     char name[32];

@@ -24,6 +24,7 @@ struct NodeParams {
   std::string robot_path, perception_config, cloud_file, map_file;
   std::string planner{"RRTConnect"};
   double planning_time_s{2.0}, threshold{0.2}, resolution_m{0.1};
+  double tip_threshold{0.2};  // tip-over margin below which a state is rejected (negative: never)
   int headings{8};
   int threads{0};  ///< threads of the costmap evaluation, 0: one per core
   std::string delta{"rules"};

@@ -196,6 +196,40 @@ TEST(PoseEvaluator, ModelFailuresAreUnsafe) {
   EXPECT_EQ(v.isg, 0.0);
 }
 
+// A tall robot (CoG 0.35 m up) across a grippy side slope (μs 1.5): the slip index is far above its
+// threshold, but the weight's line nears the downhill wheels. The tip-over margin is the closed
+// form (atan((y_t/2)/z_g) − α) / atan((x_f − x_g)/z_g) (the front axle is the critical axis on the
+// level), and below the threshold the state is rejected as tip_over, the bound named.
+TEST(PoseEvaluator, TipOverBoundsATallRobotOnAGrippySideSlope) {
+  slip::RobotModel robot = slip::LazaroRobot();
+  robot.cog.kd_m = 0.35;
+  const double zg = robot.cog.kc * robot.arm_d2c_m + robot.cog.kd_m, xg = robot.cog.ka_m + robot.cog.kr_m;
+  const double level = std::atan((robot.x_front_m - xg) / zg);
+  for (const double alpha_deg : {24.0, 28.0}) {
+    SCOPED_TRACE(alpha_deg);
+    const double alpha = alpha_deg * kDeg;
+    maps::PlanarSurface s;
+    s.n_W = slip::NormalInWorld({alpha, 0.0});
+    s.mu_s = 1.5;
+    s.boundary_W = {{-3, -3, 0}, {3, -3, 0}, {3, 3, 0}, {-3, 3, 0}};
+    for (auto& p : s.boundary_W) p.z() = s.HeightAt(p.x(), p.y());
+    auto map = std::make_shared<const maps::TerrainMap>(std::vector<maps::PlanarSurface>{s}, std::vector<maps::Edge>{},
+                                                        std::vector<maps::SurfacePair>{});
+    const double margin = (std::atan(0.5 * robot.track_m / zg) - alpha) / level;
+    const PoseVerdict v = PoseEvaluator(map, robot).Evaluate(0.0, 0.0, 0.0);
+    ASSERT_TRUE(v.tip.has_value());
+    EXPECT_NEAR(v.tip->margin, margin, 1e-9);
+    EXPECT_NEAR(v.isg, 1.0 - std::tan(alpha) / 1.5, 1e-9);  // I4: no danger of sliding
+    EXPECT_EQ(v.bound, Bound::kTipOver);
+    EXPECT_EQ(v.rejection, margin < 0.2 ? Rejection::kTipOver : Rejection::kNone);
+    PoseEvaluatorOptions report_only;
+    report_only.tip_threshold = -1.0;
+    const PoseVerdict r = PoseEvaluator(map, robot, report_only).Evaluate(0.0, 0.0, 0.0);
+    EXPECT_TRUE(r.valid());
+    EXPECT_NEAR(r.tip->margin, margin, 1e-9);
+  }
+}
+
 // Two rectangles x ∈ [−2, 0] and [gap, 2] of the plane through the origin with normal n, lowered
 // by `drop` for the second; y ∈ [−2, 2].
 std::shared_ptr<const maps::TerrainMap> TwoPiecesOfAPlane(const Eigen::Vector3d& n, double gap, double drop) {
