@@ -64,4 +64,6 @@ if(SLIPNAV_BUILD_BENCHMARKS)
   add_executable(perception_bench bench/perception_bench.cc)
   target_link_libraries(perception_bench PRIVATE slipnav::perception slipnav::maps_io slipnav::maps_sim benchmark::benchmark
                         slipnav_pcl OpenMP::OpenMP_CXX $<BUILD_INTERFACE:slipnav_warnings>)
+  get_filename_component(_slipnav_realdata "${PROJECT_SOURCE_DIR}/../shared/realdata" ABSOLUTE)
+  target_compile_definitions(perception_bench PRIVATE SLIPNAV_DEFAULT_REALDATA_DIR="${_slipnav_realdata}")
 endif()

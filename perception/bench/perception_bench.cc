@@ -1,9 +1,16 @@
 // File → terrain map: points per second of slipnav's pipeline (read, levelling, voxels, normals,
 // growing, refits, boundaries, edges, OctoMap written) against a plain PCL chain (read, VoxelGrid
 // 5 cm → NormalEstimationOMP → RegionGrowing) on the same files, in the same run. The clouds are
-// a generated terrain field (MakeTerrainField) sampled by the LiDAR simulator at 100 k, 1 M and 4 M points.
+// a generated terrain field (MakeTerrainField) sampled by the LiDAR simulator at 100 k, 1 M and 4 M points,
+// and the real recorded clouds of ../shared/realdata (or $SLIPNAV_REALDATA) where that folder is
+// found: two single LiDAR scans (OS1-128, HDL-32) and two dense clouds of the DRC terrain.
 //
 //   cmake --workflow --preset bench && ./build/bench/perception/perception_bench
+//
+// On the real clouds, one-shot is `slipnav segment FILE --up auto` (read, the up direction found,
+// segmented, the OctoMap written); the stream is a Segmenter fed the same scan again with the up
+// direction of the first call kept, as a mapping loop keeps it between consecutive scans (the data
+// has single scans only).
 //
 // It lives in perception/ because the reference chain is PCL.
 //
@@ -16,7 +23,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -24,6 +33,7 @@
 #include <malloc.h>
 #endif
 
+#include <pcl/filters/filter.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
@@ -157,41 +167,150 @@ void BM_SlipnavStream(benchmark::State& state) {
   state.SetComplexityN(static_cast<benchmark::IterationCount>(c.points.size()));
 }
 
+// The plain PCL chain on a file: loadPCDFile → VoxelGrid 5 cm → NormalEstimationOMP k = 20 →
+// RegionGrowing. Invalid returns (NaN, as PCL's readers leave an organized scan's) are removed first.
+struct PclChainResult {
+  std::size_t points{0}, clusters{0};
+};
+PclChainResult RunPclChain(const std::string& file) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr raw(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::io::loadPCDFile(file, *raw);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::Indices valid;
+  pcl::removeNaNFromPointCloud(*raw, *cloud, valid);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr down(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::VoxelGrid<pcl::PointXYZ> vg;
+  vg.setInputCloud(cloud);
+  vg.setLeafSize(0.05f, 0.05f, 0.05f);
+  vg.filter(*down);
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setInputCloud(down);
+  ne.setSearchMethod(tree);
+  ne.setKSearch(20);
+  ne.compute(*normals);
+  pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
+  rg.setMinClusterSize(50);
+  rg.setSearchMethod(tree);
+  rg.setNumberOfNeighbours(20);
+  rg.setInputCloud(down);
+  rg.setInputNormals(normals);
+  rg.setSmoothnessThreshold(static_cast<float>(5.0 / 180.0 * M_PI));
+  rg.setCurvatureThreshold(0.05f);
+  std::vector<pcl::PointIndices> out;
+  rg.extract(out);
+  return {cloud->size(), out.size()};
+}
+
 void BM_PlainPclChain(benchmark::State& state) {
   const std::string file = SceneFile(state.range(0));
   std::size_t points = 0, clusters = 0;
   for (auto _ : state) {
     StartCold(state);
-    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-    pcl::io::loadPCDFile(file, *cloud);
-    pcl::PointCloud<pcl::PointXYZ>::Ptr down(new pcl::PointCloud<pcl::PointXYZ>);
-    pcl::VoxelGrid<pcl::PointXYZ> vg;
-    vg.setInputCloud(cloud);
-    vg.setLeafSize(0.05f, 0.05f, 0.05f);
-    vg.filter(*down);
-    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-    pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
-    pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
-    ne.setInputCloud(down);
-    ne.setSearchMethod(tree);
-    ne.setKSearch(20);
-    ne.compute(*normals);
-    pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
-    rg.setMinClusterSize(50);
-    rg.setSearchMethod(tree);
-    rg.setNumberOfNeighbours(20);
-    rg.setInputCloud(down);
-    rg.setInputNormals(normals);
-    rg.setSmoothnessThreshold(static_cast<float>(5.0 / 180.0 * M_PI));
-    rg.setCurvatureThreshold(0.05f);
-    std::vector<pcl::PointIndices> out;
-    rg.extract(out);
-    points = cloud->size();
-    clusters = out.size();
+    const PclChainResult res = RunPclChain(file);
+    points = res.points;
+    clusters = res.clusters;
   }
   state.counters["points"] = static_cast<double>(points);
   state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["clusters"] = static_cast<double>(clusters);
+}
+
+// The real recorded clouds: (benchmark name, file under the realdata folder).
+struct RealCloud {
+  const char* name;
+  const char* file;
+};
+constexpr RealCloud kRealClouds[] = {{"ouster128_campus_road", "ouster128_campus_road/000002.pcd"},
+                                     {"hdl32_outdoor_scan", "hdl32_outdoor_scan/251370668.pcd"},
+                                     {"drc_tilted_steps", "drc_tilted_steps/tilted-steps.pcd"},
+                                     {"drc_terrain_med", "drc_terrain_med/terrain_med.pcd"}};
+
+std::string RealDataDir() {
+  if (const char* env = std::getenv("SLIPNAV_REALDATA"); env && *env) return env;
+  return SLIPNAV_DEFAULT_REALDATA_DIR;
+}
+
+slipnav::perception::PerceptionConfig AutoUp() {
+  slipnav::perception::PerceptionConfig c;
+  c.gravity = slipnav::perception::ParseGravity("auto");
+  return c;
+}
+
+void BM_RealOneShot(benchmark::State& state, const std::string& file) {
+  const std::string bt = (fs::temp_directory_path() / "slipnav_perception_bench_real.bt").string();
+  Stages stages;
+  double read_s = 0.0, octomap_s = 0.0, total_s = 0.0;
+  std::size_t points = 0, surfaces = 0;
+  for (auto _ : state) {
+    StartCold(state);
+    const auto t0 = std::chrono::steady_clock::now();
+    const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
+    const auto t1 = std::chrono::steady_clock::now();
+    const slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, AutoUp());
+    const auto t2 = std::chrono::steady_clock::now();
+    slipnav::maps::io::WriteOccupancyBt(bt, r.occupancy);
+    const auto t3 = std::chrono::steady_clock::now();
+    read_s += std::chrono::duration<double>(t1 - t0).count();
+    octomap_s += std::chrono::duration<double>(t3 - t2).count();
+    total_s += std::chrono::duration<double>(t3 - t0).count();
+    stages.Add(r.times);
+    points = c.points.size();
+    surfaces = r.map.surfaces().size();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["points"] = static_cast<double>(points);
+  state.counters["ns_per_point"] = 1e9 * total_s / n / static_cast<double>(points);
+  state.counters["read_ms"] = 1e3 * read_s / n;
+  stages.Report(state);
+  state.counters["octomap_ms"] = 1e3 * octomap_s / n;
+  state.counters["surfaces"] = static_cast<double>(surfaces);
+}
+
+void BM_RealStream(benchmark::State& state, const std::string& file) {
+  const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
+  slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, AutoUp());
+  slipnav::perception::PerceptionConfig kept;
+  kept.gravity.mode = slipnav::perception::Gravity::Mode::kUp;
+  kept.gravity.up = r.up_in_cloud;
+  slipnav::perception::Segmenter segmenter(kept);
+  segmenter.Segment(c, &r);  // the first call allocates
+  Stages stages;
+  for (auto _ : state) {
+    segmenter.Segment(c, &r);
+    stages.Add(r.times);
+  }
+  stages.Report(state);
+  state.counters["points"] = static_cast<double>(c.points.size());
+  state.counters["surfaces"] = static_cast<double>(r.map.surfaces().size());
+}
+
+void BM_RealPlainPclChain(benchmark::State& state, const std::string& file) {
+  std::size_t points = 0, clusters = 0;
+  for (auto _ : state) {
+    StartCold(state);
+    const PclChainResult res = RunPclChain(file);
+    points = res.points;
+    clusters = res.clusters;
+  }
+  state.counters["points"] = static_cast<double>(points);
+  state.counters["clusters"] = static_cast<double>(clusters);
+}
+
+void RegisterRealClouds() {
+  const std::string dir = RealDataDir();
+  for (const RealCloud& rc : kRealClouds) {
+    const std::string file = dir + "/" + rc.file;
+    if (!fs::exists(file)) continue;
+    using Fn = void (*)(benchmark::State&, const std::string&);
+    const std::pair<const char*, Fn> kinds[] = {
+        {"BM_RealOneShot/", &BM_RealOneShot}, {"BM_RealStream/", &BM_RealStream}, {"BM_RealPlainPclChain/", &BM_RealPlainPclChain}};
+    for (const auto& [kind, fn] : kinds)
+      benchmark::RegisterBenchmark((std::string(kind) + rc.name).c_str(), fn, file)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+  }
 }
 
 }  // namespace
@@ -205,4 +324,12 @@ void Sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_SlipnavFileToTerrainMap)->Apply(Sizes);
 BENCHMARK(BM_SlipnavStream)->Apply(Sizes);
 BENCHMARK(BM_PlainPclChain)->Arg(100000)->Arg(1000000)->Arg(4000000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_MAIN();
+
+int main(int argc, char** argv) {
+  RegisterRealClouds();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
