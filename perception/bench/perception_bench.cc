@@ -23,6 +23,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -168,7 +169,8 @@ void BM_SlipnavStream(benchmark::State& state) {
 }
 
 // The plain PCL chain on a file: loadPCDFile → VoxelGrid 5 cm → NormalEstimationOMP k = 20 →
-// RegionGrowing. Invalid returns (NaN, as PCL's readers leave an organized scan's) are removed first.
+// RegionGrowing. Invalid returns — NaN, and the (0, 0, 0) an organized scan stores for no return — are
+// removed first, as slipnav's readers drop them.
 struct PclChainResult {
   std::size_t points{0}, clusters{0};
 };
@@ -178,6 +180,9 @@ PclChainResult RunPclChain(const std::string& file) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::Indices valid;
   pcl::removeNaNFromPointCloud(*raw, *cloud, valid);
+  cloud->erase(std::remove_if(cloud->begin(), cloud->end(),
+                              [](const pcl::PointXYZ& p) { return p.x == 0.0f && p.y == 0.0f && p.z == 0.0f; }),
+               cloud->end());
   pcl::PointCloud<pcl::PointXYZ>::Ptr down(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::VoxelGrid<pcl::PointXYZ> vg;
   vg.setInputCloud(cloud);
