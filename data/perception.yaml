@@ -56,3 +56,5 @@ octomap:
   min_height_m: 0.05           # points this close above the ground under them are ground, not obstacle
 index:
   resolution_m: 0.05           # 2.5D index of the map (coarsened for very wide maps, ~4 M cells at most)
+compute:
+  threads: 0                   # threads of the per-voxel stages, 0: one per core (the same map for any)

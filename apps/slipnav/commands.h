@@ -135,6 +135,7 @@ struct SegmentOptions {
   std::string cloud, config_path, up, topic, format, friction_labels, output{"slipnav_terrain.json"};
   std::string png_path;  // a top view of the terrain
   long long max_points{60'000'000};
+  int threads{-1};  // of the per-voxel stages; -1: the configuration's (compute.threads)
   int max_messages{0};
   bool print_config{false};
 };

@@ -110,6 +110,7 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
                                             perception::PerceptionConfig* config_used) {
   perception::PerceptionConfig config;
   if (!o.config_path.empty()) config = perception::LoadPerceptionConfig(o.config_path);
+  if (o.threads >= 0) config.threads = o.threads;
   if (!o.up.empty()) {
     const double tilt = config.gravity.auto_max_tilt_rad;
     config.gravity = perception::ParseGravity(o.up);
@@ -259,6 +260,10 @@ Command AddSegment(CLI::App& app) {
   cmd->add_option("--max-points", seg->max_points, "refuse clouds with more points (about 120 B each at the peak)")
       ->capture_default_str();
   cmd->add_option("--png", seg->png_path, "write a top view of the terrain map (surfaces by slope, edges)");
+  cmd->add_option("--threads", seg->threads,
+                  "threads of the per-voxel stages, 0: one per core (default: the configuration's compute.threads, "
+                  "0; the same map for any count)")
+      ->check(CLI::Range(0, 1024));
   cmd->footer("EXIT STATUS: 0 terrain map written; 1 bad input (the message names the file and the problem).");
   return {cmd, [seg] { return RunSegment(*seg); }};
 }

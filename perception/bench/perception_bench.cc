@@ -78,6 +78,13 @@ std::string SceneFile(long points) {
   return path;
 }
 
+// Every figure but the two-thread stream's is on one thread (the PCL chain's normals use OpenMP).
+slipnav::perception::PerceptionConfig OneThread() {
+  slipnav::perception::PerceptionConfig c;
+  c.threads = 1;
+  return c;
+}
+
 // The pipeline's stages summed over iterations, and their counters [ms per iteration].
 struct Stages {
   slipnav::perception::StageTimes sum;
@@ -112,7 +119,7 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
     const auto t0 = std::chrono::steady_clock::now();
     const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
     const auto t1 = std::chrono::steady_clock::now();
-    const slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, {});
+    const slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, OneThread());
     const auto t2 = std::chrono::steady_clock::now();
     slipnav::maps::io::WriteOccupancyBt(bt, r.occupancy);
     const auto t3 = std::chrono::steady_clock::now();
@@ -144,7 +151,7 @@ void BM_SlipnavStream(benchmark::State& state) {
   const std::string file = SceneFile(state.range(0));
   const std::string bt = file + ".bt";
   const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
-  slipnav::perception::Segmenter segmenter;
+  slipnav::perception::Segmenter segmenter(OneThread());
   slipnav::perception::SegmentResult r;
   segmenter.Segment(c, &r);  // the first call allocates
   double total_s = 0.0;
@@ -238,7 +245,7 @@ std::string RealDataDir() {
 }
 
 slipnav::perception::PerceptionConfig AutoUp() {
-  slipnav::perception::PerceptionConfig c;
+  slipnav::perception::PerceptionConfig c = OneThread();
   c.gravity = slipnav::perception::ParseGravity("auto");
   return c;
 }
@@ -273,10 +280,11 @@ void BM_RealOneShot(benchmark::State& state, const std::string& file) {
   state.counters["surfaces"] = static_cast<double>(surfaces);
 }
 
-void BM_RealStream(benchmark::State& state, const std::string& file) {
+void BM_RealStream(benchmark::State& state, const std::string& file, int threads) {
   const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
   slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, AutoUp());
   slipnav::perception::PerceptionConfig kept;
+  kept.threads = threads;
   kept.gravity.mode = slipnav::perception::Gravity::Mode::kUp;
   kept.gravity.up = r.up_in_cloud;
   slipnav::perception::Segmenter segmenter(kept);
@@ -308,13 +316,18 @@ void RegisterRealClouds() {
   for (const RealCloud& rc : kRealClouds) {
     const std::string file = dir + "/" + rc.file;
     if (!fs::exists(file)) continue;
-    using Fn = void (*)(benchmark::State&, const std::string&);
-    const std::pair<const char*, Fn> kinds[] = {
-        {"BM_RealOneShot/", &BM_RealOneShot}, {"BM_RealStream/", &BM_RealStream}, {"BM_RealPlainPclChain/", &BM_RealPlainPclChain}};
-    for (const auto& [kind, fn] : kinds)
-      benchmark::RegisterBenchmark((std::string(kind) + rc.name).c_str(), fn, file)
+    benchmark::RegisterBenchmark((std::string("BM_RealOneShot/") + rc.name).c_str(), &BM_RealOneShot, file)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    // The stream on one thread (what every other figure uses) and on two (the per-voxel stages).
+    for (const int threads : {1, 2})
+      benchmark::RegisterBenchmark((std::string("BM_RealStream/") + rc.name + "/threads:" + std::to_string(threads)).c_str(),
+                                   &BM_RealStream, file, threads)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
+    benchmark::RegisterBenchmark((std::string("BM_RealPlainPclChain/") + rc.name).c_str(), &BM_RealPlainPclChain, file)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
   }
 }
 

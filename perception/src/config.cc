@@ -60,7 +60,8 @@ std::vector<Entry> Table(PerceptionConfig& c) {
           {"friction", "default_mu_s", Kind::kDouble, &c.default_mu_s},
           {"octomap", "resolution_m", Kind::kDouble, &c.octomap_resolution_m},
           {"octomap", "min_height_m", Kind::kDouble, &c.octomap_min_height_m},
-          {"index", "resolution_m", Kind::kDouble, &c.index_resolution_m}};
+          {"index", "resolution_m", Kind::kDouble, &c.index_resolution_m},
+          {"compute", "threads", Kind::kInt, &c.threads}};
 }
 
 std::string GravityText(const Gravity& g) {
@@ -169,6 +170,9 @@ void ValidatePerceptionConfig(const PerceptionConfig& c) {
   if (!(c.scan_gap_per_range >= 0.0 && c.scan_gap_per_range <= 1.0))
     throw std::invalid_argument("perception config: scan_gaps.per_range must be in [0, 1]");
   positive(c.scan_gap_max_m, "scan_gaps.max_m");
+  if (c.threads < 0 || c.threads > 1024)
+    throw std::invalid_argument("perception config: compute.threads = " + std::to_string(c.threads) +
+                                ": must be in [0, 1024] (0: one per core)");
   if ((c.crop_min.array() >= c.crop_max.array()).any())
     throw std::invalid_argument("perception config: crop.min_m must be below crop.max_m on every axis");
 }

@@ -39,15 +39,15 @@ void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t n = g.Size();
   r->outlier.assign(n, 0);
   r->voxel_fit.assign(n, VoxelNormal{});
-  for (std::size_t v = 0; v < n; ++v) {
+  ForEachVoxel(n, c.threads, [&](std::int32_t v) {
     const int nbs = g.nb_start[v + 1] - g.nb_start[v];
     if (nbs < c.outlier_min_neighbours || g.moments[v].n < c.min_points_per_voxel) {
       r->outlier[v] = 1;
-      continue;
+      return;
     }
-    const PlaneFit f = FitPlane(NeighbourhoodMoments(g, static_cast<std::int32_t>(v)));
+    const PlaneFit f = FitPlane(NeighbourhoodMoments(g, v));
     r->voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature()), f.valid};
-  }
+  });
 }
 
 void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {

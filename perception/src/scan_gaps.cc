@@ -107,11 +107,15 @@ std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, con
                               const Regions& r) {
   const double min_nz = std::cos(c.obstacle_slope_rad);
   const ColumnMask mask(g);
+  std::vector<std::int32_t> next(g.Size(), -1);
+  ForEachVoxel(g.Size(), c.threads, [&](std::int32_t v) {
+    if (r.outlier[v] || !GroundRegion(r, r.label[v], min_nz)) return;
+    next[v] = NextAlongRay(g, mask, c, sensor_xy, v, &r.outlier);
+  });
   std::vector<GapPair> gaps;
   for (std::size_t i = 0; i < g.Size(); ++i) {
     const auto v = static_cast<std::int32_t>(i);
-    if (r.outlier[v] || !GroundRegion(r, r.label[v], min_nz)) continue;
-    const std::int32_t w = NextAlongRay(g, mask, c, sensor_xy, v, &r.outlier);
+    const std::int32_t w = next[v];
     if (w >= 0 && GroundRegion(r, r.label[w], min_nz)) gaps.push_back({v, w});
   }
   return gaps;
@@ -224,12 +228,22 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
   std::vector<std::vector<std::int32_t>> extra(g->Size());
   bool any = false;
   const ColumnMask mask(*g);
+  // The march and the line tests on threads (each voxel's own slots), the lists in voxel order.
+  std::vector<std::int32_t> next(g->Size(), -1);
+  std::vector<char> line_v(g->Size(), 0), line_w(g->Size(), 0);
+  ForEachVoxel(g->Size(), c.threads, [&](std::int32_t v) {
+    const std::int32_t w = NextAlongRay(*g, mask, c, sensor_xy, v, nullptr);
+    if (w < 0) return;
+    next[v] = w;
+    line_v[v] = LineLike(*g, v);
+    line_w[v] = LineLike(*g, w);
+  });
   for (std::size_t i = 0; i < g->Size(); ++i) {
     const auto v = static_cast<std::int32_t>(i);
-    const std::int32_t w = NextAlongRay(*g, mask, c, sensor_xy, v, nullptr);
+    const std::int32_t w = next[v];
     if (w < 0) continue;
-    if (LineLike(*g, v)) extra[v].push_back(w), any = true;
-    if (LineLike(*g, w)) extra[w].push_back(v), any = true;
+    if (line_v[v]) extra[v].push_back(w), any = true;
+    if (line_w[v]) extra[w].push_back(v), any = true;
   }
   if (!any) return;
   BigVector<std::int32_t> start(g->Size() + 1, 0), nb;

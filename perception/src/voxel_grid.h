@@ -10,8 +10,24 @@
 #include <Eigen/Core>
 
 #include "big_vector.h"
+#include "slipnav/common/parallel.h"
 
 namespace slipnav::perception::internal {
+
+/// Calls fn(v) for every voxel v in [0, n) on `threads` threads (0: one per core), in blocks of
+/// 4096 so that a thread's voxels are neighbours in memory. fn must write only v's own slots: the
+/// results are then the same for any thread count.
+template <class Fn>
+void ForEachVoxel(std::size_t n, int threads, Fn&& fn) {
+  constexpr std::int64_t kBlock = 4096;
+  const auto count = static_cast<std::int64_t>(n);
+  const std::int64_t blocks = (count + kBlock - 1) / kBlock;
+  const int used = blocks < 2 ? 1 : ThreadCount(threads);
+  ParallelFor(blocks, used, [&](std::int64_t b, int) {
+    const std::int64_t end = std::min(count, (b + 1) * kBlock);
+    for (std::int64_t v = b * kBlock; v < end; ++v) fn(static_cast<std::int32_t>(v));
+  });
+}
 
 /// Point moments: count, Σp, Σppᵀ (in grid coordinates, relative to the grid origin), and the
 /// friction field's sum where the cloud has one.

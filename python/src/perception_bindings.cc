@@ -102,7 +102,8 @@ perception::PerceptionConfig ConfigOf(const std::string& config_path, const std:
 }
 
 Segmented Segment(const py::object& points, const std::string& up, const std::string& config_path,
-                  const std::string& config_yaml, const py::object& mu_s, const py::object& sensor) {
+                  const std::string& config_yaml, const py::object& mu_s, const py::object& sensor,
+                  const py::object& threads) {
   perception::Cloud cloud;
   cloud.points = ArrayToPoints<float>(points, "points");
   if (!sensor.is_none()) {
@@ -115,7 +116,11 @@ Segmented Segment(const py::object& points, const std::string& up, const std::st
     const std::vector<double> mu = BroadcastDoubles(mu_s, cloud.points.size(), "mu_s");
     cloud.mu_s.assign(mu.begin(), mu.end());
   }
-  const perception::PerceptionConfig config = ConfigOf(config_path, config_yaml, up);
+  perception::PerceptionConfig config = ConfigOf(config_path, config_yaml, up);
+  if (!threads.is_none()) {
+    config.threads = threads.cast<int>();
+    if (config.threads < 0) throw py::value_error("segment: threads must be >= 0 (0: one per core)");
+  }
   Segmented s;
   {
     py::gil_scoped_release release;
@@ -174,10 +179,12 @@ void BindPerception(py::module_& m) {
       });
   m.def("segment", &Segment, py::arg("points"), py::kw_only(), py::arg("up") = "", py::arg("config_path") = "",
         py::arg("config_yaml") = "", py::arg("mu_s") = py::none(), py::arg("sensor") = py::none(),
+        py::arg("threads") = py::none(),
         "The perception pipeline on an (N, 3) cloud: up as `slipnav segment --up` takes it (none, auto, "
         "x,y,z, rpy:..., quat:...; empty: the config's), the configuration from a YAML file or text. "
         "`sensor`: where a single scan's sensor stood, in the points' frame (default: their origin; "
-        "read_cloud's report gives it as sensor_m).");
+        "read_cloud's report gives it as sensor_m). `threads`: of the per-voxel stages (0: one per core; "
+        "default: the config's), the same map for any count.");
 }
 
 }  // namespace slipnav::python

@@ -30,6 +30,11 @@ done
 grep -q '"format": *"slipnav-terrain/1"' slipnav_terrain.json || { echo "FAIL terrain map format"; fail=1; }
 check "segment writes a picture" 0 "wrote seg\.png" "$bin" segment --png seg.png -o seg.json
 head -c 8 seg.png | od -An -c | grep -q 'P   N   G' || { echo "FAIL seg.png is not a PNG"; fail=1; }
+check "segment on one thread" 0 "wrote t1\.json" "$bin" segment --threads 1 -o t1.json
+check "segment on three threads" 0 "wrote t3\.json" "$bin" segment --threads 3 -o t3.json
+if cmp -s t1.json t3.json && cmp -s t1.ply t3.ply; then echo "ok   one and three threads write the same files"
+else echo "FAIL one and three threads wrote different terrain maps"; fail=1; fi
+check "segment: a negative thread count" 1 "--threads" "$bin" segment --threads -1
 check "print the default configuration" 0 "grow_max_curvature" "$bin" segment --print-config
 "$bin" segment --print-config > p.yaml
 check "a configuration file" 0 "wrote" "$bin" segment --config p.yaml -o cfg.json

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slipnav/maps/io/terrain_json.h"
 #include "slipnav/perception/pipeline.h"
 #include "slipnav/slip/conventions.h"
 
@@ -149,6 +150,23 @@ TEST(RealData, Ouster128OrganizedWithZeros) {
   }
   EXPECT_LE(*std::max_element(per_ring.begin(), per_ring.end()), 1875);
   EXPECT_EQ(std::count(per_ring.begin(), per_ring.end(), 0), 1);
+}
+
+// The real OS1-128 scan, levelled automatically, on one, two and eight threads: the same terrain
+// map and the same surface for every point, bit for bit.
+TEST(RealData, Ouster128SameMapOnAnyThreadCount) {
+  const Cloud cloud = ReadCloud(kDir + "/ouster128_campus_road/000002.pcd");
+  PerceptionConfig c;
+  c.gravity = ParseGravity("auto");
+  c.threads = 1;
+  const SegmentResult one = SegmentCloud(cloud, c);
+  for (const int threads : {2, 8}) {
+    SCOPED_TRACE(threads);
+    c.threads = threads;
+    const SegmentResult many = SegmentCloud(cloud, c);
+    EXPECT_EQ(maps::io::TerrainMapToJson(many.map), maps::io::TerrainMapToJson(one.map));
+    EXPECT_EQ(many.point_surface, one.point_surface);
+  }
 }
 
 TEST(RealData, QuadrupedCurbStep) {

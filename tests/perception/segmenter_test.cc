@@ -54,6 +54,29 @@ TEST(Segmenter, StreamOfCloudsGivesTheOneShotResults) {
   }
 }
 
+// The per-voxel stages on threads: one, two, three and eight threads give the same map, bit for
+// bit, on a multi-pose field and on a single HDL-32 scan (whose ring march runs on threads too).
+TEST(Segmenter, AnyThreadCountGivesTheSameMap) {
+  const maps::GeneratedScene step = maps::MakeGeneratedScene("step");
+  Cloud scan;
+  maps::SensorPose pose = step.sensors.front();
+  pose.position_W.z() = 1.0;  // 1 m above the lower level
+  scan.points = maps::SampleLidar(step.truth, {pose}, maps::RealLidarModel("hdl32"), 5).points_W;
+  scan.sensor_m = pose.position_W;
+  for (const Cloud& c : {Field(12.0, 1), scan}) {
+    PerceptionConfig one;
+    one.threads = 1;
+    const SegmentResult reference = SegmentCloud(c, one);
+    ASSERT_GE(reference.map.surfaces().size(), 2u);
+    for (const int threads : {2, 3, 8}) {
+      SCOPED_TRACE(threads);
+      PerceptionConfig many;
+      many.threads = threads;
+      ExpectSame(SegmentCloud(c, many), reference);
+    }
+  }
+}
+
 TEST(Segmenter, KeepsAndReusesItsWorkingMemory) {
   const Cloud cloud = Field(12.0, 1);  // ~250 k points: arrays over the 4 MiB of a kept block
   Segmenter segmenter;

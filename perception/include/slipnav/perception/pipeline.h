@@ -97,6 +97,9 @@ struct PerceptionConfig {
   double octomap_min_height_m{0.05};  ///< points closer than this above the ground under them are ground
   // 2.5D index of the map
   double index_resolution_m{0.05};
+  /// Threads of the per-voxel stages (the ring march, the normals), 0: one per core. Every count
+  /// gives the same terrain map, bit for bit: each voxel's result is computed by one thread, whole.
+  int threads{0};
 };
 
 /// Reads a perception YAML (every key optional; unknown keys are errors). @throws std::runtime_error
