@@ -118,42 +118,45 @@ void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   // voxels on it go to the surfaces around them, not to a plane that merely passes through.
   const double tie_ms = 0.16 * max_ms;
   BigVector<std::int32_t> next(g.Size());
-  std::vector<std::pair<std::int32_t, double>> cand;
   for (int it = 0; it < c.refine_iterations; ++it) {
-    for (std::size_t v = 0; v < g.Size(); ++v) {
-      next[v] = r->label[v];
-      if (r->outlier[v]) continue;
-      cand.clear();
-      auto consider = [&](std::int32_t l) {
-        if (l < 0 || !r->plane[l].valid) return;
-        for (auto& [cl, ms] : cand)
-          if (cl == l) return;
-        const double ms = r->plane[l].MeanSquaredDistance(g.moments[v]);
-        if (ms < max_ms) cand.emplace_back(l, ms);
-      };
-      consider(r->label[v]);
-      for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) consider(r->label[g.nb[k]]);
-      if (cand.empty()) {
-        next[v] = -1;
-        continue;
-      }
-      double best_ms = cand.front().second;
-      for (const auto& [l, ms] : cand) best_ms = std::min(best_ms, ms);
-      std::int32_t best = -1;
-      int best_votes = -1;
-      double best_tie_ms = 0.0;
-      for (const auto& [l, ms] : cand) {
-        if (ms > best_ms + tie_ms) continue;
-        int votes = 0;
-        for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) votes += r->label[g.nb[k]] == l;
-        if (votes > best_votes || (votes == best_votes && (ms < best_tie_ms || (ms == best_tie_ms && l < best)))) {
-          best = l;
-          best_votes = votes;
-          best_tie_ms = ms;
+    // Each voxel's new label from the old labels alone (a Jacobi sweep): the voxels on threads.
+    ForEachVoxelBlock(g.Size(), c.threads, [&](std::int32_t begin, std::int32_t end) {
+      std::vector<std::pair<std::int32_t, double>> cand;
+      for (std::int32_t v = begin; v < end; ++v) {
+        next[v] = r->label[v];
+        if (r->outlier[v]) continue;
+        cand.clear();
+        auto consider = [&](std::int32_t l) {
+          if (l < 0 || !r->plane[l].valid) return;
+          for (auto& [cl, ms] : cand)
+            if (cl == l) return;
+          const double ms = r->plane[l].MeanSquaredDistance(g.moments[v]);
+          if (ms < max_ms) cand.emplace_back(l, ms);
+        };
+        consider(r->label[v]);
+        for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) consider(r->label[g.nb[k]]);
+        if (cand.empty()) {
+          next[v] = -1;
+          continue;
         }
+        double best_ms = cand.front().second;
+        for (const auto& [l, ms] : cand) best_ms = std::min(best_ms, ms);
+        std::int32_t best = -1;
+        int best_votes = -1;
+        double best_tie_ms = 0.0;
+        for (const auto& [l, ms] : cand) {
+          if (ms > best_ms + tie_ms) continue;
+          int votes = 0;
+          for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) votes += r->label[g.nb[k]] == l;
+          if (votes > best_votes || (votes == best_votes && (ms < best_tie_ms || (ms == best_tie_ms && l < best)))) {
+            best = l;
+            best_votes = votes;
+            best_tie_ms = ms;
+          }
+        }
+        next[v] = best;
       }
-      next[v] = best;
-    }
+    });
     r->label.swap(next);
     RefitRegions(g, r);
   }
@@ -277,15 +280,16 @@ namespace slipnav::perception::internal {
 
 namespace {
 
-// The 26-connected component of unlabelled, non-outlier voxels from v0 (marking them seen).
+// The 26-connected component of unlabelled, non-outlier voxels from v0 (marking them seen);
+// `queue` is scratch, kept by the caller across components (most are a voxel or two).
 void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, BigVector<char>* seen,
-                         std::vector<std::int32_t>* comp) {
+                         std::vector<std::int32_t>* comp, std::vector<std::int32_t>* queue) {
   comp->clear();
-  std::vector<std::int32_t> queue(1, v0);
+  queue->assign(1, v0);
   (*seen)[v0] = 1;
-  while (!queue.empty()) {
-    const std::int32_t v = queue.back();
-    queue.pop_back();
+  while (!queue->empty()) {
+    const std::int32_t v = queue->back();
+    queue->pop_back();
     comp->push_back(v);
     const Eigen::Vector3i& k = g.ijk[v];
     for (int dx = -1; dx <= 1; ++dx)
@@ -294,7 +298,7 @@ void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, 
           const std::int32_t u = g.Find(k.x() + dx, k.y() + dy, k.z() + dz);
           if (u < 0 || (*seen)[u] || r.label[u] >= 0 || r.outlier[u]) continue;
           (*seen)[u] = 1;
-          queue.push_back(u);
+          queue->push_back(u);
         }
   }
 }
@@ -306,10 +310,10 @@ void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r
   const double cos_obstacle = std::cos(c.obstacle_slope_rad);
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
   BigVector<char> seen(n, 0);
-  std::vector<std::int32_t> comp, kept;
+  std::vector<std::int32_t> comp, kept, queue;
   for (std::size_t v0 = 0; v0 < n; ++v0) {
     if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
-    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp);
+    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp, &queue);
     if (c.thin_obstacle_min_voxels == 0 || comp.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels)) continue;
     // A plane through it, refitted without the voxels off it (the corners where the face meets
     // the ground hold points of both).
@@ -341,10 +345,10 @@ void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) 
   const double cos_obstacle = std::cos(c.obstacle_slope_rad);
   const double max_ms = c.rough_max_rms_m * c.rough_max_rms_m;
   BigVector<char> seen(g.Size(), 0);
-  std::vector<std::int32_t> comp;
+  std::vector<std::int32_t> comp, queue;
   for (std::size_t v0 = 0; v0 < g.Size(); ++v0) {
     if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
-    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp);
+    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp, &queue);
     if (comp.size() < static_cast<std::size_t>(c.rough_min_voxels)) continue;
     Moments m;
     for (const std::int32_t v : comp) m.Add(g.moments[v]);

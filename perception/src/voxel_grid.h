@@ -14,18 +14,26 @@
 
 namespace slipnav::perception::internal {
 
-/// Calls fn(v) for every voxel v in [0, n) on `threads` threads (0: one per core), in blocks of
-/// 4096 so that a thread's voxels are neighbours in memory. fn must write only v's own slots: the
-/// results are then the same for any thread count.
+/// Calls fn(begin, end) for the blocks of 4096 voxels that cover [0, n), on `threads` threads (0:
+/// one per core): what a block needs of its own (a scratch vector) it makes once.
 template <class Fn>
-void ForEachVoxel(std::size_t n, int threads, Fn&& fn) {
+void ForEachVoxelBlock(std::size_t n, int threads, Fn&& fn) {
   constexpr std::int64_t kBlock = 4096;
   const auto count = static_cast<std::int64_t>(n);
   const std::int64_t blocks = (count + kBlock - 1) / kBlock;
   const int used = blocks < 2 ? 1 : ThreadCount(threads);
   ParallelFor(blocks, used, [&](std::int64_t b, int) {
-    const std::int64_t end = std::min(count, (b + 1) * kBlock);
-    for (std::int64_t v = b * kBlock; v < end; ++v) fn(static_cast<std::int32_t>(v));
+    fn(static_cast<std::int32_t>(b * kBlock), static_cast<std::int32_t>(std::min(count, (b + 1) * kBlock)));
+  });
+}
+
+/// Calls fn(v) for every voxel v in [0, n) on `threads` threads (0: one per core), in blocks of
+/// 4096 so that a thread's voxels are neighbours in memory. fn must write only v's own slots: the
+/// results are then the same for any thread count.
+template <class Fn>
+void ForEachVoxel(std::size_t n, int threads, Fn&& fn) {
+  ForEachVoxelBlock(n, threads, [&](std::int32_t begin, std::int32_t end) {
+    for (std::int32_t v = begin; v < end; ++v) fn(v);
   });
 }
 
