@@ -63,6 +63,7 @@ struct ScoreOptions {
   bool allow_unknown_keys{false};
   std::string robot_path;
   int threads{0};  // --batch: threads scoring the lines, 0: one per core
+  std::string model;  // paper, mechanics or contact-set; empty: each configuration's options.delta
 };
 int RunScore(const ScoreOptions& options);
 
@@ -99,8 +100,9 @@ struct SceneOptions {
 
 /// The model a pose is evaluated with (plan, benchmark, costmap).
 struct ModelOptions {
-  std::string delta{"rules"};  // the slip model's δ: rules (the paper) or mechanics
-  bool contact_set{false};     // evaluate the states the paper's cases do not cover with the contact-set margin
+  std::string model;           // paper, mechanics or contact-set; empty: from the aliases below (paper)
+  std::string delta;           // alias: rules (--model paper) or mechanics (--model mechanics)
+  bool contact_set{false};     // alias of --model contact-set
   double tip_threshold{0.2};   // tip-over margin (1 level, 0 at the onset) below which a state is rejected
 };
 

@@ -27,9 +27,9 @@ void PrintSummary(const traversability::Costmap& cm, const CostmapCommandOptions
               "layers.{f32,json}\n",
               cm.width, cm.height, cm.resolution_m, cm.headings, unknown, lethal, o.threshold, o.output_dir.c_str(),
               cm.headings - 1);
-  // Every evaluated state (cell with ground × heading) by verdict: what the slip model (--delta)
+  // Every evaluated state (cell with ground × heading) by verdict: what the slip model (--model)
   // accepted, and why the rest was rejected.
-  std::printf("states by verdict (slip model: %s%s):", o.model.delta.c_str(), o.model.contact_set ? " + contact sets" : "");
+  std::printf("states by verdict (slip model: %s):", std::string(traversability::ToString(ModelOf(o.model))).c_str());
   for (size_t r = 0; r < cm.verdicts.size(); ++r)
     if (cm.verdicts[r] > 0)
       std::printf(" %s %ld;",

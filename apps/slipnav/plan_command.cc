@@ -125,11 +125,10 @@ void PrintSetup(const PlanOptions& opt, const Scene& scene, const slip::RobotMod
               scene.embedded ? "default scene: a LiDAR cloud of a gentle ramp (8 deg) beside a steep one (26 deg), mu_s 0.6"
                              : scene.source.c_str(),
               robot.name.c_str(), req.planner.c_str(), opt.threshold);
-  if (eo.slip.delta_model == slip::DeltaModel::kMechanics)
+  if (eo.model == traversability::Model::kMechanics)
     std::printf("slip model: mechanics (friction directions from the static balance, docs/mechanics-model.md)\n");
-  if (eo.contact_set)
-    std::printf("contact sets the paper does not cover (diagonal splits, three surfaces, a lifted wheel): the general "
-                "margin (docs/contact-margin.md)\n");
+  if (eo.model == traversability::Model::kContactSet)
+    std::printf("slip model: contact-set (every state by the general margin, docs/contact-margin.md)\n");
   if (eo.collision)
     std::printf("body collision: a %.2f x %.2f x %.2f m box against %zu occupied cells\n", eo.collision->box().length_m,
                 eo.collision->box().width_m, eo.collision->box().height_m, eo.collision->occupied_cells());

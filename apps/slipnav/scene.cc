@@ -33,14 +33,16 @@ void AddSceneOptions(CLI::App* cmd, SceneOptions* o, const std::string& default_
 }
 
 void AddModelOptions(CLI::App* cmd, ModelOptions* o) {
-  cmd->add_option("--delta", o->delta,
-                  "the slip model's friction directions: rules (the paper's, default) or mechanics (the static "
-                  "balance, docs/mechanics-model.md)")
+  auto* model = cmd->add_option("--model", o->model,
+                                "the slip model: paper (the paper's index and δ rules, default), mechanics (δ from "
+                                "the static balance, docs/mechanics-model.md) or contact-set (every state by the "
+                                "general contact-set margin, docs/contact-margin.md: also the diagonal splits, three "
+                                "surfaces and three-wheel rests the paper's cases do not cover)")
+                    ->check(CLI::IsMember({"paper", "mechanics", "contact-set"}));
+  cmd->add_option("--delta", o->delta, "alias: rules is --model paper, mechanics --model mechanics")
       ->check(CLI::IsMember({"rules", "mechanics"}))
-      ->capture_default_str();
-  cmd->add_flag("--contact-set", o->contact_set,
-                "evaluate the states the paper's cases do not cover (a diagonal split, three or more surfaces, a "
-                "lifted wheel) with the general contact-set margin (docs/contact-margin.md) instead of rejecting them");
+      ->excludes(model);
+  cmd->add_flag("--contact-set", o->contact_set, "alias of --model contact-set")->excludes(model);
   cmd->add_option("--tip-threshold", o->tip_threshold,
                   "reject states whose tip-over margin (the force angle over its level-ground value: 1 level, 0 at "
                   "the onset of tipping; docs/tip-over.md) is below this; negative: report it, never reject")
@@ -84,9 +86,17 @@ Scene LoadScene(const SceneOptions& o, const slip::RobotModel& robot, bool embed
   return scene;
 }
 
+traversability::Model ModelOf(const ModelOptions& o) {
+  if (!o.model.empty()) return *traversability::ModelFromString(o.model);
+  if (o.contact_set) {
+    if (o.delta == "mechanics") throw std::invalid_argument("--contact-set and --delta mechanics: give one --model");
+    return traversability::Model::kContactSet;
+  }
+  return o.delta == "mechanics" ? traversability::Model::kMechanics : traversability::Model::kPaper;
+}
+
 void ApplyModelOptions(const ModelOptions& o, traversability::PoseEvaluatorOptions* eo) {
-  eo->slip.delta_model = o.delta == "mechanics" ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
-  eo->contact_set = o.contact_set;
+  eo->model = ModelOf(o);
   eo->tip_threshold = o.tip_threshold;
 }
 

@@ -23,7 +23,7 @@ struct Scene {
 
 /// --map, --cloud, --config, --up, --topic, --octomap, --no-collision.
 void AddSceneOptions(CLI::App* command, SceneOptions* options, const std::string& default_text);
-/// --delta and --contact-set.
+/// --model, and its aliases --delta and --contact-set; --tip-threshold.
 void AddModelOptions(CLI::App* command, ModelOptions* options);
 
 /// Loads the scene: the terrain map of --map, or --cloud segmented (progress on stderr), or with
@@ -33,7 +33,9 @@ void AddModelOptions(CLI::App* command, ModelOptions* options);
 Scene LoadScene(const SceneOptions& options, const slip::RobotModel& robot, bool embedded_default,
                 const std::string& command);
 
-/// Sets the slip model of --delta and --contact-set.
+/// The model of --model (or of its aliases). @throws std::invalid_argument on aliases that disagree.
+traversability::Model ModelOf(const ModelOptions& options);
+/// Sets the slip model of --model and the tip-over threshold.
 void ApplyModelOptions(const ModelOptions& options, traversability::PoseEvaluatorOptions* evaluator);
 
 /// The robot of --robot, or Lázaro when `path` is empty. @throws naming the file.

@@ -24,6 +24,11 @@ bool IsBlank(const std::string& s) { return s.find_first_not_of(" \t\r\n") == st
 int RunScore(const ScoreOptions& opt) {
   slip::io::ParseOptions parse;
   parse.reject_unknown_keys = !opt.allow_unknown_keys;
+  using Model = slip::io::ParseOptions::Model;
+  parse.model = opt.model == "paper"         ? Model::kPaper
+                : opt.model == "mechanics"   ? Model::kMechanics
+                : opt.model == "contact-set" ? Model::kContactSet
+                                             : Model::kAsConfigured;
   if (!opt.robot_path.empty()) {
     try {
       parse.default_robot = slip::io::LoadRobotYaml(opt.robot_path);
@@ -114,6 +119,11 @@ Command AddScore(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_flag("--pretty", opt->pretty, "indent the JSON result (single configuration)");
+  cmd->add_option("--model", opt->model,
+                  "evaluate every configuration with paper (δ by the rules), mechanics (δ from the static balance) "
+                  "or contact-set (the general margin of its contacts: Isg is the margin; docs/contact-margin.md) "
+                  "instead of its own options.delta")
+      ->check(CLI::IsMember({"paper", "mechanics", "contact-set"}));
   cmd->add_flag("--allow-unknown-keys", opt->allow_unknown_keys,
                 "ignore unknown keys, as the format's own rule does (docs/slip-model.md §9.1; default: reject them)");
   cmd->add_option("--robot", opt->robot_path, "robot description (YAML, SI units) giving the defaults of the robot block");

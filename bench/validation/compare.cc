@@ -39,52 +39,11 @@ ErrorStats Stats(const std::vector<double>& err, const std::vector<double>& rel)
   return s;
 }
 
-// The contact-set margin in the shape of a SlipResult: Isg = the margin, Is_s = 1 − the largest
-// fraction on surface s, the pairs' normal sums and μ from the resultant of each surface's wheel
-// forces; no equilibrium is reported as lift_off.
-// The robot's contacts are the wheels that touch in the engine (a rigid robot on two planes turned
-// in two directions stands on three), as the model is given the engine's attitude.
+// The contact-set margin in the shape of a SlipResult (slip::EvaluateSlipByContactSet), the robot's
+// contacts the wheels that touch in the engine (a rigid robot on two planes turned in two
+// directions stands on three), as the model is given the engine's attitude.
 slip::SlipResult ContactSetResult(const slip::SlipInput& in, const std::array<bool, 4>& touching) {
-  slip::RobotContactState st = slip::ContactStateOf(in);
-  for (int w = 0; w < 4; ++w)
-    if (!touching[w]) st.wheel_surface[w].reset();
-  const slip::ContactMarginInput ci = slip::RobotContacts(st);
-  const slip::ContactMarginResult m = slip::EvaluateContactMargin(ci);
-  slip::SlipResult r;
-  r.contact_case = in.contact_case;
-  if (m.status == slip::ContactMarginStatus::kInvalidInput) {
-    r.status = slip::SlipStatus::kDegenerate;
-    return r;
-  }
-  if (!m.ok()) {
-    r.status = slip::SlipStatus::kLiftOff;
-    return r;
-  }
-  r.status = slip::SlipStatus::kOk;
-  std::array<Eigen::Vector3d, 2> F{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  std::array<Eigen::Vector3d, 2> n{};
-  std::array<double, 2> worst{0.0, 0.0};
-  std::array<bool, 2> has{false, false};
-  for (size_t i = 0; i < ci.contacts.size(); ++i) {
-    if (ci.contacts[i].mu_s == 0.0) continue;  // the end effector
-    const int s = ci.contacts[i].surface == 2 ? 1 : 0;
-    F[s] += m.force_N[i];
-    n[s] = ci.contacts[i].normal;
-    worst[s] = std::max(worst[s], m.fraction[i]);
-    has[s] = true;
-  }
-  for (int s = 0; s < 2; ++s) {
-    if (!has[s]) continue;
-    const double N = n[s].dot(F[s]);
-    const double mu = N > 0.0 ? (F[s] - N * n[s]).norm() / N : 0.0;
-    const double is = std::clamp(1.0 - worst[s], 0.0, 1.0);
-    (s == 0 ? r.N_s1 : r.N_s2) = N;
-    (s == 0 ? r.mu1 : r.mu2) = mu;
-    (s == 0 ? r.Is1 : r.Is2) = is;
-  }
-  r.Isg = *m.margin;
-  r.beyond_limit = m.beyond_limit;
-  return r;
+  return slip::EvaluateSlipByContactSet(in, touching);
 }
 
 }  // namespace

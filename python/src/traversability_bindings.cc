@@ -18,7 +18,8 @@ namespace tr = traversability;
 constexpr int kRejections = static_cast<int>(tr::Rejection::kCount);
 
 std::shared_ptr<tr::PoseEvaluator> MakeEvaluator(std::shared_ptr<const maps::TerrainMap> map, const slip::RobotModel& robot,
-                                                 double threshold, const std::string& delta_model, bool contact_set,
+                                                 double threshold, const std::string& model,
+                                                 const std::string& delta_model, bool contact_set,
                                                  const py::object& occupancy, double occupancy_resolution_m,
                                                  double edge_snap_m, bool slope_only, const py::object& arm_support,
                                                  const py::object& map_bounds, double max_roughness_m,
@@ -26,8 +27,15 @@ std::shared_ptr<tr::PoseEvaluator> MakeEvaluator(std::shared_ptr<const maps::Ter
   if (!map) throw py::value_error("map: None");
   tr::PoseEvaluatorOptions o;
   o.isg_threshold = threshold;
-  o.slip.delta_model = DeltaModelOf(delta_model);
-  o.contact_set = contact_set;
+  if (!model.empty()) {
+    const auto m = tr::ModelFromString(model);
+    if (!m) throw py::value_error("model '" + model + "': use paper, mechanics or contact-set");
+    o.model = *m;
+  } else {  // the older switches
+    o.model = contact_set ? tr::Model::kContactSet
+              : DeltaModelOf(delta_model) == slip::DeltaModel::kMechanics ? tr::Model::kMechanics
+                                                                          : tr::Model::kPaper;
+  }
   o.edge_snap_m = edge_snap_m;
   o.slope_only = slope_only;
   o.max_roughness_m = max_roughness_m;
@@ -191,7 +199,8 @@ void BindTraversability(py::module_& m) {
   py::class_<tr::PoseEvaluator, std::shared_ptr<tr::PoseEvaluator>>(
       m, "Evaluator", "Evaluates poses (x, y, yaw) of the robot over a terrain map")
       .def(py::init(&MakeEvaluator), py::arg("map"), py::arg("robot") = slip::RobotModel{}, py::kw_only(),
-           py::arg("threshold") = 0.2, py::arg("delta_model") = "rules", py::arg("contact_set") = false,
+           py::arg("threshold") = 0.2, py::arg("model") = "", py::arg("delta_model") = "rules",
+           py::arg("contact_set") = false,
            py::arg("occupancy") = py::none(), py::arg("occupancy_resolution_m") = 0.05, py::arg("edge_snap_m") = 0.05,
            py::arg("slope_only") = false, py::arg("arm_support") = py::none(), py::arg("map_bounds") = py::none(),
            py::arg("max_roughness_m") = 0.05, py::arg("bridge_gap_m") = 0.1, py::arg("tip_threshold") = 0.2)

@@ -52,6 +52,7 @@ NodeParams ReadParams(const ros::NodeHandle& pnh) {
   p.threads = Param(pnh, "threads", p.threads);
   p.delta = Param(pnh, "delta", p.delta);
   p.contact_set = Param(pnh, "contact_set", p.contact_set);
+  p.model = Param(pnh, "model", p.model);
   p.tip_threshold = Param(pnh, "tip_threshold", p.tip_threshold);
   p.collision = Param(pnh, "collision", p.collision);
   p.window_m = Param(pnh, "window_m", p.window_m);
@@ -67,6 +68,8 @@ NodeParams ReadParams(const ros::NodeHandle& pnh) {
   if (p.headings < 1 || p.headings > 360) Refuse("headings", std::to_string(p.headings), "must be in [1, 360]");
   if (p.threads < 0) Refuse("threads", std::to_string(p.threads), "must be >= 0 (0: one per core)");
   if (p.delta != "rules" && p.delta != "mechanics") Refuse("delta", "'" + p.delta + "'", "must be rules or mechanics");
+  if (!p.model.empty() && !traversability::ModelFromString(p.model))
+    Refuse("model", "'" + p.model + "'", "must be paper, mechanics or contact-set");
   if (!(p.window_m >= 0.0)) Refuse("window_m", num(p.window_m), "must be >= 0 (0: the whole map)");
   if (p.max_points < 1) Refuse("max_points", std::to_string(p.max_points), "must be >= 1");
   const auto names = planner::PlannerNames();
@@ -83,8 +86,10 @@ SlipnavNode::SlipnavNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeParams par
       segmenter_(params_.perception_config.empty() ? perception::PerceptionConfig{}
                                                    : perception::LoadPerceptionConfig(params_.perception_config)) {
   evaluator_options_.isg_threshold = params_.threshold;
-  evaluator_options_.slip.delta_model = params_.delta == "mechanics" ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
-  evaluator_options_.contact_set = params_.contact_set;
+  evaluator_options_.model = !params_.model.empty()   ? *traversability::ModelFromString(params_.model)
+                             : params_.contact_set     ? traversability::Model::kContactSet
+                             : params_.delta == "mechanics" ? traversability::Model::kMechanics
+                                                        : traversability::Model::kPaper;
   evaluator_options_.tip_threshold = params_.tip_threshold;
   costmap_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("costmap", 1, /*latch=*/true);
   for (int k = 0; k < params_.headings; ++k) {

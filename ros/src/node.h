@@ -29,6 +29,7 @@ struct NodeParams {
   int threads{0};  ///< threads of the costmap evaluation, 0: one per core
   std::string delta{"rules"};
   bool contact_set{false}, collision{true};
+  std::string model;  // paper, mechanics or contact-set; empty: from delta and contact_set
   double window_m{0.0};  ///< 0: accumulate the whole map; else a square of this side around base_frame
   int max_points{2'000'000};
   double tf_timeout_s{0.5};

@@ -502,6 +502,49 @@ ContactMarginInput RobotContacts(const RobotContactState& st) {
   return in;
 }
 
+SlipResult EvaluateSlipByContactSet(const SlipInput& in, const std::array<bool, 4>& touching,
+                                    const ContactMarginOptions& options) {
+  RobotContactState st = ContactStateOf(in);
+  for (int w = 0; w < 4; ++w)
+    if (!touching[w]) st.wheel_surface[w].reset();
+  const ContactMarginInput ci = RobotContacts(st);
+  const ContactMarginResult m = EvaluateContactMargin(ci, options);
+  SlipResult r;
+  r.contact_case = in.contact_case;
+  if (m.status == ContactMarginStatus::kInvalidInput) {
+    r.status = SlipStatus::kDegenerate;
+    return r;
+  }
+  if (!m.ok()) {
+    r.status = SlipStatus::kLiftOff;
+    return r;
+  }
+  r.status = SlipStatus::kOk;
+  std::array<Vector3d, 2> F{Vector3d::Zero(), Vector3d::Zero()};
+  std::array<Vector3d, 2> n{};
+  std::array<double, 2> worst{0.0, 0.0};
+  std::array<bool, 2> has{false, false};
+  for (size_t i = 0; i < ci.contacts.size(); ++i) {
+    if (ci.contacts[i].mu_s == 0.0) continue;  // the end effector
+    const int s = ci.contacts[i].surface == 2 ? 1 : 0;
+    F[s] += m.force_N[i];
+    n[s] = ci.contacts[i].normal;
+    worst[s] = std::max(worst[s], m.fraction[i]);
+    has[s] = true;
+  }
+  for (int s = 0; s < 2; ++s) {
+    if (!has[s]) continue;
+    const double N = n[s].dot(F[s]);
+    const double mu = N > 0.0 ? (F[s] - N * n[s]).norm() / N : 0.0;
+    (s == 0 ? r.N_s1 : r.N_s2) = N;
+    (s == 0 ? r.mu1 : r.mu2) = mu;
+    (s == 0 ? r.Is1 : r.Is2) = std::clamp(1.0 - worst[s], 0.0, 1.0);
+  }
+  r.Isg = *m.margin;
+  r.beyond_limit = m.beyond_limit;
+  return r;
+}
+
 RobotContactState ContactStateOf(const SlipInput& input) {
   RobotContactState st;
   st.robot = input.robot;

@@ -112,6 +112,10 @@ check "margin: zero normal" 2 'contacts\[0\]\.normal: zero vector' margin_text '
 check "margin: wrong vector length" 2 'force_N: expected \[x, y, z\]' margin_text '{"contacts":[{"point_m":[0,0,0],"normal":[0,0,1],"mu_s":0.5}],"force_N":[0,-1],"moment_Nm":[0,0,0]}'
 check "margin: negative friction" 2 'contact 0: mu_s must be in \[0, 1000\]' margin_text '{"contacts":[{"point_m":[0,0,0],"normal":[0,0,1],"mu_s":-0.5}],"force_N":[0,0,-1],"moment_Nm":[0,0,0]}'
 check "margin: no contacts" 2 'contacts: need 1 to 10' margin_text '{"contacts":[],"force_N":[0,0,-1],"moment_Nm":[0,0,0]}'
+one_plane='{"s1":{"roll_deg":12,"mu_s":0.6},"s2":{"roll_deg":12,"mu_s":0.6},"robot_pose":{"roll_deg":12}}'
+check "score --model contact-set: one plane is the closed form" 0 '"Isg":0\.64573906' sh -c "printf '%s' '$one_plane' | '$bin' score --model contact-set -"
+check "score --model mechanics" 0 '"Isg":0\.64573906' sh -c "printf '%s' '$one_plane' | '$bin' score --model mechanics -"
+check "score: an unknown model" 1 '--model' "$bin" score --model rules "$data/spec_example1.json"
 check "margin: missing file" 1 '/nonexistent/c\.json: cannot open' "$bin" margin /nonexistent/c.json
 
 # The light commands run without the commands module (nothing but the slip core is loaded); the

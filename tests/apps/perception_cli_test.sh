@@ -52,6 +52,15 @@ grep -q '^mode: scale' cm/worst.yaml || { echo "FAIL costmap YAML mode"; fail=1;
 check "costmap from a terrain map" 0 "lethal" "$bin" costmap --map slipnav_terrain.json --resolution 0.25 --headings 2 -o cm2
 check "costmap: bad resolution" 1 "resolution must be > 0" "$bin" costmap --map slipnav_terrain.json --resolution 0
 check "costmap: bad threshold" 1 "--threshold 2" "$bin" costmap --map slipnav_terrain.json --threshold 2
+check "costmap with the contact-set margin" 0 "slip model: contact-set" "$bin" costmap --map slipnav_terrain.json --resolution 0.5 --headings 2 --model contact-set -o cm3
+check "costmap: --contact-set is an alias" 0 "slip model: contact-set" "$bin" costmap --map slipnav_terrain.json --resolution 0.5 --headings 2 --contact-set -o cm4
+if cmp -s cm3/layers.f32 cm4/layers.f32; then echo "ok   --contact-set and --model contact-set give the same costmap"
+else echo "FAIL --contact-set and --model contact-set differ"; fail=1; fi
+check "costmap: --delta mechanics is an alias" 0 "slip model: mechanics" "$bin" costmap --map slipnav_terrain.json --resolution 0.5 --headings 2 --delta mechanics -o cm5
+check "costmap: an unknown model" 1 "--model: rules not in" "$bin" costmap --map slipnav_terrain.json --model rules
+check "costmap: a model and an alias" 1 "--model excludes --contact-set|--contact-set excludes --model" "$bin" costmap --map slipnav_terrain.json --model paper --contact-set
+check "costmap: aliases that disagree" 1 "--contact-set and --delta mechanics: give one --model" "$bin" costmap --map slipnav_terrain.json --contact-set --delta mechanics
+check "costmap: a tip-over threshold out of range" 1 "--tip-threshold" "$bin" costmap --map slipnav_terrain.json --tip-threshold 3
 
 # The generator reproduces the shipped scenes bit for bit from their seed.
 for s in two-ramp tab4-a step; do

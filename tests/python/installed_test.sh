@@ -27,6 +27,9 @@ PY
 printf '%s' '{"s1":{"roll_deg":5,"mu_s":0.6},"s2":{"roll_deg":8,"mu_s":0.6},"robot_pose":{"roll_deg":6}}' |
   env -u LD_LIBRARY_PATH "$prefix/bin/slipnav" score - | grep -q '"status":"ok"'
 test -f "$prefix/lib/slipnav/slipnav_commands.so"
-env -u LD_LIBRARY_PATH "$prefix/bin/slipnav" plan --help | grep -q -- '--planner'
-env -u LD_LIBRARY_PATH "$prefix/bin/slipnav" generate --list | grep -q 'two-ramp'
+# (the outputs captured first: grep -q stops reading, and pipefail would count the writer's SIGPIPE)
+help=$(env -u LD_LIBRARY_PATH "$prefix/bin/slipnav" plan --help)
+grep -q -- '--planner' <<<"$help"
+scenes=$(env -u LD_LIBRARY_PATH "$prefix/bin/slipnav" generate --list)
+grep -q 'two-ramp' <<<"$scenes"
 echo "installed tool OK: $prefix/bin/slipnav and $prefix/lib/slipnav/slipnav_commands.so"

@@ -29,6 +29,30 @@ def test_pose_on_a_ramp_is_the_single_plane_index():
 
 
 
+def test_every_model_on_a_ramp_and_the_tip_over_margin():
+    # One plane: the paper's, the mechanics and the contact-set margin all give I4, and the
+    # tip-over margin is the force angle over its level value (front axle critical on the level,
+    # the rear axle heading up: (atan(x_r'/z_g) − φ) / atan(x_f'/z_g), x' from the CoG of eq 4).
+    slope = math.radians(12.0)
+    ramp = slipnav.scenes.ramp(slope, 4.0, 0.6)
+    zg = 0.1 * -0.2825 + 0.180
+    xg = 0.005 + 0.035
+    level = math.atan((0.209 - xg) / zg)
+    expected_tip = min(math.atan((0.191 + xg) / zg) - slope, math.atan((0.209 - xg) / zg) + slope) / level
+    for model in ["paper", "mechanics", "contact-set"]:
+        ev = slipnav.Evaluator(ramp, model=model)
+        out = ev.evaluate_many(np.linspace(1.0, 3.0, 5), 0.0, 0.0)
+        assert all(slipnav.REJECTIONS[r] == "valid" for r in out["rejection"]), model
+        np.testing.assert_allclose(out["isg"], 1.0 - math.tan(slope) / 0.6, atol=1e-7, err_msg=model)
+        np.testing.assert_allclose(out["tip_margin"], expected_tip, atol=1e-9, err_msg=model)
+        assert (out["bound"] == 0).all()  # slip is nearer its threshold than tipping
+        v = ev.evaluate(2.0, 0.0, 0.0)
+        assert (v.contact_set_margin is not None) == (model == "contact-set")
+        assert v.bound == "slip" and abs(v.tip_margin - expected_tip) < 1e-9
+    with pytest.raises(ValueError, match="model 'rules': use paper, mechanics or contact-set"):
+        slipnav.Evaluator(ramp, model="rules")
+
+
 def test_costmap_files_equal_the_cli(cli, tmp_path, segmented):
     map_path, bt = segmented
     out_cli = tmp_path / "cli"

@@ -149,7 +149,7 @@ TEST(Costmap, VerdictCountsAndTheMechanicsModelEvaluatesWhatThePapersCannot) {
   std::array<traversability::Costmap, 2> cm;
   for (int m = 0; m < 2; ++m) {
     traversability::PoseEvaluatorOptions eo;
-    eo.slip.delta_model = m ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
+    eo.model = m ? traversability::Model::kMechanics : traversability::Model::kPaper;
     cm[m] = traversability::ComputeCostmap(traversability::PoseEvaluator(map, slip::LazaroRobot(), eo), co);
     long ground = 0, total = 0;
     for (float v : cm[m].worst) ground += std::isfinite(v);

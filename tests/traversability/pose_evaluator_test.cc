@@ -107,9 +107,9 @@ TEST(PoseEvaluator, CrossingAnEdgeOffSquare) {
   EXPECT_TRUE(split);
 }
 
-// The contact-set margin (PoseEvaluatorOptions::contact_set) evaluates what the paper's cases do
-// not: a split along a diagonal of one tilted plane (two coplanar surfaces with the same μs) is the
-// single-plane closed form, 1 − tan θ/μs, whichever wheels stand on which part.
+// The contact-set margin (Model::kContactSet) evaluates what the paper's cases do not, and every
+// other state too: a split along a diagonal of one tilted plane (two coplanar surfaces with the
+// same μs) is the single-plane closed form, 1 − tan θ/μs, whichever wheels stand on which part.
 TEST(PoseEvaluator, ContactSetEvaluatesADiagonalSplit) {
   const double theta = 14 * kDeg;
   const Eigen::Vector3d n = slip::NormalInWorld({0.3 * theta, 0.95 * theta});
@@ -129,17 +129,16 @@ TEST(PoseEvaluator, ContactSetEvaluatesADiagonalSplit) {
   const PoseVerdict paper = PoseEvaluator(map, slip::LazaroRobot(), strict).Evaluate(0.0, 0.0, 0.0);
   EXPECT_EQ(paper.rejection, Rejection::kUnsupportedSplit);
   PoseEvaluatorOptions with_sets = strict;
-  with_sets.contact_set = true;
+  with_sets.model = Model::kContactSet;
   const PoseEvaluator ev(map, slip::LazaroRobot(), with_sets);
   int general = 0;
   for (double yaw_deg = -180.0; yaw_deg < 180.0; yaw_deg += 10.0) {
     const PoseVerdict v = ev.Evaluate(0.05, -0.02, yaw_deg * kDeg);
     ASSERT_TRUE(v.valid()) << yaw_deg << ": " << ToString(v.rejection);
-    // A pair split goes to the paper's model (I4: the same closed form on coplanar surfaces).
     EXPECT_NEAR(v.isg, 1.0 - std::tan(tilt) / 0.7, 1e-6) << yaw_deg;
     if (v.contact_set) ++general;
   }
-  EXPECT_GE(general, 6);  // 8 of the 36 headings split the wheels other than by pairs
+  EXPECT_EQ(general, 36);  // every heading by the margin, pair splits included
 }
 
 // On the ramp's foot the robot passes through diagonal splits and three-wheel rests (a wheel in
@@ -147,7 +146,7 @@ TEST(PoseEvaluator, ContactSetEvaluatesADiagonalSplit) {
 // every one is balanced, and some rest on three wheels.
 TEST(PoseEvaluator, ContactSetEvaluatesTheCrossingFarOffSquare) {
   PoseEvaluatorOptions opt;
-  opt.contact_set = true;
+  opt.model = Model::kContactSet;
   const auto ev = RampEvaluator(12, opt);
   int three = 0, general = 0;
   for (double x = -0.6; x <= 0.6; x += 0.005) {

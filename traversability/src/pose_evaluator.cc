@@ -33,6 +33,21 @@ std::string_view ToString(Rejection r) {
 
 std::string_view ToString(Bound b) { return b == Bound::kTipOver ? "tip_over" : "slip"; }
 
+std::string_view ToString(Model m) {
+  switch (m) {
+    case Model::kPaper: return "paper";
+    case Model::kMechanics: return "mechanics";
+    case Model::kContactSet: return "contact-set";
+  }
+  return "?";
+}
+
+std::optional<Model> ModelFromString(std::string_view name) {
+  for (const Model m : {Model::kPaper, Model::kMechanics, Model::kContactSet})
+    if (name == ToString(m)) return m;
+  return std::nullopt;
+}
+
 namespace {
 
 // The support plane of four contacts: z = a·x + b·y + c by least squares (3 × 3 normal equations,
@@ -212,6 +227,7 @@ constexpr SupportPairWheels kSupportPairs[] = {{slip::SupportPair::kRear, 2, 3, 
 PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::RobotModel robot,
                              PoseEvaluatorOptions options)
     : map_(std::move(map)), robot_(std::move(robot)), options_(options) {
+  options_.slip.delta_model = options_.model == Model::kMechanics ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
   const double y = 0.5 * robot_.track_m;
   contacts_C_ = {Eigen::Vector2d(robot_.x_front_m, y), Eigen::Vector2d(robot_.x_front_m, -y),
                  Eigen::Vector2d(-robot_.x_rear_m, y), Eigen::Vector2d(-robot_.x_rear_m, -y)};
@@ -247,7 +263,7 @@ PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) cons
   maps::SurfaceId s1, s2;
   if (!AssignSurfaces(wc, &s1, &s2, &v)) {
     v.wheel_surface = wc.Under();
-    if (options_.contact_set && !options_.slope_only) {
+    if (options_.model == Model::kContactSet && !options_.slope_only) {
       EvaluateContactSet(yaw, wc.q_W, v.wheel_surface, &v);
       return v;
     }
@@ -273,8 +289,14 @@ PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) cons
     if (!SettleOnArm(yaw, wc.q_W, wc.Under(), &v)) v.rejection = Rejection::kLiftedWheel;
     return v;
   }
-  if (options_.slope_only) EvaluateSlopeOnly(s1, s2, &v);
-  else EvaluateTwoSurfaces(s1, s2, yaw, &v);
+  if (options_.slope_only) {
+    EvaluateSlopeOnly(s1, s2, &v);
+  } else if (options_.model == Model::kContactSet) {
+    EvaluateContactSet(yaw, wc.q_W, wc.Under(), &v);  // its own collision check, on its rest
+    return v;
+  } else {
+    EvaluateTwoSurfaces(s1, s2, yaw, &v);
+  }
   CheckCollision(centroid, n, yaw, &v);
   return v;
 }
@@ -282,7 +304,7 @@ PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) cons
 void PoseEvaluator::EvaluateLiftedWheel(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
                                         const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const {
   if (options_.arm_support && robot_.has_arm && SettleOnArm(yaw, q_W, under, v)) return;
-  if (options_.contact_set && !options_.slope_only) {
+  if (options_.model == Model::kContactSet && !options_.slope_only) {
     *v = PoseVerdict{};
     EvaluateContactSet(yaw, q_W, under, v);
     return;
@@ -490,7 +512,16 @@ void PoseEvaluator::EvaluateOnArm(double yaw, const std::array<maps::SurfaceId, 
   CheckCollision(r.m_W + r.Rot * (r.R_ref * (Eigen::Vector3d(cc.x(), cc.y(), 0.0) - r.m_C)), n_c, yaw, v);
 }
 
-void PoseEvaluator::CheckTipOver(const slip::RobotContactState& st, PoseVerdict* v) const {
+void PoseEvaluator::CheckTipOver(const slip::RobotContactState& rest, PoseVerdict* v) const {
+  // Every wheel bounds the support polygon, the lifted ones too: tipping towards a wheel just off
+  // the ground (a three-wheel rest, the pair lifted by the end effector) rocks the chassis onto
+  // it; a fall is a turn about the outline of all four.
+  slip::RobotContactState st = rest;
+  std::optional<slip::Surface> any;
+  for (const auto& s : st.wheel_surface) any = any ? any : s;
+  if (any)
+    for (auto& s : st.wheel_surface)
+      if (!s) s = *any;
   v->tip = slip::EvaluateRobotTipOver(st);
   const double tip = v->tip->result.ok() ? v->tip->margin : 0.0;
   // The bound is the margin nearer its threshold; an unevaluable tip-over state counts as tipping.

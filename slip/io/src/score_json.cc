@@ -2,6 +2,8 @@
 
 #include "slipnav/slip/io/score_json.h"
 
+#include "slipnav/slip/contact_margin.h"
+
 #include <cmath>
 #include <optional>
 #include <initializer_list>
@@ -506,7 +508,11 @@ std::string ScoreJson(std::string_view text, const ParseOptions& options, bool* 
       if (valid) *valid = false;
       return InvalidResultJson(cfg.problems, cfg.case_json, pretty);
     }
-    const SlipResult r = EvaluateSlip(cfg.input);
+    SlipInput in = cfg.input;
+    if (options.model == ParseOptions::Model::kPaper) in.options.delta_model = DeltaModel::kRules;
+    if (options.model == ParseOptions::Model::kMechanics) in.options.delta_model = DeltaModel::kMechanics;
+    const SlipResult r =
+        options.model == ParseOptions::Model::kContactSet ? EvaluateSlipByContactSet(in) : EvaluateSlip(in);
     if (valid) *valid = r.status != SlipStatus::kInvalidInput;
     return ResultToJson(r, cfg.case_json, pretty);
   } catch (const std::exception& e) {  // e.g. std::bad_alloc: still one result per line

@@ -107,6 +107,14 @@ ContactMarginInput RobotContacts(const RobotContactState& state);
 /// (four wheels split by its contact case, or its two-wheel support plus the end effector).
 RobotContactState ContactStateOf(const SlipInput& input);
 
+/// A configuration of the paper's cases (`input`) evaluated by the contact-set margin, in the shape
+/// of a SlipResult: Isg = the margin; Is1, Is2 = 1 − the largest fraction of a cone on S1, S2; the
+/// surfaces' normal sums N_s1, N_s2 and μ1, μ2 from the resultant of each one's wheel forces. No
+/// equilibrium is reported as kLiftOff, bad input as kDegenerate. `touching`: the wheels that carry
+/// load (WheelId order; a lifted one is left out). What `slipnav score --model contact-set` gives.
+SlipResult EvaluateSlipByContactSet(const SlipInput& input, const std::array<bool, 4>& touching = {true, true, true, true},
+                                    const ContactMarginOptions& options = {});
+
 std::string_view ToString(ContactMarginStatus status);
 
 }  // namespace slipnav::slip

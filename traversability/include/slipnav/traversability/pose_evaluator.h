@@ -5,8 +5,10 @@
 /// Frames and angles: slip/conventions.h; the heading frame H is W turned by yaw about Zw.
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -17,7 +19,24 @@
 
 namespace slipnav::traversability {
 
+/// The model a state is evaluated with: one switch (`--model` of the command line).
+enum class Model : std::uint8_t {
+  kPaper = 0,   ///< the paper's index with its δ rules; states its cases do not cover are rejected
+  kMechanics,   ///< the paper's cases with δ from the static balance (docs/mechanics-model.md)
+  /// Every state by the general contact-set margin (slip/contact_margin.h, docs/contact-margin.md),
+  /// four coplanar wheels included, and the states the paper's cases do not cover — a diagonal
+  /// split, three or more surfaces under the wheels, a chassis on three wheels — too. Where the
+  /// chassis could rest on either of two wheel triples, the lower margin counts. With arm_support,
+  /// the two-wheel settling onto the end effector is the paper's (§8).
+  kContactSet,
+};
+std::string_view ToString(Model m);
+/// "paper", "mechanics" or "contact-set"; empty for anything else.
+std::optional<Model> ModelFromString(std::string_view name);
+
 struct PoseEvaluatorOptions {
+  /// The slip model; it also sets slip.delta_model (mechanics for kMechanics, the rules otherwise).
+  Model model{Model::kPaper};
   double isg_threshold{0.2};          ///< the paper's threshold (slip-model.md §12.2)
   double compliance_tol_m{0.01};      ///< max distance of a contact from the support plane [m]
   /// A wheel within this distance of another surface may count as standing on it [m]: the contact
@@ -53,12 +72,6 @@ struct PoseEvaluatorOptions {
   /// with the two-wheel model; where no pair can carry it, rejected as lifted_wheel. Empty: the
   /// arm is stowed, and poses with non-coplanar contacts are rejected as lifted_wheel.
   std::optional<slip::ArmState> arm_support;
-  /// Evaluate the states the paper's cases do not cover — a diagonal split, three or more surfaces
-  /// under the wheels, a lifted wheel (the rigid chassis on three) — with the general contact-set
-  /// margin (slip/contact_margin.h, docs/contact-margin.md) instead of rejecting them. Where the
-  /// chassis could rest on either of two wheel triples, the lower margin counts. With arm_support,
-  /// the two-wheel settling is tried first. Off by default: the paper's model alone.
-  bool contact_set{false};
   /// The XY extent of the whole map where `map` is one tile of it (maps::CropTerrainMap): a wheel
   /// outside it is off the map, one inside it but over no surface of the tile is over a gap, as on
   /// the whole map. Empty: the map's own bounds.
@@ -113,11 +126,12 @@ class PoseEvaluator final : public PoseModel {
   bool PairClear(const ArmRest& rest, int lifted1, int lifted2) const;
   void EvaluateOnArm(double yaw, const std::array<maps::SurfaceId, 4>& under, slip::SupportPair pair,
                      const ArmRest& rest, PoseVerdict* v) const;
-  /// The contact-set margin of a pose with every wheel on the surface under it (options_.contact_set).
+  /// The contact-set margin of a pose with every wheel on the surface under it (Model::kContactSet).
   void EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
                           const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const;
-  /// The tip-over margin of the settled state `st`; rejects a verdict still valid below the threshold.
-  void CheckTipOver(const slip::RobotContactState& st, PoseVerdict* v) const;
+  /// The tip-over margin of the settled state `rest`, its lifted wheels counted as supports; rejects
+  /// a verdict still valid below the threshold.
+  void CheckTipOver(const slip::RobotContactState& rest, PoseVerdict* v) const;
   /// Body collision, for a verdict still valid: the box on the support plane through the contacts'
   /// centroid.
   void CheckCollision(const Eigen::Vector3d& contacts_centroid_W, const Eigen::Vector3d& n_W, double yaw,

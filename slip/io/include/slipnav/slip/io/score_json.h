@@ -19,6 +19,11 @@ struct ParseOptions {
   bool reject_unknown_keys{true};
   /// Defaults for the `robot` block (e.g. from a robot YAML file); the JSON keys override them.
   RobotModel default_robot{};
+  /// The model every configuration is evaluated with (`slipnav score --model`): kAsConfigured
+  /// follows its own `options.delta`; kPaper and kMechanics override it with the rules or the static
+  /// balance; kContactSet evaluates it by the contact-set margin (EvaluateSlipByContactSet).
+  enum class Model { kAsConfigured, kPaper, kMechanics, kContactSet };
+  Model model{Model::kAsConfigured};
 };
 
 /// A parsed configuration. `input` is meaningful only when `problems` is empty.
