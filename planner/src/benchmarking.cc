@@ -60,15 +60,19 @@ void RunBenchmark(const BenchmarkScene& scene, const BenchmarkRequest& breq, con
   bench.setPostRunEvent([&](const ob::PlannerPtr&, ompl::tools::Benchmark::RunProperties& run) {
     // Over the exact solution, at the states the motion validator checked (the re-check of Plan());
     // −1 where the run has no exact solution.
-    double min_isg = -1.0;
+    double min_isg = -1.0, min_tip = -1.0;
     bool recheck_passed = false;
     if (ss.haveExactSolutionPath()) {
       const internal::Recheck rc = internal::DenseRecheck(model, ss.getSpaceInformation(), ss.getSolutionPath(),
                                                           req.recheck_position_m, req.recheck_heading_rad);
       recheck_passed = rc.all_valid;
       min_isg = rc.min_isg.value_or(-1.0);
+      for (const PathState& s : rc.states)
+        if (s.verdict.tip && s.verdict.tip->result.ok() && (min_tip < 0.0 || s.verdict.tip->margin < min_tip))
+          min_tip = s.verdict.tip->margin;
     }
     run["min isg REAL"] = std::to_string(min_isg);
+    run["min tip margin REAL"] = std::to_string(min_tip);  // −1: no exact solution, or no slip model ran
     // As `slipnav plan` would: a path with any state that fails the re-check is not a valid path.
     run["recheck passed BOOLEAN"] = recheck_passed ? "1" : "0";
     for (size_t r = 1; r < before.size(); ++r) {
