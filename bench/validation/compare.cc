@@ -2,6 +2,8 @@
 
 #include "compare.h"
 
+#include <algorithm>
+
 #include "slipnav/slip/tip_over.h"
 
 #include <chrono>
@@ -40,9 +42,13 @@ ErrorStats Stats(const std::vector<double>& err, const std::vector<double>& rel)
 }
 
 // The contact-set margin in the shape of a SlipResult (slip::EvaluateSlipByContactSet), the robot's
-// contacts the wheels that touch in the engine (a rigid robot on two planes turned in two
-// directions stands on three), as the model is given the engine's attitude.
-slip::SlipResult ContactSetResult(const slip::SlipInput& in, const std::array<bool, 4>& touching) {
+// contacts the wheels within 1 mm of their planes at the engine's pose and the robot's nominal
+// geometry (a rigid robot on two planes turned in two directions stands on three). Taking instead
+// the lowest margin of every wheel set within 2 mm that holds the robot (the four, and each three
+// of them) warns early: the onset within 1° in 18 of the 46 runs instead of 43.
+slip::SlipResult ContactSetResult(const slip::SlipInput& in, const SimSample& s) {
+  std::array<bool, 4> touching{};
+  for (int w = 0; w < 4; ++w) touching[w] = s.nominal_gap_m[w] < 0.001;
   return slip::EvaluateSlipByContactSet(in, touching);
 }
 
@@ -113,7 +119,7 @@ RunResult RunProtocol(const Protocol& p) {
       const SimSample& s = r.sim.samples[i];
       slip::SlipResult res;
       if (!v.contact_set) res = slip::EvaluateSlip(ModelInput(p, s, v));
-      else if (i % kContactSetStride == 0 || vr.results.empty()) res = ContactSetResult(ModelInput(p, s, v), s.wheel_contact);
+      else if (i % kContactSetStride == 0 || vr.results.empty()) res = ContactSetResult(ModelInput(p, s, v), s);
       else res = vr.results.back();
       vr.results.push_back(res);
       if (!vr.onset_deg && res.ok() && *res.Isg <= 0.0) vr.onset_deg = slip::RadToDeg(s.turned_rad);
@@ -189,7 +195,7 @@ std::string RunCsv(const RunResult& r) {
 namespace {
 
 slip::SlipResult EvaluateVariant(const Protocol& p, const SimSample& s, const ModelVariant& v) {
-  return v.contact_set ? ContactSetResult(ModelInput(p, s, v), s.wheel_contact) : slip::EvaluateSlip(ModelInput(p, s, v));
+  return v.contact_set ? ContactSetResult(ModelInput(p, s, v), s) : slip::EvaluateSlip(ModelInput(p, s, v));
 }
 
 }  // namespace

@@ -114,7 +114,7 @@ std::string BuildMjcf(const SimExperiment& e) {
   for (int w = 0; w < 4; ++w) {
     if (!e.wheel_present[w]) continue;
     x << "      <geom name=\"" << kNames[w] << "\" type=\"sphere\" size=\"" << rho << "\" pos=\""
-      << V3(wheels[w] + Eigen::Vector3d(0, 0, rho)) << "\" friction=\"0 0 0\" contype=\"1\" conaffinity=\"0\" condim=\"3\" mass=\"0\"/>\n";
+      << V3(wheels[w] + Eigen::Vector3d(0, 0, rho + e.wheel_dz_m[w])) << "\" friction=\"0 0 0\" contype=\"1\" conaffinity=\"0\" condim=\"3\" mass=\"0\"/>\n";
   }
   if (e.ee_contact) {
     // Frictionless end effector touching at the §3.3 point. MuJoCo mixes geom friction by the
@@ -266,7 +266,9 @@ SimSample Observe(Engine& g, const SimExperiment& e, double t, bool turning) {
     const Eigen::Vector3d v_surface = turning ? Eigen::Vector3d((sf.rate_rad_s * sf.axis_W.normalized()).cross(p)) : Eigen::Vector3d::Zero();
     // Touching: the wheel sphere within 1 mm of its plane (the soft contacts penetrate less; a
     // momentary loss of contact force is not a lifted wheel, a rigid robot on twisted planes is).
-    smp.wheel_contact[w] = n.dot(p + R * Eigen::Vector3d(0, 0, e.contact_radius_m)) - e.contact_radius_m < 0.001;
+    smp.wheel_gap_m[w] = n.dot(p + R * Eigen::Vector3d(0, 0, e.contact_radius_m + e.wheel_dz_m[w])) - e.contact_radius_m;
+    smp.wheel_contact[w] = smp.wheel_gap_m[w] < 0.001;
+    smp.nominal_gap_m[w] = n.dot(p + R * Eigen::Vector3d(0, 0, e.contact_radius_m)) - e.contact_radius_m;
     Eigen::Vector3d v_rel = v_o + w_W.cross(p - p_o) - v_surface;
     v_rel -= v_rel.dot(n) * n;
     smp.max_slide_mps = std::max(smp.max_slide_mps, v_rel.norm());
@@ -325,7 +327,7 @@ StaticTrial SimulateAt(const SimExperiment& e, double turned_rad, const StaticTr
   const auto wheels = WheelPoints(e.robot);
   for (int w = 0; w < 4; ++w)
     if (e.wheel_present[w])
-      pts.push_back({wheels[w] + Eigen::Vector3d(0, 0, rho),
+      pts.push_back({wheels[w] + Eigen::Vector3d(0, 0, rho + e.wheel_dz_m[w]),
                      SurfaceRotation(e.surfaces[std::min<size_t>(e.wheel_surface[w], e.surfaces.size() - 1)], t).col(2)});
   if (e.ee_contact)
     pts.push_back({EeC(e.robot, e.arm) + Eigen::Vector3d(0, 0, rho),

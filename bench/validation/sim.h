@@ -40,6 +40,9 @@ struct SimExperiment {
   int ee_surface{1};
   bool ee_contact{false};         // the end effector as a frictionless contact (two-wheel runs)
   double contact_radius_m{0.005}; // wheels as small spheres: point-like contacts
+  // Each wheel's lowest point this far above the robot frame's contact plane (negative: below): a
+  // real robot's unequal wheels. The model is not told.
+  std::array<double, 4> wheel_dz_m{0.0, 0.0, 0.0, 0.0};
   double settle_s{0.5};           // before the surfaces start to turn
   double duration_s{30.0};        // turning time (the run stops 1 s after the onset of slip)
   double log_dt_s{0.01};
@@ -60,6 +63,11 @@ struct SimSample {
   std::array<int, 2> contacts{};           // wheel contacts on S1, S2
   int edge_contacts{0};                    // wheel contacts whose normal is > 5° off their plane's (a box edge)
   std::array<bool, 4> wheel_contact{};     // which wheels touch their surface: within 1 mm of its plane (geometry)
+  // Each wheel's lowest point above its plane (negative: pressed in); 1e9 for a wheel left out.
+  std::array<double, 4> wheel_gap_m{1e9, 1e9, 1e9, 1e9};
+  // The same as the nominal robot would have it at the engine's pose (without wheel_dz_m): what a
+  // model that knows the pose and the description, not the real wheels, computes.
+  std::array<double, 4> nominal_gap_m{1e9, 1e9, 1e9, 1e9};
   double ee_normal_N{0.0};                 // end-effector contact force (two-wheel runs)
   double max_slide_mps{0.0};               // fastest wheel, relative to its surface
 };

@@ -164,3 +164,34 @@ TEST(Validation, TipsBeforeItSlides) {
 
 }  // namespace
 }  // namespace slipnav::validation
+
+namespace slipnav::validation {
+namespace {
+
+// The compound-slope (g, gm, h, hm) and three-wheel (k, l) runs with the engine's wheels made
+// unequal, every one 1 mm above or below the description the model is given (the signs in two
+// patterns, one per run, alternating): wherever the engine slides, the contact-set margin — given
+// the wheels within 1 mm of their planes at the engine's pose and the nominal geometry, so that a
+// wheel the engine loads can be left out and one it lifts counted — is at most 0.05 by then (no
+// missed warning).
+TEST(Validation, UnequalWheelsMissNoWarning) {
+  const size_t cs = VariantIndex("contact_set");
+  const std::array<std::array<double, 4>, 2> patterns = {{{0.001, -0.001, -0.001, 0.001}, {-0.001, 0.001, 0.001, -0.001}}};
+  int slid = 0, k = 0;
+  for (const char* id : {"g-F0", "g-F30", "gm-F0", "gm-F30", "h-F0", "h-F30", "hm-F0", "hm-F30", "k-F0", "k-F30",
+                         "l-F0", "l-F30"}) {
+    const auto& dz = patterns[k++ % 2];
+    Protocol p = FindProtocol(id);
+    p.experiment.wheel_dz_m = dz;
+    SCOPED_TRACE(std::string(id) + (dz[0] > 0 ? " +--+" : " -++-"));
+    const RunResult r = RunProtocol(p);
+    if (!r.sim.onset) continue;
+    ++slid;
+    const double isg = r.variants[cs].results[*r.sim.onset].SafeIsg();
+    EXPECT_LE(isg, 0.05) << "a missed warning: margin " << isg << " when the engine slides";
+  }
+  EXPECT_GE(slid, 8);
+}
+
+}  // namespace
+}  // namespace slipnav::validation
