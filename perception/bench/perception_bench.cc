@@ -107,9 +107,10 @@ struct Stages {
   }
 };
 
-void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
-  const std::string file = SceneFile(state.range(0));
-  const std::string bt = file + ".bt";
+// One-shot, as a fresh process does it: read, segment, write the OctoMap, from memory the kernel
+// has to provide; the counters of the generated and the real files.
+void OneShot(benchmark::State& state, const std::string& file, const slipnav::perception::PerceptionConfig& config) {
+  const std::string bt = (fs::temp_directory_path() / "slipnav_perception_bench_one_shot.bt").string();
   Stages stages;
   std::size_t points = 0, surfaces = 0, edges = 0;
   std::int64_t voxels = 0;
@@ -119,7 +120,7 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
     const auto t0 = std::chrono::steady_clock::now();
     const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
     const auto t1 = std::chrono::steady_clock::now();
-    const slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, OneThread());
+    const slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, config);
     const auto t2 = std::chrono::steady_clock::now();
     slipnav::maps::io::WriteOccupancyBt(bt, r.occupancy);
     const auto t3 = std::chrono::steady_clock::now();
@@ -144,6 +145,8 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) {
   state.counters["edges"] = static_cast<double>(edges);
   state.counters["voxels"] = static_cast<double>(voxels);
 }
+
+void BM_SlipnavFileToTerrainMap(benchmark::State& state) { OneShot(state, SceneFile(state.range(0)), OneThread()); }
 
 // A stream of clouds (a mapping loop): the cloud is in memory and one Segmenter and one result are
 // kept across iterations, so after the first call the pipeline runs in memory it already holds.
@@ -250,35 +253,7 @@ slipnav::perception::PerceptionConfig AutoUp() {
   return c;
 }
 
-void BM_RealOneShot(benchmark::State& state, const std::string& file) {
-  const std::string bt = (fs::temp_directory_path() / "slipnav_perception_bench_real.bt").string();
-  Stages stages;
-  double read_s = 0.0, octomap_s = 0.0, total_s = 0.0;
-  std::size_t points = 0, surfaces = 0;
-  for (auto _ : state) {
-    StartCold(state);
-    const auto t0 = std::chrono::steady_clock::now();
-    const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
-    const auto t1 = std::chrono::steady_clock::now();
-    const slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, AutoUp());
-    const auto t2 = std::chrono::steady_clock::now();
-    slipnav::maps::io::WriteOccupancyBt(bt, r.occupancy);
-    const auto t3 = std::chrono::steady_clock::now();
-    read_s += std::chrono::duration<double>(t1 - t0).count();
-    octomap_s += std::chrono::duration<double>(t3 - t2).count();
-    total_s += std::chrono::duration<double>(t3 - t0).count();
-    stages.Add(r.times);
-    points = c.points.size();
-    surfaces = r.map.surfaces().size();
-  }
-  const double n = static_cast<double>(state.iterations());
-  state.counters["points"] = static_cast<double>(points);
-  state.counters["ns_per_point"] = 1e9 * total_s / n / static_cast<double>(points);
-  state.counters["read_ms"] = 1e3 * read_s / n;
-  stages.Report(state);
-  state.counters["octomap_ms"] = 1e3 * octomap_s / n;
-  state.counters["surfaces"] = static_cast<double>(surfaces);
-}
+void BM_RealOneShot(benchmark::State& state, const std::string& file) { OneShot(state, file, AutoUp()); }
 
 void BM_RealStream(benchmark::State& state, const std::string& file, int threads) {
   const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
