@@ -218,8 +218,8 @@ PclChainResult RunPclChain(const std::string& file) {
   return {cloud->size(), out.size()};
 }
 
-void BM_PlainPclChain(benchmark::State& state) {
-  const std::string file = SceneFile(state.range(0));
+// The PCL chain, one-shot as slipnav's is.
+void PclChainRuns(benchmark::State& state, const std::string& file) {
   std::size_t points = 0, clusters = 0;
   for (auto _ : state) {
     StartCold(state);
@@ -231,6 +231,8 @@ void BM_PlainPclChain(benchmark::State& state) {
   state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["clusters"] = static_cast<double>(clusters);
 }
+
+void BM_PlainPclChain(benchmark::State& state) { PclChainRuns(state, SceneFile(state.range(0))); }
 
 // The real recorded clouds: (benchmark name, file under the realdata folder).
 struct RealCloud {
@@ -274,17 +276,7 @@ void BM_RealStream(benchmark::State& state, const std::string& file, int threads
   state.counters["surfaces"] = static_cast<double>(r.map.surfaces().size());
 }
 
-void BM_RealPlainPclChain(benchmark::State& state, const std::string& file) {
-  std::size_t points = 0, clusters = 0;
-  for (auto _ : state) {
-    StartCold(state);
-    const PclChainResult res = RunPclChain(file);
-    points = res.points;
-    clusters = res.clusters;
-  }
-  state.counters["points"] = static_cast<double>(points);
-  state.counters["clusters"] = static_cast<double>(clusters);
-}
+void BM_RealPlainPclChain(benchmark::State& state, const std::string& file) { PclChainRuns(state, file); }
 
 void RegisterRealClouds() {
   const std::string dir = RealDataDir();
