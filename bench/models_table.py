@@ -57,8 +57,9 @@ def validation(out):
 
 def planning(model, runs, out):
     logs = os.path.join(out, "bench-" + model)
+    # In the output folder: OMPL's benchmark leaves its console logs in the working directory.
     run([os.path.join(BUILD, "slipnav"), "benchmark", "--model", model, "--planners", "RRTConnect", "--runs",
-         str(runs), "--time", "1", "--seed", "1", "-o", logs])
+         str(runs), "--time", "1", "--seed", "1", "-o", os.path.abspath(logs)], cwd=out)
     db = os.path.join(out, "bench-" + model + ".db")
     if os.path.exists(db):
         os.remove(db)

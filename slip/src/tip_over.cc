@@ -129,26 +129,40 @@ TipOverResult EvaluateTipOver(const TipOverInput& in) {
   return r;
 }
 
-RobotTipOver EvaluateRobotTipOver(const RobotContactState& state) {
-  const auto tip = [](const RobotContactState& st) {
-    const ContactMarginInput c = RobotContacts(st);
-    TipOverInput in;
-    for (const PointContact& pc : c.contacts) in.support_m.push_back(pc.point_m);
-    in.cog_m = internal::MakeRobotState(st.robot, st.robot_attitude, st.arm).cog_C;
-    in.force_N = c.force_N;
-    in.moment_Nm = c.moment_Nm - in.cog_m.cross(c.force_N);  // about the CoG
-    return EvaluateTipOver(in);
-  };
-  RobotTipOver out;
-  out.result = tip(state);
-  RobotContactState level = state;
-  level.robot_attitude = {};
+namespace {
+
+// The force angle of a robot state: its contacts, its CoG (eq 4), its load reduced to the CoG.
+TipOverResult RobotStateTipOver(const RobotContactState& st) {
+  const ContactMarginInput c = RobotContacts(st);
+  TipOverInput in;
+  for (const PointContact& pc : c.contacts) in.support_m.push_back(pc.point_m);
+  in.cog_m = internal::MakeRobotState(st.robot, st.robot_attitude, st.arm).cog_C;
+  in.force_N = c.force_N;
+  in.moment_Nm = c.moment_Nm - in.cog_m.cross(c.force_N);  // about the CoG
+  return EvaluateTipOver(in);
+}
+
+}  // namespace
+
+double LevelTipAngle(const RobotModel& robot, const ArmState& arm) {
+  RobotContactState level;
+  level.robot = robot;
+  level.arm = arm;
   for (auto& s : level.wheel_surface) s = Surface{};
-  level.ee = RobotContactState::EndEffector::kNone;
-  const TipOverResult l = tip(level);
-  out.level_angle_rad = l.ok() ? l.angle_rad : 0.0;
-  out.margin = out.result.ok() && out.level_angle_rad > 0.0 ? out.result.angle_rad / out.level_angle_rad : 0.0;
+  const TipOverResult l = RobotStateTipOver(level);
+  return l.ok() ? l.angle_rad : 0.0;
+}
+
+RobotTipOver EvaluateRobotTipOver(const RobotContactState& state, double level_angle_rad) {
+  RobotTipOver out;
+  out.result = RobotStateTipOver(state);
+  out.level_angle_rad = level_angle_rad;
+  out.margin = out.result.ok() && level_angle_rad > 0.0 ? out.result.angle_rad / level_angle_rad : 0.0;
   return out;
+}
+
+RobotTipOver EvaluateRobotTipOver(const RobotContactState& state) {
+  return EvaluateRobotTipOver(state, LevelTipAngle(state.robot, state.arm));
 }
 
 std::string_view ToString(TipOverStatus status) {

@@ -232,6 +232,8 @@ PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::
   contacts_C_ = {Eigen::Vector2d(robot_.x_front_m, y), Eigen::Vector2d(robot_.x_front_m, -y),
                  Eigen::Vector2d(-robot_.x_rear_m, y), Eigen::Vector2d(-robot_.x_rear_m, -y)};
   bounds_ = options_.map_bounds_xy.value_or(Eigen::AlignedBox2d(map_->min_xy(), map_->max_xy()));
+  level_tip_stowed_rad_ = slip::LevelTipAngle(robot_, slip::ArmState{});
+  if (options_.arm_support) level_tip_support_rad_ = slip::LevelTipAngle(robot_, *options_.arm_support);
 }
 
 double PoseEvaluator::reach_xy_m() const {
@@ -522,7 +524,14 @@ void PoseEvaluator::CheckTipOver(const slip::RobotContactState& rest, PoseVerdic
   if (any)
     for (auto& s : st.wheel_surface)
       if (!s) s = *any;
-  v->tip = slip::EvaluateRobotTipOver(st);
+  const auto same_arm = [](const slip::ArmState& a, const slip::ArmState& b) {
+    return a.theta1_rad == b.theta1_rad && a.d2_m == b.d2_m;
+  };
+  const double level = same_arm(st.arm, slip::ArmState{}) ? level_tip_stowed_rad_
+                       : options_.arm_support && same_arm(st.arm, *options_.arm_support)
+                           ? level_tip_support_rad_
+                           : slip::LevelTipAngle(robot_, st.arm);
+  v->tip = slip::EvaluateRobotTipOver(st, level);
   const double tip = v->tip->result.ok() ? v->tip->margin : 0.0;
   // The bound is the margin nearer its threshold; an unevaluable tip-over state counts as tipping.
   v->bound = tip - options_.tip_threshold < v->isg - options_.isg_threshold ? Bound::kTipOver : Bound::kSlip;

@@ -66,6 +66,11 @@ struct RobotTipOver {
   double margin{0.0};           ///< θ / θ_level (0 where the result is not ok)
 };
 RobotTipOver EvaluateRobotTipOver(const RobotContactState& state);
+/// The same with θ_level given (LevelTipAngle of the state's robot and arm): what an evaluator of
+/// many states of one robot computes once.
+RobotTipOver EvaluateRobotTipOver(const RobotContactState& state, double level_angle_rad);
+/// θ_level: the robot with `arm` on four wheels on level ground, no F5 (0 where it cannot stand).
+double LevelTipAngle(const RobotModel& robot, const ArmState& arm);
 
 std::string_view ToString(TipOverStatus status);
 

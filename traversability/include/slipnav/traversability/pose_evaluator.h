@@ -142,6 +142,10 @@ class PoseEvaluator final : public PoseModel {
   PoseEvaluatorOptions options_;
   std::array<Eigen::Vector2d, 4> contacts_C_;
   Eigen::AlignedBox2d bounds_;
+  /// θ_level of the tip-over margin for the arm stowed and for options_.arm_support (the two arms
+  /// a state is evaluated with), computed once.
+  double level_tip_stowed_rad_{0.0};
+  double level_tip_support_rad_{0.0};
 };
 
 }  // namespace slipnav::traversability
