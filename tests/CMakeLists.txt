@@ -47,8 +47,9 @@ target_link_libraries(traversability_tests PRIVATE slipnav::traversability slipn
 gtest_discover_tests(traversability_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_executable(planner_tests planner/ompl_adapters_test.cc planner/planner_test.cc planner/plan_collision_test.cc)
-target_link_libraries(planner_tests PRIVATE slipnav::planner slipnav::maps_sim GTest::gtest_main
+target_link_libraries(planner_tests PRIVATE slipnav::planner slipnav::maps_sim slipnav::perception GTest::gtest_main
                                             $<BUILD_INTERFACE:slipnav_warnings>)
+target_compile_definitions(planner_tests PRIVATE SLIPNAV_SCENE_DIR="${PROJECT_SOURCE_DIR}/maps/data/scenes")
 gtest_discover_tests(planner_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The MuJoCo validation harness on a reduced run (the single-surface oracle).

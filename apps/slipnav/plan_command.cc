@@ -59,7 +59,8 @@ void WriteOutputs(const planner::PlanReport& rep, const planner::PlanRequest& re
      << "  \"frame_origin_m\": [" << Num(frame_origin_m.x(), 15) << ", " << Num(frame_origin_m.y(), 15) << ", "
      << Num(frame_origin_m.z(), 15) << "],\n  \"length_m\": " << Num(rep.length_m, 9) << ",\n"
      << "  \"min_isg\": " << (rep.min_isg ? Num(*rep.min_isg, 9) : "null") << ",\n"
-     << "  \"planning_time_s\": " << Num(rep.planning_time_s, 6) << ",\n  \"rejected\": {";
+     << "  \"planning_time_s\": " << Num(rep.planning_time_s, 6) << ",\n"
+     << "  \"simplified\": " << (rep.simplified ? "true" : "false") << ",\n  \"rejected\": {";
   bool first = true;
   for (const auto& [k, n] : rep.rejected) {
     js << (first ? "" : ", ") << "\"" << k << "\": " << n;

@@ -171,13 +171,23 @@ PlanReport Plan(std::shared_ptr<const PoseModel> model, const PlanRequest& req) 
     return rep;
   }
   auto path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  // The planner's own path: every motion of it went through the motion validator at the re-check's
+  // steps, so it passes the re-check. Shortcutting and smoothing insert states between validated
+  // check points, whose new check points can fall in a window narrower than a step (an edge crossed
+  // just off square, a wheel just lifting): a simplified path that fails the re-check gives way to it.
+  const og::PathGeometric planned(*path);
   if (req.simplify) {
-    // Shortcutting and smoothing through the same motion validator, then the dense re-check below.
     og::PathSimplifier simplifier(si, pdef->getGoal(), pdef->getOptimizationObjective());
     simplifier.simplify(*path, ob::timedPlannerTerminationCondition(std::max(0.05, 0.25 * req.time_s)));
   }
   // Dense re-check: every ≤ recheck_position_m and ≤ recheck_heading_rad along the path.
   internal::Recheck rc = internal::DenseRecheck(*model, si, *path, req.recheck_position_m, req.recheck_heading_rad);
+  if (!rc.all_valid && req.simplify) {
+    rc = internal::DenseRecheck(*model, si, planned, req.recheck_position_m, req.recheck_heading_rad);
+    rep.simplified = false;
+  } else {
+    rep.simplified = req.simplify;
+  }
   rep.path = std::move(rc.states);
   rep.length_m = rc.length_m;
   rep.min_isg = rc.min_isg;
@@ -187,6 +197,8 @@ PlanReport Plan(std::shared_ptr<const PoseModel> model, const PlanRequest& req) 
     rep.message = "the path failed the dense re-check (<= 1 cm, <= 1 deg): not reported as valid";
     return rep;
   }
+  if (req.simplify && !rep.simplified)
+    rep.message = "the simplified path failed the dense re-check; the planner's own path is returned";
   rep.status = PlanStatus::kFound;
   return rep;
 }

@@ -49,6 +49,7 @@ py::dict Plan(std::shared_ptr<const traversability::PoseEvaluator> evaluator, co
   d["length_m"] = r.length_m;
   d["min_isg"] = r.min_isg ? py::cast(*r.min_isg) : py::none();
   d["planning_time_s"] = r.planning_time_s;
+  d["simplified"] = r.simplified;
   d["rejected"] = r.rejected;
   d["start_verdict"] = r.start_verdict;
   d["goal_verdict"] = r.goal_verdict;
@@ -65,7 +66,8 @@ void BindPlanner(py::module_& m) {
         py::arg("params") = std::map<std::string, std::string>{},
         "Plans from start to goal, each (x, y, yaw_rad), as `slipnav plan` does: dict of status "
         "(found, no_path, …), message, path (N, 3) densely re-checked, isg and distance_m per state, "
-        "length_m, min_isg, planning_time_s, rejected (states by reason), start_verdict, goal_verdict");
+        "length_m, min_isg, planning_time_s, simplified (false where the simplified path failed the "
+        "re-check and the planner's own path is returned), rejected (states by reason), start_verdict, goal_verdict");
 }
 
 }  // namespace slipnav::python

@@ -9,6 +9,9 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 
 #include "slipnav/maps/sim/scenes.h"
+#include "slipnav/perception/cloud.h"
+#include "slipnav/perception/pipeline.h"
+#include "slipnav/traversability/body_collision.h"
 #include "slipnav/planner/ompl_adapters.h"
 #include "slipnav/planner/planning.h"
 #include "slipnav/traversability/pose_evaluator.h"
@@ -142,6 +145,40 @@ TEST(Tab4Planning, FrontalAscentDependsOnTheFrictionOfS2) {
       EXPECT_TRUE(crossed);
     }
   }
+}
+
+}  // namespace
+}  // namespace slipnav::planner
+
+namespace slipnav::planner {
+namespace {
+
+// Shortcutting puts states between the motion validator's check points; where a path grazes an
+// edge or a lifting wheel of a segmented map, the simplified path's new check points can fall in a
+// window narrower than a step. Whatever the seed, Plan returns a path that passes the re-check:
+// every state of it is re-evaluated here. The map is the shipped two-ramp cloud, segmented, with
+// its occupancy: what `slipnav plan` and the node plan over by default.
+TEST(SegmentedTwoRamps, EverySeedGivesAPathThatPassesTheRecheck) {
+  const perception::SegmentResult seg =
+      perception::SegmentCloud(perception::ReadCloud(SLIPNAV_SCENE_DIR "/two-ramp.pcd"), {});
+  PoseEvaluatorOptions eo;
+  eo.collision = std::make_shared<const traversability::BodyCollision>(
+      seg.occupancy, traversability::BodyBoxFor(slip::LazaroRobot()));
+  const auto ev = std::make_shared<const PoseEvaluator>(std::make_shared<const maps::TerrainMap>(seg.map),
+                                                        slip::LazaroRobot(), eo);
+  int planners_own = 0;
+  for (unsigned seed = 20; seed <= 27; ++seed) {
+    PlanRequest req;
+    req.start = {-2.0, -1.5, 0.0};
+    req.goal = {0.5 / std::tan(8 * kDeg) + 1.5, -1.5, 0.0};
+    req.seed = seed;
+    const PlanReport rep = Plan(ev, req);
+    ASSERT_EQ(rep.status, PlanStatus::kFound) << "seed " << seed << ": " << rep.message;
+    for (const PathState& s : rep.path)
+      ASSERT_TRUE(ev->Evaluate(s.pose.x, s.pose.y, s.pose.yaw_rad).valid()) << "seed " << seed;
+    planners_own += !rep.simplified;
+  }
+  std::printf("the planner's own path returned for %d of 8 seeds\n", planners_own);
 }
 
 }  // namespace

@@ -110,6 +110,8 @@ def test_plan_over_the_two_ramp_scene(cli, tmp_path):
     start, goal = (-2.0, -1.5, 0.0), (5.0, -1.5, 0.0)
     r = slipnav.plan(ev, start, goal, planner="RRTConnect", time_s=2.0, seed=3)
     assert r["status"] == "found", r["message"]
+    # on the analytic scene, whose edges are exact, the simplified path passes the re-check
+    assert r["simplified"] is True
     path = r["path"]
     assert path.shape[1] == 3 and len(path) == len(r["isg"]) > 2
     np.testing.assert_allclose(path[0], start, atol=1e-9)
@@ -121,6 +123,8 @@ def test_plan_over_the_two_ramp_scene(cli, tmp_path):
     assert r["min_isg"] == pytest.approx(r["isg"].min()) and r["min_isg"] >= 0.2
     steps = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
     assert r["length_m"] == pytest.approx(steps.sum(), rel=1e-6)
+    raw = slipnav.plan(ev, start, goal, time_s=2.0, seed=3, simplify=False)
+    assert raw["status"] == "found" and raw["simplified"] is False
     bad = slipnav.plan(ev, (100.0, 0.0, 0.0), goal, time_s=0.1)
     assert bad["status"] == "start_invalid"
     unknown = slipnav.plan(ev, start, goal, planner="Nope", time_s=0.1)

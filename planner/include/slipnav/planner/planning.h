@@ -56,6 +56,9 @@ struct PlanReport {
   std::optional<double> min_isg{};
   std::optional<size_t> min_isg_index{};
   double planning_time_s{0.0};
+  /// Whether the path returned is the simplified one: false when simplification was off, or when the
+  /// simplified path failed the dense re-check and the planner's own path (which passed it) is returned.
+  bool simplified{false};
   std::map<std::string, std::int64_t> rejected;       ///< states rejected during planning, by reason
   PoseVerdict start_verdict, goal_verdict;
 };
