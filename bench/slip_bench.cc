@@ -5,12 +5,14 @@
 //  - OneShot: EvaluateSlip() on a full configuration, everything recomputed;
 //  - ScoreJsonLine: the `slipnav score --batch` path, parse + evaluate + serialise one line;
 //  - ContactMargin: the general contact-set margin (contact_margin.h) on the same states as contact
-//    sets (four wheels split as the case says, three wheels with the front left one lifted), at the
-//    default tolerance and at the planner's (1e-6).
+//    sets (four wheels split as the case says, three wheels with the front left one lifted): by the
+//    interior-point iteration alone, with the KKT polish (the default), and along a motion, each
+//    state started from the previous one.
 // Run: cmake --workflow --preset bench && build/bench/bench/slip_bench
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -88,9 +90,23 @@ void BM_OneShot(benchmark::State& st, ContactCase cc) {
   st.SetItemsProcessed(st.iterations());
 }
 
-void BM_ContactMargin(benchmark::State& st, ContactCase cc, bool lift_front_left, double tolerance) {
+// How the contact-set margin is solved: the interior-point iteration alone (the reference), with
+// the KKT polish (the default), or started from the previous state along a motion.
+enum class MarginSolve { kInteriorPoint, kPolish, kAlongAMotion };
+
+void BM_ContactMargin(benchmark::State& st, ContactCase cc, bool lift_front_left, MarginSolve solve) {
   SlipInput in = Scene(cc);
-  const std::vector<SlipState> poses = Poses(in, 256);
+  std::vector<SlipState> poses = Poses(in, 256);
+  if (solve == MarginSolve::kAlongAMotion) {
+    // A motion over the crossing: 1° of roll and pitch over 256 states (the motion validator's
+    // 1 cm steps over a 2.56 m motion), the end-effector force steady, ending where it starts.
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const double t = 2.0 * 3.141592653589793 * static_cast<double>(i) / static_cast<double>(poses.size());
+      poses[i].robot_attitude = {poses[0].robot_attitude.roll_rad + DegToRad(1.0) * std::sin(t),
+                                 poses[0].robot_attitude.pitch_rad + DegToRad(1.0) * (1.0 - std::cos(t))};
+      poses[i].ee_force_N = poses[0].ee_force_N;
+    }
+  }
   std::vector<ContactMarginInput> sets;
   for (const SlipState& s : poses) {
     in.robot_attitude = s.robot_attitude;
@@ -100,17 +116,22 @@ void BM_ContactMargin(benchmark::State& st, ContactCase cc, bool lift_front_left
     sets.push_back(RobotContacts(rs));
   }
   ContactMarginOptions opt;
-  opt.rho_tolerance = tolerance;
-  size_t i = 0, ok = 0, steps = 0;
+  opt.polish = solve != MarginSolve::kInteriorPoint;
+  size_t i = 0, ok = 0, steps = 0, polished = 0;
+  ContactMarginResult prev = EvaluateContactMargin(sets[255], opt);
   for (auto _ : st) {
-    const ContactMarginResult r = EvaluateContactMargin(sets[i++ & 255], opt);
+    ContactMarginResult r = EvaluateContactMargin(sets[i++ & 255], opt, solve == MarginSolve::kAlongAMotion ? &prev : nullptr);
     benchmark::DoNotOptimize(r.margin);
     ok += r.ok();
+    polished += r.polished && r.outer_steps == 0;
     steps += static_cast<size_t>(r.newton_steps);
+    if (solve == MarginSolve::kAlongAMotion) prev = std::move(r);
   }
   st.SetItemsProcessed(st.iterations());
-  st.counters["ok_fraction"] = static_cast<double>(ok) / static_cast<double>(st.iterations());
-  st.counters["newton_steps"] = static_cast<double>(steps) / static_cast<double>(st.iterations());
+  const double n = static_cast<double>(st.iterations());
+  st.counters["ok_fraction"] = static_cast<double>(ok) / n;
+  st.counters["newton_steps"] = static_cast<double>(steps) / n;
+  st.counters["polish_alone"] = static_cast<double>(polished) / n;
 }
 
 void BM_ScoreJsonLine(benchmark::State& st) {
@@ -143,10 +164,15 @@ BENCHMARK_CAPTURE(BM_OneShot, rear, ContactCase::kRear);
 BENCHMARK_CAPTURE(BM_OneShot, left, ContactCase::kLeft);
 BENCHMARK_CAPTURE(BM_OneShot, two_wheel, ContactCase::kTwoWheel);
 BENCHMARK(BM_ScoreJsonLine);
-BENCHMARK_CAPTURE(BM_ContactMargin, front, ContactCase::kFront, false, 1e-9);
-BENCHMARK_CAPTURE(BM_ContactMargin, lateral, ContactCase::kRight, false, 1e-9);
-BENCHMARK_CAPTURE(BM_ContactMargin, front_planner_tol, ContactCase::kFront, false, 1e-6);
-BENCHMARK_CAPTURE(BM_ContactMargin, three_wheels, ContactCase::kFront, true, 1e-9);
+BENCHMARK_CAPTURE(BM_ContactMargin, front_interior_point, ContactCase::kFront, false, MarginSolve::kInteriorPoint);
+BENCHMARK_CAPTURE(BM_ContactMargin, front, ContactCase::kFront, false, MarginSolve::kPolish);
+BENCHMARK_CAPTURE(BM_ContactMargin, front_along_a_motion, ContactCase::kFront, false, MarginSolve::kAlongAMotion);
+BENCHMARK_CAPTURE(BM_ContactMargin, lateral_interior_point, ContactCase::kRight, false, MarginSolve::kInteriorPoint);
+BENCHMARK_CAPTURE(BM_ContactMargin, lateral, ContactCase::kRight, false, MarginSolve::kPolish);
+BENCHMARK_CAPTURE(BM_ContactMargin, lateral_along_a_motion, ContactCase::kRight, false, MarginSolve::kAlongAMotion);
+BENCHMARK_CAPTURE(BM_ContactMargin, three_wheels_interior_point, ContactCase::kFront, true, MarginSolve::kInteriorPoint);
+BENCHMARK_CAPTURE(BM_ContactMargin, three_wheels, ContactCase::kFront, true, MarginSolve::kPolish);
+BENCHMARK_CAPTURE(BM_ContactMargin, three_wheels_along_a_motion, ContactCase::kFront, true, MarginSolve::kAlongAMotion);
 
 }  // namespace
 

@@ -25,7 +25,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
+#include <Eigen/QR>
 
 #include "model_internal.h"
 #include "tolerances.h"
@@ -38,6 +38,10 @@ using Eigen::Vector3d;
 // iteration lives on the stack (no allocation in the inner loop).
 constexpr int kMaxContacts = 10;
 constexpr int kMaxVars = 3 * kMaxContacts + 1;
+// The polish takes as active the cones whose fraction is within this relative band of the largest.
+constexpr double kPolishBand = 0.05;
+// ... and as at its apex the cones whose force is at most this fraction of all the contacts'.
+constexpr double kApexForce = 1e-5;
 using VectorXd = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 using MatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxVars>;
 using RowVec = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxVars>;
@@ -314,7 +318,7 @@ bool BuildProblem(const ContactMarginInput& in, const ContactMarginOptions& opt,
       nx += 1;
     }
   }
-  Eigen::MatrixXd Aeq = Eigen::MatrixXd::Zero(6, nx);
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxVars> Aeq = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxVars>::Zero(6, nx);
   Eigen::Matrix<double, 6, 1> b;
   b.head<3>() = -in.force_N / ls.scale;
   b.tail<3>() = -ls.M_c / (ls.scale * ls.L);
@@ -334,15 +338,19 @@ bool BuildProblem(const ContactMarginInput& in, const ContactMarginOptions& opt,
       Aeq.block<3, 1>(3, o) = q.cross(n);
     }
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Aeq, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::VectorXd& sv = svd.singularValues();
+  // Aeqᵀ·Π = Q·R (column-pivoted QR): Q's first `rank` columns span Aeq's rows, the others its null
+  // space (orthonormal); the shortest solution of Aeq·x = b lies in the first.
+  const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxVars, 6>> qr(Aeq.transpose());
+  const auto& R = qr.matrixR();
   int rank = 0;
-  for (int i = 0; i < sv.size(); ++i)
-    if (sv(i) > tol::kRank * std::max(1.0, sv(0))) ++rank;
-  Eigen::VectorXd utb = svd.matrixU().leftCols(rank).transpose() * b;
-  for (int i = 0; i < rank; ++i) utb(i) /= sv(i);
-  P->x0 = svd.matrixV().leftCols(rank) * utb;
-  P->Z = svd.matrixV().rightCols(nx - rank);
+  for (int i = 0; i < 6 && i < nx; ++i)
+    if (std::abs(R(i, i)) > tol::kRank * std::max(1.0, std::abs(R(0, 0)))) ++rank;
+  const MatrixXd Q = qr.householderQ() * MatrixXd::Identity(nx, nx);
+  // Aeq·Q₁ = Π·R₁ᵀ: the first `rank` permuted equations fix y, then x0 = Q₁·y.
+  const Eigen::Matrix<double, 6, 1> bp = qr.colsPermutation().transpose() * b;
+  const Eigen::VectorXd y = R.topLeftCorner(rank, rank).transpose().triangularView<Eigen::Lower>().solve(bp.head(rank));
+  P->x0 = Q.leftCols(rank) * y;
+  P->Z = Q.rightCols(nx - rank);
   return (Aeq * P->x0 - b).norm() <= tol::kEquilibriumResidual;
 }
 
@@ -382,6 +390,255 @@ void NormalWeights(const Problem& P, const VectorXd& y, std::vector<double>* w) 
   for (const Ray& r : P.rays) (*w)[i++] = std::max(x(r.offset), tol::kMinWeight);
 }
 
+// ---- The KKT polish (G4) ----
+//
+// ρ* also solves  minimise ρ  subject to  g_i(z, ρ) = |v_i(z)| − ρ·μs_i·a_i(z) ≤ 0  (each cone) and
+// the linear constraints c_l(z) ≤ 0 (rays a ≥ 0, the caps), with a_i = n_i·f_i and v_i = B_iᵀf_i
+// affine in z. Each ratio |v_i|/(μs_i·a_i) is pseudoconvex where a_i > 0 (a convex function over a
+// positive affine one), so a point that satisfies the KKT conditions with non-negative multipliers
+// is a global minimum of the largest ratio (G4): it needs no interior-point certificate. Given the
+// set J of cones at the largest fraction and the binding linear constraints K, those conditions
+// are a square smooth system in (z, ρ, λ_J, ν_K), solved by Newton's method in a few steps from
+// a nearby point; the result is kept only if every multiplier is ≥ 0 and every other constraint
+// holds, else J and K are corrected and the polish repeated, or it gives up.
+
+struct Linear {  // c(z) = row·z + c0 ≤ 0
+  RowVec row;
+  double c0{};
+};
+
+// The linear constraints of the problem: rays a ≥ 0, then every contact's cap a ≤ cap.
+std::vector<Linear> LinearConstraints(const Problem& P) {
+  const int k = P.k();
+  std::vector<Linear> out;
+  for (const Ray& r : P.rays) out.push_back({RowVec(-P.Z.row(r.offset)), -P.x0(r.offset)});
+  for (const Cone& c : P.cones) {
+    RowVec row(k);
+    row = c.n.transpose() * P.Z.middleRows(c.offset, 3);
+    out.push_back({row, c.n.dot(P.x0.segment<3>(c.offset)) - P.cap});
+  }
+  for (const Ray& r : P.rays) out.push_back({RowVec(P.Z.row(r.offset)), P.x0(r.offset) - P.cap});
+  return out;
+}
+
+struct ConeAt {  // a cone's pieces at z: a = α·z + a0, v = V·z + v0
+  double a{}, nv{};
+  RowVec alpha;
+  Mat2X V;
+  Eigen::Vector2d v;
+};
+
+ConeAt EvaluateCone(const Problem& P, const Cone& c, const VectorXd& z) {
+  const auto Zi = P.Z.middleRows(c.offset, 3);
+  const Vector3d f = P.x0.segment<3>(c.offset) + Zi * z;
+  ConeAt q;
+  q.alpha = c.n.transpose() * Zi;
+  q.V = c.B.transpose() * Zi;
+  q.a = c.n.dot(f);
+  q.v = c.B.transpose() * f;
+  q.nv = q.v.norm();
+  return q;
+}
+
+struct Polished {
+  bool ok{false};
+  VectorXd z;
+  int steps{0};
+};
+
+// The active set of the polish: J, the cones at the largest fraction; K, the binding linear
+// constraints; apex, the cones whose contact carries no force (a wheel about to lift: the cone's
+// constraint is active at its apex, where it is not smooth, so the force itself is held at zero).
+struct ActiveSet {
+  std::vector<int> J, K, apex;
+  int Size(int k) const {
+    return k + 1 + static_cast<int>(J.size() + K.size() + 3 * apex.size());
+  }
+  bool Has(int cone) const {
+    return std::find(J.begin(), J.end(), cone) != J.end() || std::find(apex.begin(), apex.end(), cone) != apex.end();
+  }
+};
+
+// The KKT system of one active set at (z, ρ, λ, ν): its residual r and Jacobian M (symmetric),
+// unknowns in the order z, ρ, λ_J, then ν: ν_K and three per apex cone. False where an active cone has no tangential force or no
+// normal one (the ratio is not smooth there).
+bool KktSystem(const Problem& P, const std::vector<Linear>& lin, const ActiveSet& S, const VectorXd& z, double rho,
+               const VectorXd& lambda, const VectorXd& nu, MatrixXd* M, VectorXd* r) {
+  const std::vector<int>& J = S.J;
+  const std::vector<int>& K = S.K;
+  const int k = P.k(), nj = static_cast<int>(J.size()), nk = static_cast<int>(K.size());
+  const int N = S.Size(k);
+  M->setZero(N, N);
+  r->setZero(N);
+  (*r)(k) = 1.0;
+  for (int jj = 0; jj < nj; ++jj) {
+    const Cone& c = P.cones[J[jj]];
+    const ConeAt q = EvaluateCone(P, c, z);
+    if (!(q.nv > 1e-12) || !(q.a > 0.0)) return false;
+    const Eigen::Vector2d vh = q.v / q.nv;
+    const RowVec grad = vh.transpose() * q.V - rho * c.mu * q.alpha;  // ∇z g_j
+    // λ_j ∇²g_j = λ_j Vᵀ(I − v̂v̂ᵀ)V/|v|: the curvature of |v| across v.
+    const Eigen::Vector2d perp(-vh.y(), vh.x());
+    const RowVec pv = perp.transpose() * q.V;
+    M->topLeftCorner(k, k).noalias() += (lambda(jj) / q.nv) * pv.transpose() * pv;
+    M->block(0, k, k, 1) -= (lambda(jj) * c.mu) * q.alpha.transpose();
+    M->block(0, k + 1 + jj, k, 1) = grad.transpose();
+    (*M)(k, k + 1 + jj) = -c.mu * q.a;
+    r->head(k) += lambda(jj) * grad.transpose();
+    (*r)(k) -= lambda(jj) * c.mu * q.a;
+    (*r)(k + 1 + jj) = q.nv - rho * c.mu * q.a;
+  }
+  for (int kk = 0; kk < nk; ++kk) {
+    const Linear& l = lin[K[kk]];
+    M->block(0, k + 1 + nj + kk, k, 1) = l.row.transpose();
+    r->head(k) += nu(kk) * l.row.transpose();
+    (*r)(k + 1 + nj + kk) = l.row.dot(z) + l.c0;
+  }
+  // A cone at its apex: f_i(z) = 0, with the multiplier η_i ∈ R³.
+  for (size_t aa = 0; aa < S.apex.size(); ++aa) {
+    const Cone& c = P.cones[S.apex[aa]];
+    const int col = k + 1 + nj + nk + 3 * static_cast<int>(aa);
+    const auto Zi = P.Z.middleRows(c.offset, 3);
+    M->block(0, col, k, 3) = Zi.transpose();
+    r->head(k) += Zi.transpose() * nu.segment<3>(nk + 3 * static_cast<int>(aa));
+    r->segment<3>(col) = P.x0.segment<3>(c.offset) + Zi * z;
+  }
+  const int nm = N - k - 1;
+  M->block(k, 0, 1, k) = M->block(0, k, k, 1).transpose();
+  M->bottomLeftCorner(nm, k + 1) = M->topRightCorner(k + 1, nm).transpose();
+  return true;
+}
+
+// Newton's method on the KKT system of one active set, from z and ρ; true when it converged.
+bool SolveActiveSet(const Problem& P, const std::vector<Linear>& lin, const ActiveSet& S, VectorXd* z, double* rho,
+                    VectorXd* lambda, VectorXd* nu, int* steps) {
+  const int k = P.k(), nj = static_cast<int>(S.J.size());
+  const int N = S.Size(k), nn = N - k - 1 - nj;
+  if (N > kMaxVars) return false;
+  MatrixXd M(N, N), Mt(N, N);
+  VectorXd r(N), rt(N), d(N);
+  // The multipliers enter linearly: the least-squares ones at the start, so that Newton's first
+  // step is not spent on them (from a poor guess it can drive them all to zero).
+  lambda->setZero(nj);
+  nu->setZero(nn);
+  if (!KktSystem(P, lin, S, *z, *rho, *lambda, *nu, &M, &r)) return false;
+  {
+    const MatrixXd B = M.block(0, k + 1, k + 1, N - k - 1);  // ∂(∇z L, ∂L/∂ρ)/∂(λ, ν)
+    VectorXd rhs = VectorXd::Zero(k + 1);
+    rhs(k) = -1.0;  // r(k) = 1 + (∂r(k)/∂λ)·λ
+    const VectorXd mult = B.completeOrthogonalDecomposition().solve(rhs);
+    lambda->head(nj) = mult.head(nj);
+    nu->head(nn) = mult.tail(nn);
+  }
+  if (!KktSystem(P, lin, S, *z, *rho, *lambda, *nu, &M, &r)) return false;
+  double norm = r.norm();
+  for (int it = 0; it < 10; ++it) {
+    if (r.lpNorm<Eigen::Infinity>() < 1e-13) return true;
+    ++*steps;
+    // A least-squares step: where the optimum is not unique (a flat direction of the forces), the
+    // system is singular and the shortest step keeps to the current point along it.
+    d = -M.completeOrthogonalDecomposition().solve(r);
+    if (!d.allFinite()) return false;
+    bool moved = false;
+    for (double t = 1.0; t > 1e-3 && !moved; t *= 0.5) {  // backtracking on the residual's norm
+      VectorXd zt = *z, lt = *lambda, nt = *nu;
+      zt.head(k) += t * d.head(k);
+      const double rho_t = *rho + t * d(k);
+      lt.head(nj) += t * d.segment(k + 1, nj);
+      nt.head(nn) += t * d.segment(k + 1 + nj, nn);
+      if (!KktSystem(P, lin, S, zt, rho_t, lt, nt, &Mt, &rt)) continue;
+      const double n2 = rt.norm();
+      if (n2 < (1.0 - 1e-4 * t) * norm || n2 < 1e-13) {
+        *z = zt, *rho = rho_t, *lambda = lt, *nu = nt, M = Mt, r = rt, norm = n2;
+        moved = true;
+      }
+    }
+    if (!moved) break;
+  }
+  return r.lpNorm<Eigen::Infinity>() < 1e-11;
+}
+
+// The polish from a point z near the optimum: J, the cones whose fraction there is within a
+// relative `band` of the largest; apex, the cones with (almost) no force; K, the linear constraints
+// within reach. Up to four corrections, one contact or constraint at a time.
+Polished PolishKkt(const Problem& P, const VectorXd& z0, double band, const ActiveSet* hint = nullptr) {
+  Polished out;
+  const int k = P.k(), nc = static_cast<int>(P.cones.size());
+  const std::vector<Linear> lin = LinearConstraints(P);
+  VectorXd z = z0.head(k);
+  std::vector<double> ratio(nc, 0.0);
+  double rho = 0.0, total = 0.0;
+  for (int i = 0; i < nc; ++i) total += (P.x0.segment<3>(P.cones[i].offset) + P.Z.middleRows(P.cones[i].offset, 3) * z).norm();
+  ActiveSet S;
+  for (int i = 0; i < nc; ++i) {
+    const ConeAt q = EvaluateCone(P, P.cones[i], z);
+    if (std::hypot(q.a, q.nv) <= kApexForce * total) {
+      S.apex.push_back(i);
+      continue;
+    }
+    if (!(q.a > 0.0)) return out;
+    ratio[i] = q.nv / (P.cones[i].mu * q.a);
+    rho = std::max(rho, ratio[i]);
+  }
+  if (!(rho > 1e-9)) return out;  // no friction needed: no active cone to polish on
+  if (hint) {
+    S.J = hint->J;
+    S.apex = hint->apex;
+  } else {
+    for (int i = 0; i < nc; ++i)
+      if (!S.Has(i) && ratio[i] >= rho * (1.0 - band)) S.J.push_back(i);
+  }
+  for (int l = 0; l < static_cast<int>(lin.size()); ++l)
+    if (lin[l].row.dot(z) + lin[l].c0 > -1e-6) S.K.push_back(l);
+  const double tiny = 1e-10;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    VectorXd lambda, nu;
+    VectorXd zt = z;
+    double rt = rho;
+    if (!SolveActiveSet(P, lin, S, &zt, &rt, &lambda, &nu, &out.steps) || !(rt >= 0.0)) return out;
+    // Verification (G4): the multipliers in their cones, every other constraint satisfied. The
+    // worst violation is corrected: a multiplier of the wrong sign releases its constraint, a
+    // violated constraint joins.
+    enum class Fix { kNone, kDropJ, kDropK, kDropApex, kAddJ, kAddK } fix = Fix::kNone;
+    int which = -1;
+    double worst = tiny;
+    const auto consider = [&](double violation, Fix f, int w) {
+      if (violation > worst) worst = violation, fix = f, which = w;
+    };
+    for (size_t jj = 0; jj < S.J.size(); ++jj) consider(-lambda(jj), Fix::kDropJ, static_cast<int>(jj));
+    for (size_t kk = 0; kk < S.K.size(); ++kk) consider(-nu(kk), Fix::kDropK, static_cast<int>(kk));
+    for (size_t aa = 0; aa < S.apex.size(); ++aa) {
+      // −η must lie in the dual cone {y : ρ·μs·|Bᵀy| ≤ n·y}.
+      const Cone& c = P.cones[S.apex[aa]];
+      const Vector3d y = -nu.segment<3>(S.K.size() + 3 * aa);
+      consider(rt * c.mu * (c.B.transpose() * y).norm() - c.n.dot(y), Fix::kDropApex, static_cast<int>(aa));
+    }
+    for (int i = 0; i < nc; ++i) {
+      if (S.Has(i)) continue;
+      const ConeAt q = EvaluateCone(P, P.cones[i], zt);
+      consider(q.a >= 0.0 ? q.nv - rt * P.cones[i].mu * q.a : std::numeric_limits<double>::infinity(), Fix::kAddJ, i);
+    }
+    for (int l = 0; l < static_cast<int>(lin.size()); ++l)
+      if (std::find(S.K.begin(), S.K.end(), l) == S.K.end()) consider(lin[l].row.dot(zt) + lin[l].c0, Fix::kAddK, l);
+    switch (fix) {
+      case Fix::kNone:
+        out.ok = true;
+        out.z = VectorXd::Zero(k + 1);
+        out.z.head(k) = zt;
+        return out;
+      case Fix::kDropJ: S.J.erase(S.J.begin() + which); break;
+      case Fix::kDropK: S.K.erase(S.K.begin() + which); break;
+      case Fix::kDropApex: S.J.push_back(S.apex[which]), S.apex.erase(S.apex.begin() + which); break;
+      case Fix::kAddJ: S.J.push_back(which); break;
+      case Fix::kAddK: S.K.push_back(which); break;
+    }
+    if (S.J.empty()) return out;
+    z = zt;
+    rho = rt;
+  }
+  return out;
+}
+
 // ρ* (G4) from a feasible point: the generalised Dinkelbach iteration of fractional programming
 // (Crouzeix, Ferland & Schaible 1985): at the current upper bound ρ_k, solve G3 with each contact's
 // shift weighted by its current normal force (so that s measures every cone's fraction alike); its
@@ -402,13 +659,46 @@ VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const 
     const double gain = hi - used;
     hi = used;
     if (gain <= opt.rho_tolerance) break;
+    // Near ρ* the cones at the largest fraction are known: the KKT polish (G4) ends the iteration.
+    if (opt.polish) {
+      const Polished pk = PolishKkt(P, best, kPolishBand);
+      out->newton_steps += pk.steps;
+      if (pk.ok && FractionOf(in, Forces(P, in, pk.z), nullptr) <= hi * (1.0 + 1e-12)) {
+        out->polished = true;
+        return pk.z;
+      }
+    }
   }
   return best;
+}
+
+// A start for the polish from another state's forces (scaled units, projected on this state's
+// equilibrium: Z has orthonormal columns).
+VectorXd StartFrom(const Problem& P, const ContactMarginInput& in, const LoadScale& ls,
+                   const std::vector<Vector3d>& force_N) {
+  VectorXd x(P.x0.size());
+  int ic = 0, ir = 0;
+  for (size_t i = 0; i < in.contacts.size(); ++i) {
+    const Vector3d f = force_N[i] / ls.scale;
+    if (in.contacts[i].mu_s > 0.0) {
+      x.segment<3>(P.cones[ic++].offset) = f;
+    } else {
+      x(P.rays[ir++].offset) = in.contacts[i].normal.normalized().dot(f);
+    }
+  }
+  VectorXd y = VectorXd::Zero(P.k() + 1);
+  y.head(P.k()) = P.Z.transpose() * (x - P.x0);
+  return y;
 }
 
 }  // namespace
 
 ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const ContactMarginOptions& opt) {
+  return EvaluateContactMargin(in, opt, nullptr);
+}
+
+ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const ContactMarginOptions& opt,
+                                          const ContactMarginResult* near) {
   ContactMarginResult out;
   out.message = InputProblem(in, opt);
   if (!out.message.empty()) return out;
@@ -427,18 +717,43 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     out.message = "the contacts cannot balance the load in any direction (too few contacts, or all on one line)";
     return out;
   }
-  // Feasible at all? The phase-I problem at rho_max, stopped at the first feasible point.
-  const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
-  std::vector<double> w(ncon, 1.0);
-  VectorXd y = VectorXd::Zero(P.k() + 1);
-  PhaseOne top = Decide(P, opt.rho_max, w, y, true);
-  out.newton_steps += top.steps;
-  if (top.verdict == Verdict::kInfeasible) {
-    out.status = ContactMarginStatus::kNoEquilibrium;
-    out.message = "no contact forces with non-negative normals balance the load (tipping, or a contact would have to pull)";
-    return out;
+  VectorXd best;
+  // A neighbouring state's optimum: the polish from its forces, which needs no interior point.
+  if (opt.polish && near && near->ok() && near->force_N.size() == in.contacts.size() &&
+      near->fraction.size() == in.contacts.size()) {
+    // The neighbour's active set: its cones at the largest fraction, and those without force.
+    ActiveSet hint;
+    double total = 0.0;
+    for (const Vector3d& f : near->force_N) total += f.norm();
+    for (size_t i = 0, cone = 0; i < in.contacts.size(); ++i) {
+      if (!(in.contacts[i].mu_s > 0.0)) continue;
+      if (near->force_N[i].norm() <= kApexForce * total) {
+        hint.apex.push_back(static_cast<int>(cone));
+      } else if (near->fraction[i] >= *near->rho * (1.0 - 1e-6)) {
+        hint.J.push_back(static_cast<int>(cone));
+      }
+      ++cone;
+    }
+    const Polished pk = PolishKkt(P, StartFrom(P, in, ls, near->force_N), kPolishBand, &hint);
+    out.newton_steps += pk.steps;
+    if (pk.ok) {
+      best = pk.z;
+      out.polished = true;
+    }
   }
-  const VectorXd best = MinimiseFraction(P, in, opt, top.y, &w, &out);
+  if (!out.polished) {
+    // Feasible at all? The phase-I problem at rho_max, stopped at the first feasible point.
+    const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
+    std::vector<double> w(ncon, 1.0);
+    PhaseOne top = Decide(P, opt.rho_max, w, VectorXd::Zero(P.k() + 1), true);
+    out.newton_steps += top.steps;
+    if (top.verdict == Verdict::kInfeasible) {
+      out.status = ContactMarginStatus::kNoEquilibrium;
+      out.message = "no contact forces with non-negative normals balance the load (tipping, or a contact would have to pull)";
+      return out;
+    }
+    best = MinimiseFraction(P, in, opt, top.y, &w, &out);
+  }
   out.force_N = Forces(P, in, best);
   for (Vector3d& f : out.force_N) f *= ls.scale;
   const double rho = FractionOf(in, out.force_N, &out.fraction);
@@ -448,7 +763,7 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     msum += in.contacts[i].point_m.cross(out.force_N[i]);
   }
   out.residual_N = fsum.norm() + (msum - ls.centroid.cross(fsum)).norm() / ls.L;
-  if (!std::isfinite(rho)) {
+  if (!std::isfinite(rho) || rho > opt.rho_max) {
     out.status = ContactMarginStatus::kNoEquilibrium;
     out.message = "no contact forces with non-negative normals balance the load";
     out.force_N.clear();

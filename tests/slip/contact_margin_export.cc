@@ -1,6 +1,7 @@
 // Writes random contact sets — 1 to 6 point contacts on planes of random tilt, some frictionless,
 // under a weight at a random centre of gravity and sometimes a pushing force — with the library's
-// verdict (ρ* or no equilibrium), for tests/slip/contact_margin_reference.py to solve with CVXOPT.
+// verdict (ρ* or no equilibrium), cold and started from a neighbouring case's optimum, for
+// tests/slip/contact_margin_reference.py to solve with CVXOPT.
 // Usage: contact_margin_export COUNT SEED > cases.json
 
 #include <cstdio>
@@ -56,9 +57,23 @@ int main(int argc, char** argv) {
     for (PointContact& c : in.contacts) c.mu_s = std::stod(std::to_string(c.mu_s));
     const ContactMarginResult r2 = EvaluateContactMargin(in, options);
     (void)r;
-    std::printf("%s{\"contacts\": [%s], \"F\": %s, \"M\": %s, \"status\": \"%s\", \"rho\": %.17g}\n", i ? "," : "",
-                contacts.c_str(), vec(in.force_N).c_str(), vec(in.moment_Nm).c_str(), std::string(ToString(r2.status)).c_str(),
-                r2.rho.value_or(-1.0));
+    // The same case started from a neighbour's optimum (normals turned by up to 1°, points moved by
+    // up to 5 mm, the load turned by up to 1°): what a costmap's next heading or a motion's next
+    // state gets.
+    ContactMarginInput near = in;
+    const Eigen::AngleAxisd turn(0.0175 * u01(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized());
+    for (PointContact& c : near.contacts) {
+      c.normal = (turn * c.normal).normalized();
+      c.point_m += 0.005 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    }
+    near.force_N = turn * in.force_N;
+    const ContactMarginResult rn = EvaluateContactMargin(near, options);
+    const ContactMarginResult rw = EvaluateContactMargin(in, options, &rn);
+    std::printf("%s{\"contacts\": [%s], \"F\": %s, \"M\": %s, \"status\": \"%s\", \"rho\": %.17g, "
+                "\"status_warm\": \"%s\", \"rho_warm\": %.17g, \"polished_warm\": %s}\n",
+                i ? "," : "", contacts.c_str(), vec(in.force_N).c_str(), vec(in.moment_Nm).c_str(),
+                std::string(ToString(r2.status)).c_str(), r2.rho.value_or(-1.0), std::string(ToString(rw.status)).c_str(),
+                rw.rho.value_or(-1.0), rw.polished && rw.outer_steps == 0 ? "true" : "false");
   }
   std::printf("]}\n");
   return 0;

@@ -96,7 +96,7 @@ def slack(case, rho, cap):
 def main():
     data = json.load(open(sys.argv[1]))
     cap_factor, rho_max = data["normal_cap"], data["rho_max"]
-    worst, counts = 0.0, {"ok": 0, "no_equilibrium": 0}
+    worst, counts, warm_polished = 0.0, {"ok": 0, "no_equilibrium": 0}, 0
     for i, case in enumerate(data["cases"]):
         # Units of the load (conditioning), moments about the contacts' centroid, lengths over their spread.
         cs = case["contacts"]
@@ -132,12 +132,19 @@ def main():
             print(f"case {i}: CVXOPT finds forces at rho_max (slack {t}), the library says {case['status']}")
             return 1
         hi = smallest_feasible(feasible, 0.0, rho_max, 60, 1e-9)
-        err = abs(hi - case["rho"]) / max(case["rho"], 1e-3)
-        worst = max(worst, err)
-        if err > 1e-5:
-            print(f"case {i}: CVXOPT rho = {hi:.9f}, the library {case['rho']:.9f}")
-            return 1
-    print(f"{counts}: worst |rho_CVXOPT - rho_slipnav| / max(rho, 1e-3) = {worst:.2e}")
+        # the cold solve and the one started from a neighbour's optimum
+        for key in ("rho", "rho_warm"):
+            if key == "rho_warm" and case["status_warm"] != case["status"]:
+                print(f"case {i}: started from a neighbour, the library says {case['status_warm']}")
+                return 1
+            err = abs(hi - case[key]) / max(case[key], 1e-3)
+            worst = max(worst, err)
+            if err > 1e-5:
+                print(f"case {i}: CVXOPT rho = {hi:.9f}, the library's {key} {case[key]:.9f}")
+                return 1
+        warm_polished += case["polished_warm"]
+    print(f"{counts}: worst |rho_CVXOPT - rho_slipnav| / max(rho, 1e-3) = {worst:.2e} (cold and from a "
+          f"neighbour; {warm_polished} of {counts['ok']} from a neighbour by the polish alone)")
     return 0
 
 

@@ -243,6 +243,85 @@ TEST(ContactMargin, AnyContactSetIsBalancedAndMirrorSymmetric) {
   EXPECT_GT(ok, 300);
 }
 
+// A random robot contact state of the kind AnyContactSetIsBalancedAndMirrorSymmetric draws.
+RobotContactState RandomState(std::mt19937_64& rng, int i) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  RobotContactState st;
+  st.robot_attitude = {Deg(15.0 * u(rng)), Deg(15.0 * u(rng))};
+  std::array<Surface, 3> s;
+  for (auto& x : s) x = {{st.robot_attitude.roll_rad + Deg(12.0 * u(rng)), st.robot_attitude.pitch_rad + Deg(12.0 * u(rng))}, 0.4 + 0.6 * u01(rng)};
+  for (int w = 0; w < 4; ++w) st.wheel_surface[w] = s[(w + i) % 3];
+  if (i % 3 == 1) st.wheel_surface[i % 4].reset();
+  if (i % 5 == 2) {
+    st.ee = RobotContactState::EndEffector::kPressing;
+    st.ee_force_N = 40.0 * u01(rng);
+    st.ee_surface = s[0];
+  }
+  st.arm.theta1_rad = Deg(180.0 * u(rng));
+  return st;
+}
+
+// The KKT polish (G4) against the interior-point iteration alone, on three and four wheels: the
+// same verdict and ρ*, and the polish ends most solves.
+TEST(ContactMargin, ThePolishGivesTheInteriorPointAnswer) {
+  std::mt19937_64 rng(29);
+  ContactMarginOptions reference;
+  reference.polish = false;
+  int ok = 0, polished = 0;
+  long fast_steps = 0, ipm_steps = 0;
+  for (int i = 0; i < 400; ++i) {
+    const ContactMarginInput in = RobotContacts(RandomState(rng, i));
+    const ContactMarginResult fast = EvaluateContactMargin(in);
+    const ContactMarginResult ipm = EvaluateContactMargin(in, reference);
+    ASSERT_EQ(fast.status, ipm.status) << "case " << i << ": " << fast.message << " / " << ipm.message;
+    EXPECT_FALSE(ipm.polished);
+    if (!fast.ok()) continue;
+    ++ok;
+    polished += fast.polished;
+    ExpectBalanced(in, fast);
+    EXPECT_NEAR(*fast.rho, *ipm.rho, 1e-8 * std::max(1.0, *ipm.rho)) << "case " << i;
+    fast_steps += fast.newton_steps;
+    ipm_steps += ipm.newton_steps;
+  }
+  EXPECT_GT(ok, 300);
+  EXPECT_GT(polished, ok * 8 / 10);
+  EXPECT_LT(fast_steps, ipm_steps * 7 / 10);
+}
+
+// Along a motion (1 cm and 1° a step, the chassis rolling over a surface's edge) and over a
+// costmap cell's headings, each state started from the previous one's optimum gives the cold
+// answer, in most states without any interior-point solve.
+TEST(ContactMargin, AWarmStartFromTheNeighbouringStateGivesTheColdAnswer) {
+  std::mt19937_64 rng(31);
+  int states = 0, by_polish_alone = 0;
+  for (int run = 0; run < 24; ++run) {
+    const RobotContactState st0 = RandomState(rng, run);
+    ContactMarginResult prev;
+    for (int step = 0; step < 40; ++step) {
+      RobotContactState st = st0;
+      // heading turns the surfaces' attitudes in the robot frame; the chassis rolls and pitches
+      const double turn = Deg(1.0 * step);
+      st.robot_attitude.pitch_rad += 0.3 * turn;
+      for (auto& w : st.wheel_surface)
+        if (w) w->attitude = {w->attitude.roll_rad * std::cos(turn) + w->attitude.pitch_rad * std::sin(turn),
+                              w->attitude.pitch_rad * std::cos(turn) - w->attitude.roll_rad * std::sin(turn)};
+      const ContactMarginInput in = RobotContacts(st);
+      const ContactMarginResult cold = EvaluateContactMargin(in);
+      const ContactMarginResult warm = EvaluateContactMargin(in, {}, step > 0 ? &prev : nullptr);
+      ASSERT_EQ(warm.status, cold.status) << "run " << run << " step " << step;
+      prev = warm;
+      if (!cold.ok()) continue;
+      ExpectBalanced(in, warm);
+      EXPECT_NEAR(*warm.rho, *cold.rho, 1e-8 * std::max(1.0, *cold.rho)) << "run " << run << " step " << step;
+      if (step == 0) continue;
+      ++states;
+      by_polish_alone += warm.polished && warm.outer_steps == 0;
+    }
+  }
+  EXPECT_GT(states, 500);
+  EXPECT_GT(by_polish_alone, states * 3 / 4);
+}
+
 TEST(ContactMargin, BadInputIsNamedAndNeverNaN) {
   ContactMarginInput in;
   EXPECT_EQ(EvaluateContactMargin(in).status, ContactMarginStatus::kInvalidInput);

@@ -51,6 +51,10 @@ struct ContactMarginOptions {
   /// Cap on each contact's normal force, in units of the external load |F_ext| (G3): contacts on
   /// surfaces that are not parallel could otherwise balance any load with unbounded internal forces.
   double normal_cap{5.0};
+  /// Finish with the KKT polish (docs/contact-margin.md G4): Newton's method on the optimality
+  /// conditions of the cones at the largest fraction, from an interior-point iterate near ρ* or
+  /// from a neighbouring state's forces. Off: the interior-point iteration alone (the reference).
+  bool polish{true};
 };
 
 enum class ContactMarginStatus {
@@ -70,12 +74,21 @@ struct ContactMarginResult {
   double residual_N{0.0};           ///< |force balance| + |moment balance| / characteristic length, of force_N
   int newton_steps{0};              ///< total interior-point Newton steps (cost)
   int outer_steps{0};               ///< phase-I solves of the Dinkelbach iteration
+  bool polished{false};             ///< the KKT polish gave ρ* (G4)
 
   bool ok() const { return status == ContactMarginStatus::kOk; }
 };
 
 /// Solves G1 for ρ* (see the file comment). Never throws; never returns NaN.
 ContactMarginResult EvaluateContactMargin(const ContactMarginInput& input, const ContactMarginOptions& options = {});
+
+/// The same, started from `near`: the result of a neighbouring state with the same contacts in the
+/// same order (the next state along a motion, the next heading of a costmap cell). Its forces,
+/// projected on this state's equilibrium, start the KKT polish; where that does not verify, the
+/// interior-point iteration runs as without it. ρ* agrees with the cold solve to the solvers'
+/// precision (≤ 1e-9), not to the last bit. Null: a cold solve.
+ContactMarginResult EvaluateContactMargin(const ContactMarginInput& input, const ContactMarginOptions& options,
+                                          const ContactMarginResult* near);
 
 /// The robot's wheels, in the order of this enum: front left, front right, rear left, rear right.
 enum class WheelId { kFrontLeft = 0, kFrontRight = 1, kRearLeft = 2, kRearRight = 3 };
