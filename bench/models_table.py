@@ -9,7 +9,7 @@ contact-set margin (`--model paper|mechanics|contact-set`), with the tip-over ma
   Isg and tip-over margin along the paths.
 - Costmap states/s: the two-ramp scene at 0.05 m × 16 headings on one thread (Python's Evaluator).
 - Evaluations/s: slip_bench's four-wheel front case (hoisted for the paper's and the mechanics
-  model; the contact-set margin at the planner's tolerance), when the bench preset is built.
+  model; the contact-set margin solved cold, as the planner solves it), when the bench preset is built.
 
     cmake --workflow --preset release && python3 bench/models_table.py [--runs 5] [--out models-out]
 
@@ -90,7 +90,7 @@ def evaluations():
     if not os.path.exists(bench):
         return {}
     names = {"paper": "BM_Hoisted/front", "mechanics": "BM_HoistedMechanics/front",
-             "contact-set": "BM_ContactMargin/front_planner_tol"}
+             "contact-set": "BM_ContactMargin/front"}
     out = json.loads(run([bench, "--benchmark_filter=^(" + "|".join(names.values()) + ")$",
                           "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true",
                           "--benchmark_format=json"]))
