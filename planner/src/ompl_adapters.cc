@@ -32,6 +32,13 @@ bool SlipValidityChecker::isValid(const ob::State* state) const {
   return v.valid();
 }
 
+bool SlipValidityChecker::IsValidFrom(const ob::State* state, PoseVerdict* verdict) const {
+  const auto& s = AsSE2(state);
+  *verdict = model_->EvaluateNear(s.getX(), s.getY(), s.getYaw(), *verdict);
+  if (counts_ && !verdict->valid()) counts_->Add(verdict->rejection);
+  return verdict->valid();
+}
+
 double SlipValidityChecker::clearance(const ob::State* state) const {
   return Verdict(state).isg - model_->isg_threshold();
 }
@@ -56,10 +63,15 @@ bool SlipMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) 
 
 bool SlipMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                       std::pair<ob::State*, double>& last_valid) const {
+  // Along the motion each state is evaluated from the one before (PoseModel::EvaluateNear: the
+  // contact-set margin's warm start) where the checker is ours.
+  const auto* checker = dynamic_cast<const SlipValidityChecker*>(si_->getStateValidityChecker().get());
+  PoseVerdict chain;
+  const auto valid = [&](const ob::State* s) { return checker ? checker->IsValidFrom(s, &chain) : si_->isValid(s); };
   // Both ends are checked: OMPL assumes s1 valid, but a path simplifier's shortcut can start at a
   // point interpolated on a validated motion between its check points, inside a narrow invalid
   // window (an edge crossed just off square, a wheel just lifting).
-  if (!si_->isValid(s1) || !si_->isValid(s2)) {
+  if (!si_->isValid(s2) || !valid(s1)) {
     invalid_++;
     if (last_valid.first) si_->copyState(last_valid.first, s1);
     last_valid.second = 0.0;
@@ -71,7 +83,7 @@ bool SlipMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   unsigned k = 1;
   for (; k < n; ++k) {
     si_->getStateSpace()->interpolate(s1, s2, static_cast<double>(k) / n, test);
-    if (!si_->isValid(test)) {
+    if (!valid(test)) {
       ok = false;
       break;
     }
@@ -97,6 +109,30 @@ SlipRiskObjective::SlipRiskObjective(const ob::SpaceInformationPtr& si, std::sha
 ob::Cost SlipRiskObjective::stateCost(const ob::State* s) const {
   const auto& p = AsSE2(s);
   return ob::Cost(weight_ * (1.0 - model_->Evaluate(p.getX(), p.getY(), p.getYaw()).isg));
+}
+
+ob::Cost SlipRiskObjective::motionCost(const ob::State* s1, const ob::State* s2) const {
+  PoseVerdict chain;
+  const auto cost = [&](const ob::State* s) {
+    const auto& p = AsSE2(s);
+    chain = model_->EvaluateNear(p.getX(), p.getY(), p.getYaw(), chain);
+    return ob::Cost(weight_ * (1.0 - chain.isg));
+  };
+  const int nd = static_cast<int>(si_->getStateSpace()->validSegmentCount(s1, s2));
+  ob::State* a = si_->cloneState(s1);
+  ob::State* b = si_->allocState();
+  ob::Cost prev = cost(a), total = identityCost();
+  for (int j = 1; j < nd; ++j) {
+    si_->getStateSpace()->interpolate(s1, s2, static_cast<double>(j) / nd, b);
+    const ob::Cost next = cost(b);
+    total = ob::Cost(total.value() + trapezoid(prev, next, si_->distance(a, b)).value());
+    std::swap(a, b);
+    prev = next;
+  }
+  total = ob::Cost(total.value() + trapezoid(prev, cost(s2), si_->distance(a, s2)).value());
+  si_->freeState(a);
+  si_->freeState(b);
+  return total;
 }
 
 }  // namespace slipnav::planner

@@ -222,7 +222,9 @@ Recheck DenseRecheck(const PoseModel& model, const ob::SpaceInformationPtr& si, 
       const auto* t = tmp->as<ob::SE2StateSpace::StateType>();
       PathState ps;
       ps.pose = {t->getX(), t->getY(), t->getYaw()};
-      ps.verdict = model.Evaluate(ps.pose.x, ps.pose.y, ps.pose.yaw_rad);
+      // Each state from the one before (the contact-set margin's warm start).
+      ps.verdict = rc.states.empty() ? model.Evaluate(ps.pose.x, ps.pose.y, ps.pose.yaw_rad)
+                                     : model.EvaluateNear(ps.pose.x, ps.pose.y, ps.pose.yaw_rad, rc.states.back().verdict);
       ps.distance_m = rc.length_m + seg * static_cast<double>(k) / n;
       rc.all_valid = rc.all_valid && ps.verdict.valid();
       if (!rc.min_isg || ps.verdict.isg < *rc.min_isg) {

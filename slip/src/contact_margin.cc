@@ -672,6 +672,29 @@ VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const 
   return best;
 }
 
+// ρ* = 0 (G4): forces without any tangential part balance the load — every contact pressed along
+// its normal, within the bounds. The shortest such forces in the null space, or nothing.
+std::optional<VectorXd> FrictionlessBalance(const Problem& P) {
+  const int k = P.k(), nc = static_cast<int>(P.cones.size());
+  if (nc == 0) return std::nullopt;
+  MatrixXd V(2 * nc, k);
+  VectorXd rhs(2 * nc);
+  for (int i = 0; i < nc; ++i) {
+    const Cone& c = P.cones[i];
+    V.middleRows(2 * i, 2) = c.B.transpose() * P.Z.middleRows(c.offset, 3);
+    rhs.segment<2>(2 * i) = -(c.B.transpose() * P.x0.segment<3>(c.offset));
+  }
+  const VectorXd z = V.completeOrthogonalDecomposition().solve(rhs);
+  if (!z.allFinite() || (V * z - rhs).lpNorm<Eigen::Infinity>() > 1e-12) return std::nullopt;
+  for (const Linear& l : LinearConstraints(P))
+    if (l.row.dot(z) + l.c0 > 0.0) return std::nullopt;
+  for (const Cone& c : P.cones)
+    if (c.n.dot(P.x0.segment<3>(c.offset) + P.Z.middleRows(c.offset, 3) * z) < 0.0) return std::nullopt;
+  VectorXd y = VectorXd::Zero(k + 1);
+  y.head(k) = z;
+  return y;
+}
+
 // A start for the polish from another state's forces (scaled units, projected on this state's
 // equilibrium: Z has orthonormal columns).
 VectorXd StartFrom(const Problem& P, const ContactMarginInput& in, const LoadScale& ls,
@@ -718,8 +741,14 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     return out;
   }
   VectorXd best;
+  if (opt.polish) {
+    if (const std::optional<VectorXd> y = FrictionlessBalance(P)) {
+      best = *y;
+      out.polished = true;
+    }
+  }
   // A neighbouring state's optimum: the polish from its forces, which needs no interior point.
-  if (opt.polish && near && near->ok() && near->force_N.size() == in.contacts.size() &&
+  if (opt.polish && !out.polished && near && near->ok() && near->force_N.size() == in.contacts.size() &&
       near->fraction.size() == in.contacts.size()) {
     // The neighbour's active set: its cones at the largest fraction, and those without force.
     ActiveSet hint;

@@ -207,5 +207,47 @@ TEST(Costmap, AnyThreadCountGivesTheSameCostmapBitForBit) {
   EXPECT_EQ(w1.verdicts, w4.verdicts);
 }
 
+// With the contact-set margin each state starts from its neighbour's optimum (the cell to the left,
+// in chains aligned on the grid's columns, the chain's cells left of a window evaluated first and
+// not reported): windows that start and end inside chains, on one thread and two, give the whole
+// costmap's values bit for bit, and each value is the state's own cold evaluation to 1e-6.
+TEST(Costmap, ContactSetChainsGiveTheSameCostmapInAnyWindowAndTheColdValues) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+  PoseEvaluatorOptions eo;
+  eo.model = Model::kContactSet;
+  const PoseEvaluator ev(map, slip::LazaroRobot(), eo);
+  const CostmapGrid g = CostmapGridFor(*map, 0.1);
+  const int headings = 4;
+  const CellWindow whole_rows{20, 0, 8, g.width};
+  const Costmap whole = ComputeCostmapWindow(ev, headings, g, whole_rows, 1);
+  ASSERT_GT(whole.verdicts[static_cast<size_t>(Rejection::kNone)], 100);
+  for (const CellWindow& win : {CellWindow{22, 7, 5, 37}, CellWindow{20, 33, 8, g.width - 40}}) {
+    for (int threads : {1, 2}) {
+      const Costmap part = ComputeCostmapWindow(ev, headings, g, win, threads);
+      for (int k = 0; k < headings; ++k)
+        for (int r = 0; r < win.rows; ++r)
+          for (int c = 0; c < win.cols; ++c) {
+            const float a = part.isg[(static_cast<size_t>(k) * win.rows + r) * win.cols + c];
+            const float b = whole.isg[(static_cast<size_t>(k) * whole.height + r + win.row0 - whole_rows.row0) * whole.width +
+                                      c + win.col0];
+            ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "window at column " << win.col0 << ", cell " << r << ", " << c;
+          }
+    }
+  }
+  int compared = 0;
+  for (int r = 0; r < whole.height; ++r)
+    for (int c = 0; c < whole.width; c += 3)
+      for (int k = 0; k < headings; ++k) {
+        const float got = whole.isg[(static_cast<size_t>(k) * whole.height + r) * whole.width + c];
+        if (std::isnan(got)) continue;
+        const PoseVerdict cold = ev.Evaluate(g.origin_xy.x() + (c + 0.5) * g.resolution_m,
+                                             g.origin_xy.y() + (whole_rows.row0 + r + 0.5) * g.resolution_m, whole.YawRad(k));
+        const bool isg_verdict = cold.valid() || cold.rejection == Rejection::kBelowThreshold;
+        EXPECT_NEAR(got, isg_verdict ? cold.isg : 0.0, 1e-6) << r << ", " << c << ", " << k;
+        ++compared;
+      }
+  EXPECT_GT(compared, 500);
+}
+
 }  // namespace
 }  // namespace slipnav::traversability

@@ -172,6 +172,34 @@ TEST(PoseEvaluator, ContactSetEvaluatesTheCrossingFarOffSquare) {
   EXPECT_GT(three, 0);
 }
 
+// Along a motion over the ramp's foot, 1 cm and 0.2° a step, far off square (four wheels on two
+// planes, diagonal splits, three-wheel rests): each state evaluated from the one before gives the
+// verdict of its cold evaluation, Isg to 1e-8, and most of them without an interior-point solve.
+TEST(PoseEvaluator, EvaluateNearGivesTheColdVerdictAlongAMotion) {
+  PoseEvaluatorOptions opt;
+  opt.model = Model::kContactSet;
+  const auto ev = RampEvaluator(12, opt);
+  PoseVerdict prev;
+  int states = 0, polish_alone = 0, three = 0;
+  for (int i = 0; i <= 120; ++i) {
+    const double x = -0.6 + 0.01 * i, yaw = (40.0 + 0.2 * i) * kDeg;
+    const PoseVerdict cold = ev->Evaluate(x, 0.0, yaw);
+    const PoseVerdict near = ev->EvaluateNear(x, 0.0, yaw, prev);
+    ASSERT_EQ(near.rejection, cold.rejection) << x;
+    EXPECT_NEAR(near.isg, cold.isg, 1e-8) << x;
+    EXPECT_EQ(near.wheel_touching, cold.wheel_touching) << x;
+    if (near.contact_set && i > 0) {
+      ++states;
+      polish_alone += near.contact_set->polished && near.contact_set->outer_steps == 0;
+      three += std::count(near.wheel_touching.begin(), near.wheel_touching.end(), false) == 1;
+    }
+    prev = near;
+  }
+  EXPECT_GT(states, 100);
+  EXPECT_GT(three, 0);
+  EXPECT_GT(polish_alone, states / 2);
+}
+
 TEST(PoseEvaluator, TooSteepIsBelowThreshold) {
   const auto ev = RampEvaluator(26);  // tan 26° / 0.6 = 0.81: Isg 0.19
   const PoseVerdict v = ev->Evaluate(1.0, 0.0, 0.0);

@@ -2,6 +2,7 @@
 
 #include "slipnav/traversability/costmap.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -36,25 +37,45 @@ namespace {
 
 using Verdicts = std::array<std::int64_t, static_cast<size_t>(Rejection::kCount)>;
 
+// With the contact-set margin, each state's solve starts from the same heading of the cell to its
+// left (5 cm away at 5 cm cells: the polish alone solves most of them), in chains of kChainCells
+// cells that start at the grid's columns 0, kChainCells, 2·kChainCells, … from the first heading
+// solved cold and each further one from the one before (or cold: after a cell off the map). A cell's
+// chain is thus the same in any window and on any thread, and so is its value: a window that starts
+// inside a chain evaluates the chain's cells to its left first, without reporting them.
+constexpr int kChainCells = 16;
+
 // One row of a window: each cell's Isg per heading and their minimum, the verdicts counted.
 void CostmapRow(const PoseEvaluator& ev, const CostmapGrid& g, const CellWindow& win, int r, Costmap* cm,
                 Verdicts* verdicts) {
   const maps::TerrainMap& map = ev.map();
-  for (int c = 0; c < cm->width; ++c) {
+  const bool chained = ev.options().model == Model::kContactSet && !ev.options().slope_only;
+  std::vector<PoseVerdict> left(static_cast<size_t>(cm->headings));  // the cell to the left, per heading
+  const int first = chained ? win.col0 - win.col0 % kChainCells : win.col0;
+  for (int gc = first; gc < win.col0 + cm->width; ++gc) {
+    const int c = gc - win.col0;  // < 0: a chain's cell left of the window
+    if (chained && gc % kChainCells == 0) std::fill(left.begin(), left.end(), PoseVerdict{});
     // Cell centres from the grid's indices, so that a window's cells are the whole grid's.
-    const double x = g.origin_xy.x() + (win.col0 + c + 0.5) * g.resolution_m;
+    const double x = g.origin_xy.x() + (gc + 0.5) * g.resolution_m;
     const double y = g.origin_xy.y() + (win.row0 + r + 0.5) * g.resolution_m;
-    if (map.SurfaceAt(x, y) == maps::kNoSurface) continue;  // unknown: no ground
+    if (map.SurfaceAt(x, y) == maps::kNoSurface) {  // unknown: no ground
+      if (chained) std::fill(left.begin(), left.end(), PoseVerdict{});
+      continue;
+    }
     float worst = 1.0f;
     for (int k = 0; k < cm->headings; ++k) {
-      const PoseVerdict v = ev.Evaluate(x, y, cm->YawRad(k));
+      PoseVerdict& v = left[static_cast<size_t>(k)];
+      // From the cell to the left; at a chain's start, from this cell's previous heading.
+      const PoseVerdict& near = v.rest_margins.empty() && k > 0 ? left[static_cast<size_t>(k - 1)] : v;
+      v = chained ? ev.EvaluateNear(x, y, cm->YawRad(k), near) : ev.Evaluate(x, y, cm->YawRad(k));
+      if (c < 0) continue;
       ++(*verdicts)[static_cast<size_t>(v.rejection)];
       const bool isg_verdict = v.valid() || v.rejection == Rejection::kBelowThreshold;
       const float value = isg_verdict ? static_cast<float>(v.isg) : 0.0f;
       cm->isg[(static_cast<size_t>(k) * cm->height + r) * cm->width + c] = value;
       worst = std::min(worst, value);
     }
-    cm->worst[static_cast<size_t>(r) * cm->width + c] = worst;
+    if (c >= 0) cm->worst[static_cast<size_t>(r) * cm->width + c] = worst;
   }
 }
 

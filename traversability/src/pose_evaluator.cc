@@ -251,6 +251,14 @@ double PoseEvaluator::reach_xy_m() const {
 }
 
 PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) const {
+  return EvaluateFrom(x_m, y_m, yaw_rad, nullptr);
+}
+
+PoseVerdict PoseEvaluator::EvaluateNear(double x_m, double y_m, double yaw_rad, const PoseVerdict& near) const {
+  return EvaluateFrom(x_m, y_m, yaw_rad, near.rest_margins.empty() ? nullptr : &near);
+}
+
+PoseVerdict PoseEvaluator::EvaluateFrom(double x_m, double y_m, double yaw_rad, const PoseVerdict* near) const {
   const double yaw = yaw_rad;
   PoseVerdict v;
   WheelContacts wc;
@@ -266,7 +274,7 @@ PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) cons
   if (!AssignSurfaces(wc, &s1, &s2, &v)) {
     v.wheel_surface = wc.Under();
     if (options_.model == Model::kContactSet && !options_.slope_only) {
-      EvaluateContactSet(yaw, wc.q_W, v.wheel_surface, &v);
+      EvaluateContactSet(yaw, wc.q_W, v.wheel_surface, near, &v);
       return v;
     }
     v.rejection = Rejection::kUnsupportedSplit;
@@ -281,7 +289,7 @@ PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) cons
   // a wheel is lifted (the rigid chassis rests on three).
   Eigen::Vector3d centroid, n;
   if (SupportPlane(p_W, &centroid, &n) > options_.compliance_tol_m) {
-    EvaluateLiftedWheel(yaw, wc.q_W, wc.Under(), &v);
+    EvaluateLiftedWheel(yaw, wc.q_W, wc.Under(), near, &v);
     return v;
   }
   v.robot = SurfaceAttitudeForHeading(n, yaw);
@@ -294,7 +302,7 @@ PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) cons
   if (options_.slope_only) {
     EvaluateSlopeOnly(s1, s2, &v);
   } else if (options_.model == Model::kContactSet) {
-    EvaluateContactSet(yaw, wc.q_W, wc.Under(), &v);  // its own collision check, on its rest
+    EvaluateContactSet(yaw, wc.q_W, wc.Under(), near, &v);  // its own collision check, on its rest
     return v;
   } else {
     EvaluateTwoSurfaces(s1, s2, yaw, &v);
@@ -304,11 +312,12 @@ PoseVerdict PoseEvaluator::Evaluate(double x_m, double y_m, double yaw_rad) cons
 }
 
 void PoseEvaluator::EvaluateLiftedWheel(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
-                                        const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const {
+                                        const std::array<maps::SurfaceId, 4>& under, const PoseVerdict* near,
+                                        PoseVerdict* v) const {
   if (options_.arm_support && robot_.has_arm && SettleOnArm(yaw, q_W, under, v)) return;
   if (options_.model == Model::kContactSet && !options_.slope_only) {
     *v = PoseVerdict{};
-    EvaluateContactSet(yaw, q_W, under, v);
+    EvaluateContactSet(yaw, q_W, under, near, v);
     return;
   }
   v->rejection = Rejection::kLiftedWheel;
@@ -358,7 +367,8 @@ void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, 
 }
 
 void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
-                                       const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const {
+                                       const std::array<maps::SurfaceId, 4>& under, const PoseVerdict* near,
+                                       PoseVerdict* v) const {
   v->wheel_surface = under;
   v->single_surface = false;
   const std::array<Eigen::Vector3d, 4> p_W = GroundPoints(*map_, q_W, under);
@@ -384,7 +394,13 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
     }
     slip::ContactMarginOptions mo;
     mo.rho_tolerance = tol::kContactMarginRho;
-    const slip::ContactMarginResult m = slip::EvaluateContactMargin(slip::RobotContacts(st), mo);
+    // The neighbour's margin on the same wheels starts the solve.
+    const slip::ContactMarginResult* from = nullptr;
+    if (near)
+      for (const PoseVerdict::RestMargin& rm : near->rest_margins)
+        if (rm.touching == r.touching) from = &rm.margin;
+    const slip::ContactMarginResult m = slip::EvaluateContactMargin(slip::RobotContacts(st), mo, from);
+    if (m.ok()) v->rest_margins.push_back({r.touching, m});
     // A rest the robot cannot hold even with the whole of every cone (ρ* > 1: it would tip onto
     // another rest, or over — only fictitious internal forces balance it there) is not where it
     // stands; if no rest holds, the state is unsafe.

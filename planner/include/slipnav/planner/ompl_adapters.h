@@ -40,6 +40,9 @@ class SlipValidityChecker final : public ompl::base::StateValidityChecker {
   bool isValid(const ompl::base::State* state) const override;
   double clearance(const ompl::base::State* state) const override;
   PoseVerdict Verdict(const ompl::base::State* state) const;
+  /// isValid, from a neighbouring state's verdict (PoseModel::EvaluateNear), which it replaces by
+  /// this state's.
+  bool IsValidFrom(const ompl::base::State* state, PoseVerdict* verdict) const;
 
  private:
   std::shared_ptr<const PoseModel> model_;
@@ -67,6 +70,9 @@ class SlipRiskObjective final : public ompl::base::StateCostIntegralObjective {
   SlipRiskObjective(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PoseModel> model,
                     double weight = 1.0);
   ompl::base::Cost stateCost(const ompl::base::State* s) const override;
+  /// OMPL's interpolated integral (the trapezoid rule over the space's valid segments), each state
+  /// evaluated from the one before (PoseModel::EvaluateNear).
+  ompl::base::Cost motionCost(const ompl::base::State* s1, const ompl::base::State* s2) const override;
 
  private:
   std::shared_ptr<const PoseModel> model_;

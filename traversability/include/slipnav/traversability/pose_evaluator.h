@@ -84,6 +84,7 @@ class PoseEvaluator final : public PoseModel {
   PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::RobotModel robot, PoseEvaluatorOptions options = {});
 
   PoseVerdict Evaluate(double x_m, double y_m, double yaw_rad) const override;
+  PoseVerdict EvaluateNear(double x_m, double y_m, double yaw_rad, const PoseVerdict& near) const override;
   double isg_threshold() const override { return options_.isg_threshold; }
   /// The terrain map's XY bounds (PoseEvaluatorOptions::map_bounds_xy where set).
   Eigen::AlignedBox2d bounds_xy() const override { return bounds_; }
@@ -108,7 +109,7 @@ class PoseEvaluator final : public PoseModel {
 
   /// Four contacts not coplanar: the two-wheel settling, the contact-set margin, or lifted_wheel.
   void EvaluateLiftedWheel(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
-                           const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const;
+                           const std::array<maps::SurfaceId, 4>& under, const PoseVerdict* near, PoseVerdict* v) const;
   /// With the chassis on the four contacts (support plane through `centroid` with normal `n`), the
   /// lowered end effector is below the ground under it.
   bool EndEffectorInGround(double yaw, const Eigen::Vector3d& centroid, const Eigen::Vector3d& n) const;
@@ -126,9 +127,12 @@ class PoseEvaluator final : public PoseModel {
   bool PairClear(const ArmRest& rest, int lifted1, int lifted2) const;
   void EvaluateOnArm(double yaw, const std::array<maps::SurfaceId, 4>& under, slip::SupportPair pair,
                      const ArmRest& rest, PoseVerdict* v) const;
-  /// The contact-set margin of a pose with every wheel on the surface under it (Model::kContactSet).
+  /// The contact-set margin of a pose with every wheel on the surface under it (Model::kContactSet);
+  /// a rest with the wheels of `near`'s chosen rest starts from its margin's optimum.
   void EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
-                          const std::array<maps::SurfaceId, 4>& under, PoseVerdict* v) const;
+                          const std::array<maps::SurfaceId, 4>& under, const PoseVerdict* near, PoseVerdict* v) const;
+  /// Evaluate, from a neighbouring verdict where there is one (EvaluateNear).
+  PoseVerdict EvaluateFrom(double x_m, double y_m, double yaw_rad, const PoseVerdict* near) const;
   /// The tip-over margin of the settled state `rest`, its lifted wheels counted as supports; rejects
   /// a verdict still valid below the threshold.
   void CheckTipOver(const slip::RobotContactState& rest, PoseVerdict* v) const;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -50,6 +51,13 @@ struct PoseVerdict {
   slip::SlipResult slip{};                         ///< filled when the paper's (or the mechanics) model was run
   std::optional<slip::ContactMarginResult> contact_set{};  ///< filled when the contact-set margin was run
   std::array<bool, 4> wheel_touching{true, true, true, true};  ///< false: lifted (contact-set states)
+  /// Every rest's margin where the contact-set margin was run (the chosen one is `contact_set`):
+  /// where a neighbouring state's solves start (PoseModel::EvaluateNear).
+  struct RestMargin {
+    std::array<bool, 4> touching{};
+    slip::ContactMarginResult margin;
+  };
+  std::vector<RestMargin> rest_margins;
   double isg{0.0};                                 ///< SafeIsg(): 0 wherever the model could not evaluate
   /// The roughest ground under a wheel: the largest RMS of the points of the wheels' surfaces about
   /// their planes (PlanarSurface::fit_rms_m; 0 for analytic maps) [m].
@@ -68,6 +76,14 @@ class PoseModel {
   virtual ~PoseModel() = default;
   /// The verdict for the robot's origin at (x_m, y_m) in W, heading yaw_rad about Zw.
   virtual PoseVerdict Evaluate(double x_m, double y_m, double yaw_rad) const = 0;
+  /// The same verdict, where the model may start from `near`, the verdict of a neighbouring state
+  /// (the previous state along a motion, the previous heading of a costmap cell): the contact-set
+  /// margin's solver starts from its optimum there. Equal to Evaluate's to the solver's precision
+  /// (≤ 1e-8 in Isg), not always to the last bit. By default, Evaluate.
+  virtual PoseVerdict EvaluateNear(double x_m, double y_m, double yaw_rad, const PoseVerdict& near) const {
+    (void)near;
+    return Evaluate(x_m, y_m, yaw_rad);
+  }
   /// The Isg below which a pose is rejected (kBelowThreshold).
   virtual double isg_threshold() const = 0;
   /// Where poses can lie: the XY box the planner samples [m].
