@@ -660,7 +660,8 @@ VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const 
     hi = used;
     if (gain <= opt.rho_tolerance) break;
     // Near ρ* the cones at the largest fraction are known: the KKT polish (G4) ends the iteration.
-    if (opt.polish) {
+    // (While a step still gains a large share of ρ, the iterate is too far from the optimum.)
+    if (opt.polish && gain < 0.35 * (hi + gain)) {
       const Polished pk = PolishKkt(P, best, kPolishBand);
       out->newton_steps += pk.steps;
       if (pk.ok && FractionOf(in, Forces(P, in, pk.z), nullptr) <= hi * (1.0 + 1e-12)) {
