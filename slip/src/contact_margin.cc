@@ -25,6 +25,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <Eigen/QR>
 
 #include "model_internal.h"
@@ -535,9 +536,11 @@ bool SolveActiveSet(const Problem& P, const std::vector<Linear>& lin, const Acti
   for (int it = 0; it < 10; ++it) {
     if (r.lpNorm<Eigen::Infinity>() < 1e-13) return true;
     ++*steps;
-    // A least-squares step: where the optimum is not unique (a flat direction of the forces), the
-    // system is singular and the shortest step keeps to the current point along it.
-    d = -M.completeOrthogonalDecomposition().solve(r);
+    // Newton's step by LU; a least-squares step where the system is singular (the optimum is not
+    // unique: a flat direction of the forces), the shortest, which keeps to the current point along it.
+    d = -M.partialPivLu().solve(r);
+    if (!d.allFinite() || (M * d + r).lpNorm<Eigen::Infinity>() > 1e-9 * (1.0 + r.lpNorm<Eigen::Infinity>()))
+      d = -M.completeOrthogonalDecomposition().solve(r);
     if (!d.allFinite()) return false;
     bool moved = false;
     for (double t = 1.0; t > 1e-3 && !moved; t *= 0.5) {  // backtracking on the residual's norm
@@ -742,12 +745,14 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     return out;
   }
   VectorXd best;
-  if (opt.polish) {
+  const auto frictionless = [&] {
     if (const std::optional<VectorXd> y = FrictionlessBalance(P)) {
       best = *y;
       out.polished = true;
     }
-  }
+  };
+  // ρ* = 0 first, unless a neighbour needed friction.
+  if (opt.polish && !(near && near->ok() && near->rho && *near->rho > 0.0)) frictionless();
   // A neighbouring state's optimum: the polish from its forces, which needs no interior point.
   if (opt.polish && !out.polished && near && near->ok() && near->force_N.size() == in.contacts.size() &&
       near->fraction.size() == in.contacts.size()) {
@@ -771,6 +776,7 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
       out.polished = true;
     }
   }
+  if (opt.polish && !out.polished && near && near->ok() && near->rho && *near->rho > 0.0) frictionless();
   if (!out.polished) {
     // Feasible at all? The phase-I problem at rho_max, stopped at the first feasible point.
     const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
