@@ -178,7 +178,10 @@ PlanReport Plan(std::shared_ptr<const PoseModel> model, const PlanRequest& req) 
   const og::PathGeometric planned(*path);
   if (req.simplify) {
     og::PathSimplifier simplifier(si, pdef->getGoal(), pdef->getOptimizationObjective());
-    simplifier.simplify(*path, ob::timedPlannerTerminationCondition(std::max(0.05, 0.25 * req.time_s)));
+    // Within its time: OMPL's default runs each of its passes at least once, whatever they cost
+    // (with the contact-set margin, seconds).
+    simplifier.simplify(*path, ob::timedPlannerTerminationCondition(std::max(0.05, 0.25 * req.time_s)),
+                        /*atLeastOnce=*/false);
   }
   // Dense re-check: every ≤ recheck_position_m and ≤ recheck_heading_rad along the path.
   internal::Recheck rc = internal::DenseRecheck(*model, si, *path, req.recheck_position_m, req.recheck_heading_rad);

@@ -43,6 +43,8 @@ constexpr int kMaxVars = 3 * kMaxContacts + 1;
 constexpr double kPolishBand = 0.05;
 // ... and as at its apex the cones whose force is at most this fraction of all the contacts'.
 constexpr double kApexForce = 1e-5;
+// The duality gap of the Dinkelbach steps before a polish.
+constexpr double kLooseGap = 1e-5;
 using VectorXd = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 using MatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxVars>;
 using RowVec = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxVars>;
@@ -178,8 +180,10 @@ struct PhaseOne {
 };
 
 // Solves the phase-I problem G3 at ρ from a start y (any z; s is raised until strictly inside).
-// With stop_when_feasible, returns at the first iterate with s < 0; else runs to the gap 1e-10.
-PhaseOne Decide(const Problem& P, double rho, const std::vector<double>& w, VectorXd y, bool stop_when_feasible) {
+// With stop_when_feasible, returns at the first iterate with s < 0; else runs to the duality gap
+// `gap` (1e-10; looser before a polish).
+PhaseOne Decide(const Problem& P, double rho, const std::vector<double>& w, VectorXd y, bool stop_when_feasible,
+                double gap = 1e-10) {
   const int n = P.k() + 1;
   const Affine A = MakeAffine(P, rho, w);
   {
@@ -234,7 +238,7 @@ PhaseOne Decide(const Problem& P, double rho, const std::vector<double>& w, Vect
       out.verdict = Verdict::kInfeasible;
       break;
     }
-    if (m / t < 1e-10) {  // optimal to within the gap
+    if (m / t < gap) {  // optimal to within the gap
       out.verdict = y(n - 1) < 0.0 ? Verdict::kFeasible : Verdict::kBoundary;
       break;
     }
@@ -651,17 +655,28 @@ VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const 
                           const VectorXd& feasible, std::vector<double>* w, ContactMarginResult* out) {
   VectorXd best = feasible;
   double hi = std::min(opt.rho_max, FractionOf(in, Forces(P, in, best), nullptr));
+  // While the polish is to end the iteration, each step needs only to bring the iterate near the
+  // optimum (a loose gap); once a polish has failed, the steps are exact again.
+  bool loose = opt.polish;
   for (int k = 0; k < 60 && hi > 0.0; ++k) {
     NormalWeights(P, best, w);
-    PhaseOne d = Decide(P, hi, *w, best, false);
+    PhaseOne d = Decide(P, hi, *w, best, false, loose ? kLooseGap : 1e-10);
     out->newton_steps += d.steps;
     ++out->outer_steps;
     const double used = FractionOf(in, Forces(P, in, d.y), nullptr);
-    if (d.verdict != Verdict::kFeasible || !(used < hi)) break;
+    if (d.verdict != Verdict::kFeasible || !(used < hi)) {
+      if (!loose) break;
+      loose = false;  // an inexact step that gained nothing: the exact ones decide
+      continue;
+    }
     best = d.y;
     const double gain = hi - used;
     hi = used;
-    if (gain <= opt.rho_tolerance) break;
+    if (gain <= opt.rho_tolerance) {
+      if (!loose) break;
+      loose = false;
+      continue;
+    }
     // Near ρ* the cones at the largest fraction are known: the KKT polish (G4) ends the iteration.
     // (While a step still gains a large share of ρ, the iterate is too far from the optimum.)
     if (opt.polish && gain < 0.35 * (hi + gain)) {
@@ -671,6 +686,7 @@ VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const 
         out->polished = true;
         return pk.z;
       }
+      loose = false;
     }
   }
   return best;
