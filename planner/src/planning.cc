@@ -186,7 +186,13 @@ PlanReport Plan(std::shared_ptr<const PoseModel> model, const PlanRequest& req) 
   // Dense re-check: every ≤ recheck_position_m and ≤ recheck_heading_rad along the path.
   internal::Recheck rc = internal::DenseRecheck(*model, si, *path, req.recheck_position_m, req.recheck_heading_rad);
   if (!rc.all_valid && req.simplify) {
-    rc = internal::DenseRecheck(*model, si, planned, req.recheck_position_m, req.recheck_heading_rad);
+    // The planner's path with only its vertices joined where a checked motion allows: each new
+    // motion is checked at the re-check's own points, so it passes (or, failing that, the path as
+    // planned).
+    og::PathGeometric reduced(planned);
+    og::PathSimplifier(si, pdef->getGoal(), pdef->getOptimizationObjective()).reduceVertices(reduced);
+    rc = internal::DenseRecheck(*model, si, reduced, req.recheck_position_m, req.recheck_heading_rad);
+    if (!rc.all_valid) rc = internal::DenseRecheck(*model, si, planned, req.recheck_position_m, req.recheck_heading_rad);
     rep.simplified = false;
   } else {
     rep.simplified = req.simplify;
@@ -201,7 +207,7 @@ PlanReport Plan(std::shared_ptr<const PoseModel> model, const PlanRequest& req) 
     return rep;
   }
   if (req.simplify && !rep.simplified)
-    rep.message = "the simplified path failed the dense re-check; the planner's own path is returned";
+    rep.message = "the simplified path failed the dense re-check; the planner's own path is returned, its vertices joined where a checked motion allows";
   rep.status = PlanStatus::kFound;
   return rep;
 }

@@ -57,7 +57,8 @@ struct PlanReport {
   std::optional<size_t> min_isg_index{};
   double planning_time_s{0.0};
   /// Whether the path returned is the simplified one: false when simplification was off, or when the
-  /// simplified path failed the dense re-check and the planner's own path (which passed it) is returned.
+  /// simplified path failed the dense re-check and the planner's own path (which passes it) is
+  /// returned, its vertices joined where a checked motion allows.
   bool simplified{false};
   std::map<std::string, std::int64_t> rejected;       ///< states rejected during planning, by reason
   PoseVerdict start_verdict, goal_verdict;
