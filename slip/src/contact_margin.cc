@@ -715,6 +715,24 @@ std::optional<VectorXd> FrictionlessBalance(const Problem& P) {
   return y;
 }
 
+// A neighbouring state's active set, as cone indices of this input: its cones at the largest
+// fraction, and those without force.
+ActiveSet ActiveSetOf(const ContactMarginInput& in, const ContactMarginResult& near) {
+  ActiveSet S;
+  double total = 0.0;
+  for (const Vector3d& f : near.force_N) total += f.norm();
+  for (size_t i = 0, cone = 0; i < in.contacts.size(); ++i) {
+    if (!(in.contacts[i].mu_s > 0.0)) continue;
+    if (near.force_N[i].norm() <= kApexForce * total) {
+      S.apex.push_back(static_cast<int>(cone));
+    } else if (near.fraction[i] >= *near.rho * (1.0 - 1e-6)) {
+      S.J.push_back(static_cast<int>(cone));
+    }
+    ++cone;
+  }
+  return S;
+}
+
 // A start for the polish from another state's forces (scaled units, projected on this state's
 // equilibrium: Z has orthonormal columns).
 VectorXd StartFrom(const Problem& P, const ContactMarginInput& in, const LoadScale& ls,
@@ -772,19 +790,7 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
   // A neighbouring state's optimum: the polish from its forces, which needs no interior point.
   if (opt.polish && !out.polished && near && near->ok() && near->force_N.size() == in.contacts.size() &&
       near->fraction.size() == in.contacts.size()) {
-    // The neighbour's active set: its cones at the largest fraction, and those without force.
-    ActiveSet hint;
-    double total = 0.0;
-    for (const Vector3d& f : near->force_N) total += f.norm();
-    for (size_t i = 0, cone = 0; i < in.contacts.size(); ++i) {
-      if (!(in.contacts[i].mu_s > 0.0)) continue;
-      if (near->force_N[i].norm() <= kApexForce * total) {
-        hint.apex.push_back(static_cast<int>(cone));
-      } else if (near->fraction[i] >= *near->rho * (1.0 - 1e-6)) {
-        hint.J.push_back(static_cast<int>(cone));
-      }
-      ++cone;
-    }
+    const ActiveSet hint = ActiveSetOf(in, *near);
     const Polished pk = PolishKkt(P, StartFrom(P, in, ls, near->force_N), kPolishBand, &hint);
     out.newton_steps += pk.steps;
     if (pk.ok) {

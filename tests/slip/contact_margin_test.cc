@@ -201,23 +201,30 @@ TEST(ContactMargin, TwoWheelsAndTheEndEffectorAreThePapersIndex) {
 }
 
 // Contact sets the paper has no case for: a diagonal split, three surfaces, three wheels on two.
+// A random robot contact state: tilted surfaces of random μs under the wheels, a wheel lifted every
+// `lift_period` states, sometimes a pressing end effector, a random arm angle.
+RobotContactState RandomState(std::mt19937_64& rng, int i, int lift_period = 3) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  RobotContactState st;
+  st.robot_attitude = {Deg(15.0 * u(rng)), Deg(15.0 * u(rng))};
+  std::array<Surface, 3> s;
+  for (auto& x : s) x = {{st.robot_attitude.roll_rad + Deg(12.0 * u(rng)), st.robot_attitude.pitch_rad + Deg(12.0 * u(rng))}, 0.4 + 0.6 * u01(rng)};
+  for (int w = 0; w < 4; ++w) st.wheel_surface[w] = s[(w + i) % 3];
+  if (i % lift_period == 1) st.wheel_surface[i % 4].reset();
+  if (i % 5 == 2) {
+    st.ee = RobotContactState::EndEffector::kPressing;
+    st.ee_force_N = 40.0 * u01(rng);
+    st.ee_surface = s[0];
+  }
+  st.arm.theta1_rad = Deg(180.0 * u(rng));
+  return st;
+}
+
 TEST(ContactMargin, AnyContactSetIsBalancedAndMirrorSymmetric) {
   std::mt19937_64 rng(13);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
   int ok = 0;
   for (int i = 0; i < 400; ++i) {
-    RobotContactState st;
-    st.robot_attitude = {Deg(15.0 * u(rng)), Deg(15.0 * u(rng))};
-    std::array<Surface, 3> s;
-    for (auto& x : s) x = {{st.robot_attitude.roll_rad + Deg(12.0 * u(rng)), st.robot_attitude.pitch_rad + Deg(12.0 * u(rng))}, 0.4 + 0.6 * u01(rng)};
-    for (int w = 0; w < 4; ++w) st.wheel_surface[w] = s[(w + i) % 3];
-    if (i % 4 == 1) st.wheel_surface[i % 4].reset();
-    if (i % 5 == 2) {
-      st.ee = RobotContactState::EndEffector::kPressing;
-      st.ee_force_N = 40.0 * u01(rng);
-      st.ee_surface = s[0];
-    }
-    st.arm.theta1_rad = Deg(180.0 * u(rng));
+    const RobotContactState st = RandomState(rng, i, 4);
     const ContactMarginInput in = RobotContacts(st);
     const ContactMarginResult r = EvaluateContactMargin(in);
     if (!r.ok()) {
@@ -241,24 +248,6 @@ TEST(ContactMargin, AnyContactSetIsBalancedAndMirrorSymmetric) {
     EXPECT_NEAR(*rm.rho, *r.rho, 1e-7);
   }
   EXPECT_GT(ok, 300);
-}
-
-// A random robot contact state of the kind AnyContactSetIsBalancedAndMirrorSymmetric draws.
-RobotContactState RandomState(std::mt19937_64& rng, int i) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
-  RobotContactState st;
-  st.robot_attitude = {Deg(15.0 * u(rng)), Deg(15.0 * u(rng))};
-  std::array<Surface, 3> s;
-  for (auto& x : s) x = {{st.robot_attitude.roll_rad + Deg(12.0 * u(rng)), st.robot_attitude.pitch_rad + Deg(12.0 * u(rng))}, 0.4 + 0.6 * u01(rng)};
-  for (int w = 0; w < 4; ++w) st.wheel_surface[w] = s[(w + i) % 3];
-  if (i % 3 == 1) st.wheel_surface[i % 4].reset();
-  if (i % 5 == 2) {
-    st.ee = RobotContactState::EndEffector::kPressing;
-    st.ee_force_N = 40.0 * u01(rng);
-    st.ee_surface = s[0];
-  }
-  st.arm.theta1_rad = Deg(180.0 * u(rng));
-  return st;
 }
 
 // The KKT polish (G4) against the interior-point iteration alone, on three and four wheels: the
