@@ -67,7 +67,7 @@ void BindPlanner(py::module_& m) {
         "Plans from start to goal, each (x, y, yaw_rad), as `slipnav plan` does: dict of status "
         "(found, no_path, …), message, path (N, 3) densely re-checked, isg and distance_m per state, "
         "length_m, min_isg, planning_time_s, simplified (false where the simplified path failed the "
-        "re-check and the planner's own path is returned), rejected (states by reason), start_verdict, goal_verdict");
+        "re-check and the planner's own path, its vertices joined, is returned), rejected (states by reason), start_verdict, goal_verdict");
 }
 
 }  // namespace slipnav::python

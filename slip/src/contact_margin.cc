@@ -64,12 +64,18 @@ struct Ray {           // a frictionless contact: a + s ≥ 0
 // that are not parallel can balance anything with unbounded internal forces in wide cones.
 
 
+struct Linear {  // c(z) = row·z + c0 ≤ 0
+  RowVec row;
+  double c0{};
+};
+
 struct Problem {
   std::vector<Cone> cones;
   std::vector<Ray> rays;
   double cap{};  // normal-force cap (scaled units)
   VectorXd x0;   // a particular solution of A·x = b
   MatrixXd Z;    // null space of A (n × k)
+  std::vector<Linear> linear;  // the polish's linear constraints in z (LinearConstraints)
   int k() const { return static_cast<int>(Z.cols()); }
   int degree() const { return 3 * static_cast<int>(cones.size()) + 2 * static_cast<int>(rays.size()) + 1; }
 };
@@ -407,11 +413,6 @@ void NormalWeights(const Problem& P, const VectorXd& y, std::vector<double>* w) 
 // a nearby point; the result is kept only if every multiplier is ≥ 0 and every other constraint
 // holds, else J and K are corrected and the polish repeated, or it gives up.
 
-struct Linear {  // c(z) = row·z + c0 ≤ 0
-  RowVec row;
-  double c0{};
-};
-
 // The linear constraints of the problem: rays a ≥ 0, then every contact's cap a ≤ cap.
 std::vector<Linear> LinearConstraints(const Problem& P) {
   const int k = P.k();
@@ -571,14 +572,18 @@ bool SolveActiveSet(const Problem& P, const std::vector<Linear>& lin, const Acti
 Polished PolishKkt(const Problem& P, const VectorXd& z0, double band, const ActiveSet* hint = nullptr) {
   Polished out;
   const int k = P.k(), nc = static_cast<int>(P.cones.size());
-  const std::vector<Linear> lin = LinearConstraints(P);
+  const std::vector<Linear>& lin = P.linear;
   VectorXd z = z0.head(k);
   std::vector<double> ratio(nc, 0.0);
+  std::vector<ConeAt> at(nc);
   double rho = 0.0, total = 0.0;
-  for (int i = 0; i < nc; ++i) total += (P.x0.segment<3>(P.cones[i].offset) + P.Z.middleRows(P.cones[i].offset, 3) * z).norm();
+  for (int i = 0; i < nc; ++i) {
+    at[i] = EvaluateCone(P, P.cones[i], z);
+    total += std::hypot(at[i].a, at[i].nv);  // |f_i|: n and B are orthonormal
+  }
   ActiveSet S;
   for (int i = 0; i < nc; ++i) {
-    const ConeAt q = EvaluateCone(P, P.cones[i], z);
+    const ConeAt& q = at[i];
     if (std::hypot(q.a, q.nv) <= kApexForce * total) {
       S.apex.push_back(i);
       continue;
@@ -706,7 +711,7 @@ std::optional<VectorXd> FrictionlessBalance(const Problem& P) {
   }
   const VectorXd z = V.completeOrthogonalDecomposition().solve(rhs);
   if (!z.allFinite() || (V * z - rhs).lpNorm<Eigen::Infinity>() > 1e-12) return std::nullopt;
-  for (const Linear& l : LinearConstraints(P))
+  for (const Linear& l : P.linear)
     if (l.row.dot(z) + l.c0 > 0.0) return std::nullopt;
   for (const Cone& c : P.cones)
     if (c.n.dot(P.x0.segment<3>(c.offset) + P.Z.middleRows(c.offset, 3) * z) < 0.0) return std::nullopt;
@@ -778,6 +783,7 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     out.message = "the contacts cannot balance the load in any direction (too few contacts, or all on one line)";
     return out;
   }
+  if (opt.polish) P.linear = LinearConstraints(P);
   VectorXd best;
   const auto frictionless = [&] {
     if (const std::optional<VectorXd> y = FrictionlessBalance(P)) {
@@ -785,8 +791,9 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
       out.polished = true;
     }
   };
-  // ρ* = 0 first, unless a neighbour needed friction.
-  if (opt.polish && !(near && near->ok() && near->rho && *near->rho > 0.0)) frictionless();
+  // ρ* = 0 first, unless the neighbour needed friction (then after its polish).
+  const bool near_needs_friction = near && near->ok() && near->rho && *near->rho > 0.0;
+  if (opt.polish && !near_needs_friction) frictionless();
   // A neighbouring state's optimum: the polish from its forces, which needs no interior point.
   if (opt.polish && !out.polished && near && near->ok() && near->force_N.size() == in.contacts.size() &&
       near->fraction.size() == in.contacts.size()) {
@@ -798,7 +805,7 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
       out.polished = true;
     }
   }
-  if (opt.polish && !out.polished && near && near->ok() && near->rho && *near->rho > 0.0) frictionless();
+  if (opt.polish && !out.polished && near_needs_friction) frictionless();
   if (!out.polished) {
     // Feasible at all? The phase-I problem at rho_max, stopped at the first feasible point.
     const int ncon = static_cast<int>(P.cones.size() + P.rays.size());

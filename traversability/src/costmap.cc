@@ -49,7 +49,7 @@ constexpr int kChainCells = 16;
 void CostmapRow(const PoseEvaluator& ev, const CostmapGrid& g, const CellWindow& win, int r, Costmap* cm,
                 Verdicts* verdicts) {
   const maps::TerrainMap& map = ev.map();
-  const bool chained = ev.options().model == Model::kContactSet && !ev.options().slope_only;
+  const bool chained = ev.UsesContactSet();
   std::vector<PoseVerdict> left(static_cast<size_t>(cm->headings));  // the cell to the left, per heading
   const int first = chained ? win.col0 - win.col0 % kChainCells : win.col0;
   for (int gc = first; gc < win.col0 + cm->width; ++gc) {

@@ -273,7 +273,7 @@ PoseVerdict PoseEvaluator::EvaluateFrom(double x_m, double y_m, double yaw_rad, 
   maps::SurfaceId s1, s2;
   if (!AssignSurfaces(wc, &s1, &s2, &v)) {
     v.wheel_surface = wc.Under();
-    if (options_.model == Model::kContactSet && !options_.slope_only) {
+    if (UsesContactSet()) {
       EvaluateContactSet(yaw, wc.q_W, v.wheel_surface, near, &v);
       return v;
     }
@@ -315,7 +315,7 @@ void PoseEvaluator::EvaluateLiftedWheel(double yaw, const std::array<Eigen::Vect
                                         const std::array<maps::SurfaceId, 4>& under, const PoseVerdict* near,
                                         PoseVerdict* v) const {
   if (options_.arm_support && robot_.has_arm && SettleOnArm(yaw, q_W, under, v)) return;
-  if (options_.model == Model::kContactSet && !options_.slope_only) {
+  if (UsesContactSet()) {
     *v = PoseVerdict{};
     EvaluateContactSet(yaw, q_W, under, near, v);
     return;

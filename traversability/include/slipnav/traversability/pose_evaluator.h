@@ -85,6 +85,9 @@ class PoseEvaluator final : public PoseModel {
 
   PoseVerdict Evaluate(double x_m, double y_m, double yaw_rad) const override;
   PoseVerdict EvaluateNear(double x_m, double y_m, double yaw_rad, const PoseVerdict& near) const override;
+  /// The contact-set margin evaluates the states (Model::kContactSet, not slope_only): only then
+  /// does EvaluateNear start from its neighbour.
+  bool UsesContactSet() const { return options_.model == Model::kContactSet && !options_.slope_only; }
   double isg_threshold() const override { return options_.isg_threshold; }
   /// The terrain map's XY bounds (PoseEvaluatorOptions::map_bounds_xy where set).
   Eigen::AlignedBox2d bounds_xy() const override { return bounds_; }
@@ -128,7 +131,7 @@ class PoseEvaluator final : public PoseModel {
   void EvaluateOnArm(double yaw, const std::array<maps::SurfaceId, 4>& under, slip::SupportPair pair,
                      const ArmRest& rest, PoseVerdict* v) const;
   /// The contact-set margin of a pose with every wheel on the surface under it (Model::kContactSet);
-  /// a rest with the wheels of `near`'s chosen rest starts from its margin's optimum.
+  /// each rest starts from the margin of `near`'s rest on the same wheels, where it has one.
   void EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
                           const std::array<maps::SurfaceId, 4>& under, const PoseVerdict* near, PoseVerdict* v) const;
   /// Evaluate, from a neighbouring verdict where there is one (EvaluateNear).

@@ -77,7 +77,7 @@ class PoseModel {
   /// The verdict for the robot's origin at (x_m, y_m) in W, heading yaw_rad about Zw.
   virtual PoseVerdict Evaluate(double x_m, double y_m, double yaw_rad) const = 0;
   /// The same verdict, where the model may start from `near`, the verdict of a neighbouring state
-  /// (the previous state along a motion, the previous heading of a costmap cell): the contact-set
+  /// (the previous state along a motion, the cell to the left in a costmap): the contact-set
   /// margin's solver starts from its optimum there. Equal to Evaluate's to the solver's precision
   /// (≤ 1e-8 in Isg), not always to the last bit. By default, Evaluate.
   virtual PoseVerdict EvaluateNear(double x_m, double y_m, double yaw_rad, const PoseVerdict& near) const {
