@@ -4,6 +4,7 @@ add_library(slipnav_slip
   src/four_wheel.cc
   src/mechanics.cc
   src/contact_margin.cc
+  src/wheel_loads.cc
   src/tip_over.cc
   src/two_wheel.cc
   src/slip_evaluator.cc)

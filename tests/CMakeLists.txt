@@ -12,7 +12,8 @@ add_executable(slip_tests
   slip/robot_yaml_test.cc
   slip/mechanics_test.cc
   slip/contact_margin_test.cc
-  slip/tip_over_test.cc)
+  slip/tip_over_test.cc
+  slip/wheel_loads_test.cc)
 target_link_libraries(slip_tests PRIVATE slipnav::slip slipnav::slip_io nlohmann_json::nlohmann_json
                                          GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
 target_compile_definitions(slip_tests PRIVATE SLIPNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
