@@ -23,7 +23,8 @@ std::shared_ptr<tr::PoseEvaluator> MakeEvaluator(std::shared_ptr<const maps::Ter
                                                  const py::object& occupancy, double occupancy_resolution_m,
                                                  double edge_snap_m, bool slope_only, const py::object& arm_support,
                                                  const py::object& map_bounds, double max_roughness_m,
-                                                 double bridge_gap_m, double tip_threshold) {
+                                                 double bridge_gap_m, double tip_threshold, double contact_deflection_m,
+                                                 double height_uncertainty_m) {
   if (!map) throw py::value_error("map: None");
   tr::PoseEvaluatorOptions o;
   o.isg_threshold = threshold;
@@ -41,6 +42,8 @@ std::shared_ptr<tr::PoseEvaluator> MakeEvaluator(std::shared_ptr<const maps::Ter
   o.max_roughness_m = max_roughness_m;
   o.bridge_gap_m = bridge_gap_m;
   o.tip_threshold = tip_threshold;
+  o.contact_deflection_m = contact_deflection_m;
+  o.height_uncertainty_m = height_uncertainty_m;
   if (!occupancy.is_none()) {
     const maps::OccupancyMap occ{occupancy_resolution_m, ArrayToPoints<double>(occupancy, "occupancy")};
     o.collision = std::make_shared<const tr::BodyCollision>(occ, tr::BodyBoxFor(robot));
@@ -203,7 +206,9 @@ void BindTraversability(py::module_& m) {
            py::arg("contact_set") = false,
            py::arg("occupancy") = py::none(), py::arg("occupancy_resolution_m") = 0.05, py::arg("edge_snap_m") = 0.05,
            py::arg("slope_only") = false, py::arg("arm_support") = py::none(), py::arg("map_bounds") = py::none(),
-           py::arg("max_roughness_m") = 0.05, py::arg("bridge_gap_m") = 0.1, py::arg("tip_threshold") = 0.2)
+           py::arg("max_roughness_m") = 0.05, py::arg("bridge_gap_m") = 0.1, py::arg("tip_threshold") = 0.2,
+           py::arg("contact_deflection_m") = tr::PoseEvaluatorOptions{}.contact_deflection_m,
+           py::arg("height_uncertainty_m") = tr::PoseEvaluatorOptions{}.height_uncertainty_m)
       .def("evaluate", &tr::PoseEvaluator::Evaluate, py::arg("x"), py::arg("y"), py::arg("yaw"),
            py::call_guard<py::gil_scoped_release>())
       .def("evaluate_many", &EvaluateMany, py::arg("x"), py::arg("y"), py::arg("yaw"),

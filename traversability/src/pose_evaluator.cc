@@ -5,9 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Geometry>
 
+#include "slipnav/slip/contact_margin.h"
+#include "slipnav/slip/wheel_loads.h"
 #include "slipnav/traversability/surface_attitude.h"
 #include "tolerances.h"
 
@@ -180,35 +184,22 @@ std::array<Eigen::Vector3d, 4> GroundPoints(const maps::TerrainMap& map, const s
   return p_W;
 }
 
-// A chassis rest for the contact-set margin: its plane and which wheels touch.
-struct Rest {
-  Eigen::Vector3d n, centroid;
-  std::array<bool, 4> touching;
-};
+// The plane of a wheel triple (the wheel `drop` left out): its upward normal and the three
+// points' centroid; false where it is steeper than a chassis can stand.
+bool TriplePlane(const std::array<Eigen::Vector3d, 4>& p_W, int drop, Eigen::Vector3d* n, Eigen::Vector3d* centroid) {
+  std::array<int, 3> t{};
+  for (int w = 0, k = 0; w < 4; ++w)
+    if (w != drop) t[k++] = w;
+  *n = (p_W[t[1]] - p_W[t[0]]).cross(p_W[t[2]] - p_W[t[0]]).normalized();
+  if (n->z() < 0) *n = -*n;
+  *centroid = (p_W[t[0]] + p_W[t[1]] + p_W[t[2]]) / 3.0;
+  return n->z() > tol::kMinRestNormalZ;
+}
 
-// The chassis on all four (their plane within the compliance tolerance of each), or on three with
-// the fourth wheel's ground below their plane: every such rest is a candidate.
-std::vector<Rest> FindRests(const std::array<Eigen::Vector3d, 4>& p_W, double compliance_tol_m) {
-  std::vector<Rest> rests;
-  {
-    Eigen::Vector3d c, n;
-    if (SupportPlane(p_W, &c, &n) <= compliance_tol_m) rests.push_back({n, c, {true, true, true, true}});
-  }
-  if (!rests.empty()) return rests;
-  for (int drop = 0; drop < 4; ++drop) {
-    std::array<int, 3> t{};
-    int k = 0;
-    for (int w = 0; w < 4; ++w)
-      if (w != drop) t[k++] = w;
-    Eigen::Vector3d n = (p_W[t[1]] - p_W[t[0]]).cross(p_W[t[2]] - p_W[t[0]]).normalized();
-    if (n.z() < 0) n = -n;
-    if (!(n.z() > tol::kMinRestNormalZ)) continue;
-    if (n.dot(p_W[drop] - p_W[t[0]]) >= 0.0) continue;  // the fourth wheel's ground is above: not a rest
-    std::array<bool, 4> touching{true, true, true, true};
-    touching[drop] = false;
-    rests.push_back({n, (p_W[t[0]] + p_W[t[1]] + p_W[t[2]]) / 3.0, touching});
-  }
-  return rests;
+std::array<bool, 4> AllBut(int lifted) {
+  std::array<bool, 4> t{true, true, true, true};
+  if (lifted >= 0) t[lifted] = false;
+  return t;
 }
 
 // A wheel pair that can carry the chassis with the end effector (slip-model.md §8), and the wheels
@@ -227,6 +218,12 @@ constexpr SupportPairWheels kSupportPairs[] = {{slip::SupportPair::kRear, 2, 3, 
 PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::RobotModel robot,
                              PoseEvaluatorOptions options)
     : map_(std::move(map)), robot_(std::move(robot)), options_(options) {
+  if (!(options_.contact_deflection_m > 0.0 && std::isfinite(options_.contact_deflection_m)))
+    throw std::invalid_argument("PoseEvaluatorOptions::contact_deflection_m must be > 0 [m], got " +
+                                std::to_string(options_.contact_deflection_m));
+  if (!(options_.height_uncertainty_m >= 0.0 && std::isfinite(options_.height_uncertainty_m)))
+    throw std::invalid_argument("PoseEvaluatorOptions::height_uncertainty_m must be >= 0 [m], got " +
+                                std::to_string(options_.height_uncertainty_m));
   options_.slip.delta_model = options_.model == Model::kMechanics ? slip::DeltaModel::kMechanics : slip::DeltaModel::kRules;
   const double y = 0.5 * robot_.track_m;
   contacts_C_ = {Eigen::Vector2d(robot_.x_front_m, y), Eigen::Vector2d(robot_.x_front_m, -y),
@@ -366,13 +363,66 @@ void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, 
   CheckTipOver(slip::ContactStateOf(in), v);
 }
 
+slip::RobotContactState PoseEvaluator::RestState(double yaw, const Eigen::Vector3d& n_W, const std::array<bool, 4>& touching,
+                                                 const std::array<maps::SurfaceId, 4>& under) const {
+  slip::RobotContactState st;
+  st.robot = robot_;
+  st.robot_attitude = SurfaceAttitudeForHeading(n_W, yaw);
+  if (options_.arm_support) st.arm = *options_.arm_support;
+  for (int w = 0; w < 4; ++w) {
+    if (!touching[w]) continue;
+    const maps::PlanarSurface& sf = map_->surfaces()[under[w]];
+    st.wheel_surface[w] = slip::Surface{SurfaceAttitudeForHeading(sf.n_W, yaw), sf.mu_s};
+    st.wheel_surface_id[w] = static_cast<int>(under[w]);
+  }
+  return st;
+}
+
+std::vector<PoseEvaluator::Rest> PoseEvaluator::ChassisRests(double yaw, const std::array<Eigen::Vector3d, 4>& p_W,
+                                                             const std::array<maps::SurfaceId, 4>& under) const {
+  // The statics of compliant contacts (docs/contact-margin.md G9) in the frame of the four ground
+  // points' plane: each wheel's ground below it, the weight and F5 as the margin sees them.
+  Eigen::Vector3d c, n;
+  const double off = SupportPlane(p_W, &c, &n);
+  const slip::ContactMarginInput ci = slip::RobotContacts(RestState(yaw, n, {true, true, true, true}, under));
+  slip::ChassisSupportInput in;
+  for (int w = 0; w < 4; ++w) {
+    in.contact_xy_m[w] = ci.contacts[w].point_m.head<2>();
+    in.ground_gap_m[w] = n.dot(c - p_W[w]);
+  }
+  in.force_N = ci.force_N;
+  in.moment_Nm = ci.moment_Nm;
+  in.deflection_m = options_.contact_deflection_m;
+  in.height_uncertainty_m = options_.height_uncertainty_m;
+  const slip::ChassisSupport support = slip::SupportingWheels(in);
+  std::vector<Rest> rests;
+  for (const slip::WheelSet& set : support.candidates) {
+    const int lifted = set.Lifted();
+    Rest r{n, c, set.loaded};
+    if (lifted < 0 || TriplePlane(p_W, lifted, &r.n, &r.centroid)) rests.push_back(r);
+  }
+  // Far from coplanar, every triple the rigid chassis can take — its fourth wheel's ground below its
+  // plane, its loads (G9a) not negative — as well: a robot rocked onto one stays there.
+  if (off <= options_.compliance_tol_m) return rests;
+  for (int drop = 0; drop < 4; ++drop) {
+    Rest r{n, c, AllBut(drop)};
+    if (!TriplePlane(p_W, drop, &r.n, &r.centroid)) continue;
+    if (std::any_of(rests.begin(), rests.end(), [&](const Rest& q) { return q.touching == r.touching; })) continue;
+    if (r.n.dot(p_W[drop] - r.centroid) >= 0.0) continue;  // the fourth wheel's ground is above: not a rest
+    const std::optional<std::array<double, 4>> loads = slip::TripleLoads(in, drop);
+    if (!loads || *std::min_element(loads->begin(), loads->end()) < 0.0) continue;
+    rests.push_back(r);
+  }
+  return rests;
+}
+
 void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
                                        const std::array<maps::SurfaceId, 4>& under, const PoseVerdict* near,
                                        PoseVerdict* v) const {
   v->wheel_surface = under;
   v->single_surface = false;
   const std::array<Eigen::Vector3d, 4> p_W = GroundPoints(*map_, q_W, under);
-  const std::vector<Rest> rests = FindRests(p_W, options_.compliance_tol_m);
+  const std::vector<Rest> rests = ChassisRests(yaw, p_W, under);
   if (rests.empty()) {
     v->rejection = Rejection::kLiftedWheel;
     return;
@@ -382,16 +432,7 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
   slip::RobotContactState chosen_state;
   bool any_beyond = false;
   for (const Rest& r : rests) {
-    slip::RobotContactState st;
-    st.robot = robot_;
-    st.robot_attitude = SurfaceAttitudeForHeading(r.n, yaw);
-    if (options_.arm_support) st.arm = *options_.arm_support;
-    for (int w = 0; w < 4; ++w) {
-      if (!r.touching[w]) continue;
-      const maps::PlanarSurface& sf = map_->surfaces()[under[w]];
-      st.wheel_surface[w] = slip::Surface{SurfaceAttitudeForHeading(sf.n_W, yaw), sf.mu_s};
-      st.wheel_surface_id[w] = static_cast<int>(under[w]);
-    }
+    const slip::RobotContactState st = RestState(yaw, r.n, r.touching, under);
     slip::ContactMarginOptions mo;
     mo.rho_tolerance = tol::kContactMarginRho;
     // The neighbour's margin on the same wheels starts the solve.

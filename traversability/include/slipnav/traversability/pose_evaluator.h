@@ -25,8 +25,10 @@ enum class Model : std::uint8_t {
   kMechanics,   ///< the paper's cases with δ from the static balance (docs/mechanics-model.md)
   /// Every state by the general contact-set margin (slip/contact_margin.h, docs/contact-margin.md),
   /// four coplanar wheels included, and the states the paper's cases do not cover — a diagonal
-  /// split, three or more surfaces under the wheels, a chassis on three wheels — too. Where the
-  /// chassis could rest on either of two wheel triples, the lower margin counts. With arm_support,
+  /// split, three or more surfaces under the wheels, a chassis on three wheels — too. Which wheels
+  /// carry load is decided by the statics of compliant contacts (contact_deflection_m); where the
+  /// chassis could take more than one rest (within height_uncertainty_m, or on a ground far from
+  /// coplanar), the lowest margin counts. With arm_support,
   /// the two-wheel settling onto the end effector is the paper's (§8).
   kContactSet,
 };
@@ -39,6 +41,13 @@ struct PoseEvaluatorOptions {
   Model model{Model::kPaper};
   double isg_threshold{0.2};          ///< the paper's threshold (slip-model.md §12.2)
   double compliance_tol_m{0.01};      ///< max distance of a contact from the support plane [m]
+  /// With the contact-set model, which wheels carry load is decided by the statics of the chassis on
+  /// compliant contacts (slip/wheel_loads.h, docs/contact-margin.md G9): a contact's deflection
+  /// under a quarter of the load [m] ...
+  double contact_deflection_m{0.002};
+  /// ... and how far the map's ground under a wheel may be from the truth [m]: every wheel set the
+  /// chassis takes within it is a rest, and the lowest margin counts.
+  double height_uncertainty_m{0.001};
   /// A wheel within this distance of another surface may count as standing on it [m]: the contact
   /// patch of a real wheel, and what lets a robot cross an edge that is not exactly square to its
   /// heading (two wheels of a pair reach the edge y_t·tan(angle) apart). 0 disables it.
@@ -110,6 +119,11 @@ class PoseEvaluator final : public PoseModel {
     maps::SurfaceId support{maps::kNoSurface}, end_effector{maps::kNoSurface};
   };
 
+  /// A chassis rest for the contact-set margin: its plane and which wheels touch.
+  struct Rest {
+    Eigen::Vector3d n, centroid;
+    std::array<bool, 4> touching;
+  };
   /// Four contacts not coplanar: the two-wheel settling, the contact-set margin, or lifted_wheel.
   void EvaluateLiftedWheel(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
                            const std::array<maps::SurfaceId, 4>& under, const PoseVerdict* near, PoseVerdict* v) const;
@@ -130,6 +144,16 @@ class PoseEvaluator final : public PoseModel {
   bool PairClear(const ArmRest& rest, int lifted1, int lifted2) const;
   void EvaluateOnArm(double yaw, const std::array<maps::SurfaceId, 4>& under, slip::SupportPair pair,
                      const ArmRest& rest, PoseVerdict* v) const;
+  /// The robot state of a rest: the chassis on the plane n_W, the `touching` wheels on the surfaces
+  /// under them.
+  slip::RobotContactState RestState(double yaw, const Eigen::Vector3d& n_W, const std::array<bool, 4>& touching,
+                                    const std::array<maps::SurfaceId, 4>& under) const;
+  /// The rests the chassis can take over the ground points p_W (docs/contact-margin.md G9): the
+  /// wheel sets the statics of compliant contacts puts it on, within height_uncertainty_m; and,
+  /// where the four are not coplanar within compliance_tol_m, every wheel triple that can carry it
+  /// with its fourth wheel's ground below.
+  std::vector<Rest> ChassisRests(double yaw, const std::array<Eigen::Vector3d, 4>& p_W,
+                                 const std::array<maps::SurfaceId, 4>& under) const;
   /// The contact-set margin of a pose with every wheel on the surface under it (Model::kContactSet);
   /// each rest starts from the margin of `near`'s rest on the same wheels, where it has one.
   void EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
