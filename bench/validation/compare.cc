@@ -15,6 +15,7 @@
 
 #include "slipnav/maps/terrain_map.h"
 #include "slipnav/slip/contact_margin.h"
+#include "slipnav/slip/wheel_loads.h"
 #include "slipnav/traversability/surface_attitude.h"
 
 namespace slipnav::validation {
@@ -41,15 +42,32 @@ ErrorStats Stats(const std::vector<double>& err, const std::vector<double>& rel)
   return s;
 }
 
-// The contact-set margin in the shape of a SlipResult (slip::EvaluateSlipByContactSet), the robot's
-// contacts the wheels within 1 mm of their planes at the engine's pose and the robot's nominal
-// geometry (a rigid robot on two planes turned in two directions stands on three). Taking instead
-// the lowest margin of every wheel set within 2 mm that holds the robot (the four, and each three
-// of them) warns early: the onset within 1° in 18 of the 46 runs instead of 43.
-slip::SlipResult ContactSetResult(const slip::SlipInput& in, const SimSample& s) {
-  std::array<bool, 4> touching{};
-  for (int w = 0; w < 4; ++w) touching[w] = s.nominal_gap_m[w] < 0.001;
-  return slip::EvaluateSlipByContactSet(in, touching);
+// The contact-set margin in the shape of a SlipResult (slip::EvaluateSlipByContactSet), on the
+// wheels the statics of compliant contacts (slip/wheel_loads.h) loads: the nominal robot at the
+// engine's pose — what a model that knows the pose and the description, not the real wheels,
+// computes — its wheels as stiff as the engine's. Where the description's heights are uncertain
+// (Protocol::height_uncertainty_m), every wheel set the chassis takes within it is evaluated and
+// the lowest margin counts. The two-wheel runs stand on their pair and the end effector.
+slip::SlipResult ContactSetResult(const slip::SlipInput& in, const SimSample& s, const Protocol& p) {
+  if (p.contact_case == slip::ContactCase::kTwoWheel) return slip::EvaluateSlipByContactSet(in);
+  const slip::ContactMarginInput ci = slip::RobotContacts(slip::ContactStateOf(in));
+  slip::ChassisSupportInput cs;
+  for (int w = 0; w < 4; ++w) {
+    cs.contact_xy_m[w] = ci.contacts[w].point_m.head<2>();
+    cs.ground_gap_m[w] = s.nominal_gap_m[w];
+  }
+  cs.force_N = ci.force_N;
+  cs.moment_Nm = ci.moment_Nm;
+  cs.deflection_m = kEngineDeflection_m;
+  cs.height_uncertainty_m = p.height_uncertainty_m;
+  const slip::ChassisSupport support = slip::SupportingWheels(cs);
+  slip::SlipResult lowest;
+  lowest.status = slip::SlipStatus::kLiftOff;  // no wheel set carries the chassis: it tips
+  for (const slip::WheelSet& set : support.candidates) {
+    const slip::SlipResult r = slip::EvaluateSlipByContactSet(in, set.loaded);
+    if (r.ok() && (!lowest.ok() || *r.Isg < *lowest.Isg)) lowest = r;
+  }
+  return lowest;
 }
 
 }  // namespace
@@ -119,7 +137,7 @@ RunResult RunProtocol(const Protocol& p) {
       const SimSample& s = r.sim.samples[i];
       slip::SlipResult res;
       if (!v.contact_set) res = slip::EvaluateSlip(ModelInput(p, s, v));
-      else if (i % kContactSetStride == 0 || vr.results.empty()) res = ContactSetResult(ModelInput(p, s, v), s);
+      else if (i % kContactSetStride == 0 || vr.results.empty()) res = ContactSetResult(ModelInput(p, s, v), s, p);
       else res = vr.results.back();
       vr.results.push_back(res);
       if (!vr.onset_deg && res.ok() && *res.Isg <= 0.0) vr.onset_deg = slip::RadToDeg(s.turned_rad);
@@ -195,7 +213,7 @@ std::string RunCsv(const RunResult& r) {
 namespace {
 
 slip::SlipResult EvaluateVariant(const Protocol& p, const SimSample& s, const ModelVariant& v) {
-  return v.contact_set ? ContactSetResult(ModelInput(p, s, v), s) : slip::EvaluateSlip(ModelInput(p, s, v));
+  return v.contact_set ? ContactSetResult(ModelInput(p, s, v), s, p) : slip::EvaluateSlip(ModelInput(p, s, v));
 }
 
 }  // namespace

@@ -32,7 +32,15 @@ struct Protocol {
   SimExperiment experiment;
   slip::ContactCase contact_case{slip::ContactCase::kFront};
   slip::TwoWheelSupport two_wheel{};
+  // What the contact-set model is told of the description's accuracy: each wheel's height may be
+  // this far from the nominal robot's [m] (slip::ChassisSupportInput::height_uncertainty_m).
+  double height_uncertainty_m{0.0};
 };
+
+// The engine's contacts deflect about 1 µm under a quarter of the weight (a resting robot's wheel
+// gaps are −0.4 to −1.2 µm: solref 2 ms, solimp 0.95–0.99): the stiffness the contact-set
+// variant's statics give its wheels.
+inline constexpr double kEngineDeflection_m = 4e-6;
 
 // Tip-over: where the engine's robot first lifts its uphill wheels (both of one side more than
 // 1 mm off their plane, SimSample::wheel_contact), and where the model's tip-over margin

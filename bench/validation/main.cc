@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
         "Angles are degrees turned by the moving surface. Model variants: sum_rules is the paper "
         "(combine = sum, δ rules); load_rules uses combine = load; *_simdelta take δ1, δ2 measured in the engine; "
         "mechanics is DeltaModel::kMechanics (docs/mechanics-model.md); contact_set is the general contact-set margin "
-        "(docs/contact-margin.md) on the robot's contacts, every " << kContactSetStride << "th sample.\n\n";
+        "(docs/contact-margin.md) on the wheels the statics of compliant contacts loads (G9), every " << kContactSetStride << "th sample.\n\n";
   md << "## Onset of slip\n\nAngle turned (deg) when the engine slides and when each variant's Isg first reaches 0; the instant "
         "is the angle divided by the rate (" << kRateDegPerS << " deg/s), and the error is predicted minus simulated. "
         "⚠ marks the share of samples before the onset that the variant could not evaluate (its most frequent status). "

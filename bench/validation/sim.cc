@@ -249,6 +249,7 @@ SimSample Observe(Engine& g, const SimExperiment& e, double t, bool turning) {
       continue;
     }
     // Sums per wheel pair: the pair the protocol puts on S1 or S2 (on one plane both are the same).
+    smp.wheel_force_W[wheel] += F;
     const int pair = e.wheel_surface[wheel];
     smp.normal_sum_N[pair] += F.dot(n);
     smp.friction_W[pair] += F - F.dot(n) * n;

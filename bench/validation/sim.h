@@ -68,6 +68,8 @@ struct SimSample {
   // The same as the nominal robot would have it at the engine's pose (without wheel_dz_m): what a
   // model that knows the pose and the description, not the real wheels, computes.
   std::array<double, 4> nominal_gap_m{1e9, 1e9, 1e9, 1e9};
+  std::array<Eigen::Vector3d, 4> wheel_force_W{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                               Eigen::Vector3d::Zero()};  // each wheel's contact force on the robot (W) [N]
   double ee_normal_N{0.0};                 // end-effector contact force (two-wheel runs)
   double max_slide_mps{0.0};               // fastest wheel, relative to its surface
 };

@@ -5,9 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 #include "compare.h"
+#include "slipnav/slip/contact_margin.h"
+#include "slipnav/slip/wheel_loads.h"
 #include "protocols.h"
 
 namespace slipnav::validation {
@@ -170,10 +176,10 @@ namespace {
 
 // The compound-slope (g, gm, h, hm) and three-wheel (k, l) runs with the engine's wheels made
 // unequal, every one 1 mm above or below the description the model is given (the signs in two
-// patterns, one per run, alternating): wherever the engine slides, the contact-set margin — given
-// the wheels within 1 mm of their planes at the engine's pose and the nominal geometry, so that a
-// wheel the engine loads can be left out and one it lifts counted — is at most 0.05 by then (no
-// missed warning).
+// patterns, one per run, alternating): wherever the engine slides, the contact-set margin — the
+// nominal robot at the engine's pose, its wheels' loads decided by the statics of compliant
+// contacts (slip/wheel_loads.h), not told of the millimetre — is at most 0.05 by then (no missed
+// warning).
 TEST(Validation, UnequalWheelsMissNoWarning) {
   const size_t cs = VariantIndex("contact_set");
   const std::array<std::array<double, 4>, 2> patterns = {{{0.001, -0.001, -0.001, 0.001}, {-0.001, 0.001, 0.001, -0.001}}};
@@ -191,6 +197,73 @@ TEST(Validation, UnequalWheelsMissNoWarning) {
     EXPECT_LE(isg, 0.05) << "a missed warning: margin " << isg << " when the engine slides";
   }
   EXPECT_GE(slid, 8);
+}
+
+}  // namespace
+}  // namespace slipnav::validation
+
+namespace slipnav::validation {
+namespace {
+
+// The statics of compliant contacts (docs/contact-margin.md G9) against the engine's own wheel
+// loads: on compound-slope and three-wheel runs with the wheels 1 mm off the description, given
+// the wheels' true heights at the engine's pose and the engine's contact stiffness, at every
+// sample before the onset where the engine's robot is at rest (its wheels' loads along the chassis
+// normal sum to its weight within 0.5 %; elsewhere it rocks on a diagonal pair, which no static
+// model describes), the loads agree with the engine's to 2 % of the weight (RMS), and the wheels
+// that carry load (more than 0.5 % of it) are the engine's in 98 % of the samples — at least as
+// often as a 1 mm distance rule names them.
+TEST(Validation, CompliantStaticsGiveTheEnginesWheelLoads) {
+  const std::array<std::array<double, 4>, 2> patterns = {{{0.001, -0.001, -0.001, 0.001}, {-0.001, 0.001, 0.001, -0.001}}};
+  int k = 0;
+  for (const char* id : {"g-F0", "h-F0", "gm-F0", "k-F0", "l-F0"}) {
+    SCOPED_TRACE(id);
+    Protocol p = FindProtocol(id);
+    p.experiment.wheel_dz_m = patterns[k++ % 2];
+    const SimRun run = Simulate(p.experiment);
+    ASSERT_TRUE(run.onset.has_value());
+    double sum_sq = 0.0;
+    int n = 0, statics_agree = 0, distance_agree = 0;
+    for (size_t i = 400; i < *run.onset; i += 200) {
+      const SimSample& s = run.samples[i];
+      const slip::ContactMarginInput ci = slip::RobotContacts(slip::ContactStateOf(ModelInput(p, s, Variants()[0])));
+      const Eigen::Vector3d z_C = (Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()) *
+                                   Eigen::AngleAxisd(s.robot.pitch_rad, Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(s.robot.roll_rad, Eigen::Vector3d::UnitX()))
+                                      .toRotationMatrix()
+                                      .col(2);
+      slip::ChassisSupportInput in;
+      for (int w = 0; w < 4; ++w) {
+        in.contact_xy_m[w] = ci.contacts[w].point_m.head<2>();
+        in.ground_gap_m[w] = s.wheel_gap_m[w];
+      }
+      in.force_N = ci.force_N;
+      in.moment_Nm = ci.moment_Nm;
+      in.deflection_m = kEngineDeflection_m;
+      const slip::ChassisSupport support = slip::SupportingWheels(in);
+      ASSERT_TRUE(support.nominal) << "sample " << i;
+      const double weight = -ci.force_N.z();
+      std::array<double, 4> engine{};
+      for (int w = 0; w < 4; ++w) engine[w] = s.wheel_force_W[w].dot(z_C);
+      if (std::abs(engine[0] + engine[1] + engine[2] + engine[3] - weight) > 0.005 * weight) continue;
+      bool statics_same = true, distance_same = true;
+      for (int w = 0; w < 4; ++w) {
+        sum_sq += std::pow(support.nominal->load_N[w] - engine[w], 2) / (weight * weight);
+        const bool loaded = engine[w] > 0.005 * weight;
+        statics_same &= (support.nominal->load_N[w] > 0.005 * weight) == loaded;
+        distance_same &= (s.wheel_gap_m[w] < 0.001) == loaded;
+      }
+      ++n;
+      statics_agree += statics_same;
+      distance_agree += distance_same;
+    }
+    ASSERT_GT(n, 25);
+    EXPECT_LT(std::sqrt(sum_sq / (4.0 * n)), 0.02);
+    EXPECT_GE(statics_agree, 0.98 * n);
+    EXPECT_GE(statics_agree, distance_agree);
+    std::printf("%s: loads within %.2f %% of the weight (RMS); loaded wheels as the engine's in %d of %d samples (%d by the 1 mm rule)\n",
+                id, 100.0 * std::sqrt(sum_sq / (4.0 * n)), statics_agree, n, distance_agree);
+  }
 }
 
 }  // namespace
