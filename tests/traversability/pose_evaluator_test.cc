@@ -5,8 +5,12 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <set>
 #include <thread>
+
+#include <Eigen/Dense>
 
 #include "slipnav/maps/sim/scenes.h"
 #include "slipnav/traversability/pose_evaluator.h"
@@ -170,6 +174,69 @@ TEST(PoseEvaluator, ContactSetEvaluatesTheCrossingFarOffSquare) {
   }
   EXPECT_GT(general, 10);
   EXPECT_GT(three, 0);
+}
+
+// Which wheels carry load is decided by the statics of compliant contacts (docs/contact-margin.md
+// G9). Crossing the ramp's foot 40° off square, the four wheels' ground (from the map's heights at
+// the wheels, worked out here) is twisted out of a plane by up to centimetres: with soft contacts
+// (1 m under a quarter of the weight) the chassis stands on all four wherever the ground is within
+// the compliance tolerance of a plane (beyond it, the rigid triples count too); with stiff
+// ones (10 µm) on three wherever the ground is more than 1 mm out of a plane, and on four where all
+// four wheels stand on one plane; with the heights uncertain by 5 mm the lowest margin of the rests
+// within reach counts, never above the nominal rest's and below it somewhere.
+TEST(PoseEvaluator, ContactSetDecidesLiftedWheelsByStatics) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeRampScene(12 * kDeg, 2.0, 0.6));
+  const slip::RobotModel robot = slip::LazaroRobot();
+  const auto evaluator = [&](double deflection_m, double uncertainty_m) {
+    PoseEvaluatorOptions opt;
+    opt.model = Model::kContactSet;
+    opt.contact_deflection_m = deflection_m;
+    opt.height_uncertainty_m = uncertainty_m;
+    return PoseEvaluator(map, robot, opt);
+  };
+  const PoseEvaluator soft = evaluator(1.0, 0.0), stiff = evaluator(1e-5, 0.0), unsure = evaluator(1e-5, 0.005);
+  const double yaw = 40 * kDeg, c = std::cos(yaw), s = std::sin(yaw), half = 0.5 * robot.track_m;
+  const double cx[4] = {robot.x_front_m, robot.x_front_m, -robot.x_rear_m, -robot.x_rear_m};
+  const double cy[4] = {half, -half, half, -half};
+  int twisted = 0, planar = 0, lower = 0, soft_four = 0;
+  for (double x = -0.6; x <= 0.6; x += 0.01) {
+    // The ground's twist: the four heights' distance from their least-squares plane (one number
+    // for a parallelogram: all four are equally far, in alternating signs).
+    Eigen::Matrix<double, 4, 3> a;
+    Eigen::Vector4d z;
+    std::set<maps::SurfaceId> surfaces;
+    for (int w = 0; w < 4; ++w) {
+      const double px = x + c * cx[w] - s * cy[w], py = s * cx[w] + c * cy[w];
+      a.row(w) << 1.0, px, py;
+      z[w] = *map->HeightAt(px, py);
+      surfaces.insert(map->SurfaceAt(px, py));
+    }
+    const double twist = (a * a.colPivHouseholderQr().solve(z) - z).cwiseAbs().maxCoeff();
+    const PoseVerdict vs = soft.Evaluate(x, 0.0, yaw), vk = stiff.Evaluate(x, 0.0, yaw), vu = unsure.Evaluate(x, 0.0, yaw);
+    if (vs.contact_set && twist < PoseEvaluatorOptions{}.compliance_tol_m) {
+      ++soft_four;
+      EXPECT_EQ(std::count(vs.wheel_touching.begin(), vs.wheel_touching.end(), true), 4) << x;
+    }
+    if (!vk.contact_set) continue;
+    const auto on = std::count(vk.wheel_touching.begin(), vk.wheel_touching.end(), true);
+    if (twist > 1e-3) {
+      ++twisted;
+      EXPECT_EQ(on, 3) << x << ": twist " << twist;
+    }
+    if (surfaces.size() == 1) {
+      ++planar;
+      EXPECT_EQ(on, 4) << x;
+    }
+    ASSERT_TRUE(vu.contact_set) << x;
+    EXPECT_LE(vu.isg, vk.isg + 1e-9) << x;
+    lower += vu.isg < vk.isg - 1e-6;
+  }
+  EXPECT_GT(soft_four, 40);
+  EXPECT_GT(twisted, 20);
+  EXPECT_GT(planar, 20);
+  EXPECT_GT(lower, 0);
+  std::printf("soft: %d states on four; stiff: %d twisted on three, %d planar on four; %d lower with the heights uncertain\n",
+              soft_four, twisted, planar, lower);
 }
 
 // Along a motion over the ramp's foot, 1 cm and 0.2° a step, far off square (four wheels on two
