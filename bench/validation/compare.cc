@@ -50,15 +50,7 @@ ErrorStats Stats(const std::vector<double>& err, const std::vector<double>& rel)
 // the lowest margin counts. The two-wheel runs stand on their pair and the end effector.
 slip::SlipResult ContactSetResult(const slip::SlipInput& in, const SimSample& s, const Protocol& p) {
   if (p.contact_case == slip::ContactCase::kTwoWheel) return slip::EvaluateSlipByContactSet(in);
-  const slip::ContactMarginInput ci = slip::RobotContacts(slip::ContactStateOf(in));
-  slip::ChassisSupportInput cs;
-  for (int w = 0; w < 4; ++w) {
-    cs.contact_xy_m[w] = ci.contacts[w].point_m.head<2>();
-    cs.ground_gap_m[w] = s.nominal_gap_m[w];
-  }
-  cs.force_N = ci.force_N;
-  cs.moment_Nm = ci.moment_Nm;
-  cs.deflection_m = kEngineDeflection_m;
+  slip::ChassisSupportInput cs = ChassisSupportOf(in, s.nominal_gap_m);
   cs.height_uncertainty_m = p.height_uncertainty_m;
   const slip::ChassisSupport support = slip::SupportingWheels(cs);
   slip::SlipResult lowest;
@@ -103,6 +95,19 @@ slip::SlipInput ModelInput(const Protocol& p, const SimSample& s, const ModelVar
   if (v.delta_from_sim && s.delta_rad[0] && s.delta_rad[1])
     in.options.delta_override_rad = std::array<double, 2>{*s.delta_rad[0], *s.delta_rad[1]};
   return in;
+}
+
+slip::ChassisSupportInput ChassisSupportOf(const slip::SlipInput& in, const std::array<double, 4>& gap_m) {
+  const slip::ContactMarginInput ci = slip::RobotContacts(slip::ContactStateOf(in));
+  slip::ChassisSupportInput cs;
+  for (int w = 0; w < 4; ++w) {
+    cs.contact_xy_m[w] = ci.contacts[w].point_m.head<2>();
+    cs.ground_gap_m[w] = gap_m[w];
+  }
+  cs.force_N = ci.force_N;
+  cs.moment_Nm = ci.moment_Nm;
+  cs.deflection_m = kEngineDeflection_m;
+  return cs;
 }
 
 std::optional<double> EngineTipOnsetDeg(const SimRun& run) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sim.h"
+#include "slipnav/slip/wheel_loads.h"
 #include "slipnav/slip/slip_index.h"
 
 namespace slipnav::validation {
@@ -51,6 +52,11 @@ std::optional<double> ModelTipOnsetDeg(const Protocol& p, const SimRun& run);
 
 // The slip core's input for one logged instant.
 slip::SlipInput ModelInput(const Protocol& p, const SimSample& s, const ModelVariant& v);
+
+// The statics of compliant contacts (slip/wheel_loads.h) for a model input: its four wheels'
+// contacts and load in the robot frame, each wheel's ground `gap_m` below it (SimSample's
+// nominal_gap_m or wheel_gap_m), the engine's contact stiffness.
+slip::ChassisSupportInput ChassisSupportOf(const slip::SlipInput& in, const std::array<double, 4>& gap_m);
 
 struct ErrorStats {
   int n{0};

@@ -226,23 +226,15 @@ TEST(Validation, CompliantStaticsGiveTheEnginesWheelLoads) {
     int n = 0, statics_agree = 0, distance_agree = 0;
     for (size_t i = 400; i < *run.onset; i += 200) {
       const SimSample& s = run.samples[i];
-      const slip::ContactMarginInput ci = slip::RobotContacts(slip::ContactStateOf(ModelInput(p, s, Variants()[0])));
+      const slip::ChassisSupportInput in = ChassisSupportOf(ModelInput(p, s, Variants()[0]), s.wheel_gap_m);
       const Eigen::Vector3d z_C = (Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()) *
                                    Eigen::AngleAxisd(s.robot.pitch_rad, Eigen::Vector3d::UnitY()) *
                                    Eigen::AngleAxisd(s.robot.roll_rad, Eigen::Vector3d::UnitX()))
                                       .toRotationMatrix()
                                       .col(2);
-      slip::ChassisSupportInput in;
-      for (int w = 0; w < 4; ++w) {
-        in.contact_xy_m[w] = ci.contacts[w].point_m.head<2>();
-        in.ground_gap_m[w] = s.wheel_gap_m[w];
-      }
-      in.force_N = ci.force_N;
-      in.moment_Nm = ci.moment_Nm;
-      in.deflection_m = kEngineDeflection_m;
       const slip::ChassisSupport support = slip::SupportingWheels(in);
       ASSERT_TRUE(support.nominal) << "sample " << i;
-      const double weight = -ci.force_N.z();
+      const double weight = -in.force_N.z();
       std::array<double, 4> engine{};
       for (int w = 0; w < 4; ++w) engine[w] = s.wheel_force_W[w].dot(z_C);
       if (std::abs(engine[0] + engine[1] + engine[2] + engine[3] - weight) > 0.005 * weight) continue;
