@@ -45,6 +45,10 @@ constexpr double kPolishBand = 0.05;
 constexpr double kApexForce = 1e-5;
 // The duality gap of the Dinkelbach steps before a polish.
 constexpr double kLooseGap = 1e-5;
+// Exact Dinkelbach steps after a failed polish before a slow iteration turns to bisection.
+constexpr int kExactStepsBeforeBisection = 2;
+// Below this fraction, bisection first tests ρ* against the tolerance.
+constexpr double kSmallFraction = 1e-3;
 using VectorXd = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 using MatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxVars>;
 using RowVec = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxVars>;
@@ -656,10 +660,47 @@ Polished PolishKkt(const Problem& P, const VectorXd& z0, double band, const Acti
 // shift weighted by its current normal force (so that s measures every cone's fraction alike); its
 // optimal forces use the fraction ρ_{k+1} < ρ_k while s* < 0, and s* = 0 exactly at ρ*. Where it
 // stalls (s* ≥ 0 numerically) the bound is ρ* to the solver's precision.
+// ρ* by bisection on [0, hi], `best` a point at fraction hi: each phase-I solve at the midpoint
+// either finds forces within it (hi falls to their fraction) or certifies that none exist (lo rises
+// to it), until the two are within the tolerance; each new point is offered to the polish, which
+// ends the search where it verifies. Linear in log(hi / tolerance) whatever the problem's
+// conditioning, where the Dinkelbach steps slow down (thin cones near ρ* ≈ 0). A small hi is
+// first tested against the tolerance itself: ρ* within it of 0 is the common case there.
+VectorXd Bisect(const Problem& P, const ContactMarginInput& in, const ContactMarginOptions& opt, double hi,
+                VectorXd best, std::vector<double>* w, ContactMarginResult* out) {
+  double lo = 0.0;
+  for (int k = 0; k < 60 && hi - lo > opt.rho_tolerance; ++k) {
+    const double mid = k == 0 && hi < kSmallFraction ? opt.rho_tolerance : 0.5 * (lo + hi);
+    const PhaseOne d = Decide(P, mid, *w, best, true);
+    out->newton_steps += d.steps;
+    ++out->outer_steps;
+    if (d.verdict == Verdict::kInfeasible) {
+      lo = mid;
+      continue;
+    }
+    const double used = FractionOf(in, Forces(P, in, d.y), nullptr);
+    if (used < hi) {
+      best = d.y;
+      hi = used;
+    }
+    if (d.verdict == Verdict::kBoundary) lo = std::max(lo, std::min(mid, hi));  // ρ* at mid, within the gap
+    if (hi - lo <= opt.rho_tolerance) break;
+    const Polished pk = PolishKkt(P, best, kPolishBand);
+    out->newton_steps += pk.steps;
+    if (pk.ok && FractionOf(in, Forces(P, in, pk.z), nullptr) <= hi * (1.0 + 1e-12)) {
+      out->polished = true;
+      return pk.z;
+    }
+  }
+  return best;
+}
+
 VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const ContactMarginOptions& opt,
                           const VectorXd& feasible, std::vector<double>* w, ContactMarginResult* out) {
   VectorXd best = feasible;
   double hi = std::min(opt.rho_max, FractionOf(in, Forces(P, in, best), nullptr));
+  double last_gain = 0.0;
+  int exact_steps = 0;
   // While the polish is to end the iteration, each step needs only to bring the iterate near the
   // optimum (a loose gap); once a polish has failed, the steps are exact again.
   bool loose = opt.polish;
@@ -677,6 +718,8 @@ VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const 
     best = d.y;
     const double gain = hi - used;
     hi = used;
+    // Near ρ* = 0 the cones are thin and the steps slow: the tolerance itself is tested first.
+    if (opt.polish && hi < kSmallFraction && hi > opt.rho_tolerance) return Bisect(P, in, opt, hi, best, w, out);
     if (gain <= opt.rho_tolerance) {
       if (!loose) break;
       loose = false;
@@ -693,6 +736,11 @@ VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const 
       }
       loose = false;
     }
+    // Exact steps (the polish has failed) that keep gaining more than half of the one before
+    // converge too slowly: bisect.
+    if (opt.polish && !loose && ++exact_steps > kExactStepsBeforeBisection && gain > 0.5 * last_gain)
+      return Bisect(P, in, opt, hi, best, w, out);
+    last_gain = gain;
   }
   return best;
 }
@@ -759,6 +807,89 @@ VectorXd StartFrom(const Problem& P, const ContactMarginInput& in, const LoadSca
 
 }  // namespace
 
+namespace {
+
+// ρ*, the fractions and the residual of the forces in `out` (scaled back to newtons), and the status.
+void Finish(const ContactMarginInput& in, const ContactMarginOptions& opt, const LoadScale& ls, ContactMarginResult* out) {
+  const double rho = FractionOf(in, out->force_N, &out->fraction);
+  Vector3d fsum = in.force_N, msum = in.moment_Nm;
+  for (size_t i = 0; i < out->force_N.size(); ++i) {
+    fsum += out->force_N[i];
+    msum += in.contacts[i].point_m.cross(out->force_N[i]);
+  }
+  out->residual_N = fsum.norm() + (msum - ls.centroid.cross(fsum)).norm() / ls.L;
+  if (!std::isfinite(rho) || rho > opt.rho_max) {
+    out->status = ContactMarginStatus::kNoEquilibrium;
+    out->message = "no contact forces with non-negative normals balance the load";
+    out->force_N.clear();
+    out->fraction.clear();
+    return;
+  }
+  out->status = ContactMarginStatus::kOk;
+  out->rho = rho;
+  out->beyond_limit = rho > 1.0;
+  out->margin = std::clamp(1.0 - rho, 0.0, 1.0);
+}
+
+// G2b: every contact on one plane (one normal n, the points in one plane normal to it), one μs, and
+// a load that is one force — the wrench the contacts must supply, (R, M) about any point, has no
+// pitch (M·R = 0), so that its line of action meets the plane at one point c. Then the forces
+// f_i = λ_i R, all parallel, λ_i ≥ 0 with Σ λ_i = 1 and Σ λ_i p_i = c (c inside the contacts'
+// hull), balance it with every contact at the fraction |R_t| / (μs R_n) of its cone; and no forces
+// need less, since Σ|t_i| ≥ |Σ t_i| = |R_t| and Σ μs N_i = μs R_n. The weight alone is one force
+// (the common case: the chassis on a single surface); a pressing end effector adds a couple.
+// Empty where any condition fails (the general solver decides).
+std::optional<std::vector<Vector3d>> SinglePlaneForces(const ContactMarginInput& in, const LoadScale& ls) {
+  const std::size_t m = in.contacts.size();
+  if (m < 3 || m > 4) return std::nullopt;
+  const PointContact& c0 = in.contacts[0];
+  const Vector3d n = c0.normal.normalized();
+  if (!(c0.mu_s > 0.0)) return std::nullopt;
+  for (const PointContact& c : in.contacts)
+    if (c.mu_s != c0.mu_s || (c.normal.normalized() - n).norm() > 1e-12 ||
+        std::abs(n.dot(c.point_m - c0.point_m)) > 1e-12 * ls.L)
+      return std::nullopt;
+  const Vector3d R = -in.force_N, M = -(in.moment_Nm - c0.point_m.cross(in.force_N));  // about p0
+  const double Rn = R.dot(n);
+  if (!(Rn > 1e-9 * R.norm()) || std::abs(M.dot(R)) > 1e-12 * R.squaredNorm() * ls.L) return std::nullopt;
+  // The line of action through the plane of the contacts: c × R = M with n·c = 0.
+  const Vector3d c_on_line = R.cross(M) / R.squaredNorm();
+  const Vector3d c = c_on_line - (n.dot(c_on_line) / Rn) * R;
+  if (((c.cross(R) - M).norm()) > 1e-9 * (M.norm() + R.norm() * ls.L)) return std::nullopt;
+  // Weights λ on the contacts with centroid c: the least-norm ones, else a triangle's barycentric.
+  const Vector3d u = Tangents(n).col(0), v = Tangents(n).col(1);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> A(3, m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vector3d q = in.contacts[i].point_m - c0.point_m;
+    A.col(i) << 1.0, u.dot(q), v.dot(q);
+  }
+  const Vector3d b(1.0, u.dot(c), v.dot(c));
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m);
+  const Eigen::Matrix3d AAt = A * A.transpose();
+  if (!(std::abs(AAt.determinant()) > 1e-18 * std::pow(ls.L, 4))) return std::nullopt;
+  lambda = A.transpose() * AAt.ldlt().solve(b);
+  if (lambda.minCoeff() < 0.0 && m == 4) {
+    bool found = false;
+    for (int drop = 0; drop < 4 && !found; ++drop) {
+      Eigen::Matrix3d T;
+      for (int i = 0, k = 0; i < 4; ++i)
+        if (i != drop) T.col(k++) = A.col(i);
+      if (!(std::abs(T.determinant()) > 1e-12 * ls.L * ls.L)) continue;
+      const Vector3d w = T.partialPivLu().solve(b);
+      if (w.minCoeff() < 0.0) continue;
+      for (int i = 0, k = 0; i < 4; ++i) lambda[i] = i == drop ? 0.0 : w[k++];
+      found = true;
+    }
+    if (!found) return std::nullopt;
+  }
+  if (lambda.minCoeff() < 0.0) return std::nullopt;  // c outside the hull: it tips
+  std::vector<Vector3d> f(m);
+  for (std::size_t i = 0; i < m; ++i) f[i] = lambda[static_cast<Eigen::Index>(i)] * R;
+  return f;
+}
+
+}  // namespace
+
 ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const ContactMarginOptions& opt) {
   return EvaluateContactMargin(in, opt, nullptr);
 }
@@ -777,6 +908,13 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     out.fraction.assign(in.contacts.size(), 0.0);
     return out;
   }
+  if (opt.polish)
+    if (std::optional<std::vector<Vector3d>> f = SinglePlaneForces(in, ls)) {
+      out.force_N = std::move(*f);
+      out.single_plane = true;
+      Finish(in, opt, ls, &out);
+      return out;
+    }
   Problem P;
   if (!BuildProblem(in, opt, ls, &P)) {
     out.status = ContactMarginStatus::kNoEquilibrium;
@@ -821,24 +959,7 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
   }
   out.force_N = Forces(P, in, best);
   for (Vector3d& f : out.force_N) f *= ls.scale;
-  const double rho = FractionOf(in, out.force_N, &out.fraction);
-  Vector3d fsum = in.force_N, msum = in.moment_Nm;
-  for (size_t i = 0; i < out.force_N.size(); ++i) {
-    fsum += out.force_N[i];
-    msum += in.contacts[i].point_m.cross(out.force_N[i]);
-  }
-  out.residual_N = fsum.norm() + (msum - ls.centroid.cross(fsum)).norm() / ls.L;
-  if (!std::isfinite(rho) || rho > opt.rho_max) {
-    out.status = ContactMarginStatus::kNoEquilibrium;
-    out.message = "no contact forces with non-negative normals balance the load";
-    out.force_N.clear();
-    out.fraction.clear();
-    return out;
-  }
-  out.status = ContactMarginStatus::kOk;
-  out.rho = rho;
-  out.beyond_limit = rho > 1.0;
-  out.margin = std::clamp(1.0 - rho, 0.0, 1.0);
+  Finish(in, opt, ls, &out);
   return out;
 }
 

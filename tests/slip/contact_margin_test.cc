@@ -250,6 +250,49 @@ TEST(ContactMargin, AnyContactSetIsBalancedAndMirrorSymmetric) {
   EXPECT_GT(ok, 300);
 }
 
+// On one plane with one μs and the weight alone, ρ* is the single-plane closed form tan θ / μs
+// (slip-model.md I4; cos θ = cos φ cos α for a plane rolled by φ and pitched by α), on three wheels
+// or four and in any arm pose: G2b gives it without an iteration, and the interior-point iteration
+// agrees. A pressing end effector adds a couple, and the general solver answers, as the iteration.
+TEST(ContactMargin, OnOnePlaneTheWeightAloneNeedsTanThetaOverMu) {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  ContactMarginOptions reference;
+  reference.polish = false;
+  int closed = 0, pressing = 0;
+  for (int i = 0; i < 300; ++i) {
+    RobotContactState st;
+    st.robot_attitude = {Deg(25.0 * u(rng)), Deg(25.0 * u(rng))};
+    const Surface plane{st.robot_attitude, 0.4 + 0.6 * u01(rng)};
+    for (auto& w : st.wheel_surface) w = plane;
+    if (i % 3 == 1) st.wheel_surface[i % 4].reset();
+    st.arm.theta1_rad = Deg(180.0 * u(rng));
+    const bool press = i % 4 == 3;
+    if (press) {
+      st.ee = RobotContactState::EndEffector::kPressing;
+      st.ee_force_N = 10.0 + 30.0 * u01(rng);
+      st.ee_surface = plane;
+    }
+    const ContactMarginInput in = RobotContacts(st);
+    const ContactMarginResult fast = EvaluateContactMargin(in), ipm = EvaluateContactMargin(in, reference);
+    ASSERT_EQ(fast.status, ipm.status) << "case " << i << ": " << fast.message << " / " << ipm.message;
+    if (!fast.ok()) continue;
+    ExpectBalanced(in, fast);
+    EXPECT_NEAR(*fast.rho, *ipm.rho, 1e-8 * std::max(1.0, *ipm.rho)) << "case " << i;
+    if (press) {
+      pressing += !fast.single_plane;
+      continue;
+    }
+    ++closed;
+    const double theta = std::acos(std::cos(st.robot_attitude.roll_rad) * std::cos(st.robot_attitude.pitch_rad));
+    EXPECT_TRUE(fast.single_plane) << "case " << i;
+    EXPECT_EQ(fast.newton_steps, 0);
+    EXPECT_NEAR(*fast.rho, std::tan(theta) / plane.mu_s, 1e-12) << "case " << i;
+  }
+  EXPECT_GT(closed, 150);
+  EXPECT_GT(pressing, 50);
+}
+
 // The KKT polish (G4) against the interior-point iteration alone, on three and four wheels: the
 // same verdict and ρ*, and the polish ends most solves.
 TEST(ContactMargin, ThePolishGivesTheInteriorPointAnswer) {

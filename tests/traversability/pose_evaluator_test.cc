@@ -241,7 +241,8 @@ TEST(PoseEvaluator, ContactSetDecidesLiftedWheelsByStatics) {
 
 // Along a motion over the ramp's foot, 1 cm and 0.2° a step, far off square (four wheels on two
 // planes, diagonal splits, three-wheel rests): each state evaluated from the one before gives the
-// verdict of its cold evaluation, Isg to 1e-8, and most of them without an interior-point solve.
+// verdict of its cold evaluation, Isg to 1e-8, and most of them without an interior-point solve
+// (by the polish from the previous state, or in closed form on one plane).
 TEST(PoseEvaluator, EvaluateNearGivesTheColdVerdictAlongAMotion) {
   PoseEvaluatorOptions opt;
   opt.model = Model::kContactSet;
@@ -257,7 +258,7 @@ TEST(PoseEvaluator, EvaluateNearGivesTheColdVerdictAlongAMotion) {
     EXPECT_EQ(near.wheel_touching, cold.wheel_touching) << x;
     if (near.contact_set && i > 0) {
       ++states;
-      polish_alone += near.contact_set->polished && near.contact_set->outer_steps == 0;
+      polish_alone += (near.contact_set->polished || near.contact_set->single_plane) && near.contact_set->outer_steps == 0;
       three += std::count(near.wheel_touching.begin(), near.wheel_touching.end(), false) == 1;
     }
     prev = near;

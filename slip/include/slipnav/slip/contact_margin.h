@@ -75,6 +75,7 @@ struct ContactMarginResult {
   int newton_steps{0};              ///< total interior-point Newton steps (cost)
   int outer_steps{0};               ///< phase-I solves of the Dinkelbach iteration
   bool polished{false};             ///< the KKT polish gave ρ* (G4)
+  bool single_plane{false};         ///< ρ* in closed form: one plane, one μs, a load that is one force (G2b)
 
   bool ok() const { return status == ContactMarginStatus::kOk; }
 };
