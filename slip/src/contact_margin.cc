@@ -929,6 +929,7 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
       out.polished = true;
     }
   };
+  std::optional<VectorXd> near_start;
   // ρ* = 0 first, unless the neighbour needed friction (then after its polish).
   const bool near_needs_friction = near && near->ok() && near->rho && *near->rho > 0.0;
   if (opt.polish && !near_needs_friction) frictionless();
@@ -936,7 +937,8 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
   if (opt.polish && !out.polished && near && near->ok() && near->force_N.size() == in.contacts.size() &&
       near->fraction.size() == in.contacts.size()) {
     const ActiveSet hint = ActiveSetOf(in, *near);
-    const Polished pk = PolishKkt(P, StartFrom(P, in, ls, near->force_N), kPolishBand, &hint);
+    near_start = StartFrom(P, in, ls, near->force_N);
+    const Polished pk = PolishKkt(P, *near_start, kPolishBand, &hint);
     out.newton_steps += pk.steps;
     if (pk.ok) {
       best = pk.z;
@@ -944,6 +946,22 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     }
   }
   if (opt.polish && !out.polished && near_needs_friction) frictionless();
+  // Where the polish from the neighbour failed, its forces (on this state's equilibrium) still start
+  // the Dinkelbach steps near ρ*, if they are within the cones at some fraction and the bounds.
+  if (!out.polished && near_start) {
+    const double f = FractionOf(in, Forces(P, in, *near_start), nullptr);
+    const bool inside = std::all_of(P.linear.begin(), P.linear.end(),
+                                    [&](const Linear& l) { return l.row.dot(near_start->head(P.k())) + l.c0 <= 0.0; });
+    if (inside && std::isfinite(f) && f <= std::min(opt.rho_limit, opt.rho_max)) {
+      const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
+      std::vector<double> w(ncon, 1.0);
+      best = MinimiseFraction(P, in, opt, *near_start, &w, &out);
+      out.force_N = Forces(P, in, best);
+      for (Vector3d& fi : out.force_N) fi *= ls.scale;
+      Finish(in, opt, ls, &out);
+      return out;
+    }
+  }
   if (!out.polished) {
     // Feasible at all? The phase-I problem at rho_max, stopped at the first feasible point.
     const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
@@ -954,6 +972,21 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
       out.status = ContactMarginStatus::kNoEquilibrium;
       out.message = "no contact forces with non-negative normals balance the load (tipping, or a contact would have to pull)";
       return out;
+    }
+    // Where ρ* above rho_limit is not needed, one phase-I solve at rho_limit either certifies it
+    // (the answer) or gives a start below it.
+    if (opt.rho_limit < opt.rho_max && FractionOf(in, Forces(P, in, top.y), nullptr) > opt.rho_limit) {
+      const PhaseOne below = Decide(P, opt.rho_limit, w, top.y, true);
+      out.newton_steps += below.steps;
+      if (below.verdict == Verdict::kInfeasible) {
+        out.status = ContactMarginStatus::kOk;
+        out.rho = opt.rho_limit;
+        out.margin = std::clamp(1.0 - opt.rho_limit, 0.0, 1.0);
+        out.beyond_limit = opt.rho_limit >= 1.0;
+        out.limit_only = true;
+        return out;
+      }
+      if (below.verdict == Verdict::kFeasible) top.y = below.y;
     }
     best = MinimiseFraction(P, in, opt, top.y, &w, &out);
   }

@@ -293,6 +293,38 @@ TEST(ContactMargin, OnOnePlaneTheWeightAloneNeedsTanThetaOverMu) {
   EXPECT_GT(pressing, 50);
 }
 
+// With rho_limit = 1 (all a caller needs of a rest that cannot hold), a state whose ρ* exceeds it
+// ends with that certified, and every other state gives the same ρ* as without the limit.
+TEST(ContactMargin, ALimitCertifiesTheStatesBeyondIt) {
+  std::mt19937_64 rng(41);
+  ContactMarginOptions limited;
+  limited.rho_limit = 1.0;
+  int beyond = 0, within = 0;
+  for (int i = 0; i < 600; ++i) {
+    RobotContactState st = RandomState(rng, i);
+    st.robot_attitude.roll_rad *= 2.5;  // steeper, so that some states need more than the cones
+    for (auto& w : st.wheel_surface)
+      if (w) w->attitude.roll_rad *= 2.5;
+    const ContactMarginInput in = RobotContacts(st);
+    const ContactMarginResult exact = EvaluateContactMargin(in), r = EvaluateContactMargin(in, limited);
+    ASSERT_EQ(r.status, exact.status) << "case " << i;
+    if (!exact.ok()) continue;
+    if (*exact.rho > 1.0 + 1e-9) {
+      ++beyond;
+      EXPECT_TRUE(r.beyond_limit) << "case " << i;
+      EXPECT_EQ(*r.margin, 0.0);
+      if (r.limit_only) EXPECT_EQ(*r.rho, 1.0);
+      else EXPECT_NEAR(*r.rho, *exact.rho, 1e-8 * *exact.rho) << "case " << i;
+    } else if (*exact.rho < 1.0 - 1e-9) {
+      ++within;
+      EXPECT_FALSE(r.limit_only) << "case " << i;
+      EXPECT_NEAR(*r.rho, *exact.rho, 1e-8) << "case " << i;
+    }
+  }
+  EXPECT_GT(beyond, 20);
+  EXPECT_GT(within, 200);
+}
+
 // The KKT polish (G4) against the interior-point iteration alone, on three and four wheels: the
 // same verdict and ρ*, and the polish ends most solves.
 TEST(ContactMargin, ThePolishGivesTheInteriorPointAnswer) {

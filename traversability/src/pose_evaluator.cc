@@ -196,6 +196,29 @@ bool TriplePlane(const std::array<Eigen::Vector3d, 4>& p_W, int drop, Eigen::Vec
   return n->z() > tol::kMinRestNormalZ;
 }
 
+// A neighbour's margin on the wheels `touching` (RobotContacts' order: the touching wheels, FL to
+// RR): its force and fraction for each wheel it also stood on, none for the others; false where it
+// has no forces for every one of its wheels.
+bool CarryOver(const PoseVerdict::RestMargin& from, const std::array<bool, 4>& touching,
+               slip::ContactMarginResult* out) {
+  const slip::ContactMarginResult& m = from.margin;
+  const auto on = std::count(from.touching.begin(), from.touching.end(), true);
+  if (!m.ok() || !m.rho || m.force_N.size() != static_cast<std::size_t>(on) || m.fraction.size() != m.force_N.size())
+    return false;
+  *out = slip::ContactMarginResult{};
+  out->status = slip::ContactMarginStatus::kOk;
+  out->rho = m.rho;
+  for (int w = 0, i = 0; w < 4; ++w) {
+    const bool had = from.touching[w];
+    if (touching[w]) {
+      out->force_N.push_back(had ? m.force_N[i] : Eigen::Vector3d::Zero());
+      out->fraction.push_back(had ? m.fraction[i] : 0.0);
+    }
+    i += had;
+  }
+  return true;
+}
+
 std::array<bool, 4> AllBut(int lifted) {
   std::array<bool, 4> t{true, true, true, true};
   if (lifted >= 0) t[lifted] = false;
@@ -435,11 +458,17 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
     const slip::RobotContactState st = RestState(yaw, r.n, r.touching, under);
     slip::ContactMarginOptions mo;
     mo.rho_tolerance = tol::kContactMarginRho;
-    // The neighbour's margin on the same wheels starts the solve.
+    mo.rho_limit = 1.0;  // a rest that needs more than the whole cones is not one the robot holds
+    // The neighbour's margin on the same wheels starts the solve; else its margin on other wheels,
+    // carried over wheel by wheel (no force on a wheel it lifted).
     const slip::ContactMarginResult* from = nullptr;
-    if (near)
+    slip::ContactMarginResult carried;
+    if (near) {
       for (const PoseVerdict::RestMargin& rm : near->rest_margins)
         if (rm.touching == r.touching) from = &rm.margin;
+      if (!from && !near->rest_margins.empty() && CarryOver(near->rest_margins.front(), r.touching, &carried))
+        from = &carried;
+    }
     const slip::ContactMarginResult m = slip::EvaluateContactMargin(slip::RobotContacts(st), mo, from);
     if (m.ok()) v->rest_margins.push_back({r.touching, m});
     // A rest the robot cannot hold even with the whole of every cone (ρ* > 1: it would tip onto

@@ -21,6 +21,7 @@
 /// (tests/slip/contact_margin_reference.py).
 /// Any frame will do, as long as every vector of one input is in it; SI units.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +56,10 @@ struct ContactMarginOptions {
   /// conditions of the cones at the largest fraction, from an interior-point iterate near ρ* or
   /// from a neighbouring state's forces. Off: the interior-point iteration alone (the reference).
   bool polish{true};
+  /// Above this fraction ρ* is not needed (≥ 1: a rest that cannot hold is all a caller must know):
+  /// once a solve certifies ρ* > rho_limit it stops, with `limit_only` set, `rho` = rho_limit (a
+  /// lower bound) and no forces. Infinite: ρ* always.
+  double rho_limit{std::numeric_limits<double>::infinity()};
 };
 
 enum class ContactMarginStatus {
@@ -76,6 +81,7 @@ struct ContactMarginResult {
   int outer_steps{0};               ///< phase-I solves of the Dinkelbach iteration
   bool polished{false};             ///< the KKT polish gave ρ* (G4)
   bool single_plane{false};         ///< ρ* in closed form: one plane, one μs, a load that is one force (G2b)
+  bool limit_only{false};           ///< ρ* > ContactMarginOptions::rho_limit, certified; `rho` is that bound
 
   bool ok() const { return status == ContactMarginStatus::kOk; }
 };
