@@ -49,6 +49,9 @@ constexpr double kLooseGap = 1e-5;
 constexpr int kExactStepsBeforeBisection = 2;
 // Below this fraction, bisection first tests ρ* against the tolerance.
 constexpr double kSmallFraction = 1e-3;
+// The barrier's first weight for a phase-I solve started from a previous step's point, near the
+// boundary it left: the central path there, not the analytic centre (t = 1) [1].
+constexpr double kWarmT0 = 2500.0;
 using VectorXd = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
 using MatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxVars>;
 using RowVec = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxVars>;
@@ -193,7 +196,7 @@ struct PhaseOne {
 // With stop_when_feasible, returns at the first iterate with s < 0; else runs to the duality gap
 // `gap` (1e-10; looser before a polish).
 PhaseOne Decide(const Problem& P, double rho, const std::vector<double>& w, VectorXd y, bool stop_when_feasible,
-                double gap = 1e-10) {
+                double gap = 1e-10, double t0 = 1.0) {
   const int n = P.k() + 1;
   const Affine A = MakeAffine(P, rho, w);
   {
@@ -211,7 +214,7 @@ PhaseOne Decide(const Problem& P, double rho, const std::vector<double>& w, Vect
   const double m = P.degree();
   VectorXd g(n), dy(n);
   MatrixXd H(n, n);
-  for (double t = 1.0;; t *= 50.0) {
+  for (double t = t0;; t *= 50.0) {
     for (int it = 0; it < 100; ++it) {  // centring
       if (stop_when_feasible && y(n - 1) < 0.0) {
         out.verdict = Verdict::kFeasible;
@@ -696,7 +699,7 @@ VectorXd Bisect(const Problem& P, const ContactMarginInput& in, const ContactMar
 }
 
 VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const ContactMarginOptions& opt,
-                          const VectorXd& feasible, std::vector<double>* w, ContactMarginResult* out) {
+                          const VectorXd& feasible, std::vector<double>* w, ContactMarginResult* out, bool warm = false) {
   VectorXd best = feasible;
   double hi = std::min(opt.rho_max, FractionOf(in, Forces(P, in, best), nullptr));
   double last_gain = 0.0;
@@ -706,7 +709,7 @@ VectorXd MinimiseFraction(const Problem& P, const ContactMarginInput& in, const 
   bool loose = opt.polish;
   for (int k = 0; k < 60 && hi > 0.0; ++k) {
     NormalWeights(P, best, w);
-    PhaseOne d = Decide(P, hi, *w, best, false, loose ? kLooseGap : 1e-10);
+    PhaseOne d = Decide(P, hi, *w, best, false, loose ? kLooseGap : 1e-10, k > 0 || warm ? kWarmT0 : 1.0);
     out->newton_steps += d.steps;
     ++out->outer_steps;
     const double used = FractionOf(in, Forces(P, in, d.y), nullptr);
@@ -955,7 +958,7 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     if (inside && std::isfinite(f) && f <= std::min(opt.rho_limit, opt.rho_max)) {
       const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
       std::vector<double> w(ncon, 1.0);
-      best = MinimiseFraction(P, in, opt, *near_start, &w, &out);
+      best = MinimiseFraction(P, in, opt, *near_start, &w, &out, true);
       out.force_N = Forces(P, in, best);
       for (Vector3d& fi : out.force_N) fi *= ls.scale;
       Finish(in, opt, ls, &out);
