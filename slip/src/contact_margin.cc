@@ -969,27 +969,32 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     // Feasible at all? The phase-I problem at rho_max, stopped at the first feasible point.
     const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
     std::vector<double> w(ncon, 1.0);
-    PhaseOne top = Decide(P, opt.rho_max, w, VectorXd::Zero(P.k() + 1), true);
-    out.newton_steps += top.steps;
+    // Where ρ* above rho_limit is not needed, the first solve is at rho_limit: forces within it
+    // start the iteration below it; else whether there are any at all decides.
+    const bool limited = opt.rho_limit < opt.rho_max;
+    PhaseOne top;
+    if (limited) {
+      top = Decide(P, opt.rho_limit, w, VectorXd::Zero(P.k() + 1), true);
+      out.newton_steps += top.steps;
+    }
+    const bool within_limit = limited && top.verdict == Verdict::kFeasible;
+    const bool beyond_limit = limited && top.verdict == Verdict::kInfeasible;
+    if (!within_limit) {
+      top = Decide(P, opt.rho_max, w, VectorXd::Zero(P.k() + 1), true);
+      out.newton_steps += top.steps;
+    }
     if (top.verdict == Verdict::kInfeasible) {
       out.status = ContactMarginStatus::kNoEquilibrium;
       out.message = "no contact forces with non-negative normals balance the load (tipping, or a contact would have to pull)";
       return out;
     }
-    // Where ρ* above rho_limit is not needed, one phase-I solve at rho_limit either certifies it
-    // (the answer) or gives a start below it.
-    if (opt.rho_limit < opt.rho_max && FractionOf(in, Forces(P, in, top.y), nullptr) > opt.rho_limit) {
-      const PhaseOne below = Decide(P, opt.rho_limit, w, top.y, true);
-      out.newton_steps += below.steps;
-      if (below.verdict == Verdict::kInfeasible) {
-        out.status = ContactMarginStatus::kOk;
-        out.rho = opt.rho_limit;
-        out.margin = std::clamp(1.0 - opt.rho_limit, 0.0, 1.0);
-        out.beyond_limit = opt.rho_limit >= 1.0;
-        out.limit_only = true;
-        return out;
-      }
-      if (below.verdict == Verdict::kFeasible) top.y = below.y;
+    if (beyond_limit) {  // forces exist, but none within rho_limit: certified
+      out.status = ContactMarginStatus::kOk;
+      out.rho = opt.rho_limit;
+      out.margin = std::clamp(1.0 - opt.rho_limit, 0.0, 1.0);
+      out.beyond_limit = opt.rho_limit >= 1.0;
+      out.limit_only = true;
+      return out;
     }
     best = MinimiseFraction(P, in, opt, top.y, &w, &out);
   }
