@@ -325,6 +325,28 @@ TEST(ContactMargin, ALimitCertifiesTheStatesBeyondIt) {
   EXPECT_GT(within, 200);
 }
 
+// Fewer contacts never need less friction: a triple's optimal forces, with none on the fourth
+// wheel, balance the same load on four (what lets traversability skip the four wheels' rest once
+// a triple on the same plane holds).
+TEST(ContactMargin, ThreeWheelsOfFourNeverNeedLessFriction) {
+  std::mt19937_64 rng(43);
+  int compared = 0;
+  for (int i = 0; i < 300; ++i) {
+    RobotContactState four = RandomState(rng, 3 * i);  // i·3 % 3 == 0: no wheel lifted
+    const ContactMarginResult all = EvaluateContactMargin(RobotContacts(four));
+    for (int lifted = 0; lifted < 4; ++lifted) {
+      RobotContactState three = four;
+      three.wheel_surface[lifted].reset();
+      const ContactMarginResult some = EvaluateContactMargin(RobotContacts(three));
+      if (!some.ok()) continue;
+      ASSERT_TRUE(all.ok()) << "case " << i;
+      EXPECT_LE(*all.rho, *some.rho + 1e-9) << "case " << i << " lifted " << lifted;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 300);
+}
+
 // The KKT polish (G4) against the interior-point iteration alone, on three and four wheels: the
 // same verdict and ρ*, and the polish ends most solves.
 TEST(ContactMargin, ThePolishGivesTheInteriorPointAnswer) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -419,10 +420,15 @@ std::vector<PoseEvaluator::Rest> PoseEvaluator::ChassisRests(double yaw, const s
   in.height_uncertainty_m = options_.height_uncertainty_m;
   const slip::ChassisSupport support = slip::SupportingWheels(in);
   std::vector<Rest> rests;
+  // The nominal rest on its own plane; the others the band adds (the heights off by at most
+  // height_uncertainty_m, so their planes are no better known than within it) on the nominal one:
+  // then a triple and the four share one attitude, and the triple never needs less friction.
   for (const slip::WheelSet& set : support.candidates) {
     const int lifted = set.Lifted();
     Rest r{n, c, set.loaded};
-    if (lifted < 0 || TriplePlane(p_W, lifted, &r.n, &r.centroid)) rests.push_back(r);
+    if (!rests.empty()) r = {rests.front().n, rests.front().centroid, set.loaded};
+    else if (lifted >= 0 && !TriplePlane(p_W, lifted, &r.n, &r.centroid)) continue;
+    rests.push_back(r);
   }
   // Far from coplanar, every triple the rigid chassis can take — its fourth wheel's ground below its
   // plane, its loads (G9a) not negative — as well: a robot rocked onto one stays there.
@@ -454,7 +460,20 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
   const Rest* chosen = nullptr;
   slip::RobotContactState chosen_state;
   bool any_beyond = false;
-  for (const Rest& r : rests) {
+  // Fewer wheels on the same plane never need less friction (the others' forces, with none on the
+  // wheel left out, balance the same load): once a triple holds, the four on its plane cannot be
+  // the lowest margin. Triples first.
+  std::vector<const Rest*> order;
+  for (const Rest& r : rests) order.push_back(&r);
+  std::stable_partition(order.begin(), order.end(), [](const Rest* r) {
+    return std::count(r->touching.begin(), r->touching.end(), false) > 0;
+  });
+  std::vector<Eigen::Vector3d> held_triple_planes;
+  for (const Rest* rp : order) {
+    const Rest& r = *rp;
+    if (std::all_of(r.touching.begin(), r.touching.end(), [](bool b) { return b; }) &&
+        std::any_of(held_triple_planes.begin(), held_triple_planes.end(), [&](const Eigen::Vector3d& q) { return q == r.n; }))
+      continue;
     const slip::RobotContactState st = RestState(yaw, r.n, r.touching, under);
     slip::ContactMarginOptions mo;
     mo.rho_tolerance = tol::kContactMarginRho;
@@ -478,6 +497,7 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
       any_beyond |= m.ok();
       continue;
     }
+    if (std::count(r.touching.begin(), r.touching.end(), false) > 0) held_triple_planes.push_back(r.n);
     if (!lowest || *m.margin < *lowest) {
       lowest = *m.margin;
       chosen = &r;

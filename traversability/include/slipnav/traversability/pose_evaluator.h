@@ -149,7 +149,8 @@ class PoseEvaluator final : public PoseModel {
   slip::RobotContactState RestState(double yaw, const Eigen::Vector3d& n_W, const std::array<bool, 4>& touching,
                                     const std::array<maps::SurfaceId, 4>& under) const;
   /// The rests the chassis can take over the ground points p_W (docs/contact-margin.md G9): the
-  /// wheel sets the statics of compliant contacts puts it on, within height_uncertainty_m; and,
+  /// wheel sets the statics of compliant contacts puts it on, within height_uncertainty_m (the
+  /// nominal one first, on its own plane; the band's on the nominal plane); and,
   /// where the four are not coplanar within compliance_tol_m, every wheel triple that can carry it
   /// with its fourth wheel's ground below.
   std::vector<Rest> ChassisRests(double yaw, const std::array<Eigen::Vector3d, 4>& p_W,
