@@ -891,6 +891,49 @@ std::optional<std::vector<Vector3d>> SinglePlaneForces(const ContactMarginInput&
   return f;
 }
 
+// A start for the Dinkelbach steps: within the bounds, and within the cones at a finite fraction
+// no larger than rho_limit.
+bool StartsInside(const Problem& P, const ContactMarginInput& in, const ContactMarginOptions& opt, const VectorXd& y) {
+  const double f = FractionOf(in, Forces(P, in, y), nullptr);
+  const bool bounded = std::all_of(P.linear.begin(), P.linear.end(),
+                                   [&](const Linear& l) { return l.row.dot(y.head(P.k())) + l.c0 <= 0.0; });
+  return bounded && std::isfinite(f) && f <= std::min(opt.rho_limit, opt.rho_max);
+}
+
+// The cold solve (G3, G4): a first feasible point, then the Dinkelbach steps. Where ρ* above
+// rho_limit is not needed, the first phase-I solve is at rho_limit: forces within it start the
+// steps below it; else the one at rho_max decides whether there are any forces at all. Empty where
+// `out` is already the answer: no equilibrium, or ρ* certified beyond rho_limit.
+std::optional<VectorXd> SolveFromScratch(const Problem& P, const ContactMarginInput& in, const ContactMarginOptions& opt,
+                                         std::vector<double>* w, ContactMarginResult* out) {
+  const bool limited = opt.rho_limit < opt.rho_max;
+  PhaseOne top;
+  if (limited) {
+    top = Decide(P, opt.rho_limit, *w, VectorXd::Zero(P.k() + 1), true);
+    out->newton_steps += top.steps;
+  }
+  const bool within_limit = limited && top.verdict == Verdict::kFeasible;
+  const bool beyond_limit = limited && top.verdict == Verdict::kInfeasible;
+  if (!within_limit) {
+    top = Decide(P, opt.rho_max, *w, VectorXd::Zero(P.k() + 1), true);
+    out->newton_steps += top.steps;
+  }
+  if (top.verdict == Verdict::kInfeasible) {
+    out->status = ContactMarginStatus::kNoEquilibrium;
+    out->message = "no contact forces with non-negative normals balance the load (tipping, or a contact would have to pull)";
+    return std::nullopt;
+  }
+  if (beyond_limit) {  // forces exist, but none within rho_limit: certified
+    out->status = ContactMarginStatus::kOk;
+    out->rho = opt.rho_limit;
+    out->margin = std::clamp(1.0 - opt.rho_limit, 0.0, 1.0);
+    out->beyond_limit = opt.rho_limit >= 1.0;
+    out->limit_only = true;
+    return std::nullopt;
+  }
+  return MinimiseFraction(P, in, opt, top.y, w, out);
+}
+
 }  // namespace
 
 ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const ContactMarginOptions& opt) {
@@ -949,54 +992,18 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
     }
   }
   if (opt.polish && !out.polished && near_needs_friction) frictionless();
-  // Where the polish from the neighbour failed, its forces (on this state's equilibrium) still start
-  // the Dinkelbach steps near ρ*, if they are within the cones at some fraction and the bounds.
-  if (!out.polished && near_start) {
-    const double f = FractionOf(in, Forces(P, in, *near_start), nullptr);
-    const bool inside = std::all_of(P.linear.begin(), P.linear.end(),
-                                    [&](const Linear& l) { return l.row.dot(near_start->head(P.k())) + l.c0 <= 0.0; });
-    if (inside && std::isfinite(f) && f <= std::min(opt.rho_limit, opt.rho_max)) {
-      const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
-      std::vector<double> w(ncon, 1.0);
-      best = MinimiseFraction(P, in, opt, *near_start, &w, &out, true);
-      out.force_N = Forces(P, in, best);
-      for (Vector3d& fi : out.force_N) fi *= ls.scale;
-      Finish(in, opt, ls, &out);
-      return out;
-    }
-  }
   if (!out.polished) {
-    // Feasible at all? The phase-I problem at rho_max, stopped at the first feasible point.
-    const int ncon = static_cast<int>(P.cones.size() + P.rays.size());
-    std::vector<double> w(ncon, 1.0);
-    // Where ρ* above rho_limit is not needed, the first solve is at rho_limit: forces within it
-    // start the iteration below it; else whether there are any at all decides.
-    const bool limited = opt.rho_limit < opt.rho_max;
-    PhaseOne top;
-    if (limited) {
-      top = Decide(P, opt.rho_limit, w, VectorXd::Zero(P.k() + 1), true);
-      out.newton_steps += top.steps;
+    // Where the polish from the neighbour failed, its forces (on this state's equilibrium) still
+    // start the Dinkelbach steps near ρ*, if they are within the cones at some fraction and the
+    // bounds; else the solve starts from scratch.
+    std::vector<double> w(P.cones.size() + P.rays.size(), 1.0);
+    if (near_start && StartsInside(P, in, opt, *near_start)) {
+      best = MinimiseFraction(P, in, opt, *near_start, &w, &out, true);
+    } else {
+      std::optional<VectorXd> y = SolveFromScratch(P, in, opt, &w, &out);
+      if (!y) return out;
+      best = *y;
     }
-    const bool within_limit = limited && top.verdict == Verdict::kFeasible;
-    const bool beyond_limit = limited && top.verdict == Verdict::kInfeasible;
-    if (!within_limit) {
-      top = Decide(P, opt.rho_max, w, VectorXd::Zero(P.k() + 1), true);
-      out.newton_steps += top.steps;
-    }
-    if (top.verdict == Verdict::kInfeasible) {
-      out.status = ContactMarginStatus::kNoEquilibrium;
-      out.message = "no contact forces with non-negative normals balance the load (tipping, or a contact would have to pull)";
-      return out;
-    }
-    if (beyond_limit) {  // forces exist, but none within rho_limit: certified
-      out.status = ContactMarginStatus::kOk;
-      out.rho = opt.rho_limit;
-      out.margin = std::clamp(1.0 - opt.rho_limit, 0.0, 1.0);
-      out.beyond_limit = opt.rho_limit >= 1.0;
-      out.limit_only = true;
-      return out;
-    }
-    best = MinimiseFraction(P, in, opt, top.y, &w, &out);
   }
   out.force_N = Forces(P, in, best);
   for (Vector3d& f : out.force_N) f *= ls.scale;
