@@ -50,7 +50,7 @@ ErrorStats Stats(const std::vector<double>& err, const std::vector<double>& rel)
 // the lowest margin counts. The two-wheel runs stand on their pair and the end effector.
 slip::SlipResult ContactSetResult(const slip::SlipInput& in, const SimSample& s, const Protocol& p) {
   if (p.contact_case == slip::ContactCase::kTwoWheel) return slip::EvaluateSlipByContactSet(in);
-  slip::ChassisSupportInput cs = ChassisSupportOf(in, s.nominal_gap_m);
+  slip::ChassisSupportInput cs = EngineChassisSupport(in, s.nominal_gap_m);
   cs.height_uncertainty_m = p.height_uncertainty_m;
   const slip::ChassisSupport support = slip::SupportingWheels(cs);
   slip::SlipResult lowest;
@@ -97,17 +97,8 @@ slip::SlipInput ModelInput(const Protocol& p, const SimSample& s, const ModelVar
   return in;
 }
 
-slip::ChassisSupportInput ChassisSupportOf(const slip::SlipInput& in, const std::array<double, 4>& gap_m) {
-  const slip::ContactMarginInput ci = slip::RobotContacts(slip::ContactStateOf(in));
-  slip::ChassisSupportInput cs;
-  for (int w = 0; w < 4; ++w) {
-    cs.contact_xy_m[w] = ci.contacts[w].point_m.head<2>();
-    cs.ground_gap_m[w] = gap_m[w];
-  }
-  cs.force_N = ci.force_N;
-  cs.moment_Nm = ci.moment_Nm;
-  cs.deflection_m = kEngineDeflection_m;
-  return cs;
+slip::ChassisSupportInput EngineChassisSupport(const slip::SlipInput& in, const std::array<double, 4>& gap_m) {
+  return slip::ChassisSupportOf(slip::RobotContacts(slip::ContactStateOf(in)), gap_m, kEngineDeflection_m);
 }
 
 std::optional<double> EngineTipOnsetDeg(const SimRun& run) {

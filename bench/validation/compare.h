@@ -56,7 +56,7 @@ slip::SlipInput ModelInput(const Protocol& p, const SimSample& s, const ModelVar
 // The statics of compliant contacts (slip/wheel_loads.h) for a model input: its four wheels'
 // contacts and load in the robot frame, each wheel's ground `gap_m` below it (SimSample's
 // nominal_gap_m or wheel_gap_m), the engine's contact stiffness.
-slip::ChassisSupportInput ChassisSupportOf(const slip::SlipInput& in, const std::array<double, 4>& gap_m);
+slip::ChassisSupportInput EngineChassisSupport(const slip::SlipInput& in, const std::array<double, 4>& gap_m);
 
 struct ErrorStats {
   int n{0};

@@ -860,17 +860,17 @@ std::optional<std::vector<Vector3d>> SinglePlaneForces(const ContactMarginInput&
   const Vector3d c = c_on_line - (n.dot(c_on_line) / Rn) * R;
   if (((c.cross(R) - M).norm()) > 1e-9 * (M.norm() + R.norm() * ls.L)) return std::nullopt;
   // Weights λ on the contacts with centroid c: the least-norm ones, else a triangle's barycentric.
-  const Vector3d u = Tangents(n).col(0), v = Tangents(n).col(1);
+  const Eigen::Matrix<double, 3, 2> uv = Tangents(n);
+  const Vector3d u = uv.col(0), v = uv.col(1);
   Eigen::Matrix<double, 3, Eigen::Dynamic> A(3, m);
   for (std::size_t i = 0; i < m; ++i) {
     const Vector3d q = in.contacts[i].point_m - c0.point_m;
     A.col(i) << 1.0, u.dot(q), v.dot(q);
   }
   const Vector3d b(1.0, u.dot(c), v.dot(c));
-  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m);
   const Eigen::Matrix3d AAt = A * A.transpose();
   if (!(std::abs(AAt.determinant()) > 1e-18 * std::pow(ls.L, 4))) return std::nullopt;
-  lambda = A.transpose() * AAt.ldlt().solve(b);
+  Eigen::VectorXd lambda = A.transpose() * AAt.ldlt().solve(b);
   if (lambda.minCoeff() < 0.0 && m == 4) {
     bool found = false;
     for (int drop = 0; drop < 4 && !found; ++drop) {

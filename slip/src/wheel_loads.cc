@@ -42,6 +42,32 @@ struct Statics {
   Vector4d g, s;  // ground gaps, unit twist mode
 };
 
+// The columns of A (or entries of v) of the three wheels other than `lifted`, in WheelId order.
+Matrix3d ThreeColumns(const Eigen::Matrix<double, 3, 4>& A, int lifted) {
+  Matrix3d m;
+  for (int c = 0, j = 0; c < 4; ++c)
+    if (c != lifted) m.col(j++) = A.col(c);
+  return m;
+}
+Vector3d ThreeEntries(const Vector4d& v, int lifted) {
+  Vector3d t;
+  for (int c = 0, j = 0; c < 4; ++c)
+    if (c != lifted) t[j++] = v[c];
+  return t;
+}
+
+// G9a on the three wheels other than `lifted`: their loads (0 for `lifted`), or nullopt where the
+// three contacts are collinear.
+std::optional<std::array<double, 4>> ThreeWheelLoads(const Eigen::Matrix<double, 3, 4>& A, const Vector3d& b, int lifted) {
+  const Matrix3d At = ThreeColumns(A, lifted);
+  if (!At.allFinite() || !b.allFinite() || !(std::abs(At.determinant()) > 1e-12)) return std::nullopt;
+  const Vector3d nT = At.partialPivLu().solve(b);
+  std::array<double, 4> loads{};
+  for (int c = 0, j = 0; c < 4; ++c)
+    if (c != lifted) loads[c] = nT[j++];
+  return loads;
+}
+
 bool MakeStatics(const ChassisSupportInput& in, Statics* st) {
   for (int w = 0; w < 4; ++w) {
     st->A.col(w) << 1.0, in.contact_xy_m[w].x(), in.contact_xy_m[w].y();
@@ -56,12 +82,7 @@ bool MakeStatics(const ChassisSupportInput& in, Statics* st) {
   st->k = 0.25 * load / in.deflection_m;
   // The twist mode: the null vector of A, by cofactors (A has rank 3 for any chassis whose
   // contacts are not collinear).
-  for (int i = 0; i < 4; ++i) {
-    Matrix3d m;
-    for (int c = 0, j = 0; c < 4; ++c)
-      if (c != i) m.col(j++) = st->A.col(c);
-    st->s[i] = (i % 2 == 0 ? 1.0 : -1.0) * m.determinant();
-  }
+  for (int i = 0; i < 4; ++i) st->s[i] = (i % 2 == 0 ? 1.0 : -1.0) * ThreeColumns(st->A, i).determinant();
   const double norm = st->s.norm();
   if (!(norm > 1e-12)) return false;
   st->s /= norm;
@@ -81,32 +102,19 @@ Interval QuadInterval(const Statics& st, double gamma, Vector4d* n_eq) {
 // Three loaded, `lifted` not: its loads from G9a alone; consistent where they are ≥ 0 and the
 // lifted wheel's spring is not compressed by the chassis' plane through the other three.
 Interval TripleInterval(const Statics& st, int lifted, std::array<double, 4>* loads) {
-  Interval r;
-  Matrix3d At;
-  Vector3d gT, sT;
-  int idx[3];
-  for (int c = 0, j = 0; c < 4; ++c)
-    if (c != lifted) {
-      idx[j] = c;
-      At.col(j) = st.A.col(c);
-      gT[j] = st.g[c];
-      sT[j] = st.s[c];
-      ++j;
-    }
-  const Eigen::PartialPivLU<Matrix3d> lu(At);
-  if (!(std::abs(At.determinant()) > 1e-12)) return {kInf, -kInf};
-  const Vector3d nT = lu.solve(st.b);
-  loads->fill(0.0);
-  for (int j = 0; j < 3; ++j) {
-    (*loads)[idx[j]] = nT[j];
-    if (nT[j] < -1e-12 * st.b[0]) return {kInf, -kInf};
-  }
+  const std::optional<std::array<double, 4>> n = ThreeWheelLoads(st.A, st.b, lifted);
+  if (!n) return {kInf, -kInf};
+  *loads = *n;
+  for (int c = 0; c < 4; ++c)
+    if ((*loads)[c] < -1e-12 * st.b[0]) return {kInf, -kInf};
   // The chassis' plane h = αᵀ[1, x, y] presses each loaded spring by N/k: Aᵀ_T α = g_T + N_T / k.
-  const Eigen::PartialPivLU<Matrix3d> lut(At.transpose());
-  const Vector3d alpha = lut.solve(gT + nT / st.k);
-  const Vector3d dalpha = lut.solve(sT);
+  const Eigen::PartialPivLU<Matrix3d> lut(ThreeColumns(st.A, lifted).transpose());
+  const Vector4d n4 = Eigen::Map<const Vector4d>(loads->data());
+  const Vector3d alpha = lut.solve(ThreeEntries(st.g, lifted) + ThreeEntries(n4, lifted) / st.k);
+  const Vector3d dalpha = lut.solve(ThreeEntries(st.s, lifted));
   const Vector3d aj = st.A.col(lifted);
   // Compression at the lifted wheel, h_j − g_j, must stay ≤ 0: −(h_j − g_j) ≥ 0.
+  Interval r;
   r.KeepNonNegative(-(aj.dot(alpha) - st.g[lifted]), -(aj.dot(dalpha) - st.s[lifted]), 1e-15);
   return r;
 }
@@ -120,18 +128,23 @@ int WheelSet::Lifted() const {
 }
 
 std::optional<std::array<double, 4>> TripleLoads(const ChassisSupportInput& in, int lifted) {
-  Statics st;
-  for (int w = 0; w < 4; ++w) st.A.col(w) << 1.0, in.contact_xy_m[w].x(), in.contact_xy_m[w].y();
-  st.b << -in.force_N.z(), in.moment_Nm.y(), -in.moment_Nm.x();
-  Matrix3d At;
-  int idx[3];
-  for (int c = 0, j = 0; c < 4; ++c)
-    if (c != lifted) idx[j] = c, At.col(j++) = st.A.col(c);
-  if (!At.allFinite() || !st.b.allFinite() || !(std::abs(At.determinant()) > 1e-12)) return std::nullopt;
-  const Vector3d nT = At.partialPivLu().solve(st.b);
-  std::array<double, 4> loads{};
-  for (int j = 0; j < 3; ++j) loads[idx[j]] = nT[j];
-  return loads;
+  Eigen::Matrix<double, 3, 4> A;
+  for (int w = 0; w < 4; ++w) A.col(w) << 1.0, in.contact_xy_m[w].x(), in.contact_xy_m[w].y();
+  return ThreeWheelLoads(A, Vector3d(-in.force_N.z(), in.moment_Nm.y(), -in.moment_Nm.x()), lifted);
+}
+
+ChassisSupportInput ChassisSupportOf(const ContactMarginInput& wheels, const std::array<double, 4>& ground_gap_m,
+                                     double deflection_m, double height_uncertainty_m) {
+  ChassisSupportInput in;
+  for (int w = 0; w < 4; ++w) {
+    in.contact_xy_m[w] = wheels.contacts[static_cast<std::size_t>(w)].point_m.head<2>();
+    in.ground_gap_m[w] = ground_gap_m[w];
+  }
+  in.force_N = wheels.force_N;
+  in.moment_Nm = wheels.moment_Nm;
+  in.deflection_m = deflection_m;
+  in.height_uncertainty_m = height_uncertainty_m;
+  return in;
 }
 
 ChassisSupport SupportingWheels(const ChassisSupportInput& in) {

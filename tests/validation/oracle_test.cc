@@ -226,7 +226,7 @@ TEST(Validation, CompliantStaticsGiveTheEnginesWheelLoads) {
     int n = 0, statics_agree = 0, distance_agree = 0;
     for (size_t i = 400; i < *run.onset; i += 200) {
       const SimSample& s = run.samples[i];
-      const slip::ChassisSupportInput in = ChassisSupportOf(ModelInput(p, s, Variants()[0]), s.wheel_gap_m);
+      const slip::ChassisSupportInput in = EngineChassisSupport(ModelInput(p, s, Variants()[0]), s.wheel_gap_m);
       const Eigen::Vector3d z_C = (Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()) *
                                    Eigen::AngleAxisd(s.robot.pitch_rad, Eigen::Vector3d::UnitY()) *
                                    Eigen::AngleAxisd(s.robot.roll_rad, Eigen::Vector3d::UnitX()))

@@ -219,6 +219,10 @@ bool CarryOver(const PoseVerdict::RestMargin& from, const std::array<bool, 4>& t
   return true;
 }
 
+bool OnFour(const std::array<bool, 4>& touching) {
+  return std::all_of(touching.begin(), touching.end(), [](bool t) { return t; });
+}
+
 std::array<bool, 4> AllBut(int lifted) {
   std::array<bool, 4> t{true, true, true, true};
   if (lifted >= 0) t[lifted] = false;
@@ -407,39 +411,48 @@ std::vector<PoseEvaluator::Rest> PoseEvaluator::ChassisRests(double yaw, const s
   // points' plane: each wheel's ground below it, the weight and F5 as the margin sees them.
   Eigen::Vector3d c, n;
   const double off = SupportPlane(p_W, &c, &n);
-  const slip::ContactMarginInput ci = slip::RobotContacts(RestState(yaw, n, {true, true, true, true}, under));
-  slip::ChassisSupportInput in;
-  for (int w = 0; w < 4; ++w) {
-    in.contact_xy_m[w] = ci.contacts[w].point_m.head<2>();
-    in.ground_gap_m[w] = n.dot(c - p_W[w]);
-  }
-  in.force_N = ci.force_N;
-  in.moment_Nm = ci.moment_Nm;
-  in.deflection_m = options_.contact_deflection_m;
-  in.height_uncertainty_m = options_.height_uncertainty_m;
+  const std::array<bool, 4> four{true, true, true, true};
+  const slip::RobotContactState on_four = RestState(yaw, n, four, under);
+  const slip::ContactMarginInput ci = slip::RobotContacts(on_four);
+  std::array<double, 4> gap_m;
+  for (int w = 0; w < 4; ++w) gap_m[w] = n.dot(c - p_W[w]);
+  const slip::ChassisSupportInput in =
+      slip::ChassisSupportOf(ci, gap_m, options_.contact_deflection_m, options_.height_uncertainty_m);
   const slip::ChassisSupport support = slip::SupportingWheels(in);
   std::vector<Rest> rests;
+  // Each rest with its robot state and contact set (the four on the ground points' plane are the
+  // statics' own).
+  const auto add = [&](Eigen::Vector3d rn, Eigen::Vector3d rc, const std::array<bool, 4>& touching) {
+    if (rn == n && touching == four) {
+      rests.push_back({rn, rc, touching, on_four, ci});
+      return;
+    }
+    slip::RobotContactState st = RestState(yaw, rn, touching, under);
+    slip::ContactMarginInput contacts = slip::RobotContacts(st);
+    rests.push_back({rn, rc, touching, std::move(st), std::move(contacts)});
+  };
   // The nominal rest on its own plane; the others the band adds (the heights off by at most
   // height_uncertainty_m, so their planes are no better known than within it) on the nominal one:
   // then a triple and the four share one attitude, and the triple never needs less friction.
   for (const slip::WheelSet& set : support.candidates) {
     const int lifted = set.Lifted();
-    Rest r{n, c, set.loaded};
-    if (!rests.empty()) r = {rests.front().n, rests.front().centroid, set.loaded};
-    else if (lifted >= 0 && !TriplePlane(p_W, lifted, &r.n, &r.centroid)) continue;
-    rests.push_back(r);
+    Eigen::Vector3d rn = n, rc = c;
+    if (!rests.empty()) rn = rests.front().n, rc = rests.front().centroid;
+    else if (lifted >= 0 && !TriplePlane(p_W, lifted, &rn, &rc)) continue;
+    add(rn, rc, set.loaded);
   }
   // Far from coplanar, every triple the rigid chassis can take — its fourth wheel's ground below its
   // plane, its loads (G9a) not negative — as well: a robot rocked onto one stays there.
   if (off <= options_.compliance_tol_m) return rests;
   for (int drop = 0; drop < 4; ++drop) {
-    Rest r{n, c, AllBut(drop)};
-    if (!TriplePlane(p_W, drop, &r.n, &r.centroid)) continue;
-    if (std::any_of(rests.begin(), rests.end(), [&](const Rest& q) { return q.touching == r.touching; })) continue;
-    if (r.n.dot(p_W[drop] - r.centroid) >= 0.0) continue;  // the fourth wheel's ground is above: not a rest
+    const std::array<bool, 4> touching = AllBut(drop);
+    Eigen::Vector3d rn, rc;
+    if (!TriplePlane(p_W, drop, &rn, &rc)) continue;
+    if (std::any_of(rests.begin(), rests.end(), [&](const Rest& q) { return q.touching == touching; })) continue;
+    if (rn.dot(p_W[drop] - rc) >= 0.0) continue;  // the fourth wheel's ground is above: not a rest
     const std::optional<std::array<double, 4>> loads = slip::TripleLoads(in, drop);
     if (!loads || *std::min_element(loads->begin(), loads->end()) < 0.0) continue;
-    rests.push_back(r);
+    add(rn, rc, touching);
   }
   return rests;
 }
@@ -457,23 +470,19 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
   }
   std::optional<double> lowest;
   const Rest* chosen = nullptr;
-  slip::RobotContactState chosen_state;
   bool any_beyond = false;
   // Fewer wheels on the same plane never need less friction (the others' forces, with none on the
   // wheel left out, balance the same load): once a triple holds, the four on its plane cannot be
   // the lowest margin. Triples first.
   std::vector<const Rest*> order;
   for (const Rest& r : rests) order.push_back(&r);
-  std::stable_partition(order.begin(), order.end(), [](const Rest* r) {
-    return std::count(r->touching.begin(), r->touching.end(), false) > 0;
-  });
+  std::stable_partition(order.begin(), order.end(), [](const Rest* r) { return !OnFour(r->touching); });
   std::vector<Eigen::Vector3d> held_triple_planes;
   for (const Rest* rp : order) {
     const Rest& r = *rp;
-    if (std::all_of(r.touching.begin(), r.touching.end(), [](bool b) { return b; }) &&
+    if (OnFour(r.touching) &&
         std::any_of(held_triple_planes.begin(), held_triple_planes.end(), [&](const Eigen::Vector3d& q) { return q == r.n; }))
       continue;
-    const slip::RobotContactState st = RestState(yaw, r.n, r.touching, under);
     slip::ContactMarginOptions mo;
     mo.rho_tolerance = tol::kContactMarginRho;
     mo.rho_limit = 1.0;  // a rest that needs more than the whole cones is not one the robot holds
@@ -487,7 +496,7 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
       if (!from && !near->rest_margins.empty() && CarryOver(near->rest_margins.front(), r.touching, &carried))
         from = &carried;
     }
-    const slip::ContactMarginResult m = slip::EvaluateContactMargin(slip::RobotContacts(st), mo, from);
+    const slip::ContactMarginResult m = slip::EvaluateContactMargin(r.contacts, mo, from);
     if (m.ok()) v->rest_margins.push_back({r.touching, m});
     // A rest the robot cannot hold even with the whole of every cone (ρ* > 1: it would tip onto
     // another rest, or over — only fictitious internal forces balance it there) is not where it
@@ -496,13 +505,12 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
       any_beyond |= m.ok();
       continue;
     }
-    if (std::count(r.touching.begin(), r.touching.end(), false) > 0) held_triple_planes.push_back(r.n);
+    if (!OnFour(r.touching)) held_triple_planes.push_back(r.n);
     if (!lowest || *m.margin < *lowest) {
       lowest = *m.margin;
       chosen = &r;
-      chosen_state = st;
       v->contact_set = m;
-      v->robot = st.robot_attitude;
+      v->robot = r.state.robot_attitude;
       v->wheel_touching = r.touching;
     }
   }
@@ -514,7 +522,7 @@ void PoseEvaluator::EvaluateContactSet(double yaw, const std::array<Eigen::Vecto
   }
   v->isg = *lowest;
   v->rejection = *lowest < options_.isg_threshold ? Rejection::kBelowThreshold : Rejection::kNone;
-  CheckTipOver(chosen_state, v);
+  CheckTipOver(chosen->state, v);
   // The four contacts' centroid on the rest plane (the lifted wheel's point projected onto it).
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (const auto& p : p_W) c += (p - (chosen->n.dot(p - chosen->centroid) / chosen->n.z()) * Eigen::Vector3d::UnitZ()) / 4.0;

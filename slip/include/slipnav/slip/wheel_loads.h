@@ -30,6 +30,8 @@
 
 #include <Eigen/Core>
 
+#include "slipnav/slip/contact_margin.h"
+
 namespace slipnav::slip {
 
 /// A rigid chassis on four wheel contacts, in its frame C (the contacts at z = 0), WheelId order.
@@ -70,5 +72,12 @@ ChassisSupport SupportingWheels(const ChassisSupportInput& in);
 /// The z loads of three wheels (the one `lifted` left out) from G9a alone; nullopt where the three
 /// contacts are collinear. Negative loads mean the three cannot carry the chassis.
 std::optional<std::array<double, 4>> TripleLoads(const ChassisSupportInput& in, int lifted);
+
+/// The statics' input for a robot's four wheels as a contact set (RobotContacts of a state with
+/// every wheel on a surface and no end-effector contact: the wheels in WheelId order, in the chassis
+/// frame): their contact points and the set's load, each wheel's ground `ground_gap_m` below the
+/// contact plane.
+ChassisSupportInput ChassisSupportOf(const ContactMarginInput& wheels, const std::array<double, 4>& ground_gap_m,
+                                     double deflection_m, double height_uncertainty_m = 0.0);
 
 }  // namespace slipnav::slip

@@ -119,10 +119,13 @@ class PoseEvaluator final : public PoseModel {
     maps::SurfaceId support{maps::kNoSurface}, end_effector{maps::kNoSurface};
   };
 
-  /// A chassis rest for the contact-set margin: its plane and which wheels touch.
+  /// A chassis rest for the contact-set margin: its plane, which wheels touch, and the robot state
+  /// and contact set it gives.
   struct Rest {
     Eigen::Vector3d n, centroid;
     std::array<bool, 4> touching;
+    slip::RobotContactState state;
+    slip::ContactMarginInput contacts;
   };
   /// Four contacts not coplanar: the two-wheel settling, the contact-set margin, or lifted_wheel.
   void EvaluateLiftedWheel(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
