@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 #include <thread>
 
 #include "slipnav/maps/sim/scenes.h"
@@ -98,6 +100,76 @@ TEST(BodyCollision, SameAnswersFromSeveralThreads) {
     for (int t = 0; t < 4; ++t) ASSERT_EQ(par[t][i], serial[i]) << i;
   }
   EXPECT_GT(collisions, 100);
+}
+
+
+// The separating-axis theorem for a box (rotation R) and axis-aligned cubes, all 15 axes: the
+// candidate axes of one box pose, then the signed gap along the best one (> 0: disjoint, < 0:
+// overlapping), an oracle independent of FCL and of the broad phase.
+std::vector<Eigen::Vector3d> SeparatingAxes(const Eigen::Matrix3d& R) {
+  std::vector<Eigen::Vector3d> axes;
+  for (int i = 0; i < 3; ++i) {
+    axes.push_back(R.col(i));
+    axes.push_back(Eigen::Vector3d::Unit(i));
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector3d c = R.col(i).cross(Eigen::Vector3d::Unit(j));
+      if (c.norm() > 1e-9) axes.push_back(c.normalized());
+    }
+  }
+  return axes;
+}
+
+double BoxCubeGap(const std::vector<Eigen::Vector3d>& axes, const Eigen::Isometry3d& T, const Eigen::Vector3d& half,
+                  const Eigen::Vector3d& cube_centre, double cube_half) {
+  double gap = -1e9;
+  for (const auto& a : axes) {
+    const double ra = (T.linear().transpose() * a).cwiseAbs().dot(half), rb = a.cwiseAbs().sum() * cube_half;
+    gap = std::max(gap, std::abs((cube_centre - T.translation()).dot(a)) - ra - rb);
+  }
+  return gap;
+}
+
+TEST(BodyCollision, AgreesWithTheSeparatingAxesOfEveryCell) {
+  // Clusters of cells (boulders, posts, a low slab) and random box poses round them, tilted up to
+  // 30°: every answer equals the exact box-against-cubes test over all cells, where the box is
+  // farther than 0.1 mm from touching.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double res = 0.05;
+  std::vector<Eigen::Vector3d> cells;
+  for (int k = 0; k < 40; ++k) {
+    const int cx = static_cast<int>(u(rng) * 80) - 40, cy = static_cast<int>(u(rng) * 80) - 40;
+    const int sx = 1 + static_cast<int>(u(rng) * 6), sy = 1 + static_cast<int>(u(rng) * 6), sz = 1 + static_cast<int>(u(rng) * 8);
+    const int z0 = static_cast<int>(u(rng) * 6) - 3;
+    for (int i = 0; i < sx; ++i)
+      for (int j = 0; j < sy; ++j)
+        for (int l = 0; l < sz; ++l)
+          if (u(rng) < 0.7) cells.emplace_back((cx + i + 0.5) * res, (cy + j + 0.5) * res, (z0 + l + 0.5) * res);
+  }
+  const BodyBox box = BodyBoxFor(slip::LazaroRobot());
+  const BodyCollision c(maps::OccupancyMap{res, cells}, box);
+  const Eigen::Vector3d half(0.5 * box.length_m, 0.5 * box.width_m, 0.5 * box.height_m);
+  int hits = 0, misses = 0, checked = 0;
+  for (int q = 0; q < 20000; ++q) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d axis = Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, 0.0).normalized();
+    T.linear() = (Eigen::AngleAxisd(2 * slip::kPi * u(rng), Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(30 * kDeg * u(rng), axis)).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(4.4 * u(rng) - 2.2, 4.4 * u(rng) - 2.2, 0.8 * u(rng) - 0.3);
+    const std::vector<Eigen::Vector3d> axes = SeparatingAxes(T.linear());
+    double gap = 1e9;
+    for (const auto& p : cells)
+      if ((p - T.translation()).norm() < half.norm() + res)  // farther cells cannot touch the box
+        gap = std::min(gap, BoxCubeGap(axes, T, half, p, 0.5 * res));
+    if (std::abs(gap) < 1e-4) continue;
+    ++checked;
+    const bool expected = gap < 0.0;
+    (expected ? hits : misses) += 1;
+    ASSERT_EQ(c.InCollision(T), expected) << "query " << q << ", gap " << gap << " m";
+  }
+  EXPECT_GT(hits, 2000);
+  EXPECT_GT(misses, 2000);
+  EXPECT_GT(checked, 19000);
 }
 
 
