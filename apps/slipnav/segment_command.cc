@@ -164,7 +164,7 @@ perception::SegmentResult SegmentForCommand(const std::string& cloud_path, const
   };
   if (config_used) *config_used = config;
   try {
-    return perception::SegmentCloud(cloud, config, progress);
+    return perception::SegmentCloud(std::move(cloud), config, progress);
   } catch (const perception::InputError& e) {
     throw perception::InputError(cloud_path + ": " + e.what());
   }

@@ -2,6 +2,9 @@
 
 #include "big_vector.h"
 
+#include <algorithm>
+#include <iterator>
+
 namespace slipnav::perception::internal {
 
 BlockPool*& BlockPool::Active() {
@@ -11,6 +14,7 @@ BlockPool*& BlockPool::Active() {
 
 void BlockPool::Deactivate() {
   lent_.clear();
+  lent_bytes_ = 0;
   if (Active() == this) Active() = nullptr;
 }
 
@@ -24,6 +28,15 @@ void* BlockPool::Allocate(std::size_t bytes) {
     kept_bytes_ -= size;
     kept_.erase(it);
   } else {
+    // Fresh memory: first give back kept blocks (the largest first) that would take the pool
+    // beyond its live peak.
+    const std::size_t bound = std::max(peak_lent_bytes_, lent_bytes_ + bytes);
+    while (!kept_.empty() && kept_bytes_ + lent_bytes_ + bytes > bound) {
+      const auto largest = std::prev(kept_.end());
+      kept_bytes_ -= largest->first;
+      std::free(largest->second);
+      kept_.erase(largest);
+    }
     p = HugePageAllocator<char>::AllocateHuge(bytes);
   }
   try {
@@ -32,6 +45,8 @@ void* BlockPool::Allocate(std::size_t bytes) {
     std::free(p);
     throw;
   }
+  lent_bytes_ += size;
+  peak_lent_bytes_ = std::max(peak_lent_bytes_, lent_bytes_);
   return p;
 }
 
@@ -40,6 +55,7 @@ bool BlockPool::Deallocate(void* p) {
   if (it == lent_.end()) return false;
   const std::size_t size = it->second;
   lent_.erase(it);
+  lent_bytes_ -= size;
   try {
     kept_.emplace(size, p);
     kept_bytes_ += size;
@@ -53,6 +69,7 @@ void BlockPool::Release() {
   for (const auto& [size, p] : kept_) std::free(p);
   kept_.clear();
   kept_bytes_ = 0;
+  peak_lent_bytes_ = 0;
 }
 
 }  // namespace slipnav::perception::internal

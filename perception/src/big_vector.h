@@ -23,7 +23,9 @@ namespace slipnav::perception::internal {
 /// clouds asks for the same arrays every time: without the pool each call faults in and zeroes
 /// hundreds of MB of fresh pages). Active on one thread between Activate() and Deactivate(); a block
 /// freed while it is active is kept (best fit, for a request up to twice smaller), one freed at any
-/// other time goes back to the heap.
+/// other time goes back to the heap. The blocks lent and kept together stay within the most ever
+/// lent at once: a request that no kept block fits first frees kept blocks down to that bound, so
+/// that the pool costs no more memory than the pipeline's live peak.
 class BlockPool {
  public:
   BlockPool() = default;
@@ -47,6 +49,8 @@ class BlockPool {
   std::multimap<std::size_t, void*> kept_;      // size → block
   std::unordered_map<void*, std::size_t> lent_;  // block → size
   std::size_t kept_bytes_{0};
+  std::size_t lent_bytes_{0};
+  std::size_t peak_lent_bytes_{0};  // the most lent at once, over every activation
 };
 
 template <class T>

@@ -31,7 +31,9 @@ constexpr double kVerticalNz = 0.3;
 }  // namespace
 
 namespace {
-void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress, SegmentResult* result);
+// `consumable`: nullptr, or cloud.points itself, which the levelled points may take over.
+void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const PerceptionConfig& c,
+         const Progress& progress, SegmentResult* result);
 }  // namespace
 
 Segmenter::Segmenter(PerceptionConfig config) : config_(std::move(config)), pool_(std::make_unique<internal::BlockPool>()) {
@@ -48,6 +50,15 @@ SegmentResult Segmenter::Segment(const Cloud& cloud, const Progress& progress) {
 }
 
 void Segmenter::Segment(const Cloud& cloud, SegmentResult* result, const Progress& progress) {
+  SegmentInPool(cloud, nullptr, result, progress);
+}
+
+void Segmenter::Segment(Cloud&& cloud, SegmentResult* result, const Progress& progress) {
+  SegmentInPool(cloud, &cloud.points, result, progress);
+}
+
+void Segmenter::SegmentInPool(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, SegmentResult* result,
+                              const Progress& progress) {
   // The pool serves the internal arrays of this call only (all of them are gone when Run returns);
   // a Segmenter used from a progress callback has its own scope, and this one's resumes after it.
   if (!pool_) pool_ = std::make_unique<internal::BlockPool>();  // a moved-from Segmenter
@@ -60,7 +71,7 @@ void Segmenter::Segment(const Cloud& cloud, SegmentResult* result, const Progres
       internal::BlockPool::Active() = outer;
     }
   } scope(pool_.get());
-  Run(cloud, config_, progress, result);
+  Run(cloud, consumable, config_, progress, result);
 }
 
 std::size_t Segmenter::RetainedBytes() const { return pool_ ? pool_->KeptBytes() : 0; }
@@ -70,6 +81,12 @@ void Segmenter::ReleaseMemory() {
 
 SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress) {
   return Segmenter(c).Segment(cloud, progress);
+}
+
+SegmentResult SegmentCloud(Cloud&& cloud, const PerceptionConfig& c, const Progress& progress) {
+  SegmentResult out;
+  Segmenter(c).Segment(std::move(cloud), &out, progress);
+  return out;
 }
 
 namespace {
@@ -146,24 +163,33 @@ std::string FormatCropMiss(const PerceptionConfig& c, const std::string& cloud) 
 }
 
 // Levels the points into out->points_world and marks those inside the crop box and range.
-void LevelAndCrop(const Cloud& cloud, const PerceptionConfig& c, SegmentResult* out, internal::BigVector<char>* keep) {
+// `consumable` (cloud.points, or nullptr): the buffer the levelled points take over, rotated in place.
+void LevelAndCrop(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const PerceptionConfig& c,
+                  SegmentResult* out, internal::BigVector<char>* keep) {
   Eigen::Vector3d up;
   Eigen::Matrix3d R;
   FindUp(cloud, c.gravity, &up, &R);
   out->R_world_cloud = R;
   out->up_in_cloud = up;
   const Eigen::Matrix3f Rf = R.cast<float>();
-  internal::ReserveOnHugePages(&out->points_world, cloud.points.size());
-  out->points_world.resize(cloud.points.size());
+  const std::size_t n = cloud.points.size();
+  std::vector<Eigen::Vector3f>& world = out->points_world;
+  if (consumable) {
+    world = std::move(*consumable);
+  } else {
+    internal::ReserveOnHugePages(&world, n);
+    world.assign(cloud.points.begin(), cloud.points.end());
+  }
   const double r2 = c.max_range_m * c.max_range_m;
-  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
-    out->points_world[i] = Rf * cloud.points[i];
-    const Eigen::Vector3d p = out->points_world[i].cast<double>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f q = world[i];  // as read
+    world[i] = Rf * q;
+    const Eigen::Vector3d p = world[i].cast<double>();
     (*keep)[i] = (p.array() >= c.crop_min.array()).all() && (p.array() <= c.crop_max.array()).all() &&
-                 cloud.points[i].cast<double>().squaredNorm() <= r2;
+                 q.cast<double>().squaredNorm() <= r2;
     if (!(*keep)[i]) ++out->cropped_points;
   }
-  if (out->cropped_points == static_cast<std::int64_t>(cloud.points.size()))
+  if (out->cropped_points == static_cast<std::int64_t>(n))
     throw InputError(FormatCropMiss(c, DescribePoints(out->points_world, nullptr)));
 }
 
@@ -374,8 +400,8 @@ void LabelsAndOccupancy(const Cloud& cloud, const internal::VoxelGrid& g, const 
                         SegmentResult* out) {
   out->occupancy.resolution_m = c.octomap_resolution_m;
   out->occupancy.frame_origin_m = cloud.origin_m;
-  out->point_surface.assign(cloud.points.size(), -1);
-  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+  out->point_surface.assign(out->points_world.size(), -1);
+  for (std::size_t i = 0; i < out->points_world.size(); ++i) {
     const std::int32_t v = g.point_voxel[i];
     if (v >= 0 && !rg.outlier[v]) out->point_surface[i] = voxel_surface[v];
   }
@@ -390,7 +416,8 @@ void LabelsAndOccupancy(const Cloud& cloud, const internal::VoxelGrid& g, const 
   }
 }
 
-void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress, SegmentResult* result) {
+void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const PerceptionConfig& c,
+         const Progress& progress, SegmentResult* result) {
   const Report report = [&](std::string_view stage, double f) {
     if (progress) progress(stage, f);
   };
@@ -402,7 +429,7 @@ void Run(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress
   auto t = Clock::now();
   report("levelling", 0.0);
   internal::BigVector<char> keep(cloud.points.size(), 0);
-  LevelAndCrop(cloud, c, &out, &keep);
+  LevelAndCrop(cloud, consumable, c, &out, &keep);
   out.times.level = Since(t);
 
   PerceptionConfig cc = c;

@@ -31,8 +31,138 @@ PlaneFit FitPlane(const Moments& m) {
   return f;
 }
 
+namespace {
+
+// A kept point by its voxel's dense key (ix·ny + iy)·nz + iz over the cloud's extent, which has as
+// few bits as the extent needs (three radix passes for a 200 m field, where a fixed 21 bits an axis
+// took five). The point is carried along so that accumulation reads sequentially.
+struct Entry {
+  std::uint64_t key;
+  std::int32_t point;
+  float x, y, z;
+};
+
+struct Keys {
+  Eigen::Vector3d origin;
+  double inv;
+  std::uint64_t nx, ny, nz;
+  int bits;
+  std::uint64_t Ix(const Eigen::Vector3f& q) const { return static_cast<std::uint64_t>((q.cast<double>() - origin).x() * inv); }
+  std::uint64_t Key(const Eigen::Vector3f& q) const {
+    const Eigen::Vector3d p = q.cast<double>() - origin;
+    const auto ix = static_cast<std::uint64_t>(p.x() * inv), iy = static_cast<std::uint64_t>(p.y() * inv),
+               iz = static_cast<std::uint64_t>(p.z() * inv);
+    return (ix * ny + iy) * nz + iz;
+  }
+};
+
+// The kept points' indices slab by slab (runs of whole x rows of voxels, each of `slab_points` or
+// fewer unless one row holds more), each slab's in the input's order; `first[s]` where slab s starts
+// in `order`. One slab: `order` left empty.
+void PointsBySlab(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep, const Keys& k,
+                  std::size_t slab_points, BigVector<std::int32_t>* order, std::vector<std::size_t>* first) {
+  std::vector<std::uint32_t> per_row(k.nx, 0);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (keep[i]) {
+      ++per_row[k.Ix(pts[i])];
+      ++kept;
+    }
+  std::vector<std::int32_t> slab_of_row(k.nx, 0);
+  std::vector<std::size_t> count{0};
+  for (std::size_t r = 0; r < k.nx; ++r) {
+    if (count.back() > 0 && count.back() + per_row[r] > slab_points) count.push_back(0);
+    slab_of_row[r] = static_cast<std::int32_t>(count.size() - 1);
+    count.back() += per_row[r];
+  }
+  first->assign(count.size() + 1, 0);
+  if (count.size() < 2) return;
+  for (std::size_t s = 0; s < count.size(); ++s) (*first)[s + 1] = (*first)[s] + count[s];
+  order->resize(kept);
+  std::vector<std::size_t> next(first->begin(), first->end() - 1);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (keep[i]) (*order)[next[slab_of_row[k.Ix(pts[i])]]++] = static_cast<std::int32_t>(i);
+}
+
+// The voxels of sorted entries appended to the grid, their moments accumulated in the entries' order.
+void Accumulate(const BigVector<Entry>& a, const std::vector<float>& mu_s, bool with_mu, const Keys& k, VoxelGrid* g) {
+  std::uint64_t last = ~0ull;
+  for (const Entry& e : a) {
+    if (e.key != last) {
+      g->ijk.emplace_back(static_cast<int>(e.key / k.nz / k.ny), static_cast<int>(e.key / k.nz % k.ny),
+                          static_cast<int>(e.key % k.nz));
+      g->moments.emplace_back();
+      last = e.key;
+    }
+    const Eigen::Vector3d p = Eigen::Vector3d(e.x, e.y, e.z) - g->origin;
+    Moments& m = g->moments.back();
+    m.n += 1.0;
+    m.s += p;
+    m.ss.noalias() += p * p.transpose();
+    if (with_mu) {
+      m.mu_sum += mu_s[e.point];
+      m.mu_n += 1.0;
+    }
+    g->point_voxel[e.point] = static_cast<std::int32_t>(g->ijk.size() - 1);
+  }
+}
+
+std::size_t UniqueKeys(const BigVector<Entry>& a) {
+  std::size_t unique = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) unique += i == 0 || a[i].key != a[i - 1].key;
+  return unique;
+}
+
+// The voxels and their moments, in (ix, iy, iz) order: the kept points sorted by key (radix_sort.h;
+// accumulating in the scan order of a LiDAR instead misses the cache on every point), slab by slab
+// for a large cloud, each slab sorted twice (once for its keys alone, to count the voxels the grid
+// must hold, once for its entries) so that the grid's arrays are allocated once at their size.
+void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep, const std::vector<float>& mu_s,
+                  const Keys& k, std::size_t slab_points, VoxelGrid* g) {
+  const bool with_mu = mu_s.size() == pts.size() && !mu_s.empty();
+  BigVector<std::int32_t> order;
+  std::vector<std::size_t> first;
+  PointsBySlab(pts, keep, k, slab_points, &order, &first);
+  const std::size_t slabs = first.size() - 1;
+  const auto fill = [&](std::size_t s, BigVector<Entry>* a) {
+    a->clear();
+    const auto add = [&](std::size_t i) { a->push_back({k.Key(pts[i]), static_cast<std::int32_t>(i), pts[i].x(), pts[i].y(), pts[i].z()}); };
+    if (slabs == 1) {
+      a->reserve(pts.size());
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        if (keep[i]) add(i);
+    } else {
+      a->reserve(first[s + 1] - first[s]);
+      for (std::size_t j = first[s]; j < first[s + 1]; ++j) add(static_cast<std::size_t>(order[j]));
+    }
+    RadixSort(a, 0, k.bits, [](const Entry& e) { return e.key; });
+  };
+  BigVector<Entry> a;
+  std::size_t unique = 0;
+  if (slabs == 1) {
+    fill(0, &a);
+    unique = UniqueKeys(a);
+  } else {
+    BigVector<std::uint64_t> keys;
+    for (std::size_t s = 0; s < slabs; ++s) {
+      keys.clear();
+      for (std::size_t j = first[s]; j < first[s + 1]; ++j) keys.push_back(k.Key(pts[static_cast<std::size_t>(order[j])]));
+      RadixSort(&keys, 0, k.bits, [](std::uint64_t key) { return key; });
+      for (std::size_t i = 0; i < keys.size(); ++i) unique += i == 0 || keys[i] != keys[i - 1];
+    }
+  }
+  g->ijk.reserve(unique);
+  g->moments.reserve(unique);
+  for (std::size_t s = 0; s < slabs; ++s) {
+    if (slabs > 1) fill(s, &a);
+    Accumulate(a, mu_s, with_mu, k, g);
+  }
+}
+
+}  // namespace
+
 void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep,
-                    const std::vector<float>& mu_s, double voxel_m, VoxelGrid* g) {
+                    const std::vector<float>& mu_s, double voxel_m, VoxelGrid* g, std::size_t slab_points) {
   g->size = voxel_m;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -46,60 +176,13 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
   if ((cells.array() > kMaxCells - 2).any())
     throw std::invalid_argument("the cloud spans " + std::to_string((hi - lo).maxCoeff()) + " m: more than 2^21 voxels of " +
                                 std::to_string(voxel_m) + " m along an axis (crop it, or use larger voxels)");
-  const bool with_mu = mu_s.size() == pts.size() && !mu_s.empty();
   g->point_voxel.assign(pts.size(), -1);
   g->ijk.clear();
   g->moments.clear();
-  // Keys of the kept points, sorted (radix_sort.h): the voxels then come out in (ix, iy, iz) order
-  // — a column's voxels contiguous, neighbours near each other in memory — and their moments
-  // accumulate sequentially. (Accumulating in the scan order of a LiDAR instead misses the cache on
-  // every point.) The key is dense, (ix·ny + iy)·nz + iz over the cloud's extent, so that it has
-  // as few bits as the extent needs: three passes for a 200 m field, where a fixed 21 bits an axis
-  // took five.
-  const double inv = 1.0 / voxel_m;
-  const std::uint64_t ny = static_cast<std::uint64_t>(cells.y()) + 2, nz = static_cast<std::uint64_t>(cells.z()) + 2;
-  const std::uint64_t nx = static_cast<std::uint64_t>(cells.x()) + 2;
-  int key_bits = 1;
-  while (key_bits < 64 && (std::uint64_t{1} << key_bits) < nx * ny * nz) ++key_bits;
-  struct Entry {
-    std::uint64_t first;   // voxel key
-    std::int32_t second;   // point index
-    float x, y, z;         // the point, carried along so that accumulation reads sequentially
-  };
-  BigVector<Entry> a;
-  a.reserve(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (!keep[i]) continue;
-    const Eigen::Vector3d p = pts[i].cast<double>() - g->origin;
-    const auto ix = static_cast<std::uint64_t>(p.x() * inv), iy = static_cast<std::uint64_t>(p.y() * inv),
-               iz = static_cast<std::uint64_t>(p.z() * inv);
-    a.push_back({(ix * ny + iy) * nz + iz, static_cast<std::int32_t>(i), pts[i].x(), pts[i].y(), pts[i].z()});
-  }
-  RadixSort(&a, 0, key_bits, [](const Entry& e) { return e.first; });
-  std::size_t unique = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) unique += k == 0 || a[k].first != a[k - 1].first;
-  g->ijk.reserve(unique);
-  g->moments.reserve(unique);
-  std::uint64_t last = ~0ull;
-  for (const Entry& e : a) {
-    const std::uint64_t key = e.first;
-    const std::int32_t i = e.second;
-    if (key != last) {
-      g->ijk.emplace_back(static_cast<int>(key / nz / ny), static_cast<int>(key / nz % ny), static_cast<int>(key % nz));
-      g->moments.emplace_back();
-      last = key;
-    }
-    const Eigen::Vector3d p = Eigen::Vector3d(e.x, e.y, e.z) - g->origin;
-    Moments& m = g->moments.back();
-    m.n += 1.0;
-    m.s += p;
-    m.ss.noalias() += p * p.transpose();
-    if (with_mu) {
-      m.mu_sum += mu_s[i];
-      m.mu_n += 1.0;
-    }
-    g->point_voxel[i] = static_cast<std::int32_t>(g->ijk.size() - 1);
-  }
+  Keys k{g->origin, 1.0 / voxel_m, static_cast<std::uint64_t>(cells.x()) + 2, static_cast<std::uint64_t>(cells.y()) + 2,
+         static_cast<std::uint64_t>(cells.z()) + 2, 1};
+  while (k.bits < 64 && (std::uint64_t{1} << k.bits) < k.nx * k.ny * k.nz) ++k.bits;
+  SortedVoxels(pts, keep, mu_s, k, slab_points, g);
   // The columns: runs of voxels with the same (ix, iy), in (ix, iy) order.
   const std::size_t nv = g->ijk.size();
   BigVector<Eigen::Vector2i> col_xy;

@@ -134,10 +134,16 @@ struct VoxelGrid {
   Eigen::Vector3d WorldCentroid(std::int32_t v) const { return origin + moments[v].Mean(); }
 };
 
-/// Builds the grid from levelled points (those with keep[i] false are skipped). @throws
-/// std::invalid_argument when the extent needs more than 2^21 voxels along an axis.
+/// Points per slab of the voxel sort: a large cloud is sorted slab by slab, so that the sort's two
+/// arrays of 24 B a point hold one slab (48 MB) instead of the whole cloud.
+inline constexpr std::size_t kSlabPoints = std::size_t{1} << 20;
+
+/// Builds the grid from levelled points (those with keep[i] false are skipped); the grid is the same
+/// for any `slab_points`. @throws std::invalid_argument when the extent needs more than 2^21 voxels
+/// along an axis.
 void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& points_world, const BigVector<char>& keep,
-                    const std::vector<float>& mu_s, double voxel_m, VoxelGrid* grid);
+                    const std::vector<float>& mu_s, double voxel_m, VoxelGrid* grid,
+                    std::size_t slab_points = kSlabPoints);
 /// Neighbour lists: every voxel within `radius_m` (centre to centre), excluding itself.
 void BuildNeighbours(double radius_m, VoxelGrid* grid);
 

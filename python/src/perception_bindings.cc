@@ -124,7 +124,7 @@ Segmented Segment(const py::object& points, const std::string& up, const std::st
   Segmented s;
   {
     py::gil_scoped_release release;
-    s.rest = perception::SegmentCloud(cloud, config);
+    s.rest = perception::SegmentCloud(std::move(cloud), config);
   }
   s.map = std::make_shared<maps::TerrainMap>(std::move(s.rest.map));
   s.rest.map = {};

@@ -96,6 +96,29 @@ TEST(Segmenter, KeepsAndReusesItsWorkingMemory) {
   EXPECT_EQ(maps::io::TerrainMapToJson(segmenter.Segment(cloud).map), maps::io::TerrainMapToJson(moved.Segment(cloud).map));
 }
 
+TEST(Segmenter, TakingTheCloudsPointsGivesTheSameResult) {
+  // A tilted cloud (levelled by a given up direction): the points taken over and levelled in place
+  // are the levelled copy, and the map the one of the cloud left alone.
+  Cloud cloud = Field(12.0, 2);
+  const Eigen::Matrix3f tilt = Eigen::AngleAxisf(0.1f, Eigen::Vector3f(0.6f, 0.8f, 0.0f)).toRotationMatrix();
+  for (auto& p : cloud.points) p = tilt * p;
+  PerceptionConfig config;
+  config.gravity.mode = Gravity::Mode::kUp;
+  config.gravity.up = (tilt.cast<double>() * Eigen::Vector3d::UnitZ());
+  const SegmentResult reference = SegmentCloud(cloud, config);
+  Cloud taken = cloud;
+  ExpectSame(SegmentCloud(std::move(taken), config), reference);
+  EXPECT_TRUE(taken.points.empty());
+  // In a stream, once with the points copied and once taken.
+  Segmenter segmenter(config);
+  SegmentResult r;
+  segmenter.Segment(cloud, &r);
+  ExpectSame(r, reference);
+  Cloud again = cloud;
+  segmenter.Segment(std::move(again), &r);
+  ExpectSame(r, reference);
+}
+
 TEST(Segmenter, ASegmenterInsideAnotherOnesProgressCallback) {
   // A progress callback that segments another cloud (its own Segmenter) on the same thread: both
   // results are the one-shot ones, and the outer Segmenter still keeps its memory.

@@ -157,12 +157,19 @@ class Segmenter {
   /// The same into `result`, whose per-point vectors keep their capacity for the next call (on a
   /// throw `result` is left unspecified).
   void Segment(const Cloud& cloud, SegmentResult* result, const Progress& progress = {});
+  /// The same, taking the cloud's points: they become the result's points_world, levelled in place,
+  /// so that a large cloud is held once instead of twice (the result is the same). `cloud` is left
+  /// with no points.
+  void Segment(Cloud&& cloud, SegmentResult* result, const Progress& progress = {});
   const PerceptionConfig& config() const { return config_; }
   /// Bytes kept for the next call.
   std::size_t RetainedBytes() const;
   void ReleaseMemory();
 
  private:
+  void SegmentInPool(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, SegmentResult* result,
+                     const Progress& progress);
+
   PerceptionConfig config_;
   std::unique_ptr<internal::BlockPool> pool_;
 };
@@ -170,5 +177,8 @@ class Segmenter {
 /// Runs the pipeline once (a Segmenter of its own). @throws InputError when nothing usable is left
 /// (every point cropped, no surface found) and std::invalid_argument for a bad configuration.
 SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& config, const Progress& progress = {});
+/// The same, taking the cloud's points (Segmenter::Segment(Cloud&&, ...)): what a command that
+/// reads a cloud only to segment it uses.
+SegmentResult SegmentCloud(Cloud&& cloud, const PerceptionConfig& config, const Progress& progress = {});
 
 }  // namespace slipnav::perception
