@@ -79,14 +79,32 @@ void Segmenter::ReleaseMemory() {
   if (pool_) pool_->Release();
 }
 
+namespace {
+
+// One call: the large arrays come from the heap and go back to it as soon as they are freed (a
+// pool would keep the freed ones resident for a next call that does not come, while the result's
+// own arrays grow at the end).
+SegmentResult SegmentOnce(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const PerceptionConfig& c,
+                          const Progress& progress) {
+  ValidatePerceptionConfig(c);
+  struct NoPool {
+    internal::BlockPool* outer{internal::BlockPool::Active()};
+    NoPool() { internal::BlockPool::Active() = nullptr; }
+    ~NoPool() { internal::BlockPool::Active() = outer; }
+  } scope;
+  SegmentResult out;
+  Run(cloud, consumable, c, progress, &out);
+  return out;
+}
+
+}  // namespace
+
 SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& c, const Progress& progress) {
-  return Segmenter(c).Segment(cloud, progress);
+  return SegmentOnce(cloud, nullptr, c, progress);
 }
 
 SegmentResult SegmentCloud(Cloud&& cloud, const PerceptionConfig& c, const Progress& progress) {
-  SegmentResult out;
-  Segmenter(c).Segment(std::move(cloud), &out, progress);
-  return out;
+  return SegmentOnce(cloud, &cloud.points, c, progress);
 }
 
 namespace {
@@ -437,6 +455,11 @@ void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const Per
   internal::Regions rg;
   VoxelsAndNormals(cloud, keep, report, &cc, &g, &rg, &out);
   GrowAndRefine(g, cc, report, &rg, &out);
+  // The neighbour lists and the voxels' normals serve the growing and the refits only: they are the
+  // largest arrays after the moments, and the edges' columns come next.
+  internal::BigVector<std::int32_t>().swap(g.nb);
+  internal::BigVector<std::int32_t>().swap(g.nb_start);
+  decltype(rg.voxel_fit)().swap(rg.voxel_fit);
   const internal::GapFill fill = internal::BridgeScanGaps(g, cc, SensorXY(out, cloud), &rg);
 
   t = Clock::now();

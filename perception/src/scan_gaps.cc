@@ -221,12 +221,51 @@ bool LineLike(const VoxelGrid& g, std::int32_t v) {
   return !f.valid || f.lambda(1) / m.n < 0.25 * g.size * g.size;
 }
 
+// Appends `extra` (voxel, neighbour), sorted by voxel, to the neighbour lists, each new neighbour
+// once, in place: the lists move up from the last voxel to the first, so that no second copy of
+// them is made (they are the grid's largest array).
+void MergeNeighbours(const std::vector<std::pair<std::int32_t, std::int32_t>>& extra, VoxelGrid* g) {
+  BigVector<std::int32_t>& nb = g->nb;
+  BigVector<std::int32_t>& start = g->nb_start;
+  // Which of them are new: not in the voxel's list, nor earlier in `extra` for the same voxel.
+  std::vector<char> fresh(extra.size(), 0);
+  std::size_t added = 0;
+  for (std::size_t k = 0; k < extra.size(); ++k) {
+    const auto [v, u] = extra[k];
+    const bool listed = std::find(nb.begin() + start[v], nb.begin() + start[v + 1], u) != nb.begin() + start[v + 1];
+    bool repeated = false;
+    for (std::size_t j = k; j > 0 && extra[j - 1].first == v && !repeated; --j) repeated = fresh[j - 1] && extra[j - 1].second == u;
+    fresh[k] = !listed && !repeated;
+    added += fresh[k];
+  }
+  if (added == 0) return;
+  const std::size_t old_size = nb.size();
+  nb.resize(old_size + added);
+  // From the last voxel down: its list moves up by the new neighbours of the voxels before it
+  // and itself; the new ones follow the list.
+  std::size_t shift = added;
+  std::size_t k = extra.size();
+  for (std::size_t v = g->Size(); v-- > 0 && shift > 0;) {
+    std::size_t mine = 0;
+    std::size_t kb = k;
+    while (kb > 0 && static_cast<std::size_t>(extra[kb - 1].first) == v) --kb;
+    for (std::size_t j = kb; j < k; ++j) mine += fresh[j];
+    const std::size_t begin = static_cast<std::size_t>(start[v]), end = static_cast<std::size_t>(start[v + 1]);
+    const std::size_t base = shift - mine;  // where the list starts, relative to its old start
+    std::copy_backward(nb.begin() + begin, nb.begin() + end, nb.begin() + end + base);
+    std::size_t out = end + base;
+    for (std::size_t j = kb; j < k; ++j)
+      if (fresh[j]) nb[out++] = extra[j].second;
+    start[v + 1] = static_cast<std::int32_t>(end + shift);
+    shift = base;
+    k = kb;
+  }
+}
+
 }  // namespace
 
 void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g) {
   if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return;
-  std::vector<std::vector<std::int32_t>> extra(g->Size());
-  bool any = false;
   const ColumnMask mask(*g);
   // The march and the line tests on threads (each voxel's own slots), the lists in voxel order.
   std::vector<std::int32_t> next(g->Size(), -1);
@@ -238,24 +277,18 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
     line_v[v] = LineLike(*g, v);
     line_w[v] = LineLike(*g, w);
   });
+  // The new neighbours (voxel, neighbour), by voxel, each voxel's in the order of the rays found.
+  std::vector<std::pair<std::int32_t, std::int32_t>> extra;
   for (std::size_t i = 0; i < g->Size(); ++i) {
     const auto v = static_cast<std::int32_t>(i);
     const std::int32_t w = next[v];
     if (w < 0) continue;
-    if (line_v[v]) extra[v].push_back(w), any = true;
-    if (line_w[v]) extra[w].push_back(v), any = true;
+    if (line_v[v]) extra.emplace_back(v, w);
+    if (line_w[v]) extra.emplace_back(w, v);
   }
-  if (!any) return;
-  BigVector<std::int32_t> start(g->Size() + 1, 0), nb;
-  nb.reserve(g->nb.size() + 2 * g->Size());
-  for (std::size_t v = 0; v < g->Size(); ++v) {
-    for (int k = g->nb_start[v]; k < g->nb_start[v + 1]; ++k) nb.push_back(g->nb[k]);
-    for (const std::int32_t u : extra[v])
-      if (std::find(nb.begin() + start[v], nb.end(), u) == nb.end()) nb.push_back(u);
-    start[v + 1] = static_cast<std::int32_t>(nb.size());
-  }
-  g->nb_start = std::move(start);
-  g->nb = std::move(nb);
+  if (extra.empty()) return;
+  std::stable_sort(extra.begin(), extra.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  MergeNeighbours(extra, g);
 }
 
 GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, Regions* r) {

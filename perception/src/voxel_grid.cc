@@ -96,9 +96,7 @@ void Accumulate(const BigVector<Entry>& a, const std::vector<float>& mu_s, bool 
     }
     const Eigen::Vector3d p = Eigen::Vector3d(e.x, e.y, e.z) - g->origin;
     Moments& m = g->moments.back();
-    m.n += 1.0;
-    m.s += p;
-    m.ss.noalias() += p * p.transpose();
+    m.AddPoint(p);
     if (with_mu) {
       m.mu_sum += mu_s[e.point];
       m.mu_n += 1.0;

@@ -4,6 +4,7 @@
 // searched once.
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -37,22 +38,38 @@ void ForEachVoxel(std::size_t n, int threads, Fn&& fn) {
   });
 }
 
-/// Point moments: count, Σp, Σppᵀ (in grid coordinates, relative to the grid origin), and the
-/// friction field's sum where the cloud has one.
+/// Point moments: count, Σp, Σppᵀ (in grid coordinates, relative to the grid origin; its six
+/// distinct entries, since the grid holds one per voxel), and the friction field's sum where the
+/// cloud has one.
 struct Moments {
   double n{0.0};
   Eigen::Vector3d s{Eigen::Vector3d::Zero()};
-  Eigen::Matrix3d ss{Eigen::Matrix3d::Zero()};
+  std::array<double, 6> ss{};  ///< Σppᵀ: xx, xy, xz, yy, yz, zz
   double mu_sum{0.0}, mu_n{0.0};
+  void AddPoint(const Eigen::Vector3d& p) {
+    n += 1.0;
+    s += p;
+    ss[0] += p.x() * p.x();
+    ss[1] += p.x() * p.y();
+    ss[2] += p.x() * p.z();
+    ss[3] += p.y() * p.y();
+    ss[4] += p.y() * p.z();
+    ss[5] += p.z() * p.z();
+  }
   void Add(const Moments& o) {
     n += o.n;
     s += o.s;
-    ss += o.ss;
+    for (int k = 0; k < 6; ++k) ss[k] += o.ss[k];
     mu_sum += o.mu_sum;
     mu_n += o.mu_n;
   }
   Eigen::Vector3d Mean() const { return s / n; }
-  Eigen::Matrix3d Scatter() const { return ss - s * s.transpose() / n; }  ///< Σ(p − c)(p − c)ᵀ
+  Eigen::Matrix3d SecondMoment() const {  ///< Σppᵀ
+    Eigen::Matrix3d m;
+    m << ss[0], ss[1], ss[2], ss[1], ss[3], ss[4], ss[2], ss[4], ss[5];
+    return m;
+  }
+  Eigen::Matrix3d Scatter() const { return SecondMoment() - s * s.transpose() / n; }  ///< Σ(p − c)(p − c)ᵀ
 };
 
 /// A plane n·p + d = 0 fitted to moments (grid coordinates), with its eigenvalues (ascending).
@@ -66,7 +83,7 @@ struct PlaneFit {
   double Curvature() const { return lambda.sum() > 0 ? lambda(0) / lambda.sum() : 1.0; }
   /// Mean squared distance of the points of `m` to the plane.
   double MeanSquaredDistance(const Moments& m) const {
-    return std::max(0.0, (n.dot(m.ss * n) + 2.0 * d * n.dot(m.s) + m.n * d * d) / m.n);
+    return std::max(0.0, (n.dot(m.SecondMoment() * n) + 2.0 * d * n.dot(m.s) + m.n * d * d) / m.n);
   }
 };
 

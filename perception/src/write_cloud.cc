@@ -62,6 +62,24 @@ void WriteOrThrow(const std::string& path, const std::string& header, const char
   if (!f) throw DataError(path + ": cannot write the file (disk full?)");
 }
 
+// The header, then n records of `step` bytes that fill(i, bytes) writes, 64 k records at a time (a
+// buffer of the whole file would double a large cloud's memory).
+template <class Fill>
+void WriteRecords(const std::string& path, const std::string& header, std::size_t n, std::size_t step, Fill fill) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw DataError(path + ": cannot open for writing");
+  f.write(header.data(), static_cast<std::streamsize>(header.size()));
+  constexpr std::size_t kBlock = std::size_t{1} << 16;
+  std::vector<char> block(step * std::min(n, kBlock));
+  for (std::size_t b = 0; b < n && f; b += kBlock) {
+    const std::size_t e = std::min(n, b + kBlock);
+    for (std::size_t i = b; i < e; ++i) fill(i, &block[step * (i - b)]);
+    f.write(block.data(), static_cast<std::streamsize>(step * (e - b)));
+  }
+  f.close();
+  if (!f) throw DataError(path + ": cannot write the file (disk full?)");
+}
+
 // Golden-angle hues: neighbouring ids get far-apart colours; unlabelled points are grey.
 void LabelColour(std::int32_t label, std::uint8_t rgb[3]) {
   if (label < 0) {
@@ -96,13 +114,10 @@ void WritePcd(const std::string& path, const Cloud& cloud, const std::string& en
     const std::vector<char> data = CompressedFields(cloud, with_mu, path);
     WriteOrThrow(path, header, data.data(), data.size());
   } else if (encoding == "binary") {
-    const std::size_t step = with_mu ? 16 : 12;
-    std::vector<char> data(step * n);
-    for (std::size_t i = 0; i < n; ++i) {
-      std::memcpy(&data[step * i], cloud.points[i].data(), 12);
-      if (with_mu) std::memcpy(&data[step * i + 12], &cloud.mu_s[i], 4);
-    }
-    WriteOrThrow(path, header, data.data(), data.size());
+    WriteRecords(path, header, n, with_mu ? 16 : 12, [&](std::size_t i, char* bytes) {
+      std::memcpy(bytes, cloud.points[i].data(), 12);
+      if (with_mu) std::memcpy(bytes + 12, &cloud.mu_s[i], 4);
+    });
   } else {
     // %.9g: every float reads back bit for bit.
     std::string text;
@@ -124,15 +139,12 @@ void WriteLabelledPly(const std::string& path, const std::vector<Eigen::Vector3f
   const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(points.size()) +
                              "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\n"
                              "property uchar green\nproperty uchar blue\nend_header\n";
-  constexpr std::size_t kStep = 15;
-  std::vector<char> data(kStep * points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    std::memcpy(&data[kStep * i], points[i].data(), 12);
+  WriteRecords(path, header, points.size(), 15, [&](std::size_t i, char* bytes) {
+    std::memcpy(bytes, points[i].data(), 12);
     std::uint8_t rgb[3];
     LabelColour(i < labels.size() ? labels[i] : -1, rgb);
-    std::memcpy(&data[kStep * i + 12], rgb, 3);
-  }
-  WriteOrThrow(path, header, data.data(), data.size());
+    std::memcpy(bytes + 12, rgb, 3);
+  });
 }
 
 }  // namespace slipnav::perception

@@ -17,6 +17,7 @@ namespace {
 struct Sums {
   int n{0};
   Eigen::Vector3d s{Eigen::Vector3d::Zero()};
+  Eigen::Matrix3d ss{Eigen::Matrix3d::Zero()};
   double mu{0.0};
 };
 
@@ -45,6 +46,7 @@ TEST(VoxelGrid, MomentsAreTheSumsOfEachVoxelsPointsInAnySlabs) {
     Sums& t = truth[{static_cast<int>(p.x() / size), static_cast<int>(p.y() / size), static_cast<int>(p.z() / size)}];
     ++t.n;
     t.s += p;
+    t.ss += p * p.transpose();
     t.mu += mu[i];
   }
   ASSERT_EQ(whole.Size(), truth.size());
@@ -53,6 +55,7 @@ TEST(VoxelGrid, MomentsAreTheSumsOfEachVoxelsPointsInAnySlabs) {
     ASSERT_EQ(whole.ijk[v], Eigen::Vector3i(std::get<0>(key), std::get<1>(key), std::get<2>(key))) << v;
     EXPECT_EQ(whole.moments[v].n, t.n);
     EXPECT_LT((whole.moments[v].s - t.s).norm(), 1e-9);
+    EXPECT_LT((whole.moments[v].SecondMoment() - t.ss).norm(), 1e-9);
     EXPECT_NEAR(whole.moments[v].mu_sum, t.mu, 1e-9);
     ++v;
   }

@@ -174,7 +174,8 @@ class Segmenter {
   std::unique_ptr<internal::BlockPool> pool_;
 };
 
-/// Runs the pipeline once (a Segmenter of its own). @throws InputError when nothing usable is left
+/// Runs the pipeline once, its working memory given back as it goes (a Segmenter keeps it for the
+/// next call). @throws InputError when nothing usable is left
 /// (every point cropped, no surface found) and std::invalid_argument for a bad configuration.
 SegmentResult SegmentCloud(const Cloud& cloud, const PerceptionConfig& config, const Progress& progress = {});
 /// The same, taking the cloud's points (Segmenter::Segment(Cloud&&, ...)): what a command that
