@@ -68,6 +68,22 @@ double DistanceToBoundaryXY(const std::vector<Eigen::Vector3d>& poly, double x, 
   return best;
 }
 
+bool NearBoundaryXY(const std::vector<Eigen::Vector3d>& poly, double x, double y, double d) {
+  const Eigen::Vector2d p(x, y);
+  // The boxes are widened by far more than the rounding of their bounds, so that only the edges
+  // certainly beyond d are skipped and every other one is decided by the distance itself.
+  const double margin = d + 1e-9 * (1.0 + std::abs(x) + std::abs(y) + d);
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector3d& a = poly[i];
+    const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
+    if (x < std::min(a.x(), b.x()) - margin || x > std::max(a.x(), b.x()) + margin ||
+        y < std::min(a.y(), b.y()) - margin || y > std::max(a.y(), b.y()) + margin)
+      continue;
+    if (PointSegmentDistance(p, a.head<2>(), b.head<2>()) <= d) return true;
+  }
+  return false;
+}
+
 Eigen::Vector3d PolygonCentroid(const std::vector<Eigen::Vector3d>& poly) {
   // Newell normal, then signed fan triangles along it (also right for non-convex polygons).
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();

@@ -1,5 +1,6 @@
 // Entry points, input validation (slip-model.md §9.1) and dispatch to the four- and two-wheel models.
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -101,17 +102,30 @@ SlipEvaluator::SlipEvaluator(const SlipInput& base, bool diagnostics)
   for (int s = 0; s < 2; ++s) {
     const Attitude& att = base_.surfaces[s].attitude;
     SurfaceCache& c = cache_[s];
-    c.R_WS = AttitudeMatrix(att);
+    if (s == 1 && att.roll_rad == base_.surfaces[0].attitude.roll_rad &&
+        att.pitch_rad == base_.surfaces[0].attitude.pitch_rad) {
+      c = cache_[0];  // both pairs on one plane (or two of the same attitude)
+      continue;
+    }
+    // The sines and cosines of αs and φs once; the same expressions as AttitudeMatrix(),
+    // Inclination(), FallLine() and RiseLine().
+    const double sa = std::sin(att.roll_rad), ca = std::cos(att.roll_rad);
+    const double sp = std::sin(att.pitch_rad), cp = std::cos(att.pitch_rad);
+    // clang-format off
+    c.R_WS <<  cp,  sp * sa,  sp * ca,
+              0.0,       ca,      -sa,
+              -sp,  cp * sa,  cp * ca;
+    // clang-format on
     c.n_W = c.R_WS.col(2);
-    c.theta_rad = Inclination(att);
-    c.beta_rad = FallLine(att);
-    c.eps_rad = RiseLine(att);
+    c.theta_rad = std::acos(std::clamp(ca * cp, -1.0, 1.0));
+    c.beta_rad = std::atan2(-sa * cp, sp);                // eq 19
+    c.eps_rad = std::atan2(sa * (1.0 - sp * sp), -cp * sp);  // eq 20
     c.cos_eps = std::cos(c.eps_rad);
     c.sin_eps = std::sin(c.eps_rad);
-    c.sin_roll = std::sin(att.roll_rad);
-    c.cos_roll = std::cos(att.roll_rad);
-    c.sin_pitch = std::sin(att.pitch_rad);
-    c.cos_pitch = std::cos(att.pitch_rad);
+    c.sin_roll = sa;
+    c.cos_roll = ca;
+    c.sin_pitch = sp;
+    c.cos_pitch = cp;
     c.level = c.theta_rad <= tol::kLevel;                               // §6.2
     c.horizontal = c.theta_rad <= base_.options.horizontal_tol_rad;
   }

@@ -3,7 +3,9 @@
 #include "slipnav/slip/tip_over.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <Eigen/Geometry>
@@ -24,33 +26,59 @@ double Turn(const Vector2d& o, const Vector2d& a, const Vector2d& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
+// Up to this many supports the hull works in arrays on the stack (a robot has four or five).
+constexpr std::size_t kSmall = 8;
+
+// Indices of points, on the stack for a few and on the heap beyond.
+class Indices {
+ public:
+  explicit Indices(std::size_t capacity) {
+    if (capacity > kSmall) heap_.resize(capacity);
+  }
+  int* data() { return heap_.empty() ? small_.data() : heap_.data(); }
+
+ private:
+  std::array<int, 2 * kSmall + 2> small_{};
+  std::vector<int> heap_;
+};
+
 // The support polygon seen from above (along −f): indices of the convex hull's vertices,
-// clockwise, collinear and coincident points left out (Andrew's monotone chain, reversed).
+// clockwise, collinear and coincident points left out (Andrew's monotone chain, reversed). Equal
+// projections are ordered by index, so that the hull does not depend on the sort's algorithm.
 std::vector<int> ClockwiseHull(const std::vector<Vector3d>& p, const Vector3d& up, double scale) {
   Vector3d e1 = up.unitOrthogonal();
   const Vector3d e2 = up.cross(e1);
-  std::vector<Vector2d> q(p.size());
-  for (size_t i = 0; i < p.size(); ++i) q[i] = {p[i].dot(e1), p[i].dot(e2)};
-  std::vector<int> order(p.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return q[a].x() < q[b].x() || (q[a].x() == q[b].x() && q[a].y() < q[b].y());
-  });
+  const std::size_t n = p.size();
+  std::array<Vector2d, kSmall> q_small;
+  std::vector<Vector2d> q_heap(n > kSmall ? n : 0);
+  Vector2d* q = n > kSmall ? q_heap.data() : q_small.data();
+  for (size_t i = 0; i < n; ++i) q[i] = {p[i].dot(e1), p[i].dot(e2)};
+  Indices order_store(n), hull_store(2 * n + 2);
+  int* order = order_store.data();
+  for (size_t i = 0; i < n; ++i) order[i] = static_cast<int>(i);
+  const auto before = [&](int a, int b) {
+    return q[a].x() < q[b].x() || (q[a].x() == q[b].x() && (q[a].y() < q[b].y() || (q[a].y() == q[b].y() && a < b)));
+  };
+  std::sort(order, order + n, before);
   const double eps = 1e-12 * scale * scale;  // a turn this small is a straight line
-  std::vector<int> hull;
+  int* hull = hull_store.data();
+  std::size_t size = 0;
   for (int pass = 0; pass < 2; ++pass) {  // lower chain, then upper chain: counter-clockwise
-    const size_t start = hull.size();
-    for (int k = 0; k < static_cast<int>(order.size()); ++k) {
-      const int i = pass == 0 ? order[k] : order[order.size() - 1 - k];
-      while (hull.size() >= start + 2 && Turn(q[hull[hull.size() - 2]], q[hull.back()], q[i]) <= eps) hull.pop_back();
-      hull.push_back(i);
+    const size_t start = size;
+    for (size_t k = 0; k < n; ++k) {
+      const int i = pass == 0 ? order[k] : order[n - 1 - k];
+      while (size >= start + 2 && Turn(q[hull[size - 2]], q[hull[size - 1]], q[i]) <= eps) --size;
+      hull[size++] = i;
     }
-    hull.pop_back();  // the chain's last point starts the other chain
+    --size;  // the chain's last point starts the other chain
   }
   // Coincident projections: keep one of them.
   std::vector<int> out;
-  for (int i : hull)
+  out.reserve(size);
+  for (std::size_t k = 0; k < size; ++k) {
+    const int i = hull[k];
     if (out.empty() || (q[i] - q[out.back()]).norm() > 1e-9 * scale) out.push_back(i);
+  }
   if (out.size() > 1 && (q[out.front()] - q[out.back()]).norm() <= 1e-9 * scale) out.pop_back();
   std::reverse(out.begin(), out.end());
   return out;
@@ -115,6 +143,7 @@ TipOverResult EvaluateTipOver(const TipOverInput& in) {
   // A polygon of two vertices is a segment: its two edges, both ways, are the two axes.
   r.angle_rad = kPi;
   const size_t n = hull.size();
+  r.axis_angle_rad.reserve(n);
   for (size_t k = 0; k < n; ++k) {
     const int a = hull[k], b = hull[(k + 1) % n];
     double theta = 0.0, beta = 0.0;
@@ -131,14 +160,42 @@ TipOverResult EvaluateTipOver(const TipOverInput& in) {
 
 namespace {
 
-// The force angle of a robot state: its contacts, its CoG (eq 4), its load reduced to the CoG.
+// The force angle of a robot state: its contacts' points, its CoG (eq 4), its load reduced to the
+// CoG — RobotContacts()'s points, force and moment, computed without the contacts' normals, which
+// the force angle does not use.
 TipOverResult RobotStateTipOver(const RobotContactState& st) {
-  const ContactMarginInput c = RobotContacts(st);
+  const RobotModel& robot = st.robot;
+  const internal::RobotState rs = internal::MakeRobotState(robot, st.robot_attitude, st.arm);
   TipOverInput in;
-  for (const PointContact& pc : c.contacts) in.support_m.push_back(pc.point_m);
-  in.cog_m = internal::MakeRobotState(st.robot, st.robot_attitude, st.arm).cog_C;
-  in.force_N = c.force_N;
-  in.moment_Nm = c.moment_Nm - in.cog_m.cross(c.force_N);  // about the CoG
+  in.support_m.reserve(5);
+  const double half = 0.5 * robot.track_m;
+  const double xs[4] = {robot.x_front_m, robot.x_front_m, -robot.x_rear_m, -robot.x_rear_m};
+  const double ys[4] = {half, -half, half, -half};
+  double last_pitch = std::numeric_limits<double>::quiet_NaN(), sp = 0.0, cp = 1.0;
+  for (int w = 0; w < 4; ++w) {
+    if (!st.wheel_surface[w]) continue;
+    const double pitch = st.wheel_surface[w]->attitude.pitch_rad;
+    if (!(pitch == last_pitch)) {  // the wheels of a pair share their surface
+      sp = std::sin(pitch);
+      cp = std::cos(pitch);
+      last_pitch = pitch;
+    }
+    const double dx = internal::ContactShift(robot, rs, sp, cp);  // §3.2
+    in.support_m.emplace_back(xs[w] + dx, ys[w], 0.0);
+  }
+  const Vector3d G_C(rs.W_c.x(), -rs.W_c.y(), -rs.W_c.z());  // gravity in C (I2)
+  Vector3d force = G_C, moment = rs.cog_C.cross(G_C);
+  if (st.ee == RobotContactState::EndEffector::kPressing) {
+    const Vector3d n_ee = rs.R_WC.transpose() * AttitudeMatrix(st.ee_surface.attitude).col(2);
+    const Vector3d F5 = st.ee_force_N * n_ee;  // eqs 11–13
+    force += F5;
+    moment += rs.ee_C.cross(F5);
+  } else if (st.ee == RobotContactState::EndEffector::kContact) {
+    in.support_m.push_back(rs.ee_C);
+  }
+  in.cog_m = rs.cog_C;
+  in.force_N = force;
+  in.moment_Nm = moment - in.cog_m.cross(force);  // about the CoG
   return EvaluateTipOver(in);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -216,6 +217,45 @@ TEST(TerrainMapIndex, AnIndexAboveTenMillionCellsIsRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("resolution_m too fine"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace slipnav::maps
+
+namespace slipnav::maps {
+namespace {
+
+TEST(Polygons, NearTheBoundaryIsTheDistanceTest) {
+  // A unit square: the centre is 0.5 from every side; outside, (1.3, 0.5) is 0.3 from x = 1.
+  const std::vector<Eigen::Vector3d> square{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  EXPECT_TRUE(NearBoundaryXY(square, 0.5, 0.5, 0.5));
+  EXPECT_FALSE(NearBoundaryXY(square, 0.5, 0.5, 0.4999));
+  EXPECT_TRUE(NearBoundaryXY(square, 1.3, 0.5, 0.3 + 1e-12));
+  EXPECT_FALSE(NearBoundaryXY(square, 1.3, 0.5, 0.29));
+  // Random star-shaped polygons and points: the same answer as the distance, also at points placed
+  // at the distance d itself.
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int near = 0, far = 0;
+  for (int k = 0; k < 300; ++k) {
+    std::vector<Eigen::Vector3d> poly;
+    const int n = 3 + static_cast<int>(u(rng) * 40);
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * slip::kPi * i / n, r = 0.5 + 2.0 * u(rng);
+      poly.emplace_back(100.0 + r * std::cos(a), -50.0 + r * std::sin(a), u(rng));
+    }
+    for (int q = 0; q < 50; ++q) {
+      const double x = 100.0 + 6.0 * u(rng) - 3.0, y = -50.0 + 6.0 * u(rng) - 3.0;
+      const double dist = DistanceToBoundaryXY(poly, x, y);
+      for (const double d : {0.05, 0.3, dist, std::nextafter(dist, 0.0)}) {
+        const bool expected = dist <= d;
+        ASSERT_EQ(NearBoundaryXY(poly, x, y, d), expected) << k << " " << q << " d " << d;
+        (expected ? near : far) += 1;
+      }
+    }
+  }
+  EXPECT_GT(near, 15000);
+  EXPECT_GT(far, 15000);
 }
 
 }  // namespace

@@ -140,6 +140,70 @@ TEST(TipOver, RobotOnASideSlopeAndItsMargin) {
   }
 }
 
+TEST(TipOver, ManySupportsOnARegularPolygon) {
+  // 12 supports on a regular dodecagon of circumradius R, 8 more inside it, the CoG at height h on
+  // the axis, gravity down: every edge is an axis at the apothem a = R cos(π/12), θ = atan(a / h).
+  const double R = 0.5, h = 0.4;
+  TipOverInput in;
+  for (int k = 0; k < 12; ++k) in.support_m.emplace_back(R * std::cos(k * kPi / 6), R * std::sin(k * kPi / 6), 0.0);
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (int k = 0; k < 8; ++k) in.support_m.emplace_back(u(rng), u(rng), 0.0);
+  in.cog_m = {0, 0, h};
+  in.force_N = {0, 0, -100};
+  const TipOverResult r = EvaluateTipOver(in);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r.axis_angle_rad.size(), 12u);
+  for (const double theta : r.axis_angle_rad) EXPECT_NEAR(theta, std::atan(R * std::cos(kPi / 12) / h), 1e-12);
+  EXPECT_LT(r.axis[0], 12);
+  EXPECT_LT(r.axis[1], 12);
+}
+
+TEST(TipOver, TheRobotsMarginIsTheForceAngleOfItsContacts) {
+  // Random robot states (attitudes, surfaces per wheel, lifted wheels, the arm, the end effector
+  // pressing or in contact): the robot's margin is, bit for bit, EvaluateTipOver() of the contact
+  // set's points (RobotContacts) with the CoG of eq 4 and the load reduced to it.
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> ang(-0.5, 0.5), th(-kPi, kPi), unit(0.0, 1.0);
+  int lifted = 0, pressing = 0, contact = 0;
+  for (int k = 0; k < 3000; ++k) {
+    RobotContactState st;
+    st.robot = LazaroRobot();
+    st.robot_attitude = {ang(rng), ang(rng)};
+    st.arm.theta1_rad = th(rng);
+    if (unit(rng) < 0.5) st.arm.d2_m = st.robot.arm_d2c_m + 0.1 * ang(rng);
+    for (auto& w : st.wheel_surface) w = Surface{{ang(rng), ang(rng)}, 0.3 + unit(rng)};
+    if (unit(rng) < 0.3) st.wheel_surface[static_cast<int>(4 * unit(rng)) % 4].reset(), ++lifted;
+    const double e = unit(rng);
+    st.ee = e < 0.4 ? RobotContactState::EndEffector::kNone
+            : e < 0.7 ? RobotContactState::EndEffector::kPressing : RobotContactState::EndEffector::kContact;
+    pressing += st.ee == RobotContactState::EndEffector::kPressing;
+    contact += st.ee == RobotContactState::EndEffector::kContact;
+    st.ee_surface = Surface{{ang(rng), ang(rng)}, 0.0};
+    st.ee_force_N = 50.0 * unit(rng);
+
+    const ContactMarginInput c = RobotContacts(st);
+    TipOverInput in;
+    for (const PointContact& pc : c.contacts) in.support_m.push_back(pc.point_m);
+    const CogConstants& g = st.robot.cog;
+    const double d2 = st.arm.d2_m.value_or(st.robot.arm_d2c_m);
+    in.cog_m = {g.ka_m + g.kr_m * std::cos(st.arm.theta1_rad), g.kb_m + g.kr_m * std::sin(st.arm.theta1_rad),
+                g.kc * d2 + g.kd_m};  // eq 4
+    in.force_N = c.force_N;
+    in.moment_Nm = c.moment_Nm - in.cog_m.cross(c.force_N);
+    const TipOverResult expected = EvaluateTipOver(in);
+    const RobotTipOver got = EvaluateRobotTipOver(st, 1.0);
+    ASSERT_EQ(got.result.ok(), expected.ok()) << k;
+    ASSERT_EQ(got.result.angle_rad, expected.angle_rad) << k;
+    ASSERT_EQ(got.result.beta_Nm, expected.beta_Nm) << k;
+    ASSERT_EQ(got.result.axis, expected.axis) << k;
+    ASSERT_EQ(got.result.axis_angle_rad, expected.axis_angle_rad) << k;
+  }
+  EXPECT_GT(lifted, 500);
+  EXPECT_GT(pressing, 500);
+  EXPECT_GT(contact, 500);
+}
+
 TEST(TipOver, TwoSupportsAndBadInput) {
   TipOverInput in;
   in.support_m = {{0, 0.2, 0}, {0, -0.2, 0}};

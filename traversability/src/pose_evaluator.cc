@@ -131,7 +131,7 @@ Rejection PlaceWheels(const maps::TerrainMap& map, const Eigen::AlignedBox2d& bo
     static constexpr double kDirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     // Far from its surface's boundary a wheel has no other surface within the snap distance.
     const bool near_boundary =
-        snap > 0.0 && maps::DistanceToBoundaryXY(map.surfaces()[cand[0]].boundary_W, px, py) <= snap;
+        snap > 0.0 && maps::NearBoundaryXY(map.surfaces()[cand[0]].boundary_W, px, py, snap);
     for (int k = 0; k < 4; ++k) {
       if (!near_boundary) {
         cand[k + 1] = cand[0];

@@ -157,5 +157,8 @@ Eigen::Vector3d PolygonCentroid(const std::vector<Eigen::Vector3d>& polygon_W);
 bool ContainsXY(const std::vector<Eigen::Vector3d>& polygon_W, double x, double y);
 /// Distance in XY from (x, y) to the polygon's boundary [m].
 double DistanceToBoundaryXY(const std::vector<Eigen::Vector3d>& polygon_W, double x, double y);
+/// DistanceToBoundaryXY(polygon_W, x, y) <= d, without the distance to the edges that are
+/// farther than d by their bounding boxes.
+bool NearBoundaryXY(const std::vector<Eigen::Vector3d>& polygon_W, double x, double y, double d);
 
 }  // namespace slipnav::maps
