@@ -84,30 +84,39 @@ std::vector<int> ClockwiseHull(const std::vector<Vector3d>& p, const Vector3d& u
   return out;
 }
 
-// θ_i and β_i of the axis from a to b (T1–T3).
-void AxisAngle(const Vector3d& a, const Vector3d& b, const TipOverInput& in, double* theta, double* beta) {
+// θ_i of the axis from a to b (T1–T3), and what β_i needs of it (beta_of() gives β_i: only the
+// critical axis needs it). With P = I − aaᵀ the projection off the axis: l = P(b − c) (T1), and
+// f = P·f + (l̂ × a)(a·m)/|l| = P·f + (l × a)(a·m)/|l|² (T2), so that no unit vector is formed.
+struct Axis {
+  double theta{0.0};
+  double l2{0.0}, lf{0.0}, f2{0.0};  // |l|², l·f, |f|²
+  double Beta() const {              // β = θ·|d|·|f|, |d|² = |l|² − (l·f)²/|f|²
+    if (!(f2 > 0.0)) return 0.0;
+    return theta * std::sqrt(std::max(0.0, l2 - lf * lf / f2)) * std::sqrt(f2);
+  }
+};
+
+Axis AxisAngle(const Vector3d& a, const Vector3d& b, const TipOverInput& in) {
+  Axis out;
   const Vector3d axis = (b - a).normalized();
-  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - axis * axis.transpose();
-  const Vector3d l = P * (b - in.cog_m);  // T1
-  const double l_norm = l.norm();
-  if (l_norm < 1e-12) {  // the CoG on the axis: balanced on it
-    *theta = 0.0;
-    *beta = 0.0;
-    return;
+  const Vector3d r = b - in.cog_m;
+  const Vector3d l = r - axis * axis.dot(r);  // T1
+  const double l2 = l.squaredNorm();
+  if (l2 < 1e-24) return out;  // the CoG on the axis: balanced on it
+  const Vector3d f = in.force_N - axis * axis.dot(in.force_N) + l.cross(axis) * (axis.dot(in.moment_Nm) / l2);  // T2
+  const double f2 = f.squaredNorm();
+  const double scale = std::max(1.0, in.force_N.norm());
+  if (f2 < 1e-24 * scale * scale) {  // nothing tips the body about this axis
+    out.theta = kPi;
+    return out;
   }
-  const Vector3d l_hat = l / l_norm;
-  const Vector3d f = P * in.force_N + l_hat.cross(axis * axis.dot(in.moment_Nm)) / l_norm;  // T2
-  const double f_norm = f.norm();
-  if (f_norm < 1e-12 * std::max(1.0, in.force_N.norm())) {  // nothing tips the body about this axis
-    *theta = kPi;
-    *beta = 0.0;
-    return;
-  }
-  const Vector3d f_hat = f / f_norm;
-  const double sigma = l_hat.cross(f_hat).dot(axis) < 0.0 ? 1.0 : -1.0;  // T3, the axes clockwise from above
-  *theta = sigma * std::acos(std::clamp(f_hat.dot(l_hat), -1.0, 1.0));
-  const Vector3d d = -l + l.dot(f_hat) * f_hat;
-  *beta = *theta * d.norm() * f_norm;
+  const double lf = l.dot(f);
+  const double sigma = l.cross(f).dot(axis) < 0.0 ? 1.0 : -1.0;  // T3, the axes clockwise from above
+  out.theta = sigma * std::acos(std::clamp(lf / std::sqrt(l2 * f2), -1.0, 1.0));
+  out.l2 = l2;
+  out.lf = lf;
+  out.f2 = f2;
+  return out;
 }
 
 }  // namespace
@@ -144,17 +153,18 @@ TipOverResult EvaluateTipOver(const TipOverInput& in) {
   r.angle_rad = kPi;
   const size_t n = hull.size();
   r.axis_angle_rad.reserve(n);
+  Axis critical;
   for (size_t k = 0; k < n; ++k) {
     const int a = hull[k], b = hull[(k + 1) % n];
-    double theta = 0.0, beta = 0.0;
-    AxisAngle(in.support_m[a], in.support_m[b], in, &theta, &beta);
-    r.axis_angle_rad.push_back(theta);
-    if (theta < r.angle_rad) {
-      r.angle_rad = theta;
-      r.beta_Nm = beta;
+    const Axis axis = AxisAngle(in.support_m[a], in.support_m[b], in);
+    r.axis_angle_rad.push_back(axis.theta);
+    if (axis.theta < r.angle_rad) {
+      r.angle_rad = axis.theta;
+      critical = axis;
       r.axis = {a, b};
     }
   }
+  r.beta_Nm = critical.Beta();
   return r;
 }
 

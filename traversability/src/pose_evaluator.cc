@@ -377,8 +377,9 @@ void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, 
   in.options = options_.slip;
   const maps::PlanarSurface& surf1 = map_->surfaces()[s1];
   const maps::PlanarSurface& surf2 = map_->surfaces()[s2];
-  in.surfaces[0] = slip::Surface{SurfaceAttitudeForHeading(surf1.n_W, yaw), surf1.mu_s};
-  in.surfaces[1] = slip::Surface{SurfaceAttitudeForHeading(surf2.n_W, yaw), surf2.mu_s};
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  in.surfaces[0] = slip::Surface{SurfaceAttitudeForHeading(surf1.n_W, c, s), surf1.mu_s};
+  in.surfaces[1] = s2 == s1 ? in.surfaces[0] : slip::Surface{SurfaceAttitudeForHeading(surf2.n_W, c, s), surf2.mu_s};
   if (v->single_surface) in.robot_attitude = in.surfaces[0].attitude;  // the chassis lies on the plane
   v->slip = slip::EvaluateSlip(in);
   v->isg = v->slip.SafeIsg();

@@ -13,5 +13,7 @@ namespace slipnav::traversability {
 /// α = −asin(n_y), φ = atan2(n_x, n_z) (docs/slip-model.md §2.3). This is what the slip core takes
 /// as a surface's attitude.
 slip::Attitude SurfaceAttitudeForHeading(const Eigen::Vector3d& n_W, double yaw_rad);
+/// The same with cos and sin of the heading given (a caller with several planes at one heading).
+slip::Attitude SurfaceAttitudeForHeading(const Eigen::Vector3d& n_W, double cos_yaw, double sin_yaw);
 
 }  // namespace slipnav::traversability
