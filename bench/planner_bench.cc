@@ -1,13 +1,14 @@
 // Validity checks per second (Google Benchmark) on the two-ramp scene: the slip-aware check, the
 // same with FCL body collision, and a slope-only baseline (the same terrain lookups and settled
-// pose, only the inclination tested); and the costmap of the scene on 1 and 2 threads (states per
-// second of wall time).
+// pose, only the inclination tested); the costmap of the scene on 1 and 2 threads (states per
+// second of wall time); and an incremental update of a 10 m × 10 m window of a terrain field.
 // Run: cmake --workflow --preset bench && build/bench/bench/planner_bench
 
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "slipnav/maps/sim/lidar_sim.h"
 #include "slipnav/maps/sim/scenes.h"
 #include "slipnav/traversability/costmap.h"
 #include "slipnav/traversability/pose_evaluator.h"
@@ -94,6 +95,28 @@ void BM_Costmap(benchmark::State& st) {
   st.counters["states"] = static_cast<double>(states);
 }
 
+// An incremental update: the cells of a 10 m × 10 m window (5 cm, 16 headings: 640 k states) in the
+// middle of a 30 m terrain field of ramps, ridges, valleys and steps recomputed into the field's
+// costmap, on st.range(0) threads.
+void BM_CostmapUpdate(benchmark::State& st) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTerrainField(30.0).truth);
+  const traversability::PoseEvaluator ev(map, slip::LazaroRobot());
+  const traversability::CostmapGrid grid = traversability::CostmapGridFor(*map, 0.05);
+  traversability::CostmapOptions o;
+  o.resolution_m = 0.05;
+  o.headings = 16;
+  traversability::Costmap cm = traversability::ComputeCostmap(ev, o);
+  const traversability::CellWindow win{(grid.height - 200) / 2, (grid.width - 200) / 2, 200, 200};
+  for (auto _ : st) {
+    traversability::UpdateCostmapWindow(ev, grid, win, static_cast<int>(st.range(0)), &cm);
+    benchmark::DoNotOptimize(cm.isg.data());
+  }
+  const std::int64_t states = static_cast<std::int64_t>(win.rows) * win.cols * o.headings;
+  st.SetItemsProcessed(st.iterations() * states);
+  st.counters["states"] = static_cast<double>(states);
+  st.counters["window_m"] = win.cols * 0.05;
+}
+
 void BM_SlipCheck(benchmark::State& st) { Check(st, false); }
 void BM_SlopeOnlyCheck(benchmark::State& st) { Check(st, true); }
 void BM_SlipCheckWithCollision(benchmark::State& st) { Check(st, false, true); }
@@ -101,6 +124,7 @@ BENCHMARK(BM_SlipCheck);
 BENCHMARK(BM_SlipCheckWithCollision);
 BENCHMARK(BM_SlopeOnlyCheck);
 BENCHMARK(BM_Costmap)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CostmapUpdate)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

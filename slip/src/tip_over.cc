@@ -33,7 +33,7 @@ constexpr std::size_t kSmall = 8;
 class Indices {
  public:
   explicit Indices(std::size_t capacity) {
-    if (capacity > kSmall) heap_.resize(capacity);
+    if (capacity > small_.size()) heap_.resize(capacity);
   }
   int* data() { return heap_.empty() ? small_.data() : heap_.data(); }
 
@@ -44,11 +44,11 @@ class Indices {
 
 // The support polygon seen from above (along −f): indices of the convex hull's vertices,
 // clockwise, collinear and coincident points left out (Andrew's monotone chain, reversed). Equal
-// projections are ordered by index, so that the hull does not depend on the sort's algorithm.
-std::vector<int> ClockwiseHull(const std::vector<Vector3d>& p, const Vector3d& up, double scale) {
+// projections are ordered by index, so that the hull does not depend on the sort's algorithm. The
+// hull's indices go to `out_store` (n of them at most); returns their count.
+std::size_t ClockwiseHull(const Vector3d* p, std::size_t n, const Vector3d& up, double scale, Indices* out_store) {
   Vector3d e1 = up.unitOrthogonal();
   const Vector3d e2 = up.cross(e1);
-  const std::size_t n = p.size();
   std::array<Vector2d, kSmall> q_small;
   std::vector<Vector2d> q_heap(n > kSmall ? n : 0);
   Vector2d* q = n > kSmall ? q_heap.data() : q_small.data();
@@ -73,15 +73,15 @@ std::vector<int> ClockwiseHull(const std::vector<Vector3d>& p, const Vector3d& u
     --size;  // the chain's last point starts the other chain
   }
   // Coincident projections: keep one of them.
-  std::vector<int> out;
-  out.reserve(size);
+  int* out = out_store->data();
+  std::size_t m = 0;
   for (std::size_t k = 0; k < size; ++k) {
     const int i = hull[k];
-    if (out.empty() || (q[i] - q[out.back()]).norm() > 1e-9 * scale) out.push_back(i);
+    if (m == 0 || (q[i] - q[out[m - 1]]).norm() > 1e-9 * scale) out[m++] = i;
   }
-  if (out.size() > 1 && (q[out.front()] - q[out.back()]).norm() <= 1e-9 * scale) out.pop_back();
-  std::reverse(out.begin(), out.end());
-  return out;
+  if (m > 1 && (q[out[0]] - q[out[m - 1]]).norm() <= 1e-9 * scale) --m;
+  std::reverse(out, out + m);
+  return m;
 }
 
 // θ_i of the axis from a to b (T1–T3), and what β_i needs of it (beta_of() gives β_i: only the
@@ -96,16 +96,23 @@ struct Axis {
   }
 };
 
-Axis AxisAngle(const Vector3d& a, const Vector3d& b, const TipOverInput& in) {
+// The load of the force angle: the CoG, the net non-support force and moment about the CoG.
+struct Load {
+  const Vector3d& cog;
+  const Vector3d& force;
+  const Vector3d& moment;
+};
+
+Axis AxisAngle(const Vector3d& a, const Vector3d& b, const Load& in) {
   Axis out;
   const Vector3d axis = (b - a).normalized();
-  const Vector3d r = b - in.cog_m;
+  const Vector3d r = b - in.cog;
   const Vector3d l = r - axis * axis.dot(r);  // T1
   const double l2 = l.squaredNorm();
   if (l2 < 1e-24) return out;  // the CoG on the axis: balanced on it
-  const Vector3d f = in.force_N - axis * axis.dot(in.force_N) + l.cross(axis) * (axis.dot(in.moment_Nm) / l2);  // T2
+  const Vector3d f = in.force - axis * axis.dot(in.force) + l.cross(axis) * (axis.dot(in.moment) / l2);  // T2
   const double f2 = f.squaredNorm();
-  const double scale = std::max(1.0, in.force_N.norm());
+  const double scale = std::max(1.0, in.force.norm());
   if (f2 < 1e-24 * scale * scale) {  // nothing tips the body about this axis
     out.theta = kPi;
     return out;
@@ -121,42 +128,46 @@ Axis AxisAngle(const Vector3d& a, const Vector3d& b, const TipOverInput& in) {
 
 }  // namespace
 
-TipOverResult EvaluateTipOver(const TipOverInput& in) {
+namespace {
+
+// T1–T3 over `n` supports: EvaluateTipOver() on arrays.
+TipOverResult ForceAngle(const Vector3d* support, std::size_t n, const Load& load) {
   TipOverResult r;
-  if (in.support_m.size() < 2) {
+  if (n < 2) {
     r.message = "need at least two supports";
     return r;
   }
-  for (size_t i = 0; i < in.support_m.size(); ++i)
-    if (!Finite(in.support_m[i])) {
+  for (size_t i = 0; i < n; ++i)
+    if (!Finite(support[i])) {
       r.message = "support " + std::to_string(i) + " is not finite";
       return r;
     }
-  if (!Finite(in.cog_m) || !Finite(in.force_N) || !Finite(in.moment_Nm)) {
+  if (!Finite(load.cog) || !Finite(load.force) || !Finite(load.moment)) {
     r.message = "the CoG, force or moment is not finite";
     return r;
   }
-  if (!(in.force_N.norm() > 0.0)) {
+  if (!(load.force.norm() > 0.0)) {
     r.message = "no force: nothing to tip the body";
     return r;
   }
   double scale = 0.0;
-  for (const Vector3d& p : in.support_m) scale = std::max(scale, (p - in.cog_m).norm());
-  const std::vector<int> hull = ClockwiseHull(in.support_m, -in.force_N.normalized(), std::max(scale, 1e-3));
+  for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, (support[i] - load.cog).norm());
+  Indices hull_store(2 * n + 2);
+  const std::size_t m = ClockwiseHull(support, n, -load.force.normalized(), std::max(scale, 1e-3), &hull_store);
+  const int* hull = hull_store.data();
   r.status = TipOverStatus::kOk;
-  if (hull.size() < 2) {  // every support on one line along the force: balanced on a point
+  if (m < 2) {  // every support on one line along the force: balanced on a point
     r.angle_rad = 0.0;
-    r.axis = {hull.empty() ? 0 : hull[0], hull.empty() ? 0 : hull[0]};
+    r.axis = {m == 0 ? 0 : hull[0], m == 0 ? 0 : hull[0]};
     return r;
   }
   // A polygon of two vertices is a segment: its two edges, both ways, are the two axes.
   r.angle_rad = kPi;
-  const size_t n = hull.size();
-  r.axis_angle_rad.reserve(n);
+  r.axis_angle_rad.reserve(m);
   Axis critical;
-  for (size_t k = 0; k < n; ++k) {
-    const int a = hull[k], b = hull[(k + 1) % n];
-    const Axis axis = AxisAngle(in.support_m[a], in.support_m[b], in);
+  for (size_t k = 0; k < m; ++k) {
+    const int a = hull[k], b = hull[(k + 1) % m];
+    const Axis axis = AxisAngle(support[a], support[b], load);
     r.axis_angle_rad.push_back(axis.theta);
     if (axis.theta < r.angle_rad) {
       r.angle_rad = axis.theta;
@@ -168,6 +179,12 @@ TipOverResult EvaluateTipOver(const TipOverInput& in) {
   return r;
 }
 
+}  // namespace
+
+TipOverResult EvaluateTipOver(const TipOverInput& in) {
+  return ForceAngle(in.support_m.data(), in.support_m.size(), Load{in.cog_m, in.force_N, in.moment_Nm});
+}
+
 namespace {
 
 // The force angle of a robot state: its contacts' points, its CoG (eq 4), its load reduced to the
@@ -176,8 +193,8 @@ namespace {
 TipOverResult RobotStateTipOver(const RobotContactState& st) {
   const RobotModel& robot = st.robot;
   const internal::RobotState rs = internal::MakeRobotState(robot, st.robot_attitude, st.arm);
-  TipOverInput in;
-  in.support_m.reserve(5);
+  std::array<Vector3d, 5> support;  // the wheels, then the end effector
+  std::size_t n = 0;
   const double half = 0.5 * robot.track_m;
   const double xs[4] = {robot.x_front_m, robot.x_front_m, -robot.x_rear_m, -robot.x_rear_m};
   const double ys[4] = {half, -half, half, -half};
@@ -191,7 +208,7 @@ TipOverResult RobotStateTipOver(const RobotContactState& st) {
       last_pitch = pitch;
     }
     const double dx = internal::ContactShift(robot, rs, sp, cp);  // §3.2
-    in.support_m.emplace_back(xs[w] + dx, ys[w], 0.0);
+    support[n++] = Vector3d(xs[w] + dx, ys[w], 0.0);
   }
   const Vector3d G_C(rs.W_c.x(), -rs.W_c.y(), -rs.W_c.z());  // gravity in C (I2)
   Vector3d force = G_C, moment = rs.cog_C.cross(G_C);
@@ -201,12 +218,10 @@ TipOverResult RobotStateTipOver(const RobotContactState& st) {
     force += F5;
     moment += rs.ee_C.cross(F5);
   } else if (st.ee == RobotContactState::EndEffector::kContact) {
-    in.support_m.push_back(rs.ee_C);
+    support[n++] = rs.ee_C;
   }
-  in.cog_m = rs.cog_C;
-  in.force_N = force;
-  in.moment_Nm = moment - in.cog_m.cross(force);  // about the CoG
-  return EvaluateTipOver(in);
+  const Vector3d moment_cog = moment - rs.cog_C.cross(force);  // about the CoG
+  return ForceAngle(support.data(), n, Load{rs.cog_C, force, moment_cog});
 }
 
 }  // namespace

@@ -251,3 +251,89 @@ TEST(Costmap, ContactSetChainsGiveTheSameCostmapInAnyWindowAndTheColdValues) {
 
 }  // namespace
 }  // namespace slipnav::traversability
+
+namespace slipnav::traversability {
+namespace {
+
+// An incremental update: the two-ramp scene's costmap, then the gentle ramp's friction lowered to
+// 0.25 (a wet patch: its states change verdicts). Recomputing only the cells within the evaluator's
+// reach of the ramp gives the full recomputation on the new map, bit for bit: values, worst case,
+// rejections and verdict counts.
+TEST(Costmap, AnUpdatedWindowIsTheFullRecomputation) {
+  const maps::TerrainMap before = maps::MakeTwoRampScene();
+  std::vector<maps::PlanarSurface> surfaces = before.surfaces();
+  // The surface with the smallest footprint among the inclined ones.
+  int changed = -1;
+  double smallest = 1e9;
+  Eigen::AlignedBox2d box;
+  for (int i = 0; i < static_cast<int>(surfaces.size()); ++i) {
+    if (surfaces[i].InclinationRad() < 0.05 || !surfaces[i].traversable) continue;
+    Eigen::AlignedBox2d b;
+    for (const auto& p : surfaces[i].boundary_W) b.extend(p.head<2>());
+    if (b.volume() < smallest) smallest = b.volume(), changed = i, box = b;
+  }
+  ASSERT_GE(changed, 0);
+  surfaces[changed].mu_s = 0.25;
+  auto map_before = std::make_shared<const maps::TerrainMap>(before);
+  auto map_after = std::make_shared<const maps::TerrainMap>(surfaces, before.edges(), before.pairs(),
+                                                             before.index_options(), before.frame_origin_m());
+  const PoseEvaluator ev_before(map_before, slip::LazaroRobot()), ev_after(map_after, slip::LazaroRobot());
+  CostmapOptions o;
+  o.resolution_m = 0.1;
+  o.headings = 8;
+  o.threads = 2;
+  Costmap updated = ComputeCostmap(ev_before, o);
+  const Costmap full = ComputeCostmap(ev_after, o);
+  const CostmapGrid grid = CostmapGridFor(*map_after, o.resolution_m);
+  const CellWindow win = WindowAround(grid, box, ev_after.reach_xy_m());
+  ASSERT_GT(win.rows * win.cols, 0);
+  ASSERT_LT(win.rows * win.cols, grid.width * grid.height);  // a part of the map, not all of it
+  ASSERT_NE(updated.verdicts, full.verdicts);                // the friction changed verdicts
+  UpdateCostmapWindow(ev_after, grid, win, 2, &updated);
+  EXPECT_EQ(std::memcmp(updated.isg.data(), full.isg.data(), full.isg.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(updated.worst.data(), full.worst.data(), full.worst.size() * sizeof(float)), 0);
+  EXPECT_EQ(updated.rejection, full.rejection);
+  EXPECT_EQ(updated.verdicts, full.verdicts);
+  // Every cell outside the window kept its value: none of them can reach the ramp.
+  const Costmap again = ComputeCostmap(ev_before, o);
+  int differing_outside = 0;
+  for (int r = 0; r < grid.height; ++r)
+    for (int c = 0; c < grid.width; ++c) {
+      const bool inside = r >= win.row0 && r < win.row0 + win.rows && c >= win.col0 && c < win.col0 + win.cols;
+      const float a = again.WorstAt(r, c), b = full.WorstAt(r, c);
+      if (!inside && !(a == b || (std::isnan(a) && std::isnan(b)))) ++differing_outside;
+    }
+  EXPECT_EQ(differing_outside, 0);
+  // A costmap of another grid, or one without rejections, is refused.
+  Costmap other = full;
+  other.rejection.clear();
+  EXPECT_THROW(UpdateCostmapWindow(ev_after, grid, win, 1, &other), std::invalid_argument);
+  CostmapGrid coarse = grid;
+  coarse.resolution_m = 0.2;
+  Costmap copy = full;
+  EXPECT_THROW(UpdateCostmapWindow(ev_after, coarse, win, 1, &copy), std::invalid_argument);
+}
+
+TEST(Costmap, TheWindowAroundAChangeHoldsTheCellsWithinReach) {
+  CostmapGrid g;
+  g.origin_xy = {-1.0, 2.0};
+  g.resolution_m = 0.1;
+  g.width = 100;
+  g.height = 50;
+  // A change in [1, 1.2] × [3, 3.1] seen from 0.26 m: centres from x = 0.74 to 1.46 (cells 17..24:
+  // centre of cell c at −1 + (c + ½)·0.1), y from 2.74 to 3.36 (rows 7..13).
+  const CellWindow w = WindowAround(g, Eigen::AlignedBox2d(Eigen::Vector2d(1.0, 3.0), Eigen::Vector2d(1.2, 3.1)), 0.26);
+  EXPECT_EQ(w.col0, 17);
+  EXPECT_EQ(w.col0 + w.cols - 1, 24);
+  EXPECT_EQ(w.row0, 7);
+  EXPECT_EQ(w.row0 + w.rows - 1, 13);
+  // Clipped at the grid, and empty far outside it.
+  const CellWindow edge = WindowAround(g, Eigen::AlignedBox2d(Eigen::Vector2d(-5, -5), Eigen::Vector2d(-0.95, 2.05)), 0.0);
+  EXPECT_EQ(edge.col0, 0);
+  EXPECT_EQ(edge.row0, 0);
+  const CellWindow none = WindowAround(g, Eigen::AlignedBox2d(Eigen::Vector2d(50, 50), Eigen::Vector2d(51, 51)), 1.0);
+  EXPECT_EQ(none.rows * none.cols, 0);
+}
+
+}  // namespace
+}  // namespace slipnav::traversability

@@ -72,7 +72,9 @@ void CostmapRow(const PoseEvaluator& ev, const CostmapGrid& g, const CellWindow&
       ++(*verdicts)[static_cast<size_t>(v.rejection)];
       const bool isg_verdict = v.valid() || v.rejection == Rejection::kBelowThreshold;
       const float value = isg_verdict ? static_cast<float>(v.isg) : 0.0f;
-      cm->isg[(static_cast<size_t>(k) * cm->height + r) * cm->width + c] = value;
+      const size_t at = (static_cast<size_t>(k) * cm->height + r) * cm->width + c;
+      cm->isg[at] = value;
+      cm->rejection[at] = static_cast<std::uint8_t>(v.rejection);
       worst = std::min(worst, value);
     }
     if (c >= 0) cm->worst[static_cast<size_t>(r) * cm->width + c] = worst;
@@ -102,6 +104,7 @@ Costmap ComputeCostmapWindow(const PoseEvaluator& ev, int headings, const Costma
   const size_t cells = static_cast<size_t>(cm.width) * cm.height;
   cm.isg.assign(cells * headings, std::numeric_limits<float>::quiet_NaN());
   cm.worst.assign(cells, std::numeric_limits<float>::quiet_NaN());
+  cm.rejection.assign(cells * headings, Costmap::kNoGround);
   // Rows to threads as they free up; each row's cells are written by its thread alone.
   const int n_threads = ThreadCount(threads);
   std::vector<Verdicts> verdicts(static_cast<size_t>(n_threads), Verdicts{});
@@ -111,6 +114,43 @@ Costmap ComputeCostmapWindow(const PoseEvaluator& ev, int headings, const Costma
   for (const Verdicts& v : verdicts)
     for (size_t k = 0; k < v.size(); ++k) cm.verdicts[k] += v[k];
   return cm;
+}
+
+CellWindow WindowAround(const CostmapGrid& g, const Eigen::AlignedBox2d& changed_xy, double reach_m) {
+  if (changed_xy.isEmpty() || !(reach_m >= 0.0)) return {};
+  // Cell (r, c) is centred at origin + ((c + ½)·res, (r + ½)·res): the first and last index whose
+  // centre lies in the box grown by the reach (a square around it holds the reach's disc).
+  const auto first = [&](double v, double origin) { return static_cast<long>(std::ceil((v - origin) / g.resolution_m - 0.5)); };
+  const auto last = [&](double v, double origin) { return static_cast<long>(std::floor((v - origin) / g.resolution_m - 0.5)); };
+  const long c0 = std::max(0L, first(changed_xy.min().x() - reach_m, g.origin_xy.x()));
+  const long c1 = std::min<long>(g.width - 1, last(changed_xy.max().x() + reach_m, g.origin_xy.x()));
+  const long r0 = std::max(0L, first(changed_xy.min().y() - reach_m, g.origin_xy.y()));
+  const long r1 = std::min<long>(g.height - 1, last(changed_xy.max().y() + reach_m, g.origin_xy.y()));
+  if (c0 > c1 || r0 > r1) return {};
+  return {static_cast<int>(r0), static_cast<int>(c0), static_cast<int>(r1 - r0 + 1), static_cast<int>(c1 - c0 + 1)};
+}
+
+void UpdateCostmapWindow(const PoseEvaluator& ev, const CostmapGrid& g, const CellWindow& win, int threads, Costmap* cm) {
+  if (cm->width != g.width || cm->height != g.height || cm->resolution_m != g.resolution_m || cm->origin_xy != g.origin_xy)
+    throw std::invalid_argument("costmap update: the costmap is not of this grid");
+  const size_t cells = static_cast<size_t>(cm->width) * cm->height;
+  if (cm->rejection.size() != cells * cm->headings || cm->isg.size() != cells * cm->headings || cm->worst.size() != cells)
+    throw std::invalid_argument("costmap update: the costmap has no per-state rejections (computed by ComputeCostmap?)");
+  if (win.rows == 0 || win.cols == 0) return;
+  const Costmap part = ComputeCostmapWindow(ev, cm->headings, g, win, threads);
+  for (int k = 0; k < cm->headings; ++k)
+    for (int r = 0; r < win.rows; ++r)
+      for (int c = 0; c < win.cols; ++c) {
+        const size_t from = (static_cast<size_t>(k) * part.height + r) * part.width + c;
+        const size_t to = (static_cast<size_t>(k) * cm->height + win.row0 + r) * cm->width + win.col0 + c;
+        if (cm->rejection[to] != Costmap::kNoGround) --cm->verdicts[cm->rejection[to]];
+        cm->isg[to] = part.isg[from];
+        cm->rejection[to] = part.rejection[from];
+      }
+  for (int r = 0; r < win.rows; ++r)
+    for (int c = 0; c < win.cols; ++c)
+      cm->worst[static_cast<size_t>(win.row0 + r) * cm->width + win.col0 + c] = part.worst[static_cast<size_t>(r) * part.width + c];
+  for (size_t k = 0; k < part.verdicts.size(); ++k) cm->verdicts[k] += part.verdicts[k];
 }
 
 }  // namespace slipnav::traversability

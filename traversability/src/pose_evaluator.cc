@@ -115,8 +115,7 @@ maps::SurfaceId BridgedSurface(const maps::TerrainMap& map, double x, double y, 
 // Places the four wheels; kNone, or why the pose is rejected (off the map, a gap, an obstacle).
 Rejection PlaceWheels(const maps::TerrainMap& map, const Eigen::AlignedBox2d& bounds,
                       const std::array<Eigen::Vector2d, 4>& contacts_C, double snap, double bridge, double x, double y,
-                      double yaw, WheelContacts* wc) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
+                      double c, double s, WheelContacts* wc) {
   const Eigen::Vector2d lo = bounds.min(), hi = bounds.max();
   for (int w = 0; w < 4; ++w) {
     const Eigen::Vector2d& q = contacts_C[w];
@@ -286,7 +285,9 @@ PoseVerdict PoseEvaluator::EvaluateFrom(double x_m, double y_m, double yaw_rad, 
   const double yaw = yaw_rad;
   PoseVerdict v;
   WheelContacts wc;
-  v.rejection = PlaceWheels(*map_, bounds_, contacts_C_, options_.edge_snap_m, options_.bridge_gap_m, x_m, y_m, yaw, &wc);
+  const double cos_yaw = std::cos(yaw), sin_yaw = std::sin(yaw);
+  v.rejection = PlaceWheels(*map_, bounds_, contacts_C_, options_.edge_snap_m, options_.bridge_gap_m, x_m, y_m, cos_yaw,
+                            sin_yaw, &wc);
   if (v.rejection != Rejection::kNone) return v;
   for (const maps::SurfaceId id : wc.Under()) v.roughness_m = std::max(v.roughness_m, map_->surfaces()[id].fit_rms_m);
   if (v.roughness_m > options_.max_roughness_m) {
@@ -316,7 +317,7 @@ PoseVerdict PoseEvaluator::EvaluateFrom(double x_m, double y_m, double yaw_rad, 
     EvaluateLiftedWheel(yaw, wc.q_W, wc.Under(), near, &v);
     return v;
   }
-  v.robot = SurfaceAttitudeForHeading(n, yaw);
+  v.robot = SurfaceAttitudeForHeading(n, cos_yaw, sin_yaw);
   if (options_.arm_support && robot_.has_arm && EndEffectorInGround(yaw, centroid, n)) {
     // The lowered end effector touches the ground before the wheels do: the chassis rests on a pair
     // and the end effector instead (or, when no pair can carry it there, the pose is not covered).
@@ -329,7 +330,7 @@ PoseVerdict PoseEvaluator::EvaluateFrom(double x_m, double y_m, double yaw_rad, 
     EvaluateContactSet(yaw, wc.q_W, wc.Under(), near, &v);  // its own collision check, on its rest
     return v;
   } else {
-    EvaluateTwoSurfaces(s1, s2, yaw, &v);
+    EvaluateTwoSurfaces(s1, s2, cos_yaw, sin_yaw, &v);
   }
   CheckCollision(centroid, n, yaw, &v);
   return v;
@@ -369,7 +370,8 @@ void PoseEvaluator::EvaluateSlopeOnly(maps::SurfaceId s1, maps::SurfaceId s2, Po
   if (v->isg < options_.isg_threshold) v->rejection = Rejection::kBelowThreshold;
 }
 
-void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, double yaw, PoseVerdict* v) const {
+void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, double c, double s,
+                                        PoseVerdict* v) const {
   slip::SlipInput in;
   in.contact_case = v->contact_case;
   in.robot = robot_;
@@ -377,7 +379,6 @@ void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, 
   in.options = options_.slip;
   const maps::PlanarSurface& surf1 = map_->surfaces()[s1];
   const maps::PlanarSurface& surf2 = map_->surfaces()[s2];
-  const double c = std::cos(yaw), s = std::sin(yaw);
   in.surfaces[0] = slip::Surface{SurfaceAttitudeForHeading(surf1.n_W, c, s), surf1.mu_s};
   in.surfaces[1] = s2 == s1 ? in.surfaces[0] : slip::Surface{SurfaceAttitudeForHeading(surf2.n_W, c, s), surf2.mu_s};
   if (v->single_surface) in.robot_attitude = in.surfaces[0].attitude;  // the chassis lies on the plane

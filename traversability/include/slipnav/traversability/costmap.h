@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "slipnav/traversability/pose_evaluator.h"
 
@@ -33,6 +34,10 @@ struct Costmap {
   Eigen::Vector3d frame_origin_m{Eigen::Vector3d::Zero()};
   std::vector<float> isg;    ///< [heading][row][column]
   std::vector<float> worst;  ///< [row][column]: the minimum over the headings
+  /// [heading][row][column]: each state's Rejection (kNone: accepted), kNoGround for a cell without
+  /// ground. What UpdateCostmapWindow() keeps the verdict counts by.
+  std::vector<std::uint8_t> rejection;
+  static constexpr std::uint8_t kNoGround = 255;
   /// States (cell × heading, cells with ground) by verdict: [kNone] accepted, the rest by reason.
   std::array<std::int64_t, static_cast<size_t>(Rejection::kCount)> verdicts{};
   double YawRad(int k) const;
@@ -69,5 +74,20 @@ Costmap ComputeCostmap(const PoseEvaluator& evaluator, const CostmapOptions& opt
 /// @throws std::invalid_argument for a window outside the grid, or the cases of ComputeCostmap().
 Costmap ComputeCostmapWindow(const PoseEvaluator& evaluator, int headings, const CostmapGrid& grid,
                              const CellWindow& window, int threads = 1);
+
+/// The cells of `grid` whose states can see the terrain (or the occupied space) inside `changed_xy`:
+/// those whose centres lie within `reach_m` of it (PoseEvaluator::reach_xy_m()), clipped to the
+/// grid; empty (rows = cols = 0) when none does.
+CellWindow WindowAround(const CostmapGrid& grid, const Eigen::AlignedBox2d& changed_xy, double reach_m);
+
+/// An incremental update: recomputes the cells of `window` of `costmap` (ComputeCostmap()'s on
+/// `grid`, or one updated before) with `evaluator`, whose map differs from the one `costmap` was
+/// computed on only inside a box that `window` is WindowAround() of, with the same bounds. The
+/// result — Isg, worst case, rejections and verdict counts — is the full recomputation's, bit for
+/// bit. `threads` as CostmapOptions::threads.
+/// @throws std::invalid_argument for a costmap of another grid or without its rejections, or a
+/// window outside the grid.
+void UpdateCostmapWindow(const PoseEvaluator& evaluator, const CostmapGrid& grid, const CellWindow& window,
+                         int threads, Costmap* costmap);
 
 }  // namespace slipnav::traversability

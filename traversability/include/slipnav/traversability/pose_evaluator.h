@@ -135,8 +135,9 @@ class PoseEvaluator final : public PoseModel {
   bool EndEffectorInGround(double yaw, const Eigen::Vector3d& centroid, const Eigen::Vector3d& n) const;
   /// The slope-only baseline: each surface's single-plane index (PoseEvaluatorOptions::slope_only).
   void EvaluateSlopeOnly(maps::SurfaceId s1, maps::SurfaceId s2, PoseVerdict* v) const;
-  /// The paper's (or the mechanics) model for the case and surfaces chosen (slip-model.md §7).
-  void EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, double yaw, PoseVerdict* v) const;
+  /// The paper's (or the mechanics) model for the case and surfaces chosen (slip-model.md §7), at the
+  /// heading whose cosine and sine are given.
+  void EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, double cos_yaw, double sin_yaw, PoseVerdict* v) const;
   /// The two-wheel settling of a pose with a lifted wheel; false when no pair and end effector
   /// can carry the robot there.
   bool SettleOnArm(double yaw, const std::array<Eigen::Vector2d, 4>& q_W, const std::array<maps::SurfaceId, 4>& under,
