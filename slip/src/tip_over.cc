@@ -72,14 +72,15 @@ std::size_t ClockwiseHull(const Vector3d* p, std::size_t n, const Vector3d& up, 
     }
     --size;  // the chain's last point starts the other chain
   }
-  // Coincident projections: keep one of them.
+  // Coincident projections (closer than 1e-9·scale): keep one of them.
+  const double coincident2 = (1e-9 * scale) * (1e-9 * scale);
   int* out = out_store->data();
   std::size_t m = 0;
   for (std::size_t k = 0; k < size; ++k) {
     const int i = hull[k];
-    if (m == 0 || (q[i] - q[out[m - 1]]).norm() > 1e-9 * scale) out[m++] = i;
+    if (m == 0 || (q[i] - q[out[m - 1]]).squaredNorm() > coincident2) out[m++] = i;
   }
-  if (m > 1 && (q[out[0]] - q[out[m - 1]]).norm() <= 1e-9 * scale) --m;
+  if (m > 1 && (q[out[0]] - q[out[m - 1]]).squaredNorm() <= coincident2) --m;
   std::reverse(out, out + m);
   return m;
 }
@@ -150,8 +151,9 @@ TipOverResult ForceAngle(const Vector3d* support, std::size_t n, const Load& loa
     r.message = "no force: nothing to tip the body";
     return r;
   }
-  double scale = 0.0;
-  for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, (support[i] - load.cog).norm());
+  double scale2 = 0.0;  // the farthest support from the CoG, squared
+  for (std::size_t i = 0; i < n; ++i) scale2 = std::max(scale2, (support[i] - load.cog).squaredNorm());
+  const double scale = std::sqrt(scale2);
   Indices hull_store(2 * n + 2);
   const std::size_t m = ClockwiseHull(support, n, -load.force.normalized(), std::max(scale, 1e-3), &hull_store);
   const int* hull = hull_store.data();

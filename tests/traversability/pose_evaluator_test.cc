@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <set>
 #include <thread>
@@ -387,6 +388,51 @@ TEST(PoseEvaluator, ThreadSafe) {
   for (int t = 0; t < 4; ++t) EXPECT_EQ(par[t], serial);
 }
 
+
+// The hoisted slip evaluators and tip-over margins a thread keeps between states are shared by
+// the states that have the same input only: evaluators of different models and robots, queried
+// in turn on one thread, give what each gives alone on a thread of its own (in another order), and
+// an evaluator made where a destroyed one lay does not see the other's.
+TEST(PoseEvaluator, WorkKeptBetweenStatesNeverCrossesEvaluators) {
+  auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
+  slip::RobotModel tall = slip::LazaroRobot();
+  tall.cog.kd_m += 0.3;  // a higher CoG: other tip-over margins
+  PoseEvaluatorOptions mech;
+  mech.model = Model::kMechanics;
+  const std::vector<PoseEvaluator> evs{PoseEvaluator(map, slip::LazaroRobot()), PoseEvaluator(map, slip::LazaroRobot(), mech),
+                                       PoseEvaluator(map, tall)};
+  // Cells of the ramps at 16 headings (states of one plane at one heading, again and again).
+  std::vector<std::array<double, 3>> poses;
+  for (double x = -1.0; x < 6.0; x += 0.25)
+    for (double y = -2.0; y < 2.0; y += 0.5)
+      for (int k = 0; k < 16; ++k) poses.push_back({x, y, 2.0 * slip::kPi * k / 16});
+  struct Seen {
+    double isg, tip, is1;
+    Rejection rejection;
+    bool operator==(const Seen& o) const {
+      return std::memcmp(this, &o, sizeof(double) * 3) == 0 && rejection == o.rejection;
+    }
+  };
+  const auto seen = [](const PoseVerdict& v) {
+    return Seen{v.isg, v.tip ? v.tip->margin : -1.0, v.slip.Is1.value_or(-1.0), v.rejection};
+  };
+  std::vector<std::vector<Seen>> alone(evs.size(), std::vector<Seen>(poses.size()));
+  for (size_t e = 0; e < evs.size(); ++e)
+    std::thread([&, e] {
+      for (size_t i = poses.size(); i-- > 0;) alone[e][i] = seen(evs[e].Evaluate(poses[i][0], poses[i][1], poses[i][2]));
+    }).join();
+  int differ = 0;  // the evaluators do disagree on some states
+  for (size_t i = 0; i < poses.size(); ++i) {
+    for (size_t e = 0; e < evs.size(); ++e)
+      ASSERT_TRUE(seen(evs[e].Evaluate(poses[i][0], poses[i][1], poses[i][2])) == alone[e][i]) << "evaluator " << e << " pose " << i;
+    differ += !(alone[0][i] == alone[1][i]) + !(alone[0][i] == alone[2][i]);
+  }
+  EXPECT_GT(differ, 100);
+  // A fresh evaluator of the mechanics model after the paper model's own was destroyed.
+  { const PoseEvaluator gone(map, slip::LazaroRobot()); for (const auto& p : poses) gone.Evaluate(p[0], p[1], p[2]); }
+  const PoseEvaluator fresh(map, slip::LazaroRobot(), mech);
+  for (size_t i = 0; i < poses.size(); ++i) ASSERT_TRUE(seen(fresh.Evaluate(poses[i][0], poses[i][1], poses[i][2])) == alone[1][i]) << i;
+}
 
 }  // namespace
 }  // namespace slipnav::traversability

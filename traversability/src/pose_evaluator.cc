@@ -4,7 +4,11 @@
 #include "slipnav/traversability/pose_evaluator.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -239,6 +243,89 @@ constexpr SupportPairWheels kSupportPairs[] = {{slip::SupportPair::kRear, 2, 3, 
                                                {slip::SupportPair::kRight, 1, 3, 0, 2},
                                                {slip::SupportPair::kLeft, 0, 2, 1, 3}};
 
+// Each thread's hoisted slip evaluators (slip::SlipEvaluator: the surfaces' rotations, normals,
+// fall and rise lines computed once) by their fixed input — the evaluator that asks, the contact
+// case, the two surfaces as seen at the state's heading — in a direct-mapped table. A costmap's
+// row and a motion's states meet the same surfaces at the same headings again and again; the
+// index is the one EvaluateSlip() would give, since it builds the same evaluator for each state.
+class SlipEvaluators {
+ public:
+  const slip::SlipEvaluator& For(std::uint64_t owner, const slip::SlipInput& in) {
+    const slip::Attitude &a = in.surfaces[0].attitude, &b = in.surfaces[1].attitude;
+    const double key[6] = {a.roll_rad, a.pitch_rad, in.surfaces[0].mu_s, b.roll_rad, b.pitch_rad, in.surfaces[1].mu_s};
+    std::uint64_t h = owner * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(in.contact_case);
+    for (const double k : key) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &k, sizeof bits);
+      h = (h ^ bits) * 0xff51afd7ed558ccdull;
+    }
+    Entry& e = entries_[(h >> 32) % entries_.size()];
+    if (!e.evaluator || e.owner != owner || e.contact_case != in.contact_case || std::memcmp(e.key, key, sizeof key) != 0) {
+      e.evaluator.emplace(in);
+      e.owner = owner;
+      e.contact_case = in.contact_case;
+      std::memcpy(e.key, key, sizeof key);
+    }
+    return *e.evaluator;
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t owner{0};
+    slip::ContactCase contact_case{};
+    double key[6]{};
+    std::optional<slip::SlipEvaluator> evaluator;
+  };
+  std::array<Entry, 64> entries_;
+};
+
+// Each thread's last tip-over margins by their whole input (the evaluator that asks, the robot's
+// attitude, each wheel's surface, the arm, the end effector, θ_level), in a direct-mapped table:
+// the states of one plane at one heading (a costmap's cells, a motion's steps) rest on it alike.
+class TipOvers {
+ public:
+  static constexpr int kKey = 18;
+  const slip::RobotTipOver& For(std::uint64_t owner, const slip::RobotContactState& st, double level) {
+    double key[kKey] = {st.robot_attitude.roll_rad, st.robot_attitude.pitch_rad, st.arm.theta1_rad,
+                        st.arm.d2_m.value_or(std::numeric_limits<double>::quiet_NaN()), static_cast<double>(st.ee),
+                        st.ee_force_N, st.ee_surface.attitude.roll_rad, st.ee_surface.attitude.pitch_rad, level};
+    for (int w = 0; w < 4; ++w) {
+      const bool on = st.wheel_surface[w].has_value();
+      key[9 + 2 * w] = on ? st.wheel_surface[w]->attitude.roll_rad : std::numeric_limits<double>::infinity();
+      key[10 + 2 * w] = on ? st.wheel_surface[w]->attitude.pitch_rad : std::numeric_limits<double>::infinity();
+    }
+    key[17] = st.ee_surface.mu_s;
+    std::uint64_t h = owner * 0x9E3779B97F4A7C15ull;
+    for (const double k : key) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &k, sizeof bits);
+      h = (h ^ bits) * 0xff51afd7ed558ccdull;
+    }
+    Entry& e = entries_[(h >> 32) % entries_.size()];
+    if (!e.filled || e.owner != owner || std::memcmp(e.key, key, sizeof key) != 0) {
+      e.tip = slip::EvaluateRobotTipOver(st, level);
+      e.owner = owner;
+      std::memcpy(e.key, key, sizeof key);
+      e.filled = true;
+    }
+    return e.tip;
+  }
+
+ private:
+  struct Entry {
+    bool filled{false};
+    std::uint64_t owner{0};
+    double key[kKey]{};
+    slip::RobotTipOver tip;
+  };
+  std::array<Entry, 64> entries_;
+};
+
+slip::SlipResult EvaluateSlipHoisted(std::uint64_t owner, const slip::SlipInput& in) {
+  thread_local SlipEvaluators evaluators;
+  return evaluators.For(owner, in).Evaluate(slip::SlipState{in.robot_attitude, in.arm, in.ee.force_N});
+}
+
 }  // namespace
 
 PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::RobotModel robot,
@@ -255,6 +342,8 @@ PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::
   contacts_C_ = {Eigen::Vector2d(robot_.x_front_m, y), Eigen::Vector2d(robot_.x_front_m, -y),
                  Eigen::Vector2d(-robot_.x_rear_m, y), Eigen::Vector2d(-robot_.x_rear_m, -y)};
   bounds_ = options_.map_bounds_xy.value_or(Eigen::AlignedBox2d(map_->min_xy(), map_->max_xy()));
+  static std::atomic<std::uint64_t> next_id{1};
+  id_ = next_id.fetch_add(1, std::memory_order_relaxed);
   level_tip_stowed_rad_ = slip::LevelTipAngle(robot_, slip::ArmState{});
   if (options_.arm_support) level_tip_support_rad_ = slip::LevelTipAngle(robot_, *options_.arm_support);
 }
@@ -382,7 +471,7 @@ void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, 
   in.surfaces[0] = slip::Surface{SurfaceAttitudeForHeading(surf1.n_W, c, s), surf1.mu_s};
   in.surfaces[1] = s2 == s1 ? in.surfaces[0] : slip::Surface{SurfaceAttitudeForHeading(surf2.n_W, c, s), surf2.mu_s};
   if (v->single_surface) in.robot_attitude = in.surfaces[0].attitude;  // the chassis lies on the plane
-  v->slip = slip::EvaluateSlip(in);
+  v->slip = EvaluateSlipHoisted(id_, in);
   v->isg = v->slip.SafeIsg();
   if (!v->slip.ok()) {
     v->rejection = Rejection::kModelFailure;
@@ -646,7 +735,8 @@ void PoseEvaluator::CheckTipOver(const slip::RobotContactState& rest, PoseVerdic
                        : options_.arm_support && same_arm(st.arm, *options_.arm_support)
                            ? level_tip_support_rad_
                            : slip::LevelTipAngle(robot_, st.arm);
-  v->tip = slip::EvaluateRobotTipOver(st, level);
+  thread_local TipOvers tip_overs;
+  v->tip = tip_overs.For(id_, st, level);
   const double tip = v->tip->result.ok() ? v->tip->margin : 0.0;
   // The bound is the margin nearer its threshold; an unevaluable tip-over state counts as tipping.
   v->bound = tip - options_.tip_threshold < v->isg - options_.isg_threshold ? Bound::kTipOver : Bound::kSlip;

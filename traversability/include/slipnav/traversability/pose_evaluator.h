@@ -182,6 +182,9 @@ class PoseEvaluator final : public PoseModel {
   /// a state is evaluated with), computed once.
   double level_tip_stowed_rad_{0.0};
   double level_tip_support_rad_{0.0};
+  /// Names this evaluator's robot and options in each thread's cache of hoisted slip evaluators
+  /// (copies share it: they evaluate alike).
+  std::uint64_t id_{0};
 };
 
 }  // namespace slipnav::traversability
