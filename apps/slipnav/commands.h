@@ -146,6 +146,7 @@ int RunSegment(const SegmentOptions& options);
 struct GenerateOptions {
   std::string scene, output_dir{"."}, encoding{"binary_compressed"};
   unsigned long long seed{1};
+  long long field_points{0};  // > 0: the benchmarks' terrain field of this many points instead of a scene
   bool list{false};
 };
 int RunGenerate(const GenerateOptions& options);

@@ -257,7 +257,7 @@ Command AddSegment(CLI::App& app) {
   cmd->add_option("-o,--output", seg->output, "terrain map; the PLY and .bt go beside it")->capture_default_str();
   cmd->add_flag("--print-config", seg->print_config, "print the default perception configuration (YAML) and exit");
   AddCloudFrameOptions(cmd, &seg->frame, /*window_as_start_end=*/true);
-  cmd->add_option("--max-points", seg->max_points, "refuse clouds with more points (about 120 B each at the peak)")
+  cmd->add_option("--max-points", seg->max_points, "refuse clouds with more points (about 65 B each at the peak)")
       ->capture_default_str();
   cmd->add_option("--png", seg->png_path, "write a top view of the terrain map (surfaces by slope, edges)");
   cmd->add_option("--threads", seg->threads,

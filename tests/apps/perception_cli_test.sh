@@ -75,6 +75,11 @@ check "a different seed gives different noise" 0 "points" "$bin" generate step -
 cmp -s gen2/step.pcd "$scenes/step.pcd" && { echo "FAIL seed 2 gave the seed-1 file"; fail=1; }
 check "list the scenes" 0 "fig9-oblique" "$bin" generate --list
 check "unknown scene" 1 "unknown scene 'moon'.*known: tab4-a" "$bin" generate moon
+# The benchmarks' terrain field, cut at the points asked for, and segmented into ground.
+check "generate the terrain field" 0 "field: 60000 points" "$bin" generate --field-points 60000 -o gen3 --encoding binary
+if grep -aq "^POINTS 60000" gen3/field.pcd; then echo "ok   the field's PCD holds 60000 points"; else echo "FAIL field.pcd: not 60000 points"; fail=1; fi
+check "segment the terrain field" 0 "ground" "$bin" segment gen3/field.pcd -o gen3/field_map.json
+check "a field of no points" 1 "field-points" "$bin" generate --field-points 0
 
 # Bad input, one per kind.
 check "missing file" 1 "missing\.pcd: no such file" "$bin" segment missing.pcd

@@ -140,9 +140,9 @@ class BlockPool;
 /// The pipeline for a stream of clouds: it keeps its large working arrays between calls, so that
 /// each call after the first reuses them instead of asking the kernel for fresh pages (which must
 /// be faulted in and zeroed: on the benchmark VM a quarter of a one-shot run; README "Speed").
-/// It holds the peak working memory of its largest call — about 100 B per point — until
-/// ReleaseMemory() or its destruction. One Segmenter per thread; results do not depend on what it
-/// segmented before.
+/// It holds the most working memory it ever used at once — about 65 B per point of its largest
+/// cloud — until ReleaseMemory() or its destruction (a one-shot SegmentCloud() gives it back as it
+/// goes). One Segmenter per thread; results do not depend on what it segmented before.
 class Segmenter {
  public:
   /// @throws std::invalid_argument for a bad configuration
