@@ -189,6 +189,14 @@ void BindCostmap(py::module_& m) {
       .def_property_readonly("worst",
                              [](const tr::Costmap& c) { return py::array_t<float>({c.height, c.width}, c.worst.data()); })
       .def_property_readonly("verdicts", &VerdictCounts, "states (cell with ground × heading) by verdict")
+      .def_property_readonly(
+          "rejection",
+          [](const tr::Costmap& c) -> py::object {
+            if (c.rejection.empty()) return py::none();
+            return py::array_t<std::uint8_t>({c.headings, c.height, c.width}, c.rejection.data());
+          },
+          "each state's verdict as an index into REJECTIONS, 255 for a cell without ground (None for a costmap "
+          "made from arrays)")
       .def("yaw_rad", &tr::Costmap::YawRad, py::arg("heading"));
   m.def("write_costmap_files", &tr::WriteCostmapFiles, py::arg("costmap"), py::arg("threshold"), py::arg("dir"),
         "map_server maps (worst and per heading, PGM + YAML) and the raw layers, as `slipnav costmap` writes them");
@@ -236,7 +244,24 @@ void BindTraversability(py::module_& m) {
           },
           py::arg("headings"), py::arg("grid"), py::arg("row0"), py::arg("col0"), py::arg("rows"), py::arg("cols"),
           py::call_guard<py::gil_scoped_release>(),
-          "Cells [row0, row0 + rows) × [col0, col0 + cols) of `grid`, each as on the whole grid");
+          "Cells [row0, row0 + rows) × [col0, col0 + cols) of `grid`, each as on the whole grid")
+      .def(
+          "update_costmap",
+          [](const tr::PoseEvaluator& e, tr::Costmap& cm, const Eigen::Vector2d& changed_min_xy,
+             const Eigen::Vector2d& changed_max_xy, int threads) {
+            if (threads < 0) throw py::value_error("threads = " + std::to_string(threads) + ": must be >= 0 (0: one per core)");
+            const tr::CostmapGrid g{cm.origin_xy, cm.resolution_m, cm.width, cm.height};
+            const tr::CellWindow w = tr::WindowAround(g, Eigen::AlignedBox2d(changed_min_xy, changed_max_xy), e.reach_xy_m());
+            {
+              py::gil_scoped_release release;
+              tr::UpdateCostmapWindow(e, g, w, threads, &cm);
+            }
+            return py::make_tuple(w.row0, w.col0, w.rows, w.cols);
+          },
+          py::arg("costmap"), py::arg("changed_min_xy"), py::arg("changed_max_xy"), py::kw_only(), py::arg("threads") = 0,
+          "Recomputes in place the cells of `costmap` (this evaluator's costmap() of an earlier map) that can see "
+          "the box where the map changed, with this evaluator's map (the same bounds): the full costmap of the new "
+          "map, bit for bit. Returns the window (row0, col0, rows, cols).");
 }
 
 }  // namespace slipnav::python

@@ -1,5 +1,6 @@
 """Poses, costmaps and planning from Python, against closed forms and the CLI's files."""
 
+import json
 import math
 import os
 
@@ -102,6 +103,34 @@ def test_windows_and_tiles_give_the_whole_costmap(segmented):
     assert total == whole.verdicts
     with pytest.raises(ValueError, match="window outside the grid"):
         ev.costmap_window(4, grid, 0, 0, grid.height + 1, 1)
+
+
+def test_a_costmap_updated_where_the_map_changed_is_the_new_maps(tmp_path):
+    """The two-ramp scene's costmap, then its smallest ramp's friction drops to 0.25: updating the
+    cells within the robot's reach of that ramp gives the new map's costmap, bit for bit."""
+    before = slipnav.scenes.two_ramp()
+    doc = json.loads(before.to_json())
+    ramps = [k for k, s in enumerate(doc["surfaces"]) if s["traversable"] and s["normal"][2] < math.cos(0.05)]
+    extent = lambda k: np.ptp(np.array(doc["surfaces"][k]["boundary_m"])[:, :2], axis=0).prod()
+    k = min(ramps, key=extent)
+    doc["surfaces"][k]["mu_s"] = 0.25
+    (tmp_path / "wet.json").write_text(json.dumps(doc))
+    after = slipnav.load_terrain_map(str(tmp_path / "wet.json"))
+    cm = slipnav.Evaluator(before).costmap(0.1, 8)
+    full = slipnav.Evaluator(after).costmap(0.1, 8)
+    assert cm.verdicts != full.verdicts
+    xy = np.array(doc["surfaces"][k]["boundary_m"])[:, :2]
+    row0, col0, rows, cols = slipnav.Evaluator(after).update_costmap(cm, xy.min(axis=0), xy.max(axis=0), threads=2)
+    assert 0 < rows * cols < cm.width * cm.height
+    np.testing.assert_array_equal(cm.isg, full.isg)
+    np.testing.assert_array_equal(cm.worst, full.worst)
+    np.testing.assert_array_equal(cm.rejection, full.rejection)
+    assert cm.verdicts == full.verdicts
+    assert slipnav.REJECTIONS[int(cm.rejection[0][cm.rejection[0] < 255][0])] in cm.verdicts
+    made = slipnav.Costmap(full.origin_xy, full.resolution_m, full.isg, full.worst)
+    assert made.rejection is None
+    with pytest.raises(ValueError, match="no per-state rejections"):
+        slipnav.Evaluator(after).update_costmap(made, xy.min(axis=0), xy.max(axis=0))
 
 
 def test_plan_over_the_two_ramp_scene(cli, tmp_path):
