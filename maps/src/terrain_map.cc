@@ -176,15 +176,21 @@ struct IndexEntry {
 
 // One counting sort of the pairs into flat lists: cell c's entries are values[start[c] .. start[c+1]),
 // in the order found. No per-cell vector: a long map has a million cells, and a million small
-// allocations cost more than the rest of the index.
+// allocations cost more than the rest of the index. The entries are placed from the last, each at
+// its cell's end moved down by one, so that the cells' ends become their starts without a second
+// array of the cells (a scan's stray returns can make the index millions of cells).
 void Flatten(std::size_t cells, std::vector<IndexEntry>* found, std::vector<std::int32_t>* start,
              std::vector<std::int32_t>* values) {
   start->assign(cells + 1, 0);
   for (const IndexEntry& e : *found) ++(*start)[static_cast<size_t>(e.cell) + 1];
   for (size_t c = 0; c < cells; ++c) (*start)[c + 1] += (*start)[c];
-  values->assign(found->size(), 0);
-  std::vector<std::int32_t> next(start->begin(), start->end() - 1);
-  for (const IndexEntry& e : *found) (*values)[static_cast<size_t>(next[static_cast<size_t>(e.cell)]++)] = e.value;
+  // start[c + 1] is now cell c's end.
+  values->resize(found->size());
+  for (auto e = found->rbegin(); e != found->rend(); ++e)
+    (*values)[static_cast<size_t>(--(*start)[static_cast<size_t>(e->cell) + 1])] = e->value;
+  // start[c + 1] is now cell c's start: shift down by one and close with the count.
+  std::copy(start->begin() + 1, start->end(), start->begin());
+  start->back() = static_cast<std::int32_t>(found->size());
   found->clear();
 }
 
