@@ -20,7 +20,8 @@ namespace {
 // valleys and steps along +x, a sensor pose every 2.5 m), long enough for the points asked for
 // (about 22 k a metre) and cut at that count: field.pcd and field.truth.json.
 int GenerateField(const GenerateOptions& o) {
-  const maps::GeneratedScene scene = maps::MakeTerrainField(std::max(5.0, static_cast<double>(o.field_points) / 22000.0));
+  const double length_m = std::max(5.0, static_cast<double>(o.field_points) / 22000.0);
+  const maps::GeneratedScene scene = maps::MakeTerrainField(length_m);
   perception::Cloud cloud;
   cloud.points = maps::SampleLidar(scene.truth, scene.sensors, scene.lidar, o.seed).points_W;
   cloud.points.resize(std::min<std::size_t>(cloud.points.size(), static_cast<std::size_t>(o.field_points)));
@@ -29,7 +30,7 @@ int GenerateField(const GenerateOptions& o) {
   perception::WritePcd(stem + ".pcd", cloud, o.encoding);
   maps::io::SaveTerrainMap(scene.truth, stem + ".truth.json");
   std::printf("field: %zu points from %zu sensor poses, %.0f m long (seed %llu) -> %s.pcd, %s.truth.json\n",
-              cloud.points.size(), scene.sensors.size(), std::max(5.0, static_cast<double>(o.field_points) / 22000.0),
+              cloud.points.size(), scene.sensors.size(), length_m,
               static_cast<unsigned long long>(o.seed), stem.c_str(), stem.c_str());
   return kExitOk;
 }

@@ -105,10 +105,12 @@ void Accumulate(const BigVector<Entry>& a, const std::vector<float>& mu_s, bool 
   }
 }
 
-std::size_t UniqueKeys(const BigVector<Entry>& a) {
-  std::size_t unique = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) unique += i == 0 || a[i].key != a[i - 1].key;
-  return unique;
+// The distinct keys of a sorted array.
+template <class V, class Key>
+std::size_t DistinctKeys(const V& a, Key key) {
+  std::size_t distinct = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) distinct += i == 0 || key(a[i]) != key(a[i - 1]);
+  return distinct;
 }
 
 // The voxels and their moments, in (ix, iy, iz) order: the kept points sorted by key (radix_sort.h;
@@ -139,14 +141,16 @@ void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
   std::size_t unique = 0;
   if (slabs == 1) {
     fill(0, &a);
-    unique = UniqueKeys(a);
+    unique = DistinctKeys(a, [](const Entry& e) { return e.key; });
   } else {
     BigVector<std::uint64_t> keys;
     for (std::size_t s = 0; s < slabs; ++s) {
       keys.clear();
+      keys.reserve(first[s + 1] - first[s]);
       for (std::size_t j = first[s]; j < first[s + 1]; ++j) keys.push_back(k.Key(pts[static_cast<std::size_t>(order[j])]));
-      RadixSort(&keys, 0, k.bits, [](std::uint64_t key) { return key; });
-      for (std::size_t i = 0; i < keys.size(); ++i) unique += i == 0 || keys[i] != keys[i - 1];
+      const auto itself = [](std::uint64_t key) { return key; };
+      RadixSort(&keys, 0, k.bits, itself);
+      unique += DistinctKeys(keys, itself);
     }
   }
   g->ijk.reserve(unique);

@@ -1013,41 +1013,65 @@ ContactMarginResult EvaluateContactMargin(const ContactMarginInput& in, const Co
 
 // ---- robot states as contact sets (G5) ----
 
-ContactMarginInput RobotContacts(const RobotContactState& st) {
+namespace internal {
+
+RobotLoad RobotLoadOf(const RobotContactState& st, const RobotState& rs) {
   const RobotModel& robot = st.robot;
-  const internal::RobotState rs = internal::MakeRobotState(robot, st.robot_attitude, st.arm);
-  ContactMarginInput in;
+  RobotLoad out;
   const double half = 0.5 * robot.track_m;
   const double xs[4] = {robot.x_front_m, robot.x_front_m, -robot.x_rear_m, -robot.x_rear_m};
   const double ys[4] = {half, -half, half, -half};
+  double last_pitch = std::numeric_limits<double>::quiet_NaN(), sp = 0.0, cp = 1.0;
   for (int w = 0; w < 4; ++w) {
     if (!st.wheel_surface[w]) continue;
-    const Surface& s = *st.wheel_surface[w];
-    const double sp = std::sin(s.attitude.pitch_rad), cp = std::cos(s.attitude.pitch_rad);
-    const double dx = internal::ContactShift(robot, rs, sp, cp);  // §3.2
-    PointContact c;
-    c.point_m = {xs[w] + dx, ys[w], 0.0};
-    c.normal = rs.R_WC.transpose() * AttitudeMatrix(s.attitude).col(2);
-    c.mu_s = s.mu_s;
-    c.surface = st.wheel_surface_id[w];
-    in.contacts.push_back(c);
+    const double pitch = st.wheel_surface[w]->attitude.pitch_rad;
+    if (!(pitch == last_pitch)) {  // the wheels of a pair share their surface
+      sp = std::sin(pitch);
+      cp = std::cos(pitch);
+      last_pitch = pitch;
+    }
+    out.point[out.n] = {xs[w] + ContactShift(robot, rs, sp, cp), ys[w], 0.0};  // §3.2
+    out.wheel[out.n++] = w;
   }
   const Vector3d G_C(rs.W_c.x(), -rs.W_c.y(), -rs.W_c.z());  // gravity in C (I2)
-  in.force_N = G_C;
-  in.moment_Nm = rs.cog_C.cross(G_C);
-  const Vector3d n_ee = rs.R_WC.transpose() * AttitudeMatrix(st.ee_surface.attitude).col(2);
+  out.force = G_C;
+  out.moment = rs.cog_C.cross(G_C);
   if (st.ee == RobotContactState::EndEffector::kPressing) {
+    const Vector3d n_ee = rs.R_WC.transpose() * AttitudeMatrix(st.ee_surface.attitude).col(2);
     const Vector3d F5 = st.ee_force_N * n_ee;  // eqs 11–13
-    in.force_N += F5;
-    in.moment_Nm += rs.ee_C.cross(F5);
+    out.force += F5;
+    out.moment += rs.ee_C.cross(F5);
   } else if (st.ee == RobotContactState::EndEffector::kContact) {
+    out.point[out.n] = rs.ee_C;
+    out.wheel[out.n++] = -1;
+  }
+  return out;
+}
+
+}  // namespace internal
+
+ContactMarginInput RobotContacts(const RobotContactState& st) {
+  const internal::RobotState rs = internal::MakeRobotState(st.robot, st.robot_attitude, st.arm);
+  const internal::RobotLoad load = internal::RobotLoadOf(st, rs);
+  ContactMarginInput in;
+  for (std::size_t k = 0; k < load.n; ++k) {
     PointContact c;
-    c.point_m = rs.ee_C;
-    c.normal = n_ee;
-    c.mu_s = 0.0;  // the paper's end effector slides freely (§8)
-    c.surface = st.ee_surface_id;
+    c.point_m = load.point[k];
+    const int w = load.wheel[k];
+    if (w >= 0) {
+      const Surface& s = *st.wheel_surface[w];
+      c.normal = rs.R_WC.transpose() * AttitudeMatrix(s.attitude).col(2);
+      c.mu_s = s.mu_s;
+      c.surface = st.wheel_surface_id[w];
+    } else {
+      c.normal = rs.R_WC.transpose() * AttitudeMatrix(st.ee_surface.attitude).col(2);
+      c.mu_s = 0.0;  // the paper's end effector slides freely (§8)
+      c.surface = st.ee_surface_id;
+    }
     in.contacts.push_back(c);
   }
+  in.force_N = load.force;
+  in.moment_Nm = load.moment;
   return in;
 }
 

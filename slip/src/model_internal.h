@@ -1,10 +1,13 @@
 #pragma once
 // Private helpers shared by the four-wheel and two-wheel evaluations. Not installed.
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 #include <Eigen/Core>
 
+#include "slipnav/slip/contact_margin.h"
 #include "slipnav/slip/slip_index.h"
 
 namespace slipnav::slip::internal {
@@ -47,6 +50,18 @@ inline RobotState MakeRobotState(const RobotModel& robot, const Attitude& att, c
 inline double ContactShift(const RobotModel& robot, const RobotState& rs, double sin_pitch_s, double cos_pitch_s) {
   return robot.wheel_radius_m * (rs.sp * cos_pitch_s - rs.cp * sin_pitch_s);
 }
+
+// What the contact set of a robot state (RobotContacts) and its force angle share, in C: the
+// touching wheels' contact points (FL to RR, the §3.2 shift of each one's surface), then the end
+// effector's where it is a contact; the load — gravity at the CoG (eq 3, I2), plus F5 (eqs 11–13)
+// where the end effector presses — and its moment about Oc.
+struct RobotLoad {
+  std::array<Eigen::Vector3d, 5> point;
+  std::array<int, 5> wheel;  // WheelId of each point; -1: the end effector
+  std::size_t n{0};
+  Eigen::Vector3d force, moment;
+};
+RobotLoad RobotLoadOf(const RobotContactState& st, const RobotState& rs);
 
 }  // namespace slipnav::slip::internal
 

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
-#include <numeric>
 
 #include <Eigen/Geometry>
 
@@ -85,7 +83,7 @@ std::size_t ClockwiseHull(const Vector3d* p, std::size_t n, const Vector3d& up, 
   return m;
 }
 
-// θ_i of the axis from a to b (T1–T3), and what β_i needs of it (beta_of() gives β_i: only the
+// θ_i of the axis from a to b (T1–T3), and what β_i needs of it (Beta() gives β_i: only the
 // critical axis needs it). With P = I − aaᵀ the projection off the axis: l = P(b − c) (T1), and
 // f = P·f + (l̂ × a)(a·m)/|l| = P·f + (l × a)(a·m)/|l|² (T2), so that no unit vector is formed.
 struct Axis {
@@ -126,10 +124,6 @@ Axis AxisAngle(const Vector3d& a, const Vector3d& b, const Load& in) {
   out.f2 = f2;
   return out;
 }
-
-}  // namespace
-
-namespace {
 
 // T1–T3 over `n` supports: EvaluateTipOver() on arrays.
 TipOverResult ForceAngle(const Vector3d* support, std::size_t n, const Load& load) {
@@ -190,40 +184,13 @@ TipOverResult EvaluateTipOver(const TipOverInput& in) {
 namespace {
 
 // The force angle of a robot state: its contacts' points, its CoG (eq 4), its load reduced to the
-// CoG — RobotContacts()'s points, force and moment, computed without the contacts' normals, which
-// the force angle does not use.
+// CoG — RobotContacts()'s points, force and moment (internal::RobotLoadOf), without the contacts'
+// normals, which the force angle does not use.
 TipOverResult RobotStateTipOver(const RobotContactState& st) {
-  const RobotModel& robot = st.robot;
-  const internal::RobotState rs = internal::MakeRobotState(robot, st.robot_attitude, st.arm);
-  std::array<Vector3d, 5> support;  // the wheels, then the end effector
-  std::size_t n = 0;
-  const double half = 0.5 * robot.track_m;
-  const double xs[4] = {robot.x_front_m, robot.x_front_m, -robot.x_rear_m, -robot.x_rear_m};
-  const double ys[4] = {half, -half, half, -half};
-  double last_pitch = std::numeric_limits<double>::quiet_NaN(), sp = 0.0, cp = 1.0;
-  for (int w = 0; w < 4; ++w) {
-    if (!st.wheel_surface[w]) continue;
-    const double pitch = st.wheel_surface[w]->attitude.pitch_rad;
-    if (!(pitch == last_pitch)) {  // the wheels of a pair share their surface
-      sp = std::sin(pitch);
-      cp = std::cos(pitch);
-      last_pitch = pitch;
-    }
-    const double dx = internal::ContactShift(robot, rs, sp, cp);  // §3.2
-    support[n++] = Vector3d(xs[w] + dx, ys[w], 0.0);
-  }
-  const Vector3d G_C(rs.W_c.x(), -rs.W_c.y(), -rs.W_c.z());  // gravity in C (I2)
-  Vector3d force = G_C, moment = rs.cog_C.cross(G_C);
-  if (st.ee == RobotContactState::EndEffector::kPressing) {
-    const Vector3d n_ee = rs.R_WC.transpose() * AttitudeMatrix(st.ee_surface.attitude).col(2);
-    const Vector3d F5 = st.ee_force_N * n_ee;  // eqs 11–13
-    force += F5;
-    moment += rs.ee_C.cross(F5);
-  } else if (st.ee == RobotContactState::EndEffector::kContact) {
-    support[n++] = rs.ee_C;
-  }
-  const Vector3d moment_cog = moment - rs.cog_C.cross(force);  // about the CoG
-  return ForceAngle(support.data(), n, Load{rs.cog_C, force, moment_cog});
+  const internal::RobotState rs = internal::MakeRobotState(st.robot, st.robot_attitude, st.arm);
+  const internal::RobotLoad load = internal::RobotLoadOf(st, rs);
+  const Vector3d moment_cog = load.moment - rs.cog_C.cross(load.force);  // about the CoG
+  return ForceAngle(load.point.data(), load.n, Load{rs.cog_C, load.force, moment_cog});
 }
 
 }  // namespace

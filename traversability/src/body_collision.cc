@@ -130,10 +130,9 @@ Columns MakeColumns(const octomap::OcTree& tree) {
     const int j1 = std::min(c.ny - 1, static_cast<int>(std::floor((it.getY() + h - lo.y()) / c.res - 0.5)));
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
-        const auto [pos, fresh] = by_key.try_emplace(static_cast<std::int64_t>(j) * c.nx + i,
-            Column{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), i, j, false}, 0);
-        Column& col = pos->second.first;
-        int& count = pos->second.second;
+        auto& [col, count] = by_key.try_emplace(static_cast<std::int64_t>(j) * c.nx + i,
+            Column{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), i, j, false}, 0)
+            .first->second;
         col.z_lo = std::min(col.z_lo, it.getZ() - h - kPad_m);
         col.z_hi = std::max(col.z_hi, it.getZ() + h + kPad_m);
         count = one_cell && count >= 0 ? count + 1 : -1;

@@ -243,58 +243,16 @@ constexpr SupportPairWheels kSupportPairs[] = {{slip::SupportPair::kRear, 2, 3, 
                                                {slip::SupportPair::kRight, 1, 3, 0, 2},
                                                {slip::SupportPair::kLeft, 0, 2, 1, 3}};
 
-// Each thread's hoisted slip evaluators (slip::SlipEvaluator: the surfaces' rotations, normals,
-// fall and rise lines computed once) by their fixed input — the evaluator that asks, the contact
-// case, the two surfaces as seen at the state's heading — in a direct-mapped table. A costmap's
-// row and a motion's states meet the same surfaces at the same headings again and again; the
-// index is the one EvaluateSlip() would give, since it builds the same evaluator for each state.
-class SlipEvaluators {
+// A thread's last results of one computation by their whole input — the evaluator that asks and
+// kKey numbers, compared bit for bit — in a direct-mapped table of 64: a costmap's row and a
+// motion's states meet the same surfaces at the same headings again and again.
+template <class T, int kKey>
+class LastResults {
  public:
-  const slip::SlipEvaluator& For(std::uint64_t owner, const slip::SlipInput& in) {
-    const slip::Attitude &a = in.surfaces[0].attitude, &b = in.surfaces[1].attitude;
-    const double key[6] = {a.roll_rad, a.pitch_rad, in.surfaces[0].mu_s, b.roll_rad, b.pitch_rad, in.surfaces[1].mu_s};
-    std::uint64_t h = owner * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(in.contact_case);
-    for (const double k : key) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &k, sizeof bits);
-      h = (h ^ bits) * 0xff51afd7ed558ccdull;
-    }
-    Entry& e = entries_[(h >> 32) % entries_.size()];
-    if (!e.evaluator || e.owner != owner || e.contact_case != in.contact_case || std::memcmp(e.key, key, sizeof key) != 0) {
-      e.evaluator.emplace(in);
-      e.owner = owner;
-      e.contact_case = in.contact_case;
-      std::memcpy(e.key, key, sizeof key);
-    }
-    return *e.evaluator;
-  }
-
- private:
-  struct Entry {
-    std::uint64_t owner{0};
-    slip::ContactCase contact_case{};
-    double key[6]{};
-    std::optional<slip::SlipEvaluator> evaluator;
-  };
-  std::array<Entry, 64> entries_;
-};
-
-// Each thread's last tip-over margins by their whole input (the evaluator that asks, the robot's
-// attitude, each wheel's surface, the arm, the end effector, θ_level), in a direct-mapped table:
-// the states of one plane at one heading (a costmap's cells, a motion's steps) rest on it alike.
-class TipOvers {
- public:
-  static constexpr int kKey = 18;
-  const slip::RobotTipOver& For(std::uint64_t owner, const slip::RobotContactState& st, double level) {
-    double key[kKey] = {st.robot_attitude.roll_rad, st.robot_attitude.pitch_rad, st.arm.theta1_rad,
-                        st.arm.d2_m.value_or(std::numeric_limits<double>::quiet_NaN()), static_cast<double>(st.ee),
-                        st.ee_force_N, st.ee_surface.attitude.roll_rad, st.ee_surface.attitude.pitch_rad, level};
-    for (int w = 0; w < 4; ++w) {
-      const bool on = st.wheel_surface[w].has_value();
-      key[9 + 2 * w] = on ? st.wheel_surface[w]->attitude.roll_rad : std::numeric_limits<double>::infinity();
-      key[10 + 2 * w] = on ? st.wheel_surface[w]->attitude.pitch_rad : std::numeric_limits<double>::infinity();
-    }
-    key[17] = st.ee_surface.mu_s;
+  using Key = std::array<double, kKey>;
+  /// The result for (owner, key): the one kept, or make()'s, kept in its place.
+  template <class Make>
+  const T& For(std::uint64_t owner, const Key& key, Make make) {
     std::uint64_t h = owner * 0x9E3779B97F4A7C15ull;
     for (const double k : key) {
       std::uint64_t bits;
@@ -302,28 +260,50 @@ class TipOvers {
       h = (h ^ bits) * 0xff51afd7ed558ccdull;
     }
     Entry& e = entries_[(h >> 32) % entries_.size()];
-    if (!e.filled || e.owner != owner || std::memcmp(e.key, key, sizeof key) != 0) {
-      e.tip = slip::EvaluateRobotTipOver(st, level);
+    if (!e.value || e.owner != owner || std::memcmp(e.key.data(), key.data(), sizeof(double) * kKey) != 0) {
+      e.value.emplace(make());
       e.owner = owner;
-      std::memcpy(e.key, key, sizeof key);
-      e.filled = true;
+      e.key = key;
     }
-    return e.tip;
+    return *e.value;
   }
 
  private:
   struct Entry {
-    bool filled{false};
     std::uint64_t owner{0};
-    double key[kKey]{};
-    slip::RobotTipOver tip;
+    Key key{};
+    std::optional<T> value;
   };
   std::array<Entry, 64> entries_;
 };
 
+// The hoisted slip evaluators (slip::SlipEvaluator: the surfaces' rotations, normals, fall and
+// rise lines computed once) by their fixed input: the contact case and the two surfaces as seen at
+// the state's heading. The index is the one EvaluateSlip() would give, since it builds the same
+// evaluator for each state.
 slip::SlipResult EvaluateSlipHoisted(std::uint64_t owner, const slip::SlipInput& in) {
-  thread_local SlipEvaluators evaluators;
-  return evaluators.For(owner, in).Evaluate(slip::SlipState{in.robot_attitude, in.arm, in.ee.force_N});
+  thread_local LastResults<slip::SlipEvaluator, 7> evaluators;
+  const slip::Attitude &a = in.surfaces[0].attitude, &b = in.surfaces[1].attitude;
+  const LastResults<slip::SlipEvaluator, 7>::Key key{static_cast<double>(in.contact_case), a.roll_rad, a.pitch_rad,
+                                                      in.surfaces[0].mu_s, b.roll_rad, b.pitch_rad, in.surfaces[1].mu_s};
+  const slip::SlipEvaluator& ev = evaluators.For(owner, key, [&] { return slip::SlipEvaluator(in); });
+  return ev.Evaluate(slip::SlipState{in.robot_attitude, in.arm, in.ee.force_N});
+}
+
+// The tip-over margin by its whole input: the robot's attitude, the arm, the end effector, θ_level
+// and each wheel's surface (the states of one plane at one heading rest on it alike).
+const slip::RobotTipOver& TipOverKept(std::uint64_t owner, const slip::RobotContactState& st, double level) {
+  thread_local LastResults<slip::RobotTipOver, 18> tip_overs;
+  LastResults<slip::RobotTipOver, 18>::Key key{
+      st.robot_attitude.roll_rad, st.robot_attitude.pitch_rad, st.arm.theta1_rad,
+      st.arm.d2_m.value_or(std::numeric_limits<double>::quiet_NaN()), static_cast<double>(st.ee), st.ee_force_N,
+      st.ee_surface.attitude.roll_rad, st.ee_surface.attitude.pitch_rad, st.ee_surface.mu_s, level};
+  for (int w = 0; w < 4; ++w) {
+    const bool on = st.wheel_surface[w].has_value();
+    key[10 + 2 * w] = on ? st.wheel_surface[w]->attitude.roll_rad : std::numeric_limits<double>::infinity();
+    key[11 + 2 * w] = on ? st.wheel_surface[w]->attitude.pitch_rad : std::numeric_limits<double>::infinity();
+  }
+  return tip_overs.For(owner, key, [&] { return slip::EvaluateRobotTipOver(st, level); });
 }
 
 }  // namespace
@@ -735,8 +715,7 @@ void PoseEvaluator::CheckTipOver(const slip::RobotContactState& rest, PoseVerdic
                        : options_.arm_support && same_arm(st.arm, *options_.arm_support)
                            ? level_tip_support_rad_
                            : slip::LevelTipAngle(robot_, st.arm);
-  thread_local TipOvers tip_overs;
-  v->tip = tip_overs.For(id_, st, level);
+  v->tip = TipOverKept(id_, st, level);
   const double tip = v->tip->result.ok() ? v->tip->margin : 0.0;
   // The bound is the margin nearer its threshold; an unevaluable tip-over state counts as tipping.
   v->bound = tip - options_.tip_threshold < v->isg - options_.isg_threshold ? Bound::kTipOver : Bound::kSlip;
