@@ -42,6 +42,8 @@ scan_gaps:                     # a single scan's rings, seen from its sensor (a 
   per_range: 0.3               # ground voxels consecutive along a ray, at most this x range apart, are
                                # neighbours across a ring gap: one plane, the gap its ground; 0: off
   max_m: 4.0                   # ... and at most this far apart
+  crease_max_deg: 10           # a gap between two ground planes this close in tilt that meet inside it is
+                               # ground, each plane's up to where they meet (a road's crown); 0: off
 boundary:
   simplify_m: 0.04             # Douglas-Peucker tolerance of the boundary polygons
   close_cells: 2               # morphological closing of each surface's cells (bridges ring gaps)

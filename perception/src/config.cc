@@ -52,6 +52,7 @@ std::vector<Entry> Table(PerceptionConfig& c) {
           {"surfaces", "rough_min_voxels", Kind::kInt, &c.rough_min_voxels},
           {"scan_gaps", "per_range", Kind::kDouble, &c.scan_gap_per_range},
           {"scan_gaps", "max_m", Kind::kDouble, &c.scan_gap_max_m},
+          {"scan_gaps", "crease_max_deg", Kind::kDeg, &c.scan_gap_crease_max_rad},
           {"boundary", "simplify_m", Kind::kDouble, &c.boundary_simplify_m},
           {"boundary", "close_cells", Kind::kInt, &c.boundary_close_cells},
           {"edges", "min_support", Kind::kInt, &c.min_edge_support},
@@ -170,6 +171,8 @@ void ValidatePerceptionConfig(const PerceptionConfig& c) {
   if (!(c.scan_gap_per_range >= 0.0 && c.scan_gap_per_range <= 1.0))
     throw std::invalid_argument("perception config: scan_gaps.per_range must be in [0, 1]");
   positive(c.scan_gap_max_m, "scan_gaps.max_m");
+  if (!(c.scan_gap_crease_max_rad >= 0.0 && c.scan_gap_crease_max_rad <= slip::DegToRad(30.0)))
+    throw std::invalid_argument("perception config: scan_gaps.crease_max_deg must be in [0, 30]");
   if (c.threads < 0 || c.threads > 1024)
     throw std::invalid_argument("perception config: compute.threads = " + std::to_string(c.threads) +
                                 ": must be in [0, 1024] (0: one per core)");

@@ -262,6 +262,70 @@ void MergeNeighbours(const std::vector<std::pair<std::int32_t, std::int32_t>>& e
   }
 }
 
+// The cells of SegmentCells(a, b), each to region `near_a` up to the fraction `t` of the way and
+// to `near_b` beyond.
+void SplitSegmentCells(const VoxelGrid& g, std::int32_t a, std::int32_t b, double t, std::vector<Eigen::Vector2i>* near_a,
+                       std::vector<Eigen::Vector2i>* near_b) {
+  const Eigen::Vector2d pa = g.moments[a].Mean().head<2>() / g.size, pb = g.moments[b].Mean().head<2>() / g.size;
+  const int steps = static_cast<int>(std::ceil(2.0 * (pb - pa).norm()));
+  for (int s = 1; s < steps; ++s) {
+    const double f = static_cast<double>(s) / steps;
+    const Eigen::Vector2d q = pa + (pb - pa) * f;
+    (f <= t ? near_a : near_b)->emplace_back(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
+  }
+}
+
+// The height of plane f over the grid point q (XY), f no steeper than an obstacle.
+double HeightOn(const PlaneFit& f, const Eigen::Vector2d& q) { return -(f.n.x() * q.x() + f.n.y() * q.y() + f.d) / f.n.z(); }
+
+// A ring gap between two regions on different planes that meet inside it: continuous ground whose
+// slope changes between two rings (a road's crown, the foot of a ramp), each plane holding it up to
+// the line where they meet. The planes must be wide enough in two directions to mean something,
+// within scan_gap_crease_max of each other, and meet between the two voxels: their heights along
+// the gap cross, or come within assign_rms_m at one end. A step (parallel planes apart) or planes
+// that meet beyond the gap leave it unobserved. Sets *t, the fraction of the way from p.a to p.b
+// where A's ground gives way to B's.
+bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const GapPair& p, double* t) {
+  const std::int32_t ka = r.label[p.a], kb = r.label[p.b];
+  if (ka < 0 || kb < 0 || ka == kb) return false;
+  const PlaneFit &fa = r.plane[ka], &fb = r.plane[kb];
+  if (!Wide(fa, r.moments[ka].n) || !Wide(fb, r.moments[kb].n)) return false;
+  if (AngleBetween(fa.n, fb.n) > c.scan_gap_crease_max_rad) return false;
+  const Eigen::Vector2d qa = g.moments[p.a].Mean().head<2>(), qb = g.moments[p.b].Mean().head<2>();
+  const double f0 = HeightOn(fa, qa) - HeightOn(fb, qa), f1 = HeightOn(fa, qb) - HeightOn(fb, qb);
+  if ((f0 <= 0.0) != (f1 <= 0.0)) {
+    *t = f0 / (f0 - f1);
+    return true;
+  }
+  if (std::min(std::abs(f0), std::abs(f1)) > c.assign_rms_m) return false;
+  *t = std::abs(f1) < std::abs(f0) ? 1.0 : 0.0;
+  return true;
+}
+
+// The ground of ring gaps: within one region where both voxels lie on each other's plane, split
+// between two regions where their planes meet inside the gap (CreaseAcross) along at least two
+// rays.
+void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const std::vector<GapPair>& gaps,
+              GapFill* fill) {
+  std::vector<double> crease(gaps.size(), -1.0);
+  std::map<std::pair<std::int32_t, std::int32_t>, int> support;
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    const GapPair& p = gaps[i];
+    const std::int32_t ka = r.label[p.a], kb = r.label[p.b];
+    if (ka >= 0 && ka == kb) {
+      if (OnEachOthersPlane(g, c, r, p)) SegmentCells(g, p.a, p.b, &fill->cells[ka]);
+    } else if (c.scan_gap_crease_max_rad > 0.0 && CreaseAcross(g, c, r, p, &crease[i])) {
+      ++support[{std::min(ka, kb), std::max(ka, kb)}];
+    }
+  }
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    if (crease[i] < 0.0) continue;
+    const std::int32_t ka = r.label[gaps[i].a], kb = r.label[gaps[i].b];
+    if (support[{std::min(ka, kb), std::max(ka, kb)}] < 2) continue;
+    SplitSegmentCells(g, gaps[i].a, gaps[i].b, crease[i], &fill->cells[ka], &fill->cells[kb]);
+  }
+}
+
 }  // namespace
 
 void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g) {
@@ -297,10 +361,7 @@ GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eige
     const std::vector<GapPair> gaps = RingGaps(g, c, sensor_xy, *r);
     MergeAcrossGaps(g, c, gaps, r);
     fill.cells.resize(r->plane.size());
-    for (const GapPair& p : gaps) {
-      const std::int32_t k = r->label[p.a];
-      if (k >= 0 && k == r->label[p.b] && OnEachOthersPlane(g, c, *r, p)) SegmentCells(g, p.a, p.b, &fill.cells[k]);
-    }
+    FillGaps(g, c, *r, gaps, &fill);
   }
   fill.cells.resize(r->plane.size());
   return fill;

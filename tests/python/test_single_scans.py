@@ -66,6 +66,21 @@ def test_a_32_beam_scan_of_a_step_gives_a_surface_per_level():
     assert covered(bridged, truth, sensor[:2]) > 2.0 * covered(rings, truth, sensor[:2])
 
 
+def test_ground_across_a_ring_gap_where_the_slope_changes_is_each_planes():
+    # An HDL-32 over the valley (two slopes meeting along its floor): rings on either slope are
+    # different planes, and a ring gap across the line where they meet is ground, each plane's up
+    # to that line. Against the truth: with the gaps across the slope change filled, more of the
+    # true ground is covered by a surface within 1° of the true surface there, and what was
+    # covered without them still is.
+    truth, pose, pts, _ = scan_from_first_sensor("valley", "hdl32")
+    split = slipnav.segment(pts, up="none", sensor=pose)
+    apart = slipnav.segment(pts, up="none", sensor=pose, config_yaml="scan_gaps: {crease_max_deg: 0}")
+    xy, t = true_ground(truth, pose[:2])
+    with_split, without = covered_within(split.map, truth, xy, t), covered_within(apart.map, truth, xy, t)
+    assert with_split.mean() > without.mean() + 0.01, (with_split.mean(), without.mean())
+    assert with_split[without].mean() > 0.99
+
+
 def scan_from_first_sensor(name, sensor_model, height=1.0):
     """A scene's scan by a real LiDAR model from its first sensor position, `height` above the ground."""
     scene = slipnav.scenes.generated(name)
