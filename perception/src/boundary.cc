@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 
 namespace slipnav::perception::internal {
 namespace {
@@ -103,69 +104,19 @@ std::vector<Eigen::Vector2d> SimplifyClosed(const std::vector<Eigen::Vector2d>& 
   return out.size() >= 3 ? out : poly;
 }
 
-std::vector<Eigen::Vector2d> OuterContour(const std::vector<Eigen::Vector2i>& cells, int close_cells,
-                                          double tolerance_cells) {
-  if (cells.empty()) return {};
-  Eigen::Vector2i lo = cells.front(), hi = cells.front();
-  for (const auto& c : cells) {
-    lo = lo.cwiseMin(c);
-    hi = hi.cwiseMax(c);
-  }
-  const int pad = close_cells + 2;
-  Raster r;
-  r.w = hi.x() - lo.x() + 1 + 2 * pad;
-  r.h = hi.y() - lo.y() + 1 + 2 * pad;
-  r.v.assign(static_cast<std::size_t>(r.w) * r.h, 0);
-  for (const auto& c : cells) r.at(c.x() - lo.x() + pad, c.y() - lo.y() + pad) = 1;
-  Morph(&r, close_cells, true);
-  Morph(&r, close_cells, false);
-  // Largest 4-connected component.
-  std::vector<int> comp(r.v.size(), -1);
-  int best = -1;
-  std::size_t best_size = 0;
-  std::deque<int> q;
-  int ncomp = 0;
-  for (int i = 0; i < static_cast<int>(r.v.size()); ++i) {
-    if (!r.v[i] || comp[i] >= 0) continue;
-    std::size_t size = 0;
-    comp[i] = ncomp;
-    q.assign(1, i);
-    while (!q.empty()) {
-      const int c = q.front();
-      q.pop_front();
-      ++size;
-      const int x = c % r.w, y = c / r.w;
-      const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
-      for (const auto& n : nb) {
-        if (!r.get(n[0], n[1])) continue;
-        const int k = n[1] * r.w + n[0];
-        if (comp[k] < 0) {
-          comp[k] = ncomp;
-          q.push_back(k);
-        }
-      }
-    }
-    if (size > best_size) {
-      best_size = size;
-      best = ncomp;
-    }
-    ++ncomp;
-  }
-  if (best < 0) return {};
-  for (std::size_t i = 0; i < r.v.size(); ++i) r.v[i] = comp[i] == best;
-  // Trace along cell sides with the region on the left, from the lowest-leftmost cell's bottom side.
-  int sx = -1, sy = -1;
-  for (int y = 0; y < r.h && sx < 0; ++y)
-    for (int x = 0; x < r.w; ++x)
-      if (r.v[static_cast<std::size_t>(y) * r.w + x]) {
-        sx = x;
-        sy = y;
-        break;
-      }
+namespace {
+
+// The contour of component `id` of `comp` (a w × h raster), traced along cell sides with the
+// component on the left from the bottom side of its lowest-leftmost cell (sx, sy), in raster
+// coordinates.
+std::vector<Eigen::Vector2d> Trace(const std::vector<int>& comp, int w, int h, int id, int sx, int sy) {
+  auto in = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < w && y < h && comp[static_cast<std::size_t>(y) * w + x] == id;
+  };
   const int dirs[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};  // E N W S (counter-clockwise order)
   int px = sx, py = sy, d = 0;
   std::vector<Eigen::Vector2d> poly;
-  const std::size_t limit = 8 * r.v.size() + 16;
+  const std::size_t limit = 8 * comp.size() + 16;
   for (std::size_t step = 0; step < limit; ++step) {
     if (step > 0 && px == sx && py == sy && d == 0) break;  // back at the start, heading as at the start
     const int dx = dirs[d][0], dy = dirs[d][1];
@@ -175,7 +126,7 @@ std::vector<Eigen::Vector2d> OuterContour(const std::vector<Eigen::Vector2i>& ce
     const int aly = static_cast<int>(std::floor(py + 0.5 * dy + 0.5 * ly));
     const int arx = static_cast<int>(std::floor(px + 0.5 * dx - 0.5 * lx));
     const int ary = static_cast<int>(std::floor(py + 0.5 * dy - 0.5 * ly));
-    const bool L = r.get(alx, aly), R = r.get(arx, ary);
+    const bool L = in(alx, aly), R = in(arx, ary);
     if (!L) {
       poly.emplace_back(px, py);
       d = (d + 1) % 4;
@@ -194,8 +145,77 @@ std::vector<Eigen::Vector2d> OuterContour(const std::vector<Eigen::Vector2i>& ce
     clean.push_back(poly[i]);
   }
   while (clean.size() > 1 && (clean.front() - clean.back()).squaredNorm() == 0.0) clean.pop_back();
-  for (auto& p : clean) p += Eigen::Vector2d(lo.x() - pad, lo.y() - pad);
-  return SimplifyClosed(clean, tolerance_cells);
+  return clean;
+}
+
+}  // namespace
+
+Contours OuterContours(const std::vector<Eigen::Vector2i>& cells, int close_cells, double tolerance_cells,
+                       std::size_t min_cells) {
+  Contours out;
+  out.cell_component.assign(cells.size(), -1);
+  if (cells.empty()) return out;
+  Eigen::Vector2i lo = cells.front(), hi = cells.front();
+  for (const auto& c : cells) {
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  const int pad = close_cells + 2;
+  Raster r;
+  r.w = hi.x() - lo.x() + 1 + 2 * pad;
+  r.h = hi.y() - lo.y() + 1 + 2 * pad;
+  r.v.assign(static_cast<std::size_t>(r.w) * r.h, 0);
+  auto index = [&](const Eigen::Vector2i& c) {
+    return static_cast<std::size_t>(c.y() - lo.y() + pad) * r.w + static_cast<std::size_t>(c.x() - lo.x() + pad);
+  };
+  for (const auto& c : cells) r.v[index(c)] = 1;
+  Morph(&r, close_cells, true);
+  Morph(&r, close_cells, false);
+  // 4-connected components, with their sizes. (A closing may clear a lone cell: it is in none.)
+  std::vector<int> comp(r.v.size(), -1);
+  std::vector<std::size_t> size;
+  std::vector<int> first;  // each component's lowest-leftmost cell: the first the raster order meets
+  std::deque<int> q;
+  for (int i = 0; i < static_cast<int>(r.v.size()); ++i) {
+    if (!r.v[i] || comp[i] >= 0) continue;
+    const int id = static_cast<int>(size.size());
+    size.push_back(0);
+    first.push_back(i);
+    comp[i] = id;
+    q.assign(1, i);
+    while (!q.empty()) {
+      const int c = q.front();
+      q.pop_front();
+      ++size[id];
+      const int x = c % r.w, y = c / r.w;
+      const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+      for (const auto& n : nb) {
+        if (!r.get(n[0], n[1])) continue;
+        const int k = n[1] * r.w + n[0];
+        if (comp[k] < 0) {
+          comp[k] = id;
+          q.push_back(k);
+        }
+      }
+    }
+  }
+  // Largest first (ties by raster order, so the order is deterministic).
+  std::vector<int> order(size.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return size[a] > size[b]; });
+  std::vector<int> rank(size.size(), -1);
+  for (const int id : order) {
+    if (size[id] < std::max<std::size_t>(min_cells, 1) && !out.outer.empty()) break;
+    std::vector<Eigen::Vector2d> contour = Trace(comp, r.w, r.h, id, first[id] % r.w, first[id] / r.w);
+    for (auto& p : contour) p += Eigen::Vector2d(lo.x() - pad, lo.y() - pad);
+    rank[id] = static_cast<int>(out.outer.size());
+    out.outer.push_back(SimplifyClosed(contour, tolerance_cells));
+  }
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const int id = comp[index(cells[k])];
+    out.cell_component[k] = id < 0 ? -1 : rank[id];
+  }
+  return out;
 }
 
 }  // namespace slipnav::perception::internal

@@ -20,13 +20,27 @@ double Median(std::vector<double> v) {
   return *mid;
 }
 
-// Moves the vertices of `poly` near the XY line (p, u) within [t0 − m, t1 + m] onto it.
+// Moves the vertices of surface s's boundary near the XY line (p, u), within [t0 − m, t1 + m]
+// along it and near_m across, onto it: those on the other surface's side (the closing's overshoot)
+// and those on s's own side (`own_side`, the sign of u × (q − p) there) up to half of s's extent
+// from the line — a strip thinner than twice near_m along the edge (a ring arc between two others)
+// moves its near side to the line, not its far side too.
 void Snap(maps::PlanarSurface* s, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t0, double t1,
-          double near_m) {
-  for (auto& v : s->boundary_W) {
+          double near_m, double other_reach, double own_side) {
+  auto along_across = [&](const Eigen::Vector3d& v) {
     const Eigen::Vector2d q = v.head<2>() - p;
-    const double t = q.dot(u), off = u.x() * q.y() - u.y() * q.x();
-    if (std::abs(off) > near_m || t < t0 - near_m || t > t1 + near_m) continue;
+    return std::pair{q.dot(u), own_side * (u.x() * q.y() - u.y() * q.x())};
+  };
+  double extent = 0.0;  // how far s reaches from the line on its own side, along the edge
+  for (const auto& v : s->boundary_W) {
+    const auto [t, off] = along_across(v);
+    if (t >= t0 - near_m && t <= t1 + near_m) extent = std::max(extent, off);
+  }
+  const double own_reach = std::min(near_m, 0.5 * extent);
+  for (auto& v : s->boundary_W) {
+    const auto [t, off] = along_across(v);
+    const double reach_along = off < 0.0 ? other_reach : near_m;
+    if (off > own_reach || off < -other_reach || t < t0 - reach_along || t > t1 + reach_along) continue;
     const Eigen::Vector2d on = p + t * u;
     v = Eigen::Vector3d(on.x(), on.y(), s->HeightAt(on.x(), on.y()));
   }
@@ -173,6 +187,7 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
   const double line_tol_m = (r + 1) * g.size;
+  const double other_reach = 1.5 * g.size + c.boundary_simplify_m;
   // The near-vertical obstacle faces (risers) and their XY bounding boxes, once: a step's edge looks
   // for a riser along it (below), and a long map has many steps and many faces.
   struct Riser {
@@ -276,8 +291,12 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
         e.shape = maps::EdgeShape::kStep;
         e.step_height_m = Median(gaps);
       }
-      Snap(&sa, p, u, t0, t1, near_m);
-      Snap(&sb, p, u, t0, t1, near_m);
+      // Which side of the line b lies on: where most of its border columns are.
+      int b_left = 0;
+      for (const auto& q : part.side_b) b_left += u.x() * (q.y() - p.y()) - u.y() * (q.x() - p.x()) > 0.0 ? 1 : -1;
+      const double side_b = b_left >= 0 ? 1.0 : -1.0;
+      Snap(&sa, p, u, t0, t1, near_m, other_reach, -side_b);
+      Snap(&sb, p, u, t0, t1, near_m, other_reach, side_b);
       if (meets) pairs->push_back({a, b, static_cast<maps::EdgeId>(edges->size())});
       edges->push_back(e);
     };

@@ -267,11 +267,17 @@ void GrowAndRefine(const internal::VoxelGrid& g, const PerceptionConfig& cc, con
   out->times.refine = Since(t);
 }
 
-// The boundary polygon of region k's voxels: traced in XY, or in its own plane for a vertical one.
-std::vector<Eigen::Vector3d> RegionBoundary(const internal::VoxelGrid& g, const PerceptionConfig& cc,
-                                            const internal::PlaneFit& f, const std::vector<std::int32_t>& members,
-                                            const std::vector<Eigen::Vector2i>& gap_cells,
-                                            const maps::PlanarSurface& s) {
+// The parts of region k: the boundary polygon of each connected set of its voxels' cells (with
+// the ring gaps bridged), traced in XY, or in its own plane for a vertical region; and, per member
+// voxel, its part (−1: none). A region is one plane but may hold several parts (ring arcs of one
+// road whose gaps were not bridged, ground on both sides of an obstacle): each is a surface.
+struct RegionParts {
+  std::vector<std::vector<Eigen::Vector3d>> boundaries_W;
+  std::vector<int> member_part;
+};
+RegionParts RegionBoundaries(const internal::VoxelGrid& g, const PerceptionConfig& c, const PerceptionConfig& cc,
+                             const internal::PlaneFit& f, const std::vector<std::int32_t>& members,
+                             const std::vector<Eigen::Vector2i>& gap_cells, const maps::PlanarSurface& plane) {
   const bool vertical = f.n.z() < kVerticalNz;
   Eigen::Vector3d e1 = Eigen::Vector3d::UnitX(), e2 = Eigen::Vector3d::UnitY();
   if (vertical) {
@@ -279,7 +285,7 @@ std::vector<Eigen::Vector3d> RegionBoundary(const internal::VoxelGrid& g, const 
     e2 = f.n.cross(e1);
   }
   std::vector<Eigen::Vector2i> cells;
-  cells.reserve(members.size());
+  cells.reserve(members.size() + gap_cells.size());
   for (const std::int32_t v : members) {
     if (!vertical) {
       cells.emplace_back(g.ijk[v].x(), g.ijk[v].y());
@@ -289,35 +295,35 @@ std::vector<Eigen::Vector3d> RegionBoundary(const internal::VoxelGrid& g, const 
     }
   }
   if (!vertical) cells.insert(cells.end(), gap_cells.begin(), gap_cells.end());  // ring gaps bridged
-  const auto contour = internal::OuterContour(cells, cc.boundary_close_cells, cc.boundary_simplify_m / g.size);
-  std::vector<Eigen::Vector3d> boundary_W;
-  if (contour.size() < 3) return boundary_W;
-  for (const auto& q : contour) {
-    if (!vertical) {
-      const double x = g.origin.x() + q.x() * g.size, y = g.origin.y() + q.y() * g.size;
-      boundary_W.emplace_back(x, y, s.HeightAt(x, y));
-    } else {
-      const Eigen::Vector3d p_grid = q.x() * g.size * e1 + q.y() * g.size * e2 - f.d * f.n;
-      boundary_W.push_back(g.origin + p_grid);
+  // Parts below the minimum area are not traced (the largest always is: its area decides).
+  const auto min_cells = static_cast<std::size_t>(std::ceil(c.min_area_m2 / (g.size * g.size)));
+  internal::Contours contours =
+      internal::OuterContours(cells, cc.boundary_close_cells, cc.boundary_simplify_m / g.size, min_cells);
+  RegionParts parts;
+  parts.member_part.assign(contours.cell_component.begin(), contours.cell_component.begin() + members.size());
+  for (const auto& contour : contours.outer) {
+    std::vector<Eigen::Vector3d>& boundary_W = parts.boundaries_W.emplace_back();
+    if (contour.size() < 3) continue;
+    for (const auto& q : contour) {
+      if (!vertical) {
+        const double x = g.origin.x() + q.x() * g.size, y = g.origin.y() + q.y() * g.size;
+        boundary_W.emplace_back(x, y, plane.HeightAt(x, y));
+      } else {
+        const Eigen::Vector3d p_grid = q.x() * g.size * e1 + q.y() * g.size * e2 - f.d * f.n;
+        boundary_W.push_back(g.origin + p_grid);
+      }
     }
   }
-  return boundary_W;
+  return parts;
 }
 
-// Region k as a surface: its plane, boundary, fit statistics, traversability and friction; false
-// when it has no boundary or less than the minimum area.
-bool MakeSurface(const internal::VoxelGrid& g, const internal::Regions& rg, const PerceptionConfig& c,
-                 const PerceptionConfig& cc, std::size_t k, const std::vector<std::int32_t>& members,
-                 const std::vector<Eigen::Vector2i>& gap_cells, maps::PlanarSurface* out) {
+// Region k's plane, fit statistics, traversability and friction, as a surface without a boundary.
+maps::PlanarSurface RegionSurface(const internal::VoxelGrid& g, const internal::Regions& rg, const PerceptionConfig& c,
+                                  std::size_t k) {
   const internal::PlaneFit& f = rg.plane[k];
-  if (!f.valid || members.size() < 3) return false;
   maps::PlanarSurface s;
   s.n_W = f.n;
   s.offset_m = f.d - f.n.dot(g.origin);
-  s.boundary_W = RegionBoundary(g, cc, f, members, gap_cells, s);
-  if (s.boundary_W.empty()) return false;
-  s.area_m2 = internal::PolygonArea3D(s.boundary_W);
-  if (s.area_m2 < c.min_area_m2) return false;
   const internal::Moments& m = rg.moments[k];
   s.inlier_count = static_cast<std::int64_t>(m.n);
   s.fit_rms_m = std::sqrt(f.lambda(0) / m.n);
@@ -334,11 +340,12 @@ bool MakeSurface(const internal::VoxelGrid& g, const internal::Regions& rg, cons
     if (poly.size() >= 3 && maps::ContainsXY(poly, centroid.x(), centroid.y())) s.mu_s = region.mu_s;
   }
   if (!(s.mu_s > 0.0) || !std::isfinite(s.mu_s)) s.mu_s = c.default_mu_s;
-  *out = std::move(s);
-  return true;
+  return s;
 }
 
-// The surfaces of the regions, and each voxel's surface (−1: none) into *voxel_surface.
+// The surfaces of the regions, one per part of at least the minimum area, and each voxel's surface
+// (−1: none) into *voxel_surface. A part's surface has its region's plane and statistics, and the
+// points of its own voxels as its inliers.
 std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, const internal::Regions& rg,
                                                const internal::GapFill& fill, const PerceptionConfig& c,
                                                const PerceptionConfig& cc,
@@ -348,16 +355,33 @@ std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, con
   for (std::size_t v = 0; v < g.Size(); ++v)
     if (rg.label[v] >= 0) members[rg.label[v]].push_back(static_cast<std::int32_t>(v));
   std::vector<maps::PlanarSurface> surfaces;
-  std::vector<std::int32_t> region_surface(nr, -1);
   for (std::size_t k = 0; k < nr; ++k) {
-    maps::PlanarSurface s;
-    if (!MakeSurface(g, rg, c, cc, k, members[k], fill.cells[k], &s)) continue;
-    region_surface[k] = static_cast<std::int32_t>(surfaces.size());
-    surfaces.push_back(std::move(s));
+    if (!rg.plane[k].valid || members[k].size() < 3) continue;
+    const maps::PlanarSurface region = RegionSurface(g, rg, c, k);
+    RegionParts parts = RegionBoundaries(g, c, cc, rg.plane[k], members[k], fill.cells[k], region);
+    std::vector<std::int32_t> part_surface(parts.boundaries_W.size(), -1);
+    std::vector<double> part_points(parts.boundaries_W.size(), 0.0);
+    for (std::size_t i = 0; i < members[k].size(); ++i)
+      if (parts.member_part[i] >= 0) part_points[parts.member_part[i]] += g.moments[members[k][i]].n;
+    for (std::size_t p = 0; p < parts.boundaries_W.size(); ++p) {
+      if (parts.boundaries_W[p].empty()) continue;
+      maps::PlanarSurface s = region;
+      s.boundary_W = std::move(parts.boundaries_W[p]);
+      s.area_m2 = internal::PolygonArea3D(s.boundary_W);
+      if (!(s.area_m2 >= c.min_area_m2)) continue;
+      if (parts.boundaries_W.size() > 1) s.inlier_count = static_cast<std::int64_t>(part_points[p]);
+      part_surface[p] = static_cast<std::int32_t>(surfaces.size());
+      surfaces.push_back(std::move(s));
+    }
+    // The voxels of parts too small for a surface stay on the region's largest (ground, not
+    // occupied space).
+    for (std::size_t i = 0; i < members[k].size(); ++i) {
+      const int p = parts.member_part[i];
+      const std::int32_t own = p >= 0 ? part_surface[p] : -1;
+      (*voxel_surface)[members[k][i]] = own >= 0 ? own : part_surface.empty() ? -1 : part_surface[0];
+    }
   }
   if (surfaces.empty()) throw InputError("no planar surface found (the cloud is too sparse, too noisy, or too small)");
-  for (std::size_t v = 0; v < g.Size(); ++v)
-    if (rg.label[v] >= 0) (*voxel_surface)[v] = region_surface[rg.label[v]];
   return surfaces;
 }
 
@@ -411,8 +435,8 @@ maps::IndexOptions IndexFor(const std::vector<maps::PlanarSurface>& surfaces, co
   return index;
 }
 
-// Per-point labels, and the occupied space: voxels off the traversable ground, higher above the
-// ground under them than octomap.min_height_m.
+// Per-point labels, and the occupied space: voxels off the traversable ground, farther from the
+// ground surface at their XY than octomap.min_height_m.
 void LabelsAndOccupancy(const Cloud& cloud, const internal::VoxelGrid& g, const internal::Regions& rg,
                         const internal::BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                         SegmentResult* out) {
@@ -429,7 +453,9 @@ void LabelsAndOccupancy(const Cloud& cloud, const internal::VoxelGrid& g, const 
     if (s >= 0 && out->map.surfaces()[s].traversable) continue;
     const Eigen::Vector3d p = g.WorldCentroid(static_cast<std::int32_t>(v));
     const auto h = out->map.HeightAt(p.x(), p.y());
-    if (h && p.z() - *h < c.octomap_min_height_m) continue;
+    // Within the height of the surface there: ground. Below it by more (the walls of a box, under
+    // its top's boundary) is an obstacle as much as above it.
+    if (h && std::abs(p.z() - *h) < c.octomap_min_height_m) continue;
     out->occupancy.occupied_W.push_back(p);
   }
 }

@@ -26,7 +26,7 @@ def coverage(name, config_yaml="", every=1, offset=0):
 
 @pytest.mark.parametrize("name, min_in_map, min_traversable", [
     ("hdl32_outdoor_scan/251370668.pcd", 0.90, 0.70),      # 32 beams, 64 k points
-    ("ouster128_campus_road/000002.pcd", 0.90, 0.80),      # 128 beams, 208 k points
+    ("ouster128_campus_road/000002.pcd", 0.95, 0.85),      # 128 beams, 208 k points
 ])
 def test_level_ground_of_a_single_scan_is_in_the_map(name, min_in_map, min_traversable):
     cells, in_map, traversable = coverage(name)
@@ -45,12 +45,12 @@ def test_a_32_beam_scan_keeps_its_ground_across_the_ring_gaps(offset):
     # The OS1-128 scan thinned by its ring field to every 4th beam (1.4° apart, as an HDL-32's):
     # ring by ring almost none of its level ground is traversable (each ring is a thin surface, and
     # a pose between two is a wheel over a gap); across the ring gaps, many times as much (at least
-    # five), and no less of it in the map.
+    # five), and three quarters of it in the map.
     name = "ouster128_campus_road/000002.pcd"
     cells, in_map, traversable = coverage(name, every=4, offset=offset)
     _, rings_in_map, rings_traversable = coverage(name, "scan_gaps: {per_range: 0}", every=4, offset=offset)
     assert cells > 200
-    assert in_map >= rings_in_map, (in_map, rings_in_map)
+    assert in_map >= max(0.75, rings_in_map), (in_map, rings_in_map)
     assert traversable > max(0.15, 5.0 * rings_traversable), (traversable, rings_traversable)
 
 

@@ -1,0 +1,88 @@
+// Boundaries and edge snapping of the pipeline (perception/src/boundary.h, edges.h), against
+// closed forms: the areas and cells of raster blobs, and the strips a snapped edge leaves.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "boundary.h"
+#include "edges.h"
+
+namespace slipnav::perception::internal {
+namespace {
+
+std::vector<Eigen::Vector2i> Block(int x0, int y0, int w, int h) {
+  std::vector<Eigen::Vector2i> cells;
+  for (int x = x0; x < x0 + w; ++x)
+    for (int y = y0; y < y0 + h; ++y) cells.emplace_back(x, y);
+  return cells;
+}
+
+TEST(Contours, EveryPartOfARegionIsTracedLargestFirst) {
+  // Three blocks of one region, too far apart for a closing of 2 cells to join (gaps of 6 and 8
+  // cells): 10 × 4, 3 × 3 and 1 × 2 cells, the last under the 4-cell minimum.
+  std::vector<Eigen::Vector2i> cells = Block(20, 0, 3, 3);
+  const auto big = Block(0, 0, 10, 4), tiny = Block(31, 0, 1, 2);
+  cells.insert(cells.end(), big.begin(), big.end());
+  cells.insert(cells.end(), tiny.begin(), tiny.end());
+  const Contours c = OuterContours(cells, 2, 0.01, 4);
+  ASSERT_EQ(c.outer.size(), 2u);
+  EXPECT_DOUBLE_EQ(SignedArea(c.outer[0]), 40.0);  // counter-clockwise, cell sides: exact areas
+  EXPECT_DOUBLE_EQ(SignedArea(c.outer[1]), 9.0);
+  ASSERT_EQ(c.cell_component.size(), cells.size());
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const int x = cells[k].x();
+    EXPECT_EQ(c.cell_component[k], x < 10 ? 0 : x < 30 ? 1 : -1) << "cell " << x << "," << cells[k].y();
+  }
+  // A gap of 4 cells closes: one part, its contour around both blocks and the gap between.
+  const std::vector<Eigen::Vector2i> near = [] {
+    auto a = Block(0, 0, 3, 3);
+    const auto b = Block(7, 0, 3, 3);
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  }();
+  const Contours one = OuterContours(near, 2, 0.01, 4);
+  ASSERT_EQ(one.outer.size(), 1u);
+  EXPECT_DOUBLE_EQ(SignedArea(one.outer[0]), 30.0);
+}
+
+maps::PlanarSurface Strip(double tilt_rad, double y0, double y1) {
+  maps::PlanarSurface s;
+  s.n_W = Eigen::Vector3d(0.0, -std::sin(tilt_rad), std::cos(tilt_rad));  // rises towards +y
+  s.offset_m = 0.0;
+  for (const auto& [x, y] : {std::pair{0.0, y0}, {4.0, y0}, {4.0, y1}, {0.0, y1}}) s.boundary_W.emplace_back(x, y, s.HeightAt(x, y));
+  s.area_m2 = PolygonArea3D(s.boundary_W);
+  return s;
+}
+
+TEST(EdgeSnapping, AStripAlongAnEdgeKeepsItsFarSide) {
+  // Level ground and a 5° rise meet along the line y = 0: a 0.3 m strip of the level plane south
+  // of it and the rise north of it, each boundary traced a cell (0.2 m) past the line. At 0.2 m
+  // cells the snapping reaches 0.74 m from the line, more than the strip is wide: its near side
+  // goes to the line and its far side stays (4 m × 0.3 m); the rise's overshoot is cut back to it.
+  VoxelGrid g;
+  g.size = 0.2;
+  PerceptionConfig c;
+  c.neighbour_radius_m = 0.44;
+  std::vector<maps::PlanarSurface> surfaces{Strip(0.0, -0.3, 0.2), Strip(5.0 * M_PI / 180.0, -0.2, 2.0)};
+  EdgeBorders b;
+  Border& br = b.borders[{0, 1}];
+  for (double x = 0.1; x < 4.0; x += 0.2) {
+    br.mid.emplace_back(x, 0.0);
+    br.side_b.emplace_back(x, 0.1);
+  }
+  b.crowded.assign(2, 0);
+  std::vector<maps::Edge> edges;
+  std::vector<maps::SurfacePair> pairs;
+  EdgesFromBorders(b, g, c, &surfaces, &edges, &pairs);
+  ASSERT_EQ(edges.size(), 1u);
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_NEAR(edges[0].a_W.y(), 0.0, 1e-9);
+  EXPECT_NEAR(edges[0].b_W.y(), 0.0, 1e-9);
+  EXPECT_NEAR(surfaces[0].area_m2, 4.0 * 0.3, 1e-9);
+  EXPECT_NEAR(surfaces[1].area_m2, 4.0 * 2.0 / std::cos(5.0 * M_PI / 180.0), 1e-9);
+  for (const auto& v : surfaces[0].boundary_W) EXPECT_TRUE(std::abs(v.y()) < 1e-9 || std::abs(v.y() + 0.3) < 1e-9) << v.y();
+}
+
+}  // namespace
+}  // namespace slipnav::perception::internal
