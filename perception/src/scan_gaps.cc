@@ -151,7 +151,7 @@ bool OnePlane(const PerceptionConfig& c, const Moments& a, const Moments& b, con
 // on the same ground. Behind a drop (a step down seen from above, its riser hidden) the ray's next
 // return lies below the plane it left, and the gap is the drop's shadow, not unobserved ground.
 bool OnEachOthersPlane(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const GapPair& p) {
-  const double rms2 = c.assign_rms_m * c.assign_rms_m;
+  const double rms2 = c.step_min_height_m * c.step_min_height_m;
   for (const auto& [from, to] : {std::pair{p.a, p.b}, std::pair{p.b, p.a}}) {
     const std::int32_t k = r.label[from];
     if (k < 0 || !Wide(r.plane[k], r.moments[k].n)) continue;
@@ -297,7 +297,7 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
     *t = f0 / (f0 - f1);
     return true;
   }
-  if (std::min(std::abs(f0), std::abs(f1)) > c.assign_rms_m) return false;
+  if (std::min(std::abs(f0), std::abs(f1)) > c.step_min_height_m) return false;
   *t = std::abs(f1) < std::abs(f0) ? 1.0 : 0.0;
   return true;
 }
