@@ -289,7 +289,17 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
   const std::int32_t ka = r.label[p.a], kb = r.label[p.b];
   if (ka < 0 || kb < 0 || ka == kb) return false;
   const PlaneFit &fa = r.plane[ka], &fb = r.plane[kb];
-  if (!Wide(fa, r.moments[ka].n) || !Wide(fb, r.moments[kb].n)) return false;
+  const bool wide_a = Wide(fa, r.moments[ka].n), wide_b = Wide(fb, r.moments[kb].n);
+  if (wide_a != wide_b) {
+    // A ring arc (its plane meaningless across it) on the plane of a wide region across the gap:
+    // that region's ground up to the arc.
+    const PlaneFit& wide = wide_a ? fa : fb;
+    const Eigen::Vector3d q = g.moments[wide_a ? p.b : p.a].Mean();
+    if (std::abs(wide.n.dot(q) + wide.d) > c.step_min_height_m) return false;
+    *t = wide_a ? 1.0 : 0.0;
+    return true;
+  }
+  if (!wide_a) return false;
   if (AngleBetween(fa.n, fb.n) > c.scan_gap_crease_max_rad) return false;
   const Eigen::Vector2d qa = g.moments[p.a].Mean().head<2>(), qb = g.moments[p.b].Mean().head<2>();
   const double f0 = HeightOn(fa, qa) - HeightOn(fb, qa), f1 = HeightOn(fa, qb) - HeightOn(fb, qb);

@@ -34,7 +34,8 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
 /// two voxels are ground of that region (unobserved, not a hole: a beam that had hit a hole would
 /// have returned from below, between them). Between two regions on different ground planes within
 /// scan_gap_crease_max of each other that meet inside the gap (on two rays or more), the cells up
-/// to the line where they meet are each plane's. A merged set of regions keeps its lowest id; the
+/// to the line where they meet are each plane's; next to a ring arc alone on a wide region's plane
+/// they are that region's. A merged set of regions keeps its lowest id; the
 /// others are left empty. Outliers are no returns: the ray goes on past them.
 GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, Regions* r);
 
