@@ -385,13 +385,30 @@ std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, con
   return surfaces;
 }
 
+// The border samples of the voxel columns, and one where two planes meet inside a ring gap (no
+// columns touch there): the meeting point, and the second surface's voxel beyond it.
+internal::EdgeBorders SampleBordersAndCreases(const internal::VoxelGrid& g, const internal::BigVector<std::int32_t>& voxel_surface,
+                                              const PerceptionConfig& cc, const std::vector<maps::PlanarSurface>& surfaces,
+                                              const std::vector<internal::GapFill::Crease>& creases) {
+  internal::EdgeBorders borders = internal::SampleBorders(g, voxel_surface, cc, surfaces);
+  for (const auto& k : creases) {
+    const std::int32_t sa = voxel_surface[k.a], sb = voxel_surface[k.b];
+    if (sa < 0 || sb < 0 || sa == sb || !surfaces[sa].traversable || !surfaces[sb].traversable) continue;
+    internal::Border& br = borders.borders[{std::min(sa, sb), std::max(sa, sb)}];
+    br.mid.push_back(g.origin.head<2>() + k.at);
+    br.side_b.push_back(g.WorldCentroid(sa < sb ? k.b : k.a).head<2>());
+  }
+  return borders;
+}
+
 // Edges snap the boundaries onto the edge lines; a surface that snapping leaves below the minimum
 // area was a sliver between two others: drop it and build the edges again — until no snapping
 // leaves one (the new edges snap differently; each round drops at least one surface).
 void EdgesWithoutSlivers(const internal::VoxelGrid& g, const PerceptionConfig& c, const PerceptionConfig& cc,
+                         const std::vector<internal::GapFill::Crease>& creases,
                          std::vector<maps::PlanarSurface>* surfaces, internal::BigVector<std::int32_t>* voxel_surface,
                          std::vector<maps::Edge>* edges, std::vector<maps::SurfacePair>* pairs) {
-  internal::EdgeBorders borders = internal::SampleBorders(g, *voxel_surface, cc, *surfaces);
+  internal::EdgeBorders borders = SampleBordersAndCreases(g, *voxel_surface, cc, *surfaces, creases);
   for (;;) {
     std::vector<maps::PlanarSurface> snapped = *surfaces;
     edges->clear();
@@ -414,7 +431,8 @@ void EdgesWithoutSlivers(const internal::VoxelGrid& g, const PerceptionConfig& c
     *surfaces = std::move(kept);
     // The samples of the first sweep serve again without the slivers (the sweep over every
     // column is most of the cost), unless a sliver shared a column with two other surfaces.
-    if (!internal::RemapBorders(remap, &borders)) borders = internal::SampleBorders(g, *voxel_surface, cc, *surfaces);
+    if (!internal::RemapBorders(remap, &borders))
+      borders = SampleBordersAndCreases(g, *voxel_surface, cc, *surfaces, creases);
   }
 }
 
@@ -499,7 +517,7 @@ void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const Per
     out.times.boundaries = Since(t);
     t = Clock::now();
     report("edges", 0.85);
-    EdgesWithoutSlivers(g, c, cc, &surfaces, &voxel_surface, &edges, &pairs);
+    EdgesWithoutSlivers(g, c, cc, fill.creases, &surfaces, &voxel_surface, &edges, &pairs);
   } catch (const InputError& e) {  // no surface: say what the cloud is like
     throw InputError(std::string(e.what()) + "; the levelled cloud inside the crop box " +
                      DescribePoints(out.points_world, &keep));

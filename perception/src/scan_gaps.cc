@@ -284,8 +284,10 @@ double HeightOn(const PlaneFit& f, const Eigen::Vector2d& q) { return -(f.n.x() 
 // within scan_gap_crease_max of each other, and meet between the two voxels: their heights along
 // the gap cross, or come within assign_rms_m at one end. A step (parallel planes apart) or planes
 // that meet beyond the gap leave it unobserved. Sets *t, the fraction of the way from p.a to p.b
-// where A's ground gives way to B's.
-bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const GapPair& p, double* t) {
+// where A's ground gives way to B's, and *meet whether that is a line where two planes meet (not
+// an arc's end).
+bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const GapPair& p, double* t,
+                  bool* meet) {
   const std::int32_t ka = r.label[p.a], kb = r.label[p.b];
   if (ka < 0 || kb < 0 || ka == kb) return false;
   const PlaneFit &fa = r.plane[ka], &fb = r.plane[kb];
@@ -297,12 +299,14 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
     const Eigen::Vector3d q = g.moments[wide_a ? p.b : p.a].Mean();
     if (std::abs(wide.n.dot(q) + wide.d) > c.step_min_height_m) return false;
     *t = wide_a ? 1.0 : 0.0;
+    *meet = false;
     return true;
   }
   if (!wide_a) return false;
   if (AngleBetween(fa.n, fb.n) > c.scan_gap_crease_max_rad) return false;
   const Eigen::Vector2d qa = g.moments[p.a].Mean().head<2>(), qb = g.moments[p.b].Mean().head<2>();
   const double f0 = HeightOn(fa, qa) - HeightOn(fb, qa), f1 = HeightOn(fa, qb) - HeightOn(fb, qb);
+  *meet = true;
   if ((f0 <= 0.0) != (f1 <= 0.0)) {
     *t = f0 / (f0 - f1);
     return true;
@@ -318,13 +322,15 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
 void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const std::vector<GapPair>& gaps,
               GapFill* fill) {
   std::vector<double> crease(gaps.size(), -1.0);
+  std::vector<char> meet(gaps.size(), 0);
   std::map<std::pair<std::int32_t, std::int32_t>, int> support;
   for (std::size_t i = 0; i < gaps.size(); ++i) {
     const GapPair& p = gaps[i];
     const std::int32_t ka = r.label[p.a], kb = r.label[p.b];
     if (ka >= 0 && ka == kb) {
       if (OnEachOthersPlane(g, c, r, p)) SegmentCells(g, p.a, p.b, &fill->cells[ka]);
-    } else if (c.scan_gap_crease_max_rad > 0.0 && CreaseAcross(g, c, r, p, &crease[i])) {
+    } else if (bool m = false; c.scan_gap_crease_max_rad > 0.0 && CreaseAcross(g, c, r, p, &crease[i], &m)) {
+      meet[i] = m;
       ++support[{std::min(ka, kb), std::max(ka, kb)}];
     }
   }
@@ -333,6 +339,9 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
     const std::int32_t ka = r.label[gaps[i].a], kb = r.label[gaps[i].b];
     if (support[{std::min(ka, kb), std::max(ka, kb)}] < 2) continue;
     SplitSegmentCells(g, gaps[i].a, gaps[i].b, crease[i], &fill->cells[ka], &fill->cells[kb]);
+    if (!meet[i]) continue;
+    const Eigen::Vector2d qa = g.moments[gaps[i].a].Mean().head<2>(), qb = g.moments[gaps[i].b].Mean().head<2>();
+    fill->creases.push_back({gaps[i].a, gaps[i].b, qa + crease[i] * (qb - qa)});
   }
 }
 

@@ -13,6 +13,13 @@ namespace slipnav::perception::internal {
 /// The raster cells (the voxel grid's (i, j) columns) that bridge ring gaps, per region.
 struct GapFill {
   std::vector<std::vector<Eigen::Vector2i>> cells;  ///< per region
+  /// Where two planes meet inside a ring gap (grid XY), between voxels a and b: a point of the
+  /// edge between their surfaces, which no voxel columns touch.
+  struct Crease {
+    std::int32_t a, b;
+    Eigen::Vector2d at;
+  };
+  std::vector<Crease> creases;
 };
 
 /// The range-adaptive neighbourhood of a single scan: each voxel also has, as a neighbour, the

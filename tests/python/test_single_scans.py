@@ -79,6 +79,18 @@ def test_ground_across_a_ring_gap_where_the_slope_changes_is_each_planes():
     with_split, without = covered_within(split.map, truth, xy, t), covered_within(apart.map, truth, xy, t)
     assert with_split.mean() > without.mean() + 0.01, (with_split.mean(), without.mean())
     assert with_split[without].mean() > 0.99
+    # Where the planes meet inside a gap is a point of the edge between them: each of the valley's
+    # three true edges (two convex, 10°; the concave floor, 20°) is found on its line, of its shape
+    # and dihedral. (Without those points the edge at x = 1.5 m was taken for a concave one.)
+    for t_edge in truth.edges:
+        u = (t_edge.b - t_edge.a)[:2] / np.linalg.norm((t_edge.b - t_edge.a)[:2])
+        def off_line(q):
+            d = q[:2] - t_edge.a[:2]
+            return abs(u[0] * d[1] - u[1] * d[0])
+        found = [e for e in split.map.edges if max(off_line(e.a), off_line(e.b)) < 0.03]
+        assert len(found) == 1, [(e.a, e.b) for e in split.map.edges]
+        assert str(found[0].shape) == str(t_edge.shape)
+        assert abs(found[0].dihedral_rad - t_edge.dihedral_rad) < np.radians(0.5)
 
 
 def scan_from_first_sensor(name, sensor_model, height=1.0):
