@@ -146,10 +146,11 @@ bool OnePlane(const PerceptionConfig& c, const Moments& a, const Moments& b, con
   return true;
 }
 
-// The two voxels of a gap lie on each other's region plane within assign_rms_m, where that
+// The two voxels of a gap lie on each other's region plane within step_min_height_m, where that
 // region is wide enough in two directions for its plane to mean something: a ring that continues
 // on the same ground. Behind a drop (a step down seen from above, its riser hidden) the ray's next
-// return lies below the plane it left, and the gap is the drop's shadow, not unobserved ground.
+// return lies below the plane it left, and the gap is the drop's shadow, not unobserved ground; a
+// drop lower than a step is none.
 bool OnEachOthersPlane(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const GapPair& p) {
   const double rms2 = c.step_min_height_m * c.step_min_height_m;
   for (const auto& [from, to] : {std::pair{p.a, p.b}, std::pair{p.b, p.a}}) {
@@ -282,7 +283,7 @@ double HeightOn(const PlaneFit& f, const Eigen::Vector2d& q) { return -(f.n.x() 
 // slope changes between two rings (a road's crown, the foot of a ramp), each plane holding it up to
 // the line where they meet. The planes must be wide enough in two directions to mean something,
 // within scan_gap_crease_max of each other, and meet between the two voxels: their heights along
-// the gap cross, or come within assign_rms_m at one end. A step (parallel planes apart) or planes
+// the gap cross, or come within step_min_height_m at one end (a lower step is none). A step (parallel planes apart) or planes
 // that meet beyond the gap leave it unobserved. Sets *t, the fraction of the way from p.a to p.b
 // where A's ground gives way to B's, and *meet whether that is a line where two planes meet (not
 // an arc's end).
@@ -302,8 +303,7 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
     *meet = false;
     return true;
   }
-  if (!wide_a) return false;
-  if (AngleBetween(fa.n, fb.n) > c.scan_gap_crease_max_rad) return false;
+  if (!wide_a || !(c.scan_gap_crease_max_rad > 0.0) || AngleBetween(fa.n, fb.n) > c.scan_gap_crease_max_rad) return false;
   const Eigen::Vector2d qa = g.moments[p.a].Mean().head<2>(), qb = g.moments[p.b].Mean().head<2>();
   const double f0 = HeightOn(fa, qa) - HeightOn(fb, qa), f1 = HeightOn(fa, qb) - HeightOn(fb, qb);
   *meet = true;
@@ -316,9 +316,9 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
   return true;
 }
 
-// The ground of ring gaps: within one region where both voxels lie on each other's plane, split
-// between two regions where their planes meet inside the gap (CreaseAcross) along at least two
-// rays.
+// The ground of ring gaps: within one region where both voxels lie on each other's plane; between
+// two regions, where their planes meet inside the gap or one is a ring arc on the other's plane
+// (CreaseAcross), along at least two rays.
 void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const std::vector<GapPair>& gaps,
               GapFill* fill) {
   std::vector<double> crease(gaps.size(), -1.0);
@@ -329,7 +329,7 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
     const std::int32_t ka = r.label[p.a], kb = r.label[p.b];
     if (ka >= 0 && ka == kb) {
       if (OnEachOthersPlane(g, c, r, p)) SegmentCells(g, p.a, p.b, &fill->cells[ka]);
-    } else if (bool m = false; c.scan_gap_crease_max_rad > 0.0 && CreaseAcross(g, c, r, p, &crease[i], &m)) {
+    } else if (bool m = false; CreaseAcross(g, c, r, p, &crease[i], &m)) {
       meet[i] = m;
       ++support[{std::min(ka, kb), std::max(ka, kb)}];
     }

@@ -82,7 +82,8 @@ struct PerceptionConfig {
   double scan_gap_per_range{0.3};
   double scan_gap_max_m{4.0};                      ///< the widest ring gap bridged [m]
   /// A ring gap between two ground planes this close in tilt that meet inside it is ground, each
-  /// plane's up to where they meet (a road's crown, a change of slope); 0 disables it.
+  /// plane's up to where they meet (a road's crown, a change of slope), and a point of the edge
+  /// between them; 0 disables it.
   double scan_gap_crease_max_rad{DegToRad(10.0)};
   // boundaries and edges
   double boundary_simplify_m{0.04};  ///< Douglas–Peucker tolerance
