@@ -14,6 +14,7 @@ namespace {
 // Two voxels consecutive along a ray, on ground regions, farther apart than a voxel.
 struct GapPair {
   std::int32_t a, b;
+  double start;  ///< where the unobserved ground begins, as a fraction of the way from a to b
 };
 
 bool GroundRegion(const Regions& r, std::int32_t label, double min_nz) {
@@ -67,7 +68,8 @@ constexpr double kRingWidth = 3.0;
 // Marching the columns instead of binning the rays by azimuth keeps every ring in reach however
 // far it lies: a bin of fixed angle is narrower than a voxel near the sensor and skips rings.
 std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const PerceptionConfig& c,
-                          const Eigen::Vector2d& sensor_xy, std::int32_t v, const BigVector<char>* skip) {
+                          const Eigen::Vector2d& sensor_xy, std::int32_t v, const BigVector<char>* skip,
+                          double* start = nullptr) {
   const Eigen::Vector3d p = g.moments[v].Mean();  // grid coordinates
   const Eigen::Vector2d ray = (g.origin + p).head<2>() - sensor_xy;
   const double range = ray.norm();
@@ -97,6 +99,7 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const Perc
       reached = std::max(reached, gap);
       continue;
     }
+    if (start) *start = reached / gap;
     return best_dz <= 0.5 * (gap - reached) ? best : -1;
   }
   return -1;
@@ -108,15 +111,16 @@ std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, con
   const double min_nz = std::cos(c.obstacle_slope_rad);
   const ColumnMask mask(g);
   std::vector<std::int32_t> next(g.Size(), -1);
+  std::vector<double> start(g.Size(), 0.0);
   ForEachVoxel(g.Size(), c.threads, [&](std::int32_t v) {
     if (r.outlier[v] || !GroundRegion(r, r.label[v], min_nz)) return;
-    next[v] = NextAlongRay(g, mask, c, sensor_xy, v, &r.outlier);
+    next[v] = NextAlongRay(g, mask, c, sensor_xy, v, &r.outlier, &start[v]);
   });
   std::vector<GapPair> gaps;
   for (std::size_t i = 0; i < g.Size(); ++i) {
     const auto v = static_cast<std::int32_t>(i);
     const std::int32_t w = next[v];
-    if (w >= 0 && GroundRegion(r, r.label[w], min_nz)) gaps.push_back({v, w});
+    if (w >= 0 && GroundRegion(r, r.label[w], min_nz)) gaps.push_back({v, w, start[v]});
   }
   return gaps;
 }
@@ -282,8 +286,9 @@ double HeightOn(const PlaneFit& f, const Eigen::Vector2d& q) { return -(f.n.x() 
 // A ring gap between two regions on different planes that meet inside it: continuous ground whose
 // slope changes between two rings (a road's crown, the foot of a ramp), each plane holding it up to
 // the line where they meet. The planes must be wide enough in two directions to mean something,
-// within scan_gap_crease_max of each other, and meet between the two voxels: their heights along
-// the gap cross, or come within step_min_height_m at one end (a lower step is none). A step (parallel planes apart) or planes
+// within scan_gap_crease_max of each other, and meet on the unobserved part of the way between the
+// two voxels: their heights along it cross, or come within step_min_height_m at one end (a lower
+// step is none). A step (parallel planes apart) or planes
 // that meet beyond the gap leave it unobserved. Sets *t, the fraction of the way from p.a to p.b
 // where A's ground gives way to B's, and *meet whether that is a line where two planes meet (not
 // an arc's end).
@@ -304,15 +309,18 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
     return true;
   }
   if (!wide_a || !(c.scan_gap_crease_max_rad > 0.0) || AngleBetween(fa.n, fb.n) > c.scan_gap_crease_max_rad) return false;
-  const Eigen::Vector2d qa = g.moments[p.a].Mean().head<2>(), qb = g.moments[p.b].Mean().head<2>();
-  const double f0 = HeightOn(fa, qa) - HeightOn(fb, qa), f1 = HeightOn(fa, qb) - HeightOn(fb, qb);
+  // On the unobserved part of the way, from where a's ring ends (p.start) to b: a meeting line
+  // behind it, under a's observed ground, would hand that ground to b's plane.
+  const Eigen::Vector2d qb = g.moments[p.b].Mean().head<2>();
+  const Eigen::Vector2d qs = g.moments[p.a].Mean().head<2>() + p.start * (qb - g.moments[p.a].Mean().head<2>());
+  const double f0 = HeightOn(fa, qs) - HeightOn(fb, qs), f1 = HeightOn(fa, qb) - HeightOn(fb, qb);
   *meet = true;
   if ((f0 <= 0.0) != (f1 <= 0.0)) {
-    *t = f0 / (f0 - f1);
+    *t = p.start + (1.0 - p.start) * f0 / (f0 - f1);
     return true;
   }
   if (std::min(std::abs(f0), std::abs(f1)) > c.step_min_height_m) return false;
-  *t = std::abs(f1) < std::abs(f0) ? 1.0 : 0.0;
+  *t = std::abs(f1) < std::abs(f0) ? 1.0 : p.start;
   return true;
 }
 

@@ -1,0 +1,86 @@
+// The ring gaps of a single scan (perception/src/scan_gaps.h), white-box, against the geometry of
+// two planes: a level patch and a 10° rise beyond a ring gap, seen from a sensor at the origin.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scan_gaps.h"
+
+namespace slipnav::perception::internal {
+namespace {
+
+constexpr double kTilt = 10.0 * M_PI / 180.0;
+
+// Level ground over x ∈ [4, 6] m and, past a gap with no returns, ground rising at 10° from the
+// line x = 6.5 m (plus `raise_m`) over x ∈ [7, 9] m, both 2 m wide; 0.2 m voxels, each patch one
+// region with its plane (the stages before BridgeScanGaps).
+struct TwoPlanes {
+  VoxelGrid g;
+  Regions r;
+  explicit TwoPlanes(double raise_m) {
+    std::vector<Eigen::Vector3f> pts;
+    for (double y = -1.0; y < 1.0; y += 0.04) {
+      for (double x = 4.0; x < 6.0; x += 0.04) pts.emplace_back(x, y, 0.0);
+      for (double x = 7.0; x < 9.0; x += 0.04) pts.emplace_back(x, y, std::tan(kTilt) * (x - 6.5) + raise_m);
+    }
+    BuildVoxelGrid(pts, BigVector<char>(pts.size(), 1), {}, 0.2, &g);
+    r.outlier.assign(g.Size(), 0);
+    r.label.assign(g.Size(), -1);
+    r.moments.assign(2, Moments{});
+    for (std::size_t v = 0; v < g.Size(); ++v) {
+      const int k = g.WorldCentroid(static_cast<std::int32_t>(v)).x() < 6.5 ? 0 : 1;
+      r.label[v] = k;
+      r.moments[k].Add(g.moments[v]);
+    }
+    for (const Moments& m : r.moments) r.plane.push_back(FitPlane(m));
+  }
+  double X(const Eigen::Vector2i& cell) const { return g.origin.x() + (cell.x() + 0.5) * g.size; }
+};
+
+PerceptionConfig Config(double crease_max_deg) {
+  PerceptionConfig c;
+  c.voxel_m = 0.2;
+  c.neighbour_radius_m = 0.44;
+  c.scan_gap_crease_max_rad = crease_max_deg * M_PI / 180.0;
+  c.threads = 1;
+  return c;
+}
+
+TEST(ScanGaps, AGapWhereTwoPlanesMeetIsEachPlanesGroundUpToTheirLine) {
+  TwoPlanes s(0.0);
+  const GapFill fill = BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r);
+  ASSERT_EQ(fill.cells.size(), 2u);
+  ASSERT_FALSE(fill.cells[0].empty());
+  ASSERT_FALSE(fill.cells[1].empty());
+  // The level plane's cells run up to x = 6.5 m, the rise's from it (a cell's centre within one
+  // cell of the line, the voxels' centroids a few centimetres inside their patches).
+  for (const auto& q : fill.cells[0]) EXPECT_LT(s.X(q), 6.5 + 0.2) << q.transpose();
+  for (const auto& q : fill.cells[1]) EXPECT_GT(s.X(q), 6.5 - 0.2) << q.transpose();
+  // One meeting point per ray across the gap, on the line where the planes meet (10 rays at least
+  // over the 2 m width), between the two voxels of its ray.
+  ASSERT_GE(fill.creases.size(), 10u);
+  for (const auto& k : fill.creases) {
+    EXPECT_NEAR(s.g.origin.x() + k.at.x(), 6.5, 0.05);
+    EXPECT_EQ(s.r.label[k.a], 0);
+    EXPECT_EQ(s.r.label[k.b], 1);
+  }
+  // The regions stay two: 10° apart, their union is no plane.
+  EXPECT_TRUE(s.r.plane[0].valid && s.r.plane[1].valid);
+}
+
+TEST(ScanGaps, NoGroundAcrossAGapTooSteepAChangeOrAStep) {
+  {  // the slope changes by more than crease_max
+    TwoPlanes s(0.0);
+    const GapFill fill = BridgeScanGaps(s.g, Config(5.0), Eigen::Vector2d::Zero(), &s.r);
+    EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty());
+  }
+  {  // raised 0.2 m: the planes meet at x = 5.37 m, under the level patch, 11 cm apart at its edge
+    TwoPlanes s(0.2);
+    const GapFill fill = BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r);
+    EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty());
+  }
+}
+
+}  // namespace
+}  // namespace slipnav::perception::internal
