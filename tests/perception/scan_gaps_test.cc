@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "scan_gaps.h"
@@ -79,6 +80,54 @@ TEST(ScanGaps, NoGroundAcrossAGapTooSteepAChangeOrAStep) {
     TwoPlanes s(0.2);
     const GapFill fill = BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r);
     EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty());
+  }
+}
+
+// Level ground over x ∈ [4, 6] m and, past a gap, one ring arc 4 cm deep at x = 7 m and `dz_m`
+// above that ground: the arc a region of its own, its plane meaningless across it.
+struct PatchAndArc {
+  VoxelGrid g;
+  Regions r;
+  explicit PatchAndArc(double dz_m) {
+    std::vector<Eigen::Vector3f> pts;
+    for (double y = -1.0; y < 1.0; y += 0.04) {
+      for (double x = 4.0; x < 6.0; x += 0.04) pts.emplace_back(x, y, 0.0);
+      for (double x = 7.0; x < 7.04; x += 0.01) pts.emplace_back(x, y, dz_m);
+    }
+    BuildVoxelGrid(pts, BigVector<char>(pts.size(), 1), {}, 0.2, &g);
+    r.outlier.assign(g.Size(), 0);
+    r.label.assign(g.Size(), -1);
+    r.moments.assign(2, Moments{});
+    for (std::size_t v = 0; v < g.Size(); ++v) {
+      const int k = g.WorldCentroid(static_cast<std::int32_t>(v)).x() < 6.5 ? 0 : 1;
+      r.label[v] = k;
+      r.moments[k].Add(g.moments[v]);
+    }
+    for (const Moments& m : r.moments) r.plane.push_back(FitPlane(m));
+  }
+};
+
+TEST(ScanGaps, AGapUpToARingArcOnAWidePlaneIsThatPlanesGround) {
+  // Planes merge where each side lies within 1 cm of their union's: the arc 2.5 cm above is no
+  // part of the level plane, but within a step (4 cm) of it.
+  PerceptionConfig c = Config(10.0);
+  c.assign_rms_m = 0.01;
+  {
+    PatchAndArc s(0.025);
+    const GapFill fill = BridgeScanGaps(s.g, c, Eigen::Vector2d::Zero(), &s.r);
+    ASSERT_TRUE(s.r.plane[1].valid);  // not merged
+    ASSERT_FALSE(fill.cells[0].empty());
+    EXPECT_TRUE(fill.cells[1].empty());
+    EXPECT_TRUE(fill.creases.empty());  // the arc's end, no line where two planes meet
+    double far = 0.0;
+    for (const auto& q : fill.cells[0]) far = std::max(far, s.g.origin.x() + (q.x() + 0.5) * s.g.size);
+    EXPECT_GT(far, 6.8);  // the level ground's cells reach the arc ...
+    EXPECT_LT(far, 7.2);  // ... and stop there
+  }
+  {  // 6 cm above: a step, its foot unobserved
+    PatchAndArc s(0.06);
+    const GapFill fill = BridgeScanGaps(s.g, c, Eigen::Vector2d::Zero(), &s.r);
+    EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty());
   }
 }
 
