@@ -13,18 +13,12 @@ namespace {
 
 constexpr double kTilt = 10.0 * M_PI / 180.0;
 
-// Level ground over x ∈ [4, 6] m and, past a gap with no returns, ground rising at 10° from the
-// line x = 6.5 m (plus `raise_m`) over x ∈ [7, 9] m, both 2 m wide; 0.2 m voxels, each patch one
-// region with its plane (the stages before BridgeScanGaps).
-struct TwoPlanes {
+// A scene of two regions split at x = 6.5 m, on 0.2 m voxels, each with its plane (what the
+// stages before BridgeScanGaps give).
+struct Scene {
   VoxelGrid g;
   Regions r;
-  explicit TwoPlanes(double raise_m) {
-    std::vector<Eigen::Vector3f> pts;
-    for (double y = -1.0; y < 1.0; y += 0.04) {
-      for (double x = 4.0; x < 6.0; x += 0.04) pts.emplace_back(x, y, 0.0);
-      for (double x = 7.0; x < 9.0; x += 0.04) pts.emplace_back(x, y, std::tan(kTilt) * (x - 6.5) + raise_m);
-    }
+  explicit Scene(const std::vector<Eigen::Vector3f>& pts) {
     BuildVoxelGrid(pts, BigVector<char>(pts.size(), 1), {}, 0.2, &g);
     r.outlier.assign(g.Size(), 0);
     r.label.assign(g.Size(), -1);
@@ -39,6 +33,24 @@ struct TwoPlanes {
   double X(const Eigen::Vector2i& cell) const { return g.origin.x() + (cell.x() + 0.5) * g.size; }
 };
 
+// Level ground over x ∈ [4, 6] m, 2 m wide, and past a gap with no returns, `beyond(x, y)` the
+// height of the ground over x ∈ [x0, x1] (every `dx`).
+template <class Height>
+std::vector<Eigen::Vector3f> LevelGroundAnd(double x0, double x1, double dx, Height beyond) {
+  std::vector<Eigen::Vector3f> pts;
+  for (double y = -1.0; y < 1.0; y += 0.04) {
+    for (double x = 4.0; x < 6.0; x += 0.04) pts.emplace_back(x, y, 0.0);
+    for (double x = x0; x < x1; x += dx) pts.emplace_back(x, y, beyond(x));
+  }
+  return pts;
+}
+
+// The level ground and ground rising at 10° from the line x = 6.5 m (plus `raise_m`) over
+// x ∈ [7, 9] m.
+Scene TwoPlanes(double raise_m) {
+  return Scene(LevelGroundAnd(7.0, 9.0, 0.04, [&](double x) { return std::tan(kTilt) * (x - 6.5) + raise_m; }));
+}
+
 PerceptionConfig Config(double crease_max_deg) {
   PerceptionConfig c;
   c.voxel_m = 0.2;
@@ -49,7 +61,7 @@ PerceptionConfig Config(double crease_max_deg) {
 }
 
 TEST(ScanGaps, AGapWhereTwoPlanesMeetIsEachPlanesGroundUpToTheirLine) {
-  TwoPlanes s(0.0);
+  Scene s = TwoPlanes(0.0);
   const GapFill fill = BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r);
   ASSERT_EQ(fill.cells.size(), 2u);
   ASSERT_FALSE(fill.cells[0].empty());
@@ -72,40 +84,22 @@ TEST(ScanGaps, AGapWhereTwoPlanesMeetIsEachPlanesGroundUpToTheirLine) {
 
 TEST(ScanGaps, NoGroundAcrossAGapTooSteepAChangeOrAStep) {
   {  // the slope changes by more than crease_max
-    TwoPlanes s(0.0);
+    Scene s = TwoPlanes(0.0);
     const GapFill fill = BridgeScanGaps(s.g, Config(5.0), Eigen::Vector2d::Zero(), &s.r);
     EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty());
   }
   {  // raised 0.2 m: the planes meet at x = 5.37 m, under the level patch, 11 cm apart at its edge
-    TwoPlanes s(0.2);
+    Scene s = TwoPlanes(0.2);
     const GapFill fill = BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r);
     EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty());
   }
 }
 
-// Level ground over x ∈ [4, 6] m and, past a gap, one ring arc 4 cm deep at x = 7 m and `dz_m`
-// above that ground: the arc a region of its own, its plane meaningless across it.
-struct PatchAndArc {
-  VoxelGrid g;
-  Regions r;
-  explicit PatchAndArc(double dz_m) {
-    std::vector<Eigen::Vector3f> pts;
-    for (double y = -1.0; y < 1.0; y += 0.04) {
-      for (double x = 4.0; x < 6.0; x += 0.04) pts.emplace_back(x, y, 0.0);
-      for (double x = 7.0; x < 7.04; x += 0.01) pts.emplace_back(x, y, dz_m);
-    }
-    BuildVoxelGrid(pts, BigVector<char>(pts.size(), 1), {}, 0.2, &g);
-    r.outlier.assign(g.Size(), 0);
-    r.label.assign(g.Size(), -1);
-    r.moments.assign(2, Moments{});
-    for (std::size_t v = 0; v < g.Size(); ++v) {
-      const int k = g.WorldCentroid(static_cast<std::int32_t>(v)).x() < 6.5 ? 0 : 1;
-      r.label[v] = k;
-      r.moments[k].Add(g.moments[v]);
-    }
-    for (const Moments& m : r.moments) r.plane.push_back(FitPlane(m));
-  }
-};
+// The level ground and one ring arc 4 cm deep at x = 7 m, `dz_m` above it: the arc a region of its
+// own, its plane meaningless across it.
+Scene PatchAndArc(double dz_m) {
+  return Scene(LevelGroundAnd(7.0, 7.04, 0.01, [&](double) { return dz_m; }));
+}
 
 TEST(ScanGaps, AGapUpToARingArcOnAWidePlaneIsThatPlanesGround) {
   // Planes merge where each side lies within 1 cm of their union's: the arc 2.5 cm above is no
@@ -113,7 +107,7 @@ TEST(ScanGaps, AGapUpToARingArcOnAWidePlaneIsThatPlanesGround) {
   PerceptionConfig c = Config(10.0);
   c.assign_rms_m = 0.01;
   {
-    PatchAndArc s(0.025);
+    Scene s = PatchAndArc(0.025);
     const GapFill fill = BridgeScanGaps(s.g, c, Eigen::Vector2d::Zero(), &s.r);
     ASSERT_TRUE(s.r.plane[1].valid);  // not merged
     ASSERT_FALSE(fill.cells[0].empty());
@@ -125,7 +119,7 @@ TEST(ScanGaps, AGapUpToARingArcOnAWidePlaneIsThatPlanesGround) {
     EXPECT_LT(far, 7.2);  // ... and stop there
   }
   {  // 6 cm above: a step, its foot unobserved
-    PatchAndArc s(0.06);
+    Scene s = PatchAndArc(0.06);
     const GapFill fill = BridgeScanGaps(s.g, c, Eigen::Vector2d::Zero(), &s.r);
     EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty());
   }
