@@ -11,9 +11,8 @@ namespace slipnav::perception::internal {
 /// The outer contours of the 4-connected components of `cells` after a morphological closing of
 /// `close_cells`, with their holes filled, each traced along cell sides (cell (i, j) covers
 /// [i, i+1] × [j, j+1]), counter-clockwise, and simplified by Douglas–Peucker to `tolerance_cells`;
-/// largest first, those of fewer than `min_cells`
-/// cells left out (the largest is always there); per input cell, the index of its component's
-/// contour (−1: left out, or cleared by the closing).
+/// largest first, those of fewer than `min_cells` cells left out (the largest is always there);
+/// per input cell, the index of its component's contour (−1: left out, or cleared by the closing).
 struct Contours {
   std::vector<std::vector<Eigen::Vector2d>> outer;
   std::vector<int> cell_component;

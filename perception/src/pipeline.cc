@@ -275,9 +275,9 @@ struct RegionParts {
   std::vector<std::vector<Eigen::Vector3d>> boundaries_W;
   std::vector<int> member_part;
 };
-RegionParts RegionBoundaries(const internal::VoxelGrid& g, const PerceptionConfig& c, const PerceptionConfig& cc,
-                             const internal::PlaneFit& f, const std::vector<std::int32_t>& members,
-                             const std::vector<Eigen::Vector2i>& gap_cells, const maps::PlanarSurface& plane) {
+RegionParts RegionBoundaries(const internal::VoxelGrid& g, const PerceptionConfig& cc, const internal::PlaneFit& f,
+                             const std::vector<std::int32_t>& members, const std::vector<Eigen::Vector2i>& gap_cells,
+                             const maps::PlanarSurface& plane) {
   const bool vertical = f.n.z() < kVerticalNz;
   Eigen::Vector3d e1 = Eigen::Vector3d::UnitX(), e2 = Eigen::Vector3d::UnitY();
   if (vertical) {
@@ -296,7 +296,7 @@ RegionParts RegionBoundaries(const internal::VoxelGrid& g, const PerceptionConfi
   }
   if (!vertical) cells.insert(cells.end(), gap_cells.begin(), gap_cells.end());  // ring gaps bridged
   // Parts below the minimum area are not traced (the largest always is: its area decides).
-  const auto min_cells = static_cast<std::size_t>(std::ceil(c.min_area_m2 / (g.size * g.size)));
+  const auto min_cells = static_cast<std::size_t>(std::ceil(cc.min_area_m2 / (g.size * g.size)));
   internal::Contours contours =
       internal::OuterContours(cells, cc.boundary_close_cells, cc.boundary_simplify_m / g.size, min_cells);
   RegionParts parts;
@@ -358,7 +358,7 @@ std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, con
   for (std::size_t k = 0; k < nr; ++k) {
     if (!rg.plane[k].valid || members[k].size() < 3) continue;
     const maps::PlanarSurface region = RegionSurface(g, rg, c, k);
-    RegionParts parts = RegionBoundaries(g, c, cc, rg.plane[k], members[k], fill.cells[k], region);
+    RegionParts parts = RegionBoundaries(g, cc, rg.plane[k], members[k], fill.cells[k], region);
     std::vector<std::int32_t> part_surface(parts.boundaries_W.size(), -1);
     std::vector<double> part_points(parts.boundaries_W.size(), 0.0);
     for (std::size_t i = 0; i < members[k].size(); ++i)

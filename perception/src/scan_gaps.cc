@@ -208,16 +208,6 @@ void MergeAcrossGaps(const VoxelGrid& g, const PerceptionConfig& c, const std::v
   }
 }
 
-// The cells of the grid's (i, j) raster on the segment between two voxels' centroids.
-void SegmentCells(const VoxelGrid& g, std::int32_t a, std::int32_t b, std::vector<Eigen::Vector2i>* out) {
-  const Eigen::Vector2d pa = g.moments[a].Mean().head<2>() / g.size, pb = g.moments[b].Mean().head<2>() / g.size;
-  const int steps = static_cast<int>(std::ceil(2.0 * (pb - pa).norm()));
-  for (int s = 1; s < steps; ++s) {
-    const Eigen::Vector2d q = pa + (pb - pa) * (static_cast<double>(s) / steps);
-    out->emplace_back(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
-  }
-}
-
 // A voxel's neighbourhood is a line: no plane, or a spread across it (its second eigenvalue's
 // σ) under half a voxel — a ring arc, with the range noise across it.
 bool LineLike(const VoxelGrid& g, std::int32_t v) {
@@ -267,10 +257,10 @@ void MergeNeighbours(const std::vector<std::pair<std::int32_t, std::int32_t>>& e
   }
 }
 
-// The cells of SegmentCells(a, b), each to region `near_a` up to the fraction `t` of the way and
-// to `near_b` beyond.
-void SplitSegmentCells(const VoxelGrid& g, std::int32_t a, std::int32_t b, double t, std::vector<Eigen::Vector2i>* near_a,
-                       std::vector<Eigen::Vector2i>* near_b) {
+// The cells of the grid's (i, j) raster on the segment between two voxels' centroids, each to
+// `near_a` up to the fraction `t` of the way and to `near_b` beyond.
+void SegmentCells(const VoxelGrid& g, std::int32_t a, std::int32_t b, double t, std::vector<Eigen::Vector2i>* near_a,
+                  std::vector<Eigen::Vector2i>* near_b) {
   const Eigen::Vector2d pa = g.moments[a].Mean().head<2>() / g.size, pb = g.moments[b].Mean().head<2>() / g.size;
   const int steps = static_cast<int>(std::ceil(2.0 * (pb - pa).norm()));
   for (int s = 1; s < steps; ++s) {
@@ -288,8 +278,8 @@ double HeightOn(const PlaneFit& f, const Eigen::Vector2d& q) { return -(f.n.x() 
 // the line where they meet. The planes must be wide enough in two directions to mean something,
 // within scan_gap_crease_max of each other, and meet on the unobserved part of the way between the
 // two voxels: their heights along it cross, or come within step_min_height_m at one end (a lower
-// step is none). A step (parallel planes apart) or planes
-// that meet beyond the gap leave it unobserved. Sets *t, the fraction of the way from p.a to p.b
+// step is none). A step (parallel planes apart) or planes that meet beyond the gap leave it
+// unobserved. Sets *t, the fraction of the way from p.a to p.b
 // where A's ground gives way to B's, and *meet whether that is a line where two planes meet (not
 // an arc's end).
 bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const GapPair& p, double* t,
@@ -311,8 +301,8 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
   if (!wide_a || !(c.scan_gap_crease_max_rad > 0.0) || AngleBetween(fa.n, fb.n) > c.scan_gap_crease_max_rad) return false;
   // On the unobserved part of the way, from where a's ring ends (p.start) to b: a meeting line
   // behind it, under a's observed ground, would hand that ground to b's plane.
-  const Eigen::Vector2d qb = g.moments[p.b].Mean().head<2>();
-  const Eigen::Vector2d qs = g.moments[p.a].Mean().head<2>() + p.start * (qb - g.moments[p.a].Mean().head<2>());
+  const Eigen::Vector2d qa = g.moments[p.a].Mean().head<2>(), qb = g.moments[p.b].Mean().head<2>();
+  const Eigen::Vector2d qs = qa + p.start * (qb - qa);
   const double f0 = HeightOn(fa, qs) - HeightOn(fb, qs), f1 = HeightOn(fa, qb) - HeightOn(fb, qb);
   *meet = true;
   if ((f0 <= 0.0) != (f1 <= 0.0)) {
@@ -336,7 +326,7 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
     const GapPair& p = gaps[i];
     const std::int32_t ka = r.label[p.a], kb = r.label[p.b];
     if (ka >= 0 && ka == kb) {
-      if (OnEachOthersPlane(g, c, r, p)) SegmentCells(g, p.a, p.b, &fill->cells[ka]);
+      if (OnEachOthersPlane(g, c, r, p)) SegmentCells(g, p.a, p.b, 1.0, &fill->cells[ka], &fill->cells[ka]);
     } else if (bool m = false; CreaseAcross(g, c, r, p, &crease[i], &m)) {
       meet[i] = m;
       ++support[{std::min(ka, kb), std::max(ka, kb)}];
@@ -346,7 +336,7 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
     if (crease[i] < 0.0) continue;
     const std::int32_t ka = r.label[gaps[i].a], kb = r.label[gaps[i].b];
     if (support[{std::min(ka, kb), std::max(ka, kb)}] < 2) continue;
-    SplitSegmentCells(g, gaps[i].a, gaps[i].b, crease[i], &fill->cells[ka], &fill->cells[kb]);
+    SegmentCells(g, gaps[i].a, gaps[i].b, crease[i], &fill->cells[ka], &fill->cells[kb]);
     if (!meet[i]) continue;
     const Eigen::Vector2d qa = g.moments[gaps[i].a].Mean().head<2>(), qb = g.moments[gaps[i].b].Mean().head<2>();
     fill->creases.push_back({gaps[i].a, gaps[i].b, qa + crease[i] * (qb - qa)});
