@@ -15,7 +15,14 @@ elevation spread, with nothing of the truth across the line of sight:
 tests/python/coverage_measure.py); and the worst normal error of a ground surface against the
 truth surface most of its points hit.
 
-    PYTHONPATH=build/release/python python3 bench/single_scan_coverage.py [--realdata DIR]
+With --lost, what the level cells lost on the real scans are (the OS1-128 also thinned to 32
+beams): those in the map where no heading is valid, and of them the ones with a wheel inside the
+blind circle (nearer the sensor than any ground return in its azimuth) in every heading; the
+wheels over a gap there (the first heading with one) with and without a return within 0.1 m; and
+the level cells in the map on a surface tilted more than 5°; and the gaps under wheels on the
+DRC block field's tops.
+
+    PYTHONPATH=build/release/python python3 bench/single_scan_coverage.py [--realdata DIR] [--lost]
 """
 
 import argparse
@@ -29,7 +36,7 @@ import slipnav
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "tests", "python"))
-from coverage_measure import (SENSOR_ELEVATION_DEG, covered_within, level_ground_cells,  # noqa: E402
+from coverage_measure import (SENSOR_ELEVATION_DEG, covered_within, flat_cells, level_ground_cells,  # noqa: E402
                               traversable_somewhere, true_ground, visible_from)
 
 REAL_SCANS = ["hdl32_outdoor_scan/251370668.pcd", "ouster128_campus_road/000002.pcd"]
@@ -46,6 +53,95 @@ def real_scan(path, config_yaml, every=1, offset=0):
     cells = level_ground_cells(seg.points_world, (0.0, 0.0))  # the sensor at the cloud's origin
     ev = slipnav.Evaluator(seg.map, occupancy=seg.occupancy, occupancy_resolution_m=seg.occupancy_resolution_m)
     return len(cells), (seg.map.surfaces_at(cells) >= 0).mean(), traversable_somewhere(ev, cells).mean()
+
+
+WHEELS_C = np.array([[0.209, 0.199], [0.209, -0.199], [-0.191, 0.199], [-0.191, -0.199]])  # Lazaro, FL..RR
+
+
+def wheels_xy(cell_xy, yaw):
+    c, s = math.cos(yaw), math.sin(yaw)
+    return cell_xy + np.c_[c * WHEELS_C[:, 0] - s * WHEELS_C[:, 1], s * WHEELS_C[:, 0] + c * WHEELS_C[:, 1]]
+
+
+def returns_within(points_xy, queries_xy, radius):
+    """Per query: some return lies within `radius` in XY (a hash of radius-sized cells)."""
+    cells = {}
+    for i, k in enumerate(map(tuple, np.floor(points_xy / radius).astype(np.int64))):
+        cells.setdefault(k, []).append(i)
+    out = []
+    for q in queries_xy:
+        i, j = np.floor(q / radius).astype(np.int64)
+        near = [m for a in (-1, 0, 1) for b in (-1, 0, 1) for m in cells.get((i + a, j + b), [])]
+        out.append(bool(near) and np.hypot(*(points_xy[near] - q).T).min() <= radius)
+    return np.array(out, dtype=bool)
+
+
+def lost_cells(path, every=1, offset=0, headings=8):
+    """The breakdown of --lost for one scan (the sensor at the cloud's origin)."""
+    points, report = slipnav.read_cloud(path, return_report=True)
+    if every > 1:
+        points = points[report["ring"] % every == offset]
+    seg = slipnav.segment(points, up="auto")
+    cells = level_ground_cells(seg.points_world, (0.0, 0.0))
+    ev = slipnav.Evaluator(seg.map, occupancy=seg.occupancy, occupancy_resolution_m=seg.occupancy_resolution_m)
+    n = len(cells)
+    yaws = np.arange(headings) * 2 * np.pi / headings
+    rej = ev.evaluate_many(np.tile(cells[:, 0], headings), np.tile(cells[:, 1], headings),
+                           np.repeat(yaws, n))["rejection"].reshape(headings, n)
+    sid = seg.map.surfaces_at(cells)
+    lost = np.where((sid >= 0) & ~(rej == 0).any(axis=0))[0]
+    # The blind circle per 5° of azimuth: the nearest return on a traversable surface.
+    p, ps = seg.points_world, seg.point_surface
+    ground = (ps >= 0) & np.array([s.traversable for s in seg.map.surfaces])[np.maximum(ps, 0)]
+    sector = lambda xy: ((np.arctan2(xy[:, 1], xy[:, 0]) + np.pi) / (2 * np.pi) * 72).astype(int) % 72
+    blind = np.full(72, np.inf)
+    np.minimum.at(blind, sector(p[ground, :2]), np.hypot(p[ground, 0], p[ground, 1]))
+    in_blind = lambda xy: np.hypot(xy[:, 0], xy[:, 1]) < blind[sector(xy)]
+    all_blind = [all(in_blind(wheels_xy(cells[k], y)).any() for y in yaws) for k in lost]
+    gap_wheels = []
+    for k in lost:
+        h = np.where(rej[:, k] == 2)[0]  # wheel_over_gap
+        if len(h):
+            q = wheels_xy(cells[k], yaws[h[0]])
+            gap_wheels.extend(q[seg.map.surfaces_at(q) < 0])
+    seen = returns_within(p[:, :2], np.array(gap_wheels).reshape(-1, 2), 0.1)
+    tilt = np.array([math.degrees(math.acos(min(1.0, seg.map.surfaces[s].normal[2]))) if s >= 0 else 0.0 for s in sid])
+    tilted = (sid >= 0) & (tilt > 5.0)
+    return dict(cells=n, in_map=int((sid >= 0).sum()), lost=len(lost), blind=int(np.sum(all_blind)),
+                gap_wheels=len(gap_wheels), gap_unseen=int((~seen).sum()), tilted=int(tilted.sum()),
+                tilted_lost=int(np.isin(np.where(tilted)[0], lost).sum()))
+
+
+def drc_gaps(path, headings=8, sample=800):
+    """The DRC block field: its block tops (5 cm cells fitting a plane within 25° of level to 1 cm
+    RMS), the share in the map, the share of the states on them with a wheel over a gap, and for a
+    sample of those wheels the narrowest of four directions: the span between the ground on both
+    sides (median) and the share with no surface within 0.6 m on one side."""
+    seg = slipnav.segment(slipnav.read_cloud(path), up="auto")
+    tops = flat_cells(seg.points_world, 0.05, 25.0, 0.01)
+    ev = slipnav.Evaluator(seg.map, occupancy=seg.occupancy, occupancy_resolution_m=seg.occupancy_resolution_m)
+    n = len(tops)
+    yaws = np.arange(headings) * 2 * np.pi / headings
+    rej = ev.evaluate_many(np.tile(tops[:, 0], headings), np.tile(tops[:, 1], headings),
+                           np.repeat(yaws, n))["rejection"].reshape(headings, n)
+    over_gap = np.argwhere(rej == 2)
+    steps = np.arange(0.01, 3.0, 0.01)
+    spans, open_side = [], []
+    for h, k in over_gap[np.random.default_rng(0).choice(len(over_gap), min(sample, len(over_gap)), replace=False)]:
+        q = wheels_xy(tops[k], yaws[h])
+        w = q[seg.map.surfaces_at(q) < 0][0]
+        best = None
+        for a in np.arange(4) * np.pi / 4:
+            d = np.array([math.cos(a), math.sin(a)])
+            reach = []
+            for sign in (1, -1):
+                hit = np.where(seg.map.surfaces_at(w + sign * steps[:, None] * d) >= 0)[0]
+                reach.append(steps[hit[0]] if len(hit) else np.inf)
+            if best is None or sum(reach) < sum(best):
+                best = reach
+        spans.append(sum(best))
+        open_side.append(max(best) > 0.6)
+    return n, (seg.map.surfaces_at(tops) >= 0).mean(), (rej == 2).mean(), np.median(spans), np.mean(open_side)
 
 
 def angle_deg(a, b):
@@ -80,7 +176,22 @@ def generated_scan(name, sensor, height=1.0):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--realdata", default=os.path.join(HERE, "..", "..", "shared", "realdata"))
+    ap.add_argument("--lost", action="store_true", help="only what the real scans' lost level cells are")
     args = ap.parse_args()
+    if args.lost:
+        print("real scan                            level cells  in map  not traversable  (wheel in the blind circle)"
+              "  gap wheels (no return within 0.1 m)  on a surface tilted > 5 deg (not traversable)")
+        os1 = "ouster128_campus_road/000002.pcd"
+        for scan, every, offset in [(REAL_SCANS[0], 1, 0), (os1, 1, 0), (os1, 4, 0)]:
+            r = lost_cells(os.path.join(args.realdata, scan), every, offset)
+            name = scan if every == 1 else f"  ... rings {offset} mod {every} ({128 // every} beams)"
+            print(f"{name:36s} {r['cells']:11d}  {r['in_map']:6d}  {r['lost']:15d}  ({r['blind']:d})"
+                  f"{'':27s}{r['gap_wheels']:5d} ({r['gap_unseen']:d}){'':25s}{r['tilted']:5d} ({r['tilted_lost']:d})")
+        tops, in_map, gap_share, span, open_share = drc_gaps(os.path.join(args.realdata, "drc_terrain_med/terrain_med.pcd"))
+        print(f"\ndrc_terrain_med: {tops} block-top cells, {100 * in_map:.0f} % in the map; a wheel over a gap in "
+              f"{100 * gap_share:.0f} % of the states on them; across such a wheel the ground {span:.2f} m apart "
+              f"(median), no surface within 0.6 m on one side for {100 * open_share:.0f} %")
+        return
     if os.path.isdir(args.realdata):
         print("real scan                            level cells  in map (rings alone -> bridged)  traversable")
         for scan in REAL_SCANS:
