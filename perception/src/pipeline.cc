@@ -232,13 +232,15 @@ void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep,
     out->voxels = static_cast<std::int64_t>(g->Size());
     out->times.voxelize += Since(t);
     t = Clock::now();
-    report("normals", 0.3);
-    internal::ComputeNormals(*g, *cc, rg);
-    out->outlier_voxels = 0;
-    for (char o : rg->outlier) out->outlier_voxels += o;
-    out->times.normals += Since(t);
+    out->outlier_voxels = static_cast<std::int64_t>(internal::MarkOutliers(*g, *cc, rg));
     const double fraction = static_cast<double>(out->outlier_voxels) / static_cast<double>(std::max<std::int64_t>(1, out->voxels));
-    if (fraction <= cc->coarsen_outlier_fraction || 2.0 * cc->voxel_m > cc->max_voxel_m + 1e-12) break;
+    if (fraction <= cc->coarsen_outlier_fraction || 2.0 * cc->voxel_m > cc->max_voxel_m + 1e-12) {
+      report("normals", 0.3);  // at the scale the pipeline runs at only
+      internal::ComputeNormals(*g, *cc, rg);
+      out->times.normals += Since(t);
+      break;
+    }
+    out->times.normals += Since(t);
     cc->voxel_m *= 2.0;
     cc->neighbour_radius_m *= 2.0;
     cc->boundary_simplify_m *= 2.0;

@@ -35,16 +35,23 @@ Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v) {
   return m;
 }
 
-void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t n = g.Size();
   r->outlier.assign(n, 0);
+  std::size_t outliers = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int nbs = g.nb_start[i + 1] - g.nb_start[i];
+    r->outlier[i] = nbs < c.outlier_min_neighbours || g.moments[i].n < c.min_points_per_voxel;
+    outliers += r->outlier[i];
+  }
+  return outliers;
+}
+
+void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  const std::size_t n = g.Size();
   r->voxel_fit.assign(n, VoxelNormal{});
   ForEachVoxel(n, c.threads, [&](std::int32_t v) {
-    const int nbs = g.nb_start[v + 1] - g.nb_start[v];
-    if (nbs < c.outlier_min_neighbours || g.moments[v].n < c.min_points_per_voxel) {
-      r->outlier[v] = 1;
-      return;
-    }
+    if (r->outlier[v]) return;
     const PlaneFit f = FitPlane(NeighbourhoodMoments(g, v));
     r->voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature()), f.valid};
   });
@@ -292,14 +299,11 @@ void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, 
     queue->pop_back();
     comp->push_back(v);
     const Eigen::Vector3i& k = g.ijk[v];
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const std::int32_t u = g.Find(k.x() + dx, k.y() + dy, k.z() + dz);
-          if (u < 0 || (*seen)[u] || r.label[u] >= 0 || r.outlier[u]) continue;
-          (*seen)[u] = 1;
-          queue->push_back(u);
-        }
+    g.ForEachInBlock(k.x(), k.y(), k.z(), [&](std::int32_t u) {
+      if ((*seen)[u] || r.label[u] >= 0 || r.outlier[u]) return;
+      (*seen)[u] = 1;
+      queue->push_back(u);
+    });
   }
 }
 

@@ -47,7 +47,10 @@ struct Regions {
   std::vector<Moments> moments;       ///< per region
 };
 
-/// Outliers, then normals from the neighbourhood moments.
+/// Outliers: voxels with fewer than outlier_min_neighbours neighbours or min_points_per_voxel
+/// points. Returns how many.
+std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// The normals of the voxels that are no outliers, from their neighbourhood moments.
 void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// Region growing from the flattest seeds, against each region's running plane.
 void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);

@@ -3,7 +3,9 @@
 #include "scan_gaps.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include <Eigen/Geometry>
@@ -21,11 +23,15 @@ bool GroundRegion(const Regions& r, std::int32_t label, double min_nz) {
   return label >= 0 && r.plane[label].valid && std::abs(r.plane[label].n.z()) >= min_nz;
 }
 
-// Which (i, j) columns of the grid hold voxels, one bit each over the grid's XY extent: the march
-// below steps through mostly empty columns, and a bit costs less than a search of the column
-// index. Empty (every lookup falls back to the index) where the extent would need over 2^28 bits.
+// Which (i, j) columns of the grid hold voxels, one bit each over the grid's XY extent, in tiles of
+// 8 × 8 columns (a word each), and each set bit's column: the march below steps through mostly
+// empty columns, a bit costs less than a search of the column index, a ray reads one word for the
+// steps it takes through a tile, and it crosses an empty tile at once. Not kept (every lookup
+// falls back to the column index) where the extent would need over 2^22 tiles.
 class ColumnMask {
  public:
+  static constexpr int kTile = 8;  // columns along each side of a tile
+
   explicit ColumnMask(const VoxelGrid& g) {
     if (g.Size() == 0) return;
     Eigen::AlignedBox2i box;
@@ -33,26 +39,69 @@ class ColumnMask {
     x0_ = box.min().x(), y0_ = box.min().y();
     nx_ = static_cast<std::int64_t>(box.max().x()) - x0_ + 1;
     ny_ = static_cast<std::int64_t>(box.max().y()) - y0_ + 1;
-    if (nx_ * ny_ > (std::int64_t{1} << 28)) return;
-    bits_.assign(static_cast<std::size_t>((nx_ * ny_ + 63) / 64), 0);
-    for (std::size_t v = 0; v < g.Size(); ++v) {
-      const std::int64_t b = (g.ijk[v].x() - x0_) * ny_ + (g.ijk[v].y() - y0_);
-      bits_[static_cast<std::size_t>(b >> 6)] |= std::uint64_t{1} << (b & 63);
+    ty_ = (ny_ + kTile - 1) / kTile;
+    const std::int64_t tiles = (nx_ + kTile - 1) / kTile * ty_;
+    if (tiles > (std::int64_t{1} << 22)) return;
+    tiles_.assign(static_cast<std::size_t>(tiles), 0);
+    const std::size_t columns = g.Columns();
+    for (std::size_t k = 0; k < columns; ++k) {
+      const Eigen::Vector3i& c = g.ijk[g.column_first[k]];
+      tiles_[TileOf(c.x(), c.y())] |= BitOf(c.x(), c.y());
+    }
+    // Each tile's columns, in the order of their bits.
+    first_.assign(tiles_.size() + 1, 0);
+    for (std::size_t t = 0; t < tiles_.size(); ++t) first_[t + 1] = first_[t] + std::popcount(tiles_[t]);
+    column_.assign(columns, -1);
+    for (std::size_t k = 0; k < columns; ++k) {
+      const Eigen::Vector3i& c = g.ijk[g.column_first[k]];
+      column_[Slot(TileOf(c.x(), c.y()), BitOf(c.x(), c.y()))] = static_cast<std::int32_t>(k);
     }
   }
-  /// False only where column (ix, iy) certainly holds no voxel.
-  bool MayHold(int ix, int iy) const {
-    if (bits_.empty()) return true;
+  /// Whether the mask is kept (else every column may hold voxels).
+  bool Kept() const { return !tiles_.empty(); }
+  /// Whether column (ix, iy) lies inside the grid's XY extent.
+  bool Inside(int ix, int iy) const {
     const std::int64_t x = static_cast<std::int64_t>(ix) - x0_, y = static_cast<std::int64_t>(iy) - y0_;
-    if (x < 0 || y < 0 || x >= nx_ || y >= ny_) return false;
-    const std::int64_t b = x * ny_ + y;
-    return (bits_[static_cast<std::size_t>(b >> 6)] >> (b & 63)) & 1;
+    return x >= 0 && y >= 0 && x < nx_ && y < ny_;
   }
+  /// The tile of column (ix, iy), inside the extent: its index, its bits and its first column.
+  std::size_t Tile(int ix, int iy, std::uint64_t* bits, int* tile_x0, int* tile_y0) const {
+    const std::int64_t x = static_cast<std::int64_t>(ix) - x0_, y = static_cast<std::int64_t>(iy) - y0_;
+    *tile_x0 = static_cast<int>(x0_ + (x / kTile) * kTile);
+    *tile_y0 = static_cast<int>(y0_ + (y / kTile) * kTile);
+    const std::size_t t = TileOf(ix, iy);
+    *bits = tiles_[t];
+    return t;
+  }
+  /// Column (ix, iy)'s bit in its tile's word.
+  std::uint64_t BitOf(int ix, int iy) const {
+    const std::int64_t x = static_cast<std::int64_t>(ix) - x0_, y = static_cast<std::int64_t>(iy) - y0_;
+    return std::uint64_t{1} << ((x % kTile) * kTile + y % kTile);
+  }
+  /// The column (the grid's column index) of a set bit of tile t.
+  std::int32_t Column(std::size_t t, std::uint64_t bit) const { return column_[Slot(t, bit)]; }
 
  private:
-  std::int64_t x0_{0}, y0_{0}, nx_{0}, ny_{0};
-  std::vector<std::uint64_t> bits_;
+  std::size_t TileOf(int ix, int iy) const {
+    const std::int64_t x = static_cast<std::int64_t>(ix) - x0_, y = static_cast<std::int64_t>(iy) - y0_;
+    return static_cast<std::size_t>((x / kTile) * ty_ + y / kTile);
+  }
+  std::size_t Slot(std::size_t t, std::uint64_t bit) const {
+    return static_cast<std::size_t>(first_[t] + std::popcount(tiles_[t] & (bit - 1)));
+  }
+  std::int64_t x0_{0}, y0_{0}, nx_{0}, ny_{0}, ty_{0};
+  std::vector<std::uint64_t> tiles_;
+  std::vector<std::int32_t> first_, column_;
 };
+
+// Where the ray p + t·u (grid coordinates, metres) leaves the tile of columns [x0, x0 + n) ×
+// [y0, y0 + n) of side `size`: the least t on its far side in x or y.
+double TileExit(const Eigen::Vector2d& p, const Eigen::Vector2d& u, int x0, int y0, int n, double size) {
+  double t = std::numeric_limits<double>::infinity();
+  if (u.x() != 0.0) t = std::min(t, ((u.x() > 0.0 ? x0 + n : x0) * size - p.x()) / u.x());
+  if (u.y() != 0.0) t = std::min(t, ((u.y() > 0.0 ? y0 + n : y0) * size - p.y()) / u.y());
+  return t;
+}
 
 // A ring is at most this many voxels wide along the ray (noise across it, a grazing incidence);
 // occupied columns running on farther are dense ground, with no ring gap to bridge.
@@ -79,12 +128,32 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const Perc
   const double step = 0.5 * g.size;
   const Eigen::Vector2i own = g.ijk[v].head<2>();
   double reached = 0.0;  // how far the occupied columns run on from v without a gap
-  for (double t = step; t <= max_gap + 1e-12; t += step) {
+  // The samples t = k · step; those inside an empty tile are skipped together (a sample within
+  // 1e-9 m of the tile's far side is taken again, never one beyond it skipped).
+  const auto last = static_cast<std::int64_t>(std::floor((max_gap + 1e-12) / step));
+  for (std::int64_t i = 1; i <= last; ++i) {
+    const double t = static_cast<double>(i) * step;
     const Eigen::Vector2d q = (p.head<2>() + t * u) / g.size;
     const int ix = static_cast<int>(std::floor(q.x())), iy = static_cast<int>(std::floor(q.y()));
-    if ((ix == own.x() && iy == own.y()) || !mask.MayHold(ix, iy)) continue;
-    const std::int32_t k = g.columns.Find(ix, iy);
-    if (k < 0) continue;
+    if (ix == own.x() && iy == own.y()) continue;
+    std::int32_t k = -1;  // the column
+    if (mask.Kept()) {
+      if (!mask.Inside(ix, iy)) return -1;  // the ray has left the grid's extent, for good
+      std::uint64_t bits = 0;
+      int x0 = 0, y0 = 0;
+      const std::size_t tile = mask.Tile(ix, iy, &bits, &x0, &y0);
+      if (bits == 0) {
+        const double exit = TileExit(p.head<2>(), u, x0, y0, ColumnMask::kTile, g.size);
+        i = std::max(i, static_cast<std::int64_t>(std::ceil((exit - 1e-9) / step)) - 1);
+        continue;
+      }
+      const std::uint64_t bit = mask.BitOf(ix, iy);
+      if (!(bits & bit)) continue;
+      k = mask.Column(tile, bit);
+    } else {
+      k = g.columns.Find(ix, iy);
+      if (k < 0) continue;
+    }
     std::int32_t best = -1;
     double best_dz = 0.0;
     for (std::int32_t w = g.column_first[k]; w < g.column_first[k + 1]; ++w) {

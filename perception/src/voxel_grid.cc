@@ -231,6 +231,7 @@ void BuildNeighbours(double radius_m, VoxelGrid* g) {
   struct Near {
     std::int32_t column;
     int d2xy;
+    std::int32_t from;  // its first voxel not below the current voxel's iz − r (columns are sorted by iz)
   };
   std::vector<Near> near;
   for (std::size_t k0 = 0; k0 < ncols;) {
@@ -247,18 +248,21 @@ void BuildNeighbours(double radius_m, VoxelGrid* g) {
         while (c < e && column.y(c) < y - r) ++c;
         for (std::int32_t m = c; m < e && column.y(m) <= y + r; ++m) {
           const int dy = column.y(m) - y;
-          if (dx * dx + dy * dy <= r2) near.push_back({m, dx * dx + dy * dy});
+          if (dx * dx + dy * dy <= r2) near.push_back({m, dx * dx + dy * dy, col_first[m]});
         }
       }
       for (std::int32_t v = col_first[k]; v < col_first[k + 1]; ++v) {
         const int z = g->ijk[v].z();
-        for (const Near& o : near)
-          for (std::int32_t u = col_first[o.column]; u < col_first[o.column + 1]; ++u) {
+        for (Near& o : near) {
+          const std::int32_t end = col_first[o.column + 1];
+          while (o.from < end && g->ijk[o.from].z() < z - r) ++o.from;  // v's iz only grows
+          for (std::int32_t u = o.from; u < end; ++u) {
             const int dz = g->ijk[u].z() - z;
             if (dz > r) break;
             if (u == v || o.d2xy + dz * dz > r2) continue;
             g->nb.push_back(u);
           }
+        }
         g->nb_start[v + 1] = static_cast<std::int32_t>(g->nb.size());
       }
     }

@@ -118,6 +118,10 @@ class ColumnIndex {
     *end = row_start_[r + 1];
   }
   int y(std::int32_t i) const { return ys_[i]; }
+  /// The first column of [begin, end) (within one row) whose y is at least `y`.
+  std::int32_t LowerBound(std::int32_t begin, std::int32_t end, int y) const {
+    return static_cast<std::int32_t>(std::lower_bound(ys_.begin() + begin, ys_.begin() + end, y) - ys_.begin());
+  }
 
  private:
   int x0_{0};
@@ -147,6 +151,21 @@ struct VoxelGrid {
     for (std::int32_t v = column_first[k]; v < column_first[k + 1]; ++v)
       if (ijk[v].z() >= iz) return ijk[v].z() == iz ? v : -1;
     return -1;
+  }
+  /// Calls fn(v) for each voxel v of the 3 × 3 × 3 block around (ix, iy, iz), itself included, by
+  /// dx, then dy, then dz (the order of three nested loops over Find(), at a search per row).
+  template <class Fn>
+  void ForEachInBlock(int ix, int iy, int iz, Fn&& fn) const {
+    for (int dx = -1; dx <= 1; ++dx) {
+      std::int32_t b = 0, e = 0;
+      columns.Row(ix + dx, &b, &e);
+      for (std::int32_t c = columns.LowerBound(b, e, iy - 1); c < e && columns.y(c) <= iy + 1; ++c) {
+        std::int32_t v = column_first[c];
+        const std::int32_t end = column_first[c + 1];
+        while (v < end && ijk[v].z() < iz - 1) ++v;
+        for (; v < end && ijk[v].z() <= iz + 1; ++v) fn(v);
+      }
+    }
   }
   Eigen::Vector3d WorldCentroid(std::int32_t v) const { return origin + moments[v].Mean(); }
 };
