@@ -107,6 +107,43 @@ TerrainMap::TerrainMap(std::vector<PlanarSurface> surfaces, std::vector<Edge> ed
       pairs_(std::move(pairs)),
       index_(index),
       frame_origin_m_(frame_origin_m) {
+  Validate();
+  BuildIndex();
+}
+
+void TerrainMap::Assign(std::vector<PlanarSurface> surfaces, std::vector<Edge> edges, std::vector<SurfacePair> pairs,
+                        IndexOptions index, const Eigen::Vector3d& frame_origin_m) {
+  Clear();
+  surfaces_ = std::move(surfaces);
+  edges_ = std::move(edges);
+  pairs_ = std::move(pairs);
+  index_ = index;
+  frame_origin_m_ = frame_origin_m;
+  try {
+    Validate();
+    BuildIndex();
+  } catch (...) {
+    Clear();
+    throw;
+  }
+}
+
+void TerrainMap::Clear() {
+  surfaces_.clear();
+  edges_.clear();
+  pairs_.clear();
+  index_ = IndexOptions{};
+  frame_origin_m_.setZero();
+  origin_.setZero();
+  max_xy_.setZero();
+  nx_ = ny_ = 0;
+  cell_start_.clear();
+  cell_surfaces_.clear();
+  edge_cell_start_.clear();
+  cell_edges_.clear();
+}
+
+void TerrainMap::Validate() const {
   if (!Finite(frame_origin_m_)) Invalid("frame_origin_m must be finite");
   if (!(index_.resolution_m > 0.0) || !std::isfinite(index_.resolution_m))
     Invalid("index resolution_m = " + std::to_string(index_.resolution_m) + ": must be > 0");
@@ -136,7 +173,6 @@ TerrainMap::TerrainMap(std::vector<PlanarSurface> surfaces, std::vector<Edge> ed
         pr.edge < -1 || pr.edge >= static_cast<EdgeId>(edges_.size()))
       Invalid("pair " + std::to_string(p) + ": ids out of range");
   }
-  BuildIndex();
 }
 
 bool TerrainMap::CellOf(double x, double y, int* ix, int* iy) const {

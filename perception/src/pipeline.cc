@@ -116,7 +116,10 @@ void ResetResult(SegmentResult* out) {
   std::vector<std::int32_t> point_surface = std::move(out->point_surface);
   std::vector<Eigen::Vector3f> points_world = std::move(out->points_world);
   std::vector<Eigen::Vector3d> occupied_W = std::move(out->occupancy.occupied_W);
+  maps::TerrainMap map = std::move(out->map);
+  map.Clear();  // keeps its index's memory
   *out = SegmentResult{};
+  out->map = std::move(map);
   out->point_surface = std::move(point_surface);
   out->points_world = std::move(points_world);
   out->occupancy.occupied_W = std::move(occupied_W);
@@ -227,7 +230,7 @@ void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep,
     auto t = Clock::now();
     report("voxel grid", 0.1);
     internal::BuildVoxelGrid(out->points_world, keep, cloud.mu_s, cc->voxel_m, g);
-    internal::BuildNeighbours(cc->neighbour_radius_m, g);
+    internal::BuildNeighbours(cc->neighbour_radius_m, cc->threads, g);
     internal::AddRingNeighbours(*cc, SensorXY(*out, cloud), g);  // a single scan's rings, across their gaps
     out->voxels = static_cast<std::int64_t>(g->Size());
     out->times.voxelize += Since(t);
@@ -525,7 +528,7 @@ void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const Per
                      DescribePoints(out.points_world, &keep));
   }
   const maps::IndexOptions index = IndexFor(surfaces, c);
-  out.map = maps::TerrainMap(std::move(surfaces), std::move(edges), std::move(pairs), index, cloud.origin_m);
+  out.map.Assign(std::move(surfaces), std::move(edges), std::move(pairs), index, cloud.origin_m);
   out.times.edges = Since(t);
 
   report("occupancy", 0.95);

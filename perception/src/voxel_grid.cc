@@ -212,17 +212,15 @@ void ColumnIndex::Build(const BigVector<Eigen::Vector2i>& xy) {
   for (std::size_t r = 1; r < row_start_.size(); ++r) row_start_[r] += row_start_[r - 1];
 }
 
-void BuildNeighbours(double radius_m, VoxelGrid* g) {
-  const int r = static_cast<int>(std::ceil(radius_m / g->size - 1e-9));
-  const double r2 = (radius_m / g->size) * (radius_m / g->size) + 1e-9;
-  const std::size_t n = g->Size();
+namespace {
+
+// The neighbour lists of the voxels of columns [k_begin, k_end) — whole rows — appended to `nb`;
+// each voxel's end in it goes to end[v].
+void NeighboursOfRows(const VoxelGrid& g, int r, double r2, std::size_t k_begin, std::size_t k_end,
+                      BigVector<std::int32_t>* nb, std::int32_t* end) {
   // The columns of a row (one ix) are contiguous, sorted by iy.
-  const ColumnIndex& column = g->columns;
-  const BigVector<std::int32_t>& col_first = g->column_first;
-  const std::size_t ncols = g->Columns();
-  g->nb_start.assign(n + 1, 0);
-  g->nb.clear();
-  g->nb.reserve(n * 24);
+  const ColumnIndex& column = g.columns;
+  const BigVector<std::int32_t>& col_first = g.column_first;
   // Row by row, the columns of the disc around each column: for each dx, a cursor into row x + dx
   // that only moves forward as iy grows (no lookup per neighbour column). Neighbours come out by
   // dx, then dy, then iz — the order every later sum over a neighbourhood sees.
@@ -234,8 +232,8 @@ void BuildNeighbours(double radius_m, VoxelGrid* g) {
     std::int32_t from;  // its first voxel not below the current voxel's iz − r (columns are sorted by iz)
   };
   std::vector<Near> near;
-  for (std::size_t k0 = 0; k0 < ncols;) {
-    const int x = g->ijk[col_first[k0]].x();
+  for (std::size_t k0 = k_begin; k0 < k_end;) {
+    const int x = g.ijk[col_first[k0]].x();
     std::int32_t rb, re;
     column.Row(x, &rb, &re);
     for (int dx = -r; dx <= r; ++dx) column.Row(x + dx, &cursor[dx + r], &row_end[dx + r]);
@@ -252,21 +250,69 @@ void BuildNeighbours(double radius_m, VoxelGrid* g) {
         }
       }
       for (std::int32_t v = col_first[k]; v < col_first[k + 1]; ++v) {
-        const int z = g->ijk[v].z();
+        const int z = g.ijk[v].z();
         for (Near& o : near) {
-          const std::int32_t end = col_first[o.column + 1];
-          while (o.from < end && g->ijk[o.from].z() < z - r) ++o.from;  // v's iz only grows
-          for (std::int32_t u = o.from; u < end; ++u) {
-            const int dz = g->ijk[u].z() - z;
+          const std::int32_t last = col_first[o.column + 1];
+          while (o.from < last && g.ijk[o.from].z() < z - r) ++o.from;  // v's iz only grows
+          for (std::int32_t u = o.from; u < last; ++u) {
+            const int dz = g.ijk[u].z() - z;
             if (dz > r) break;
             if (u == v || o.d2xy + dz * dz > r2) continue;
-            g->nb.push_back(u);
+            nb->push_back(u);
           }
         }
-        g->nb_start[v + 1] = static_cast<std::int32_t>(g->nb.size());
+        end[v] = static_cast<std::int32_t>(nb->size());
       }
     }
     k0 = static_cast<std::size_t>(re);
+  }
+}
+
+}  // namespace
+
+void BuildNeighbours(double radius_m, int threads, VoxelGrid* g) {
+  const int r = static_cast<int>(std::ceil(radius_m / g->size - 1e-9));
+  const double r2 = (radius_m / g->size) * (radius_m / g->size) + 1e-9;
+  const std::size_t n = g->Size();
+  const std::size_t ncols = g->Columns();
+  g->nb_start.assign(n + 1, 0);
+  g->nb.clear();
+  // Parts of whole rows, about equal in voxels, each on one thread into lists of its own, which
+  // are then put one after the other: the lists are the same for any thread count.
+  const int used = n < 65536 ? 1 : ThreadCount(threads);
+  const std::size_t parts = used == 1 ? 1 : static_cast<std::size_t>(4 * used);
+  std::vector<std::size_t> part_column(parts + 1, ncols);
+  part_column[0] = 0;
+  for (std::size_t p = 1, k = 0; p < parts; ++p) {
+    const std::size_t want = n * p / parts;  // the first voxel of part p, about
+    while (k < ncols && static_cast<std::size_t>(g->column_first[k]) < want) ++k;
+    while (k > 0 && k < ncols && g->ijk[g->column_first[k]].x() == g->ijk[g->column_first[k - 1]].x()) ++k;
+    part_column[p] = std::max(k, part_column[p - 1]);
+  }
+  std::int32_t* end = g->nb_start.data() + 1;
+  if (parts == 1) {
+    g->nb.reserve(n * 24);
+    NeighboursOfRows(*g, r, r2, 0, ncols, &g->nb, end);
+    return;
+  }
+  std::vector<BigVector<std::int32_t>> lists(parts);
+  ParallelFor(static_cast<std::int64_t>(parts), used, [&](std::int64_t p, int) {
+    const std::size_t k0 = part_column[p], k1 = part_column[p + 1];
+    if (k0 == k1) return;
+    const std::size_t v0 = static_cast<std::size_t>(g->column_first[k0]), v1 = static_cast<std::size_t>(g->column_first[k1]);
+    lists[p].reserve((v1 - v0) * 24);
+    NeighboursOfRows(*g, r, r2, k0, k1, &lists[p], end);
+  });
+  std::size_t total = 0;
+  for (const auto& l : lists) total += l.size();
+  g->nb.reserve(total);
+  for (std::size_t p = 0; p < parts; ++p) {
+    const std::size_t k0 = part_column[p], k1 = part_column[p + 1];
+    if (k0 == k1) continue;
+    const auto base = static_cast<std::int32_t>(g->nb.size());
+    for (std::int32_t v = g->column_first[k0]; v < g->column_first[k1]; ++v) end[v] += base;
+    g->nb.insert(g->nb.end(), lists[p].begin(), lists[p].end());
+    BigVector<std::int32_t>().swap(lists[p]);
   }
 }
 

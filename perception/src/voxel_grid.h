@@ -180,7 +180,8 @@ inline constexpr std::size_t kSlabPoints = std::size_t{1} << 20;
 void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& points_world, const BigVector<char>& keep,
                     const std::vector<float>& mu_s, double voxel_m, VoxelGrid* grid,
                     std::size_t slab_points = kSlabPoints);
-/// Neighbour lists: every voxel within `radius_m` (centre to centre), excluding itself.
-void BuildNeighbours(double radius_m, VoxelGrid* grid);
+/// Neighbour lists: every voxel within `radius_m` (centre to centre), excluding itself; on
+/// `threads` threads (0: one per core), the same lists for any count.
+void BuildNeighbours(double radius_m, int threads, VoxelGrid* grid);
 
 }  // namespace slipnav::perception::internal

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -256,6 +257,45 @@ TEST(Polygons, NearTheBoundaryIsTheDistanceTest) {
   }
   EXPECT_GT(near, 15000);
   EXPECT_GT(far, 15000);
+}
+
+}  // namespace
+}  // namespace slipnav::maps
+
+namespace slipnav::maps {
+namespace {
+
+// A map rebuilt in place (a stream's map, every scan) answers as a new one, and a bad rebuild
+// leaves it empty.
+TEST(TerrainMap, AssignedInPlaceIsTheNewMap) {
+  TerrainMap map = MakeRampScene(15 * kDeg, 2.0);
+  const TerrainMap other = MakeRampScene(8 * kDeg, 3.0, 0.4, IndexOptions{0.1, 0.2});
+  map.Assign(other.surfaces(), other.edges(), other.pairs(), other.index_options(), Eigen::Vector3d(1.0, 2.0, 3.0));
+  EXPECT_EQ(map.surfaces().size(), other.surfaces().size());
+  EXPECT_EQ(map.frame_origin_m(), Eigen::Vector3d(1.0, 2.0, 3.0));
+  EXPECT_EQ(map.min_xy(), other.min_xy());
+  EXPECT_EQ(map.max_xy(), other.max_xy());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(-5.0, 8.0), uy(-3.0, 3.0);
+  for (int i = 0; i < 5000; ++i) {
+    const double x = ux(rng), y = uy(rng);
+    ASSERT_EQ(map.SurfaceAt(x, y), other.SurfaceAt(x, y)) << x << " " << y;
+    EXPECT_EQ(map.HeightAt(x, y), other.HeightAt(x, y));
+    const Eigen::Vector2d a(x, y), b(ux(rng), uy(rng));
+    auto e1 = map.EdgesCrossed(a, b), e2 = other.EdgesCrossed(a, b);
+    std::sort(e1.begin(), e1.end());
+    std::sort(e2.begin(), e2.end());
+    EXPECT_EQ(e1, e2);
+  }
+  map.Clear();
+  EXPECT_TRUE(map.surfaces().empty());
+  EXPECT_EQ(map.SurfaceAt(0.5, 0.0), kNoSurface);
+  PlanarSurface bad;
+  bad.boundary_W = {{0, 0, 0}, {1, 0, 0}};
+  map = MakeRampScene(15 * kDeg, 2.0);
+  EXPECT_THROW(map.Assign({bad}, {}, {}), std::invalid_argument);
+  EXPECT_TRUE(map.surfaces().empty());
+  EXPECT_EQ(map.SurfaceAt(0.5, 0.0), kNoSurface);
 }
 
 }  // namespace

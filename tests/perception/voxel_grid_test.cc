@@ -84,3 +84,70 @@ TEST(VoxelGrid, MomentsAreTheSumsOfEachVoxelsPointsInAnySlabs) {
 
 }  // namespace
 }  // namespace slipnav::perception::internal
+
+namespace slipnav::perception::internal {
+namespace {
+
+// A grid of about 100 k voxels: a wavy ground with walls and gaps, several voxels per column.
+VoxelGrid WavyGrid(double size) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> ux(0.0f, 40.0f), uy(0.0f, 30.0f), un(-0.03f, 0.03f);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 200000; ++i) {
+    const float x = ux(rng), y = uy(rng);
+    if (std::fmod(x, 7.0f) < 0.6f) continue;  // gaps between strips
+    pts.emplace_back(x, y, 0.3f * std::sin(0.4f * x) * std::cos(0.3f * y) + un(rng));
+    if (std::fmod(y, 9.0f) < 0.2f) pts.emplace_back(x, y, 0.5f + std::fmod(x * 13.0f, 1.0f));  // walls
+  }
+  const BigVector<char> keep(pts.size(), 1);
+  VoxelGrid g;
+  BuildVoxelGrid(pts, keep, {}, size, &g);
+  return g;
+}
+
+TEST(VoxelGrid, NeighbourListsAreEveryVoxelWithinTheRadiusInOrderOnAnyThreadCount) {
+  VoxelGrid g = WavyGrid(0.05);
+  ASSERT_GT(g.Size(), 65536u);  // enough voxels to be split over threads
+  const double radius = 0.11;
+  BuildNeighbours(radius, 1, &g);
+  // The oracle: every voxel within the radius (centre to centre, in cells), by dx, dy, dz.
+  const double r2 = (radius / g.size) * (radius / g.size) + 1e-9;
+  std::map<std::tuple<int, int, int>, std::int32_t> at;
+  for (std::size_t v = 0; v < g.Size(); ++v) at[{g.ijk[v].x(), g.ijk[v].y(), g.ijk[v].z()}] = static_cast<std::int32_t>(v);
+  for (std::size_t v = 0; v < g.Size(); v += 37) {
+    std::vector<std::int32_t> truth;
+    const Eigen::Vector3i k = g.ijk[v];
+    for (int dx = -3; dx <= 3; ++dx)
+      for (int dy = -3; dy <= 3; ++dy)
+        for (int dz = -3; dz <= 3; ++dz) {
+          if ((dx == 0 && dy == 0 && dz == 0) || dx * dx + dy * dy + dz * dz > r2) continue;
+          const auto it = at.find({k.x() + dx, k.y() + dy, k.z() + dz});
+          if (it != at.end()) truth.push_back(it->second);
+        }
+    const std::vector<std::int32_t> got(g.nb.begin() + g.nb_start[v], g.nb.begin() + g.nb_start[v + 1]);
+    ASSERT_EQ(got, truth) << "voxel " << v;
+  }
+  for (const int threads : {2, 3, 8}) {
+    VoxelGrid h = g;
+    BuildNeighbours(radius, threads, &h);
+    EXPECT_TRUE(h.nb_start == g.nb_start) << threads << " threads";
+    EXPECT_TRUE(h.nb == g.nb) << threads << " threads";
+  }
+}
+
+TEST(VoxelGrid, TheBlockAroundAVoxelIsItsTwentySixNeighboursAndItselfInFindOrder) {
+  const VoxelGrid g = WavyGrid(0.1);
+  for (std::size_t v = 0; v < g.Size(); v += 11) {
+    const Eigen::Vector3i k = g.ijk[v];
+    std::vector<std::int32_t> truth, got;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          if (const std::int32_t u = g.Find(k.x() + dx, k.y() + dy, k.z() + dz); u >= 0) truth.push_back(u);
+    g.ForEachInBlock(k.x(), k.y(), k.z(), [&](std::int32_t u) { got.push_back(u); });
+    ASSERT_EQ(got, truth) << "voxel " << v;
+  }
+}
+
+}  // namespace
+}  // namespace slipnav::perception::internal

@@ -90,6 +90,14 @@ class TerrainMap {
   TerrainMap(std::vector<PlanarSurface> surfaces, std::vector<Edge> edges, std::vector<SurfacePair> pairs,
              IndexOptions index = {}, const Eigen::Vector3d& frame_origin_m = Eigen::Vector3d::Zero());
 
+  /// The same map as `TerrainMap(surfaces, edges, pairs, index, frame_origin_m)`, built in this
+  /// map's memory: the index's arrays keep their pages, so that a map rebuilt for every scan of a
+  /// stream costs no fresh memory. @throws as the constructor; this map is then empty.
+  void Assign(std::vector<PlanarSurface> surfaces, std::vector<Edge> edges, std::vector<SurfacePair> pairs,
+              IndexOptions index = {}, const Eigen::Vector3d& frame_origin_m = Eigen::Vector3d::Zero());
+  /// An empty map (no surface anywhere) that keeps its index's memory for Assign().
+  void Clear();
+
   const std::vector<PlanarSurface>& surfaces() const { return surfaces_; }
   const std::vector<Edge>& edges() const { return edges_; }
   const std::vector<SurfacePair>& pairs() const { return pairs_; }
@@ -118,6 +126,7 @@ class TerrainMap {
   void ApplyFriction(double default_mu_s, const std::vector<FrictionRegion>& regions);
 
  private:
+  void Validate() const;
   void BuildIndex();
   bool CellOf(double x, double y, int* ix, int* iy) const;
 
