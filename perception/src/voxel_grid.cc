@@ -216,7 +216,7 @@ namespace {
 
 // The neighbour lists of the voxels of columns [k_begin, k_end) — whole rows — appended to `nb`;
 // each voxel's end in it goes to end[v].
-void NeighboursOfRows(const VoxelGrid& g, int r, double r2, std::size_t k_begin, std::size_t k_end,
+void NeighboursOfRows(const VoxelGrid& g, int r, int r2, std::size_t k_begin, std::size_t k_end,
                       BigVector<std::int32_t>* nb, std::int32_t* end) {
   // The columns of a row (one ix) are contiguous, sorted by iy.
   const ColumnIndex& column = g.columns;
@@ -271,8 +271,11 @@ void NeighboursOfRows(const VoxelGrid& g, int r, double r2, std::size_t k_begin,
 }  // namespace
 
 void BuildNeighbours(double radius_m, int threads, VoxelGrid* g) {
-  const int r = static_cast<int>(std::ceil(radius_m / g->size - 1e-9));
-  const double r2 = (radius_m / g->size) * (radius_m / g->size) + 1e-9;
+  // Offsets (dx, dy, dz) in cells with dx² + dy² + dz² ≤ (radius / size)²: integers, so the bound
+  // is its floor, and no offset beyond r = ⌊√r2⌋ along an axis is within it.
+  const auto r2 = static_cast<int>(std::floor((radius_m / g->size) * (radius_m / g->size) + 1e-9));
+  int r = 0;
+  while ((r + 1) * (r + 1) <= r2) ++r;
   const std::size_t n = g->Size();
   const std::size_t ncols = g->Columns();
   g->nb_start.assign(n + 1, 0);
