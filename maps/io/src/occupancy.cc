@@ -121,7 +121,8 @@ void WriteOccupancyBt(const std::string& path, const OccupancyMap& occupancy) {
   tree.toMaxLikelihood();
   tree.prune();
   std::ostringstream bt;
-  if (!tree.writeBinary(bt)) throw DataError(path + ": cannot write the OctoMap");
+  // writeBinaryConst: writeBinary() would run both passes above once more.
+  if (!tree.writeBinaryConst(bt)) throw DataError(path + ": cannot write the OctoMap");
   std::string bytes = bt.str();
   if (!occupancy.frame_origin_m.isZero(0.0)) {
     // OctoMap's header invites comments after its first line ("feel free to add / change comments").
