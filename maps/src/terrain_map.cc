@@ -218,14 +218,13 @@ struct IndexEntry {
 void Flatten(std::size_t cells, std::vector<IndexEntry>* found, std::vector<std::int32_t>* start,
              std::vector<std::int32_t>* values) {
   start->assign(cells + 1, 0);
-  for (const IndexEntry& e : *found) ++(*start)[static_cast<size_t>(e.cell) + 1];
-  for (size_t c = 0; c < cells; ++c) (*start)[c + 1] += (*start)[c];
-  // start[c + 1] is now cell c's end.
+  for (const IndexEntry& e : *found) ++(*start)[static_cast<size_t>(e.cell)];
+  for (size_t c = 1; c < cells; ++c) (*start)[c] += (*start)[c - 1];
+  // start[c] is now cell c's end; placing the entries from the last down leaves it at cell c's
+  // start, each cell's entries in their order.
   values->resize(found->size());
   for (auto e = found->rbegin(); e != found->rend(); ++e)
-    (*values)[static_cast<size_t>(--(*start)[static_cast<size_t>(e->cell) + 1])] = e->value;
-  // start[c + 1] is now cell c's start: shift down by one and close with the count.
-  std::copy(start->begin() + 1, start->end(), start->begin());
+    (*values)[static_cast<size_t>(--(*start)[static_cast<size_t>(e->cell)])] = e->value;
   start->back() = static_cast<std::int32_t>(found->size());
   found->clear();
 }
