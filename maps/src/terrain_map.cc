@@ -137,10 +137,15 @@ void TerrainMap::Clear() {
   origin_.setZero();
   max_xy_.setZero();
   nx_ = ny_ = 0;
-  cell_start_.clear();
-  cell_surfaces_.clear();
-  edge_cell_start_.clear();
-  cell_edges_.clear();
+  cell_surfaces_.Clear();
+  cell_edges_.Clear();
+}
+
+void TerrainMap::CellLists::Clear() {
+  tiles_x = 0;
+  tile_slot.clear();
+  start.clear();
+  values.clear();
 }
 
 void TerrainMap::Validate() const {
@@ -205,29 +210,43 @@ struct IndexGrid {
   }
 };
 
-// A (cell, entry) pair of the index before it is flattened.
-struct IndexEntry {
-  std::int32_t cell, value;
-};
+}  // namespace
 
-// One counting sort of the pairs into flat lists: cell c's entries are values[start[c] .. start[c+1]),
-// in the order found. No per-cell vector: a long map has a million cells, and a million small
-// allocations cost more than the rest of the index. The entries are placed from the last, each at
-// its cell's end moved down by one, so that the cells' ends become their starts without a second
-// array of the cells (a scan's stray returns can make the index millions of cells).
-void Flatten(std::size_t cells, std::vector<IndexEntry>* found, std::vector<std::int32_t>* start,
-             std::vector<std::int32_t>* values) {
-  start->assign(cells + 1, 0);
-  for (const IndexEntry& e : *found) ++(*start)[static_cast<size_t>(e.cell)];
-  for (size_t c = 1; c < cells; ++c) (*start)[c] += (*start)[c - 1];
-  // start[c] is now cell c's end; placing the entries from the last down leaves it at cell c's
-  // start, each cell's entries in their order.
-  values->resize(found->size());
-  for (auto e = found->rbegin(); e != found->rend(); ++e)
-    (*values)[static_cast<size_t>(--(*start)[static_cast<size_t>(e->cell)])] = e->value;
-  start->back() = static_cast<std::int32_t>(found->size());
+// One counting sort of the (cell, value) pairs into flat lists, in the order found. No per-cell
+// vector: a long map has a million cells, and a million small allocations cost more than the rest
+// of the index. Only the tiles with entries get slots: a scan's stray returns can stretch the
+// index over millions of cells that hold nothing.
+void TerrainMap::CellLists::Build(int nx, int ny, std::vector<Entry>* found) {
+  CellLists* out = this;
+  out->tiles_x = (nx + kTile - 1) / kTile;
+  const int tiles_y = (ny + kTile - 1) / kTile;
+  const auto tile_of = [&](std::int32_t cell) {
+    return static_cast<std::size_t>(cell / nx / kTile) * out->tiles_x + cell % nx / kTile;
+  };
+  const auto place_of = [&](std::int32_t cell) { return cell / nx % kTile * kTile + cell % nx % kTile; };
+  // The tiles with entries, in tile order, each kTile² slots.
+  out->tile_slot.assign(static_cast<std::size_t>(out->tiles_x) * tiles_y, 0);
+  for (const Entry& e : *found) out->tile_slot[tile_of(e.cell)] = 1;
+  std::int32_t slots = 0;
+  for (std::int32_t& t : out->tile_slot) {
+    t = t ? slots : -1;
+    if (t >= 0) slots += kTile * kTile;
+  }
+  // A counting sort of the entries on their slot: the counts summed up give each slot's end;
+  // placing the entries from the last down leaves it at the slot's start, each slot's entries in
+  // their order.
+  std::vector<std::int32_t>& start = out->start;
+  start.assign(static_cast<std::size_t>(slots) + 1, 0);
+  const auto slot_of = [&](std::int32_t cell) { return static_cast<std::size_t>(out->tile_slot[tile_of(cell)] + place_of(cell)); };
+  for (const Entry& e : *found) ++start[slot_of(e.cell)];
+  for (std::size_t k = 1; k < start.size() - 1; ++k) start[k] += start[k - 1];
+  out->values.resize(found->size());
+  for (auto e = found->rbegin(); e != found->rend(); ++e) out->values[static_cast<std::size_t>(--start[slot_of(e->cell)])] = e->value;
+  start.back() = static_cast<std::int32_t>(found->size());
   found->clear();
 }
+
+namespace {
 
 // Marks the cells of window [x0, x1] × [y0, y1] near the polygon's boundary (1: the centre within
 // half a diagonal of a side, so the polygon test is needed there). The margin is widened by a part
@@ -310,12 +329,11 @@ void TerrainMap::BuildIndex() {
   nx_ = std::max(1, static_cast<int>(cells_x));
   ny_ = std::max(1, static_cast<int>(cells_y));
   const IndexGrid g{lo, r, nx_, ny_};
-  const size_t cells = static_cast<size_t>(nx_) * static_cast<size_t>(ny_);
 
   // Surfaces → cells: every cell within half a diagonal of the polygon (conservative). Entries are
   // 2·id + 1 for a cell wholly inside the surface, 2·id for one on its boundary, surface by surface
   // (so each cell's entries come out in id order).
-  std::vector<IndexEntry> found;
+  std::vector<CellLists::Entry> found;
   std::vector<char> mark;
   std::vector<std::pair<int, double>> crossings;  // (row, x) where a side crosses a row's centre line
   for (SurfaceId id = 0; id < static_cast<SurfaceId>(surfaces_.size()); ++id) {
@@ -338,7 +356,7 @@ void TerrainMap::BuildIndex() {
         if (m) found.push_back({iy * nx_ + ix, 2 * id + (m == 2 ? 1 : 0)});
       }
   }
-  Flatten(cells, &found, &cell_start_, &cell_surfaces_);
+  cell_surfaces_.Build(nx_, ny_, &found);
 
   // Edges → cells, the same way.
   const double half_diagonal = 0.5 * std::sqrt(2.0) * r;
@@ -350,19 +368,21 @@ void TerrainMap::BuildIndex() {
       for (int ix = x0; ix <= x1; ++ix)
         if (PointSegmentDistance(g.Center(ix, iy), a, b) <= half_diagonal) found.push_back({iy * nx_ + ix, id});
   }
-  Flatten(cells, &found, &edge_cell_start_, &cell_edges_);
+  cell_edges_.Build(nx_, ny_, &found);
 }
 
 SurfaceId TerrainMap::SurfaceAt(double x, double y) const {
   int ix, iy;
   if (!CellOf(x, y, &ix, &iy)) return kNoSurface;
-  const size_t c = static_cast<size_t>(iy) * nx_ + ix;
+  std::int32_t begin, end;
+  cell_surfaces_.Range(ix, iy, &begin, &end);
   SurfaceId best = kNoSurface;
   double best_z = 0.0;
-  for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-    const SurfaceId id = cell_surfaces_[k] >> 1;
+  for (std::int32_t k = begin; k < end; ++k) {
+    const std::int32_t entry = cell_surfaces_.values[k];
+    const SurfaceId id = entry >> 1;
     const PlanarSurface& s = surfaces_[id];
-    if (!(cell_surfaces_[k] & 1) && !ContainsXY(s.boundary_W, x, y)) continue;
+    if (!(entry & 1) && !ContainsXY(s.boundary_W, x, y)) continue;
     const double z = s.HeightAt(x, y);
     if (best == kNoSurface || z > best_z) {
       best = id;
@@ -399,9 +419,10 @@ std::vector<EdgeId> TerrainMap::EdgesCrossed(const Eigen::Vector2d& a, const Eig
       for (int dx = -1; dx <= 1; ++dx) {
         const int cx = ix + dx, cy = iy + dy;
         if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) continue;
-        const std::int64_t c = static_cast<std::int64_t>(cy) * nx_ + cx;
-        for (std::int32_t e = edge_cell_start_[c]; e < edge_cell_start_[c + 1]; ++e) {
-          const EdgeId id = cell_edges_[e];
+        std::int32_t begin, end;
+        cell_edges_.Range(cx, cy, &begin, &end);
+        for (std::int32_t e = begin; e < end; ++e) {
+          const EdgeId id = cell_edges_.values[e];
           if (std::find(found.begin(), found.end(), id) != found.end()) continue;
           if (SegmentsIntersect(a, b, edges_[id].a_W.head<2>(), edges_[id].b_W.head<2>())) found.push_back(id);
         }

@@ -300,3 +300,36 @@ TEST(TerrainMap, AssignedInPlaceIsTheNewMap) {
 
 }  // namespace
 }  // namespace slipnav::maps
+
+namespace slipnav::maps {
+namespace {
+
+// Two small squares 360 m apart (a scan's road and a far stray return): the index spans the
+// whole extent but lists only the tiles they touch; every query still finds the right one.
+TEST(TerrainMapIndex, FarApartSurfacesAreFoundAndTheEmptyExtentBetweenIsNoSurface) {
+  const auto square = [](double x, double y, double z) {
+    PlanarSurface s;
+    s.n_W = {0, 0, 1};
+    s.offset_m = -z;
+    s.boundary_W = {{x, y, z}, {x + 1.3, y, z}, {x + 1.3, y + 0.9, z}, {x, y + 0.9, z}};
+    return s;
+  };
+  const TerrainMap map({square(0.0, 0.0, 0.0), square(300.0, 200.0, 2.0)}, {}, {}, IndexOptions{0.1, 0.2});  // 6 M cells
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> near(-0.5, 1.8), far(-10.0, 310.0);
+  for (int i = 0; i < 20000; ++i) {
+    const bool first = i % 3 == 0, second = i % 3 == 1;
+    const double x = first ? near(rng) : second ? 300.0 + near(rng) : far(rng);
+    const double y = first ? near(rng) : second ? 200.0 + near(rng) : far(rng) * 200.0 / 310.0;
+    const bool in1 = x >= 0.0 && x <= 1.3 && y >= 0.0 && y <= 0.9;
+    const bool in2 = x >= 300.0 && x <= 301.3 && y >= 200.0 && y <= 200.9;
+    const double off = std::min({std::abs(x), std::abs(x - 1.3), std::abs(y), std::abs(y - 0.9), std::abs(x - 300.0),
+                                 std::abs(x - 301.3), std::abs(y - 200.0), std::abs(y - 200.9)});
+    if (off < 1e-9) continue;  // on a side: either answer
+    ASSERT_EQ(map.SurfaceAt(x, y), in1 ? 0 : in2 ? 1 : kNoSurface) << x << " " << y;
+    if (in2) EXPECT_EQ(map.HeightAt(x, y), 2.0);
+  }
+}
+
+}  // namespace
+}  // namespace slipnav::maps

@@ -137,10 +137,37 @@ class TerrainMap {
   Eigen::Vector3d frame_origin_m_{Eigen::Vector3d::Zero()};
   Eigen::Vector2d origin_{Eigen::Vector2d::Zero()}, max_xy_{Eigen::Vector2d::Zero()};
   int nx_{0}, ny_{0};
-  // Compressed cell lists: cell c lists surfaces cell_surfaces_[cell_start_[c] .. cell_start_[c+1]),
-  // each as 2·id + 1 where the cell lies wholly inside the surface (no polygon test), 2·id otherwise.
-  std::vector<std::int32_t> cell_start_, cell_surfaces_;
-  std::vector<std::int32_t> edge_cell_start_, cell_edges_;
+  // Compressed lists per cell of the index, over tiles of kTile × kTile cells: only the tiles that
+  // hold entries have their cells' starts, so that a wide map whose surfaces cover little of its
+  // extent (a scan's few far returns) keeps a small index. Cell (ix, iy) of a listed tile lists
+  // values[start[s] .. start[s + 1]) for its slot s = tile_slot[tile] + its place in the tile.
+  struct CellLists {
+    static constexpr int kTile = 16;
+    int tiles_x{0};
+    std::vector<std::int32_t> tile_slot;  // per tile: its first slot, or −1 (no entries)
+    std::vector<std::int32_t> start;      // per slot, and the number of values at the end
+    std::vector<std::int32_t> values;
+    /// The values of cell (ix, iy), inside the grid: [*begin, *end) of `values`.
+    void Range(int ix, int iy, std::int32_t* begin, std::int32_t* end) const {
+      const std::int32_t slot0 = tile_slot[static_cast<std::size_t>(iy / kTile) * tiles_x + ix / kTile];
+      if (slot0 < 0) {
+        *begin = *end = 0;
+        return;
+      }
+      const std::size_t s = static_cast<std::size_t>(slot0) + (iy % kTile) * kTile + ix % kTile;
+      *begin = start[s];
+      *end = start[s + 1];
+    }
+    struct Entry {
+      std::int32_t cell, value;  ///< cell iy · nx + ix
+    };
+    /// From the entries of an nx × ny grid (taken, left empty): each cell's values in their order.
+    void Build(int nx, int ny, std::vector<Entry>* found);
+    void Clear();
+  };
+  // Surfaces: 2·id + 1 where the cell lies wholly inside the surface (no polygon test), 2·id otherwise.
+  CellLists cell_surfaces_;
+  CellLists cell_edges_;
 };
 
 /// What a TerrainMap is built from, before its index is: plain data.
