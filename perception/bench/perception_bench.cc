@@ -78,7 +78,7 @@ std::string SceneFile(long points) {
   return path;
 }
 
-// Every figure but the two-thread stream's is on one thread (the PCL chain's normals use OpenMP).
+// Every figure but the two-thread streams' is on one thread (the PCL chain's normals use OpenMP).
 slipnav::perception::PerceptionConfig OneThread() {
   slipnav::perception::PerceptionConfig c;
   c.threads = 1;
@@ -150,11 +150,13 @@ void BM_SlipnavFileToTerrainMap(benchmark::State& state) { OneShot(state, SceneF
 
 // A stream of clouds (a mapping loop): the cloud is in memory and one Segmenter and one result are
 // kept across iterations, so after the first call the pipeline runs in memory it already holds.
-void BM_SlipnavStream(benchmark::State& state) {
+void SlipnavStream(benchmark::State& state, int threads) {
   const std::string file = SceneFile(state.range(0));
   const std::string bt = file + ".bt";
   const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
-  slipnav::perception::Segmenter segmenter(OneThread());
+  slipnav::perception::PerceptionConfig config;
+  config.threads = threads;
+  slipnav::perception::Segmenter segmenter(config);
   slipnav::perception::SegmentResult r;
   segmenter.Segment(c, &r);  // the first call allocates
   double total_s = 0.0;
@@ -177,6 +179,9 @@ void BM_SlipnavStream(benchmark::State& state) {
   state.counters["ns_per_voxel"] = 1e9 * total_s / n / static_cast<double>(r.voxels);
   state.SetComplexityN(static_cast<benchmark::IterationCount>(c.points.size()));
 }
+void BM_SlipnavStream(benchmark::State& state) { SlipnavStream(state, 1); }
+// The same on two threads (the per-voxel stages and the neighbour lists; the rest stays serial).
+void BM_SlipnavStreamTwoThreads(benchmark::State& state) { SlipnavStream(state, 2); }
 
 // The plain PCL chain on a file: loadPCDFile → VoxelGrid 5 cm → NormalEstimationOMP k = 20 →
 // RegionGrowing. Invalid returns — NaN, and the (0, 0, 0) an organized scan stores for no return — are
@@ -308,6 +313,7 @@ void Sizes(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_SlipnavFileToTerrainMap)->Apply(Sizes);
 BENCHMARK(BM_SlipnavStream)->Apply(Sizes);
+BENCHMARK(BM_SlipnavStreamTwoThreads)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlainPclChain)->Arg(100000)->Arg(1000000)->Arg(4000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 int main(int argc, char** argv) {
