@@ -280,10 +280,11 @@ void BuildNeighbours(double radius_m, int threads, VoxelGrid* g) {
   const std::size_t ncols = g->Columns();
   g->nb_start.assign(n + 1, 0);
   g->nb.clear();
-  // Parts of whole rows, about equal in voxels, each on one thread into lists of its own, which
-  // are then put one after the other: the lists are the same for any thread count.
+  // Parts of whole rows, about equal in voxels, one a thread: the first into the grid's lists, the
+  // others into lists of their own appended after it (so that the lists are the same for any
+  // thread count, and the copies held at once are the other parts' only).
   const int used = n < 65536 ? 1 : ThreadCount(threads);
-  const std::size_t parts = used == 1 ? 1 : static_cast<std::size_t>(4 * used);
+  const auto parts = static_cast<std::size_t>(used);
   std::vector<std::size_t> part_column(parts + 1, ncols);
   part_column[0] = 0;
   for (std::size_t p = 1, k = 0; p < parts; ++p) {
@@ -293,23 +294,16 @@ void BuildNeighbours(double radius_m, int threads, VoxelGrid* g) {
     part_column[p] = std::max(k, part_column[p - 1]);
   }
   std::int32_t* end = g->nb_start.data() + 1;
-  if (parts == 1) {
-    g->nb.reserve(n * 24);
-    NeighboursOfRows(*g, r, r2, 0, ncols, &g->nb, end);
-    return;
-  }
+  g->nb.reserve(n * 24);
   std::vector<BigVector<std::int32_t>> lists(parts);
   ParallelFor(static_cast<std::int64_t>(parts), used, [&](std::int64_t p, int) {
     const std::size_t k0 = part_column[p], k1 = part_column[p + 1];
     if (k0 == k1) return;
-    const std::size_t v0 = static_cast<std::size_t>(g->column_first[k0]), v1 = static_cast<std::size_t>(g->column_first[k1]);
-    lists[p].reserve((v1 - v0) * 24);
-    NeighboursOfRows(*g, r, r2, k0, k1, &lists[p], end);
+    BigVector<std::int32_t>* out = p == 0 ? &g->nb : &lists[p];
+    if (p > 0) out->reserve(static_cast<std::size_t>(g->column_first[k1] - g->column_first[k0]) * 24);
+    NeighboursOfRows(*g, r, r2, k0, k1, out, end);
   });
-  std::size_t total = 0;
-  for (const auto& l : lists) total += l.size();
-  g->nb.reserve(total);
-  for (std::size_t p = 0; p < parts; ++p) {
+  for (std::size_t p = 1; p < parts; ++p) {
     const std::size_t k0 = part_column[p], k1 = part_column[p + 1];
     if (k0 == k1) continue;
     const auto base = static_cast<std::int32_t>(g->nb.size());
