@@ -359,11 +359,19 @@ std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, con
   std::vector<std::vector<std::int32_t>> members(nr);
   for (std::size_t v = 0; v < g.Size(); ++v)
     if (rg.label[v] >= 0) members[rg.label[v]].push_back(static_cast<std::int32_t>(v));
+  // Each region's surface and boundaries on threads (its own slots), the surfaces in region order.
+  std::vector<maps::PlanarSurface> regions(nr);
+  std::vector<RegionParts> region_parts(nr);
+  ParallelFor(static_cast<std::int64_t>(nr), ThreadCount(cc.threads), [&](std::int64_t k, int) {
+    if (!rg.plane[k].valid || members[k].size() < 3) return;
+    regions[k] = RegionSurface(g, rg, c, static_cast<std::size_t>(k));
+    region_parts[k] = RegionBoundaries(g, cc, rg.plane[k], members[k], fill.cells[k], regions[k]);
+  });
   std::vector<maps::PlanarSurface> surfaces;
   for (std::size_t k = 0; k < nr; ++k) {
     if (!rg.plane[k].valid || members[k].size() < 3) continue;
-    const maps::PlanarSurface region = RegionSurface(g, rg, c, k);
-    RegionParts parts = RegionBoundaries(g, cc, rg.plane[k], members[k], fill.cells[k], region);
+    const maps::PlanarSurface& region = regions[k];
+    RegionParts& parts = region_parts[k];
     std::vector<std::int32_t> part_surface(parts.boundaries_W.size(), -1);
     std::vector<double> part_points(parts.boundaries_W.size(), 0.0);
     for (std::size_t i = 0; i < members[k].size(); ++i)

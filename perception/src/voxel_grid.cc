@@ -283,7 +283,7 @@ void BuildNeighbours(double radius_m, int threads, VoxelGrid* g) {
   // Parts of whole rows, about equal in voxels, one a thread: the first into the grid's lists, the
   // others into lists of their own appended after it (so that the lists are the same for any
   // thread count, and the copies held at once are the other parts' only).
-  const int used = n < 65536 ? 1 : ThreadCount(threads);
+  const int used = n < 8192 ? 1 : ThreadCount(threads);
   const auto parts = static_cast<std::size_t>(used);
   std::vector<std::size_t> part_column(parts + 1, ncols);
   part_column[0] = 0;
