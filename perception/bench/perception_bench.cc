@@ -262,10 +262,13 @@ slipnav::perception::PerceptionConfig AutoUp() {
 
 void BM_RealOneShot(benchmark::State& state, const std::string& file) { OneShot(state, file, AutoUp()); }
 
-void BM_RealStream(benchmark::State& state, const std::string& file, int threads) {
+// `at_final_voxel`: the stream started at the voxel the first scan coarsened to (CoarsenedTo), as
+// a stream of one sparse sensor's scans can be; the same map, without the finer voxels' passes.
+void BM_RealStream(benchmark::State& state, const std::string& file, int threads, bool at_final_voxel) {
   const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
   slipnav::perception::SegmentResult r = slipnav::perception::SegmentCloud(c, AutoUp());
   slipnav::perception::PerceptionConfig kept;
+  if (at_final_voxel) kept = slipnav::perception::CoarsenedTo(kept, r.voxel_m);
   kept.threads = threads;
   kept.gravity.mode = slipnav::perception::Gravity::Mode::kUp;
   kept.gravity.up = r.up_in_cloud;
@@ -291,12 +294,16 @@ void RegisterRealClouds() {
     benchmark::RegisterBenchmark((std::string("BM_RealOneShot/") + rc.name).c_str(), &BM_RealOneShot, file)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
-    // The stream on one thread (what every other figure uses) and on two (the per-voxel stages).
-    for (const int threads : {1, 2})
-      benchmark::RegisterBenchmark((std::string("BM_RealStream/") + rc.name + "/threads:" + std::to_string(threads)).c_str(),
-                                   &BM_RealStream, file, threads)
-          ->Unit(benchmark::kMillisecond)
-          ->UseRealTime();
+    // The stream on one thread (what every other figure uses) and on two, and both started at the
+    // scan's final voxel.
+    for (const bool at_final_voxel : {false, true})
+      for (const int threads : {1, 2})
+        benchmark::RegisterBenchmark((std::string("BM_RealStream/") + rc.name + "/threads:" + std::to_string(threads) +
+                                      (at_final_voxel ? "/at_final_voxel" : ""))
+                                         .c_str(),
+                                     &BM_RealStream, file, threads, at_final_voxel)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
     benchmark::RegisterBenchmark((std::string("BM_RealPlainPclChain/") + rc.name).c_str(), &BM_RealPlainPclChain, file)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();

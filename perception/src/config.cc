@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <stdexcept>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -132,6 +133,24 @@ Gravity ParseGravity(std::string_view text) {
   g.mode = Gravity::Mode::kUp;
   g.up = up.normalized();
   return g;
+}
+
+PerceptionConfig CoarsenedOnce(const PerceptionConfig& config) {
+  PerceptionConfig c = config;
+  c.voxel_m *= 2.0;
+  c.neighbour_radius_m *= 2.0;
+  c.boundary_simplify_m *= 2.0;
+  return c;
+}
+
+PerceptionConfig CoarsenedTo(const PerceptionConfig& config, double voxel_m) {
+  PerceptionConfig c = config;
+  // The same doublings as the pipeline's, so that every value is the one it computes.
+  while (c.voxel_m < voxel_m * (1.0 - 1e-9) && 2.0 * c.voxel_m <= c.max_voxel_m + 1e-12) c = CoarsenedOnce(c);
+  if (!(std::abs(c.voxel_m - voxel_m) <= 1e-9 * voxel_m))
+    throw std::invalid_argument("voxel " + std::to_string(voxel_m) + " m: not a coarsening of the " +
+                                std::to_string(config.voxel_m) + " m voxel up to " + std::to_string(config.max_voxel_m) + " m");
+  return c;
 }
 
 void ValidatePerceptionConfig(const PerceptionConfig& c) {

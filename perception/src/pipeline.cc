@@ -244,9 +244,7 @@ void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep,
       break;
     }
     out->times.normals += Since(t);
-    cc->voxel_m *= 2.0;
-    cc->neighbour_radius_m *= 2.0;
-    cc->boundary_simplify_m *= 2.0;
+    *cc = CoarsenedOnce(*cc);
   }
   out->voxel_m = cc->voxel_m;
 }

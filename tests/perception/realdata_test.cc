@@ -169,6 +169,21 @@ TEST(RealData, Ouster128SameMapOnAnyThreadCount) {
   }
 }
 
+// The 128-beam scan coarsens to 0.2 m voxels; starting there skips the finer passes and gives the
+// same map, bit for bit (what a stream of this sensor's scans can do).
+TEST(RealData, Ouster128StartedAtItsFinalVoxelGivesTheSameMap) {
+  const Cloud cloud = ReadCloud(kDir + "/ouster128_campus_road/000002.pcd");
+  PerceptionConfig c;
+  c.gravity = ParseGravity("auto");
+  const SegmentResult coarsened = SegmentCloud(cloud, c);
+  ASSERT_DOUBLE_EQ(coarsened.voxel_m, 0.2);
+  const SegmentResult started = SegmentCloud(cloud, CoarsenedTo(c, coarsened.voxel_m));
+  EXPECT_EQ(started.voxel_m, coarsened.voxel_m);
+  EXPECT_EQ(maps::io::TerrainMapToJson(started.map), maps::io::TerrainMapToJson(coarsened.map));
+  EXPECT_EQ(started.point_surface, coarsened.point_surface);
+  EXPECT_EQ(started.occupancy.occupied_W, coarsened.occupancy.occupied_W);
+}
+
 TEST(RealData, QuadrupedCurbStep) {
   // A 1.38 × 0.20 m strip: lower level z ≈ −0.63, a 0.16 m curb, grass on the upper level.
   ReadReport rr;

@@ -77,6 +77,33 @@ TEST(Segmenter, AnyThreadCountGivesTheSameMap) {
   }
 }
 
+// A sparse single scan coarsens its voxel; a configuration that starts at the voxel it ends at
+// (CoarsenedTo) gives the same map, bit for bit, and a voxel no coarsening reaches is refused.
+TEST(Segmenter, StartingAtTheVoxelAScanCoarsensToGivesTheSameMap) {
+  const maps::GeneratedScene field = maps::MakeTerrainField(60.0);
+  for (const char* sensor : {"vlp16", "hdl32"}) {
+    SCOPED_TRACE(sensor);
+    maps::SensorPose pose = field.sensors[field.sensors.size() / 2];
+    pose.position_W.z() = field.truth.HeightAt(pose.position_W.x(), pose.position_W.y()).value_or(0.0) + 1.0;
+    Cloud scan;
+    // Every 8th return: rings as sparse along their arcs as a far scan's, which coarsen the voxel.
+    const std::vector<Eigen::Vector3f> all = maps::SampleLidar(field.truth, {pose}, maps::RealLidarModel(sensor), 7).points_W;
+    for (std::size_t i = 0; i < all.size(); i += 8) scan.points.push_back(all[i]);
+    scan.sensor_m = pose.position_W;
+    const PerceptionConfig c;
+    const SegmentResult coarsened = SegmentCloud(scan, c);
+    ASSERT_GT(coarsened.voxel_m, c.voxel_m);  // the scan did coarsen
+    const PerceptionConfig start = CoarsenedTo(c, coarsened.voxel_m);
+    EXPECT_EQ(start.voxel_m, coarsened.voxel_m);
+    EXPECT_DOUBLE_EQ(start.neighbour_radius_m / c.neighbour_radius_m, coarsened.voxel_m / c.voxel_m);
+    EXPECT_DOUBLE_EQ(start.boundary_simplify_m / c.boundary_simplify_m, coarsened.voxel_m / c.voxel_m);
+    ExpectSame(SegmentCloud(scan, start), coarsened);
+  }
+  EXPECT_EQ(CoarsenedTo(PerceptionConfig{}, 0.05).voxel_m, 0.05);
+  EXPECT_THROW(CoarsenedTo(PerceptionConfig{}, 0.15), std::invalid_argument);  // not a doubling
+  EXPECT_THROW(CoarsenedTo(PerceptionConfig{}, 0.4), std::invalid_argument);   // beyond max_voxel_m
+}
+
 TEST(Segmenter, KeepsAndReusesItsWorkingMemory) {
   const Cloud cloud = Field(12.0, 1);  // ~250 k points: arrays over the 4 MiB of a kept block
   Segmenter segmenter;

@@ -115,6 +115,16 @@ std::string PerceptionConfigToYaml(const PerceptionConfig& config);
 /// Checks ranges. @throws std::invalid_argument naming the field and the value.
 void ValidatePerceptionConfig(const PerceptionConfig& config);
 
+/// `config` one coarsening further: the voxel, the neighbourhood radius and the boundary tolerance
+/// doubled, as the pipeline does while too many voxels are outliers (docs/perception.md, stage 5).
+PerceptionConfig CoarsenedOnce(const PerceptionConfig& config);
+/// `config` as the pipeline runs it once its voxel has grown to `voxel_m` (config.voxel_m doubled
+/// zero or more times, at most max_voxel_m). Segmenting with it gives the same map, bit for bit, as
+/// `config` for every cloud that `config` coarsens to `voxel_m` (SegmentResult::voxel_m), without the
+/// passes at the finer voxels: a stream of scans from one sparse sensor can start where its first
+/// scan ended. @throws std::invalid_argument when no coarsening of `config` reaches `voxel_m`.
+PerceptionConfig CoarsenedTo(const PerceptionConfig& config, double voxel_m);
+
 /// Seconds per stage.
 struct StageTimes {
   double level{0}, voxelize{0}, normals{0}, grow{0}, refine{0}, boundaries{0}, edges{0}, total{0};
