@@ -264,8 +264,9 @@ void GrowAndRefine(const internal::VoxelGrid& g, const PerceptionConfig& cc, con
   internal::AbsorbRegions(g, cc, rg);
   internal::MergeRegions(g, cc, rg);  // renumbers without the dissolved regions
   internal::RefitCores(g, cc, rg);
-  internal::FindThinObstacles(g, cc, rg);
-  internal::FindRoughGround(g, cc, rg);
+  internal::UnlabelledSets left_whole;
+  internal::FindThinObstacles(g, cc, rg, &left_whole);
+  internal::FindRoughGround(g, cc, rg, &left_whole);
   internal::SnapVerticalObstacles(cc, rg);
   out->times.refine = Since(t);
 }

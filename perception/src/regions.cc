@@ -309,16 +309,25 @@ void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, 
 
 }  // namespace
 
-void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, UnlabelledSets* left_whole) {
   const std::size_t n = g.Size();
   const double cos_obstacle = std::cos(c.obstacle_slope_rad);
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
   BigVector<char> seen(n, 0);
   std::vector<std::int32_t> comp, kept, queue;
+  if (left_whole) *left_whole = UnlabelledSets{{}, {0}};
+  const auto keep_whole = [&] {  // the set is left as it is
+    if (!left_whole) return;
+    left_whole->voxels.insert(left_whole->voxels.end(), comp.begin(), comp.end());
+    left_whole->start.push_back(left_whole->voxels.size());
+  };
   for (std::size_t v0 = 0; v0 < n; ++v0) {
     if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
     UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp, &queue);
-    if (c.thin_obstacle_min_voxels == 0 || comp.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels)) continue;
+    if (c.thin_obstacle_min_voxels == 0 || comp.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels)) {
+      keep_whole();
+      continue;
+    }
     // A plane through it, refitted without the voxels off it (the corners where the face meets
     // the ground hold points of both).
     kept = comp;
@@ -335,8 +344,11 @@ void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r
       if (next.size() == kept.size() || next.size() < 3) break;
       kept.swap(next);
     }
-    if (!f.valid || kept.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels) || f.n.z() >= cos_obstacle) continue;
-    if (f.MeanSquaredDistance(m) > max_ms) continue;
+    if (!f.valid || kept.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels) || f.n.z() >= cos_obstacle ||
+        f.MeanSquaredDistance(m) > max_ms) {
+      keep_whole();
+      continue;
+    }
     const std::int32_t label = static_cast<std::int32_t>(r->plane.size());
     for (const std::int32_t v : kept) r->label[v] = label;
     r->plane.push_back(f);
@@ -344,15 +356,27 @@ void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r
   }
 }
 
-void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, const UnlabelledSets* whole) {
   if (!(c.rough_max_rms_m > 0.0)) return;
   const double cos_obstacle = std::cos(c.obstacle_slope_rad);
   const double max_ms = c.rough_max_rms_m * c.rough_max_rms_m;
   BigVector<char> seen(g.Size(), 0);
   std::vector<std::int32_t> comp, queue;
+  // A set left whole is found again from its least voxel, by the same search over the same
+  // unlabelled voxels (none of its neighbours was labelled since: they are all in it), so it is
+  // taken as it is.
+  std::size_t next_whole = 0;
+  const std::size_t wholes = whole ? whole->start.size() - 1 : 0;
   for (std::size_t v0 = 0; v0 < g.Size(); ++v0) {
     if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
-    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp, &queue);
+    while (next_whole < wholes && static_cast<std::size_t>(whole->voxels[whole->start[next_whole]]) < v0) ++next_whole;
+    if (next_whole < wholes && static_cast<std::size_t>(whole->voxels[whole->start[next_whole]]) == v0) {
+      comp.assign(whole->voxels.begin() + static_cast<std::ptrdiff_t>(whole->start[next_whole]),
+                  whole->voxels.begin() + static_cast<std::ptrdiff_t>(whole->start[next_whole + 1]));
+      for (const std::int32_t v : comp) seen[v] = 1;
+    } else {
+      UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp, &queue);
+    }
     if (comp.size() < static_cast<std::size_t>(c.rough_min_voxels)) continue;
     Moments m;
     for (const std::int32_t v : comp) m.Add(g.moments[v]);

@@ -69,11 +69,18 @@ void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// every one of them within a neighbourhood of the floors): each connected set of voxels that no
 /// region took, at least thin_obstacle_min_voxels, whose plane (refitted without the voxels off it)
 /// is steeper than obstacle_slope within assign_rms_m becomes a region.
-void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// The 26-connected sets of voxels that no region took (outliers aside) which FindThinObstacles()
+/// left whole, each as its voxels in the order a search from its first voxel visits them.
+struct UnlabelledSets {
+  std::vector<std::int32_t> voxels;
+  std::vector<std::size_t> start;  ///< set k: voxels[start[k] .. start[k + 1]); its first voxel is its least
+};
+void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, UnlabelledSets* left_whole = nullptr);
 /// Rough ground: each 26-connected set of the voxels no region took, at least rough_min_voxels,
 /// whose plane is no steeper than obstacle_slope and fits them within rough_max_rms_m becomes a
-/// region (its plane's RMS, the surface's fit_rms_m, is its roughness).
-void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// region (its plane's RMS, the surface's fit_rms_m, is its roughness). `whole`: the sets that
+/// FindThinObstacles() left whole, taken as they are instead of searched again.
+void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, const UnlabelledSets* whole = nullptr);
 /// Planes within vertical_snap of vertical are made vertical (the normal's horizontal part, through
 /// the same centroid): in a levelled cloud such a face is a wall, a riser or a kerb, and its points
 /// (a few voxels tall, seen at a grazing angle) resolve its tilt worse than that.
