@@ -139,7 +139,9 @@ PerceptionConfig CoarsenedOnce(const PerceptionConfig& config) {
   PerceptionConfig c = config;
   c.voxel_m *= 2.0;
   c.neighbour_radius_m *= 2.0;
-  c.boundary_simplify_m *= 2.0;
+  // The boundary tolerance stays: it is how far a boundary may stray from the traced cells, which
+  // is what a wheel near it sees, whatever the voxel (doubled with it, it cut 16 cm into a scan's
+  // 0.2 m-voxel surfaces).
   return c;
 }
 

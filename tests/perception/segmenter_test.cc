@@ -96,7 +96,7 @@ TEST(Segmenter, StartingAtTheVoxelAScanCoarsensToGivesTheSameMap) {
     const PerceptionConfig start = CoarsenedTo(c, coarsened.voxel_m);
     EXPECT_EQ(start.voxel_m, coarsened.voxel_m);
     EXPECT_DOUBLE_EQ(start.neighbour_radius_m / c.neighbour_radius_m, coarsened.voxel_m / c.voxel_m);
-    EXPECT_DOUBLE_EQ(start.boundary_simplify_m / c.boundary_simplify_m, coarsened.voxel_m / c.voxel_m);
+    EXPECT_EQ(start.boundary_simplify_m, c.boundary_simplify_m);
     ExpectSame(SegmentCloud(scan, start), coarsened);
   }
   EXPECT_EQ(CoarsenedTo(PerceptionConfig{}, 0.05).voxel_m, 0.05);

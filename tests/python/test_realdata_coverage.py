@@ -45,13 +45,23 @@ def test_a_32_beam_scan_keeps_its_ground_across_the_ring_gaps(offset):
     # The OS1-128 scan thinned by its ring field to every 4th beam (1.4° apart, as an HDL-32's):
     # ring by ring almost none of its level ground is traversable (each ring is a thin surface, and
     # a pose between two is a wheel over a gap); across the ring gaps, many times as much (at least
-    # five), and three quarters of it in the map.
+    # five), and four fifths of it in the map.
     name = "ouster128_campus_road/000002.pcd"
     cells, in_map, traversable = coverage(name, every=4, offset=offset)
     _, rings_in_map, rings_traversable = coverage(name, "scan_gaps: {per_range: 0}", every=4, offset=offset)
     assert cells > 200
-    assert in_map >= max(0.75, rings_in_map), (in_map, rings_in_map)
+    assert in_map >= max(0.80, rings_in_map), (in_map, rings_in_map)
     assert traversable > max(0.15, 5.0 * rings_traversable), (traversable, rings_traversable)
+
+
+@pytest.mark.parametrize("offset", [0, 4])
+def test_a_16_beam_scan_has_four_fifths_of_its_level_ground_in_the_map(offset):
+    # Every 8th beam of the OS1-128 (2.8° apart, a VLP-16's spacing over a wider spread): rings 3-6 m
+    # apart beyond 10 m, most of them bridged.
+    cells, in_map, traversable = coverage("ouster128_campus_road/000002.pcd", every=8, offset=offset)
+    assert cells > 300
+    assert in_map >= 0.80, (cells, in_map, traversable)
+    assert traversable >= 0.15, (cells, in_map, traversable)
 
 
 def test_the_block_tops_of_the_drc_field_are_in_the_map():

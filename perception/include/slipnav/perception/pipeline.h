@@ -115,8 +115,8 @@ std::string PerceptionConfigToYaml(const PerceptionConfig& config);
 /// Checks ranges. @throws std::invalid_argument naming the field and the value.
 void ValidatePerceptionConfig(const PerceptionConfig& config);
 
-/// `config` one coarsening further: the voxel, the neighbourhood radius and the boundary tolerance
-/// doubled, as the pipeline does while too many voxels are outliers (docs/perception.md, stage 5).
+/// `config` one coarsening further: the voxel and the neighbourhood radius doubled, as the pipeline
+/// does while too many voxels are outliers (docs/perception.md, stage 5).
 PerceptionConfig CoarsenedOnce(const PerceptionConfig& config);
 /// `config` as the pipeline runs it once its voxel has grown to `voxel_m` (config.voxel_m doubled
 /// zero or more times, at most max_voxel_m). Segmenting with it gives the same map, bit for bit, as
