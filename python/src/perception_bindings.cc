@@ -103,7 +103,7 @@ perception::PerceptionConfig ConfigOf(const std::string& config_path, const std:
 
 Segmented Segment(const py::object& points, const std::string& up, const std::string& config_path,
                   const std::string& config_yaml, const py::object& mu_s, const py::object& sensor,
-                  const py::object& threads) {
+                  const py::object& threads, const py::object& start_voxel_m) {
   perception::Cloud cloud;
   cloud.points = ArrayToPoints<float>(points, "points");
   if (!sensor.is_none()) {
@@ -120,6 +120,13 @@ Segmented Segment(const py::object& points, const std::string& up, const std::st
   if (!threads.is_none()) {
     config.threads = threads.cast<int>();
     if (config.threads < 0) throw py::value_error("segment: threads must be >= 0 (0: one per core)");
+  }
+  if (!start_voxel_m.is_none()) {
+    try {
+      config = perception::CoarsenedTo(config, start_voxel_m.cast<double>());
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(std::string("segment: start_voxel_m: ") + e.what());
+    }
   }
   Segmented s;
   {
@@ -179,12 +186,14 @@ void BindPerception(py::module_& m) {
       });
   m.def("segment", &Segment, py::arg("points"), py::kw_only(), py::arg("up") = "", py::arg("config_path") = "",
         py::arg("config_yaml") = "", py::arg("mu_s") = py::none(), py::arg("sensor") = py::none(),
-        py::arg("threads") = py::none(),
+        py::arg("threads") = py::none(), py::arg("start_voxel_m") = py::none(),
         "The perception pipeline on an (N, 3) cloud: up as `slipnav segment --up` takes it (none, auto, "
         "x,y,z, rpy:..., quat:...; empty: the config's), the configuration from a YAML file or text. "
         "`sensor`: where a single scan's sensor stood, in the points' frame (default: their origin; "
         "read_cloud's report gives it as sensor_m). `threads`: of the per-voxel stages (0: one per core; "
-        "default: the config's), the same map for any count.");
+        "default: the config's), the same map for any count. `start_voxel_m`: start at this voxel, as the "
+        "pipeline runs once its voxel has grown to it (a previous scan's voxel_m): the same map for every "
+        "scan that coarsens that far, without the passes at the finer voxels (a stream of one sensor's scans).");
 }
 
 }  // namespace slipnav::python

@@ -166,3 +166,21 @@ def test_segment_takes_the_sensor_from_the_command_line(cli, tmp_path):
     assert len(surfaces) != len(slipnav.segment(slipnav.read_cloud(cloud)).map.surfaces)
     bad = run([cli, "segment", cloud, "--sensor", "1,2", "-o", str(tmp_path / "b.json")])
     assert bad.returncode != 0 and "--sensor '1,2': expected x,y,z (metres)" in bad.stderr
+
+
+def test_a_stream_started_at_the_voxel_a_scan_coarsened_to_gives_the_same_map():
+    # A 32-beam scan of the two-ramp scene thinned to every 8th return: sparse enough to coarsen its
+    # voxel. Segmented again from that voxel (as the next scans of a stream can be), the same map
+    # and labels; a voxel no coarsening reaches is refused.
+    truth = slipnav.scenes.generated("two-ramp")["truth"]
+    sensor = np.array([-1.5, 0.0, 1.0 + (truth.height_at(-1.5, 0.0) or 0.0)])
+    pts, _ = slipnav.scenes.sample_lidar("two-ramp", 3, "hdl32", [(sensor, 0.0)])
+    pts = pts[::8]
+    first = slipnav.segment(pts, up="none", sensor=sensor)
+    assert first.voxel_m > 0.05
+    again = slipnav.segment(pts, up="none", sensor=sensor, start_voxel_m=first.voxel_m)
+    assert again.voxel_m == first.voxel_m
+    assert again.map.to_json() == first.map.to_json()
+    assert np.array_equal(again.point_surface, first.point_surface)
+    with pytest.raises(ValueError, match="start_voxel_m"):
+        slipnav.segment(pts, up="none", sensor=sensor, start_voxel_m=0.15)
