@@ -217,31 +217,28 @@ struct IndexGrid {
 // of the index. Only the tiles with entries get slots: a scan's stray returns can stretch the
 // index over millions of cells that hold nothing.
 void TerrainMap::CellLists::Build(int nx, int ny, std::vector<Entry>* found) {
-  CellLists* out = this;
-  out->tiles_x = (nx + kTile - 1) / kTile;
+  tiles_x = (nx + kTile - 1) / kTile;
   const int tiles_y = (ny + kTile - 1) / kTile;
   const auto tile_of = [&](std::int32_t cell) {
-    return static_cast<std::size_t>(cell / nx / kTile) * out->tiles_x + cell % nx / kTile;
+    return static_cast<std::size_t>(cell / nx / kTile) * tiles_x + cell % nx / kTile;
   };
-  const auto place_of = [&](std::int32_t cell) { return cell / nx % kTile * kTile + cell % nx % kTile; };
-  // The tiles with entries, in tile order, each kTile² slots.
-  out->tile_slot.assign(static_cast<std::size_t>(out->tiles_x) * tiles_y, 0);
-  for (const Entry& e : *found) out->tile_slot[tile_of(e.cell)] = 1;
+  // The tiles with entries, in tile order, each kTile² slots; then each entry's cell becomes its slot.
+  tile_slot.assign(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+  for (const Entry& e : *found) tile_slot[tile_of(e.cell)] = 1;
   std::int32_t slots = 0;
-  for (std::int32_t& t : out->tile_slot) {
+  for (std::int32_t& t : tile_slot) {
     t = t ? slots : -1;
     if (t >= 0) slots += kTile * kTile;
   }
+  for (Entry& e : *found) e.cell = tile_slot[tile_of(e.cell)] + e.cell / nx % kTile * kTile + e.cell % nx % kTile;
   // A counting sort of the entries on their slot: the counts summed up give each slot's end;
   // placing the entries from the last down leaves it at the slot's start, each slot's entries in
   // their order.
-  std::vector<std::int32_t>& start = out->start;
   start.assign(static_cast<std::size_t>(slots) + 1, 0);
-  const auto slot_of = [&](std::int32_t cell) { return static_cast<std::size_t>(out->tile_slot[tile_of(cell)] + place_of(cell)); };
-  for (const Entry& e : *found) ++start[slot_of(e.cell)];
+  for (const Entry& e : *found) ++start[static_cast<std::size_t>(e.cell)];
   for (std::size_t k = 1; k < start.size() - 1; ++k) start[k] += start[k - 1];
-  out->values.resize(found->size());
-  for (auto e = found->rbegin(); e != found->rend(); ++e) out->values[static_cast<std::size_t>(--start[slot_of(e->cell)])] = e->value;
+  values.resize(found->size());
+  for (auto e = found->rbegin(); e != found->rend(); ++e) values[static_cast<std::size_t>(--start[static_cast<std::size_t>(e->cell)])] = e->value;
   start.back() = static_cast<std::int32_t>(found->size());
   found->clear();
 }

@@ -101,11 +101,10 @@ class ColumnIndex {
  public:
   void Build(const BigVector<Eigen::Vector2i>& sorted_xy);
   std::int32_t Find(int x, int y) const {
-    const long r = static_cast<long>(x) - x0_;
-    if (r < 0 || r + 1 >= static_cast<long>(row_start_.size())) return -1;
-    const auto b = ys_.begin() + row_start_[r], e = ys_.begin() + row_start_[r + 1];
-    const auto it = std::lower_bound(b, e, y);
-    return it != e && *it == y ? static_cast<std::int32_t>(it - ys_.begin()) : -1;
+    std::int32_t b = 0, e = 0;
+    Row(x, &b, &e);
+    const std::int32_t k = LowerBound(b, e, y);
+    return k != e && ys_[k] == y ? k : -1;
   }
   /// The columns of row x: indices [*begin, *end).
   void Row(int x, std::int32_t* begin, std::int32_t* end) const {
