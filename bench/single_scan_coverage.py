@@ -4,7 +4,9 @@
 Real scans (../shared/realdata, when present): the level-ground cells within 20 m of the sensor
 (tests/python/coverage_measure.py, from the returns alone), the share in the map and the share
 where the robot stands validly in one of 8 headings, with the ring gaps bridged (the default) and
-with the rings alone (`scan_gaps: {per_range: 0}`); the OS1-128 scan also thinned by its ring
+with the rings alone (`scan_gaps: {per_range: 0}`), the poses evaluated by the paper's model
+and by the contact-set margin (`contact_set=True`: also the diagonal splits and the wheels on
+three surfaces); the OS1-128 scan also thinned by its ring
 field to 64, 32 and 16 beams (two choices of beams each).
 
 Generated scenes: one scan of each from its first sensor position, 1 m above the ground, by each
@@ -52,7 +54,10 @@ def real_scan(path, config_yaml, every=1, offset=0):
     seg = slipnav.segment(points, up="auto", config_yaml=config_yaml)
     cells = level_ground_cells(seg.points_world, (0.0, 0.0))  # the sensor at the cloud's origin
     ev = slipnav.Evaluator(seg.map, occupancy=seg.occupancy, occupancy_resolution_m=seg.occupancy_resolution_m)
-    return len(cells), (seg.map.surfaces_at(cells) >= 0).mean(), traversable_somewhere(ev, cells).mean()
+    cs = slipnav.Evaluator(seg.map, occupancy=seg.occupancy, occupancy_resolution_m=seg.occupancy_resolution_m,
+                           contact_set=True)
+    return (len(cells), (seg.map.surfaces_at(cells) >= 0).mean(), traversable_somewhere(ev, cells).mean(),
+            traversable_somewhere(cs, cells).mean())
 
 
 WHEELS_C = np.array([[0.209, 0.199], [0.209, -0.199], [-0.191, 0.199], [-0.191, -0.199]])  # Lazaro, FL..RR
@@ -193,21 +198,22 @@ def main():
               f"(median), no surface within 0.6 m on one side for {100 * open_share:.0f} %")
         return
     if os.path.isdir(args.realdata):
-        print("real scan                            level cells  in map (rings alone -> bridged)  traversable")
+        print("real scan                            level cells  in map (rings alone -> bridged)  traversable"
+              "                 ... by the contact-set margin")
         for scan in REAL_SCANS:
             path = os.path.join(args.realdata, scan)
-            n, m0, t0 = real_scan(path, RINGS_ALONE)
-            _, m1, t1 = real_scan(path, "")
+            n, m0, t0, c0 = real_scan(path, RINGS_ALONE)
+            _, m1, t1, c1 = real_scan(path, "")
             print(f"{scan:36s} {n:11d}  {100 * m0:5.1f} % -> {100 * m1:5.1f} %              "
-                  f"{100 * t0:5.1f} % -> {100 * t1:5.1f} %")
+                  f"{100 * t0:5.1f} % -> {100 * t1:5.1f} %      {100 * c0:5.1f} % -> {100 * c1:5.1f} %")
         path = os.path.join(args.realdata, "ouster128_campus_road/000002.pcd")
         for every in (2, 4, 8):
             for offset in (0, every // 2):
-                n, m0, t0 = real_scan(path, RINGS_ALONE, every, offset)
-                _, m1, t1 = real_scan(path, "", every, offset)
+                n, m0, t0, c0 = real_scan(path, RINGS_ALONE, every, offset)
+                _, m1, t1, c1 = real_scan(path, "", every, offset)
                 name = f"  ... rings {offset} mod {every} ({128 // every} beams)"
                 print(f"{name:36s} {n:11d}  {100 * m0:5.1f} % -> {100 * m1:5.1f} %              "
-                      f"{100 * t0:5.1f} % -> {100 * t1:5.1f} %")
+                      f"{100 * t0:5.1f} % -> {100 * t1:5.1f} %      {100 * c0:5.1f} % -> {100 * c1:5.1f} %")
     print("\ngenerated scene  sensor   covered  beyond the blind circle  of the ground seen (its share)"
           "  worst ground normal")
     for name, _ in slipnav.scenes.catalogue():

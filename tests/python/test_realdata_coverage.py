@@ -12,7 +12,9 @@ from coverage_measure import flat_cells, level_ground_cells, traversable_somewhe
 REALDATA = os.environ.get("SLIPNAV_REALDATA", "")
 
 
-def coverage(name, config_yaml="", every=1, offset=0):
+def coverage(name, config_yaml="", every=1, offset=0, contact_set=False):
+    """(level cells, share in the map, share traversable in some heading), the poses evaluated by
+    the paper's model, or with contact_set by the contact-set margin (every split of the wheels)."""
     points, report = slipnav.read_cloud(os.path.join(REALDATA, name), return_report=True)
     if every > 1:  # the beams whose ring is offset mod every: a sparser sensor's scan
         points = points[report["ring"] % every == offset]
@@ -20,7 +22,8 @@ def coverage(name, config_yaml="", every=1, offset=0):
     sensor_xy = (seg.R_world_cloud @ np.zeros(3))[:2]  # the sensor at the cloud's origin
     cells = level_ground_cells(seg.points_world, sensor_xy)
     in_map = seg.map.surfaces_at(cells) >= 0
-    ev = slipnav.Evaluator(seg.map, occupancy=seg.occupancy, occupancy_resolution_m=seg.occupancy_resolution_m)
+    ev = slipnav.Evaluator(seg.map, occupancy=seg.occupancy, occupancy_resolution_m=seg.occupancy_resolution_m,
+                           contact_set=contact_set)
     return len(cells), in_map.mean(), traversable_somewhere(ev, cells).mean()
 
 
@@ -33,6 +36,17 @@ def test_level_ground_of_a_single_scan_is_in_the_map(name, min_in_map, min_trave
     assert cells > 300
     assert in_map >= min_in_map, (cells, in_map, traversable)
     assert traversable >= min_traversable, (cells, in_map, traversable)
+
+
+def test_nine_tenths_of_the_128_beam_scans_level_ground_is_traversable_with_the_contact_set_margin():
+    # The paper's model rejects the poses whose wheels stand on surfaces split diagonally or on
+    # three surfaces (the borders between the sidewalk's and the road's small surfaces); the
+    # contact-set margin evaluates them, and most hold.
+    name = "ouster128_campus_road/000002.pcd"
+    cells, _, paper = coverage(name)
+    _, _, contact_set = coverage(name, contact_set=True)
+    assert contact_set >= 0.90, (cells, paper, contact_set)
+    assert contact_set > paper, (cells, paper, contact_set)
 
 
 def test_without_bridging_the_rings_leave_gaps():
