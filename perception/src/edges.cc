@@ -114,7 +114,9 @@ EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& vox
       for (const std::int32_t o : cs) out.crowded[o] = 1;
       continue;
     }
-    col_sum.back()[slot] += Eigen::Vector3d(g.moments[v].s.x(), g.moments[v].s.y(), g.moments[v].n);
+    const double n = g.Points(v);
+    const Eigen::Vector3d mean = g.Mean(v);
+    col_sum.back()[slot] += Eigen::Vector3d(mean.x() * n, mean.y() * n, n);
   }
   ColumnIndex col_index;
   col_index.Build(col_xy);

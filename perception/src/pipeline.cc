@@ -294,7 +294,7 @@ RegionParts RegionBoundaries(const internal::VoxelGrid& g, const PerceptionConfi
     if (!vertical) {
       cells.emplace_back(g.ijk[v].x(), g.ijk[v].y());
     } else {
-      const Eigen::Vector3d m = g.moments[v].Mean();
+      const Eigen::Vector3d m = g.Mean(v);
       cells.emplace_back(static_cast<int>(std::floor(m.dot(e1) / g.size)), static_cast<int>(std::floor(m.dot(e2) / g.size)));
     }
   }
@@ -374,7 +374,7 @@ std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, con
     std::vector<std::int32_t> part_surface(parts.boundaries_W.size(), -1);
     std::vector<double> part_points(parts.boundaries_W.size(), 0.0);
     for (std::size_t i = 0; i < members[k].size(); ++i)
-      if (parts.member_part[i] >= 0) part_points[parts.member_part[i]] += g.moments[members[k][i]].n;
+      if (parts.member_part[i] >= 0) part_points[parts.member_part[i]] += g.Points(members[k][i]);
     for (std::size_t p = 0; p < parts.boundaries_W.size(); ++p) {
       if (parts.boundaries_W[p].empty()) continue;
       maps::PlanarSurface s = region;

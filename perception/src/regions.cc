@@ -30,8 +30,15 @@ double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v) {
-  Moments m = g.moments[v];
-  for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) m.Add(g.moments[g.nb[k]]);
+  // Summed about v's centre (each neighbour's moved by its centre's offset from v's, a few voxels),
+  // then moved to grid coordinates once.
+  Moments m = g.voxel_moments[v].About(Eigen::Vector3d::Zero(), -1.0);
+  const Eigen::Vector3i& o = g.ijk[v];
+  for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
+    const std::int32_t u = g.nb[k];
+    m.Add(g.voxel_moments[u].About((g.ijk[u] - o).cast<double>() * g.size, -1.0));
+  }
+  m.Translate(g.Centre(static_cast<std::size_t>(v)));
   return m;
 }
 
@@ -41,7 +48,7 @@ std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions*
   std::size_t outliers = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const int nbs = g.nb_start[i + 1] - g.nb_start[i];
-    r->outlier[i] = nbs < c.outlier_min_neighbours || g.moments[i].n < c.min_points_per_voxel;
+    r->outlier[i] = nbs < c.outlier_min_neighbours || g.Points(i) < c.min_points_per_voxel;
     outliers += r->outlier[i];
   }
   return outliers;
@@ -78,7 +85,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
     if (r->label[seed] >= 0) continue;
     const auto id = static_cast<std::int32_t>(r->plane.size());
     PlaneFit plane = FitPlane(NeighbourhoodMoments(g, seed));
-    Moments acc = g.moments[seed];
+    Moments acc = g.MomentsOf(seed);
     double next_refit = 8.0;
     std::size_t members = 1;
     r->label[seed] = id;
@@ -90,9 +97,9 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
         const std::int32_t u = g.nb[k];
         if (r->label[u] >= 0 || r->outlier[u] || !r->voxel_fit[u].valid) continue;
         if (std::abs(r->voxel_fit[u].n.cast<double>().dot(plane.n)) < cos_angle) continue;
-        if (std::abs(plane.n.dot(g.moments[u].Mean()) + plane.d) > c.grow_distance_m) continue;
+        if (std::abs(plane.n.dot(g.Mean(u)) + plane.d) > c.grow_distance_m) continue;
         r->label[u] = id;
-        acc.Add(g.moments[u]);
+        acc.Add(g.MomentsOf(u));
         ++members;
         if (r->voxel_fit[u].Curvature() < c.grow_max_curvature) queue.push_back(u);
         if (static_cast<double>(members) >= next_refit) {
@@ -111,7 +118,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
 void RefitRegions(const VoxelGrid& g, Regions* r) {
   r->moments.assign(r->plane.size(), Moments{});
   for (std::size_t v = 0; v < g.Size(); ++v)
-    if (r->label[v] >= 0) r->moments[r->label[v]].Add(g.moments[v]);
+    if (r->label[v] >= 0) r->moments[r->label[v]].Add(g.MomentsOf(v));
   for (std::size_t k = 0; k < r->plane.size(); ++k) {
     const PlaneFit f = FitPlane(r->moments[k]);
     r->plane[k] = f;
@@ -137,7 +144,7 @@ void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
           if (l < 0 || !r->plane[l].valid) return;
           for (auto& [cl, ms] : cand)
             if (cl == l) return;
-          const double ms = r->plane[l].MeanSquaredDistance(g.moments[v]);
+          const double ms = g.MeanSquaredDistance(r->plane[l], v);
           if (ms < max_ms) cand.emplace_back(l, ms);
         };
         consider(r->label[v]);
@@ -175,7 +182,7 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   std::vector<std::vector<std::int32_t>> members(nr);
   for (std::size_t v = 0; v < g.Size(); ++v)
     if (r->label[v] >= 0) {
-      points[r->label[v]] += g.moments[v].n;
+      points[r->label[v]] += g.Points(v);
       members[r->label[v]].push_back(static_cast<std::int32_t>(v));
     }
   std::vector<std::int32_t> order;
@@ -198,8 +205,8 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
     double fit = 0.0;
     for (const std::int32_t v : members[k]) {
       bool ok = false;
-      for (const std::int32_t l : others) ok = ok || r->plane[l].MeanSquaredDistance(g.moments[v]) < max_ms;
-      if (ok) fit += g.moments[v].n;
+      for (const std::int32_t l : others) ok = ok || g.MeanSquaredDistance(r->plane[l], v) < max_ms;
+      if (ok) fit += g.Points(v);
     }
     if (fit >= 0.8 * points[k]) {
       dissolved[k] = 1;
@@ -229,11 +236,11 @@ void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   for (std::size_t v = 0; v < g.Size(); ++v) {
     const std::int32_t a = r->label[v];
     if (a < 0) continue;
-    all[a].Add(g.moments[v]);
+    all[a].Add(g.MomentsOf(v));
     bool ambiguous = false;
     for (const std::int32_t b : touching[a])
-      ambiguous = ambiguous || (r->plane[b].valid && r->plane[b].MeanSquaredDistance(g.moments[v]) < max_ms);
-    if (!ambiguous) core[a].Add(g.moments[v]);
+      ambiguous = ambiguous || (r->plane[b].valid && g.MeanSquaredDistance(r->plane[b], v) < max_ms);
+    if (!ambiguous) core[a].Add(g.MomentsOf(v));
   }
   for (std::size_t k = 0; k < nr; ++k) {
     const PlaneFit f = core[k].n >= 0.5 * all[k].n ? FitPlane(core[k]) : FitPlane(all[k]);
@@ -268,7 +275,7 @@ void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   // Renumber: largest region (most points) first, ties by old id, so ids are deterministic.
   std::vector<double> points(nr, 0.0);
   for (std::size_t v = 0; v < g.Size(); ++v)
-    if (r->label[v] >= 0) points[r->label[v]] += g.moments[v].n;
+    if (r->label[v] >= 0) points[r->label[v]] += g.Points(v);
   std::vector<std::int32_t> order;
   for (std::size_t k = 0; k < nr; ++k)
     if (points[k] > 0) order.push_back(static_cast<std::int32_t>(k));
@@ -335,12 +342,12 @@ void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r
     Moments m;
     for (int it = 0; it < 4; ++it) {
       m = Moments{};
-      for (const std::int32_t v : kept) m.Add(g.moments[v]);
+      for (const std::int32_t v : kept) m.Add(g.MomentsOf(v));
       f = FitPlane(m);
       if (!f.valid) break;
       std::vector<std::int32_t> next;
       for (const std::int32_t v : comp)
-        if (f.MeanSquaredDistance(g.moments[v]) <= max_ms) next.push_back(v);
+        if (g.MeanSquaredDistance(f, v) <= max_ms) next.push_back(v);
       if (next.size() == kept.size() || next.size() < 3) break;
       kept.swap(next);
     }
@@ -379,7 +386,7 @@ void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, 
     }
     if (comp.size() < static_cast<std::size_t>(c.rough_min_voxels)) continue;
     Moments m;
-    for (const std::int32_t v : comp) m.Add(g.moments[v]);
+    for (const std::int32_t v : comp) m.Add(g.MomentsOf(v));
     const PlaneFit f = FitPlane(m);
     if (!f.valid || f.n.z() < cos_obstacle || f.MeanSquaredDistance(m) > max_ms) continue;
     const std::int32_t label = static_cast<std::int32_t>(r->plane.size());

@@ -36,7 +36,7 @@ struct UnionFind {
 
 /// The unsigned angle between two normals (of either sign) [rad].
 double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
-/// A voxel's moments with its neighbours' (its neighbourhood, as the normals see it).
+/// A voxel's moments with its neighbours' (its neighbourhood, as the normals see it), without friction.
 Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v);
 
 struct Regions {

@@ -119,7 +119,7 @@ constexpr double kRingWidth = 3.0;
 std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const PerceptionConfig& c,
                           const Eigen::Vector2d& sensor_xy, std::int32_t v, const BigVector<char>* skip,
                           double* start = nullptr) {
-  const Eigen::Vector3d p = g.moments[v].Mean();  // grid coordinates
+  const Eigen::Vector3d p = g.Mean(v);  // grid coordinates
   const Eigen::Vector2d ray = (g.origin + p).head<2>() - sensor_xy;
   const double range = ray.norm();
   if (range < g.size) return -1;
@@ -158,11 +158,11 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const Perc
     double best_dz = 0.0;
     for (std::int32_t w = g.column_first[k]; w < g.column_first[k + 1]; ++w) {
       if (skip && (*skip)[w]) continue;
-      const double dz = std::abs(g.moments[w].Mean().z() - p.z());
+      const double dz = std::abs(g.MeanZ(w) - p.z());
       if (best < 0 || dz < best_dz) best = w, best_dz = dz;
     }
     if (best < 0) continue;
-    const double gap = (g.moments[best].Mean().head<2>() - p.head<2>()).norm();
+    const double gap = (g.Mean(best).head<2>() - p.head<2>()).norm();
     if (gap <= reached + 1.5 * g.size) {  // the ring's own width, or dense ground
       if (gap > kRingWidth * g.size) return -1;
       reached = std::max(reached, gap);
@@ -229,7 +229,7 @@ bool OnEachOthersPlane(const VoxelGrid& g, const PerceptionConfig& c, const Regi
   for (const auto& [from, to] : {std::pair{p.a, p.b}, std::pair{p.b, p.a}}) {
     const std::int32_t k = r.label[from];
     if (k < 0 || !Wide(r.plane[k], r.moments[k].n)) continue;
-    const Eigen::Vector3d q = g.moments[to].Mean();
+    const Eigen::Vector3d q = g.Mean(to);
     const double d = r.plane[k].n.dot(q) + r.plane[k].d;
     if (d * d > rms2) return false;
   }
@@ -330,7 +330,7 @@ void MergeNeighbours(const std::vector<std::pair<std::int32_t, std::int32_t>>& e
 // `near_a` up to the fraction `t` of the way and to `near_b` beyond.
 void SegmentCells(const VoxelGrid& g, std::int32_t a, std::int32_t b, double t, std::vector<Eigen::Vector2i>* near_a,
                   std::vector<Eigen::Vector2i>* near_b) {
-  const Eigen::Vector2d pa = g.moments[a].Mean().head<2>() / g.size, pb = g.moments[b].Mean().head<2>() / g.size;
+  const Eigen::Vector2d pa = g.Mean(a).head<2>() / g.size, pb = g.Mean(b).head<2>() / g.size;
   const int steps = static_cast<int>(std::ceil(2.0 * (pb - pa).norm()));
   for (int s = 1; s < steps; ++s) {
     const double f = static_cast<double>(s) / steps;
@@ -361,7 +361,7 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
     // A ring arc (its plane meaningless across it) on the plane of a wide region across the gap:
     // that region's ground up to the arc.
     const PlaneFit& wide = wide_a ? fa : fb;
-    const Eigen::Vector3d q = g.moments[wide_a ? p.b : p.a].Mean();
+    const Eigen::Vector3d q = g.Mean(wide_a ? p.b : p.a);
     if (std::abs(wide.n.dot(q) + wide.d) > c.step_min_height_m) return false;
     *t = wide_a ? 1.0 : 0.0;
     *meet = false;
@@ -370,7 +370,7 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
   if (!wide_a || !(c.scan_gap_crease_max_rad > 0.0) || AngleBetween(fa.n, fb.n) > c.scan_gap_crease_max_rad) return false;
   // On the unobserved part of the way, from where a's ring ends (p.start) to b: a meeting line
   // behind it, under a's observed ground, would hand that ground to b's plane.
-  const Eigen::Vector2d qa = g.moments[p.a].Mean().head<2>(), qb = g.moments[p.b].Mean().head<2>();
+  const Eigen::Vector2d qa = g.Mean(p.a).head<2>(), qb = g.Mean(p.b).head<2>();
   const Eigen::Vector2d qs = qa + p.start * (qb - qa);
   const double f0 = HeightOn(fa, qs) - HeightOn(fb, qs), f1 = HeightOn(fa, qb) - HeightOn(fb, qb);
   *meet = true;
@@ -407,7 +407,7 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
     if (support[{std::min(ka, kb), std::max(ka, kb)}] < 2) continue;
     SegmentCells(g, gaps[i].a, gaps[i].b, crease[i], &fill->cells[ka], &fill->cells[kb]);
     if (!meet[i]) continue;
-    const Eigen::Vector2d qa = g.moments[gaps[i].a].Mean().head<2>(), qb = g.moments[gaps[i].b].Mean().head<2>();
+    const Eigen::Vector2d qa = g.Mean(gaps[i].a).head<2>(), qb = g.Mean(gaps[i].b).head<2>();
     fill->creases.push_back({gaps[i].a, gaps[i].b, qa + crease[i] * (qb - qa)});
   }
 }

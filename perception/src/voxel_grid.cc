@@ -85,24 +85,30 @@ void PointsBySlab(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
 }
 
 // The voxels of sorted entries appended to the grid, their moments accumulated in the entries' order.
+// Each voxel's moments are summed in doubles about its centre and stored once it is complete.
 void Accumulate(const BigVector<Entry>& a, const std::vector<float>& mu_s, bool with_mu, const Keys& k, VoxelGrid* g) {
   std::uint64_t last = ~0ull;
+  Moments m;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  const auto store = [&] {
+    if (last == ~0ull) return;
+    g->voxel_moments.push_back(VoxelMoments::Of(m));
+    if (with_mu) g->mu_sum.push_back(static_cast<float>(m.mu_sum));
+  };
   for (const Entry& e : a) {
     if (e.key != last) {
+      store();
       g->ijk.emplace_back(static_cast<int>(e.key / k.nz / k.ny), static_cast<int>(e.key / k.nz % k.ny),
                           static_cast<int>(e.key % k.nz));
-      g->moments.emplace_back();
+      centre = g->Centre(g->ijk.size() - 1);
+      m = Moments{};
       last = e.key;
     }
-    const Eigen::Vector3d p = Eigen::Vector3d(e.x, e.y, e.z) - g->origin;
-    Moments& m = g->moments.back();
-    m.AddPoint(p);
-    if (with_mu) {
-      m.mu_sum += mu_s[e.point];
-      m.mu_n += 1.0;
-    }
+    m.AddPoint(Eigen::Vector3d(e.x, e.y, e.z) - g->origin - centre);
+    if (with_mu) m.mu_sum += mu_s[e.point];
     g->point_voxel[e.point] = static_cast<std::int32_t>(g->ijk.size() - 1);
   }
+  store();
 }
 
 // The distinct keys of a sorted array.
@@ -154,7 +160,8 @@ void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
     }
   }
   g->ijk.reserve(unique);
-  g->moments.reserve(unique);
+  g->voxel_moments.reserve(unique);
+  if (with_mu) g->mu_sum.reserve(unique);
   for (std::size_t s = 0; s < slabs; ++s) {
     if (slabs > 1) fill(s, &a);
     Accumulate(a, mu_s, with_mu, k, g);
@@ -180,7 +187,8 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
                                 std::to_string(voxel_m) + " m along an axis (crop it, or use larger voxels)");
   g->point_voxel.assign(pts.size(), -1);
   g->ijk.clear();
-  g->moments.clear();
+  g->voxel_moments.clear();
+  g->mu_sum.clear();
   Keys k{g->origin, 1.0 / voxel_m, static_cast<std::uint64_t>(cells.x()) + 2, static_cast<std::uint64_t>(cells.y()) + 2,
          static_cast<std::uint64_t>(cells.z()) + 2, 1};
   while (k.bits < 64 && (std::uint64_t{1} << k.bits) < k.nx * k.ny * k.nz) ++k.bits;

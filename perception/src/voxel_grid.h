@@ -39,8 +39,8 @@ void ForEachVoxel(std::size_t n, int threads, Fn&& fn) {
 }
 
 /// Point moments: count, Σp, Σppᵀ (in grid coordinates, relative to the grid origin; its six
-/// distinct entries, since the grid holds one per voxel), and the friction field's sum where the
-/// cloud has one.
+/// distinct entries), and the friction field's sum where the cloud has one. What regions and
+/// neighbourhoods sum; the grid keeps each voxel's as VoxelMoments.
 struct Moments {
   double n{0.0};
   Eigen::Vector3d s{Eigen::Vector3d::Zero()};
@@ -63,6 +63,16 @@ struct Moments {
     mu_sum += o.mu_sum;
     mu_n += o.mu_n;
   }
+  /// The moments of the same points moved by c (Σp → Σp + n c, Σppᵀ → Σppᵀ + c Σpᵀ + Σp cᵀ + n c cᵀ).
+  void Translate(const Eigen::Vector3d& c) {
+    ss[0] += 2.0 * c.x() * s.x() + n * c.x() * c.x();
+    ss[1] += c.x() * s.y() + s.x() * c.y() + n * c.x() * c.y();
+    ss[2] += c.x() * s.z() + s.x() * c.z() + n * c.x() * c.z();
+    ss[3] += 2.0 * c.y() * s.y() + n * c.y() * c.y();
+    ss[4] += c.y() * s.z() + s.y() * c.z() + n * c.y() * c.z();
+    ss[5] += 2.0 * c.z() * s.z() + n * c.z() * c.z();
+    s += n * c;
+  }
   Eigen::Vector3d Mean() const { return s / n; }
   Eigen::Matrix3d SecondMoment() const {  ///< Σppᵀ
     Eigen::Matrix3d m;
@@ -70,6 +80,40 @@ struct Moments {
     return m;
   }
   Eigen::Matrix3d Scatter() const { return SecondMoment() - s * s.transpose() / n; }  ///< Σ(p − c)(p − c)ᵀ
+};
+
+/// One voxel's point moments as the grid stores them, 40 B instead of Moments' 96: about the
+/// voxel's centre c, where every point lies within half a voxel, in floats (24 bits resolve a
+/// 5 cm voxel's offsets to 3 nm, and a sum of them is accumulated in doubles before it is
+/// stored), the count as an integer. Friction sums are kept beside them, only for a cloud that has
+/// them. Moments() gives them back in grid coordinates: Σp = Σq + n c, Σppᵀ = Σqqᵀ + c Σqᵀ + Σq cᵀ
+/// + n c cᵀ with q = p − c.
+struct VoxelMoments {
+  std::uint32_t n{0};
+  std::array<float, 3> s{};   ///< Σq
+  std::array<float, 6> ss{};  ///< Σqqᵀ: xx, xy, xz, yy, yz, zz
+  /// From moments accumulated about the centre.
+  static VoxelMoments Of(const Moments& about_centre) {
+    VoxelMoments v;
+    v.n = static_cast<std::uint32_t>(about_centre.n);
+    for (int k = 0; k < 3; ++k) v.s[k] = static_cast<float>(about_centre.s[k]);
+    for (int k = 0; k < 6; ++k) v.ss[k] = static_cast<float>(about_centre.ss[k]);
+    return v;
+  }
+  /// The moments in the frame where the voxel's centre is at c; with the friction sum mu_sum
+  /// (over every point), or none where it is negative.
+  Moments About(const Eigen::Vector3d& c, double mu_sum) const {
+    Moments m;
+    m.n = n;
+    m.s = Eigen::Vector3d(s[0], s[1], s[2]);
+    for (int k = 0; k < 6; ++k) m.ss[k] = ss[k];
+    m.Translate(c);
+    if (mu_sum >= 0.0) {
+      m.mu_sum = mu_sum;
+      m.mu_n = n;
+    }
+    return m;
+  }
 };
 
 /// A plane n·p + d = 0 fitted to moments (grid coordinates), with its eigenvalues (ascending).
@@ -132,7 +176,8 @@ struct VoxelGrid {
   double size{0.05};
   Eigen::Vector3d origin{Eigen::Vector3d::Zero()};  ///< world position of grid coordinate 0
   BigVector<Eigen::Vector3i> ijk;
-  BigVector<Moments> moments;
+  BigVector<VoxelMoments> voxel_moments;  ///< about each voxel's centre (Moments(v): in grid coordinates)
+  BigVector<float> mu_sum;                ///< per voxel, the friction field's sum; empty without one
   BigVector<std::int32_t> point_voxel;  ///< per input point, −1 where cropped
   /// The columns (ix, iy) of the voxels, in order: column k holds voxels [column_first[k],
   /// column_first[k + 1]), sorted by iz. (A hash of every voxel missed the cache on each insertion
@@ -142,6 +187,36 @@ struct VoxelGrid {
   BigVector<std::int32_t> nb_start, nb;  ///< neighbour lists (CSR)
 
   std::size_t Size() const { return ijk.size(); }
+  /// Voxel v's centre in grid coordinates.
+  Eigen::Vector3d Centre(std::size_t v) const { return (ijk[v].cast<double>() + Eigen::Vector3d::Constant(0.5)) * size; }
+  /// Voxel v's point moments in grid coordinates.
+  Moments MomentsOf(std::size_t v) const {
+    return voxel_moments[v].About(Centre(v), mu_sum.empty() ? -1.0 : static_cast<double>(mu_sum[v]));
+  }
+  /// The height of the mean of voxel v's points, in grid coordinates.
+  double MeanZ(std::size_t v) const {
+    const VoxelMoments& m = voxel_moments[v];
+    return (ijk[v].z() + 0.5) * size + m.s[2] / static_cast<double>(m.n);
+  }
+  /// The mean squared distance of voxel v's points to plane f (grid coordinates), from its moments
+  /// about its centre c: the plane there is n·q + (n·c + d) = 0.
+  double MeanSquaredDistance(const PlaneFit& f, std::size_t v) const {
+    const VoxelMoments& m = voxel_moments[v];
+    const Eigen::Vector3d& n = f.n;
+    const double dc = n.dot(Centre(v)) + f.d;
+    const double nqqn = n.x() * (n.x() * m.ss[0] + 2.0 * (n.y() * m.ss[1] + n.z() * m.ss[2])) +
+                        n.y() * (n.y() * m.ss[3] + 2.0 * n.z() * m.ss[4]) + n.z() * n.z() * m.ss[5];
+    const double nq = n.x() * m.s[0] + n.y() * m.s[1] + n.z() * m.s[2];
+    const double count = m.n;
+    return std::max(0.0, (nqqn + 2.0 * dc * nq + count * dc * dc) / count);
+  }
+  /// Voxel v's point count.
+  double Points(std::size_t v) const { return voxel_moments[v].n; }
+  /// The mean of voxel v's points, in grid coordinates.
+  Eigen::Vector3d Mean(std::size_t v) const {
+    const VoxelMoments& m = voxel_moments[v];
+    return Centre(v) + Eigen::Vector3d(m.s[0], m.s[1], m.s[2]) / static_cast<double>(m.n);
+  }
   std::size_t Columns() const { return column_first.empty() ? 0 : column_first.size() - 1; }
   /// The voxel at (ix, iy, iz), or −1.
   std::int32_t Find(int ix, int iy, int iz) const {
@@ -166,7 +241,7 @@ struct VoxelGrid {
       }
     }
   }
-  Eigen::Vector3d WorldCentroid(std::int32_t v) const { return origin + moments[v].Mean(); }
+  Eigen::Vector3d WorldCentroid(std::size_t v) const { return origin + Mean(v); }
 };
 
 /// Points per slab of the voxel sort: a large cloud is sorted slab by slab, so that the sort's two

@@ -26,7 +26,7 @@ struct Scene {
     for (std::size_t v = 0; v < g.Size(); ++v) {
       const int k = g.WorldCentroid(static_cast<std::int32_t>(v)).x() < 6.5 ? 0 : 1;
       r.label[v] = k;
-      r.moments[k].Add(g.moments[v]);
+      r.moments[k].Add(g.MomentsOf(v));
     }
     for (const Moments& m : r.moments) r.plane.push_back(FitPlane(m));
   }

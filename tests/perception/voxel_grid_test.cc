@@ -53,10 +53,17 @@ TEST(VoxelGrid, MomentsAreTheSumsOfEachVoxelsPointsInAnySlabs) {
   std::size_t v = 0;
   for (const auto& [key, t] : truth) {  // std::map's order is the grid's (ix, iy, iz) order
     ASSERT_EQ(whole.ijk[v], Eigen::Vector3i(std::get<0>(key), std::get<1>(key), std::get<2>(key))) << v;
-    EXPECT_EQ(whole.moments[v].n, t.n);
-    EXPECT_LT((whole.moments[v].s - t.s).norm(), 1e-9);
-    EXPECT_LT((whole.moments[v].SecondMoment() - t.ss).norm(), 1e-9);
-    EXPECT_NEAR(whole.moments[v].mu_sum, t.mu, 1e-9);
+    // Stored about the voxel's centre in floats: the sums and the scatter about the mean (what a
+    // plane fit reads) within a few roundings of float (2^-24) of sums that are each under
+    // n · (size/2)² — 10⁻⁹ m² a point for these 0.1 m voxels, 10⁻¹² relative to the coordinates.
+    const Moments m = whole.MomentsOf(v);
+    EXPECT_EQ(m.n, t.n);
+    EXPECT_LT((m.s - t.s).norm(), 1e-6 * t.n);
+    EXPECT_LT((m.SecondMoment() - t.ss).norm(), 1e-5 * t.n);
+    const Eigen::Matrix3d scatter = t.ss - t.s * t.s.transpose() / t.n;
+    EXPECT_LT((m.Scatter() - scatter).norm(), 4.0 * 0x1p-24 * t.n * size * size);
+    EXPECT_NEAR(m.mu_sum, t.mu, 1e-5 * t.n);
+    EXPECT_EQ(m.mu_n, t.n);
     ++v;
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -73,13 +80,25 @@ TEST(VoxelGrid, MomentsAreTheSumsOfEachVoxelsPointsInAnySlabs) {
   EXPECT_TRUE(slabs.origin == whole.origin);
   for (std::size_t u = 0; u < whole.Size(); ++u) {
     ASSERT_EQ(slabs.ijk[u], whole.ijk[u]);
-    ASSERT_EQ(slabs.moments[u].n, whole.moments[u].n);
-    ASSERT_TRUE(slabs.moments[u].s == whole.moments[u].s);
-    ASSERT_TRUE(slabs.moments[u].ss == whole.moments[u].ss);
-    ASSERT_EQ(slabs.moments[u].mu_sum, whole.moments[u].mu_sum);
+    ASSERT_EQ(slabs.voxel_moments[u].n, whole.voxel_moments[u].n);
+    ASSERT_TRUE(slabs.voxel_moments[u].s == whole.voxel_moments[u].s);
+    ASSERT_TRUE(slabs.voxel_moments[u].ss == whole.voxel_moments[u].ss);
+    ASSERT_EQ(slabs.mu_sum[u], whole.mu_sum[u]);
   }
   EXPECT_TRUE(slabs.point_voxel == whole.point_voxel);
   EXPECT_TRUE(slabs.column_first == whole.column_first);
+}
+
+TEST(VoxelGrid, WithoutAFrictionFieldNoFrictionSumsAreKept) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 1000; ++i) pts.emplace_back(0.01f * static_cast<float>(i), 0.0f, 0.0f);
+  VoxelGrid g;
+  BuildVoxelGrid(pts, BigVector<char>(pts.size(), 1), {}, 0.1, &g);
+  EXPECT_TRUE(g.mu_sum.empty());
+  const Moments m = g.MomentsOf(0);
+  EXPECT_EQ(m.mu_n, 0.0);
+  EXPECT_EQ(m.mu_sum, 0.0);
+  EXPECT_EQ(sizeof(VoxelMoments), 40u);  // the grid's largest per-voxel array, 96 B as Moments
 }
 
 }  // namespace
