@@ -88,9 +88,10 @@ EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& vox
   // Up to kSlots surfaces per column (a step's sliver shares columns with the surfaces on both sides).
   constexpr int kSlots = 3;
   BigVector<std::array<std::int32_t, kSlots>> col_surf;
-  // Per column and surface: Σx, Σy and the point count, so that border samples sit where the points
-  // are, not on the cell lattice.
-  BigVector<std::array<Eigen::Vector3d, kSlots>> col_sum;
+  // Per column and surface: Σx, Σy (from the column's corner, in floats: 36 B a column, where the
+  // field's millions of columns made these sums the edge stage's largest array) and the point
+  // count, so that border samples sit where the points are, not on the cell lattice.
+  BigVector<std::array<Eigen::Vector3f, kSlots>> col_sum;
   // At most one column per voxel: reserved once (growing by doubling copied and re-touched tens of MB).
   col_xy.reserve(g.Size());
   col_surf.reserve(g.Size());
@@ -101,7 +102,7 @@ EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& vox
     if (col_xy.empty() || col_xy.back() != Eigen::Vector2i(g.ijk[v].x(), g.ijk[v].y())) {
       col_xy.emplace_back(g.ijk[v].x(), g.ijk[v].y());
       col_surf.push_back({s, -1, -1});
-      col_sum.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+      col_sum.push_back({Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()});
     }
     auto& cs = col_surf.back();
     int slot = -1;
@@ -115,14 +116,15 @@ EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& vox
       continue;
     }
     const double n = g.Points(v);
-    const Eigen::Vector3d mean = g.Mean(v);
-    col_sum.back()[slot] += Eigen::Vector3d(mean.x() * n, mean.y() * n, n);
+    const Eigen::Vector2d from_corner = g.Mean(v).head<2>() - g.size * g.ijk[v].head<2>().cast<double>();
+    col_sum.back()[slot] += Eigen::Vector3d(from_corner.x() * n, from_corner.y() * n, n).cast<float>();
   }
   ColumnIndex col_index;
   col_index.Build(col_xy);
   auto mean_xy = [&](std::int32_t k, int slot) {
-    const Eigen::Vector3d& m = col_sum[k][slot];
-    return Eigen::Vector2d(g.origin.x() + m.x() / m.z(), g.origin.y() + m.y() / m.z());
+    const Eigen::Vector3d m = col_sum[k][slot].cast<double>();
+    return Eigen::Vector2d(g.origin.x() + g.size * col_xy[k].x() + m.x() / m.z(),
+                           g.origin.y() + g.size * col_xy[k].y() + m.y() / m.z());
   };
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   auto& borders = out.borders;

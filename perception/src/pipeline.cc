@@ -151,11 +151,12 @@ void FindUp(const Cloud& cloud, const Gravity& gravity, Eigen::Vector3d* up, Eig
 
 // "spans 12.0 x 8.5 x 1.2 m (x -6.0 .. 6.0, ...), 10000 points about 0.10 m apart": what a user
 // needs to see that the cloud is not what the configuration expects (units, a crop, a sparse scan).
-std::string DescribePoints(const std::vector<Eigen::Vector3f>& points, const internal::BigVector<char>* keep) {
+// `voxel`: per point, its voxel or −1 (cropped); nullptr: every point.
+std::string DescribePoints(const std::vector<Eigen::Vector3f>& points, const internal::BigVector<std::int32_t>* voxel) {
   Eigen::AlignedBox3d box;
   std::size_t n = 0;
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (!keep || (*keep)[i]) {
+    if (!voxel || (*voxel)[i] >= 0) {
       box.extend(points[i].cast<double>());
       ++n;
     }
@@ -256,6 +257,7 @@ void GrowAndRefine(const internal::VoxelGrid& g, const PerceptionConfig& cc, con
   auto t = Clock::now();
   report("region growing", 0.45);
   internal::GrowRegions(g, cc, rg);
+  decltype(rg->voxel_fit)().swap(rg->voxel_fit);  // the voxels' normals serve the growing only
   out->times.grow = Since(t);
   t = Clock::now();
   report("refits and merging", 0.6);
@@ -510,12 +512,12 @@ void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const Per
   internal::VoxelGrid g;
   internal::Regions rg;
   VoxelsAndNormals(cloud, keep, report, &cc, &g, &rg, &out);
+  internal::BigVector<char>().swap(keep);  // the cropped points have no voxel (point_voxel −1)
   GrowAndRefine(g, cc, report, &rg, &out);
-  // The neighbour lists and the voxels' normals serve the growing and the refits only: they are the
-  // largest arrays after the moments, and the edges' columns come next.
+  // The neighbour lists serve the growing and the refits only: they are the largest array after
+  // the moments, and the edges' columns come next.
   internal::BigVector<std::int32_t>().swap(g.nb);
   internal::BigVector<std::int32_t>().swap(g.nb_start);
-  decltype(rg.voxel_fit)().swap(rg.voxel_fit);
   const internal::GapFill fill = internal::BridgeScanGaps(g, cc, SensorXY(out, cloud), &rg);
 
   t = Clock::now();
@@ -532,7 +534,7 @@ void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const Per
     EdgesWithoutSlivers(g, c, cc, fill.creases, &surfaces, &voxel_surface, &edges, &pairs);
   } catch (const InputError& e) {  // no surface: say what the cloud is like
     throw InputError(std::string(e.what()) + "; the levelled cloud inside the crop box " +
-                     DescribePoints(out.points_world, &keep));
+                     DescribePoints(out.points_world, &g.point_voxel));
   }
   const maps::IndexOptions index = IndexFor(surfaces, c);
   out.map.Assign(std::move(surfaces), std::move(edges), std::move(pairs), index, cloud.origin_m);

@@ -60,7 +60,7 @@ void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   ForEachVoxel(n, c.threads, [&](std::int32_t v) {
     if (r->outlier[v]) return;
     const PlaneFit f = FitPlane(NeighbourhoodMoments(g, v));
-    r->voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature()), f.valid};
+    if (f.valid) r->voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature())};
   });
 }
 
@@ -69,16 +69,13 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   r->label.assign(n, -1);
   r->plane.clear();
   r->moments.clear();
-  // Seeds, flattest first, ties by voxel index: (curvature bits, voxel) keys made in voxel order,
-  // radix-sorted on the curvature (linear; a comparison sort was growing's one n log n step).
-  BigVector<std::uint64_t> keyed;
+  // Seeds, flattest first, ties by voxel index: the seed voxels in voxel order, radix-sorted (stable)
+  // on their curvature's bits (linear; a comparison sort was growing's one n log n step), 4 B each.
+  BigVector<std::int32_t> seeds;
   for (std::size_t v = 0; v < n; ++v)
-    if (!r->outlier[v] && r->voxel_fit[v].valid && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
-      keyed.push_back(static_cast<std::uint64_t>(CurvatureKey(r->voxel_fit[v].curvature)) << 32 | static_cast<std::uint32_t>(v));
-  RadixSort(&keyed, 32, 64, [](std::uint64_t e) { return e; });
-  std::vector<std::int32_t> seeds(keyed.size());
-  for (std::size_t i = 0; i < keyed.size(); ++i) seeds[i] = static_cast<std::int32_t>(keyed[i] & 0xffffffffu);
-  keyed = {};
+    if (!r->outlier[v] && r->voxel_fit[v].valid() && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
+      seeds.push_back(static_cast<std::int32_t>(v));
+  RadixSort(&seeds, 0, 32, [&](std::int32_t v) { return std::uint64_t{CurvatureKey(r->voxel_fit[v].curvature)}; });
   const double cos_angle = std::cos(c.grow_angle_rad);
   std::deque<std::int32_t> queue;
   for (const std::int32_t seed : seeds) {
@@ -95,7 +92,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
       queue.pop_front();
       for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
         const std::int32_t u = g.nb[k];
-        if (r->label[u] >= 0 || r->outlier[u] || !r->voxel_fit[u].valid) continue;
+        if (r->label[u] >= 0 || r->outlier[u] || !r->voxel_fit[u].valid()) continue;
         if (std::abs(r->voxel_fit[u].n.cast<double>().dot(plane.n)) < cos_angle) continue;
         if (std::abs(plane.n.dot(g.Mean(u)) + plane.d) > c.grow_distance_m) continue;
         r->label[u] = id;

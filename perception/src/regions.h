@@ -11,11 +11,12 @@
 
 namespace slipnav::perception::internal {
 
-/// A voxel's normal from its neighbourhood, compact (the pipeline keeps one per voxel).
+/// A voxel's normal from its neighbourhood, compact (the pipeline keeps one per voxel, 16 B): a
+/// neighbourhood that fixes no plane has a negative curvature.
 struct VoxelNormal {
   Eigen::Vector3f n{Eigen::Vector3f::UnitZ()};
-  float curvature{1.0f};
-  bool valid{false};
+  float curvature{-1.0f};
+  bool valid() const { return curvature >= 0.0f; }
   double Curvature() const { return curvature; }
 };
 
