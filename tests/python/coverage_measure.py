@@ -87,14 +87,19 @@ def truth_heights(truth, xy):
 
 def visible_from(truth, sensor_position, xy, elevation_deg, step_m=0.02):
     """Per xy (on the truth's ground): the sensor sees it — the point lies within its elevation
-    spread, and nothing of the truth rises above the line of sight between them (sampled every
-    step_m, up to 5 cm short of the point)."""
+    spread, its surface faces the sensor (a slope falling away behind a crest more steeply than
+    the line of sight is seen from behind, through the ground, by no beam), and nothing of the
+    truth rises above the line of sight between them (sampled every step_m, up to 5 cm short of
+    the point)."""
     s = np.asarray(sensor_position, dtype=float)
     z = truth_heights(truth, xy)
     d = np.c_[xy - s[:2], z - s[2]]
     horizontal = np.hypot(d[:, 0], d[:, 1])
     elevation = np.degrees(np.arctan2(d[:, 2], horizontal))
-    seen = (elevation >= elevation_deg[0]) & (elevation <= elevation_deg[1]) & np.isfinite(z)
+    ids = truth.surfaces_at(xy)
+    normals = np.array([t.normal for t in truth.surfaces])[np.maximum(ids, 0)]
+    facing = (ids >= 0) & (np.einsum("ij,ij->i", normals, -d) > 0.0)
+    seen = (elevation >= elevation_deg[0]) & (elevation <= elevation_deg[1]) & np.isfinite(z) & facing
     for i in np.where(seen)[0]:
         length = np.linalg.norm(d[i])
         t = np.arange(step_m, max(step_m, length - 0.05), step_m) / length

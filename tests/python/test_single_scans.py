@@ -125,6 +125,22 @@ def test_the_ground_a_single_scan_sees_is_in_the_map(name, sensor_model, floor):
             assert math.degrees(math.acos(min(1.0, abs(float(np.dot(s.normal, n)))))) <= 2.0, (k, s.normal, n)
 
 
+def test_a_slope_falling_away_behind_a_crest_is_not_seen():
+    # The ridge scene from its first sensor (1 m up, 3 m before the crest, which stands 0.43 m high):
+    # a ray over the crest descends at under 11°, the far slope at 12°, so no beam reaches the far
+    # slope's face: the LiDAR simulator returns nothing from it, and the measure of the ground seen
+    # leaves it out while it keeps most of the near slope.
+    truth, pose, pts, label = scan_from_first_sensor("ridge", "os1-128")
+    xy, t = true_ground(truth, pose[:2])
+    seen = visible_from(truth, pose, xy, SENSOR_ELEVATION_DEG["os1-128"])
+    far = [i for i, s in enumerate(truth.surfaces) if s.normal[0] > 0.1]  # facing +x, away from the sensor
+    near = [i for i, s in enumerate(truth.surfaces) if s.normal[0] < -0.1]
+    assert len(far) == 1 and len(near) == 1
+    assert not np.isin(label, far).any()
+    assert not seen[np.isin(t, far)].any()
+    assert seen[np.isin(t, near)].mean() > 0.5  # its foot lies below the lowest beam
+
+
 def test_the_rays_start_at_the_sensor():
     # tab4-a's sensor stands 2 m from the scene's origin: with the rays taken from the origin
     # instead, the consecutive rings along them are not found and the tilted half stays in rings.
