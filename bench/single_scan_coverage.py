@@ -13,7 +13,7 @@ Generated scenes: one scan of each from its first sensor position, 1 m above the
 real LiDAR model (segmented with the sensor's position given); the share of the true traversable
 ground within 20 m covered by a surface within 1° of the truth, over all of it, beyond the
 innermost ground return (the blind circle), and over the ground the sensor sees (within its
-elevation spread, with nothing of the truth across the line of sight:
+elevation spread, facing it, with nothing of the truth across the line of sight:
 tests/python/coverage_measure.py); and the worst normal error of a ground surface against the
 truth surface most of its points hit.
 
