@@ -30,16 +30,35 @@ double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v) {
-  // Summed about v's centre (each neighbour's moved by its centre's offset from v's, a few voxels),
-  // then moved to grid coordinates once.
-  Moments m = g.voxel_moments[v].About(Eigen::Vector3d::Zero(), -1.0);
+  // Summed about v's centre, each neighbour's moments moved by its centre's offset d from v's (a
+  // few voxels): Σq + n d and Σqqᵀ + d Σqᵀ + Σq dᵀ + n d dᵀ; then moved to grid coordinates once.
+  const VoxelMoments& own = g.voxel_moments[v];
+  double n = own.n, s[3] = {own.s[0], own.s[1], own.s[2]};
+  double ss[6] = {own.ss[0], own.ss[1], own.ss[2], own.ss[3], own.ss[4], own.ss[5]};
   const Eigen::Vector3i& o = g.ijk[v];
   for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
     const std::int32_t u = g.nb[k];
-    m.Add(g.voxel_moments[u].About((g.ijk[u] - o).cast<double>() * g.size, -1.0));
+    const VoxelMoments& m = g.voxel_moments[u];
+    const double nu = m.n, qx = m.s[0], qy = m.s[1], qz = m.s[2];
+    const double dx = (g.ijk[u].x() - o.x()) * g.size, dy = (g.ijk[u].y() - o.y()) * g.size,
+                 dz = (g.ijk[u].z() - o.z()) * g.size;
+    n += nu;
+    s[0] += qx + nu * dx;
+    s[1] += qy + nu * dy;
+    s[2] += qz + nu * dz;
+    ss[0] += m.ss[0] + dx * (2.0 * qx + nu * dx);
+    ss[1] += m.ss[1] + dx * qy + qx * dy + nu * dx * dy;
+    ss[2] += m.ss[2] + dx * qz + qx * dz + nu * dx * dz;
+    ss[3] += m.ss[3] + dy * (2.0 * qy + nu * dy);
+    ss[4] += m.ss[4] + dy * qz + qy * dz + nu * dy * dz;
+    ss[5] += m.ss[5] + dz * (2.0 * qz + nu * dz);
   }
-  m.Translate(g.Centre(static_cast<std::size_t>(v)));
-  return m;
+  Moments out;
+  out.n = n;
+  out.s = Eigen::Vector3d(s[0], s[1], s[2]);
+  for (int i = 0; i < 6; ++i) out.ss[i] = ss[i];
+  out.Translate(g.Centre(static_cast<std::size_t>(v)));
+  return out;
 }
 
 std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
