@@ -417,15 +417,16 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
 void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g) {
   if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return;
   const ColumnMask mask(*g);
-  // The march and the line tests on threads (each voxel's own slots), the lists in voxel order.
+  // The march, then the line tests of the voxels at either end of a ray's step, once each (a voxel
+  // of the next ring is the next of several), on threads (each voxel's own slots); the lists in
+  // voxel order.
   std::vector<std::int32_t> next(g->Size(), -1);
-  std::vector<char> line_v(g->Size(), 0), line_w(g->Size(), 0);
+  ForEachVoxel(g->Size(), c.threads, [&](std::int32_t v) { next[v] = NextAlongRay(*g, mask, c, sensor_xy, v, nullptr); });
+  std::vector<char> line(g->Size(), 0);  // 1: a test is needed, then 2: line-like
+  for (std::size_t v = 0; v < g->Size(); ++v)
+    if (next[v] >= 0) line[v] = line[next[v]] = 1;
   ForEachVoxel(g->Size(), c.threads, [&](std::int32_t v) {
-    const std::int32_t w = NextAlongRay(*g, mask, c, sensor_xy, v, nullptr);
-    if (w < 0) return;
-    next[v] = w;
-    line_v[v] = LineLike(*g, v);
-    line_w[v] = LineLike(*g, w);
+    if (line[v]) line[v] = LineLike(*g, v) ? 2 : 0;
   });
   // The new neighbours (voxel, neighbour), by voxel, each voxel's in the order of the rays found.
   std::vector<std::pair<std::int32_t, std::int32_t>> extra;
@@ -433,8 +434,8 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
     const auto v = static_cast<std::int32_t>(i);
     const std::int32_t w = next[v];
     if (w < 0) continue;
-    if (line_v[v]) extra.emplace_back(v, w);
-    if (line_w[v]) extra.emplace_back(w, v);
+    if (line[v] == 2) extra.emplace_back(v, w);
+    if (line[w] == 2) extra.emplace_back(w, v);
   }
   if (extra.empty()) return;
   std::stable_sort(extra.begin(), extra.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
