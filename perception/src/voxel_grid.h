@@ -86,8 +86,8 @@ struct Moments {
 /// voxel's centre c, where every point lies within half a voxel, in floats (24 bits resolve a
 /// 5 cm voxel's offsets to 3 nm, and a sum of them is accumulated in doubles before it is
 /// stored), the count as an integer. Friction sums are kept beside them, only for a cloud that has
-/// them. Moments() gives them back in grid coordinates: Σp = Σq + n c, Σppᵀ = Σqqᵀ + c Σqᵀ + Σq cᵀ
-/// + n c cᵀ with q = p − c.
+/// them. VoxelGrid::MomentsOf() gives them back in grid coordinates: Σp = Σq + n c and
+/// Σppᵀ = Σqqᵀ + c Σqᵀ + Σq cᵀ + n c cᵀ, with q = p − c.
 struct VoxelMoments {
   std::uint32_t n{0};
   std::array<float, 3> s{};   ///< Σq
@@ -176,7 +176,7 @@ struct VoxelGrid {
   double size{0.05};
   Eigen::Vector3d origin{Eigen::Vector3d::Zero()};  ///< world position of grid coordinate 0
   BigVector<Eigen::Vector3i> ijk;
-  BigVector<VoxelMoments> voxel_moments;  ///< about each voxel's centre (Moments(v): in grid coordinates)
+  BigVector<VoxelMoments> voxel_moments;  ///< about each voxel's centre (MomentsOf(v): in grid coordinates)
   BigVector<float> mu_sum;                ///< per voxel, the friction field's sum; empty without one
   BigVector<std::int32_t> point_voxel;  ///< per input point, −1 where cropped
   /// The columns (ix, iy) of the voxels, in order: column k holds voxels [column_first[k],
