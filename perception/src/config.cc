@@ -135,6 +135,8 @@ Gravity ParseGravity(std::string_view text) {
   return g;
 }
 
+bool CanCoarsen(const PerceptionConfig& config) { return 2.0 * config.voxel_m <= config.max_voxel_m + 1e-12; }
+
 PerceptionConfig CoarsenedOnce(const PerceptionConfig& config) {
   PerceptionConfig c = config;
   c.voxel_m *= 2.0;
@@ -148,7 +150,7 @@ PerceptionConfig CoarsenedOnce(const PerceptionConfig& config) {
 PerceptionConfig CoarsenedTo(const PerceptionConfig& config, double voxel_m) {
   PerceptionConfig c = config;
   // The same doublings as the pipeline's, so that every value is the one it computes.
-  while (c.voxel_m < voxel_m * (1.0 - 1e-9) && 2.0 * c.voxel_m <= c.max_voxel_m + 1e-12) c = CoarsenedOnce(c);
+  while (c.voxel_m < voxel_m * (1.0 - 1e-9) && CanCoarsen(c)) c = CoarsenedOnce(c);
   if (!(std::abs(c.voxel_m - voxel_m) <= 1e-9 * voxel_m))
     throw std::invalid_argument("voxel " + std::to_string(voxel_m) + " m: not a coarsening of the " +
                                 std::to_string(config.voxel_m) + " m voxel up to " + std::to_string(config.max_voxel_m) + " m");

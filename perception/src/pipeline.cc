@@ -238,7 +238,7 @@ void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep,
     t = Clock::now();
     out->outlier_voxels = static_cast<std::int64_t>(internal::MarkOutliers(*g, *cc, rg));
     const double fraction = static_cast<double>(out->outlier_voxels) / static_cast<double>(std::max<std::int64_t>(1, out->voxels));
-    if (fraction <= cc->coarsen_outlier_fraction || 2.0 * cc->voxel_m > cc->max_voxel_m + 1e-12) {
+    if (fraction <= cc->coarsen_outlier_fraction || !CanCoarsen(*cc)) {
       report("normals", 0.3);  // at the scale the pipeline runs at only
       internal::ComputeNormals(*g, *cc, rg);
       out->times.normals += Since(t);

@@ -100,18 +100,13 @@ struct VoxelMoments {
     for (int k = 0; k < 6; ++k) v.ss[k] = static_cast<float>(about_centre.ss[k]);
     return v;
   }
-  /// The moments in the frame where the voxel's centre is at c; with the friction sum mu_sum
-  /// (over every point), or none where it is negative.
-  Moments About(const Eigen::Vector3d& c, double mu_sum) const {
+  /// The moments in the frame where the voxel's centre is at c (no friction sums).
+  Moments About(const Eigen::Vector3d& c) const {
     Moments m;
     m.n = n;
     m.s = Eigen::Vector3d(s[0], s[1], s[2]);
     for (int k = 0; k < 6; ++k) m.ss[k] = ss[k];
     m.Translate(c);
-    if (mu_sum >= 0.0) {
-      m.mu_sum = mu_sum;
-      m.mu_n = n;
-    }
     return m;
   }
 };
@@ -191,7 +186,12 @@ struct VoxelGrid {
   Eigen::Vector3d Centre(std::size_t v) const { return (ijk[v].cast<double>() + Eigen::Vector3d::Constant(0.5)) * size; }
   /// Voxel v's point moments in grid coordinates.
   Moments MomentsOf(std::size_t v) const {
-    return voxel_moments[v].About(Centre(v), mu_sum.empty() ? -1.0 : static_cast<double>(mu_sum[v]));
+    Moments m = voxel_moments[v].About(Centre(v));
+    if (!mu_sum.empty()) {  // the friction field covers every point
+      m.mu_sum = mu_sum[v];
+      m.mu_n = m.n;
+    }
+    return m;
   }
   /// The height of the mean of voxel v's points, in grid coordinates.
   double MeanZ(std::size_t v) const {

@@ -115,6 +115,9 @@ std::string PerceptionConfigToYaml(const PerceptionConfig& config);
 /// Checks ranges. @throws std::invalid_argument naming the field and the value.
 void ValidatePerceptionConfig(const PerceptionConfig& config);
 
+/// Whether `config`'s voxel can double once more within max_voxel_m: the rule at which both the
+/// pipeline's coarsening and CoarsenedTo() stop.
+bool CanCoarsen(const PerceptionConfig& config);
 /// `config` one coarsening further: the voxel and the neighbourhood radius doubled, as the pipeline
 /// does while too many voxels are outliers (docs/perception.md, stage 5).
 PerceptionConfig CoarsenedOnce(const PerceptionConfig& config);
