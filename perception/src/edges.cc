@@ -20,35 +20,68 @@ double Median(std::vector<double> v) {
   return *mid;
 }
 
-// Moves the vertices of surface s's boundary near the XY line (p, u), within [t0 − m, t1 + m]
+// Whether a horizontal ray from m towards +x crosses the segment ab (the crossing rule of
+// maps::ContainsXY).
+bool RayCrosses(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& m) {
+  return (a.y() > m.y()) != (b.y() > m.y()) && m.x() < (b.x() - a.x()) * (m.y() - a.y()) / (b.y() - a.y()) + a.x();
+}
+
+// Whether moving vertex i of `poly` to q leaves every one of `members` (world XY, sorted by x)
+// that the polygon holds inside it. Only the two sides at vertex i change: a member changes sides
+// of the polygon exactly when a ray from it crosses an odd number of the two old and two new
+// sides, so only those (in their bounding box) are tested further.
+bool KeepsMembers(const std::vector<Eigen::Vector3d>& poly, std::size_t i, const Eigen::Vector2d& q,
+                  const std::vector<Eigen::Vector2d>& members) {
+  const std::size_t n = poly.size();
+  const Eigen::Vector2d prev = poly[(i + n - 1) % n].head<2>(), old = poly[i].head<2>(), next = poly[(i + 1) % n].head<2>();
+  const Eigen::Vector2d lo = prev.cwiseMin(next).cwiseMin(old).cwiseMin(q);
+  const Eigen::Vector2d hi = prev.cwiseMax(next).cwiseMax(old).cwiseMax(q);
+  auto it = std::lower_bound(members.begin(), members.end(), lo.x(),
+                             [](const Eigen::Vector2d& m, double x) { return m.x() < x; });
+  for (; it != members.end() && it->x() <= hi.x(); ++it) {
+    const Eigen::Vector2d& m = *it;
+    if (m.y() < lo.y() || m.y() > hi.y()) continue;
+    const bool before = RayCrosses(prev, old, m) != RayCrosses(old, next, m);
+    const bool after = RayCrosses(prev, q, m) != RayCrosses(q, next, m);
+    if (before != after && maps::ContainsXY(poly, m.x(), m.y())) return false;
+  }
+  return true;
+}
+
+// Moves the vertices of boundary `poly` of surface s near the XY line (p, u), within [t0 − m, t1 + m]
 // along it and near_m across, onto it: those on the other surface's side (the closing's overshoot)
 // and those on s's own side (`own_side`, the sign of u × (q − p) there) up to half of s's extent
 // from the line — a strip thinner than twice near_m along the edge (a ring arc between two others)
-// moves its near side to the line, not its far side too.
-void Snap(maps::PlanarSurface* s, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t0, double t1,
-          double near_m, double other_reach, double own_side) {
+// moves its near side to the line, not its far side too. With `members` (s's voxels, world XY
+// sorted by x), a vertex stays where its move would leave one of them outside: the line, from the
+// planes or from border samples up to a few voxels across, can lie inside observed ground, and the
+// map must not lose ground the sensor saw.
+void Snap(const maps::PlanarSurface& s, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t0, double t1,
+          double near_m, double other_reach, double own_side, const std::vector<Eigen::Vector2d>* members,
+          std::vector<Eigen::Vector3d>* poly) {
   auto along_across = [&](const Eigen::Vector3d& v) {
     const Eigen::Vector2d q = v.head<2>() - p;
     return std::pair{q.dot(u), own_side * (u.x() * q.y() - u.y() * q.x())};
   };
   double extent = 0.0;  // how far s reaches from the line on its own side, along the edge
-  for (const auto& v : s->boundary_W) {
+  for (const auto& v : *poly) {
     const auto [t, off] = along_across(v);
     if (t >= t0 - near_m && t <= t1 + near_m) extent = std::max(extent, off);
   }
   const double own_reach = std::min(near_m, 0.5 * extent);
-  for (auto& v : s->boundary_W) {
-    const auto [t, off] = along_across(v);
+  for (std::size_t i = 0; i < poly->size(); ++i) {
+    const auto [t, off] = along_across((*poly)[i]);
     const double reach_along = off < 0.0 ? other_reach : near_m;
     if (off > own_reach || off < -other_reach || t < t0 - reach_along || t > t1 + reach_along) continue;
     const Eigen::Vector2d on = p + t * u;
-    v = Eigen::Vector3d(on.x(), on.y(), s->HeightAt(on.x(), on.y()));
+    if (members && !KeepsMembers(*poly, i, on, *members)) continue;
+    (*poly)[i] = Eigen::Vector3d(on.x(), on.y(), s.HeightAt(on.x(), on.y()));
   }
   std::vector<Eigen::Vector3d> clean;
-  for (const auto& v : s->boundary_W)
+  for (const auto& v : *poly)
     if (clean.empty() || (clean.back() - v).norm() > 1e-9) clean.push_back(v);
   while (clean.size() > 1 && (clean.front() - clean.back()).norm() <= 1e-9) clean.pop_back();
-  if (clean.size() >= 3) s->boundary_W = std::move(clean);
+  if (clean.size() >= 3) *poly = std::move(clean);
 }
 
 // The XY projection of the line where two planes meet, through its point nearest `near_W`: false
@@ -186,8 +219,12 @@ bool RemapBorders(const std::vector<std::int32_t>& remap, EdgeBorders* b) {
 }
 
 void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const PerceptionConfig& c,
+                      const std::vector<std::vector<Eigen::Vector2d>>& members_xy,
                       std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
-                      std::vector<maps::SurfacePair>* pairs) {
+                      std::vector<maps::SurfacePair>* pairs, std::vector<double>* cut_area_m2) {
+  // Each boundary also snapped without keeping its voxels, for the areas the lines cut it to.
+  std::vector<std::vector<Eigen::Vector3d>> cut(surfaces->size());
+  for (std::size_t i = 0; i < surfaces->size(); ++i) cut[i] = (*surfaces)[i].boundary_W;
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
   const double line_tol_m = (r + 1) * g.size;
@@ -299,8 +336,10 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
       int b_left = 0;
       for (const auto& q : part.side_b) b_left += u.x() * (q.y() - p.y()) - u.y() * (q.x() - p.x()) > 0.0 ? 1 : -1;
       const double side_b = b_left >= 0 ? 1.0 : -1.0;
-      Snap(&sa, p, u, t0, t1, near_m, other_reach, -side_b);
-      Snap(&sb, p, u, t0, t1, near_m, other_reach, side_b);
+      Snap(sa, p, u, t0, t1, near_m, other_reach, -side_b, &members_xy[a], &sa.boundary_W);
+      Snap(sb, p, u, t0, t1, near_m, other_reach, side_b, &members_xy[b], &sb.boundary_W);
+      Snap(sa, p, u, t0, t1, near_m, other_reach, -side_b, nullptr, &cut[a]);
+      Snap(sb, p, u, t0, t1, near_m, other_reach, side_b, nullptr, &cut[b]);
       if (meets) pairs->push_back({a, b, static_cast<maps::EdgeId>(edges->size())});
       edges->push_back(e);
     };
@@ -308,6 +347,8 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
     emit(step, false);
   }
   for (auto& s : *surfaces) s.area_m2 = PolygonArea3D(s.boundary_W);
+  cut_area_m2->resize(cut.size());
+  for (std::size_t i = 0; i < cut.size(); ++i) (*cut_area_m2)[i] = PolygonArea3D(cut[i]);
 }
 
 }  // namespace slipnav::perception::internal

@@ -30,10 +30,14 @@ struct EdgeBorders {
 };
 EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& voxel_surface, const PerceptionConfig& c,
                           const std::vector<maps::PlanarSurface>& surfaces);
-/// Edges, pairs and snapping from the border samples.
+/// Edges, pairs and snapping from the border samples; members_xy: per surface, its voxels' centroids
+/// (world XY, sorted by x), which snapping keeps inside the boundary. *cut_area_m2: per surface,
+/// the area its boundary would keep with the lines' reach snapped whatever voxels it leaves out —
+/// below the minimum area, the surface is a sliver between two others.
 void EdgesFromBorders(const EdgeBorders& b, const VoxelGrid& g, const PerceptionConfig& c,
+                      const std::vector<std::vector<Eigen::Vector2d>>& members_xy,
                       std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
-                      std::vector<maps::SurfacePair>* pairs);
+                      std::vector<maps::SurfacePair>* pairs, std::vector<double>* cut_area_m2);
 /// The samples after dropping surfaces (remap[i] = new id, −1 dropped): exactly what SampleBorders
 /// would give on the remapped labels, unless a dropped surface was crowded (then false).
 bool RemapBorders(const std::vector<std::int32_t>& remap, EdgeBorders* b);

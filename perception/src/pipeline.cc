@@ -415,9 +415,24 @@ internal::EdgeBorders SampleBordersAndCreases(const internal::VoxelGrid& g, cons
   return borders;
 }
 
-// Edges snap the boundaries onto the edge lines; a surface that snapping leaves below the minimum
-// area was a sliver between two others: drop it and build the edges again — until no snapping
-// leaves one (the new edges snap differently; each round drops at least one surface).
+// Per surface, its voxels' centroids in world XY, sorted by x (the ground snapping must keep).
+std::vector<std::vector<Eigen::Vector2d>> MemberCentroidsXY(const internal::VoxelGrid& g,
+                                                            const internal::BigVector<std::int32_t>& voxel_surface,
+                                                            std::size_t surfaces) {
+  std::vector<std::vector<Eigen::Vector2d>> xy(surfaces);
+  for (std::size_t v = 0; v < g.Size(); ++v)
+    if (voxel_surface[v] >= 0) xy[voxel_surface[v]].push_back(g.WorldCentroid(v).head<2>());
+  for (auto& m : xy)
+    std::sort(m.begin(), m.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+    });
+  return xy;
+}
+
+// Edges snap the boundaries onto the edge lines, keeping each surface's own voxels inside; a
+// surface that the lines would cut below the minimum area (its voxels or not) is a sliver between
+// two others: drop it and build the edges again — until no snapping leaves one (the new edges snap
+// differently; each round drops at least one surface).
 void EdgesWithoutSlivers(const internal::VoxelGrid& g, const PerceptionConfig& c, const PerceptionConfig& cc,
                          const std::vector<internal::GapFill::Crease>& creases,
                          std::vector<maps::PlanarSurface>* surfaces, internal::BigVector<std::int32_t>* voxel_surface,
@@ -427,11 +442,13 @@ void EdgesWithoutSlivers(const internal::VoxelGrid& g, const PerceptionConfig& c
     std::vector<maps::PlanarSurface> snapped = *surfaces;
     edges->clear();
     pairs->clear();
-    internal::EdgesFromBorders(borders, g, cc, &snapped, edges, pairs);
+    std::vector<double> cut_area_m2;
+    internal::EdgesFromBorders(borders, g, cc, MemberCentroidsXY(g, *voxel_surface, surfaces->size()), &snapped, edges,
+                               pairs, &cut_area_m2);
     std::vector<std::int32_t> remap(surfaces->size(), -1);
     std::vector<maps::PlanarSurface> kept;
     for (std::size_t i = 0; i < snapped.size(); ++i) {
-      if (!(snapped[i].area_m2 >= c.min_area_m2)) continue;
+      if (!(cut_area_m2[i] >= c.min_area_m2)) continue;
       remap[i] = static_cast<std::int32_t>(kept.size());
       kept.push_back((*surfaces)[i]);
     }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "boundary.h"
@@ -74,7 +75,8 @@ TEST(EdgeSnapping, AStripAlongAnEdgeKeepsItsFarSide) {
   b.crowded.assign(2, 0);
   std::vector<maps::Edge> edges;
   std::vector<maps::SurfacePair> pairs;
-  EdgesFromBorders(b, g, c, &surfaces, &edges, &pairs);
+  std::vector<double> cut_area;
+  EdgesFromBorders(b, g, c, std::vector<std::vector<Eigen::Vector2d>>(2), &surfaces, &edges, &pairs, &cut_area);
   ASSERT_EQ(edges.size(), 1u);
   ASSERT_EQ(pairs.size(), 1u);
   EXPECT_NEAR(edges[0].a_W.y(), 0.0, 1e-9);
@@ -82,6 +84,40 @@ TEST(EdgeSnapping, AStripAlongAnEdgeKeepsItsFarSide) {
   EXPECT_NEAR(surfaces[0].area_m2, 4.0 * 0.3, 1e-9);
   EXPECT_NEAR(surfaces[1].area_m2, 4.0 * 2.0 / std::cos(5.0 * M_PI / 180.0), 1e-9);
   for (const auto& v : surfaces[0].boundary_W) EXPECT_TRUE(std::abs(v.y()) < 1e-9 || std::abs(v.y() + 0.3) < 1e-9) << v.y();
+}
+
+TEST(EdgeSnapping, KeepsTheGroundASurfaceObservedBeyondTheEdgeLine) {
+  // The same level ground and 5° rise meeting along y = 0, but the level ground's voxels reach
+  // past the line (centroids up to y = 0.1, its boundary at y = 0.2): a line from the planes or the
+  // border samples can lie inside observed ground. The rise's boundary, traced to y = −0.2 with its
+  // voxels from y = 0.3, is cut back to the line (4 m × 2 m); the level ground keeps all of its
+  // voxels (4 m × 2.2 m), where cutting it to the line would leave a row of them outside.
+  VoxelGrid g;
+  g.size = 0.2;
+  PerceptionConfig c;
+  c.neighbour_radius_m = 0.44;
+  std::vector<maps::PlanarSurface> surfaces{Strip(0.0, -2.0, 0.2), Strip(5.0 * M_PI / 180.0, -0.2, 2.0)};
+  std::vector<std::vector<Eigen::Vector2d>> members(2);
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) members[j <= 10 ? 0 : 1].emplace_back(0.1 + 0.2 * i, -1.9 + 0.2 * j);  // rows to y = 0.1, from 0.3
+  for (auto& m : members)
+    std::sort(m.begin(), m.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  EdgeBorders b;
+  Border& br = b.borders[{0, 1}];
+  for (double x = 0.1; x < 4.0; x += 0.2) {
+    br.mid.emplace_back(x, 0.0);
+    br.side_b.emplace_back(x, 0.1);
+  }
+  b.crowded.assign(2, 0);
+  std::vector<maps::Edge> edges;
+  std::vector<maps::SurfacePair> pairs;
+  std::vector<double> cut_area;
+  EdgesFromBorders(b, g, c, members, &surfaces, &edges, &pairs, &cut_area);
+  ASSERT_EQ(edges.size(), 1u);
+  EXPECT_NEAR(surfaces[0].area_m2, 4.0 * 2.2, 1e-9);
+  EXPECT_NEAR(surfaces[1].area_m2, 4.0 * 2.0 / std::cos(5.0 * M_PI / 180.0), 1e-9);
+  for (int k = 0; k < 2; ++k)
+    for (const auto& m : members[k]) EXPECT_TRUE(maps::ContainsXY(surfaces[k].boundary_W, m.x(), m.y())) << k << " " << m.transpose();
 }
 
 }  // namespace

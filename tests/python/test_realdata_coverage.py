@@ -29,7 +29,7 @@ def coverage(name, config_yaml="", every=1, offset=0, contact_set=False):
 
 @pytest.mark.parametrize("name, min_in_map, min_traversable", [
     ("hdl32_outdoor_scan/251370668.pcd", 0.90, 0.70),      # 32 beams, 64 k points
-    ("ouster128_campus_road/000002.pcd", 0.95, 0.85),      # 128 beams, 208 k points
+    ("ouster128_campus_road/000002.pcd", 0.95, 0.90),      # 128 beams, 208 k points
 ])
 def test_level_ground_of_a_single_scan_is_in_the_map(name, min_in_map, min_traversable):
     cells, in_map, traversable = coverage(name)
@@ -57,15 +57,15 @@ def test_without_bridging_the_rings_leave_gaps():
 @pytest.mark.parametrize("offset", [0, 2])
 def test_a_32_beam_scan_keeps_its_ground_across_the_ring_gaps(offset):
     # The OS1-128 scan thinned by its ring field to every 4th beam (1.4° apart, as an HDL-32's):
-    # ring by ring almost none of its level ground is traversable (each ring is a thin surface, and
-    # a pose between two is a wheel over a gap); across the ring gaps, many times as much (at least
-    # five), and four fifths of it in the map.
+    # ring by ring little of its level ground is traversable (each ring is a thin surface, and a
+    # pose between two is a wheel over a gap); across the ring gaps, many times as much (at least
+    # four), and over 85 % of it in the map.
     name = "ouster128_campus_road/000002.pcd"
     cells, in_map, traversable = coverage(name, every=4, offset=offset)
     _, rings_in_map, rings_traversable = coverage(name, "scan_gaps: {per_range: 0}", every=4, offset=offset)
     assert cells > 200
-    assert in_map >= max(0.80, rings_in_map), (in_map, rings_in_map)
-    assert traversable > max(0.15, 5.0 * rings_traversable), (traversable, rings_traversable)
+    assert in_map >= max(0.85, rings_in_map), (in_map, rings_in_map)
+    assert traversable > max(0.35, 4.0 * rings_traversable), (traversable, rings_traversable)
 
 
 @pytest.mark.parametrize("offset", [0, 4])
@@ -75,7 +75,22 @@ def test_a_16_beam_scan_has_four_fifths_of_its_level_ground_in_the_map(offset):
     cells, in_map, traversable = coverage("ouster128_campus_road/000002.pcd", every=8, offset=offset)
     assert cells > 300
     assert in_map >= 0.80, (cells, in_map, traversable)
-    assert traversable >= 0.15, (cells, in_map, traversable)
+    assert traversable >= 0.20, (cells, in_map, traversable)
+
+
+@pytest.mark.parametrize("name", ["hdl32_outdoor_scan/251370668.pcd", "ouster128_campus_road/000002.pcd"])
+def test_the_ground_returns_lie_inside_their_surfaces(name):
+    # Every return of a ground surface is ground the sensor saw: the map holds it. Where two
+    # surfaces meet, their boundaries are snapped onto the edge line; a line placed inside one of
+    # them (a plane fitted to a narrow strip, border samples a few voxels across) must not cut its
+    # observed ground away. Of the returns on traversable surfaces, at most 1 % lie outside every
+    # surface's boundary (the boundaries are traced on the voxels and simplified to 4 cm).
+    seg = slipnav.segment(slipnav.read_cloud(os.path.join(REALDATA, name)), up="auto")
+    traversable = np.array([s.traversable for s in seg.map.surfaces])
+    ground = (seg.point_surface >= 0) & traversable[np.maximum(seg.point_surface, 0)]
+    assert ground.sum() > 10000
+    outside = seg.map.surfaces_at(seg.points_world[ground, :2]) < 0
+    assert outside.mean() <= 0.01, (ground.sum(), outside.sum())
 
 
 def test_the_block_tops_of_the_drc_field_are_in_the_map():
