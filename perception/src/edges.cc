@@ -48,35 +48,65 @@ bool KeepsMembers(const std::vector<Eigen::Vector3d>& poly, std::size_t i, const
   return true;
 }
 
-// Moves the vertices of boundary `poly` of surface s near the XY line (p, u), within [t0 − m, t1 + m]
-// along it and near_m across, onto it: those on the other surface's side (the closing's overshoot)
-// and those on s's own side (`own_side`, the sign of u × (q − p) there) up to half of s's extent
-// from the line — a strip thinner than twice near_m along the edge (a ring arc between two others)
-// moves its near side to the line, not its far side too. With `members` (s's voxels, world XY
-// sorted by x), a vertex stays where its move would leave one of them outside: the line, from the
-// planes or from border samples up to a few voxels across, can lie inside observed ground, and the
-// map must not lose ground the sensor saw.
-void Snap(const maps::PlanarSurface& s, const Eigen::Vector2d& p, const Eigen::Vector2d& u, double t0, double t1,
-          double near_m, double other_reach, double own_side, const std::vector<Eigen::Vector2d>* members,
-          std::vector<Eigen::Vector3d>* poly) {
+// An edge line as one of its two surfaces snaps onto it: the line (p, u) over [t0, t1], the reach
+// across it on the surface's own side (near_m) and on the other's (other_reach), and which side of
+// the line is the surface's own (`own_side`, the sign of u × (q − p) there).
+struct SnapLine {
+  Eigen::Vector2d p, u;
+  double t0, t1, near_m, other_reach, own_side;
+};
+
+// A vertex of a boundary and the point of the line it moves to.
+struct Move {
+  std::size_t vertex;
+  Eigen::Vector2d to;
+};
+
+// The moves that snap boundary `poly` onto the line: the vertices within [t0 − m, t1 + m] along it
+// and near_m across, those on the other surface's side (the closing's overshoot) and those on the
+// own side up to half of the surface's extent from the line — a strip thinner than twice near_m
+// along the edge (a ring arc between two others) moves its near side to the line, not its far
+// side too. Each vertex's move depends on the line and the vertex alone.
+std::vector<Move> SnapMoves(const std::vector<Eigen::Vector3d>& poly, const SnapLine& l) {
   auto along_across = [&](const Eigen::Vector3d& v) {
-    const Eigen::Vector2d q = v.head<2>() - p;
-    return std::pair{q.dot(u), own_side * (u.x() * q.y() - u.y() * q.x())};
+    const Eigen::Vector2d q = v.head<2>() - l.p;
+    return std::pair{q.dot(l.u), l.own_side * (l.u.x() * q.y() - l.u.y() * q.x())};
   };
-  double extent = 0.0;  // how far s reaches from the line on its own side, along the edge
-  for (const auto& v : *poly) {
+  double extent = 0.0;  // how far the surface reaches from the line on its own side, along the edge
+  for (const auto& v : poly) {
     const auto [t, off] = along_across(v);
-    if (t >= t0 - near_m && t <= t1 + near_m) extent = std::max(extent, off);
+    if (t >= l.t0 - l.near_m && t <= l.t1 + l.near_m) extent = std::max(extent, off);
   }
-  const double own_reach = std::min(near_m, 0.5 * extent);
-  for (std::size_t i = 0; i < poly->size(); ++i) {
-    const auto [t, off] = along_across((*poly)[i]);
-    const double reach_along = off < 0.0 ? other_reach : near_m;
-    if (off > own_reach || off < -other_reach || t < t0 - reach_along || t > t1 + reach_along) continue;
-    const Eigen::Vector2d on = p + t * u;
-    if (members && !KeepsMembers(*poly, i, on, *members)) continue;
-    (*poly)[i] = Eigen::Vector3d(on.x(), on.y(), s.HeightAt(on.x(), on.y()));
+  const double own_reach = std::min(l.near_m, 0.5 * extent);
+  std::vector<Move> moves;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const auto [t, off] = along_across(poly[i]);
+    const double reach_along = off < 0.0 ? l.other_reach : l.near_m;
+    if (off > own_reach || off < -l.other_reach || t < l.t0 - reach_along || t > l.t1 + reach_along) continue;
+    moves.push_back({i, l.p + t * l.u});
   }
+  return moves;
+}
+
+// Applies `moves` to boundary `poly` of surface s, in order. With `members` (s's voxels, world XY
+// sorted by x), a move that would leave one of them outside is refused (to *refused): the line,
+// from the planes or from border samples up to a few voxels across, can lie inside observed
+// ground, and the map must not lose ground the sensor saw.
+void ApplyMoves(const maps::PlanarSurface& s, const std::vector<Move>& moves, const std::vector<Eigen::Vector2d>* members,
+                std::vector<Eigen::Vector3d>* poly, std::vector<Move>* refused) {
+  for (const Move& m : moves) {
+    Eigen::Vector3d& v = (*poly)[m.vertex];
+    if ((v.head<2>() - m.to).squaredNorm() == 0.0) continue;  // on the line already
+    if (members && !KeepsMembers(*poly, m.vertex, m.to, *members)) {
+      refused->push_back(m);
+      continue;
+    }
+    v = Eigen::Vector3d(m.to.x(), m.to.y(), s.HeightAt(m.to.x(), m.to.y()));
+  }
+}
+
+// Drops repeated vertices (moved onto the same point of a line).
+void DropRepeated(std::vector<Eigen::Vector3d>* poly) {
   std::vector<Eigen::Vector3d> clean;
   for (const auto& v : *poly)
     if (clean.empty() || (clean.back() - v).norm() > 1e-9) clean.push_back(v);
@@ -222,9 +252,24 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
                       const std::vector<std::vector<Eigen::Vector2d>>& members_xy,
                       std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
                       std::vector<maps::SurfacePair>* pairs, std::vector<double>* cut_area_m2) {
-  // Each boundary also snapped without keeping its voxels, for the areas the lines cut it to.
+  // Each boundary also snapped without keeping its voxels, for the area the lines cut it to: kept
+  // apart (cut[i]) from the first move refused to it on, the same boundary until then.
   std::vector<std::vector<Eigen::Vector3d>> cut(surfaces->size());
-  for (std::size_t i = 0; i < surfaces->size(); ++i) cut[i] = (*surfaces)[i].boundary_W;
+  auto snap = [&](maps::SurfaceId id, const SnapLine& line) {
+    maps::PlanarSurface& s = (*surfaces)[id];
+    if (!cut[id].empty()) {
+      ApplyMoves(s, SnapMoves(cut[id], line), nullptr, &cut[id], nullptr);
+      DropRepeated(&cut[id]);
+    }
+    std::vector<Move> refused;
+    ApplyMoves(s, SnapMoves(s.boundary_W, line), &members_xy[id], &s.boundary_W, &refused);
+    if (cut[id].empty() && !refused.empty()) {
+      cut[id] = s.boundary_W;
+      ApplyMoves(s, refused, nullptr, &cut[id], nullptr);
+      DropRepeated(&cut[id]);
+    }
+    DropRepeated(&s.boundary_W);
+  };
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
   const double line_tol_m = (r + 1) * g.size;
@@ -336,10 +381,8 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
       int b_left = 0;
       for (const auto& q : part.side_b) b_left += u.x() * (q.y() - p.y()) - u.y() * (q.x() - p.x()) > 0.0 ? 1 : -1;
       const double side_b = b_left >= 0 ? 1.0 : -1.0;
-      Snap(sa, p, u, t0, t1, near_m, other_reach, -side_b, &members_xy[a], &sa.boundary_W);
-      Snap(sb, p, u, t0, t1, near_m, other_reach, side_b, &members_xy[b], &sb.boundary_W);
-      Snap(sa, p, u, t0, t1, near_m, other_reach, -side_b, nullptr, &cut[a]);
-      Snap(sb, p, u, t0, t1, near_m, other_reach, side_b, nullptr, &cut[b]);
+      snap(a, {p, u, t0, t1, near_m, other_reach, -side_b});
+      snap(b, {p, u, t0, t1, near_m, other_reach, side_b});
       if (meets) pairs->push_back({a, b, static_cast<maps::EdgeId>(edges->size())});
       edges->push_back(e);
     };
@@ -348,7 +391,8 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
   }
   for (auto& s : *surfaces) s.area_m2 = PolygonArea3D(s.boundary_W);
   cut_area_m2->resize(cut.size());
-  for (std::size_t i = 0; i < cut.size(); ++i) (*cut_area_m2)[i] = PolygonArea3D(cut[i]);
+  for (std::size_t i = 0; i < cut.size(); ++i)
+    (*cut_area_m2)[i] = cut[i].empty() ? (*surfaces)[i].area_m2 : PolygonArea3D(cut[i]);
 }
 
 }  // namespace slipnav::perception::internal

@@ -438,13 +438,13 @@ void EdgesWithoutSlivers(const internal::VoxelGrid& g, const PerceptionConfig& c
                          std::vector<maps::PlanarSurface>* surfaces, internal::BigVector<std::int32_t>* voxel_surface,
                          std::vector<maps::Edge>* edges, std::vector<maps::SurfacePair>* pairs) {
   internal::EdgeBorders borders = SampleBordersAndCreases(g, *voxel_surface, cc, *surfaces, creases);
+  std::vector<std::vector<Eigen::Vector2d>> members_xy = MemberCentroidsXY(g, *voxel_surface, surfaces->size());
   for (;;) {
     std::vector<maps::PlanarSurface> snapped = *surfaces;
     edges->clear();
     pairs->clear();
     std::vector<double> cut_area_m2;
-    internal::EdgesFromBorders(borders, g, cc, MemberCentroidsXY(g, *voxel_surface, surfaces->size()), &snapped, edges,
-                               pairs, &cut_area_m2);
+    internal::EdgesFromBorders(borders, g, cc, members_xy, &snapped, edges, pairs, &cut_area_m2);
     std::vector<std::int32_t> remap(surfaces->size(), -1);
     std::vector<maps::PlanarSurface> kept;
     for (std::size_t i = 0; i < snapped.size(); ++i) {
@@ -460,6 +460,10 @@ void EdgesWithoutSlivers(const internal::VoxelGrid& g, const PerceptionConfig& c
     for (auto& v : *voxel_surface)
       if (v >= 0) v = remap[v];
     *surfaces = std::move(kept);
+    std::vector<std::vector<Eigen::Vector2d>> kept_xy(surfaces->size());
+    for (std::size_t i = 0; i < remap.size(); ++i)
+      if (remap[i] >= 0) kept_xy[remap[i]] = std::move(members_xy[i]);
+    members_xy = std::move(kept_xy);
     // The samples of the first sweep serve again without the slivers (the sweep over every
     // column is most of the cost), unless a sliver shared a column with two other surfaces.
     if (!internal::RemapBorders(remap, &borders))
