@@ -10,6 +10,8 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "slipnav/common/parallel.h"
+
 namespace slipnav::perception::internal {
 namespace {
 
@@ -60,6 +62,14 @@ struct SnapLine {
 struct Move {
   std::size_t vertex;
   Eigen::Vector2d to;
+};
+
+// An edge of a pair of surfaces, whether it is where they meet, and the lines its two surfaces
+// (edge.surface1, edge.surface2) snap onto.
+struct PairEdge {
+  maps::Edge edge;
+  bool meets;
+  SnapLine line_a, line_b;
 };
 
 // The moves that snap boundary `poly` onto the line: the vertices within [t0 − m, t1 + m] along it
@@ -291,11 +301,14 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
     }
     risers.push_back(rs);
   }
-  for (const auto& [ab, br] : sampled.borders) {
-    if (static_cast<int>(br.mid.size()) < c.min_edge_support) continue;
+  // The edges of one pair of surfaces, from its border samples and the two planes (the boundaries
+  // are not read: the pairs' edges are independent of each other and of the snapping).
+  auto pair_edges = [&](const std::pair<std::int32_t, std::int32_t>& ab, const Border& br) {
+    std::vector<PairEdge> out;
+    if (static_cast<int>(br.mid.size()) < c.min_edge_support) return out;
     const maps::SurfaceId a = ab.first, b = ab.second;  // not a structured binding: clang 14 cannot capture one
-    maps::PlanarSurface& sa = (*surfaces)[a];
-    maps::PlanarSurface& sb = (*surfaces)[b];
+    const maps::PlanarSurface& sa = (*surfaces)[a];
+    const maps::PlanarSurface& sb = (*surfaces)[b];
     auto gap_at = [&](const Eigen::Vector2d& m) { return std::abs(sa.HeightAt(m.x(), m.y()) - sb.HeightAt(m.x(), m.y())); };
     // The planes' intersection line (where they are not near-parallel): direction n_a × n_b, the
     // point of it nearest the border's centre.
@@ -381,14 +394,35 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
       int b_left = 0;
       for (const auto& q : part.side_b) b_left += u.x() * (q.y() - p.y()) - u.y() * (q.x() - p.x()) > 0.0 ? 1 : -1;
       const double side_b = b_left >= 0 ? 1.0 : -1.0;
-      snap(a, {p, u, t0, t1, near_m, other_reach, -side_b});
-      snap(b, {p, u, t0, t1, near_m, other_reach, side_b});
-      if (meets) pairs->push_back({a, b, static_cast<maps::EdgeId>(edges->size())});
-      edges->push_back(e);
+      out.push_back({e, meets, {p, u, t0, t1, near_m, other_reach, -side_b}, {p, u, t0, t1, near_m, other_reach, side_b}});
     };
     emit(meet, true);
     emit(step, false);
+    return out;
+  };
+  // The pairs' edges on threads, then, in the pairs' order, the edges, the pairs and each surface's
+  // lines in the order it meets them; each surface snapped onto its lines in that order on threads
+  // (a snap moves one surface's boundary only): the same maps for any thread count.
+  std::vector<const Border*> border;
+  std::vector<std::pair<std::int32_t, std::int32_t>> ids;
+  for (const auto& [ab, br] : sampled.borders) {
+    ids.push_back(ab);
+    border.push_back(&br);
   }
+  std::vector<std::vector<PairEdge>> found(border.size());
+  ParallelFor(static_cast<std::int64_t>(border.size()), ThreadCount(c.threads),
+              [&](std::int64_t k, int) { found[k] = pair_edges(ids[k], *border[k]); });
+  std::vector<std::vector<SnapLine>> lines(surfaces->size());
+  for (const auto& pair : found)
+    for (const PairEdge& pe : pair) {
+      lines[pe.edge.surface1].push_back(pe.line_a);
+      lines[pe.edge.surface2].push_back(pe.line_b);
+      if (pe.meets) pairs->push_back({pe.edge.surface1, pe.edge.surface2, static_cast<maps::EdgeId>(edges->size())});
+      edges->push_back(pe.edge);
+    }
+  ParallelFor(static_cast<std::int64_t>(surfaces->size()), ThreadCount(c.threads), [&](std::int64_t i, int) {
+    for (const SnapLine& line : lines[i]) snap(static_cast<maps::SurfaceId>(i), line);
+  });
   for (auto& s : *surfaces) s.area_m2 = PolygonArea3D(s.boundary_W);
   cut_area_m2->resize(cut.size());
   for (std::size_t i = 0; i < cut.size(); ++i)
