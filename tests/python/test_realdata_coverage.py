@@ -78,7 +78,8 @@ def test_a_16_beam_scan_has_four_fifths_of_its_level_ground_in_the_map(offset):
     assert traversable >= 0.20, (cells, in_map, traversable)
 
 
-@pytest.mark.parametrize("name", ["hdl32_outdoor_scan/251370668.pcd", "ouster128_campus_road/000002.pcd"])
+@pytest.mark.parametrize("name", ["hdl32_outdoor_scan/251370668.pcd", "ouster128_campus_road/000002.pcd",
+                                  "drc_terrain_med/terrain_med.pcd"])
 def test_the_ground_returns_lie_inside_their_surfaces(name):
     # Every return of a ground surface is ground the sensor saw: the map holds it. Where two
     # surfaces meet, their boundaries are snapped onto the edge line; a line placed inside one of
