@@ -56,16 +56,19 @@ maps::PlanarSurface Strip(double tilt_rad, double y0, double y1) {
   return s;
 }
 
-TEST(EdgeSnapping, AStripAlongAnEdgeKeepsItsFarSide) {
-  // Level ground and a 5° rise meet along the line y = 0: a 0.3 m strip of the level plane south
-  // of it and the rise north of it, each boundary traced a cell (0.2 m) past the line. At 0.2 m
-  // cells the snapping reaches 0.74 m from the line, more than the strip is wide: its near side
-  // goes to the line and its far side stays (4 m × 0.3 m); the rise's overshoot is cut back to it.
+// Surfaces 0 and 1 touching along y = 0 for x in [0, 4] m, one border sample per 0.2 m cell
+// (surface 1's column 0.1 m north), snapped at 0.2 m cells with a 0.44 m neighbourhood:
+// EdgesFromBorders' edges and pairs.
+struct SnappedAlongY0 {
+  std::vector<maps::Edge> edges;
+  std::vector<maps::SurfacePair> pairs;
+};
+SnappedAlongY0 SnapAlongY0(const std::vector<std::vector<Eigen::Vector2d>>& members,
+                           std::vector<maps::PlanarSurface>* surfaces) {
   VoxelGrid g;
   g.size = 0.2;
   PerceptionConfig c;
   c.neighbour_radius_m = 0.44;
-  std::vector<maps::PlanarSurface> surfaces{Strip(0.0, -0.3, 0.2), Strip(5.0 * M_PI / 180.0, -0.2, 2.0)};
   EdgeBorders b;
   Border& br = b.borders[{0, 1}];
   for (double x = 0.1; x < 4.0; x += 0.2) {
@@ -73,14 +76,23 @@ TEST(EdgeSnapping, AStripAlongAnEdgeKeepsItsFarSide) {
     br.side_b.emplace_back(x, 0.1);
   }
   b.crowded.assign(2, 0);
-  std::vector<maps::Edge> edges;
-  std::vector<maps::SurfacePair> pairs;
+  SnappedAlongY0 out;
   std::vector<double> cut_area;
-  EdgesFromBorders(b, g, c, std::vector<std::vector<Eigen::Vector2d>>(2), &surfaces, &edges, &pairs, &cut_area);
-  ASSERT_EQ(edges.size(), 1u);
-  ASSERT_EQ(pairs.size(), 1u);
-  EXPECT_NEAR(edges[0].a_W.y(), 0.0, 1e-9);
-  EXPECT_NEAR(edges[0].b_W.y(), 0.0, 1e-9);
+  EdgesFromBorders(b, g, c, members, surfaces, &out.edges, &out.pairs, &cut_area);
+  return out;
+}
+
+TEST(EdgeSnapping, AStripAlongAnEdgeKeepsItsFarSide) {
+  // Level ground and a 5° rise meet along the line y = 0: a 0.3 m strip of the level plane south
+  // of it and the rise north of it, each boundary traced a cell (0.2 m) past the line. At 0.2 m
+  // cells the snapping reaches 0.74 m from the line, more than the strip is wide: its near side
+  // goes to the line and its far side stays (4 m × 0.3 m); the rise's overshoot is cut back to it.
+  std::vector<maps::PlanarSurface> surfaces{Strip(0.0, -0.3, 0.2), Strip(5.0 * M_PI / 180.0, -0.2, 2.0)};
+  const SnappedAlongY0 r = SnapAlongY0(std::vector<std::vector<Eigen::Vector2d>>(2), &surfaces);
+  ASSERT_EQ(r.edges.size(), 1u);
+  ASSERT_EQ(r.pairs.size(), 1u);
+  EXPECT_NEAR(r.edges[0].a_W.y(), 0.0, 1e-9);
+  EXPECT_NEAR(r.edges[0].b_W.y(), 0.0, 1e-9);
   EXPECT_NEAR(surfaces[0].area_m2, 4.0 * 0.3, 1e-9);
   EXPECT_NEAR(surfaces[1].area_m2, 4.0 * 2.0 / std::cos(5.0 * M_PI / 180.0), 1e-9);
   for (const auto& v : surfaces[0].boundary_W) EXPECT_TRUE(std::abs(v.y()) < 1e-9 || std::abs(v.y() + 0.3) < 1e-9) << v.y();
@@ -92,28 +104,13 @@ TEST(EdgeSnapping, KeepsTheGroundASurfaceObservedBeyondTheEdgeLine) {
   // border samples can lie inside observed ground. The rise's boundary, traced to y = −0.2 with its
   // voxels from y = 0.3, is cut back to the line (4 m × 2 m); the level ground keeps all of its
   // voxels (4 m × 2.2 m), where cutting it to the line would leave a row of them outside.
-  VoxelGrid g;
-  g.size = 0.2;
-  PerceptionConfig c;
-  c.neighbour_radius_m = 0.44;
   std::vector<maps::PlanarSurface> surfaces{Strip(0.0, -2.0, 0.2), Strip(5.0 * M_PI / 180.0, -0.2, 2.0)};
   std::vector<std::vector<Eigen::Vector2d>> members(2);
   for (int i = 0; i < 20; ++i)
     for (int j = 0; j < 20; ++j) members[j <= 10 ? 0 : 1].emplace_back(0.1 + 0.2 * i, -1.9 + 0.2 * j);  // rows to y = 0.1, from 0.3
   for (auto& m : members)
     std::sort(m.begin(), m.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  EdgeBorders b;
-  Border& br = b.borders[{0, 1}];
-  for (double x = 0.1; x < 4.0; x += 0.2) {
-    br.mid.emplace_back(x, 0.0);
-    br.side_b.emplace_back(x, 0.1);
-  }
-  b.crowded.assign(2, 0);
-  std::vector<maps::Edge> edges;
-  std::vector<maps::SurfacePair> pairs;
-  std::vector<double> cut_area;
-  EdgesFromBorders(b, g, c, members, &surfaces, &edges, &pairs, &cut_area);
-  ASSERT_EQ(edges.size(), 1u);
+  ASSERT_EQ(SnapAlongY0(members, &surfaces).edges.size(), 1u);
   EXPECT_NEAR(surfaces[0].area_m2, 4.0 * 2.2, 1e-9);
   EXPECT_NEAR(surfaces[1].area_m2, 4.0 * 2.0 / std::cos(5.0 * M_PI / 180.0), 1e-9);
   for (int k = 0; k < 2; ++k)
