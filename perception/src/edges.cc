@@ -403,15 +403,11 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
   // The pairs' edges on threads, then, in the pairs' order, the edges, the pairs and each surface's
   // lines in the order it meets them; each surface snapped onto its lines in that order on threads
   // (a snap moves one surface's boundary only): the same maps for any thread count.
-  std::vector<const Border*> border;
-  std::vector<std::pair<std::int32_t, std::int32_t>> ids;
-  for (const auto& [ab, br] : sampled.borders) {
-    ids.push_back(ab);
-    border.push_back(&br);
-  }
+  std::vector<decltype(sampled.borders)::const_iterator> border;
+  for (auto it = sampled.borders.begin(); it != sampled.borders.end(); ++it) border.push_back(it);
   std::vector<std::vector<PairEdge>> found(border.size());
   ParallelFor(static_cast<std::int64_t>(border.size()), ThreadCount(c.threads),
-              [&](std::int64_t k, int) { found[k] = pair_edges(ids[k], *border[k]); });
+              [&](std::int64_t k, int) { found[k] = pair_edges(border[k]->first, border[k]->second); });
   std::vector<std::vector<SnapLine>> lines(surfaces->size());
   for (const auto& pair : found)
     for (const PairEdge& pe : pair) {

@@ -415,17 +415,21 @@ internal::EdgeBorders SampleBordersAndCreases(const internal::VoxelGrid& g, cons
   return borders;
 }
 
-// Per surface, its voxels' centroids in world XY, sorted by x (the ground snapping must keep).
+// Per traversable surface, its voxels' centroids in world XY, sorted by x (the ground snapping
+// must keep; only traversable surfaces have edges), each surface's sorted on threads.
 std::vector<std::vector<Eigen::Vector2d>> MemberCentroidsXY(const internal::VoxelGrid& g,
                                                             const internal::BigVector<std::int32_t>& voxel_surface,
-                                                            std::size_t surfaces) {
-  std::vector<std::vector<Eigen::Vector2d>> xy(surfaces);
+                                                            const std::vector<maps::PlanarSurface>& surfaces,
+                                                            int threads) {
+  std::vector<std::vector<Eigen::Vector2d>> xy(surfaces.size());
   for (std::size_t v = 0; v < g.Size(); ++v)
-    if (voxel_surface[v] >= 0) xy[voxel_surface[v]].push_back(g.WorldCentroid(v).head<2>());
-  for (auto& m : xy)
-    std::sort(m.begin(), m.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    if (voxel_surface[v] >= 0 && surfaces[voxel_surface[v]].traversable)
+      xy[voxel_surface[v]].push_back(g.WorldCentroid(v).head<2>());
+  ParallelFor(static_cast<std::int64_t>(xy.size()), ThreadCount(threads), [&](std::int64_t k, int) {
+    std::sort(xy[k].begin(), xy[k].end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
       return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
     });
+  });
   return xy;
 }
 
@@ -438,7 +442,7 @@ void EdgesWithoutSlivers(const internal::VoxelGrid& g, const PerceptionConfig& c
                          std::vector<maps::PlanarSurface>* surfaces, internal::BigVector<std::int32_t>* voxel_surface,
                          std::vector<maps::Edge>* edges, std::vector<maps::SurfacePair>* pairs) {
   internal::EdgeBorders borders = SampleBordersAndCreases(g, *voxel_surface, cc, *surfaces, creases);
-  std::vector<std::vector<Eigen::Vector2d>> members_xy = MemberCentroidsXY(g, *voxel_surface, surfaces->size());
+  std::vector<std::vector<Eigen::Vector2d>> members_xy = MemberCentroidsXY(g, *voxel_surface, *surfaces, cc.threads);
   for (;;) {
     std::vector<maps::PlanarSurface> snapped = *surfaces;
     edges->clear();
