@@ -44,6 +44,10 @@ scan_gaps:                     # a single scan's rings, seen from its sensor (a 
   max_m: 4.0                   # ... and at most this far apart
   crease_max_deg: 10           # a gap between two ground planes this close in tilt that meet inside it is
                                # ground, each plane's up to where they meet (a road's crown); 0: off
+  ramp_max_deg: 10             # ... meeting nowhere inside it, rising away from the sensor: a ramp through
+                               # the rings' facing ends, where they lie on one plane tilted at most this
+                               # from each ring's; 0: off
+  ramp_min_rays: 3             # ... along at least this many rays
 boundary:
   simplify_m: 0.04             # Douglas-Peucker tolerance of the boundary polygons
   close_cells: 2               # morphological closing of each surface's cells (bridges ring gaps)

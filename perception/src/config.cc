@@ -54,6 +54,8 @@ std::vector<Entry> Table(PerceptionConfig& c) {
           {"scan_gaps", "per_range", Kind::kDouble, &c.scan_gap_per_range},
           {"scan_gaps", "max_m", Kind::kDouble, &c.scan_gap_max_m},
           {"scan_gaps", "crease_max_deg", Kind::kDeg, &c.scan_gap_crease_max_rad},
+          {"scan_gaps", "ramp_max_deg", Kind::kDeg, &c.scan_gap_ramp_max_rad},
+          {"scan_gaps", "ramp_min_rays", Kind::kInt, &c.scan_gap_ramp_min_rays},
           {"boundary", "simplify_m", Kind::kDouble, &c.boundary_simplify_m},
           {"boundary", "close_cells", Kind::kInt, &c.boundary_close_cells},
           {"edges", "min_support", Kind::kInt, &c.min_edge_support},
@@ -196,6 +198,10 @@ void ValidatePerceptionConfig(const PerceptionConfig& c) {
   positive(c.scan_gap_max_m, "scan_gaps.max_m");
   if (!(c.scan_gap_crease_max_rad >= 0.0 && c.scan_gap_crease_max_rad <= slip::DegToRad(30.0)))
     throw std::invalid_argument("perception config: scan_gaps.crease_max_deg must be in [0, 30]");
+  if (!(c.scan_gap_ramp_max_rad >= 0.0 && c.scan_gap_ramp_max_rad <= slip::DegToRad(30.0)))
+    throw std::invalid_argument("perception config: scan_gaps.ramp_max_deg must be in [0, 30]");
+  if (c.scan_gap_ramp_min_rays < 2 || c.scan_gap_ramp_min_rays > 1000)
+    throw std::invalid_argument("perception config: scan_gaps.ramp_min_rays must be in [2, 1000]");
   if (c.threads < 0 || c.threads > 1024)
     throw std::invalid_argument("perception config: compute.threads = " + std::to_string(c.threads) +
                                 ": must be in [0, 1024] (0: one per core)");

@@ -323,14 +323,13 @@ RegionParts RegionBoundaries(const internal::VoxelGrid& g, const PerceptionConfi
   return parts;
 }
 
-// Region k's plane, fit statistics, traversability and friction, as a surface without a boundary.
-maps::PlanarSurface RegionSurface(const internal::VoxelGrid& g, const internal::Regions& rg, const PerceptionConfig& c,
-                                  std::size_t k) {
-  const internal::PlaneFit& f = rg.plane[k];
+// A plane fitted to the moments m, its fit statistics, traversability and friction, as a surface
+// without a boundary.
+maps::PlanarSurface RegionSurface(const internal::VoxelGrid& g, const internal::PlaneFit& f, const internal::Moments& m,
+                                  const PerceptionConfig& c) {
   maps::PlanarSurface s;
   s.n_W = f.n;
   s.offset_m = f.d - f.n.dot(g.origin);
-  const internal::Moments& m = rg.moments[k];
   s.inlier_count = static_cast<std::int64_t>(m.n);
   s.fit_rms_m = std::sqrt(f.lambda(0) / m.n);
   // Cov(n) ≈ σ² Σ_{i=1,2} e_i e_iᵀ / s_i, with σ² = s_0 / (N − 3) and s_i the scatter's eigenvalues.
@@ -349,6 +348,28 @@ maps::PlanarSurface RegionSurface(const internal::VoxelGrid& g, const internal::
   return s;
 }
 
+// The ramps across ring gaps (scan_gaps.h), one surface per part of at least the minimum area:
+// the plane through the rings' ends, its RMS the roughness, no returns of its own (inlier_count
+// 0), the friction of the two rings' points.
+void RampSurfaces(const internal::VoxelGrid& g, const internal::Regions& rg, const internal::GapFill& fill,
+                  const PerceptionConfig& c, const PerceptionConfig& cc, std::vector<maps::PlanarSurface>* surfaces) {
+  for (const internal::GapFill::Ramp& ramp : fill.ramps) {
+    internal::Moments m = ramp.ends;
+    m.mu_sum = rg.moments[ramp.inner].mu_sum + rg.moments[ramp.outer].mu_sum;
+    m.mu_n = rg.moments[ramp.inner].mu_n + rg.moments[ramp.outer].mu_n;
+    maps::PlanarSurface s = RegionSurface(g, ramp.plane, m, c);
+    s.inlier_count = 0;
+    RegionParts parts = RegionBoundaries(g, cc, ramp.plane, {}, ramp.cells, s);
+    for (auto& boundary_W : parts.boundaries_W) {
+      if (boundary_W.empty()) continue;
+      maps::PlanarSurface part = s;
+      part.boundary_W = std::move(boundary_W);
+      part.area_m2 = internal::PolygonArea3D(part.boundary_W);
+      if (part.area_m2 >= c.min_area_m2) surfaces->push_back(std::move(part));
+    }
+  }
+}
+
 // The surfaces of the regions, one per part of at least the minimum area, and each voxel's surface
 // (−1: none) into *voxel_surface. A part's surface has its region's plane and statistics, and the
 // points of its own voxels as its inliers.
@@ -365,7 +386,7 @@ std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, con
   std::vector<RegionParts> region_parts(nr);
   ParallelFor(static_cast<std::int64_t>(nr), ThreadCount(cc.threads), [&](std::int64_t k, int) {
     if (!rg.plane[k].valid || members[k].size() < 3) return;
-    regions[k] = RegionSurface(g, rg, c, static_cast<std::size_t>(k));
+    regions[k] = RegionSurface(g, rg.plane[k], rg.moments[k], c);
     region_parts[k] = RegionBoundaries(g, cc, rg.plane[k], members[k], fill.cells[k], regions[k]);
   });
   std::vector<maps::PlanarSurface> surfaces;
@@ -395,6 +416,7 @@ std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, con
       (*voxel_surface)[members[k][i]] = own >= 0 ? own : part_surface.empty() ? -1 : part_surface[0];
     }
   }
+  RampSurfaces(g, rg, fill, c, cc, &surfaces);
   if (surfaces.empty()) throw InputError("no planar surface found (the cloud is too sparse, too noisy, or too small)");
   return surfaces;
 }

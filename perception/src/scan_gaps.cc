@@ -383,14 +383,113 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
   return true;
 }
 
+// A ramp across the gaps `rays` (indices into gaps) from region ka's ring to region kb's, their
+// planes meeting nowhere inside them: the plane through the facing ends of both rings (each gap's
+// two voxels), where it is one — the ends within assign_rms_m of it, each within
+// step_min_height_m — wide along the rings, ground, and tilted at most scan_gap_ramp_max from each
+// ring's plane that is wide enough to mean something. Two rings whose ends lie on no one plane
+// (a kerb whose height changes along them, a car between) leave the gap unobserved.
+bool RampAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const std::vector<GapPair>& gaps,
+                const std::vector<std::size_t>& rays, GapFill::Ramp* ramp) {
+  const std::int32_t ka = r.label[gaps[rays.front()].a], kb = r.label[gaps[rays.front()].b];
+  const bool wide_a = Wide(r.plane[ka], r.moments[ka].n), wide_b = Wide(r.plane[kb], r.moments[kb].n);
+  if (wide_a && wide_b && AngleBetween(r.plane[ka].n, r.plane[kb].n) > c.scan_gap_crease_max_rad) return false;
+  // The ends: the near voxels with no occupied column beyond them on their ray before the gap
+  // (the voxels of a ring's last few columns all lead across it), each with its far voxel; of
+  // several leading to one far voxel, the nearest to it.
+  std::map<std::int32_t, std::int32_t> end_of;  // far voxel → the near ring's end before it
+  for (const std::size_t i : rays) {
+    const Eigen::Vector2d qa = g.Mean(gaps[i].a).head<2>(), qb = g.Mean(gaps[i].b).head<2>();
+    if (gaps[i].start * (qb - qa).norm() > 0.5 * g.size) continue;
+    const auto [it, fresh] = end_of.try_emplace(gaps[i].b, gaps[i].a);
+    if (!fresh && (qa - qb).squaredNorm() < (g.Mean(it->second).head<2>() - qb).squaredNorm()) it->second = gaps[i].a;
+  }
+  if (static_cast<int>(end_of.size()) < c.scan_gap_ramp_min_rays) return false;
+  Moments ends;
+  for (const auto& [b, a] : end_of) {
+    ends.AddPoint(g.Mean(a));
+    ends.AddPoint(g.Mean(b));
+  }
+  const PlaneFit f = FitPlane(ends);
+  if (!f.valid || f.n.z() < std::cos(c.obstacle_slope_rad) || !Wide(f, ends.n)) return false;
+  if (f.MeanSquaredDistance(ends) > c.assign_rms_m * c.assign_rms_m) return false;
+  for (const auto& [b, a] : end_of)
+    for (const std::int32_t v : {a, b})
+      if (std::abs(f.n.dot(g.Mean(v)) + f.d) > c.step_min_height_m) return false;
+  // Ground that falls away beyond a ring's end may be a drop's shadow (its riser hidden from the
+  // sensor), and a drop stays a gap: a ramp only rises, the far ring above the near one's plane
+  // (above its end, where the near ring is an arc whose plane means nothing across it).
+  for (const auto& [b, a] : end_of) {
+    const Eigen::Vector3d qa = g.Mean(a), qb = g.Mean(b);
+    if ((wide_a ? r.plane[ka].n.dot(qb) + r.plane[ka].d : qb.z() - qa.z()) < 0.0) return false;
+  }
+  if ((wide_a && AngleBetween(r.plane[ka].n, f.n) > c.scan_gap_ramp_max_rad) ||
+      (wide_b && AngleBetween(r.plane[kb].n, f.n) > c.scan_gap_ramp_max_rad))
+    return false;
+  ramp->inner = ka;
+  ramp->outer = kb;
+  ramp->plane = f;
+  ramp->ends = ends;
+  return true;
+}
+
+using RegionPair = std::pair<std::int32_t, std::int32_t>;
+
+// The ramps across the gaps `rays` of each (near, far) pair of regions, except between two regions
+// whose planes meet inside the gap along two rays (`creases`: their support, by (lower, higher)
+// id): that is a crease, whatever the other rays say. A ramp covers only what nothing holds — no
+// voxel's column, no gap a region fills — from where the near ring's occupied columns end.
+void AddRamps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const std::vector<GapPair>& gaps,
+              const std::map<RegionPair, std::vector<std::size_t>>& rays, const std::map<RegionPair, int>& creases,
+              GapFill* fill) {
+  std::vector<GapFill::Ramp> ramps;
+  std::vector<const std::vector<std::size_t>*> ramp_rays;
+  for (const auto& [ab, across] : rays) {
+    const auto crease = creases.find({std::min(ab.first, ab.second), std::max(ab.first, ab.second)});
+    if (crease != creases.end() && crease->second >= 2) continue;
+    GapFill::Ramp ramp;
+    if (!RampAcross(g, c, r, gaps, across, &ramp)) continue;
+    ramps.push_back(std::move(ramp));
+    ramp_rays.push_back(&across);
+  }
+  if (ramps.empty()) return;
+  // The ramps' cells in unobserved columns, then those a region's gap fill holds struck off
+  // (looked up in the ramps' few cells, sorted, not the other way round).
+  const auto before = [](const Eigen::Vector2i& x, const Eigen::Vector2i& y) {
+    return x.x() < y.x() || (x.x() == y.x() && x.y() < y.y());
+  };
+  std::vector<std::pair<Eigen::Vector2i, std::size_t>> candidates;  // (cell, ramp)
+  for (std::size_t k = 0; k < ramps.size(); ++k) {
+    std::vector<Eigen::Vector2i> ring, cells;
+    for (const std::size_t i : *ramp_rays[k]) SegmentCells(g, gaps[i].a, gaps[i].b, gaps[i].start, &ring, &cells);
+    for (const Eigen::Vector2i& q : cells)
+      if (g.columns.Find(q.x(), q.y()) < 0) candidates.emplace_back(q, k);
+  }
+  std::sort(candidates.begin(), candidates.end(), [&](const auto& x, const auto& y) {
+    return before(x.first, y.first) || (x.first == y.first && x.second < y.second);
+  });
+  std::vector<char> held(candidates.size(), 0);
+  const auto cell_before = [&](const auto& x, const Eigen::Vector2i& q) { return before(x.first, q); };
+  for (const auto& cells : fill->cells)
+    for (const Eigen::Vector2i& q : cells)
+      for (auto it = std::lower_bound(candidates.begin(), candidates.end(), q, cell_before);
+           it != candidates.end() && it->first == q; ++it)
+        held[it - candidates.begin()] = 1;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (!held[i]) ramps[candidates[i].second].cells.push_back(candidates[i].first);
+  for (GapFill::Ramp& ramp : ramps)
+    if (!ramp.cells.empty()) fill->ramps.push_back(std::move(ramp));
+}
+
 // The ground of ring gaps: within one region where both voxels lie on each other's plane; between
 // two regions, where their planes meet inside the gap or one is a ring arc on the other's plane
-// (CreaseAcross), along at least two rays.
+// (CreaseAcross), along at least two rays; else a ramp between them (RampAcross).
 void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const std::vector<GapPair>& gaps,
               GapFill* fill) {
   std::vector<double> crease(gaps.size(), -1.0);
   std::vector<char> meet(gaps.size(), 0);
-  std::map<std::pair<std::int32_t, std::int32_t>, int> support;
+  std::map<RegionPair, int> support;
+  std::map<RegionPair, std::vector<std::size_t>> ramp_rays;  // by (near, far) region
   for (std::size_t i = 0; i < gaps.size(); ++i) {
     const GapPair& p = gaps[i];
     const std::int32_t ka = r.label[p.a], kb = r.label[p.b];
@@ -399,6 +498,8 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
     } else if (bool m = false; CreaseAcross(g, c, r, p, &crease[i], &m)) {
       meet[i] = m;
       ++support[{std::min(ka, kb), std::max(ka, kb)}];
+    } else if (ka >= 0 && kb >= 0 && c.scan_gap_ramp_max_rad > 0.0) {
+      ramp_rays[{ka, kb}].push_back(i);
     }
   }
   for (std::size_t i = 0; i < gaps.size(); ++i) {
@@ -410,6 +511,7 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
     const Eigen::Vector2d qa = g.Mean(gaps[i].a).head<2>(), qb = g.Mean(gaps[i].b).head<2>();
     fill->creases.push_back({gaps[i].a, gaps[i].b, qa + crease[i] * (qb - qa)});
   }
+  AddRamps(g, c, r, gaps, ramp_rays, support, fill);
 }
 
 }  // namespace

@@ -20,6 +20,16 @@ struct GapFill {
     Eigen::Vector2d at;
   };
   std::vector<Crease> creases;
+  /// Unobserved ground between the facing ends of two rings on different planes that meet nowhere
+  /// inside the gap: the plane through both ends (a ramp between them), its cells. It holds no
+  /// return of its own.
+  struct Ramp {
+    std::int32_t inner, outer;  ///< the regions on its near and far side, seen from the sensor
+    PlaneFit plane;             ///< grid coordinates
+    Moments ends;               ///< the rings' end voxels (their centroids, one point each)
+    std::vector<Eigen::Vector2i> cells;
+  };
+  std::vector<Ramp> ramps;
 };
 
 /// The range-adaptive neighbourhood of a single scan: each voxel also has, as a neighbour, the
@@ -42,7 +52,10 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
 /// have returned from below, between them). Between two regions on different ground planes within
 /// scan_gap_crease_max of each other that meet inside the gap (on two rays or more), the cells up
 /// to the line where they meet are each plane's; next to a ring arc alone on a wide region's plane
-/// they are that region's. A merged set of regions keeps its lowest id; the
+/// they are that region's. Between two regions on different planes that meet nowhere inside the
+/// gap, along scan_gap_ramp_min_rays rays or more, the cells are a ramp's (GapFill::Ramp) where
+/// the ends of both rings lie on one plane within assign_rms_m (each within step_min_height_m)
+/// that tilts at most scan_gap_ramp_max from each of them. A merged set of regions keeps its lowest id; the
 /// others are left empty. Outliers are no returns: the ray goes on past them.
 GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, Regions* r);
 

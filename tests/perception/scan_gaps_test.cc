@@ -83,15 +83,18 @@ TEST(ScanGaps, AGapWhereTwoPlanesMeetIsEachPlanesGroundUpToTheirLine) {
 }
 
 TEST(ScanGaps, NoGroundAcrossAGapTooSteepAChangeOrAStep) {
-  {  // the slope changes by more than crease_max
+  {  // the slope changes by more than crease_max (and no ramp is taken instead)
     Scene s = TwoPlanes(0.0);
-    const GapFill fill = BridgeScanGaps(s.g, Config(5.0), Eigen::Vector2d::Zero(), &s.r);
-    EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty());
+    PerceptionConfig c = Config(5.0);
+    c.scan_gap_ramp_max_rad = 0.0;
+    const GapFill fill = BridgeScanGaps(s.g, c, Eigen::Vector2d::Zero(), &s.r);
+    EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty() && fill.ramps.empty());
   }
-  {  // raised 0.2 m: the planes meet at x = 5.37 m, under the level patch, 11 cm apart at its edge
+  {  // raised 0.2 m: the planes meet at x = 5.37 m, under the level patch, 11 cm apart at its edge;
+     // a ramp from the patch's end (x ≈ 5.9 m, z = 0) to the rise's (7.1 m, 0.30 m) would tilt 14°
     Scene s = TwoPlanes(0.2);
     const GapFill fill = BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r);
-    EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty());
+    EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty() && fill.ramps.empty());
   }
 }
 
@@ -122,6 +125,77 @@ TEST(ScanGaps, AGapUpToARingArcOnAWidePlaneIsThatPlanesGround) {
     Scene s = PatchAndArc(0.06);
     const GapFill fill = BridgeScanGaps(s.g, c, Eigen::Vector2d::Zero(), &s.r);
     EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty());
+  }
+}
+
+// The level ground and, beyond the gap, ground over x ∈ [7, 9] m at height h_m + twist · y: level
+// and parallel to the first (twist 0), or rolled about x.
+Scene ParallelBeyond(double h_m, double twist) {
+  std::vector<Eigen::Vector3f> pts = LevelGroundAnd(7.0, 7.0, 0.04, [](double) { return 0.0; });
+  for (double y = -1.0; y < 1.0; y += 0.04)
+    for (double x = 7.0; x < 9.0; x += 0.04) pts.emplace_back(x, y, h_m + twist * y);
+  return Scene(pts);
+}
+
+TEST(ScanGaps, AGapBetweenParallelPlanesIsARampThroughTheRingsEnds) {
+  // Level at z = 0 to x = 6 m and level at z = 0.1 m from x = 7 m: the planes never meet. The
+  // ends of the two patches along each ray are the last and first voxel columns, their centroids
+  // at x = 5.88 m and 7.08 m (the points every 4 cm over each 0.2 m column), so the ramp through
+  // them rises 0.1 m over 1.2 m: atan(0.1 / 1.2) = 4.76° about y.
+  Scene s = ParallelBeyond(0.1, 0.0);
+  const GapFill fill = BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r);
+  EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty());
+  ASSERT_EQ(fill.ramps.size(), 1u);
+  const GapFill::Ramp& ramp = fill.ramps[0];
+  EXPECT_EQ(ramp.inner, 0);
+  EXPECT_EQ(ramp.outer, 1);
+  const Eigen::Vector3d n_expected = Eigen::Vector3d(-0.1, 0.0, 1.2).normalized();
+  EXPECT_LT(std::acos(std::min(1.0, ramp.plane.n.dot(n_expected))), 0.2 * M_PI / 180.0) << ramp.plane.n.transpose();
+  // Its height (world frame) at the two ends: 0 and 0.1 m.
+  const auto height = [&](double x_W) {
+    const Eigen::Vector3d q = Eigen::Vector3d(x_W, 0.0, 0.0) - s.g.origin;
+    return s.g.origin.z() - (ramp.plane.n.x() * q.x() + ramp.plane.n.y() * q.y() + ramp.plane.d) / ramp.plane.n.z();
+  };
+  EXPECT_NEAR(height(5.88), 0.0, 0.005);
+  EXPECT_NEAR(height(7.08), 0.1, 0.005);
+  // Its cells lie in the gap, from the level patch's end to the far patch, along the 2 m width.
+  ASSERT_FALSE(ramp.cells.empty());
+  double y_min = 1e9, y_max = -1e9;
+  for (const auto& q : ramp.cells) {
+    EXPECT_GT(s.X(q), 6.0) << q.transpose();
+    EXPECT_LT(s.X(q), 7.1) << q.transpose();
+    const double y = s.g.origin.y() + (q.y() + 0.5) * s.g.size;
+    y_min = std::min(y_min, y), y_max = std::max(y_max, y);
+  }
+  EXPECT_GT(y_max - y_min, 1.4);
+}
+
+TEST(ScanGaps, NoRampWhereTheGroundFallsAwayTiltsTooFarOrTheRingsEndsAreNoPlane) {
+  {  // 0.1 m down: the ground falls away beyond the level patch's end, as behind a drop whose
+     // riser the sensor cannot see; its shadow stays a gap
+    Scene s = ParallelBeyond(-0.1, 0.0);
+    EXPECT_TRUE(BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r).ramps.empty());
+  }
+  {  // 0.25 m up: the ramp would tilt atan(0.25 / 1.2) = 11.8° from both patches, over ramp_max (10°)
+    Scene s = ParallelBeyond(0.25, 0.0);
+    EXPECT_TRUE(BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r).ramps.empty());
+  }
+  {  // ... within ramp_max 12°
+    Scene s = ParallelBeyond(0.25, 0.0);
+    PerceptionConfig c = Config(10.0);
+    c.scan_gap_ramp_max_rad = 12.0 * M_PI / 180.0;
+    EXPECT_EQ(BridgeScanGaps(s.g, c, Eigen::Vector2d::Zero(), &s.r).ramps.size(), 1u);
+  }
+  // The far patch 0.15 m up and rolled about x (z = 0.15 + k y): its end line and the level patch's
+  // are skew, and the best plane through both leaves them ±k/2 off at the sides (y = ±1 m), an
+  // RMS of k/2 · 0.58; never within a step (4 cm) of the level plane, so no crease.
+  {  // k = 0.06: ±3 cm, RMS 1.7 cm: one plane within assign_rms_m (2.5 cm)
+    Scene s = ParallelBeyond(0.15, 0.06);
+    EXPECT_EQ(BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r).ramps.size(), 1u);
+  }
+  {  // k = 0.1: ±5 cm, RMS 2.9 cm: no plane
+    Scene s = ParallelBeyond(0.15, 0.1);
+    EXPECT_TRUE(BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r).ramps.empty());
   }
 }
 

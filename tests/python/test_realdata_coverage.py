@@ -101,3 +101,66 @@ def test_the_block_tops_of_the_drc_field_are_in_the_map():
     tops = flat_cells(seg.points_world, 0.05, 25.0, 0.01)
     assert len(tops) > 2000
     assert (seg.map.surfaces_at(tops) >= 0).mean() >= 0.90
+
+
+def bridged_ground_error(seg, full_points, cell=0.1, radius=20.0):
+    """Over the 0.1 m cells within `radius` of the sensor under a traversable surface of `seg`'s map
+    with no return of `seg` in the cell or its eight neighbours (ground the map bridges), where
+    `full_points` (the same place seen densely, in the same frame) has returns: per cell, whether
+    the surface there is a ramp (a surface with no return of its own) and the largest height
+    difference between those returns and the surface."""
+    def keys(xy):
+        ij = np.floor(xy / cell).astype(np.int64)
+        return ij[:, 0] * 1_000_003 + ij[:, 1]
+    c = np.arange(-radius, radius, cell) + 0.5 * cell
+    q = np.stack(np.meshgrid(c, c), axis=-1).reshape(-1, 2)
+    q = q[np.hypot(q[:, 0], q[:, 1]) <= radius]
+    surfaces = seg.map.surfaces
+    sid = seg.map.surfaces_at(q)
+    traversable = np.array([s.traversable for s in surfaces])
+    q, sid = q[(sid >= 0) & traversable[np.maximum(sid, 0)]], sid[(sid >= 0) & traversable[np.maximum(sid, 0)]]
+    seen = set(keys(seg.points_world[:, :2]))
+    near = np.zeros(len(q), dtype=bool)
+    for dx in (-cell, 0.0, cell):
+        for dy in (-cell, 0.0, cell):
+            near |= np.isin(keys(q + [dx, dy]), list(seen))
+    q, sid = q[~near], sid[~near]
+    normal = np.array([surfaces[k].normal for k in sid])
+    offset = np.array([surfaces[k].offset_m for k in sid])
+    height = -(normal[:, 0] * q[:, 0] + normal[:, 1] * q[:, 1] + offset) / normal[:, 2]
+    index = {k: i for i, k in enumerate(keys(q))}
+    worst = np.full(len(q), -1.0)
+    for k, z in zip(keys(full_points[:, :2]), full_points[:, 2]):
+        i = index.get(k)
+        if i is not None:
+            worst[i] = max(worst[i], abs(z - height[i]))
+    has = worst >= 0.0
+    ramp = np.array([surfaces[k].inlier_count == 0 for k in sid])
+    return ramp[has], worst[has]
+
+
+@pytest.mark.parametrize("every, offset", [(4, 0), (4, 2), (8, 0), (8, 4)])
+def test_the_ground_a_thinned_scan_bridges_is_where_the_full_scan_saw_it(every, offset):
+    # The OS1-128 scan thinned to 32 or 16 beams leaves most of its ground between rings unobserved;
+    # the full scan saw it. Where the thinned map bridges a ring gap — one plane across it, or a ramp
+    # through the ends of two rings on different planes that meet nowhere inside it — the full
+    # scan's returns lie within 10 cm of the bridged surface in nine cells of ten or more (both in
+    # the frame the full scan is levelled by). The ramps add traversable ground.
+    name = os.path.join(REALDATA, "ouster128_campus_road/000002.pcd")
+    points, report = slipnav.read_cloud(name, return_report=True)
+    full = slipnav.segment(points, up="auto")
+    up = ",".join(repr(float(x)) for x in full.up_in_cloud)
+    thinned = points[report["ring"] % every == offset]
+    seg = slipnav.segment(thinned, up=up)
+    ramp, worst = bridged_ground_error(seg, full.points_world)
+    assert ramp.sum() > 100 and (~ramp).sum() > 4000, (ramp.sum(), (~ramp).sum())
+    assert (worst[ramp] <= 0.1).mean() >= 0.85, np.percentile(worst[ramp], [50, 90])
+    assert (worst[~ramp] <= 0.1).mean() >= 0.90, np.percentile(worst[~ramp], [50, 90])
+
+    cells = level_ground_cells(seg.points_world, (0.0, 0.0))
+    no_ramps = slipnav.segment(thinned, up=up, config_yaml="scan_gaps: {ramp_max_deg: 0}")
+    with_ramps = traversable_somewhere(slipnav.Evaluator(seg.map, occupancy=seg.occupancy,
+                                                         occupancy_resolution_m=seg.occupancy_resolution_m), cells)
+    without = traversable_somewhere(slipnav.Evaluator(no_ramps.map, occupancy=no_ramps.occupancy,
+                                                      occupancy_resolution_m=no_ramps.occupancy_resolution_m), cells)
+    assert with_ramps.mean() > without.mean() + 0.01, (with_ramps.mean(), without.mean())

@@ -28,7 +28,7 @@ struct PlanarSurface {
   double offset_m{0.0};                           ///< d of n·p + d = 0 [m]
   std::vector<Eigen::Vector3d> boundary_W;        ///< polygon on the plane, counter-clockwise seen from above [m]
   double area_m2{0.0};                            ///< area of the boundary polygon (on the plane) [m²]
-  std::int64_t inlier_count{0};                   ///< points of the cloud fitted (0 for analytic scenes)
+  std::int64_t inlier_count{0};                   ///< points of the cloud fitted (0 for analytic scenes, and for a ring gap's ramp)
   double fit_rms_m{0.0};                          ///< RMS of the point-to-plane distances [m]
   Eigen::Matrix3d normal_covariance{Eigen::Matrix3d::Zero()};  ///< covariance of n_W [1]
   double mu_s{0.6};                               ///< static friction coefficient [1]

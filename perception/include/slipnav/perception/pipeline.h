@@ -85,6 +85,11 @@ struct PerceptionConfig {
   /// plane's up to where they meet (a road's crown, a change of slope), and a point of the edge
   /// between them; 0 disables it.
   double scan_gap_crease_max_rad{DegToRad(10.0)};
+  /// A ring gap between two ground planes that meet nowhere inside it, along this many rays or
+  /// more, is a ramp where the facing ends of both rings lie on one plane (within assign_rms_m,
+  /// each within step_min_height_m) tilted at most scan_gap_ramp_max from each ring's; 0 disables it.
+  double scan_gap_ramp_max_rad{DegToRad(10.0)};
+  int scan_gap_ramp_min_rays{3};
   // boundaries and edges
   double boundary_simplify_m{0.04};  ///< Douglas–Peucker tolerance
   int boundary_close_cells{2};       ///< morphological closing (bridges ring gaps) [cells]
