@@ -7,7 +7,9 @@ where the robot stands validly in one of 8 headings, with the ring gaps bridged 
 with the rings alone (`scan_gaps: {per_range: 0}`), the poses evaluated by the paper's model
 and by the contact-set margin (`contact_set=True`: also the diagonal splits and the wheels on
 three surfaces); the OS1-128 scan also thinned by its ring
-field to 64, 32 and 16 beams (two choices of beams each).
+field to 64, 32 and 16 beams (two choices of beams each); the 32- and 16-beam thinnings, levelled by
+the full scan's up direction, also against the full scan's map: the share of their level cells the
+full scan's map makes traversable.
 
 Generated scenes: one scan of each from its first sensor position, 1 m above the ground, by each
 real LiDAR model (segmented with the sensor's position given); the share of the true traversable
@@ -58,6 +60,22 @@ def real_scan(path, config_yaml, every=1, offset=0):
                            contact_set=True)
     return (len(cells), (seg.map.surfaces_at(cells) >= 0).mean(), traversable_somewhere(ev, cells).mean(),
             traversable_somewhere(cs, cells).mean())
+
+
+def thinned_against_full(path, every, offset):
+    """A thinned scan levelled by the full scan's up direction: its level cells, the share
+    traversable on its own map, and the share traversable on the full scan's map (the same place
+    seen by all 128 beams: how much of that ground the denser sensor finds drivable)."""
+    points, report = slipnav.read_cloud(path, return_report=True)
+    full = slipnav.segment(points, up="auto")
+    up = ",".join(repr(float(x)) for x in full.up_in_cloud)
+    seg = slipnav.segment(points[report["ring"] % every == offset], up=up)
+    cells = level_ground_cells(seg.points_world, (0.0, 0.0))
+    own = traversable_somewhere(slipnav.Evaluator(seg.map, occupancy=seg.occupancy,
+                                                  occupancy_resolution_m=seg.occupancy_resolution_m), cells)
+    dense = traversable_somewhere(slipnav.Evaluator(full.map, occupancy=full.occupancy,
+                                                    occupancy_resolution_m=full.occupancy_resolution_m), cells)
+    return len(cells), own.mean(), dense.mean()
 
 
 WHEELS_C = np.array([[0.209, 0.199], [0.209, -0.199], [-0.191, 0.199], [-0.191, -0.199]])  # Lazaro, FL..RR
@@ -214,6 +232,12 @@ def main():
                 name = f"  ... rings {offset} mod {every} ({128 // every} beams)"
                 print(f"{name:36s} {n:11d}  {100 * m0:5.1f} % -> {100 * m1:5.1f} %              "
                       f"{100 * t0:5.1f} % -> {100 * t1:5.1f} %      {100 * c0:5.1f} % -> {100 * c1:5.1f} %")
+        print("\nthe thinned scans levelled as the full scan  level cells  traversable  ... on the full scan's map")
+        for every in (4, 8):
+            for offset in (0, every // 2):
+                n, own, dense = thinned_against_full(path, every, offset)
+                name = f"  rings {offset} mod {every} ({128 // every} beams)"
+                print(f"{name:44s} {n:11d}  {100 * own:9.1f} %  {100 * dense:9.1f} %")
     print("\ngenerated scene  sensor   covered  beyond the blind circle  of the ground seen (its share)"
           "  worst ground normal")
     for name, _ in slipnav.scenes.catalogue():
