@@ -50,10 +50,11 @@ bool ContainsXY(const std::vector<Eigen::Vector3d>& poly, double x, double y) {
   bool inside = false;
   for (size_t i = 0, j = n - 1; i < n; j = i++) {
     const double xi = poly[i].x(), yi = poly[i].y(), xj = poly[j].x(), yj = poly[j].y();
-    // On the edge counts as inside.
-    const double cross = (xj - xi) * (y - yi) - (yj - yi) * (x - xi);
-    if (std::abs(cross) <= 1e-12 * (1.0 + std::hypot(xj - xi, yj - yi)) && x >= std::min(xi, xj) - 1e-12 &&
-        x <= std::max(xi, xj) + 1e-12 && y >= std::min(yi, yj) - 1e-12 && y <= std::max(yi, yj) + 1e-12)
+    // On the edge counts as inside (the box first: a point lies in the boxes of few edges, and the
+    // length's hypot is the dearest part of the test).
+    if (x >= std::min(xi, xj) - 1e-12 && x <= std::max(xi, xj) + 1e-12 && y >= std::min(yi, yj) - 1e-12 &&
+        y <= std::max(yi, yj) + 1e-12 &&
+        std::abs((xj - xi) * (y - yi) - (yj - yi) * (x - xi)) <= 1e-12 * (1.0 + std::hypot(xj - xi, yj - yi)))
       return true;
     if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) inside = !inside;
   }
