@@ -383,20 +383,18 @@ bool CreaseAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& 
   return true;
 }
 
-// A ramp across the gaps `rays` (indices into gaps) from region ka's ring to region kb's, their
-// planes meeting nowhere inside them: the plane through the facing ends of both rings (each gap's
-// two voxels), where it is one — the ends within assign_rms_m of it, each within
-// step_min_height_m — wide along the rings, ground, and tilted at most scan_gap_ramp_max from each
-// ring's plane that is wide enough to mean something. Two rings whose ends lie on no one plane
-// (a kerb whose height changes along them, a car between) leave the gap unobserved.
-bool RampAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const std::vector<GapPair>& gaps,
-                const std::vector<std::size_t>& rays, GapFill::Ramp* ramp) {
-  const std::int32_t ka = r.label[gaps[rays.front()].a], kb = r.label[gaps[rays.front()].b];
-  const bool wide_a = Wide(r.plane[ka], r.moments[ka].n), wide_b = Wide(r.plane[kb], r.moments[kb].n);
-  if (wide_a && wide_b && AngleBetween(r.plane[ka].n, r.plane[kb].n) > c.scan_gap_crease_max_rad) return false;
-  // The ends: the near voxels with no occupied column beyond them on their ray before the gap
-  // (the voxels of a ring's last few columns all lead across it), each with its far voxel; of
-  // several leading to one far voxel, the nearest to it.
+// A ring's end before a gap and the voxel beyond it (their centroids in grid coordinates).
+struct RingEnd {
+  std::int32_t a, b;
+  Eigen::Vector3d qa, qb;
+};
+
+// The ends across the gaps `rays` (indices into gaps) of one pair of regions, in the order of
+// their azimuth about the sensor (grid XY): the near voxels with no occupied column beyond them on
+// their ray before the gap (the voxels of a ring's last few columns all lead across it), each with
+// its far voxel; of several leading to one far voxel, the nearest to it.
+std::vector<RingEnd> RingEnds(const VoxelGrid& g, const std::vector<GapPair>& gaps, const std::vector<std::size_t>& rays,
+                              const Eigen::Vector2d& sensor) {
   std::map<std::int32_t, std::int32_t> end_of;  // far voxel → the near ring's end before it
   for (const std::size_t i : rays) {
     const Eigen::Vector2d qa = g.Mean(gaps[i].a).head<2>(), qb = g.Mean(gaps[i].b).head<2>();
@@ -404,53 +402,127 @@ bool RampAcross(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r,
     const auto [it, fresh] = end_of.try_emplace(gaps[i].b, gaps[i].a);
     if (!fresh && (qa - qb).squaredNorm() < (g.Mean(it->second).head<2>() - qb).squaredNorm()) it->second = gaps[i].a;
   }
-  if (static_cast<int>(end_of.size()) < c.scan_gap_ramp_min_rays) return false;
-  Moments ends;
+  std::vector<std::pair<double, RingEnd>> by_azimuth;
   for (const auto& [b, a] : end_of) {
-    ends.AddPoint(g.Mean(a));
-    ends.AddPoint(g.Mean(b));
+    const RingEnd e{a, b, g.Mean(a), g.Mean(b)};
+    const Eigen::Vector2d d = e.qb.head<2>() - sensor;
+    by_azimuth.push_back({std::atan2(d.y(), d.x()), e});
   }
-  const PlaneFit f = FitPlane(ends);
-  if (!f.valid || f.n.z() < std::cos(c.obstacle_slope_rad) || !Wide(f, ends.n)) return false;
-  if (f.MeanSquaredDistance(ends) > c.assign_rms_m * c.assign_rms_m) return false;
-  for (const auto& [b, a] : end_of)
-    for (const std::int32_t v : {a, b})
-      if (std::abs(f.n.dot(g.Mean(v)) + f.d) > c.step_min_height_m) return false;
+  if (by_azimuth.empty()) return {};
+  // Azimuths from the first end's, so that an arc across the −x axis stays in one piece.
+  const double first = by_azimuth.front().first;
+  for (auto& [az, e] : by_azimuth) az = std::remainder(az - first, 2.0 * M_PI);
+  std::stable_sort(by_azimuth.begin(), by_azimuth.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<RingEnd> ends;
+  for (const auto& [az, e] : by_azimuth) ends.push_back(e);
+  return ends;
+}
+
+// Whether the ends [begin, end) lie on one plane `f` of `m`, their moments: within assign_rms_m,
+// each within step_min_height_m.
+bool EndsOnOnePlane(const PerceptionConfig& c, const std::vector<RingEnd>& ends, std::size_t begin, std::size_t end,
+                    const Moments& m, PlaneFit* f) {
+  *f = FitPlane(m);
+  if (!f->valid || f->MeanSquaredDistance(m) > c.assign_rms_m * c.assign_rms_m) return false;
+  for (std::size_t k = begin; k < end; ++k)
+    for (const Eigen::Vector3d& q : {ends[k].qa, ends[k].qb})
+      if (std::abs(f->n.dot(q) + f->d) > c.step_min_height_m) return false;
+  return true;
+}
+
+// The runs of consecutive ends along the rings that lie on one plane, each grown end by end as
+// long as they do: [begin, end) of `ends`.
+std::vector<std::pair<std::size_t, std::size_t>> PlanarRuns(const PerceptionConfig& c, const std::vector<RingEnd>& ends) {
+  std::vector<std::pair<std::size_t, std::size_t>> runs;
+  std::size_t begin = 0;
+  Moments m;
+  PlaneFit f;
+  for (std::size_t k = 0; k <= ends.size(); ++k) {
+    bool extend = k < ends.size() && k > begin;
+    if (extend && k - begin >= 2) {  // three ends or more: do they still lie on one plane?
+      Moments grown = m;
+      grown.AddPoint(ends[k].qa);
+      grown.AddPoint(ends[k].qb);
+      extend = EndsOnOnePlane(c, ends, begin, k + 1, grown, &f);
+    }
+    if (!extend && k > begin) {
+      runs.emplace_back(begin, k);
+      begin = k;
+      m = Moments{};
+    }
+    if (k < ends.size()) {
+      m.AddPoint(ends[k].qa);
+      m.AddPoint(ends[k].qb);
+    }
+  }
+  return runs;
+}
+
+// A ramp across the ends [begin, end) from region ka's ring to region kb's, their planes within
+// scan_gap_crease_max of each other (where both are wide enough to mean something) and meeting
+// nowhere inside the gap: the plane through the ends, where they lie on one (EndsOnOnePlane), wide
+// along the rings, ground, rising away from the sensor, and tilted at most scan_gap_ramp_max from
+// each ring's plane that means something.
+bool RampAcross(const PerceptionConfig& c, const Regions& r, std::int32_t ka, std::int32_t kb,
+                const std::vector<RingEnd>& ends, std::size_t begin, std::size_t end, GapFill::Ramp* ramp) {
+  if (static_cast<int>(end - begin) < c.scan_gap_ramp_min_rays) return false;
+  const bool wide_a = Wide(r.plane[ka], r.moments[ka].n), wide_b = Wide(r.plane[kb], r.moments[kb].n);
+  Moments m;
+  for (std::size_t k = begin; k < end; ++k) {
+    m.AddPoint(ends[k].qa);
+    m.AddPoint(ends[k].qb);
+  }
+  PlaneFit f;
+  if (!EndsOnOnePlane(c, ends, begin, end, m, &f) || f.n.z() < std::cos(c.obstacle_slope_rad) || !Wide(f, m.n))
+    return false;
   // Ground that falls away beyond a ring's end may be a drop's shadow (its riser hidden from the
   // sensor), and a drop stays a gap: a ramp only rises, the far ring above the near one's plane
   // (above its end, where the near ring is an arc whose plane means nothing across it).
-  for (const auto& [b, a] : end_of) {
-    const Eigen::Vector3d qa = g.Mean(a), qb = g.Mean(b);
-    if ((wide_a ? r.plane[ka].n.dot(qb) + r.plane[ka].d : qb.z() - qa.z()) < 0.0) return false;
-  }
+  for (std::size_t k = begin; k < end; ++k)
+    if ((wide_a ? r.plane[ka].n.dot(ends[k].qb) + r.plane[ka].d : ends[k].qb.z() - ends[k].qa.z()) < 0.0) return false;
   if ((wide_a && AngleBetween(r.plane[ka].n, f.n) > c.scan_gap_ramp_max_rad) ||
       (wide_b && AngleBetween(r.plane[kb].n, f.n) > c.scan_gap_ramp_max_rad))
     return false;
   ramp->inner = ka;
   ramp->outer = kb;
   ramp->plane = f;
-  ramp->ends = ends;
+  ramp->ends = m;
   return true;
 }
 
 using RegionPair = std::pair<std::int32_t, std::int32_t>;
 
-// The ramps across the gaps `rays` of each (near, far) pair of regions, except between two regions
-// whose planes meet inside the gap along two rays (`creases`: their support, by (lower, higher)
-// id): that is a crease, whatever the other rays say. A ramp covers only what nothing holds — no
-// voxel's column, no gap a region fills — from where the near ring's occupied columns end.
-void AddRamps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const std::vector<GapPair>& gaps,
-              const std::map<RegionPair, std::vector<std::size_t>>& rays, const std::map<RegionPair, int>& creases,
-              GapFill* fill) {
+// The ramps across the gaps `rays` of each (near, far) pair of regions, run by run along the rings
+// (PlanarRuns), except between two regions whose planes meet inside the gap along two rays
+// (`creases`: their support, by (lower, higher) id) — a crease, whatever the other rays say — or
+// are farther apart than scan_gap_crease_max. A ramp covers only what nothing holds — no voxel's
+// column, no gap a region fills — from where the near ring's occupied columns end.
+void AddRamps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const Eigen::Vector2d& sensor,
+              const std::vector<GapPair>& gaps, const std::map<RegionPair, std::vector<std::size_t>>& rays,
+              const std::map<RegionPair, int>& creases, GapFill* fill) {
   std::vector<GapFill::Ramp> ramps;
-  std::vector<const std::vector<std::size_t>*> ramp_rays;
+  std::vector<std::vector<std::size_t>> ramp_rays;
   for (const auto& [ab, across] : rays) {
-    const auto crease = creases.find({std::min(ab.first, ab.second), std::max(ab.first, ab.second)});
+    const auto [ka, kb] = ab;
+    const auto crease = creases.find({std::min(ka, kb), std::max(ka, kb)});
     if (crease != creases.end() && crease->second >= 2) continue;
-    GapFill::Ramp ramp;
-    if (!RampAcross(g, c, r, gaps, across, &ramp)) continue;
-    ramps.push_back(std::move(ramp));
-    ramp_rays.push_back(&across);
+    if (Wide(r.plane[ka], r.moments[ka].n) && Wide(r.plane[kb], r.moments[kb].n) &&
+        AngleBetween(r.plane[ka].n, r.plane[kb].n) > c.scan_gap_crease_max_rad)
+      continue;
+    const std::vector<RingEnd> ends = RingEnds(g, gaps, across, sensor);
+    for (const auto& [begin, end] : PlanarRuns(c, ends)) {
+      GapFill::Ramp ramp;
+      if (!RampAcross(c, r, ka, kb, ends, begin, end, &ramp)) continue;
+      // The run's gaps: those that lead to one of its far voxels.
+      std::vector<std::int32_t> far;
+      for (std::size_t k = begin; k < end; ++k) far.push_back(ends[k].b);
+      std::sort(far.begin(), far.end());
+      std::vector<std::size_t> run_rays;
+      for (const std::size_t i : across)
+        if (std::binary_search(far.begin(), far.end(), gaps[i].b)) run_rays.push_back(i);
+      ramps.push_back(std::move(ramp));
+      ramp_rays.push_back(std::move(run_rays));
+    }
   }
   if (ramps.empty()) return;
   // The ramps' cells in unobserved columns, then those a region's gap fill holds struck off
@@ -461,7 +533,7 @@ void AddRamps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
   std::vector<std::pair<Eigen::Vector2i, std::size_t>> candidates;  // (cell, ramp)
   for (std::size_t k = 0; k < ramps.size(); ++k) {
     std::vector<Eigen::Vector2i> ring, cells;
-    for (const std::size_t i : *ramp_rays[k]) SegmentCells(g, gaps[i].a, gaps[i].b, gaps[i].start, &ring, &cells);
+    for (const std::size_t i : ramp_rays[k]) SegmentCells(g, gaps[i].a, gaps[i].b, gaps[i].start, &ring, &cells);
     for (const Eigen::Vector2i& q : cells)
       if (g.columns.Find(q.x(), q.y()) < 0) candidates.emplace_back(q, k);
   }
@@ -484,8 +556,8 @@ void AddRamps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
 // The ground of ring gaps: within one region where both voxels lie on each other's plane; between
 // two regions, where their planes meet inside the gap or one is a ring arc on the other's plane
 // (CreaseAcross), along at least two rays; else a ramp between them (RampAcross).
-void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const std::vector<GapPair>& gaps,
-              GapFill* fill) {
+void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, const Eigen::Vector2d& sensor,
+              const std::vector<GapPair>& gaps, GapFill* fill) {
   std::vector<double> crease(gaps.size(), -1.0);
   std::vector<char> meet(gaps.size(), 0);
   std::map<RegionPair, int> support;
@@ -511,7 +583,7 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
     const Eigen::Vector2d qa = g.Mean(gaps[i].a).head<2>(), qb = g.Mean(gaps[i].b).head<2>();
     fill->creases.push_back({gaps[i].a, gaps[i].b, qa + crease[i] * (qb - qa)});
   }
-  AddRamps(g, c, r, gaps, ramp_rays, support, fill);
+  AddRamps(g, c, r, sensor, gaps, ramp_rays, support, fill);
 }
 
 }  // namespace
@@ -550,7 +622,7 @@ GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eige
     const std::vector<GapPair> gaps = RingGaps(g, c, sensor_xy, *r);
     MergeAcrossGaps(g, c, gaps, r);
     fill.cells.resize(r->plane.size());
-    FillGaps(g, c, *r, gaps, &fill);
+    FillGaps(g, c, *r, sensor_xy - g.origin.head<2>(), gaps, &fill);
   }
   fill.cells.resize(r->plane.size());
   return fill;

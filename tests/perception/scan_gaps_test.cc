@@ -13,18 +13,18 @@ namespace {
 
 constexpr double kTilt = 10.0 * M_PI / 180.0;
 
-// A scene of two regions split at x = 6.5 m, on 0.2 m voxels, each with its plane (what the
-// stages before BridgeScanGaps give).
+// A scene of two regions split at x = split_x (6.5 m), on 0.2 m voxels, each with its plane (what
+// the stages before BridgeScanGaps give).
 struct Scene {
   VoxelGrid g;
   Regions r;
-  explicit Scene(const std::vector<Eigen::Vector3f>& pts) {
+  explicit Scene(const std::vector<Eigen::Vector3f>& pts, double split_x = 6.5) {
     BuildVoxelGrid(pts, BigVector<char>(pts.size(), 1), {}, 0.2, &g);
     r.outlier.assign(g.Size(), 0);
     r.label.assign(g.Size(), -1);
     r.moments.assign(2, Moments{});
     for (std::size_t v = 0; v < g.Size(); ++v) {
-      const int k = g.WorldCentroid(static_cast<std::int32_t>(v)).x() < 6.5 ? 0 : 1;
+      const int k = g.WorldCentroid(static_cast<std::int32_t>(v)).x() < split_x ? 0 : 1;
       r.label[v] = k;
       r.moments[k].Add(g.MomentsOf(v));
     }
@@ -128,13 +128,9 @@ TEST(ScanGaps, AGapUpToARingArcOnAWidePlaneIsThatPlanesGround) {
   }
 }
 
-// The level ground and, beyond the gap, ground over x ∈ [7, 9] m at height h_m + twist · y: level
-// and parallel to the first (twist 0), or rolled about x.
-Scene ParallelBeyond(double h_m, double twist) {
-  std::vector<Eigen::Vector3f> pts = LevelGroundAnd(7.0, 7.0, 0.04, [](double) { return 0.0; });
-  for (double y = -1.0; y < 1.0; y += 0.04)
-    for (double x = 7.0; x < 9.0; x += 0.04) pts.emplace_back(x, y, h_m + twist * y);
-  return Scene(pts);
+// The level ground and, beyond the gap, level ground over x ∈ [7, 9] m at height h_m.
+Scene ParallelBeyond(double h_m) {
+  return Scene(LevelGroundAnd(7.0, 9.0, 0.04, [&](double) { return h_m; }));
 }
 
 TEST(ScanGaps, AGapBetweenParallelPlanesIsARampThroughTheRingsEnds) {
@@ -142,7 +138,7 @@ TEST(ScanGaps, AGapBetweenParallelPlanesIsARampThroughTheRingsEnds) {
   // ends of the two patches along each ray are the last and first voxel columns, their centroids
   // at x = 5.88 m and 7.08 m (the points every 4 cm over each 0.2 m column), so the ramp through
   // them rises 0.1 m over 1.2 m: atan(0.1 / 1.2) = 4.76° about y.
-  Scene s = ParallelBeyond(0.1, 0.0);
+  Scene s = ParallelBeyond(0.1);
   const GapFill fill = BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r);
   EXPECT_TRUE(fill.cells[0].empty() && fill.cells[1].empty() && fill.creases.empty());
   ASSERT_EQ(fill.ramps.size(), 1u);
@@ -170,33 +166,58 @@ TEST(ScanGaps, AGapBetweenParallelPlanesIsARampThroughTheRingsEnds) {
   EXPECT_GT(y_max - y_min, 1.4);
 }
 
-TEST(ScanGaps, NoRampWhereTheGroundFallsAwayTiltsTooFarOrTheRingsEndsAreNoPlane) {
+TEST(ScanGaps, NoRampWhereTheGroundFallsAwayOrTiltsTooFar) {
   {  // 0.1 m down: the ground falls away beyond the level patch's end, as behind a drop whose
      // riser the sensor cannot see; its shadow stays a gap
-    Scene s = ParallelBeyond(-0.1, 0.0);
+    Scene s = ParallelBeyond(-0.1);
     EXPECT_TRUE(BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r).ramps.empty());
   }
   {  // 0.25 m up: the ramp would tilt atan(0.25 / 1.2) = 11.8° from both patches, over ramp_max (10°)
-    Scene s = ParallelBeyond(0.25, 0.0);
+    Scene s = ParallelBeyond(0.25);
     EXPECT_TRUE(BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r).ramps.empty());
   }
   {  // ... within ramp_max 12°
-    Scene s = ParallelBeyond(0.25, 0.0);
+    Scene s = ParallelBeyond(0.25);
     PerceptionConfig c = Config(10.0);
     c.scan_gap_ramp_max_rad = 12.0 * M_PI / 180.0;
     EXPECT_EQ(BridgeScanGaps(s.g, c, Eigen::Vector2d::Zero(), &s.r).ramps.size(), 1u);
   }
-  // The far patch 0.15 m up and rolled about x (z = 0.15 + k y): its end line and the level patch's
-  // are skew, and the best plane through both leaves them ±k/2 off at the sides (y = ±1 m), an
-  // RMS of k/2 · 0.58; never within a step (4 cm) of the level plane, so no crease.
-  {  // k = 0.06: ±3 cm, RMS 1.7 cm: one plane within assign_rms_m (2.5 cm)
-    Scene s = ParallelBeyond(0.15, 0.06);
+}
+
+// Level ground over x ∈ [8, 10] m, 4 m wide, and past a 2 m gap ground over x ∈ [12, 14] m at
+// height 0.2 m + k·y, rolled about x.
+Scene RolledBeyond(double k) {
+  std::vector<Eigen::Vector3f> pts;
+  for (double y = -2.0; y < 2.0; y += 0.04) {
+    for (double x = 8.0; x < 10.0; x += 0.04) pts.emplace_back(x, y, 0.0);
+    for (double x = 12.0; x < 14.0; x += 0.04) pts.emplace_back(x, y, 0.2 + k * y);
+  }
+  return Scene(pts, 11.0);
+}
+
+TEST(ScanGaps, ARampFollowsTheRingsEndsRunByRun) {
+  // The far patch's end line and the level patch's are skew; the ends, 2.2 m apart across the
+  // gap, 0.05–0.35 m up on the far side (never within a step of the level plane: no crease).
+  {  // k = 0.02: the ends within 2.5 cm (RMS) of one plane: one ramp
+    Scene s = RolledBeyond(0.02);
     EXPECT_EQ(BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r).ramps.size(), 1u);
   }
-  {  // k = 0.1: ±5 cm, RMS 2.9 cm: no plane
-    Scene s = ParallelBeyond(0.15, 0.1);
-    EXPECT_TRUE(BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r).ramps.empty());
+  // k = 0.075 (4.3°): no one plane holds both (the far ends ±15 cm about their mean, the best
+  // plane ±7.5 cm off them at y = ±2 m, an RMS of about 4 cm); along the rings, runs of ends do,
+  // each its own ramp, its ends within 2.5 cm RMS, every ramp rising, together across the width.
+  Scene s = RolledBeyond(0.075);
+  const GapFill fill = BridgeScanGaps(s.g, Config(10.0), Eigen::Vector2d::Zero(), &s.r);
+  ASSERT_GE(fill.ramps.size(), 2u);
+  double y_min = 1e9, y_max = -1e9;
+  for (const GapFill::Ramp& ramp : fill.ramps) {
+    EXPECT_LE(ramp.plane.MeanSquaredDistance(ramp.ends), 0.025 * 0.025);
+    EXPECT_LT(ramp.plane.n.x(), 0.0);  // rising along +x, away from the sensor
+    for (const auto& q : ramp.cells) {
+      const double y = s.g.origin.y() + (q.y() + 0.5) * s.g.size;
+      y_min = std::min(y_min, y), y_max = std::max(y_max, y);
+    }
   }
+  EXPECT_GT(y_max - y_min, 3.0);
 }
 
 }  // namespace
