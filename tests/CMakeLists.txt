@@ -35,6 +35,10 @@ add_test(NAME slip.contact_margin_vs_cvxopt
          COMMAND sh -c "$<TARGET_FILE:contact_margin_export> 150 3 > contact_margin_cases.json && ${SLIPNAV_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/slip/contact_margin_reference.py contact_margin_cases.json")
 set_tests_properties(slip.contact_margin_vs_cvxopt PROPERTIES TIMEOUT 600)
 
+add_executable(common_tests common/parallel_test.cc)
+target_link_libraries(common_tests PRIVATE slipnav::common GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
+gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
 add_executable(maps_tests maps/terrain_map_test.cc)
 target_link_libraries(maps_tests PRIVATE slipnav::maps slipnav::maps_io slipnav::maps_sim nlohmann_json::nlohmann_json
                                          GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
