@@ -142,6 +142,10 @@ if(EXISTS "${SLIPNAV_REALDATA_DIR}/drc_tilted_steps")
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/real_scan_plan_test.sh $<TARGET_FILE:slipnav>
                      ${SLIPNAV_REALDATA_DIR}/ouster128_campus_road/000002.pcd)
     set_tests_properties(cli.plan_on_a_real_scan PROPERTIES TIMEOUT 300)
+    add_test(NAME cli.segment_table_of_a_real_scan
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/real_scan_table_test.sh $<TARGET_FILE:slipnav>
+                     ${SLIPNAV_REALDATA_DIR}/ouster128_campus_road/000002.pcd)
+    set_tests_properties(cli.segment_table_of_a_real_scan PROPERTIES TIMEOUT 300)
   endif()
 endif()
 

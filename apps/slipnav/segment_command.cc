@@ -205,7 +205,10 @@ void PrintSegmentTables(const perception::SegmentResult& r) {
   const auto& S = r.map.surfaces();
   for (std::size_t i = 0; i < S.size(); ++i) {
     const auto att = traversability::SurfaceAttitudeForHeading(S[i].n_W, 0.0);
-    std::printf("%-4zu %-9s %8.2f %8.2f %9.2f %9.2f %6.2f %8lld %8.1f\n", i, S[i].traversable ? "ground" : "obstacle",
+    // Ground with no return of its own: bridged across a single scan's ring gap (a ramp, or a part of
+    // a region that only its gap cells make).
+    const char* kind = !S[i].traversable ? "obstacle" : S[i].inlier_count == 0 ? "bridged" : "ground";
+    std::printf("%-4zu %-9s %8.2f %8.2f %9.2f %9.2f %6.2f %8lld %8.1f\n", i, kind,
                 S[i].area_m2, slip::RadToDeg(S[i].InclinationRad()), slip::RadToDeg(att.roll_rad),
                 slip::RadToDeg(att.pitch_rad), S[i].mu_s, static_cast<long long>(S[i].inlier_count),
                 1000.0 * S[i].fit_rms_m);
