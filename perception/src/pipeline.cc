@@ -348,6 +348,18 @@ maps::PlanarSurface RegionSurface(const internal::VoxelGrid& g, const internal::
   return s;
 }
 
+// The surface of one part of a region: the region's plane and statistics, the part's boundary;
+// false (nothing appended) where the part is below the minimum area.
+bool AddPartSurface(const maps::PlanarSurface& region, std::vector<Eigen::Vector3d>* boundary_W, double min_area_m2,
+                    std::vector<maps::PlanarSurface>* surfaces) {
+  const double area_m2 = internal::PolygonArea3D(*boundary_W);
+  if (!(area_m2 >= min_area_m2)) return false;
+  maps::PlanarSurface& s = surfaces->emplace_back(region);
+  s.boundary_W = std::move(*boundary_W);
+  s.area_m2 = area_m2;
+  return true;
+}
+
 // The ramps across ring gaps (scan_gaps.h), one surface per part of at least the minimum area:
 // the plane through the rings' ends, its RMS the roughness, no returns of its own (inlier_count
 // 0), the friction of the two rings' points.
@@ -360,13 +372,8 @@ void RampSurfaces(const internal::VoxelGrid& g, const internal::Regions& rg, con
     maps::PlanarSurface s = RegionSurface(g, ramp.plane, m, c);
     s.inlier_count = 0;
     RegionParts parts = RegionBoundaries(g, cc, ramp.plane, {}, ramp.cells, s);
-    for (auto& boundary_W : parts.boundaries_W) {
-      if (boundary_W.empty()) continue;
-      maps::PlanarSurface part = s;
-      part.boundary_W = std::move(boundary_W);
-      part.area_m2 = internal::PolygonArea3D(part.boundary_W);
-      if (part.area_m2 >= c.min_area_m2) surfaces->push_back(std::move(part));
-    }
+    for (auto& boundary_W : parts.boundaries_W)
+      if (!boundary_W.empty()) AddPartSurface(s, &boundary_W, c.min_area_m2, surfaces);
   }
 }
 
@@ -400,13 +407,10 @@ std::vector<maps::PlanarSurface> BuildSurfaces(const internal::VoxelGrid& g, con
       if (parts.member_part[i] >= 0) part_points[parts.member_part[i]] += g.Points(members[k][i]);
     for (std::size_t p = 0; p < parts.boundaries_W.size(); ++p) {
       if (parts.boundaries_W[p].empty()) continue;
-      maps::PlanarSurface s = region;
-      s.boundary_W = std::move(parts.boundaries_W[p]);
-      s.area_m2 = internal::PolygonArea3D(s.boundary_W);
-      if (!(s.area_m2 >= c.min_area_m2)) continue;
-      if (parts.boundaries_W.size() > 1) s.inlier_count = static_cast<std::int64_t>(part_points[p]);
-      part_surface[p] = static_cast<std::int32_t>(surfaces.size());
-      surfaces.push_back(std::move(s));
+      const auto id = static_cast<std::int32_t>(surfaces.size());
+      if (!AddPartSurface(region, &parts.boundaries_W[p], c.min_area_m2, &surfaces)) continue;
+      if (parts.boundaries_W.size() > 1) surfaces.back().inlier_count = static_cast<std::int64_t>(part_points[p]);
+      part_surface[p] = id;
     }
     // The voxels of parts too small for a surface stay on the region's largest (ground, not
     // occupied space).

@@ -430,10 +430,17 @@ bool EndsOnOnePlane(const PerceptionConfig& c, const std::vector<RingEnd>& ends,
   return true;
 }
 
+// A run of consecutive ends along the rings, [begin, end) of the ends, and their moments (both
+// voxels of each end, one point each).
+struct EndRun {
+  std::size_t begin, end;
+  Moments ends;
+};
+
 // The runs of consecutive ends along the rings that lie on one plane, each grown end by end as
-// long as they do: [begin, end) of `ends`.
-std::vector<std::pair<std::size_t, std::size_t>> PlanarRuns(const PerceptionConfig& c, const std::vector<RingEnd>& ends) {
-  std::vector<std::pair<std::size_t, std::size_t>> runs;
+// long as they do.
+std::vector<EndRun> PlanarRuns(const PerceptionConfig& c, const std::vector<RingEnd>& ends) {
+  std::vector<EndRun> runs;
   std::size_t begin = 0;
   Moments m;
   PlaneFit f;
@@ -446,7 +453,7 @@ std::vector<std::pair<std::size_t, std::size_t>> PlanarRuns(const PerceptionConf
       extend = EndsOnOnePlane(c, ends, begin, k + 1, grown, &f);
     }
     if (!extend && k > begin) {
-      runs.emplace_back(begin, k);
+      runs.push_back({begin, k, m});
       begin = k;
       m = Moments{};
     }
@@ -458,27 +465,23 @@ std::vector<std::pair<std::size_t, std::size_t>> PlanarRuns(const PerceptionConf
   return runs;
 }
 
-// A ramp across the ends [begin, end) from region ka's ring to region kb's, their planes within
+// A ramp across the run of ends from region ka's ring to region kb's, their planes within
 // scan_gap_crease_max of each other (where both are wide enough to mean something) and meeting
 // nowhere inside the gap: the plane through the ends, where they lie on one (EndsOnOnePlane), wide
 // along the rings, ground, rising away from the sensor, and tilted at most scan_gap_ramp_max from
 // each ring's plane that means something.
 bool RampAcross(const PerceptionConfig& c, const Regions& r, std::int32_t ka, std::int32_t kb,
-                const std::vector<RingEnd>& ends, std::size_t begin, std::size_t end, GapFill::Ramp* ramp) {
-  if (static_cast<int>(end - begin) < c.scan_gap_ramp_min_rays) return false;
+                const std::vector<RingEnd>& ends, const EndRun& run, GapFill::Ramp* ramp) {
+  if (static_cast<int>(run.end - run.begin) < c.scan_gap_ramp_min_rays) return false;
   const bool wide_a = Wide(r.plane[ka], r.moments[ka].n), wide_b = Wide(r.plane[kb], r.moments[kb].n);
-  Moments m;
-  for (std::size_t k = begin; k < end; ++k) {
-    m.AddPoint(ends[k].qa);
-    m.AddPoint(ends[k].qb);
-  }
   PlaneFit f;
-  if (!EndsOnOnePlane(c, ends, begin, end, m, &f) || f.n.z() < std::cos(c.obstacle_slope_rad) || !Wide(f, m.n))
+  if (!EndsOnOnePlane(c, ends, run.begin, run.end, run.ends, &f) || f.n.z() < std::cos(c.obstacle_slope_rad) ||
+      !Wide(f, run.ends.n))
     return false;
   // Ground that falls away beyond a ring's end may be a drop's shadow (its riser hidden from the
   // sensor), and a drop stays a gap: a ramp only rises, the far ring above the near one's plane
   // (above its end, where the near ring is an arc whose plane means nothing across it).
-  for (std::size_t k = begin; k < end; ++k)
+  for (std::size_t k = run.begin; k < run.end; ++k)
     if ((wide_a ? r.plane[ka].n.dot(ends[k].qb) + r.plane[ka].d : ends[k].qb.z() - ends[k].qa.z()) < 0.0) return false;
   if ((wide_a && AngleBetween(r.plane[ka].n, f.n) > c.scan_gap_ramp_max_rad) ||
       (wide_b && AngleBetween(r.plane[kb].n, f.n) > c.scan_gap_ramp_max_rad))
@@ -486,7 +489,7 @@ bool RampAcross(const PerceptionConfig& c, const Regions& r, std::int32_t ka, st
   ramp->inner = ka;
   ramp->outer = kb;
   ramp->plane = f;
-  ramp->ends = m;
+  ramp->ends = run.ends;
   return true;
 }
 
@@ -510,12 +513,12 @@ void AddRamps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
         AngleBetween(r.plane[ka].n, r.plane[kb].n) > c.scan_gap_crease_max_rad)
       continue;
     const std::vector<RingEnd> ends = RingEnds(g, gaps, across, sensor);
-    for (const auto& [begin, end] : PlanarRuns(c, ends)) {
+    for (const EndRun& run : PlanarRuns(c, ends)) {
       GapFill::Ramp ramp;
-      if (!RampAcross(c, r, ka, kb, ends, begin, end, &ramp)) continue;
+      if (!RampAcross(c, r, ka, kb, ends, run, &ramp)) continue;
       // The run's gaps: those that lead to one of its far voxels.
       std::vector<std::int32_t> far;
-      for (std::size_t k = begin; k < end; ++k) far.push_back(ends[k].b);
+      for (std::size_t k = run.begin; k < run.end; ++k) far.push_back(ends[k].b);
       std::sort(far.begin(), far.end());
       std::vector<std::size_t> run_rays;
       for (const std::size_t i : across)
