@@ -1,6 +1,7 @@
 // Validity checks per second (Google Benchmark) on the two-ramp scene: the slip-aware check, the
 // same with FCL body collision, and a slope-only baseline (the same terrain lookups and settled
-// pose, only the inclination tested); the costmap of the scene on 1 and 2 threads (states per
+// pose, only the inclination tested), each as the validity checker asks it (PoseModel::Check);
+// the slip-aware verdict with its margins (Evaluate); the costmap of the scene on 1 and 2 threads (states per
 // second of wall time); and an incremental update of a 10 m × 10 m window of a terrain field.
 // Run: cmake --workflow --preset bench && build/bench/bench/planner_bench
 
@@ -57,7 +58,9 @@ std::shared_ptr<const traversability::BodyCollision> Obstacles(const maps::Terra
   return c;
 }
 
-void Check(benchmark::State& st, bool slope_only, bool collision = false) {
+// Each pose's verdict: the validity checker's question (PoseModel::Check) or, with `full`, the
+// whole verdict with its margins (Evaluate, what a costmap keeps).
+void Check(benchmark::State& st, bool slope_only, bool collision = false, bool full = false) {
   auto map = std::make_shared<const maps::TerrainMap>(maps::MakeTwoRampScene());
   traversability::PoseEvaluatorOptions opt;
   opt.slope_only = slope_only;
@@ -68,9 +71,15 @@ void Check(benchmark::State& st, bool slope_only, bool collision = false) {
   size_t i = 0, valid = 0;
   for (auto _ : st) {
     const auto& p = poses[i++ & 4095];
-    const traversability::PoseVerdict v = ev.Evaluate(p[0], p[1], p[2]);
-    benchmark::DoNotOptimize(v.isg);
-    valid += v.valid();
+    if (full) {
+      const traversability::PoseVerdict v = ev.Evaluate(p[0], p[1], p[2]);
+      benchmark::DoNotOptimize(v.isg);
+      valid += v.valid();
+    } else {
+      const traversability::Rejection r = ev.Check(p[0], p[1], p[2]);
+      benchmark::DoNotOptimize(r);
+      valid += r == traversability::Rejection::kNone;
+    }
   }
   st.SetItemsProcessed(st.iterations());
   st.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(st.iterations());
@@ -120,8 +129,10 @@ void BM_CostmapUpdate(benchmark::State& st) {
 void BM_SlipCheck(benchmark::State& st) { Check(st, false); }
 void BM_SlopeOnlyCheck(benchmark::State& st) { Check(st, true); }
 void BM_SlipCheckWithCollision(benchmark::State& st) { Check(st, false, true); }
+void BM_SlipEvaluate(benchmark::State& st) { Check(st, false, false, true); }
 BENCHMARK(BM_SlipCheck);
 BENCHMARK(BM_SlipCheckWithCollision);
+BENCHMARK(BM_SlipEvaluate);
 BENCHMARK(BM_SlopeOnlyCheck);
 BENCHMARK(BM_Costmap)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CostmapUpdate)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -27,12 +27,14 @@ PoseVerdict SlipValidityChecker::Verdict(const ob::State* state) const {
 }
 
 bool SlipValidityChecker::isValid(const ob::State* state) const {
-  const PoseVerdict v = Verdict(state);
-  if (counts_ && !v.valid()) counts_->Add(v.rejection);
-  return v.valid();
+  const auto& s = AsSE2(state);
+  const Rejection r = model_->Check(s.getX(), s.getY(), s.getYaw());
+  if (counts_ && r != Rejection::kNone) counts_->Add(r);
+  return r == Rejection::kNone;
 }
 
 bool SlipValidityChecker::IsValidFrom(const ob::State* state, PoseVerdict* verdict) const {
+  if (!model_->StartsFromNear()) return isValid(state);  // nothing to carry along the motion
   const auto& s = AsSE2(state);
   *verdict = model_->EvaluateNear(s.getX(), s.getY(), s.getYaw(), *verdict);
   if (counts_ && !verdict->valid()) counts_->Add(verdict->rejection);

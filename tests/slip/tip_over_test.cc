@@ -223,5 +223,43 @@ TEST(TipOver, TwoSupportsAndBadInput) {
   EXPECT_EQ(EvaluateTipOver(in).status, TipOverStatus::kInvalidInput);
 }
 
+// T4 of docs/tip-over.md: with the four wheels on one plane of inclination θ and the arm as on the
+// level, every axis's force angle is its level value less at most θ, so that the margin is at least
+// 1 − θ/θ_level; tilted straight towards the level's critical axis, exactly that.
+TEST(TipOver, OnOnePlaneTheMarginIsAtLeastOneLessTheInclinationOverTheLevelAngle) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RobotModel tall = LazaroRobot();
+  tall.cog.kd_m = 0.35;
+  int tested = 0;
+  for (const RobotModel& robot : {LazaroRobot(), tall}) {
+    for (int n = 0; n < 400; ++n) {
+      RobotContactState st;
+      st.robot = robot;
+      st.arm.theta1_rad = n % 3 == 0 ? 0.0 : DegToRad(180.0 * u(rng));
+      const double level = LevelTipAngle(robot, st.arm);
+      ASSERT_GT(level, 0.0);
+      const double tilt = DegToRad(35.0 * std::abs(u(rng)));
+      // Four planes tilted straight along ±x and ±y, then one at random.
+      const Attitude straight[4] = {{tilt, 0.0}, {-tilt, 0.0}, {0.0, tilt}, {0.0, -tilt}};
+      double tightest = 1.0;
+      for (int k = 0; k < 5; ++k) {
+        const Attitude a = k < 4 ? straight[k] : Attitude{DegToRad(30.0 * u(rng)), DegToRad(30.0 * u(rng))};
+        st.robot_attitude = a;
+        for (auto& w : st.wheel_surface) w = Surface{a, 1.0};
+        const RobotTipOver t = EvaluateRobotTipOver(st, level);
+        ASSERT_TRUE(t.result.ok()) << t.result.message;
+        const double bound = 1.0 - Inclination(a) / level;
+        EXPECT_GE(t.margin, bound - 1e-12) << "roll " << a.roll_rad << " pitch " << a.pitch_rad;
+        if (k < 4) tightest = std::min(tightest, t.margin - bound);
+        ++tested;
+      }
+      // Towards the critical axis the bound is the margin while that axis stays the critical one.
+      if (tilt < 0.5 * level) EXPECT_LT(tightest, 1e-9) << "tilt " << tilt;
+    }
+  }
+  EXPECT_EQ(tested, 4000);
+}
+
 }  // namespace
 }  // namespace slipnav::slip

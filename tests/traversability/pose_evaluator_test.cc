@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include "slipnav/maps/sim/lidar_sim.h"
 #include "slipnav/maps/sim/scenes.h"
 #include "slipnav/traversability/pose_evaluator.h"
 
@@ -290,6 +291,7 @@ TEST(PoseEvaluator, ModelFailuresAreUnsafe) {
   const PoseVerdict v = ev.Evaluate(0.0, 0.0, 0.0);
   EXPECT_EQ(v.rejection, Rejection::kModelFailure);
   EXPECT_EQ(v.isg, 0.0);
+  EXPECT_EQ(ev.Check(0.0, 0.0, 0.0), Rejection::kModelFailure);  // the validity check's question too
 }
 
 // A tall robot (CoG 0.35 m up) across a grippy side slope (μs 1.5): the slip index is far above its
@@ -432,6 +434,88 @@ TEST(PoseEvaluator, WorkKeptBetweenStatesNeverCrossesEvaluators) {
   { const PoseEvaluator gone(map, slip::LazaroRobot()); for (const auto& p : poses) gone.Evaluate(p[0], p[1], p[2]); }
   const PoseEvaluator fresh(map, slip::LazaroRobot(), mech);
   for (size_t i = 0; i < poses.size(); ++i) ASSERT_TRUE(seen(fresh.Evaluate(poses[i][0], poses[i][1], poses[i][2])) == alone[1][i]) << i;
+}
+
+// One plane through the origin with normal n and friction μs, 6 m × 6 m.
+std::shared_ptr<const maps::TerrainMap> OnePlane(const Eigen::Vector3d& n, double mu_s) {
+  maps::PlanarSurface s;
+  s.n_W = n.normalized();
+  s.mu_s = mu_s;
+  s.boundary_W = {{-3, -3, 0}, {3, -3, 0}, {3, 3, 0}, {-3, 3, 0}};
+  for (auto& p : s.boundary_W) p.z() = s.HeightAt(p.x(), p.y());
+  return std::make_shared<const maps::TerrainMap>(std::vector<maps::PlanarSurface>{s}, std::vector<maps::Edge>{},
+                                                  std::vector<maps::SurfacePair>{});
+}
+
+// Check, the validity check's question, gives Evaluate's rejection on every state: on planes whose
+// I4 closed form or tip-over bound lies on, just off and far off the thresholds, on the generated
+// scenes' maps, for the paper's model (which Check decides by closed forms on one plane), the
+// mechanics model, the contact-set margin, the slope-only baseline and a tall robot.
+TEST(PoseEvaluator, CheckGivesEvaluatesRejection) {
+  slip::RobotModel tall = slip::LazaroRobot();
+  tall.cog.kd_m = 0.35;
+  const slip::RobotModel lazaro = slip::LazaroRobot();
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int states = 0, valid = 0, near_isg = 0, near_tip = 0;
+  const auto compare = [&](const PoseEvaluator& ev, const std::vector<std::array<double, 3>>& poses) {
+    for (const auto& p : poses) {
+      const PoseVerdict v = ev.Evaluate(p[0], p[1], p[2]);
+      ASSERT_EQ(ToString(ev.Check(p[0], p[1], p[2])), ToString(v.rejection))
+          << "pose " << p[0] << " " << p[1] << " " << p[2] << " isg " << v.isg << " tip "
+          << (v.tip ? v.tip->margin : -1.0);
+      ++states;
+      valid += v.valid();
+      near_isg += v.slip.ok() && std::abs(v.isg - ev.options().isg_threshold) < 1e-5;
+      near_tip += v.tip && std::abs(v.tip->margin - ev.options().tip_threshold) < 1e-5;
+    }
+  };
+  // Planes: inclination 0–36°, every heading; the thresholds at the plane's closed forms for a
+  // robot facing down its fall line (where the tip-over bound is the margin: the front axle is the
+  // critical axis on the level), and 1e-9, 1e-7, 1e-6 and 1e-2 either side of them.
+  for (int k = 0; k < 24; ++k) {
+    const double theta = (k == 0 ? 0.0 : 36.0 * u(rng)) * kDeg, az = 2.0 * slip::kPi * u(rng);
+    const double mu = 0.5 + u(rng);
+    const Eigen::Vector3d n(std::sin(theta) * std::cos(az), std::sin(theta) * std::sin(az), std::cos(theta));
+    const auto map = OnePlane(n, mu);
+    const slip::RobotModel& robot = k % 2 ? tall : lazaro;
+    const double zg = robot.cog.kc * robot.arm_d2c_m + robot.cog.kd_m, xg = robot.cog.ka_m + robot.cog.kr_m;
+    const double level = std::atan((robot.x_front_m - xg) / zg);
+    const double closed = std::max(0.0, 1.0 - std::tan(theta) / mu), bound = 1.0 - theta / level;
+    std::vector<std::array<double, 3>> poses;
+    for (int h = 0; h < 64; ++h) poses.push_back({0.3 * (u(rng) - 0.5), 0.3 * (u(rng) - 0.5), 2.0 * slip::kPi * h / 64});
+    poses.push_back({0.0, 0.0, az + slip::kPi});  // facing down the fall line
+    for (const double d : {0.0, 1e-9, -1e-9, 1e-7, -1e-7, 1e-6, -1e-6, 1e-2, -1e-2}) {
+      PoseEvaluatorOptions at_isg, at_tip;
+      at_isg.isg_threshold = std::clamp(closed + d, 0.0, 1.0);
+      at_tip.tip_threshold = bound + d;
+      compare(PoseEvaluator(map, robot, at_isg), poses);
+      compare(PoseEvaluator(map, robot, at_tip), poses);
+    }
+  }
+  // The generated scenes' maps, random poses, several models and thresholds.
+  std::vector<PoseEvaluatorOptions> options(6);
+  options[1].isg_threshold = 0.6;
+  options[2].tip_threshold = 0.7;
+  options[3].model = Model::kMechanics;
+  options[4].model = Model::kContactSet;
+  options[5].slope_only = true;
+  for (const char* name : {"two-ramp", "ridge", "valley", "step", "fig9-oblique"}) {
+    SCOPED_TRACE(name);
+    const auto map = std::make_shared<const maps::TerrainMap>(maps::MakeGeneratedScene(name).truth);
+    std::vector<std::array<double, 3>> poses;
+    const Eigen::Vector2d lo = map->min_xy(), hi = map->max_xy();
+    for (int i = 0; i < 1500; ++i)
+      poses.push_back({lo.x() + (hi.x() - lo.x()) * u(rng), lo.y() + (hi.y() - lo.y()) * u(rng), 2.0 * slip::kPi * u(rng)});
+    for (const auto& opt : options)
+      for (const slip::RobotModel& robot : {lazaro, tall}) compare(PoseEvaluator(map, robot, opt), poses);
+  }
+  // The states asked cover both verdicts and the thresholds' neighbourhoods.
+  EXPECT_GT(valid, 20000);
+  EXPECT_GT(states - valid, 20000);
+  EXPECT_GT(near_isg, 200);
+  EXPECT_GT(near_tip, 200);
+  EXPECT_EQ(states, 118080);
 }
 
 }  // namespace

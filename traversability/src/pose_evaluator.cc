@@ -326,6 +326,11 @@ PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::
   id_ = next_id.fetch_add(1, std::memory_order_relaxed);
   level_tip_stowed_rad_ = slip::LevelTipAngle(robot_, slip::ArmState{});
   if (options_.arm_support) level_tip_support_rad_ = slip::LevelTipAngle(robot_, *options_.arm_support);
+  one_plane_closed_form_ = ProbeOnePlane();
+  // 1 − θ/θ_level ≥ tip_threshold (+ rounding) ⇔ θ ≤ k·θ_level ⇔ cos θ ≥ cos(k·θ_level), k·θ_level ≤ π.
+  const double k = 1.0 - options_.tip_threshold - tol::kTipBoundMargin;
+  tip_min_cos_ = k >= 0.0 && level_tip_stowed_rad_ > 0.0 ? std::cos(std::min(k * level_tip_stowed_rad_, slip::kPi))
+                                                        : std::numeric_limits<double>::infinity();
 }
 
 double PoseEvaluator::reach_xy_m() const {
@@ -350,7 +355,12 @@ PoseVerdict PoseEvaluator::EvaluateNear(double x_m, double y_m, double yaw_rad, 
   return EvaluateFrom(x_m, y_m, yaw_rad, near.rest_margins.empty() ? nullptr : &near);
 }
 
-PoseVerdict PoseEvaluator::EvaluateFrom(double x_m, double y_m, double yaw_rad, const PoseVerdict* near) const {
+Rejection PoseEvaluator::Check(double x_m, double y_m, double yaw_rad) const {
+  return EvaluateFrom(x_m, y_m, yaw_rad, nullptr, /*verdict_only=*/true).rejection;
+}
+
+PoseVerdict PoseEvaluator::EvaluateFrom(double x_m, double y_m, double yaw_rad, const PoseVerdict* near,
+                                        bool verdict_only) const {
   const double yaw = yaw_rad;
   PoseVerdict v;
   WheelContacts wc;
@@ -398,7 +408,7 @@ PoseVerdict PoseEvaluator::EvaluateFrom(double x_m, double y_m, double yaw_rad, 
   } else if (options_.model == Model::kContactSet) {
     EvaluateContactSet(yaw, wc.q_W, wc.Under(), near, &v);  // its own collision check, on its rest
     return v;
-  } else {
+  } else if (!(verdict_only && v.single_surface && OnePlaneClears(s1, cos_yaw, sin_yaw))) {
     EvaluateTwoSurfaces(s1, s2, cos_yaw, sin_yaw, &v);
   }
   CheckCollision(centroid, n, yaw, &v);
@@ -437,6 +447,48 @@ void PoseEvaluator::EvaluateSlopeOnly(maps::SurfaceId s1, maps::SurfaceId s2, Po
     v->isg = std::min(v->isg, std::max(0.0, isg_plane));
   }
   if (v->isg < options_.isg_threshold) v->rejection = Rejection::kBelowThreshold;
+}
+
+bool PoseEvaluator::OnePlaneClears(maps::SurfaceId s, double c, double sn) const {
+  if (!one_plane_closed_form_) return false;
+  const maps::PlanarSurface& sf = map_->surfaces()[s];
+  // The normal in the heading frame (surface_attitude.cc), n = (sφ·cα, −sα, cφ·cα): cos θ = n_z.
+  const double nx = c * sf.n_W.x() + sn * sf.n_W.y(), ny = -sn * sf.n_W.x() + c * sf.n_W.y(), nz = sf.n_W.z();
+  if (!(nz > 0.0)) return false;
+  // The rise line ε (eq 20): its atan2 arguments are (−nx, −ny·nz) times (nx² + nz²)/nz > 0, so
+  // that |cos ε + sin ε| = |nx + ny·nz|/|(nx, ny·nz)|.
+  const double ey = ny * nz, r = std::hypot(nx, ey);
+  if (r > 0.0 && std::abs(nx + ey) < std::sqrt(2.0) * tol::kMinBlindMeasure * r) return false;
+  // I4: Isg = 1 − tan θ/μs, tan θ = |(nx, ny)|/nz.
+  const double tan_theta = std::hypot(nx, ny) / nz;
+  if (!(1.0 - tan_theta / sf.mu_s >= options_.isg_threshold + tol::kClosedFormMargin)) return false;
+  // T4: on one plane of inclination θ the tip-over margin is at least 1 − θ/θ_level, which clears
+  // its threshold where cos θ ≥ tip_min_cos_ (computed once).
+  return options_.tip_threshold < 0.0 || nz >= tip_min_cos_;
+}
+
+bool PoseEvaluator::ProbeOnePlane() const {
+  if (options_.model != Model::kPaper || options_.slope_only || options_.slip.delta_model != slip::DeltaModel::kRules)
+    return false;
+  // The paper's model on planes of 0–30° at 16 headings against I4, in the same input the
+  // evaluation builds (EvaluateTwoSurfaces): a robot or options for which one of them fails, or
+  // strays from the closed form, never takes the closed form.
+  for (const double theta_deg : {0.0, 0.5, 3.0, 12.0, 30.0})
+    for (int k = 0; k < 16; ++k) {
+      const double yaw = (k + 0.37) * slip::kPi / 8.0;
+      const double t = slip::DegToRad(theta_deg);
+      const Eigen::Vector3d n_W(std::sin(t) * std::cos(yaw), std::sin(t) * std::sin(yaw), std::cos(t));
+      slip::SlipInput in;
+      in.contact_case = slip::ContactCase::kFront;
+      in.robot = robot_;
+      in.options = options_.slip;
+      in.surfaces[0] = in.surfaces[1] = slip::Surface{SurfaceAttitudeForHeading(n_W, 1.0, 0.0), 0.8};
+      in.robot_attitude = in.surfaces[0].attitude;
+      const slip::SlipResult r = slip::EvaluateSlip(in);
+      const double closed = std::max(0.0, 1.0 - std::tan(slip::Inclination(in.surfaces[0].attitude)) / 0.8);
+      if (!r.ok() || !(std::abs(r.SafeIsg() - closed) <= 0.01 * tol::kClosedFormMargin)) return false;
+    }
+  return true;
 }
 
 void PoseEvaluator::EvaluateTwoSurfaces(maps::SurfaceId s1, maps::SurfaceId s2, double c, double s,

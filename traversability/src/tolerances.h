@@ -24,4 +24,14 @@ inline constexpr double kMaxArmTurn_rad = slip::DegToRad(35.0);
 inline constexpr double kBridgeAngle_rad = slip::DegToRad(2.0);
 inline constexpr double kBridgeOffset_m = 0.01;
 
+/// Check decides a one-plane state by I4's closed form only where the form clears the Isg
+/// threshold by more than this: the paper's model meets the form within 3e−8 on one plane away from
+/// its blind line (docs/slip-model.md, I4), so the verdict cannot differ.
+inline constexpr double kClosedFormMargin = 1e-6;
+/// … and only where the plane's rise line is at least this far (|cos ε + sin ε|/√2) from the blind
+/// direction of the paper's x + y sum (I12), where the model itself may fail (degenerate).
+inline constexpr double kMinBlindMeasure = 1e-3;
+/// The tip-over bound must clear its threshold by this: the bound is exact, this is rounding.
+inline constexpr double kTipBoundMargin = 1e-9;
+
 }  // namespace slipnav::traversability::tol

@@ -41,7 +41,8 @@ class SlipValidityChecker final : public ompl::base::StateValidityChecker {
   double clearance(const ompl::base::State* state) const override;
   PoseVerdict Verdict(const ompl::base::State* state) const;
   /// isValid, from a neighbouring state's verdict (PoseModel::EvaluateNear), which it replaces by
-  /// this state's.
+  /// this state's; for a model that does not start from its neighbour (PoseModel::StartsFromNear),
+  /// isValid, `verdict` left as it is. isValid asks the model's Check: the verdict, not its margins.
   bool IsValidFrom(const ompl::base::State* state, PoseVerdict* verdict) const;
 
  private:

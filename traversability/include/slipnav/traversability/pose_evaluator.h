@@ -94,6 +94,12 @@ class PoseEvaluator final : public PoseModel {
 
   PoseVerdict Evaluate(double x_m, double y_m, double yaw_rad) const override;
   PoseVerdict EvaluateNear(double x_m, double y_m, double yaw_rad, const PoseVerdict& near) const override;
+  /// Evaluate's rejection. On one plane (four wheels on one surface, the paper's model) it decides
+  /// the slip index by I4's closed form where that clears the threshold by more than the model's
+  /// rounding, and the tip-over margin by its bound 1 − θ/θ_level (docs/tip-over.md, T4) where
+  /// that clears its threshold; every other state is evaluated in full.
+  Rejection Check(double x_m, double y_m, double yaw_rad) const override;
+  bool StartsFromNear() const override { return UsesContactSet(); }
   /// The contact-set margin evaluates the states (Model::kContactSet, not slope_only): only then
   /// does EvaluateNear start from its neighbour.
   bool UsesContactSet() const { return options_.model == Model::kContactSet && !options_.slope_only; }
@@ -163,8 +169,16 @@ class PoseEvaluator final : public PoseModel {
   /// each rest starts from the margin of `near`'s rest on the same wheels, where it has one.
   void EvaluateContactSet(double yaw, const std::array<Eigen::Vector2d, 4>& q_W,
                           const std::array<maps::SurfaceId, 4>& under, const PoseVerdict* near, PoseVerdict* v) const;
-  /// Evaluate, from a neighbouring verdict where there is one (EvaluateNear).
-  PoseVerdict EvaluateFrom(double x_m, double y_m, double yaw_rad, const PoseVerdict* near) const;
+  /// Four wheels on one surface, the model the paper's: whether I4's closed form and the tip-over
+  /// bound (Check) clear both thresholds, so that the full evaluation would accept the state.
+  bool OnePlaneClears(maps::SurfaceId s, double cos_yaw, double sin_yaw) const;
+  /// Whether the paper's model on one plane is I4's closed form for this robot and these options,
+  /// probed on planes of several slopes and headings (OnePlaneClears is used only then).
+  bool ProbeOnePlane() const;
+  /// Evaluate, from a neighbouring verdict where there is one (EvaluateNear); with verdict_only,
+  /// the rejection alone is meant to be right (Check).
+  PoseVerdict EvaluateFrom(double x_m, double y_m, double yaw_rad, const PoseVerdict* near,
+                           bool verdict_only = false) const;
   /// The tip-over margin of the settled state `rest`, its lifted wheels counted as supports; rejects
   /// a verdict still valid below the threshold.
   void CheckTipOver(const slip::RobotContactState& rest, PoseVerdict* v) const;
@@ -182,6 +196,11 @@ class PoseEvaluator final : public PoseModel {
   /// a state is evaluated with), computed once.
   double level_tip_stowed_rad_{0.0};
   double level_tip_support_rad_{0.0};
+  /// ProbeOnePlane(), computed once: Check may decide states on one plane by closed forms.
+  bool one_plane_closed_form_{false};
+  /// The least cos θ of a plane on which the tip-over bound 1 − θ/θ_level clears tip_threshold
+  /// (arm stowed); +∞ where none does.
+  double tip_min_cos_{0.0};
   /// Names this evaluator's robot and options in each thread's cache of hoisted slip evaluators
   /// (copies share it: they evaluate alike).
   std::uint64_t id_{0};

@@ -84,6 +84,11 @@ class PoseModel {
     (void)near;
     return Evaluate(x_m, y_m, yaw_rad);
   }
+  /// The verdict's rejection alone: Evaluate(x_m, y_m, yaw_rad).rejection, always, where the model
+  /// may leave out what cannot change it (the margins' values). What a validity check asks.
+  virtual Rejection Check(double x_m, double y_m, double yaw_rad) const { return Evaluate(x_m, y_m, yaw_rad).rejection; }
+  /// Whether EvaluateNear starts from its neighbour (else it is Evaluate, and Check answers for it).
+  virtual bool StartsFromNear() const { return false; }
   /// The Isg below which a pose is rejected (kBelowThreshold).
   virtual double isg_threshold() const = 0;
   /// Where poses can lie: the XY box the planner samples [m].
