@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <limits>
 
@@ -17,30 +18,44 @@ struct Raster {
   char get(int x, int y) const { return x < 0 || y < 0 || x >= w || y >= h ? 0 : v[static_cast<std::size_t>(y) * w + x]; }
 };
 
-// Separable square dilation (max) or erosion (min) of radius k.
+// Separable square dilation (max) or erosion (min) of radius k: a window of 2k + 1 cells slid
+// along each row, then down each column, counting the set cells in it (beyond the raster, clear
+// for a dilation and set for an erosion), so that each cell costs the same whatever k.
 void Morph(Raster* r, int k, bool dilate) {
   if (k <= 0) return;
-  Raster t = *r;
-  for (int y = 0; y < r->h; ++y)
-    for (int x = 0; x < r->w; ++x) {
-      char acc = dilate ? 0 : 1;
-      for (int d = -k; d <= k; ++d) {
-        const int xx = x + d;
-        const char c = xx < 0 || xx >= r->w ? (dilate ? 0 : 1) : r->v[static_cast<std::size_t>(y) * r->w + xx];
-        acc = dilate ? std::max(acc, c) : std::min(acc, c);
-      }
-      t.at(x, y) = acc;
+  const int w = r->w, h = r->h, span = 2 * k + 1;
+  const char outside = dilate ? 0 : 1;
+  std::vector<char> t(r->v.size());
+  std::vector<char> padded(static_cast<std::size_t>(w) + 2 * static_cast<std::size_t>(k), outside);
+  for (int y = 0; y < h; ++y) {
+    const char* row = r->v.data() + static_cast<std::size_t>(y) * w;
+    std::copy(row, row + w, padded.begin() + k);
+    char* out = t.data() + static_cast<std::size_t>(y) * w;
+    int count = 0;
+    for (int j = 0; j < 2 * k; ++j) count += padded[j];
+    for (int x = 0; x < w; ++x) {
+      count += padded[x + 2 * k];
+      out[x] = dilate ? count > 0 : count == span;
+      count -= padded[x];
     }
-  for (int y = 0; y < r->h; ++y)
-    for (int x = 0; x < r->w; ++x) {
-      char acc = dilate ? 0 : 1;
-      for (int d = -k; d <= k; ++d) {
-        const int yy = y + d;
-        const char c = yy < 0 || yy >= r->h ? (dilate ? 0 : 1) : t.v[static_cast<std::size_t>(yy) * r->w + x];
-        acc = dilate ? std::max(acc, c) : std::min(acc, c);
-      }
-      r->at(x, y) = acc;
+  }
+  const std::vector<char> beyond(w, outside);
+  const auto row_of = [&](int y) { return y < 0 || y >= h ? beyond.data() : t.data() + static_cast<std::size_t>(y) * w; };
+  std::vector<std::int16_t> count(w, 0);  // 2k + 1 ≤ 32767
+  for (int y = -k; y < k; ++y) {
+    const char* q = row_of(y);
+    for (int x = 0; x < w; ++x) count[x] = static_cast<std::int16_t>(count[x] + q[x]);
+  }
+  for (int y = 0; y < h; ++y) {
+    const char* in = row_of(y + k);
+    const char* gone = row_of(y - k);
+    char* out = r->v.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      const int c = count[x] + in[x];
+      out[x] = dilate ? c > 0 : c == span;
+      count[x] = static_cast<std::int16_t>(c - gone[x]);
     }
+  }
 }
 
 double PointLineDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {

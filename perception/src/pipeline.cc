@@ -230,7 +230,7 @@ void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep,
   for (;;) {
     auto t = Clock::now();
     report("voxel grid", 0.1);
-    internal::BuildVoxelGrid(out->points_world, keep, cloud.mu_s, cc->voxel_m, g);
+    internal::BuildVoxelGrid(out->points_world, keep, cloud.mu_s, cc->voxel_m, g, internal::kSlabPoints, cc->threads);
     internal::BuildNeighbours(cc->neighbour_radius_m, cc->threads, g);
     internal::AddRingNeighbours(*cc, SensorXY(*out, cloud), g);  // a single scan's rings, across their gaps
     out->voxels = static_cast<std::int64_t>(g->Size());

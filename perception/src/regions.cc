@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <cstring>
 #include <deque>
-#include <map>
 #include <numeric>
 
 namespace slipnav::perception::internal {
@@ -21,6 +20,34 @@ std::uint32_t CurvatureKey(float curvature) {
   std::uint32_t bits;
   std::memcpy(&bits, &curvature, sizeof bits);
   return bits;
+}
+
+// Each region's voxels, in voxel order: voxels[first[k] .. first[k + 1]) (a counting sort by
+// label). A thread that takes a region then sums over them in the order one thread would.
+struct RegionMembers {
+  std::vector<std::int32_t> first;
+  BigVector<std::int32_t> voxels;
+  std::int32_t Begin(std::size_t k) const { return first[k]; }
+  std::int32_t End(std::size_t k) const { return first[k + 1]; }
+};
+RegionMembers MembersOf(const Regions& r, std::size_t nr) {
+  RegionMembers m;
+  m.first.assign(nr + 1, 0);
+  for (const std::int32_t l : r.label)
+    if (l >= 0) ++m.first[static_cast<std::size_t>(l) + 1];
+  for (std::size_t k = 0; k < nr; ++k) m.first[k + 1] += m.first[k];
+  m.voxels.resize(static_cast<std::size_t>(m.first[nr]));
+  std::vector<std::int32_t> next(m.first.begin(), m.first.end() - 1);
+  for (std::size_t v = 0; v < r.label.size(); ++v)
+    if (r.label[v] >= 0) m.voxels[static_cast<std::size_t>(next[r.label[v]]++)] = static_cast<std::int32_t>(v);
+  return m;
+}
+
+// Calls fn(k) for the regions k in [0, nr) on `threads` threads (0: one per core).
+template <class Fn>
+void ForEachRegion(std::size_t nr, int threads, Fn&& fn) {
+  ParallelFor(static_cast<std::int64_t>(nr), nr < 2 ? 1 : ThreadCount(threads),
+              [&](std::int64_t k, int) { fn(static_cast<std::size_t>(k)); });
 }
 
 }  // namespace
@@ -194,41 +221,41 @@ void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
 
 void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t nr = r->plane.size();
+  const RegionMembers members = MembersOf(*r, nr);
   std::vector<double> points(nr, 0.0);
-  std::vector<std::vector<std::int32_t>> members(nr);
   for (std::size_t v = 0; v < g.Size(); ++v)
-    if (r->label[v] >= 0) {
-      points[r->label[v]] += g.Points(v);
-      members[r->label[v]].push_back(static_cast<std::int32_t>(v));
-    }
-  std::vector<std::int32_t> order;
-  for (std::size_t k = 0; k < nr; ++k)
-    if (points[k] > 0) order.push_back(static_cast<std::int32_t>(k));
-  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return points[a] < points[b]; });
+    if (r->label[v] >= 0) points[r->label[v]] += g.Points(v);
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
+  const double most = nr > 0 ? *std::max_element(points.begin(), points.end()) : 0.0;
+  // Whether a region dissolves depends on the larger regions it touches only, and none of them has
+  // dissolved before it (smallest first): so each region decides alone, on threads.
   std::vector<char> dissolved(nr, 0);
-  for (const std::int32_t k : order) {
+  ForEachRegion(nr, c.threads, [&](std::size_t k) {
+    if (!(points[k] > 0.0) || points[k] == most) return;  // nothing larger to go to
     // The larger regions this one touches.
     std::vector<std::int32_t> others;
-    for (const std::int32_t v : members[k])
+    for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) {
+      const std::int32_t v = members.voxels[j];
       for (int q = g.nb_start[v]; q < g.nb_start[v + 1]; ++q) {
         const std::int32_t l = r->label[g.nb[q]];
-        if (l >= 0 && l != k && !dissolved[l] && points[l] > points[k] && r->plane[l].valid &&
+        if (l >= 0 && points[l] > points[k] && r->plane[l].valid &&
             std::find(others.begin(), others.end(), l) == others.end())
           others.push_back(l);
       }
-    if (others.empty()) continue;
+    }
+    if (others.empty()) return;
     double fit = 0.0;
-    for (const std::int32_t v : members[k]) {
+    for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) {
+      const std::int32_t v = members.voxels[j];
       bool ok = false;
       for (const std::int32_t l : others) ok = ok || g.MeanSquaredDistance(r->plane[l], v) < max_ms;
       if (ok) fit += g.Points(v);
     }
-    if (fit >= 0.8 * points[k]) {
-      dissolved[k] = 1;
-      for (const std::int32_t v : members[k]) r->label[v] = -1;
-    }
-  }
+    dissolved[k] = fit >= 0.8 * points[k];
+  });
+  for (std::size_t k = 0; k < nr; ++k)
+    if (dissolved[k])
+      for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) r->label[members.voxels[j]] = -1;
   // The dissolved voxels go to the best-fitting plane near them.
   PerceptionConfig once = c;
   once.refine_iterations = std::max(1, c.refine_iterations);
@@ -237,55 +264,69 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
 
 void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t nr = r->plane.size();
-  std::vector<std::vector<std::int32_t>> touching(nr);
-  for (std::size_t v = 0; v < g.Size(); ++v) {
-    const std::int32_t a = r->label[v];
-    if (a < 0) continue;
-    for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
-      const std::int32_t b = r->label[g.nb[k]];
-      if (b >= 0 && b != a && std::find(touching[a].begin(), touching[a].end(), b) == touching[a].end())
-        touching[a].push_back(b);
-    }
-  }
+  const RegionMembers members = MembersOf(*r, nr);
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
-  std::vector<Moments> core(nr), all(nr);
-  for (std::size_t v = 0; v < g.Size(); ++v) {
-    const std::int32_t a = r->label[v];
-    if (a < 0) continue;
-    all[a].Add(g.MomentsOf(v));
-    bool ambiguous = false;
-    for (const std::int32_t b : touching[a])
-      ambiguous = ambiguous || (r->plane[b].valid && g.MeanSquaredDistance(r->plane[b], v) < max_ms);
-    if (!ambiguous) core[a].Add(g.MomentsOf(v));
-  }
-  for (std::size_t k = 0; k < nr; ++k) {
-    const PlaneFit f = core[k].n >= 0.5 * all[k].n ? FitPlane(core[k]) : FitPlane(all[k]);
-    if (f.valid) r->plane[k] = f;
-    r->moments[k] = all[k];
-  }
+  std::vector<PlaneFit> refit(nr);  // the planes are read across regions: replaced once all are fitted
+  ForEachRegion(nr, c.threads, [&](std::size_t k) {
+    // The regions this one touches, then its moments with and without the voxels that fit one of
+    // their planes too.
+    std::vector<std::int32_t> touching;
+    for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) {
+      const std::int32_t v = members.voxels[j];
+      for (int q = g.nb_start[v]; q < g.nb_start[v + 1]; ++q) {
+        const std::int32_t b = r->label[g.nb[q]];
+        if (b >= 0 && b != static_cast<std::int32_t>(k) && std::find(touching.begin(), touching.end(), b) == touching.end())
+          touching.push_back(b);
+      }
+    }
+    Moments core, all;
+    for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) {
+      const std::int32_t v = members.voxels[j];
+      all.Add(g.MomentsOf(v));
+      bool ambiguous = false;
+      for (const std::int32_t b : touching)
+        ambiguous = ambiguous || (r->plane[b].valid && g.MeanSquaredDistance(r->plane[b], v) < max_ms);
+      if (!ambiguous) core.Add(g.MomentsOf(v));
+    }
+    refit[k] = core.n >= 0.5 * all.n ? FitPlane(core) : FitPlane(all);
+    r->moments[k] = all;
+  });
+  for (std::size_t k = 0; k < nr; ++k)
+    if (refit[k].valid) r->plane[k] = refit[k];
 }
 
 void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t nr = r->plane.size();
-  std::map<std::pair<std::int32_t, std::int32_t>, int> touching;
-  for (std::size_t v = 0; v < g.Size(); ++v) {
-    const std::int32_t a = r->label[v];
-    if (a < 0) continue;
-    for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
-      const std::int32_t b = r->label[g.nb[k]];
-      if (b > a) ++touching[{a, b}];
+  // For each region a, the regions b > a its voxels touch and how many neighbour links join them,
+  // in order of b (region by region on threads: the counts do not depend on the order).
+  const RegionMembers members = MembersOf(*r, nr);
+  std::vector<std::vector<std::pair<std::int32_t, int>>> touching(nr);
+  ForEachRegion(nr, c.threads, [&](std::size_t k) {
+    const auto a = static_cast<std::int32_t>(k);
+    auto& t = touching[k];
+    for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) {
+      const std::int32_t v = members.voxels[j];
+      for (int q = g.nb_start[v]; q < g.nb_start[v + 1]; ++q) {
+        const std::int32_t b = r->label[g.nb[q]];
+        if (b <= a) continue;
+        auto it = std::find_if(t.begin(), t.end(), [b](const auto& e) { return e.first == b; });
+        if (it == t.end()) t.emplace_back(b, 1);
+        else ++it->second;
+      }
     }
-  }
+    std::sort(t.begin(), t.end());
+  });
   UnionFind uf(nr);
-  for (const auto& [ab, count] : touching) {
-    const auto [a, b] = ab;
-    const PlaneFit &pa = r->plane[a], &pb = r->plane[b];
-    if (!pa.valid || !pb.valid || count < 2) continue;
-    if (AngleBetween(pa.n, pb.n) > c.merge_angle_rad) continue;
-    if (std::abs(pa.n.dot(pb.centroid) + pa.d) > c.merge_distance_m) continue;
-    if (std::abs(pb.n.dot(pa.centroid) + pb.d) > c.merge_distance_m) continue;
-    uf.Unite(a, b);
-  }
+  for (std::size_t k = 0; k < nr; ++k)
+    for (const auto& [b, count] : touching[k]) {
+      const auto a = static_cast<std::int32_t>(k);
+      const PlaneFit &pa = r->plane[a], &pb = r->plane[b];
+      if (!pa.valid || !pb.valid || count < 2) continue;
+      if (AngleBetween(pa.n, pb.n) > c.merge_angle_rad) continue;
+      if (std::abs(pa.n.dot(pb.centroid) + pa.d) > c.merge_distance_m) continue;
+      if (std::abs(pb.n.dot(pa.centroid) + pb.d) > c.merge_distance_m) continue;
+      uf.Unite(a, b);
+    }
   for (auto& l : r->label)
     if (l >= 0) l = uf.Find(l);
   // Renumber: largest region (most points) first, ties by old id, so ids are deterministic.

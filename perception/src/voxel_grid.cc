@@ -84,31 +84,45 @@ void PointsBySlab(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
     if (keep[i]) (*order)[next[slab_of_row[k.Ix(pts[i])]]++] = static_cast<std::int32_t>(i);
 }
 
-// The voxels of sorted entries appended to the grid, their moments accumulated in the entries' order.
-// Each voxel's moments are summed in doubles about its centre and stored once it is complete.
-void Accumulate(const BigVector<Entry>& a, const std::vector<float>& mu_s, bool with_mu, const Keys& k, VoxelGrid* g) {
+// The voxels of the n sorted entries at `a`, written to the grid's arrays from index `at` on (they
+// hold room for them), their moments accumulated in the entries' order. Each voxel's moments are
+// summed in doubles about its centre and stored once it is complete. Returns the index after the
+// last voxel written.
+std::size_t Accumulate(const Entry* a, std::size_t n, const std::vector<float>& mu_s, bool with_mu, const Keys& k,
+                       std::size_t at, VoxelGrid* g) {
   std::uint64_t last = ~0ull;
   Moments m;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  std::size_t v = at;  // the voxel being summed is v − 1
   const auto store = [&] {
     if (last == ~0ull) return;
-    g->voxel_moments.push_back(VoxelMoments::Of(m));
-    if (with_mu) g->mu_sum.push_back(static_cast<float>(m.mu_sum));
+    g->voxel_moments[v - 1] = VoxelMoments::Of(m);
+    if (with_mu) g->mu_sum[v - 1] = static_cast<float>(m.mu_sum);
   };
-  for (const Entry& e : a) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const Entry& e = a[i];
     if (e.key != last) {
       store();
-      g->ijk.emplace_back(static_cast<int>(e.key / k.nz / k.ny), static_cast<int>(e.key / k.nz % k.ny),
-                          static_cast<int>(e.key % k.nz));
-      centre = g->Centre(g->ijk.size() - 1);
+      g->ijk[v] = Eigen::Vector3i(static_cast<int>(e.key / k.nz / k.ny), static_cast<int>(e.key / k.nz % k.ny),
+                                  static_cast<int>(e.key % k.nz));
+      centre = g->Centre(v);
+      ++v;
       m = Moments{};
       last = e.key;
     }
     m.AddPoint(Eigen::Vector3d(e.x, e.y, e.z) - g->origin - centre);
     if (with_mu) m.mu_sum += mu_s[e.point];
-    g->point_voxel[e.point] = static_cast<std::int32_t>(g->ijk.size() - 1);
+    g->point_voxel[e.point] = static_cast<std::int32_t>(v - 1);
   }
   store();
+  return v;
+}
+
+// Room for `count` voxels in the grid's arrays.
+void SizeVoxels(std::size_t count, bool with_mu, VoxelGrid* g) {
+  g->ijk.resize(count);
+  g->voxel_moments.resize(count);
+  if (with_mu) g->mu_sum.resize(count);
 }
 
 // The distinct keys of a sorted array.
@@ -123,8 +137,53 @@ std::size_t DistinctKeys(const V& a, Key key) {
 // accumulating in the scan order of a LiDAR instead misses the cache on every point), slab by slab
 // for a large cloud, each slab sorted twice (once for its keys alone, to count the voxels the grid
 // must hold, once for its entries) so that the grid's arrays are allocated once at their size.
+// Below this many points a cloud's voxels are sorted on one thread: the parts would not pay for
+// the threads' hand-off.
+constexpr std::size_t kMinPointsOnThreads = 20000;
+
+// A cloud of one slab on `threads` threads: cut into as many parts of whole x rows, each part's
+// points sorted on a thread, the voxels counted, then each part's voxels accumulated on a thread
+// into its place in x order — the grid of one slab, bit for bit (each voxel's points are summed
+// in the input's order either way). The arrays are allocated here, on the calling thread, where a
+// stream's kept blocks are lent.
+void SortedVoxelsOnThreads(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep,
+                           const std::vector<float>& mu_s, const Keys& k, int threads, VoxelGrid* g) {
+  const bool with_mu = mu_s.size() == pts.size() && !mu_s.empty();
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) kept += keep[i] != 0;
+  BigVector<std::int32_t> order;
+  std::vector<std::size_t> first;
+  const auto n_threads = static_cast<std::size_t>(threads);
+  PointsBySlab(pts, keep, k, std::max<std::size_t>(1, (kept + n_threads - 1) / n_threads), &order, &first);
+  if (first.size() < 3) {  // one x row holds them all: one part
+    order.resize(kept);
+    for (std::size_t i = 0, j = 0; i < pts.size(); ++i)
+      if (keep[i]) order[j++] = static_cast<std::int32_t>(i);
+    first = {0, kept};
+  }
+  const std::size_t parts = first.size() - 1;
+  BigVector<Entry> entries(kept), scratch(kept);
+  std::vector<std::size_t> voxels(parts + 1, 0);
+  ParallelFor(static_cast<std::int64_t>(parts), threads, [&](std::int64_t p, int) {
+    Entry* a = entries.data() + first[p];
+    const std::size_t n = first[p + 1] - first[p];
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto i = static_cast<std::size_t>(order[first[p] + j]);
+      a[j] = {k.Key(pts[i]), static_cast<std::int32_t>(i), pts[i].x(), pts[i].y(), pts[i].z()};
+    }
+    if (RadixSortBetween(a, scratch.data() + first[p], n, 0, k.bits, [](const Entry& e) { return e.key; }))
+      std::copy(scratch.data() + first[p], scratch.data() + first[p + 1], a);
+    for (std::size_t j = 0; j < n; ++j) voxels[p + 1] += j == 0 || a[j].key != a[j - 1].key;
+  });
+  for (std::size_t p = 0; p < parts; ++p) voxels[p + 1] += voxels[p];
+  SizeVoxels(voxels[parts], with_mu, g);
+  ParallelFor(static_cast<std::int64_t>(parts), threads, [&](std::int64_t p, int) {
+    Accumulate(entries.data() + first[p], first[p + 1] - first[p], mu_s, with_mu, k, voxels[p], g);
+  });
+}
+
 void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep, const std::vector<float>& mu_s,
-                  const Keys& k, std::size_t slab_points, VoxelGrid* g) {
+                  const Keys& k, std::size_t slab_points, int threads, VoxelGrid* g) {
   const bool with_mu = mu_s.size() == pts.size() && !mu_s.empty();
   BigVector<std::int32_t> order;
   std::vector<std::size_t> first;
@@ -143,6 +202,10 @@ void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
     }
     RadixSort(a, 0, k.bits, [](const Entry& e) { return e.key; });
   };
+  if (slabs == 1 && threads > 1 && pts.size() >= kMinPointsOnThreads) {
+    SortedVoxelsOnThreads(pts, keep, mu_s, k, threads, g);
+    return;
+  }
   BigVector<Entry> a;
   std::size_t unique = 0;
   if (slabs == 1) {
@@ -159,19 +222,18 @@ void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
       unique += DistinctKeys(keys, itself);
     }
   }
-  g->ijk.reserve(unique);
-  g->voxel_moments.reserve(unique);
-  if (with_mu) g->mu_sum.reserve(unique);
+  SizeVoxels(unique, with_mu, g);
+  std::size_t at = 0;
   for (std::size_t s = 0; s < slabs; ++s) {
     if (slabs > 1) fill(s, &a);
-    Accumulate(a, mu_s, with_mu, k, g);
+    at = Accumulate(a.data(), a.size(), mu_s, with_mu, k, at, g);
   }
 }
 
 }  // namespace
 
 void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep,
-                    const std::vector<float>& mu_s, double voxel_m, VoxelGrid* g, std::size_t slab_points) {
+                    const std::vector<float>& mu_s, double voxel_m, VoxelGrid* g, std::size_t slab_points, int threads) {
   g->size = voxel_m;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -192,7 +254,7 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
   Keys k{g->origin, 1.0 / voxel_m, static_cast<std::uint64_t>(cells.x()) + 2, static_cast<std::uint64_t>(cells.y()) + 2,
          static_cast<std::uint64_t>(cells.z()) + 2, 1};
   while (k.bits < 64 && (std::uint64_t{1} << k.bits) < k.nx * k.ny * k.nz) ++k.bits;
-  SortedVoxels(pts, keep, mu_s, k, slab_points, g);
+  SortedVoxels(pts, keep, mu_s, k, slab_points, ThreadCount(threads), g);
   // The columns: runs of voxels with the same (ix, iy), in (ix, iy) order.
   const std::size_t nv = g->ijk.size();
   BigVector<Eigen::Vector2i> col_xy;

@@ -249,11 +249,11 @@ struct VoxelGrid {
 inline constexpr std::size_t kSlabPoints = std::size_t{1} << 20;
 
 /// Builds the grid from levelled points (those with keep[i] false are skipped); the grid is the same
-/// for any `slab_points`. @throws std::invalid_argument when the extent needs more than 2^21 voxels
-/// along an axis.
+/// for any `slab_points` and any `threads` (0: one per core; a cloud of one slab is sorted in parts
+/// on them). @throws std::invalid_argument when the extent needs more than 2^21 voxels along an axis.
 void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& points_world, const BigVector<char>& keep,
                     const std::vector<float>& mu_s, double voxel_m, VoxelGrid* grid,
-                    std::size_t slab_points = kSlabPoints);
+                    std::size_t slab_points = kSlabPoints, int threads = 1);
 /// Neighbour lists: every voxel within `radius_m` (centre to centre), excluding itself; on
 /// `threads` threads (0: one per core), the same lists for any count.
 void BuildNeighbours(double radius_m, int threads, VoxelGrid* grid);

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <random>
+#include <set>
 
 #include "boundary.h"
 #include "edges.h"
@@ -45,6 +48,72 @@ TEST(Contours, EveryPartOfARegionIsTracedLargestFirst) {
   const Contours one = OuterContours(near, 2, 0.01, 4);
   ASSERT_EQ(one.outer.size(), 1u);
   EXPECT_DOUBLE_EQ(SignedArea(one.outer[0]), 30.0);
+}
+
+// The closing of a set of cells by a square of radius k on an unbounded grid, cell by cell: a
+// dilation (any cell of the set within k in x and in y), then an erosion (every cell within k
+// dilated); and its 4-connected components, each cell's id.
+std::map<std::pair<int, int>, int> ClosedComponents(const std::vector<Eigen::Vector2i>& cells, int k) {
+  std::set<std::pair<int, int>> in, dilated, closed;
+  for (const auto& c : cells) in.insert({c.x(), c.y()});
+  for (const auto& [x, y] : in)
+    for (int dx = -k; dx <= k; ++dx)
+      for (int dy = -k; dy <= k; ++dy) dilated.insert({x + dx, y + dy});
+  for (const auto& [x, y] : dilated) {
+    bool all = true;
+    for (int dx = -k; dx <= k && all; ++dx)
+      for (int dy = -k; dy <= k && all; ++dy) all = dilated.count({x + dx, y + dy}) > 0;
+    if (all) closed.insert({x, y});
+  }
+  std::map<std::pair<int, int>, int> id;
+  int next = 0;
+  for (const auto& start : closed) {
+    if (id.count(start)) continue;
+    std::vector<std::pair<int, int>> stack{start};
+    id[start] = next;
+    while (!stack.empty()) {
+      const auto [x, y] = stack.back();
+      stack.pop_back();
+      for (const auto& n : {std::pair{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}})
+        if (closed.count(n) && !id.count(n)) {
+          id[n] = next;
+          stack.push_back(n);
+        }
+    }
+    ++next;
+  }
+  return id;
+}
+
+// On random scatters of cells, for closings of 0 to 4 cells: two cells share a part exactly where
+// they share a component of the closing computed cell by cell (which holds every cell: a closing
+// only adds).
+TEST(Contours, PartsAreTheComponentsOfTheClosing) {
+  std::mt19937 rng(3);
+  int joined = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const int k = trial % 5, w = 5 + static_cast<int>(rng() % 30), h = 5 + static_cast<int>(rng() % 30);
+    const int density = 5 + static_cast<int>(rng() % 60);
+    std::vector<Eigen::Vector2i> cells;
+    for (int x = 0; x < w; ++x)
+      for (int y = 0; y < h; ++y)
+        if (static_cast<int>(rng() % 100) < density) cells.emplace_back(x - 7, y + 3);
+    if (cells.empty()) continue;
+    const Contours c = OuterContours(cells, k, 0.01, 1);
+    const auto ref = ClosedComponents(cells, k);
+    for (std::size_t a = 0; a < cells.size(); ++a) {
+      const auto ra = ref.find({cells[a].x(), cells[a].y()});
+      ASSERT_NE(ra, ref.end());
+      ASSERT_GE(c.cell_component[a], 0) << "trial " << trial << " cell " << a;
+      for (std::size_t b = a + 1; b < cells.size(); b += 7) {
+        const auto rb = ref.find({cells[b].x(), cells[b].y()});
+        if (rb == ref.end()) continue;
+        ASSERT_EQ(c.cell_component[a] == c.cell_component[b], ra->second == rb->second) << "trial " << trial;
+        joined += k > 0 && ra->second == rb->second && std::abs(cells[a].x() - cells[b].x()) > 2 * k;
+      }
+    }
+  }
+  EXPECT_GT(joined, 1000);  // closings join cells far apart
 }
 
 maps::PlanarSurface Strip(double tilt_rad, double y0, double y1) {

@@ -34,9 +34,11 @@ TEST(VoxelGrid, MomentsAreTheSumsOfEachVoxelsPointsInAnySlabs) {
     keep[i] = i % 7 != 3;
   }
   const double size = 0.1;
-  VoxelGrid whole, slabs;
+  VoxelGrid whole, slabs, parts2, parts3;
   BuildVoxelGrid(pts, keep, mu, size, &whole);
   BuildVoxelGrid(pts, keep, mu, size, &slabs, 1000);  // about 60 slabs of a few x rows each
+  BuildVoxelGrid(pts, keep, mu, size, &parts2, kSlabPoints, 2);  // one slab, sorted in parts on threads
+  BuildVoxelGrid(pts, keep, mu, size, &parts3, kSlabPoints, 3);
 
   // The oracle: each kept point's voxel from its coordinates, sums in a std::map.
   std::map<std::tuple<int, int, int>, Sums> truth;
@@ -75,18 +77,20 @@ TEST(VoxelGrid, MomentsAreTheSumsOfEachVoxelsPointsInAnySlabs) {
     EXPECT_LT((c - pts[i].cast<double>()).cwiseAbs().maxCoeff(), size);  // its voxel's centroid is near
   }
 
-  // Slab by slab: the same grid, bit for bit.
-  ASSERT_EQ(slabs.Size(), whole.Size());
-  EXPECT_TRUE(slabs.origin == whole.origin);
-  for (std::size_t u = 0; u < whole.Size(); ++u) {
-    ASSERT_EQ(slabs.ijk[u], whole.ijk[u]);
-    ASSERT_EQ(slabs.voxel_moments[u].n, whole.voxel_moments[u].n);
-    ASSERT_TRUE(slabs.voxel_moments[u].s == whole.voxel_moments[u].s);
-    ASSERT_TRUE(slabs.voxel_moments[u].ss == whole.voxel_moments[u].ss);
-    ASSERT_EQ(slabs.mu_sum[u], whole.mu_sum[u]);
+  // Slab by slab, or in parts on two and three threads: the same grid, bit for bit.
+  for (const VoxelGrid* other : {&slabs, &parts2, &parts3}) {
+    ASSERT_EQ(other->Size(), whole.Size());
+    EXPECT_TRUE(other->origin == whole.origin);
+    for (std::size_t u = 0; u < whole.Size(); ++u) {
+      ASSERT_EQ(other->ijk[u], whole.ijk[u]);
+      ASSERT_EQ(other->voxel_moments[u].n, whole.voxel_moments[u].n);
+      ASSERT_TRUE(other->voxel_moments[u].s == whole.voxel_moments[u].s);
+      ASSERT_TRUE(other->voxel_moments[u].ss == whole.voxel_moments[u].ss);
+      ASSERT_EQ(other->mu_sum[u], whole.mu_sum[u]);
+    }
+    EXPECT_TRUE(other->point_voxel == whole.point_voxel);
+    EXPECT_TRUE(other->column_first == whole.column_first);
   }
-  EXPECT_TRUE(slabs.point_voxel == whole.point_voxel);
-  EXPECT_TRUE(slabs.column_first == whole.column_first);
 }
 
 TEST(VoxelGrid, WithoutAFrictionFieldNoFrictionSumsAreKept) {
