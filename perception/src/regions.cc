@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <deque>
+#include <map>
 #include <numeric>
 
 namespace slipnav::perception::internal {
@@ -297,36 +298,25 @@ void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
 
 void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t nr = r->plane.size();
-  // For each region a, the regions b > a its voxels touch and how many neighbour links join them,
-  // in order of b (region by region on threads: the counts do not depend on the order).
-  const RegionMembers members = MembersOf(*r, nr);
-  std::vector<std::vector<std::pair<std::int32_t, int>>> touching(nr);
-  ForEachRegion(nr, c.threads, [&](std::size_t k) {
-    const auto a = static_cast<std::int32_t>(k);
-    auto& t = touching[k];
-    for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) {
-      const std::int32_t v = members.voxels[j];
-      for (int q = g.nb_start[v]; q < g.nb_start[v + 1]; ++q) {
-        const std::int32_t b = r->label[g.nb[q]];
-        if (b <= a) continue;
-        auto it = std::find_if(t.begin(), t.end(), [b](const auto& e) { return e.first == b; });
-        if (it == t.end()) t.emplace_back(b, 1);
-        else ++it->second;
-      }
+  std::map<std::pair<std::int32_t, std::int32_t>, int> touching;
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    const std::int32_t a = r->label[v];
+    if (a < 0) continue;
+    for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
+      const std::int32_t b = r->label[g.nb[k]];
+      if (b > a) ++touching[{a, b}];
     }
-    std::sort(t.begin(), t.end());
-  });
+  }
   UnionFind uf(nr);
-  for (std::size_t k = 0; k < nr; ++k)
-    for (const auto& [b, count] : touching[k]) {
-      const auto a = static_cast<std::int32_t>(k);
-      const PlaneFit &pa = r->plane[a], &pb = r->plane[b];
-      if (!pa.valid || !pb.valid || count < 2) continue;
-      if (AngleBetween(pa.n, pb.n) > c.merge_angle_rad) continue;
-      if (std::abs(pa.n.dot(pb.centroid) + pa.d) > c.merge_distance_m) continue;
-      if (std::abs(pb.n.dot(pa.centroid) + pb.d) > c.merge_distance_m) continue;
-      uf.Unite(a, b);
-    }
+  for (const auto& [ab, count] : touching) {
+    const auto [a, b] = ab;
+    const PlaneFit &pa = r->plane[a], &pb = r->plane[b];
+    if (!pa.valid || !pb.valid || count < 2) continue;
+    if (AngleBetween(pa.n, pb.n) > c.merge_angle_rad) continue;
+    if (std::abs(pa.n.dot(pb.centroid) + pa.d) > c.merge_distance_m) continue;
+    if (std::abs(pb.n.dot(pa.centroid) + pb.d) > c.merge_distance_m) continue;
+    uf.Unite(a, b);
+  }
   for (auto& l : r->label)
     if (l >= 0) l = uf.Find(l);
   // Renumber: largest region (most points) first, ties by old id, so ids are deterministic.
