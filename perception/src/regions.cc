@@ -31,6 +31,9 @@ struct RegionMembers {
   std::int32_t Begin(std::size_t k) const { return first[k]; }
   std::int32_t End(std::size_t k) const { return first[k + 1]; }
 };
+// The size from which BigVector takes its blocks from the kernel (big_vector.h).
+constexpr std::size_t kLargeBlockBytes = HugePageAllocator<char>::kThreshold;
+
 RegionMembers MembersOf(const Regions& r, std::size_t nr) {
   RegionMembers m;
   m.first.assign(nr + 1, 0);
@@ -296,26 +299,65 @@ void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
     if (refit[k].valid) r->plane[k] = refit[k];
 }
 
+std::vector<RegionTouch> TouchingRegions(const VoxelGrid& g, const Regions& r, int threads, bool on_threads) {
+  const std::size_t nr = r.plane.size();
+  std::vector<RegionTouch> out;
+  if (!on_threads) {
+    std::map<std::pair<std::int32_t, std::int32_t>, int> touching;
+    for (std::size_t v = 0; v < g.Size(); ++v) {
+      const std::int32_t a = r.label[v];
+      if (a < 0) continue;
+      for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
+        const std::int32_t b = r.label[g.nb[k]];
+        if (b > a) ++touching[{a, b}];
+      }
+    }
+    out.reserve(touching.size());
+    for (const auto& [ab, links] : touching) out.push_back({ab.first, ab.second, links});
+    return out;
+  }
+  // Runs of 256 regions on threads, each region's pairs found over its voxels and sorted by b.
+  const RegionMembers members = MembersOf(r, nr);
+  constexpr std::size_t kRun = 256;
+  std::vector<std::vector<RegionTouch>> runs((nr + kRun - 1) / kRun);
+  ParallelFor(static_cast<std::int64_t>(runs.size()), runs.size() < 2 ? 1 : ThreadCount(threads),
+              [&](std::int64_t run, int) {
+    std::vector<RegionTouch>& t = runs[static_cast<std::size_t>(run)];
+    const std::size_t first = static_cast<std::size_t>(run) * kRun, last = std::min(nr, first + kRun);
+    for (std::size_t k = first; k < last; ++k) {
+      const auto a = static_cast<std::int32_t>(k);
+      const auto from = static_cast<std::ptrdiff_t>(t.size());
+      for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) {
+        const std::int32_t v = members.voxels[j];
+        for (int q = g.nb_start[v]; q < g.nb_start[v + 1]; ++q) {
+          const std::int32_t b = r.label[g.nb[q]];
+          if (b <= a) continue;
+          const auto it = std::find_if(t.begin() + from, t.end(), [b](const RegionTouch& e) { return e.b == b; });
+          if (it == t.end()) t.push_back({a, b, 1});
+          else ++it->links;
+        }
+      }
+      std::sort(t.begin() + from, t.end(), [](const RegionTouch& x, const RegionTouch& y) { return x.b < y.b; });
+    }
+  });
+  for (const auto& run : runs) out.insert(out.end(), run.begin(), run.end());
+  return out;
+}
+
 void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t nr = r->plane.size();
-  std::map<std::pair<std::int32_t, std::int32_t>, int> touching;
-  for (std::size_t v = 0; v < g.Size(); ++v) {
-    const std::int32_t a = r->label[v];
-    if (a < 0) continue;
-    for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
-      const std::int32_t b = r->label[g.nb[k]];
-      if (b > a) ++touching[{a, b}];
-    }
-  }
+  // On threads for a grid whose list of each region's voxels stays under the 4 MB of a large block;
+  // a larger cloud's pass over the voxels keeps its peak memory down (freeing a larger block moves
+  // glibc's threshold for handing blocks back to the kernel: docs/bad-inputs.md).
+  const bool on_threads = g.Size() < kLargeBlockBytes / sizeof(std::int32_t);
   UnionFind uf(nr);
-  for (const auto& [ab, count] : touching) {
-    const auto [a, b] = ab;
-    const PlaneFit &pa = r->plane[a], &pb = r->plane[b];
-    if (!pa.valid || !pb.valid || count < 2) continue;
+  for (const RegionTouch& t : TouchingRegions(g, *r, c.threads, on_threads)) {
+    const PlaneFit &pa = r->plane[t.a], &pb = r->plane[t.b];
+    if (!pa.valid || !pb.valid || t.links < 2) continue;
     if (AngleBetween(pa.n, pb.n) > c.merge_angle_rad) continue;
     if (std::abs(pa.n.dot(pb.centroid) + pa.d) > c.merge_distance_m) continue;
     if (std::abs(pb.n.dot(pa.centroid) + pb.d) > c.merge_distance_m) continue;
-    uf.Unite(a, b);
+    uf.Unite(t.a, t.b);
   }
   for (auto& l : r->label)
     if (l >= 0) l = uf.Find(l);

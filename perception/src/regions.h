@@ -57,6 +57,14 @@ void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// Reassigns voxels to the best-fitting nearby plane and refits, `refine_iterations` times.
 void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// Two regions a < b whose voxels are neighbours, and how many neighbour links join them.
+struct RegionTouch {
+  std::int32_t a, b, links;
+  bool operator==(const RegionTouch& o) const { return a == o.a && b == o.b && links == o.links; }
+};
+/// Every pair of touching regions, in order of (a, b): region by region on `threads` threads (0: one
+/// per core) with `on_threads`, else in one pass over the voxels. The same pairs either way.
+std::vector<RegionTouch> TouchingRegions(const VoxelGrid& g, const Regions& r, int threads, bool on_threads);
 /// Merges adjacent near-coplanar regions, then renumbers regions 0..n−1 (largest first).
 void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// Dissolves regions (smallest first) whose voxels nearly all fit a larger touching region's plane

@@ -9,6 +9,7 @@
 #include <random>
 #include <tuple>
 
+#include "regions.h"
 #include "voxel_grid.h"
 
 namespace slipnav::perception::internal {
@@ -170,6 +171,45 @@ TEST(VoxelGrid, TheBlockAroundAVoxelIsItsTwentySixNeighboursAndItselfInFindOrder
     g.ForEachInBlock(k.x(), k.y(), k.z(), [&](std::int32_t u) { got.push_back(u); });
     ASSERT_EQ(got, truth) << "voxel " << v;
   }
+}
+
+// The pairs of touching regions (what the merges test) against the voxels within the neighbour
+// radius of each other found cell by cell: regions of 7 × 5 columns with a tenth of the voxels in
+// none, found on threads and in one pass over the voxels alike.
+TEST(Regions, TouchingPairsAreTheNeighbouringVoxelsOfEachTwoRegions) {
+  VoxelGrid g = WavyGrid(0.1);
+  const double radius = 0.25;  // 2.5 cells: no lattice distance on it
+  BuildNeighbours(radius, 2, &g);
+  Regions r;
+  std::mt19937 rng(8);
+  r.label.resize(g.Size());
+  std::int32_t most = -1;
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    const Eigen::Vector3i k = g.ijk[v];
+    r.label[v] = rng() % 10 == 0 ? -1 : (k.x() / 7) * 1000 + k.y() / 5 + 500;
+    most = std::max(most, r.label[v]);
+  }
+  r.plane.assign(static_cast<std::size_t>(most) + 1, PlaneFit{});
+  std::map<std::pair<std::int32_t, std::int32_t>, int> truth;
+  std::map<std::tuple<int, int, int>, std::int32_t> at;
+  for (std::size_t v = 0; v < g.Size(); ++v) at[{g.ijk[v].x(), g.ijk[v].y(), g.ijk[v].z()}] = static_cast<std::int32_t>(v);
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    const Eigen::Vector3i k = g.ijk[v];
+    for (int dx = -2; dx <= 2; ++dx)
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dz = -2; dz <= 2; ++dz) {
+          if (dx * dx + dy * dy + dz * dz > 6.25) continue;
+          const auto it = at.find({k.x() + dx, k.y() + dy, k.z() + dz});
+          if (it == at.end()) continue;
+          const std::int32_t a = r.label[v], b = r.label[it->second];
+          if (a >= 0 && b > a) ++truth[{a, b}];
+        }
+  }
+  std::vector<RegionTouch> expected;
+  for (const auto& [ab, links] : truth) expected.push_back({ab.first, ab.second, links});
+  ASSERT_GT(expected.size(), 100u);
+  EXPECT_TRUE(TouchingRegions(g, r, 1, false) == expected);
+  for (const int threads : {1, 2, 3}) EXPECT_TRUE(TouchingRegions(g, r, threads, true) == expected) << threads << " threads";
 }
 
 }  // namespace
