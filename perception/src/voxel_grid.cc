@@ -133,10 +133,6 @@ std::size_t DistinctKeys(const V& a, Key key) {
   return distinct;
 }
 
-// The voxels and their moments, in (ix, iy, iz) order: the kept points sorted by key (radix_sort.h;
-// accumulating in the scan order of a LiDAR instead misses the cache on every point), slab by slab
-// for a large cloud, each slab sorted twice (once for its keys alone, to count the voxels the grid
-// must hold, once for its entries) so that the grid's arrays are allocated once at their size.
 // Below this many points a cloud's voxels are sorted on one thread: the parts would not pay for
 // the threads' hand-off.
 constexpr std::size_t kMinPointsOnThreads = 20000;
@@ -146,11 +142,9 @@ constexpr std::size_t kMinPointsOnThreads = 20000;
 // into its place in x order — the grid of one slab, bit for bit (each voxel's points are summed
 // in the input's order either way). The arrays are allocated here, on the calling thread, where a
 // stream's kept blocks are lent.
-void SortedVoxelsOnThreads(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep,
+void SortedVoxelsOnThreads(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep, std::size_t kept,
                            const std::vector<float>& mu_s, const Keys& k, int threads, VoxelGrid* g) {
   const bool with_mu = mu_s.size() == pts.size() && !mu_s.empty();
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) kept += keep[i] != 0;
   BigVector<std::int32_t> order;
   std::vector<std::size_t> first;
   const auto n_threads = static_cast<std::size_t>(threads);
@@ -182,8 +176,20 @@ void SortedVoxelsOnThreads(const std::vector<Eigen::Vector3f>& pts, const BigVec
   });
 }
 
+// The voxels and their moments, in (ix, iy, iz) order: the kept points sorted by key (radix_sort.h;
+// accumulating in the scan order of a LiDAR instead misses the cache on every point), slab by slab
+// for a large cloud, each slab sorted twice (once for its keys alone, to count the voxels the grid
+// must hold, once for its entries) so that the grid's arrays are allocated once at their size.
 void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep, const std::vector<float>& mu_s,
                   const Keys& k, std::size_t slab_points, int threads, VoxelGrid* g) {
+  if (threads > 1 && pts.size() >= kMinPointsOnThreads) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) kept += keep[i] != 0;
+    if (kept <= slab_points) {  // one slab
+      SortedVoxelsOnThreads(pts, keep, kept, mu_s, k, threads, g);
+      return;
+    }
+  }
   const bool with_mu = mu_s.size() == pts.size() && !mu_s.empty();
   BigVector<std::int32_t> order;
   std::vector<std::size_t> first;
@@ -202,10 +208,6 @@ void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
     }
     RadixSort(a, 0, k.bits, [](const Entry& e) { return e.key; });
   };
-  if (slabs == 1 && threads > 1 && pts.size() >= kMinPointsOnThreads) {
-    SortedVoxelsOnThreads(pts, keep, mu_s, k, threads, g);
-    return;
-  }
   BigVector<Entry> a;
   std::size_t unique = 0;
   if (slabs == 1) {

@@ -327,10 +327,12 @@ PoseEvaluator::PoseEvaluator(std::shared_ptr<const maps::TerrainMap> map, slip::
   level_tip_stowed_rad_ = slip::LevelTipAngle(robot_, slip::ArmState{});
   if (options_.arm_support) level_tip_support_rad_ = slip::LevelTipAngle(robot_, *options_.arm_support);
   one_plane_closed_form_ = ProbeOnePlane();
-  // 1 − θ/θ_level ≥ tip_threshold (+ rounding) ⇔ θ ≤ k·θ_level ⇔ cos θ ≥ cos(k·θ_level), k·θ_level ≤ π.
+  // 1 − θ/θ_level ≥ tip_threshold (+ rounding) ⇔ θ ≤ k·θ_level ⇔ cos θ ≥ cos(k·θ_level), k·θ_level ≤ π;
+  // a negative threshold rejects nothing.
   const double k = 1.0 - options_.tip_threshold - tol::kTipBoundMargin;
-  tip_min_cos_ = k >= 0.0 && level_tip_stowed_rad_ > 0.0 ? std::cos(std::min(k * level_tip_stowed_rad_, slip::kPi))
-                                                        : std::numeric_limits<double>::infinity();
+  tip_min_cos_ = options_.tip_threshold < 0.0 ? -std::numeric_limits<double>::infinity()
+                 : k >= 0.0 && level_tip_stowed_rad_ > 0.0 ? std::cos(std::min(k * level_tip_stowed_rad_, slip::kPi))
+                                                           : std::numeric_limits<double>::infinity();
 }
 
 double PoseEvaluator::reach_xy_m() const {
@@ -456,15 +458,15 @@ bool PoseEvaluator::OnePlaneClears(maps::SurfaceId s, double c, double sn) const
   const double nx = c * sf.n_W.x() + sn * sf.n_W.y(), ny = -sn * sf.n_W.x() + c * sf.n_W.y(), nz = sf.n_W.z();
   if (!(nz > 0.0)) return false;
   // The rise line ε (eq 20): its atan2 arguments are (−nx, −ny·nz) times (nx² + nz²)/nz > 0, so
-  // that |cos ε + sin ε| = |nx + ny·nz|/|(nx, ny·nz)|.
-  const double ey = ny * nz, r = std::hypot(nx, ey);
-  if (r > 0.0 && std::abs(nx + ey) < std::sqrt(2.0) * tol::kMinBlindMeasure * r) return false;
-  // I4: Isg = 1 − tan θ/μs, tan θ = |(nx, ny)|/nz.
-  const double tan_theta = std::hypot(nx, ny) / nz;
-  if (!(1.0 - tan_theta / sf.mu_s >= options_.isg_threshold + tol::kClosedFormMargin)) return false;
+  // that |cos ε + sin ε|/√2 = |nx + ny·nz|/(√2·|(nx, ny·nz)|), compared squared.
+  const double ey = ny * nz, s2 = nx + ey;
+  if (s2 * s2 < 2.0 * tol::kMinBlindMeasure * tol::kMinBlindMeasure * (nx * nx + ey * ey)) return false;
+  // I4: Isg = 1 − tan θ/μs ≥ threshold + margin ⇔ tan θ = |(nx, ny)|/nz ≤ μs·(1 − threshold − margin).
+  const double tan_max = sf.mu_s * (1.0 - options_.isg_threshold - tol::kClosedFormMargin);
+  if (!(tan_max > 0.0 && nx * nx + ny * ny <= tan_max * tan_max * nz * nz)) return false;
   // T4: on one plane of inclination θ the tip-over margin is at least 1 − θ/θ_level, which clears
   // its threshold where cos θ ≥ tip_min_cos_ (computed once).
-  return options_.tip_threshold < 0.0 || nz >= tip_min_cos_;
+  return nz >= tip_min_cos_;
 }
 
 bool PoseEvaluator::ProbeOnePlane() const {
@@ -478,12 +480,8 @@ bool PoseEvaluator::ProbeOnePlane() const {
       const double yaw = (k + 0.37) * slip::kPi / 8.0;
       const double t = slip::DegToRad(theta_deg);
       const Eigen::Vector3d n_W(std::sin(t) * std::cos(yaw), std::sin(t) * std::sin(yaw), std::cos(t));
-      slip::SlipInput in;
-      in.contact_case = slip::ContactCase::kFront;
-      in.robot = robot_;
-      in.options = options_.slip;
-      in.surfaces[0] = in.surfaces[1] = slip::Surface{SurfaceAttitudeForHeading(n_W, 1.0, 0.0), 0.8};
-      in.robot_attitude = in.surfaces[0].attitude;
+      const slip::SlipInput in =
+          slip::MakeSingleSurfaceInput(slip::Surface{SurfaceAttitudeForHeading(n_W, 1.0, 0.0), 0.8}, robot_, options_.slip);
       const slip::SlipResult r = slip::EvaluateSlip(in);
       const double closed = std::max(0.0, 1.0 - std::tan(slip::Inclination(in.surfaces[0].attitude)) / 0.8);
       if (!r.ok() || !(std::abs(r.SafeIsg() - closed) <= 0.01 * tol::kClosedFormMargin)) return false;

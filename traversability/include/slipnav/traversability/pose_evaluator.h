@@ -199,7 +199,7 @@ class PoseEvaluator final : public PoseModel {
   /// ProbeOnePlane(), computed once: Check may decide states on one plane by closed forms.
   bool one_plane_closed_form_{false};
   /// The least cos θ of a plane on which the tip-over bound 1 − θ/θ_level clears tip_threshold
-  /// (arm stowed); +∞ where none does.
+  /// (arm stowed); +∞ where none does, −∞ where the threshold rejects nothing.
   double tip_min_cos_{0.0};
   /// Names this evaluator's robot and options in each thread's cache of hoisted slip evaluators
   /// (copies share it: they evaluate alike).
