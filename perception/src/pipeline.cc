@@ -223,29 +223,33 @@ Eigen::Vector2d SensorXY(const SegmentResult& out, const Cloud& cloud) {
 // Voxels and their neighbourhoods, searched once, and the normals. A sparse cloud (a spinning
 // LiDAR's rings far from the sensor) leaves most voxels without neighbours: then the voxel and the
 // neighbourhood are doubled, up to voxel.max_size_m, and the whole pipeline runs at that scale
-// (the configuration it runs with goes to *cc).
+// (the configuration it runs with goes to *cc). Whether a scale is too sparse is judged on the
+// grid's own neighbourhoods, before a single scan's ring gaps are bridged: bridging serves the
+// scale kept, and since it only adds neighbours, that scale's outliers stay within the fraction.
 void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep, const Report& report,
                       PerceptionConfig* cc, internal::VoxelGrid* g, internal::Regions* rg,
                       SegmentResult* out) {
   for (;;) {
-    auto t = Clock::now();
+    const auto t = Clock::now();
     report("voxel grid", 0.1);
     internal::BuildVoxelGrid(out->points_world, keep, cloud.mu_s, cc->voxel_m, g, internal::kSlabPoints, cc->threads);
     internal::BuildNeighbours(cc->neighbour_radius_m, cc->threads, g);
-    internal::AddRingNeighbours(*cc, SensorXY(*out, cloud), g);  // a single scan's rings, across their gaps
     out->voxels = static_cast<std::int64_t>(g->Size());
-    out->times.voxelize += Since(t);
-    t = Clock::now();
-    out->outlier_voxels = static_cast<std::int64_t>(internal::MarkOutliers(*g, *cc, rg));
-    const double fraction = static_cast<double>(out->outlier_voxels) / static_cast<double>(std::max<std::int64_t>(1, out->voxels));
-    if (fraction <= cc->coarsen_outlier_fraction || !CanCoarsen(*cc)) {
-      report("normals", 0.3);  // at the scale the pipeline runs at only
-      internal::ComputeNormals(*g, *cc, rg);
-      out->times.normals += Since(t);
-      break;
+    const double sparse = static_cast<double>(internal::CountOutliers(*g, *cc)) /
+                          static_cast<double>(std::max<std::int64_t>(1, out->voxels));
+    if (sparse > cc->coarsen_outlier_fraction && CanCoarsen(*cc)) {
+      out->times.voxelize += Since(t);
+      *cc = CoarsenedOnce(*cc);
+      continue;
     }
-    out->times.normals += Since(t);
-    *cc = CoarsenedOnce(*cc);
+    internal::AddRingNeighbours(*cc, SensorXY(*out, cloud), g);  // a single scan's rings, across their gaps
+    out->times.voxelize += Since(t);
+    const auto t_normals = Clock::now();
+    out->outlier_voxels = static_cast<std::int64_t>(internal::MarkOutliers(*g, *cc, rg));
+    report("normals", 0.3);  // at the scale the pipeline runs at only
+    internal::ComputeNormals(*g, *cc, rg);
+    out->times.normals += Since(t_normals);
+    break;
   }
   out->voxel_m = cc->voxel_m;
 }

@@ -92,13 +92,24 @@ Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v) {
   return out;
 }
 
+namespace {
+bool IsOutlier(const VoxelGrid& g, const PerceptionConfig& c, std::size_t i) {
+  return g.nb_start[i + 1] - g.nb_start[i] < c.outlier_min_neighbours || g.Points(i) < c.min_points_per_voxel;
+}
+}  // namespace
+
+std::size_t CountOutliers(const VoxelGrid& g, const PerceptionConfig& c) {
+  std::size_t outliers = 0;
+  for (std::size_t i = 0; i < g.Size(); ++i) outliers += IsOutlier(g, c, i);
+  return outliers;
+}
+
 std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t n = g.Size();
   r->outlier.assign(n, 0);
   std::size_t outliers = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const int nbs = g.nb_start[i + 1] - g.nb_start[i];
-    r->outlier[i] = nbs < c.outlier_min_neighbours || g.Points(i) < c.min_points_per_voxel;
+    r->outlier[i] = IsOutlier(g, c, i);
     outliers += r->outlier[i];
   }
   return outliers;

@@ -104,6 +104,31 @@ TEST(Segmenter, StartingAtTheVoxelAScanCoarsensToGivesTheSameMap) {
   EXPECT_THROW(CoarsenedTo(PerceptionConfig{}, 0.4), std::invalid_argument);   // beyond max_voxel_m
 }
 
+// Whether a voxel is too fine is judged on the grid's own neighbourhoods, before a single scan's
+// ring gaps are bridged. Twenty straight rings on level ground, 5 voxels apart, each a row of
+// returns at the centres of three cells in every four (voxels of 1/16 m, every coordinate exact):
+// within the neighbourhood's two cells a voxel has 3, 2 or 3 neighbours, so every voxel is an
+// outlier, though bridged to the rings on either side most are not; at twice the voxel every cell
+// of a row is occupied, and only the two at each end of a row have fewer than 4 neighbours (4 of 24).
+// So the voxel is doubled once.
+TEST(Segmenter, TheVoxelCoarsensOnTheGridsOwnNeighbourhoods) {
+  constexpr double kVoxel = 1.0 / 16.0;
+  Cloud rings;
+  for (int j = 0; j < 20; ++j)
+    for (int cell = 0; cell < 48; ++cell)
+      if (cell % 4 != 3) rings.points.emplace_back(4.0 + (5 * j + 0.5) * kVoxel, (cell + 0.5) * kVoxel - 1.5, 0.0);
+  PerceptionConfig c;
+  c.voxel_m = kVoxel;
+  c.neighbour_radius_m = 2.1 * kVoxel;  // two cells, as 11 cm are of 5 cm
+  c.max_voxel_m = 2.0 * kVoxel;
+  PerceptionConfig fine = c;
+  fine.max_voxel_m = kVoxel;  // no coarsening: the rings at the fine voxel with their gaps bridged
+  const SegmentResult bridged = SegmentCloud(rings, fine);
+  ASSERT_EQ(bridged.voxels, static_cast<std::int64_t>(rings.points.size()));
+  EXPECT_LE(bridged.outlier_voxels, bridged.voxels * 3 / 10) << "bridged, few of the fine voxels are outliers";
+  EXPECT_DOUBLE_EQ(SegmentCloud(rings, c).voxel_m, 2.0 * kVoxel);
+}
+
 TEST(Segmenter, KeepsAndReusesItsWorkingMemory) {
   const Cloud cloud = Field(12.0, 1);  // ~250 k points: arrays over the 4 MiB of a kept block
   Segmenter segmenter;

@@ -48,7 +48,7 @@ struct PerceptionConfig {
   // voxel grid
   double voxel_m{0.05};
   double max_voxel_m{0.2};               ///< coarsest voxel of the automatic coarsening
-  double coarsen_outlier_fraction{0.3};  ///< coarsen while more voxels than this are outliers
+  double coarsen_outlier_fraction{0.3};  ///< coarsen while more voxels than this are outliers (ring gaps not bridged)
   // neighbourhood shared by outlier removal, normals and growing
   double neighbour_radius_m{0.11};
   int outlier_min_neighbours{4};     ///< voxels with fewer occupied neighbours are outliers
