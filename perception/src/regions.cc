@@ -98,12 +98,6 @@ bool IsOutlier(const VoxelGrid& g, const PerceptionConfig& c, std::size_t i) {
 }
 }  // namespace
 
-std::size_t CountOutliers(const VoxelGrid& g, const PerceptionConfig& c) {
-  std::size_t outliers = 0;
-  for (std::size_t i = 0; i < g.Size(); ++i) outliers += IsOutlier(g, c, i);
-  return outliers;
-}
-
 std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t n = g.Size();
   r->outlier.assign(n, 0);

@@ -51,8 +51,6 @@ struct Regions {
 /// Outliers: voxels with fewer than outlier_min_neighbours neighbours or min_points_per_voxel
 /// points. Returns how many.
 std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
-/// How many voxels MarkOutliers would mark, with the neighbour lists as they are.
-std::size_t CountOutliers(const VoxelGrid& g, const PerceptionConfig& c);
 /// The normals of the voxels that are no outliers, from their neighbourhood moments.
 void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// Region growing from the flattest seeds, against each region's running plane.

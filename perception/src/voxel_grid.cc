@@ -287,9 +287,10 @@ void ColumnIndex::Build(const BigVector<Eigen::Vector2i>& xy) {
 namespace {
 
 // The neighbour lists of the voxels of columns [k_begin, k_end) — whole rows — appended to `nb`;
-// each voxel's end in it goes to end[v].
-void NeighboursOfRows(const VoxelGrid& g, int r, int r2, std::size_t k_begin, std::size_t k_end,
-                      BigVector<std::int32_t>* nb, std::int32_t* end) {
+// each voxel's end in it goes to end[v]. With `stop`, its voxels are counted row by row, and the
+// rows left are skipped once the count (of every part) is above stop->most: false then.
+bool NeighboursOfRows(const VoxelGrid& g, int r, int r2, std::size_t k_begin, std::size_t k_end,
+                      BigVector<std::int32_t>* nb, std::int32_t* end, SparseStop* stop) {
   // The columns of a row (one ix) are contiguous, sorted by iy.
   const ColumnIndex& column = g.columns;
   const BigVector<std::int32_t>& col_first = g.column_first;
@@ -305,6 +306,8 @@ void NeighboursOfRows(const VoxelGrid& g, int r, int r2, std::size_t k_begin, st
   };
   std::vector<Near> near;
   for (std::size_t k0 = k_begin; k0 < k_end;) {
+    if (stop && stop->count.load(std::memory_order_relaxed) > stop->most) return false;
+    std::size_t counted = 0;
     const int x = g.ijk[col_first[k0]].x();
     std::int32_t rb, re;
     column.Row(x, &rb, &re);
@@ -322,6 +325,7 @@ void NeighboursOfRows(const VoxelGrid& g, int r, int r2, std::size_t k_begin, st
         }
       }
       for (std::int32_t v = col_first[k]; v < col_first[k + 1]; ++v) {
+        const std::size_t listed = nb->size();
         const int z = g.ijk[v].z();
         for (Near& o : near) {
           const std::int32_t last = col_first[o.column + 1];
@@ -334,15 +338,18 @@ void NeighboursOfRows(const VoxelGrid& g, int r, int r2, std::size_t k_begin, st
           }
         }
         end[v] = static_cast<std::int32_t>(nb->size());
+        if (stop) counted += static_cast<int>(nb->size() - listed) < stop->min_neighbours || g.Points(v) < stop->min_points;
       }
     }
+    if (counted > 0) stop->count.fetch_add(counted, std::memory_order_relaxed);
     k0 = static_cast<std::size_t>(re);
   }
+  return true;
 }
 
 }  // namespace
 
-void BuildNeighbours(double radius_m, int threads, VoxelGrid* g) {
+bool BuildNeighbours(double radius_m, int threads, VoxelGrid* g, SparseStop* stop) {
   // Offsets (dx, dy, dz) in cells with dx² + dy² + dz² ≤ (radius / size)²: integers, so the bound
   // is its floor, and no offset beyond r = ⌊√r2⌋ along an axis is within it.
   const auto r2 = static_cast<int>(std::floor((radius_m / g->size) * (radius_m / g->size) + 1e-9));
@@ -373,8 +380,9 @@ void BuildNeighbours(double radius_m, int threads, VoxelGrid* g) {
     if (k0 == k1) return;
     BigVector<std::int32_t>* out = p == 0 ? &g->nb : &lists[p];
     if (p > 0) out->reserve(static_cast<std::size_t>(g->column_first[k1] - g->column_first[k0]) * 24);
-    NeighboursOfRows(*g, r, r2, k0, k1, out, end);
+    NeighboursOfRows(*g, r, r2, k0, k1, out, end, stop);
   });
+  if (stop && stop->count.load() > stop->most) return false;
   for (std::size_t p = 1; p < parts; ++p) {
     const std::size_t k0 = part_column[p], k1 = part_column[p + 1];
     if (k0 == k1) continue;
@@ -383,6 +391,7 @@ void BuildNeighbours(double radius_m, int threads, VoxelGrid* g) {
     g->nb.insert(g->nb.end(), lists[p].begin(), lists[p].end());
     BigVector<std::int32_t>().swap(lists[p]);
   }
+  return true;
 }
 
 }  // namespace slipnav::perception::internal

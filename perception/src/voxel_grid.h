@@ -254,8 +254,20 @@ inline constexpr std::size_t kSlabPoints = std::size_t{1} << 20;
 void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& points_world, const BigVector<char>& keep,
                     const std::vector<float>& mu_s, double voxel_m, VoxelGrid* grid,
                     std::size_t slab_points = kSlabPoints, int threads = 1);
+/// What BuildNeighbours counts as it goes, to stop early: the voxels with fewer than
+/// `min_neighbours` neighbours or fewer than `min_points` points (the outliers of MarkOutliers),
+/// and the most of them a grid may have before it is too sparse.
+struct SparseStop {
+  int min_neighbours{0};
+  int min_points{0};
+  std::size_t most{0};
+  std::atomic<std::size_t> count{0};
+};
+
 /// Neighbour lists: every voxel within `radius_m` (centre to centre), excluding itself; on
-/// `threads` threads (0: one per core), the same lists for any count.
-void BuildNeighbours(double radius_m, int threads, VoxelGrid* grid);
+/// `threads` threads (0: one per core), the same lists for any count. With `stop`, counts its
+/// voxels (all of them, when it returns true) and stops once more than stop->most are counted:
+/// false then, and the lists are incomplete.
+bool BuildNeighbours(double radius_m, int threads, VoxelGrid* grid, SparseStop* stop = nullptr);
 
 }  // namespace slipnav::perception::internal

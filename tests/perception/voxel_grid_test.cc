@@ -159,6 +159,32 @@ TEST(VoxelGrid, NeighbourListsAreEveryVoxelWithinTheRadiusInOrderOnAnyThreadCoun
   }
 }
 
+// With a stop, the lists count the voxels with few neighbours or points as they go: a grid with
+// no more of them than the stop allows gets its whole lists and the count of them (counted here
+// from the lists built without a stop), one with a single voxel more is refused, on any threads.
+TEST(VoxelGrid, NeighbourListsStopOnceMoreVoxelsThanAllowedHaveFewNeighbours) {
+  VoxelGrid g = WavyGrid(0.05);
+  const double radius = 0.11;
+  BuildNeighbours(radius, 1, &g);
+  const int min_neighbours = 3, min_points = 1;
+  std::size_t few = 0;
+  for (std::size_t v = 0; v < g.Size(); ++v)
+    few += g.nb_start[v + 1] - g.nb_start[v] < min_neighbours || g.Points(v) < min_points;
+  ASSERT_GT(few, g.Size() / 20);
+  ASSERT_LT(few, g.Size() / 2);
+  for (const int threads : {1, 2, 3}) {
+    SCOPED_TRACE(threads);
+    VoxelGrid h = g;
+    SparseStop enough{min_neighbours, min_points, few};
+    EXPECT_TRUE(BuildNeighbours(radius, threads, &h, &enough));
+    EXPECT_EQ(enough.count.load(), few);
+    EXPECT_TRUE(h.nb_start == g.nb_start);
+    EXPECT_TRUE(h.nb == g.nb);
+    SparseStop one_less{min_neighbours, min_points, few - 1};
+    EXPECT_FALSE(BuildNeighbours(radius, threads, &h, &one_less));
+  }
+}
+
 TEST(VoxelGrid, TheBlockAroundAVoxelIsItsTwentySixNeighboursAndItselfInFindOrder) {
   const VoxelGrid g = WavyGrid(0.1);
   for (std::size_t v = 0; v < g.Size(); v += 11) {
