@@ -39,9 +39,9 @@ add_executable(common_tests common/parallel_test.cc)
 target_link_libraries(common_tests PRIVATE slipnav::common GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
-add_executable(maps_tests maps/terrain_map_test.cc)
+add_executable(maps_tests maps/terrain_map_test.cc maps/occupancy_bt_test.cc)
 target_link_libraries(maps_tests PRIVATE slipnav::maps slipnav::maps_io slipnav::maps_sim nlohmann_json::nlohmann_json
-                                         GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
+                                         octomap GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
 gtest_discover_tests(maps_tests DISCOVERY_TIMEOUT 60)
 
 # No OMPL here: traversability links slip, maps and FCL only.

@@ -3,6 +3,8 @@
 #include "slipnav/maps/io/occupancy.h"
 #include "slipnav/common/errors.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -59,6 +61,61 @@ struct HeaderReader : octomap::AbstractOcTree {
   using octomap::AbstractOcTree::readHeader;
 };
 
+// OctoMap's tree: 16 levels below the root, cell keys offset by 2^15 along each axis.
+constexpr int kTreeDepth = 16;
+constexpr int kTreeMaxVal = 32768;
+
+// A coordinate's key along one axis, as OcTree::coordToKeyChecked() gives it for the float
+// coordinate updateNode() takes; false outside the tree.
+bool AxisKey(double coordinate_m, double resolution_factor, std::uint64_t* key) {
+  const double scaled = std::floor(resolution_factor * static_cast<double>(static_cast<float>(coordinate_m)));
+  if (!(scaled >= -kTreeMaxVal && scaled < kTreeMaxVal)) return false;  // NaN too
+  *key = static_cast<std::uint64_t>(static_cast<int>(scaled) + kTreeMaxVal);
+  return true;
+}
+
+// The cell's path from the root: three bits a level, the child index OctoMap's computeChildIdx()
+// gives (x bit 1, y bit 2, z bit 4), the root's child first. Sorted, these are the tree's
+// depth-first order.
+std::uint64_t CellPath(std::uint64_t kx, std::uint64_t ky, std::uint64_t kz) {
+  std::uint64_t path = 0;
+  for (int bit = kTreeDepth - 1; bit >= 0; --bit)
+    path = (path << 3) | ((kx >> bit) & 1u) | (((ky >> bit) & 1u) << 1) | (((kz >> bit) & 1u) << 2);
+  return path;
+}
+
+// The node at `depth` whose occupied cells are paths[begin, end) and the nodes below it, as
+// OccupancyOcTreeBase::writeBinaryNode() writes them: two bytes of 2-bit child codes (01 an
+// occupied leaf, 11 a node with children, 00 none), then each child with children, in order.
+// A child whose every cell is occupied is a leaf (what prune() makes of it); `nodes` counts the
+// children.
+void EncodeNode(const std::vector<std::uint64_t>& paths, std::size_t begin, std::size_t end, int depth,
+                std::string* out, std::size_t* nodes) {
+  const int shift = 3 * (kTreeDepth - 1 - depth);
+  std::size_t first[9];
+  std::size_t i = begin;
+  for (std::uint64_t child = 0; child < 8; ++child) {
+    first[child] = i;
+    while (i < end && ((paths[i] >> shift) & 7u) == child) ++i;
+  }
+  first[8] = end;
+  const int child_depth = depth + 1;
+  const std::uint64_t full = std::uint64_t{1} << (3 * (kTreeDepth - child_depth));  // cells under a child
+  unsigned codes = 0;
+  bool inner[8] = {};
+  for (int child = 0; child < 8; ++child) {
+    const std::size_t n = first[child + 1] - first[child];
+    if (n == 0) continue;
+    ++*nodes;
+    inner[child] = child_depth < kTreeDepth && n < full;
+    codes |= (inner[child] ? 3u : 2u) << (2 * child);
+  }
+  out->push_back(static_cast<char>(codes & 0xFFu));
+  out->push_back(static_cast<char>(codes >> 8));
+  for (int child = 0; child < 8; ++child)
+    if (inner[child]) EncodeNode(paths, first[child], first[child + 1], child_depth, out, nodes);
+}
+
 }  // namespace
 
 void CheckOccupancyBt(const std::string& path) {
@@ -111,19 +168,41 @@ void CheckOccupancyBt(const std::string& path) {
   if (nodes != size) throw bad(std::to_string(nodes) + " nodes, the header says " + std::to_string(size));
 }
 
+std::string EncodeOccupancyBt(const OccupancyMap& occupancy) {
+  if (!(occupancy.resolution_m > 0.0)) throw DataError("OctoMap resolution must be > 0");
+  // The maximum-likelihood tree of the occupied cells, pruned, is the set of their cells alone:
+  // every leaf is occupied at the clamping maximum, so a node is pruned to a leaf exactly when all
+  // the cells below it are occupied (the root never is). Encoded from the sorted cell paths.
+  const double resolution_factor = 1.0 / occupancy.resolution_m;
+  std::vector<std::uint64_t> paths;
+  paths.reserve(occupancy.occupied_W.size());
+  for (const Eigen::Vector3d& p : occupancy.occupied_W) {
+    std::uint64_t kx = 0, ky = 0, kz = 0;
+    if (AxisKey(p.x(), resolution_factor, &kx) && AxisKey(p.y(), resolution_factor, &ky) &&
+        AxisKey(p.z(), resolution_factor, &kz))
+      paths.push_back(CellPath(kx, ky, kz));
+  }
+  std::sort(paths.begin(), paths.end());
+  paths.erase(std::unique(paths.begin(), paths.end()), paths.end());
+  std::string data;
+  std::size_t nodes = 0;
+  if (!paths.empty()) {
+    nodes = 1;  // the root
+    EncodeNode(paths, 0, paths.size(), 0, &data, &nodes);
+  }
+  // The header as AbstractOccupancyOcTree::writeBinaryConst() writes it.
+  std::ostringstream header;
+  header << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+         << "id OcTree" << std::endl
+         << "size " << nodes << std::endl
+         << "res " << occupancy.resolution_m << std::endl
+         << "data" << std::endl;
+  return header.str() + data;
+}
+
 void WriteOccupancyBt(const std::string& path, const OccupancyMap& occupancy) {
   if (!(occupancy.resolution_m > 0.0)) throw DataError(path + ": OctoMap resolution must be > 0");
-  QuietStdout quiet_all;
-  octomap::OcTree tree(occupancy.resolution_m);
-  for (const auto& p : occupancy.occupied_W) tree.updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                                    static_cast<float>(p.z())), true, true);
-  tree.updateInnerOccupancy();
-  tree.toMaxLikelihood();
-  tree.prune();
-  std::ostringstream bt;
-  // writeBinaryConst: writeBinary() would run both passes above once more.
-  if (!tree.writeBinaryConst(bt)) throw DataError(path + ": cannot write the OctoMap");
-  std::string bytes = bt.str();
+  std::string bytes = EncodeOccupancyBt(occupancy);
   if (!occupancy.frame_origin_m.isZero(0.0)) {
     // OctoMap's header invites comments after its first line ("feel free to add / change comments").
     char line[160];

@@ -10,9 +10,16 @@
 
 namespace slipnav::maps::io {
 
-/// Marks the cell of every point occupied (endpoint updates, no ray casting: the free space of a
-/// terrain cloud is not needed for body collision) and writes the tree. A nonzero frame_origin_m is
-/// written as a comment line of the header, which OctoMap's readers skip:
+/// The bytes of the `.bt` OctoMap writes for an OcTree at the occupancy's resolution in which the
+/// cell of every point is marked occupied (endpoint updates, no ray casting: the free space of a
+/// terrain cloud is not needed for body collision), then made maximum-likelihood and pruned (what
+/// `octomap::OcTree::writeBinary()` does), encoded from the cells directly. Points outside the
+/// tree's extent (2^15 cells from the origin along an axis) are skipped, as OctoMap skips them.
+/// @throws std::runtime_error for a resolution that is not positive.
+std::string EncodeOccupancyBt(const OccupancyMap& occupancy);
+
+/// Writes EncodeOccupancyBt(occupancy). A nonzero frame_origin_m is written as a comment line of
+/// the header, which OctoMap's readers skip:
 ///   # slipnav frame_origin_m X Y Z
 /// @throws std::runtime_error
 void WriteOccupancyBt(const std::string& path, const OccupancyMap& occupancy);
