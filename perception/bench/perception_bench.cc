@@ -284,6 +284,24 @@ void BM_RealStream(benchmark::State& state, const std::string& file, int threads
   state.counters["surfaces"] = static_cast<double>(r.map.surfaces().size());
 }
 
+// A mapping node's first scan: the cloud in memory (as a message delivers it), a new Segmenter
+// with the up direction found automatically, on two threads, in memory the kernel has to provide.
+void BM_RealFirstScan(benchmark::State& state, const std::string& file) {
+  const slipnav::perception::Cloud c = slipnav::perception::ReadCloud(file);
+  slipnav::perception::PerceptionConfig config = AutoUp();
+  config.threads = 2;
+  Stages stages;
+  for (auto _ : state) {
+    StartCold(state);
+    slipnav::perception::Segmenter segmenter(config);
+    slipnav::perception::SegmentResult r;
+    segmenter.Segment(c, &r);
+    stages.Add(r.times);
+  }
+  stages.Report(state);
+  state.counters["points"] = static_cast<double>(c.points.size());
+}
+
 void BM_RealPlainPclChain(benchmark::State& state, const std::string& file) { PclChainRuns(state, file); }
 
 void RegisterRealClouds() {
@@ -292,6 +310,10 @@ void RegisterRealClouds() {
     const std::string file = dir + "/" + rc.file;
     if (!fs::exists(file)) continue;
     benchmark::RegisterBenchmark((std::string("BM_RealOneShot/") + rc.name).c_str(), &BM_RealOneShot, file)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark((std::string("BM_RealFirstScan/") + rc.name + "/threads:2").c_str(), &BM_RealFirstScan,
+                                 file)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     // The stream on one thread (what every other figure uses) and on two, and both started at the
