@@ -3,7 +3,7 @@
 Each command runs --runs times (default 21) in a new process, alternating with the others; the
 median and the fastest are printed, beside /bin/true (the floor of a process start on the machine)
 in the same run. `score -` scores one configuration from stdin (tests/data/spec_example1.json), as
-a script calling the tool does; `plan --help` and `segment --help` load the commands module. With
+a script calling the tool does; `plan --help` loads the commands module, `segment --help` the segment module. With
 --cloud FILE, `segment FILE --up auto` of that cloud is timed too (a cold process: reading,
 levelling, segmenting, writing the terrain map).
 

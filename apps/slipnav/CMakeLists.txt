@@ -15,20 +15,34 @@ target_link_libraries(slipnav_light_commands PUBLIC slipnav::slip slipnav::slip_
 target_compile_definitions(slipnav_light_commands PUBLIC SLIPNAV_VERSION="${PROJECT_VERSION}")
 set_target_properties(slipnav_light_commands PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The commands module: every command, loaded by the tool for those that need more than the slip core.
-set(SLIPNAV_COMMANDS_MODULE_DIR "${CMAKE_INSTALL_LIBDIR}/slipnav")
-add_library(slipnav_commands MODULE full_app.cc scene.cc plan_command.cc benchmark_command.cc segment_command.cc
-  generate_command.cc costmap_command.cc)
-target_link_libraries(slipnav_commands PRIVATE slipnav_light_commands slipnav::maps_io slipnav::maps_sim
-  slipnav::perception slipnav::traversability slipnav::planner slipnav_render $<BUILD_INTERFACE:slipnav_warnings>)
-set_target_properties(slipnav_commands PROPERTIES PREFIX "" OUTPUT_NAME slipnav_commands
-  LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}"
-  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
-  INSTALL_RPATH "$ORIGIN/..")  # lib/slipnav/ → lib/, where the slipnav libraries are installed
-target_compile_definitions(slipnav_commands PRIVATE
+# `slipnav segment` (also `plan --cloud`'s segmentation), in both modules below.
+add_library(slipnav_segment_command STATIC segment_command.cc)
+target_link_libraries(slipnav_segment_command PUBLIC slipnav_light_commands slipnav::maps_io slipnav::perception
+  slipnav::traversability slipnav_render PRIVATE $<BUILD_INTERFACE:slipnav_warnings>)
+target_compile_definitions(slipnav_segment_command PRIVATE
   SLIPNAV_SCENE_DIR="${PROJECT_SOURCE_DIR}/maps/data/scenes"
   SLIPNAV_INSTALLED_SCENE_DIR="${CMAKE_INSTALL_FULL_DATADIR}/slipnav/scenes")
-install(TARGETS slipnav_commands LIBRARY DESTINATION ${SLIPNAV_COMMANDS_MODULE_DIR})
+set_target_properties(slipnav_segment_command PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The modules the tool loads for the commands that need more than the slip core: the commands
+# module (every command) and the segment module (`segment` alone, without the planning libraries,
+# which --as-needed leaves out of what it loads).
+set(SLIPNAV_COMMANDS_MODULE_DIR "${CMAKE_INSTALL_LIBDIR}/slipnav")
+add_library(slipnav_commands MODULE full_app.cc scene.cc plan_command.cc benchmark_command.cc
+  generate_command.cc costmap_command.cc)
+target_link_libraries(slipnav_commands PRIVATE slipnav_light_commands slipnav_segment_command slipnav::maps_io
+  slipnav::maps_sim slipnav::perception slipnav::traversability slipnav::planner slipnav_render
+  $<BUILD_INTERFACE:slipnav_warnings>)
+add_library(slipnav_segment MODULE segment_app.cc)
+target_link_libraries(slipnav_segment PRIVATE slipnav_segment_command $<BUILD_INTERFACE:slipnav_warnings>)
+target_link_options(slipnav_segment PRIVATE LINKER:--as-needed)
+foreach(_module slipnav_commands slipnav_segment)
+  set_target_properties(${_module} PROPERTIES PREFIX "" OUTPUT_NAME ${_module}
+    LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}"
+    C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
+    INSTALL_RPATH "$ORIGIN/..")  # lib/slipnav/ → lib/, where the slipnav libraries are installed
+  install(TARGETS ${_module} LIBRARY DESTINATION ${SLIPNAV_COMMANDS_MODULE_DIR})
+endforeach()
 
 add_executable(slipnav main.cc commands_module.cc)
 target_link_libraries(slipnav PRIVATE slipnav_light_commands ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:slipnav_warnings>)
@@ -36,6 +50,11 @@ target_link_libraries(slipnav PRIVATE slipnav_light_commands ${CMAKE_DL_LIBS} $<
 set_target_properties(slipnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 file(RELATIVE_PATH _slipnav_module_from_bindir "/${CMAKE_INSTALL_BINDIR}"
      "/${SLIPNAV_COMMANDS_MODULE_DIR}/slipnav_commands.so")
+file(RELATIVE_PATH _slipnav_segment_module_from_bindir "/${CMAKE_INSTALL_BINDIR}"
+     "/${SLIPNAV_COMMANDS_MODULE_DIR}/slipnav_segment.so")
 target_compile_definitions(slipnav PRIVATE SLIPNAV_COMMANDS_MODULE_NAME="slipnav_commands.so"
-                                           SLIPNAV_COMMANDS_MODULE_FROM_BINDIR="${_slipnav_module_from_bindir}")
+                                           SLIPNAV_COMMANDS_MODULE_FROM_BINDIR="${_slipnav_module_from_bindir}"
+                                           SLIPNAV_SEGMENT_MODULE_NAME="slipnav_segment.so"
+                                           SLIPNAV_SEGMENT_MODULE_FROM_BINDIR="${_slipnav_segment_module_from_bindir}")
+
 install(TARGETS slipnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -18,11 +18,16 @@
 namespace slipnav::app {
 namespace {
 
-std::vector<std::string> Candidates() {
+// `segment` runs in the segment module, which loads no planning library; every other command in
+// the commands module (which also has `segment`: $SLIPNAV_COMMANDS_MODULE runs them all).
+std::vector<std::string> Candidates(const std::string& command) {
   if (const char* env = std::getenv("SLIPNAV_COMMANDS_MODULE"); env && *env) return {env};
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::filesystem::path dir = ec ? std::filesystem::path(".") : exe.parent_path();
+  if (command == "segment")
+    return {(dir / SLIPNAV_SEGMENT_MODULE_FROM_BINDIR).lexically_normal().string(),
+            (dir / SLIPNAV_SEGMENT_MODULE_NAME).string()};
   return {(dir / SLIPNAV_COMMANDS_MODULE_FROM_BINDIR).lexically_normal().string(),
           (dir / SLIPNAV_COMMANDS_MODULE_NAME).string()};
 }
@@ -32,7 +37,7 @@ std::vector<std::string> Candidates() {
 int RunInCommandsModule(const std::string& command, int argc, char** argv) {
   using Entry = int (*)(const char*, int, char**);
   std::string tried;
-  for (const std::string& path : Candidates()) {
+  for (const std::string& path : Candidates(command)) {
     if (!std::filesystem::exists(path)) {
       tried += "; " + path + ": not found";
       continue;

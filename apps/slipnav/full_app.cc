@@ -1,6 +1,7 @@
 // The commands module: the whole command line, every command registered. The `slipnav` tool runs
-// its light commands itself and hands the others, with their arguments, to this module (main.cc),
-// so that only they load OMPL, FCL, the perception and the ROS bag libraries.
+// its light commands itself, `segment` in the segment module (segment_app.cc), and hands the
+// others, with their arguments, to this module (main.cc), so that only they load OMPL, FCL, the
+// perception and the ROS bag libraries.
 
 #include <CLI/CLI.hpp>
 
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "module_entry.h"
 
 namespace slipnav::app {
 
@@ -31,14 +33,4 @@ int RunCommandLine(int argc, char** argv) {
 
 }  // namespace slipnav::app
 
-// The module's entry point, looked up by name (main.cc); `version` is the tool's, checked against
-// the module's own so that a tool never runs a module of another build.
-extern "C" __attribute__((visibility("default"))) int slipnav_commands_main(const char* version, int argc,
-                                                                            char** argv) {
-  if (std::string(version) != slipnav::app::kVersion) {
-    std::fprintf(stderr, "slipnav: the commands module is version %s, the tool %s: reinstall slipnav\n",
-                 slipnav::app::kVersion, version);
-    return slipnav::app::kExitUsage;
-  }
-  return slipnav::app::RunCommandLine(argc, argv);
-}
+SLIPNAV_COMMANDS_MODULE_ENTRY(slipnav::app::RunCommandLine)

@@ -130,6 +130,15 @@ check "module: a command that needs it names where it looked" 1 "cannot load the
 check "module: a file that is no module" 1 "runs 'segment' \\($data/spec_example1\.json: " env SLIPNAV_COMMANDS_MODULE="$data/spec_example1.json" "$bin" segment --help
 check "module: the module's help for its command" 0 '--planner TEXT' "$bin" plan --help
 check "module: an unknown option of a module command" 1 'The following argument was not expected: --no-such-option' "$bin" costmap --no-such-option
+# `segment` runs in the segment module: the perception libraries, none of the planning ones.
+loaded=$(LD_DEBUG=libs "$bin" segment --help 2>&1 >/dev/null | grep -Eo 'calling init: [^ ]+' | tr '\n' ' ')
+n=$((n + 1))
+if grep -q 'slipnav_segment\.so' <<<"$loaded" && grep -q 'libslipnav_perception' <<<"$loaded" &&
+   ! grep -Eq 'lib(ompl|fcl|ccd|ode)\.' <<<"$loaded"; then
+  echo "ok   segment loads the segment module, without OMPL or FCL"
+else
+  echo "FAIL segment loads the segment module, without OMPL or FCL: $loaded"; fail=1
+fi
 libs=$(ldd "$bin" | grep -Eio 'lib(ompl|pcl|vtk|fcl|octo|ros|cairo|boost|tf2|sqlite|zstd|lz4)[^ ]*' | tr '\n' ' ')
 n=$((n + 1))
 if [ -n "$libs" ]; then echo "FAIL the tool links only the slip core, but also: $libs"; fail=1; else echo "ok   the tool links only the slip core"; fi

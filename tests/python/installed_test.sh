@@ -23,7 +23,7 @@ cli = sd.cli_path()
 assert cli == os.path.join(prefix, "bin", "slipnav"), cli
 print("installed package OK:", slipnav.__file__, cli)
 PY
-# The installed tool: a light command, and one that loads the installed commands module.
+# The installed tool: a light command, and those that load the installed commands module ...
 printf '%s' '{"s1":{"roll_deg":5,"mu_s":0.6},"s2":{"roll_deg":8,"mu_s":0.6},"robot_pose":{"roll_deg":6}}' |
   env -u LD_LIBRARY_PATH "$prefix/bin/slipnav" score - | grep -q '"status":"ok"'
 test -f "$prefix/lib/slipnav/slipnav_commands.so"
@@ -32,4 +32,8 @@ help=$(env -u LD_LIBRARY_PATH "$prefix/bin/slipnav" plan --help)
 grep -q -- '--planner' <<<"$help"
 scenes=$(env -u LD_LIBRARY_PATH "$prefix/bin/slipnav" generate --list)
 grep -q 'two-ramp' <<<"$scenes"
-echo "installed tool OK: $prefix/bin/slipnav and $prefix/lib/slipnav/slipnav_commands.so"
+# ... and `segment`, in the installed segment module.
+test -f "$prefix/lib/slipnav/slipnav_segment.so"
+help=$(env -u LD_LIBRARY_PATH "$prefix/bin/slipnav" segment --help)
+grep -q -- '--up' <<<"$help"
+echo "installed tool OK: $prefix/bin/slipnav, $prefix/lib/slipnav/slipnav_commands.so and slipnav_segment.so"
