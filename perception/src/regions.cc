@@ -386,29 +386,39 @@ void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
 
 namespace slipnav::perception::internal {
 
-namespace {
+bool ListsHoldTheBlocks(const VoxelGrid& g, const PerceptionConfig& c) {
+  const double cells = c.neighbour_radius_m / g.size;
+  return g.nb_start.size() == g.Size() + 1 && std::floor(cells * cells + 1e-9) >= 3.0;
+}
 
-// The 26-connected component of unlabelled, non-outlier voxels from v0 (marking them seen);
-// `queue` is scratch, kept by the caller across components (most are a voxel or two).
-void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, BigVector<char>* seen,
+// The lists come by dx, then dy, then iz, as ForEachInBlock visits a block, and what they hold
+// beyond the block (farther voxels, a ring's neighbours past its gap) is skipped, so the search is
+// the same either way; the lists are a scan instead of a lookup per row of the block.
+void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, bool in_lists, BigVector<char>* seen,
                          std::vector<std::int32_t>* comp, std::vector<std::int32_t>* queue) {
   comp->clear();
   queue->assign(1, v0);
   (*seen)[v0] = 1;
+  const auto visit = [&](std::int32_t u) {
+    if ((*seen)[u] || r.label[u] >= 0 || r.outlier[u]) return;
+    (*seen)[u] = 1;
+    queue->push_back(u);
+  };
   while (!queue->empty()) {
     const std::int32_t v = queue->back();
     queue->pop_back();
     comp->push_back(v);
     const Eigen::Vector3i& k = g.ijk[v];
-    g.ForEachInBlock(k.x(), k.y(), k.z(), [&](std::int32_t u) {
-      if ((*seen)[u] || r.label[u] >= 0 || r.outlier[u]) return;
-      (*seen)[u] = 1;
-      queue->push_back(u);
-    });
+    if (!in_lists) {
+      g.ForEachInBlock(k.x(), k.y(), k.z(), visit);
+      continue;
+    }
+    for (std::int32_t i = g.nb_start[v]; i < g.nb_start[v + 1]; ++i) {
+      const std::int32_t u = g.nb[i];
+      if (((g.ijk[u] - k).cwiseAbs().array() <= 1).all()) visit(u);
+    }
   }
 }
-
-}  // namespace
 
 void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, UnlabelledSets* left_whole) {
   const std::size_t n = g.Size();
@@ -422,9 +432,10 @@ void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r
     left_whole->voxels.insert(left_whole->voxels.end(), comp.begin(), comp.end());
     left_whole->start.push_back(left_whole->voxels.size());
   };
+  const bool in_lists = ListsHoldTheBlocks(g, c);
   for (std::size_t v0 = 0; v0 < n; ++v0) {
     if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
-    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp, &queue);
+    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), in_lists, &seen, &comp, &queue);
     if (c.thin_obstacle_min_voxels == 0 || comp.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels)) {
       keep_whole();
       continue;
@@ -468,6 +479,7 @@ void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, 
   // taken as it is.
   std::size_t next_whole = 0;
   const std::size_t wholes = whole ? whole->start.size() - 1 : 0;
+  const bool in_lists = ListsHoldTheBlocks(g, c);
   for (std::size_t v0 = 0; v0 < g.Size(); ++v0) {
     if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
     while (next_whole < wholes && static_cast<std::size_t>(whole->voxels[whole->start[next_whole]]) < v0) ++next_whole;
@@ -476,7 +488,7 @@ void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, 
                   whole->voxels.begin() + static_cast<std::ptrdiff_t>(whole->start[next_whole + 1]));
       for (const std::int32_t v : comp) seen[v] = 1;
     } else {
-      UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), &seen, &comp, &queue);
+      UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), in_lists, &seen, &comp, &queue);
     }
     if (comp.size() < static_cast<std::size_t>(c.rough_min_voxels)) continue;
     Moments m;

@@ -78,6 +78,16 @@ void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// every one of them within a neighbourhood of the floors): each connected set of voxels that no
 /// region took, at least thin_obstacle_min_voxels, whose plane (refitted without the voxels off it)
 /// is steeper than obstacle_slope within assign_rms_m becomes a region.
+/// Whether every voxel's neighbour list holds its 26 neighbours (the neighbourhood reaches √3
+/// cells, and the lists are there).
+bool ListsHoldTheBlocks(const VoxelGrid& g, const PerceptionConfig& c);
+/// The 26-connected component of unlabelled voxels that are no outliers from v0, in the order of a
+/// depth-first search (marking them seen); through the neighbour lists where `in_lists`
+/// (ListsHoldTheBlocks()), else through the grid's blocks, the same component in the same order.
+/// `queue` is scratch, kept by the caller across components (most are a voxel or two).
+void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, bool in_lists, BigVector<char>* seen,
+                         std::vector<std::int32_t>* comp, std::vector<std::int32_t>* queue);
+
 /// The 26-connected sets of voxels that no region took (outliers aside) which FindThinObstacles()
 /// left whole, each as its voxels in the order a search from its first voxel visits them.
 struct UnlabelledSets {

@@ -199,6 +199,45 @@ TEST(VoxelGrid, TheBlockAroundAVoxelIsItsTwentySixNeighboursAndItselfInFindOrder
   }
 }
 
+// The unlabelled components (the thin obstacles' and the rough ground's candidates), searched
+// through the neighbour lists, are those searched through the grid's blocks, voxel for voxel in
+// the same order, with most voxels labelled or outliers at random (small, scattered components)
+// and with few (large ones); lists that cannot hold the blocks are not used.
+TEST(Regions, UnlabelledComponentsThroughTheListsAreThoseThroughTheBlocks) {
+  VoxelGrid g = WavyGrid(0.05);
+  PerceptionConfig c;
+  c.neighbour_radius_m = 0.11;  // 2.2 cells
+  BuildNeighbours(c.neighbour_radius_m, 2, &g);
+  ASSERT_TRUE(ListsHoldTheBlocks(g, c));
+  std::mt19937 rng(5);
+  for (const int taken_percent : {80, 5}) {
+    SCOPED_TRACE(taken_percent);
+    Regions r;
+    r.label.resize(g.Size());
+    r.outlier.resize(g.Size());
+    for (std::size_t v = 0; v < g.Size(); ++v) {
+      r.label[v] = static_cast<int>(rng() % 100) < taken_percent ? 0 : -1;
+      r.outlier[v] = rng() % 20 == 0;
+    }
+    BigVector<char> seen_lists(g.Size(), 0), seen_blocks(g.Size(), 0);
+    std::vector<std::int32_t> by_lists, by_blocks, queue;
+    std::size_t components = 0, largest = 0;
+    for (std::size_t v0 = 0; v0 < g.Size(); ++v0) {
+      if (r.label[v0] >= 0 || r.outlier[v0] || seen_blocks[v0]) continue;
+      ASSERT_FALSE(seen_lists[v0]);
+      UnlabelledComponent(g, r, static_cast<std::int32_t>(v0), true, &seen_lists, &by_lists, &queue);
+      UnlabelledComponent(g, r, static_cast<std::int32_t>(v0), false, &seen_blocks, &by_blocks, &queue);
+      ASSERT_EQ(by_lists, by_blocks) << "from voxel " << v0;
+      ++components;
+      largest = std::max(largest, by_blocks.size());
+    }
+    EXPECT_GT(components, 100u);
+    EXPECT_GT(largest, taken_percent > 50 ? 5u : 200u);
+  }
+  c.neighbour_radius_m = 0.08;  // 1.6 cells: the lists miss the blocks' corners
+  EXPECT_FALSE(ListsHoldTheBlocks(g, c));
+}
+
 // The pairs of touching regions (what the merges test) against the voxels within the neighbour
 // radius of each other found cell by cell: regions of 7 × 5 columns with a tenth of the voxels in
 // none, found on threads and in one pass over the voxels alike.
