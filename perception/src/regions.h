@@ -74,10 +74,6 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// plane within assign_rms_m (near a shallow edge a band of them would pull the two normals
 /// together). Labels are kept. Falls back to all voxels when the core holds under half the points.
 void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
-/// Obstacle faces too thin for the neighbourhood normals (a 0.1 m riser is two or three voxels tall,
-/// every one of them within a neighbourhood of the floors): each connected set of voxels that no
-/// region took, at least thin_obstacle_min_voxels, whose plane (refitted without the voxels off it)
-/// is steeper than obstacle_slope within assign_rms_m becomes a region.
 /// Whether every voxel's neighbour list holds its 26 neighbours (the neighbourhood reaches √3
 /// cells, and the lists are there).
 bool ListsHoldTheBlocks(const VoxelGrid& g, const PerceptionConfig& c);
@@ -94,6 +90,10 @@ struct UnlabelledSets {
   std::vector<std::int32_t> voxels;
   std::vector<std::size_t> start;  ///< set k: voxels[start[k] .. start[k + 1]); its first voxel is its least
 };
+/// Obstacle faces too thin for the neighbourhood normals (a 0.1 m riser is two or three voxels tall,
+/// every one of them within a neighbourhood of the floors): each connected set of voxels that no
+/// region took, at least thin_obstacle_min_voxels, whose plane (refitted without the voxels off it)
+/// is steeper than obstacle_slope within assign_rms_m becomes a region.
 void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, UnlabelledSets* left_whole = nullptr);
 /// Rough ground: each 26-connected set of the voxels no region took, at least rough_min_voxels,
 /// whose plane is no steeper than obstacle_slope and fits them within rough_max_rms_m becomes a
