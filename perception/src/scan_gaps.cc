@@ -103,6 +103,12 @@ double TileExit(const Eigen::Vector2d& p, const Eigen::Vector2d& u, int x0, int 
   return t;
 }
 
+// ⌊x⌋ for |x| < 2^31 (grid coordinates), without the call std::floor is on baseline x86-64.
+int FloorToInt(double x) {
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<double>(i));
+}
+
 // A ring is at most this many voxels wide along the ray (noise across it, a grazing incidence);
 // occupied columns running on farther are dense ground, with no ring gap to bridge.
 constexpr double kRingWidth = 3.0;
@@ -131,11 +137,16 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const Perc
   // The samples t = k · step; those inside an empty tile are skipped together (a sample within
   // 1e-9 m of the tile's far side is taken again, never one beyond it skipped).
   const auto last = static_cast<std::int64_t>(std::floor((max_gap + 1e-12) / step));
+  int last_ix = own.x(), last_iy = own.y();
   for (std::int64_t i = 1; i <= last; ++i) {
     const double t = static_cast<double>(i) * step;
     const Eigen::Vector2d q = (p.head<2>() + t * u) / g.size;
-    const int ix = static_cast<int>(std::floor(q.x())), iy = static_cast<int>(std::floor(q.y()));
-    if (ix == own.x() && iy == own.y()) continue;
+    const int ix = FloorToInt(q.x()), iy = FloorToInt(q.y());
+    // v's own column, or the one the last step was in: that one was empty, or the march went on
+    // past it (a column that ends the march is never visited again).
+    if (ix == last_ix && iy == last_iy) continue;
+    last_ix = ix;
+    last_iy = iy;
     std::int32_t k = -1;  // the column
     if (mask.Kept()) {
       if (!mask.Inside(ix, iy)) return -1;  // the ray has left the grid's extent, for good
