@@ -327,7 +327,9 @@ TEST(TerrainMapIndex, FarApartSurfacesAreFoundAndTheEmptyExtentBetweenIsNoSurfac
                                  std::abs(x - 301.3), std::abs(y - 200.0), std::abs(y - 200.9)});
     if (off < 1e-9) continue;  // on a side: either answer
     ASSERT_EQ(map.SurfaceAt(x, y), in1 ? 0 : in2 ? 1 : kNoSurface) << x << " " << y;
-    if (in2) EXPECT_EQ(map.HeightAt(x, y), 2.0);
+    if (in2) {
+      EXPECT_EQ(map.HeightAt(x, y), 2.0);
+    }
   }
 }
 
