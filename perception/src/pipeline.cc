@@ -220,15 +220,6 @@ Eigen::Vector2d SensorXY(const SegmentResult& out, const Cloud& cloud) {
   return (out.R_world_cloud * cloud.sensor_m).head<2>();
 }
 
-// The most of n that is no more than `fraction` of it (n = 0 taken as 1, as a share of nothing is 0).
-std::size_t MostOf(std::size_t n, double fraction) {
-  const double whole = static_cast<double>(std::max<std::size_t>(1, n));
-  auto most = static_cast<std::size_t>(std::clamp(std::floor(fraction * whole), 0.0, whole));
-  while (most > 0 && static_cast<double>(most) / whole > fraction) --most;
-  while (static_cast<double>(most) < whole && static_cast<double>(most + 1) / whole <= fraction) ++most;
-  return most;
-}
-
 // Voxels and their neighbourhoods, searched once, and the normals. A sparse cloud (a spinning
 // LiDAR's rings far from the sensor) leaves most voxels without neighbours: then the voxel and the
 // neighbourhood are doubled, up to voxel.max_size_m, and the whole pipeline runs at that scale
@@ -243,12 +234,11 @@ void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep,
     report("voxel grid", 0.1);
     internal::BuildVoxelGrid(out->points_world, keep, cloud.mu_s, cc->voxel_m, g, internal::kSlabPoints, cc->threads);
     out->voxels = static_cast<std::int64_t>(g->Size());
-    // Too sparse once more than the fraction of its voxels are outliers: the lists stop there.
-    internal::SparseStop sparse{cc->outlier_min_neighbours, cc->min_points_per_voxel,
-                                MostOf(g->Size(), cc->coarsen_outlier_fraction)};
-    const bool can_coarsen = CanCoarsen(*cc);
-    const bool whole = internal::BuildNeighbours(cc->neighbour_radius_m, cc->threads, g, can_coarsen ? &sparse : nullptr);
-    if (can_coarsen && (!whole || sparse.count > sparse.most)) {
+    // Too sparse once more than the fraction of its voxels are outliers (a count above
+    // ⌊fraction · voxels⌋): the lists stop there.
+    const double most = std::floor(std::clamp(cc->coarsen_outlier_fraction, 0.0, 1.0) * static_cast<double>(g->Size()));
+    internal::SparseStop sparse{cc->outlier_min_neighbours, cc->min_points_per_voxel, static_cast<std::size_t>(most)};
+    if (!internal::BuildNeighbours(cc->neighbour_radius_m, cc->threads, g, CanCoarsen(*cc) ? &sparse : nullptr)) {
       out->times.voxelize += Since(t);
       *cc = CoarsenedOnce(*cc);
       continue;

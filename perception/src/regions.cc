@@ -92,18 +92,13 @@ Moments NeighbourhoodMoments(const VoxelGrid& g, std::int32_t v) {
   return out;
 }
 
-namespace {
-bool IsOutlier(const VoxelGrid& g, const PerceptionConfig& c, std::size_t i) {
-  return g.nb_start[i + 1] - g.nb_start[i] < c.outlier_min_neighbours || g.Points(i) < c.min_points_per_voxel;
-}
-}  // namespace
-
 std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t n = g.Size();
   r->outlier.assign(n, 0);
   std::size_t outliers = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    r->outlier[i] = IsOutlier(g, c, i);
+    r->outlier[i] = IsOutlierVoxel(g.nb_start[i + 1] - g.nb_start[i], g.Points(i), c.outlier_min_neighbours,
+                                   c.min_points_per_voxel);
     outliers += r->outlier[i];
   }
   return outliers;
@@ -387,8 +382,7 @@ void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
 namespace slipnav::perception::internal {
 
 bool ListsHoldTheBlocks(const VoxelGrid& g, const PerceptionConfig& c) {
-  const double cells = c.neighbour_radius_m / g.size;
-  return g.nb_start.size() == g.Size() + 1 && std::floor(cells * cells + 1e-9) >= 3.0;
+  return g.nb_start.size() == g.Size() + 1 && NeighbourhoodCells2(c.neighbour_radius_m, g.size) >= 3;
 }
 
 // The lists come by dx, then dy, then iz, as ForEachInBlock visits a block, and what they hold

@@ -338,7 +338,9 @@ bool NeighboursOfRows(const VoxelGrid& g, int r, int r2, std::size_t k_begin, st
           }
         }
         end[v] = static_cast<std::int32_t>(nb->size());
-        if (stop) counted += static_cast<int>(nb->size() - listed) < stop->min_neighbours || g.Points(v) < stop->min_points;
+        if (stop)
+          counted += IsOutlierVoxel(static_cast<std::int64_t>(nb->size() - listed), g.Points(v), stop->min_neighbours,
+                                    stop->min_points);
       }
     }
     if (counted > 0) stop->count.fetch_add(counted, std::memory_order_relaxed);
@@ -352,7 +354,7 @@ bool NeighboursOfRows(const VoxelGrid& g, int r, int r2, std::size_t k_begin, st
 bool BuildNeighbours(double radius_m, int threads, VoxelGrid* g, SparseStop* stop) {
   // Offsets (dx, dy, dz) in cells with dx² + dy² + dz² ≤ (radius / size)²: integers, so the bound
   // is its floor, and no offset beyond r = ⌊√r2⌋ along an axis is within it.
-  const auto r2 = static_cast<int>(std::floor((radius_m / g->size) * (radius_m / g->size) + 1e-9));
+  const int r2 = NeighbourhoodCells2(radius_m, g->size);
   int r = 0;
   while ((r + 1) * (r + 1) <= r2) ++r;
   const std::size_t n = g->Size();

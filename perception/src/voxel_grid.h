@@ -4,7 +4,9 @@
 // searched once.
 
 #include <algorithm>
+#include <atomic>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -254,6 +256,17 @@ inline constexpr std::size_t kSlabPoints = std::size_t{1} << 20;
 void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& points_world, const BigVector<char>& keep,
                     const std::vector<float>& mu_s, double voxel_m, VoxelGrid* grid,
                     std::size_t slab_points = kSlabPoints, int threads = 1);
+/// The squared neighbourhood radius in whole cells: the offsets (dx, dy, dz) with
+/// dx² + dy² + dz² no more than this are a voxel's neighbourhood (integers, so the bound is a floor).
+inline int NeighbourhoodCells2(double radius_m, double voxel_m) {
+  return static_cast<int>(std::floor((radius_m / voxel_m) * (radius_m / voxel_m) + 1e-9));
+}
+
+/// An outlier voxel: fewer than `min_neighbours` neighbours or fewer than `min_points` points.
+inline bool IsOutlierVoxel(std::int64_t neighbours, double points, int min_neighbours, int min_points) {
+  return neighbours < min_neighbours || points < min_points;
+}
+
 /// What BuildNeighbours counts as it goes, to stop early: the voxels with fewer than
 /// `min_neighbours` neighbours or fewer than `min_points` points (the outliers of MarkOutliers),
 /// and the most of them a grid may have before it is too sparse.
