@@ -8,7 +8,7 @@ target_include_directories(slipnav_maps PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(slipnav_maps PUBLIC cxx_std_20)
-target_link_libraries(slipnav_maps PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:slipnav_warnings>)
+target_link_libraries(slipnav_maps PUBLIC Eigen3::Eigen PRIVATE slipnav::common $<BUILD_INTERFACE:slipnav_warnings>)
 
 find_package(octomap 1.9 REQUIRED)
 add_library(slipnav_maps_io io/src/terrain_json.cc io/src/occupancy.cc)

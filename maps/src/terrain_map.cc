@@ -2,6 +2,8 @@
 
 #include "slipnav/maps/terrain_map.h"
 
+#include "slipnav/common/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -109,11 +111,11 @@ TerrainMap::TerrainMap(std::vector<PlanarSurface> surfaces, std::vector<Edge> ed
       index_(index),
       frame_origin_m_(frame_origin_m) {
   Validate();
-  BuildIndex();
+  BuildIndex(1);
 }
 
 void TerrainMap::Assign(std::vector<PlanarSurface> surfaces, std::vector<Edge> edges, std::vector<SurfacePair> pairs,
-                        IndexOptions index, const Eigen::Vector3d& frame_origin_m) {
+                        IndexOptions index, const Eigen::Vector3d& frame_origin_m, int threads) {
   Clear();
   surfaces_ = std::move(surfaces);
   edges_ = std::move(edges);
@@ -122,7 +124,7 @@ void TerrainMap::Assign(std::vector<PlanarSurface> surfaces, std::vector<Edge> e
   frame_origin_m_ = frame_origin_m;
   try {
     Validate();
-    BuildIndex();
+    BuildIndex(threads);
   } catch (...) {
     Clear();
     throw;
@@ -309,7 +311,7 @@ void MarkInsideCells(const PlanarSurface& s, const IndexGrid& g, int x0, int x1,
 
 }  // namespace
 
-void TerrainMap::BuildIndex() {
+void TerrainMap::BuildIndex(int threads) {
   if (surfaces_.empty()) return;
   Eigen::Vector2d lo = surfaces_.front().boundary_W.front().head<2>(), hi = lo;
   for (const auto& s : surfaces_)
@@ -330,29 +332,44 @@ void TerrainMap::BuildIndex() {
 
   // Surfaces → cells: every cell within half a diagonal of the polygon (conservative). Entries are
   // 2·id + 1 for a cell wholly inside the surface, 2·id for one on its boundary, surface by surface
-  // (so each cell's entries come out in id order).
-  std::vector<CellLists::Entry> found;
-  std::vector<char> mark;
-  std::vector<std::pair<int, double>> crossings;  // (row, x) where a side crosses a row's centre line
-  for (SurfaceId id = 0; id < static_cast<SurfaceId>(surfaces_.size()); ++id) {
-    const PlanarSurface& s = surfaces_[id];
-    if (s.n_W.z() < index_.min_normal_z) continue;  // steep: never "under" a point
-    Eigen::Vector2d a = s.boundary_W.front().head<2>(), b = a;
-    for (const auto& p : s.boundary_W) {
-      a = a.cwiseMin(p.head<2>());
-      b = b.cwiseMax(p.head<2>());
-    }
-    int x0, x1, y0, y1;
-    g.Range(a, b, &x0, &x1, &y0, &y1);
-    const int w = x1 - x0 + 1, h = y1 - y0 + 1;
-    mark.assign(static_cast<size_t>(w) * h, 0);
-    MarkBoundaryCells(s, g, x0, x1, y0, y1, &mark);
-    MarkInsideCells(s, g, x0, x1, y0, y1, &mark, &crossings);
-    for (int iy = y0; iy <= y1; ++iy)
-      for (int ix = x0; ix <= x1; ++ix) {
-        const char m = mark[static_cast<size_t>(iy - y0) * w + (ix - x0)];
-        if (m) found.push_back({iy * nx_ + ix, 2 * id + (m == 2 ? 1 : 0)});
+  // (so each cell's entries come out in id order). The surfaces go in fixed runs, each run's
+  // entries found by one thread and the runs joined in order: the same lists for any count.
+  constexpr std::int64_t kRun = 64;
+  const std::int64_t runs = (static_cast<std::int64_t>(surfaces_.size()) + kRun - 1) / kRun;
+  std::vector<std::vector<CellLists::Entry>> found_in(static_cast<std::size_t>(runs));
+  ParallelFor(runs, ThreadCount(threads), [&](std::int64_t run, int) {
+    std::vector<CellLists::Entry>& found = found_in[static_cast<std::size_t>(run)];
+    std::vector<char> mark;
+    std::vector<std::pair<int, double>> crossings;  // (row, x) where a side crosses a row's centre line
+    const auto end = std::min<std::int64_t>((run + 1) * kRun, static_cast<std::int64_t>(surfaces_.size()));
+    for (auto id = static_cast<SurfaceId>(run * kRun); id < static_cast<SurfaceId>(end); ++id) {
+      const PlanarSurface& s = surfaces_[id];
+      if (s.n_W.z() < index_.min_normal_z) continue;  // steep: never "under" a point
+      Eigen::Vector2d a = s.boundary_W.front().head<2>(), b = a;
+      for (const auto& p : s.boundary_W) {
+        a = a.cwiseMin(p.head<2>());
+        b = b.cwiseMax(p.head<2>());
       }
+      int x0, x1, y0, y1;
+      g.Range(a, b, &x0, &x1, &y0, &y1);
+      const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+      mark.assign(static_cast<size_t>(w) * h, 0);
+      MarkBoundaryCells(s, g, x0, x1, y0, y1, &mark);
+      MarkInsideCells(s, g, x0, x1, y0, y1, &mark, &crossings);
+      for (int iy = y0; iy <= y1; ++iy)
+        for (int ix = x0; ix <= x1; ++ix) {
+          const char m = mark[static_cast<size_t>(iy - y0) * w + (ix - x0)];
+          if (m) found.push_back({iy * nx_ + ix, 2 * id + (m == 2 ? 1 : 0)});
+        }
+    }
+  });
+  std::vector<CellLists::Entry> found;
+  std::size_t entries = 0;
+  for (const auto& f : found_in) entries += f.size();
+  found.reserve(entries);
+  for (auto& f : found_in) {
+    found.insert(found.end(), f.begin(), f.end());
+    std::vector<CellLists::Entry>().swap(f);
   }
   cell_surfaces_.Build(nx_, ny_, &found);
 

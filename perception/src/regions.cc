@@ -159,17 +159,21 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
     r->plane.push_back(plane);
     r->moments.push_back(acc);
   }
-  RefitRegions(g, r);
+  RefitRegions(g, r, c.threads);
 }
 
-void RefitRegions(const VoxelGrid& g, Regions* r) {
-  r->moments.assign(r->plane.size(), Moments{});
+void RefitRegions(const VoxelGrid& g, Regions* r, int threads) {
+  const std::size_t nr = r->plane.size();
+  r->moments.assign(nr, Moments{});
   for (std::size_t v = 0; v < g.Size(); ++v)
     if (r->label[v] >= 0) r->moments[r->label[v]].Add(g.MomentsOf(v));
-  for (std::size_t k = 0; k < r->plane.size(); ++k) {
-    const PlaneFit f = FitPlane(r->moments[k]);
-    r->plane[k] = f;
-  }
+  // The fits, a few thousand eigensolves, in runs of regions on threads.
+  constexpr std::int64_t kRun = 256;
+  const auto runs = static_cast<std::int64_t>((nr + kRun - 1) / kRun);
+  ParallelFor(runs, runs < 2 ? 1 : ThreadCount(threads), [&](std::int64_t run, int) {
+    const auto end = std::min<std::size_t>(static_cast<std::size_t>((run + 1) * kRun), nr);
+    for (auto k = static_cast<std::size_t>(run * kRun); k < end; ++k) r->plane[k] = FitPlane(r->moments[k]);
+  });
 }
 
 void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
@@ -219,7 +223,7 @@ void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
       }
     });
     r->label.swap(next);
-    RefitRegions(g, r);
+    RefitRegions(g, r, c.threads);
   }
 }
 
@@ -374,7 +378,7 @@ void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   for (auto& l : r->label)
     if (l >= 0) l = remap[l];
   r->plane.assign(order.size(), PlaneFit{});
-  RefitRegions(g, r);
+  RefitRegions(g, r, c.threads);
 }
 
 }  // namespace slipnav::perception::internal

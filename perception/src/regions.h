@@ -104,7 +104,7 @@ void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, 
 /// the same centroid): in a levelled cloud such a face is a wall, a riser or a kerb, and its points
 /// (a few voxels tall, seen at a grazing angle) resolve its tilt worse than that.
 void SnapVerticalObstacles(const PerceptionConfig& c, Regions* r);
-/// Refits every region from its voxels' moments.
-void RefitRegions(const VoxelGrid& g, Regions* r);
+/// Refits every region from its voxels' moments, on `threads` threads (0: one per core).
+void RefitRegions(const VoxelGrid& g, Regions* r, int threads);
 
 }  // namespace slipnav::perception::internal

@@ -335,3 +335,45 @@ TEST(TerrainMapIndex, FarApartSurfacesAreFoundAndTheEmptyExtentBetweenIsNoSurfac
 
 }  // namespace
 }  // namespace slipnav::maps
+
+namespace slipnav::maps {
+namespace {
+
+// Hundreds of overlapping tilted squares, indexed on 1, 2 and 3 threads: every query is the
+// highest surface whose boundary holds the point, found by testing every surface.
+TEST(TerrainMap, TheIndexOnAnyThreadCountFindsTheHighestSurfaceOverEachPoint) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uc(0.0, 20.0), uh(0.3, 1.5), ut(-0.3, 0.3), uz(-1.0, 1.0);
+  std::vector<PlanarSurface> surfaces;
+  for (int k = 0; k < 300; ++k) {
+    PlanarSurface s;
+    s.n_W = Eigen::Vector3d(ut(rng), ut(rng), 1.0).normalized();
+    s.offset_m = uz(rng);
+    const double cx = uc(rng), cy = uc(rng), h = uh(rng);
+    for (const auto& [x, y] : {std::pair{cx - h, cy - h}, {cx + h, cy - h}, {cx + h, cy + h}, {cx - h, cy + h}})
+      s.boundary_W.emplace_back(x, y, s.HeightAt(x, y));
+    surfaces.push_back(s);
+  }
+  const TerrainMap one(surfaces, {}, {}, IndexOptions{0.1, 0.2});
+  TerrainMap two, three;
+  two.Assign(surfaces, {}, {}, IndexOptions{0.1, 0.2}, Eigen::Vector3d::Zero(), 2);
+  three.Assign(surfaces, {}, {}, IndexOptions{0.1, 0.2}, Eigen::Vector3d::Zero(), 3);
+  std::uniform_real_distribution<double> uq(-2.0, 22.0);
+  int covered = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double x = uq(rng), y = uq(rng);
+    SurfaceId expected = kNoSurface;
+    for (SurfaceId id = 0; id < static_cast<SurfaceId>(surfaces.size()); ++id)
+      if (ContainsXY(surfaces[id].boundary_W, x, y) &&
+          (expected == kNoSurface || surfaces[id].HeightAt(x, y) > surfaces[expected].HeightAt(x, y)))
+        expected = id;
+    covered += expected != kNoSurface;
+    ASSERT_EQ(one.SurfaceAt(x, y), expected) << x << " " << y;
+    ASSERT_EQ(two.SurfaceAt(x, y), expected) << x << " " << y;
+    ASSERT_EQ(three.SurfaceAt(x, y), expected) << x << " " << y;
+  }
+  EXPECT_GT(covered, 10000);
+}
+
+}  // namespace
+}  // namespace slipnav::maps

@@ -92,9 +92,11 @@ class TerrainMap {
 
   /// The same map as `TerrainMap(surfaces, edges, pairs, index, frame_origin_m)`, built in this
   /// map's memory: the index's arrays keep their pages, so that a map rebuilt for every scan of a
-  /// stream costs no fresh memory. @throws as the constructor; this map is then empty.
+  /// stream costs no fresh memory. The index is built on `threads` threads (0: one per core), the
+  /// same index for any count. @throws as the constructor; this map is then empty.
   void Assign(std::vector<PlanarSurface> surfaces, std::vector<Edge> edges, std::vector<SurfacePair> pairs,
-              IndexOptions index = {}, const Eigen::Vector3d& frame_origin_m = Eigen::Vector3d::Zero());
+              IndexOptions index = {}, const Eigen::Vector3d& frame_origin_m = Eigen::Vector3d::Zero(),
+              int threads = 1);
   /// An empty map (no surface anywhere) that keeps its index's memory for Assign().
   void Clear();
 
@@ -127,7 +129,7 @@ class TerrainMap {
 
  private:
   void Validate() const;
-  void BuildIndex();
+  void BuildIndex(int threads);
   bool CellOf(double x, double y, int* ix, int* iy) const;
 
   std::vector<PlanarSurface> surfaces_;
