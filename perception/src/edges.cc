@@ -50,26 +50,10 @@ bool KeepsMembers(const std::vector<Eigen::Vector3d>& poly, std::size_t i, const
   return true;
 }
 
-// An edge line as one of its two surfaces snaps onto it: the line (p, u) over [t0, t1], the reach
-// across it on the surface's own side (near_m) and on the other's (other_reach), and which side of
-// the line is the surface's own (`own_side`, the sign of u × (q − p) there).
-struct SnapLine {
-  Eigen::Vector2d p, u;
-  double t0, t1, near_m, other_reach, own_side;
-};
-
 // A vertex of a boundary and the point of the line it moves to.
 struct Move {
   std::size_t vertex;
   Eigen::Vector2d to;
-};
-
-// An edge of a pair of surfaces, whether it is where they meet, and the lines its two surfaces
-// (edge.surface1, edge.surface2) snap onto.
-struct PairEdge {
-  maps::Edge edge;
-  bool meets;
-  SnapLine line_a, line_b;
 };
 
 // The moves that snap boundary `poly` onto the line: the vertices within [t0 − m, t1 + m] along it
@@ -141,6 +125,18 @@ bool IntersectionXY(const maps::PlanarSurface& s1, const maps::PlanarSurface& s2
   *p = p3.head<2>();
   *u = dir.head<2>().normalized();
   return true;
+}
+
+// The near-vertical obstacle faces a step's edge may lie on top of.
+bool IsRiser(const maps::PlanarSurface& o) {
+  return !o.traversable && std::abs(o.n_W.z()) <= 0.3 && !o.boundary_W.empty();
+}
+
+bool SameLines(const std::vector<SnapLine>& a, const std::vector<SnapLine>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const SnapLine& x, const SnapLine& y) {
+    return x.p == y.p && x.u == y.u && x.t0 == y.t0 && x.t1 == y.t1 && x.near_m == y.near_m &&
+           x.other_reach == y.other_reach && x.own_side == y.own_side;
+  });
 }
 
 }  // namespace
@@ -261,7 +257,7 @@ bool RemapBorders(const std::vector<std::int32_t>& remap, EdgeBorders* b) {
 void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const PerceptionConfig& c,
                       const std::vector<std::vector<Eigen::Vector2d>>& members_xy,
                       std::vector<maps::PlanarSurface>* surfaces, std::vector<maps::Edge>* edges,
-                      std::vector<maps::SurfacePair>* pairs, std::vector<double>* cut_area_m2) {
+                      std::vector<maps::SurfacePair>* pairs, std::vector<double>* cut_area_m2, EdgeMemo* memo) {
   // Each boundary also snapped without keeping its voxels, for the area the lines cut it to: kept
   // apart (cut[i]) from the first move refused to it on, the same boundary until then.
   std::vector<std::vector<Eigen::Vector3d>> cut(surfaces->size());
@@ -293,7 +289,7 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
   std::vector<Riser> risers;
   for (std::size_t i = 0; i < surfaces->size(); ++i) {
     const maps::PlanarSurface& o = (*surfaces)[i];
-    if (o.traversable || std::abs(o.n_W.z()) > 0.3 || o.boundary_W.empty()) continue;
+    if (!IsRiser(o)) continue;
     Riser rs{i, o.boundary_W.front().head<2>(), o.boundary_W.front().head<2>()};
     for (const auto& q : o.boundary_W) {
       rs.lo = rs.lo.cwiseMin(q.head<2>());
@@ -405,9 +401,26 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
   // (a snap moves one surface's boundary only): the same maps for any thread count.
   std::vector<decltype(sampled.borders)::const_iterator> border;
   for (auto it = sampled.borders.begin(); it != sampled.borders.end(); ++it) border.push_back(it);
+  // A pair found before with the same samples has the same edges; the others are computed.
+  const bool reuse = memo != nullptr && memo->valid && memo->lines.size() == surfaces->size();
   std::vector<std::vector<PairEdge>> found(border.size());
-  ParallelFor(static_cast<std::int64_t>(border.size()), ThreadCount(c.threads),
-              [&](std::int64_t k, int) { found[k] = pair_edges(border[k]->first, border[k]->second); });
+  std::vector<std::int64_t> todo;
+  for (std::size_t k = 0, j = 0; k < border.size(); ++k) {
+    if (reuse) {
+      while (j < memo->pair.size() && memo->pair[j] < border[k]->first) ++j;
+      const Border& br = border[k]->second;
+      if (j < memo->pair.size() && memo->pair[j] == border[k]->first && memo->samples[j].mid == br.mid &&
+          memo->samples[j].side_b == br.side_b) {
+        found[k] = std::move(memo->found[j]);
+        continue;
+      }
+    }
+    todo.push_back(static_cast<std::int64_t>(k));
+  }
+  ParallelFor(static_cast<std::int64_t>(todo.size()), ThreadCount(c.threads), [&](std::int64_t i, int) {
+    const auto k = static_cast<std::size_t>(todo[i]);
+    found[k] = pair_edges(border[k]->first, border[k]->second);
+  });
   std::vector<std::vector<SnapLine>> lines(surfaces->size());
   for (const auto& pair : found)
     for (const PairEdge& pe : pair) {
@@ -417,12 +430,70 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
       edges->push_back(pe.edge);
     }
   ParallelFor(static_cast<std::int64_t>(surfaces->size()), ThreadCount(c.threads), [&](std::int64_t i, int) {
+    if (reuse && SameLines(memo->lines[i], lines[i])) {  // the same boundary, the same lines
+      (*surfaces)[i].boundary_W = std::move(memo->boundary_W[i]);
+      cut[i] = std::move(memo->cut[i]);
+      return;
+    }
     for (const SnapLine& line : lines[i]) snap(static_cast<maps::SurfaceId>(i), line);
   });
   for (auto& s : *surfaces) s.area_m2 = PolygonArea3D(s.boundary_W);
   cut_area_m2->resize(cut.size());
   for (std::size_t i = 0; i < cut.size(); ++i)
     (*cut_area_m2)[i] = cut[i].empty() ? (*surfaces)[i].area_m2 : PolygonArea3D(cut[i]);
+  if (memo == nullptr) return;
+  memo->valid = true;
+  memo->pair.clear();
+  memo->samples.clear();
+  for (const auto& it : border) {
+    memo->pair.push_back(it->first);
+    memo->samples.push_back(it->second);
+  }
+  memo->found = std::move(found);
+  memo->lines = std::move(lines);
+  memo->boundary_W.resize(surfaces->size());
+  for (std::size_t i = 0; i < surfaces->size(); ++i) memo->boundary_W[i] = (*surfaces)[i].boundary_W;
+  memo->cut = std::move(cut);
+}
+
+void RemapEdgeMemo(const std::vector<std::int32_t>& remap, const std::vector<maps::PlanarSurface>& before,
+                   EdgeMemo* memo) {
+  if (!memo->valid) return;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < remap.size(); ++i) {
+    if (remap[i] >= 0) {
+      ++kept;
+      continue;
+    }
+    // A step's edge looks for risers along it: a dropped one would change the edges near it.
+    if (IsRiser(before[i])) {
+      memo->valid = false;
+      return;
+    }
+  }
+  EdgeMemo out;
+  out.valid = true;
+  for (std::size_t k = 0; k < memo->pair.size(); ++k) {
+    const std::int32_t a = remap[memo->pair[k].first], b = remap[memo->pair[k].second];
+    if (a < 0 || b < 0) continue;
+    out.pair.emplace_back(a, b);  // remap keeps the order of the surfaces: a < b still
+    out.samples.push_back(std::move(memo->samples[k]));
+    for (PairEdge& pe : memo->found[k]) {
+      pe.edge.surface1 = a;
+      pe.edge.surface2 = b;
+    }
+    out.found.push_back(std::move(memo->found[k]));
+  }
+  out.lines.resize(kept);
+  out.boundary_W.resize(kept);
+  out.cut.resize(kept);
+  for (std::size_t i = 0; i < remap.size(); ++i) {
+    if (remap[i] < 0) continue;
+    out.lines[remap[i]] = std::move(memo->lines[i]);
+    out.boundary_W[remap[i]] = std::move(memo->boundary_W[i]);
+    out.cut[remap[i]] = std::move(memo->cut[i]);
+  }
+  *memo = std::move(out);
 }
 
 }  // namespace slipnav::perception::internal

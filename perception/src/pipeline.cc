@@ -474,12 +474,14 @@ void EdgesWithoutSlivers(const internal::VoxelGrid& g, const PerceptionConfig& c
                          std::vector<maps::Edge>* edges, std::vector<maps::SurfacePair>* pairs) {
   internal::EdgeBorders borders = SampleBordersAndCreases(g, *voxel_surface, cc, *surfaces, creases);
   std::vector<std::vector<Eigen::Vector2d>> members_xy = MemberCentroidsXY(g, *voxel_surface, *surfaces, cc.threads);
+  // What each round found serves the next: only the pairs and surfaces that lost a sliver change.
+  internal::EdgeMemo memo;
   for (;;) {
     std::vector<maps::PlanarSurface> snapped = *surfaces;
     edges->clear();
     pairs->clear();
     std::vector<double> cut_area_m2;
-    internal::EdgesFromBorders(borders, g, cc, members_xy, &snapped, edges, pairs, &cut_area_m2);
+    internal::EdgesFromBorders(borders, g, cc, members_xy, &snapped, edges, pairs, &cut_area_m2, &memo);
     std::vector<std::int32_t> remap(surfaces->size(), -1);
     std::vector<maps::PlanarSurface> kept;
     for (std::size_t i = 0; i < snapped.size(); ++i) {
@@ -492,6 +494,7 @@ void EdgesWithoutSlivers(const internal::VoxelGrid& g, const PerceptionConfig& c
       return;
     }
     if (kept.empty()) throw InputError("no planar surface found above the minimum area");
+    internal::RemapEdgeMemo(remap, *surfaces, &memo);
     for (auto& v : *voxel_surface)
       if (v >= 0) v = remap[v];
     *surfaces = std::move(kept);
@@ -593,7 +596,7 @@ void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const Per
                      DescribePoints(out.points_world, &g.point_voxel));
   }
   const maps::IndexOptions index = IndexFor(surfaces, c);
-  out.map.Assign(std::move(surfaces), std::move(edges), std::move(pairs), index, cloud.origin_m);
+  out.map.Assign(std::move(surfaces), std::move(edges), std::move(pairs), index, cloud.origin_m, cc.threads);
   out.times.edges = Since(t);
 
   report("occupancy", 0.95);

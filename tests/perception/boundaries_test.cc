@@ -186,5 +186,105 @@ TEST(EdgeSnapping, KeepsTheGroundASurfaceObservedBeyondTheEdgeLine) {
     for (const auto& m : members[k]) EXPECT_TRUE(maps::ContainsXY(surfaces[k].boundary_W, m.x(), m.y())) << k << " " << m.transpose();
 }
 
+// Strip(tilt, y0, y1) moved by dx along x.
+maps::PlanarSurface StripAt(double dx, double tilt_rad, double y0, double y1) {
+  maps::PlanarSurface s = Strip(tilt_rad, y0, y1);
+  for (auto& v : s.boundary_W) v.x() += dx;
+  return s;
+}
+
+// Border samples of the pair (a, b) along y = y_m for x in [x0, x0 + 4] m, b's columns 0.1 m north.
+void BorderAlong(std::int32_t a, std::int32_t b, double x0, double y_m, EdgeBorders* e) {
+  Border& br = e->borders[{a, b}];
+  for (double x = x0 + 0.1; x < x0 + 4.0; x += 0.2) {
+    br.mid.emplace_back(x, y_m);
+    br.side_b.emplace_back(x, y_m + 0.1);
+  }
+}
+
+struct EdgeRound {
+  std::vector<maps::PlanarSurface> surfaces;
+  std::vector<maps::Edge> edges;
+  std::vector<maps::SurfacePair> pairs;
+  std::vector<double> cut_area;
+};
+EdgeRound Edges(const EdgeBorders& b, std::vector<maps::PlanarSurface> surfaces, EdgeMemo* memo) {
+  VoxelGrid g;
+  g.size = 0.2;
+  PerceptionConfig c;
+  c.neighbour_radius_m = 0.44;
+  EdgeRound r;
+  r.surfaces = std::move(surfaces);
+  EdgesFromBorders(b, g, c, std::vector<std::vector<Eigen::Vector2d>>(r.surfaces.size()), &r.surfaces, &r.edges,
+                   &r.pairs, &r.cut_area, memo);
+  return r;
+}
+
+TEST(EdgeSnapping, WhatARoundFoundServesTheNextAsIfComputedAgain) {
+  // Level ground (0), a 5° strip (1) and a 10° rise (2) in a row at x in [0, 4] m, and level ground
+  // (3) meeting a 5° rise (4) at x in [10, 14] m. Dropping the strip leaves the far pair's
+  // edges and snapping as they were: taken from the memo, they are what a call without it gives.
+  const double deg = M_PI / 180.0;
+  const std::vector<maps::PlanarSurface> before{StripAt(0, 0.0, -2.0, 0.2), StripAt(0, 5 * deg, -0.2, 0.5),
+                                                StripAt(0, 10 * deg, 0.1, 2.0), StripAt(10, 0.0, -2.0, 0.2),
+                                                StripAt(10, 5 * deg, -0.2, 2.0)};
+  EdgeBorders b;
+  BorderAlong(0, 1, 0.0, 0.0, &b);
+  BorderAlong(1, 2, 0.0, 0.3, &b);
+  BorderAlong(3, 4, 10.0, 0.0, &b);
+  b.crowded.assign(before.size(), 0);
+  EdgeMemo memo;
+  const EdgeRound first = Edges(b, before, &memo);
+  ASSERT_EQ(first.edges.size(), 3u);
+  ASSERT_TRUE(memo.valid);
+
+  const std::vector<std::int32_t> remap{0, -1, 1, 2, 3};
+  ASSERT_TRUE(RemapBorders(remap, &b));
+  RemapEdgeMemo(remap, before, &memo);
+  ASSERT_TRUE(memo.valid);
+  ASSERT_EQ(memo.pair, (std::vector<std::pair<std::int32_t, std::int32_t>>{{2, 3}}));
+  ASSERT_EQ(memo.found.size(), 1u);
+  ASSERT_EQ(memo.found[0].size(), 1u);
+  EXPECT_EQ(memo.found[0][0].edge.surface1, 2);
+  EXPECT_EQ(memo.found[0][0].edge.surface2, 3);
+  const std::vector<maps::PlanarSurface> kept{before[0], before[2], before[3], before[4]};
+  const EdgeRound again = Edges(b, kept, &memo);
+  const EdgeRound fresh = Edges(b, kept, nullptr);
+  ASSERT_EQ(again.edges.size(), 1u);
+  ASSERT_EQ(fresh.edges.size(), 1u);
+  EXPECT_EQ(again.edges[0].a_W, fresh.edges[0].a_W);
+  EXPECT_EQ(again.edges[0].b_W, fresh.edges[0].b_W);
+  EXPECT_EQ(again.edges[0].surface1, fresh.edges[0].surface1);
+  EXPECT_EQ(again.edges[0].surface2, fresh.edges[0].surface2);
+  ASSERT_EQ(again.pairs.size(), fresh.pairs.size());
+  EXPECT_EQ(again.cut_area, fresh.cut_area);
+  for (std::size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(again.surfaces[i].boundary_W, fresh.surfaces[i].boundary_W) << i;
+  // The far pair's snapped boundaries are those of the first round.
+  EXPECT_EQ(again.surfaces[2].boundary_W, first.surfaces[3].boundary_W);
+  EXPECT_EQ(again.surfaces[3].boundary_W, first.surfaces[4].boundary_W);
+  EXPECT_NE(again.surfaces[2].boundary_W, before[3].boundary_W);  // it was snapped
+}
+
+TEST(EdgeSnapping, ARoundsMemoDoesNotOutliveADroppedRiser) {
+  // A step's edge looks for the risers along it: dropping one could change any edge.
+  std::vector<maps::PlanarSurface> surfaces{StripAt(0, 0.0, -2.0, 0.2), StripAt(0, 5.0 * M_PI / 180.0, -0.2, 2.0)};
+  maps::PlanarSurface riser = StripAt(20, 0.0, 0.0, 1.0);
+  riser.n_W = Eigen::Vector3d::UnitY();
+  riser.traversable = false;
+  surfaces.push_back(riser);
+  EdgeBorders b;
+  BorderAlong(0, 1, 0.0, 0.0, &b);
+  b.crowded.assign(surfaces.size(), 0);
+  EdgeMemo memo;
+  Edges(b, surfaces, &memo);
+  ASSERT_TRUE(memo.valid);
+  EdgeMemo kept_memo = memo;
+  RemapEdgeMemo({0, 1, -1}, surfaces, &memo);
+  EXPECT_FALSE(memo.valid);
+  surfaces[2].traversable = true;  // not a riser: the memo stays
+  RemapEdgeMemo({0, 1, -1}, surfaces, &kept_memo);
+  EXPECT_TRUE(kept_memo.valid);
+}
+
 }  // namespace
 }  // namespace slipnav::perception::internal
