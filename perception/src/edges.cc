@@ -161,33 +161,63 @@ EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& vox
   // field's millions of columns made these sums the edge stage's largest array) and the point
   // count, so that border samples sit where the points are, not on the cell lattice.
   BigVector<std::array<Eigen::Vector3f, kSlots>> col_sum;
-  // At most one column per voxel: reserved once (growing by doubling copied and re-touched tens of MB).
-  col_xy.reserve(g.Size());
-  col_surf.reserve(g.Size());
-  col_sum.reserve(g.Size());
-  for (std::size_t v = 0; v < g.Size(); ++v) {
-    const std::int32_t s = voxel_surface[v];
-    if (s < 0 || !surfaces[s].traversable) continue;
-    if (col_xy.empty() || col_xy.back() != Eigen::Vector2i(g.ijk[v].x(), g.ijk[v].y())) {
-      col_xy.emplace_back(g.ijk[v].x(), g.ijk[v].y());
-      col_surf.push_back({s, -1, -1});
-      col_sum.push_back({Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()});
-    }
-    auto& cs = col_surf.back();
-    int slot = -1;
-    for (int i = 0; i < kSlots && slot < 0; ++i) {
-      if (cs[i] == s) slot = i;
-      else if (cs[i] < 0) cs[slot = i] = s;
-    }
-    if (slot < 0) {  // a fourth surface in the column: its samples here are left out
-      out.crowded[s] = 1;
-      for (const std::int32_t o : cs) out.crowded[o] = 1;
-      continue;
-    }
-    const double n = g.Points(v);
-    const Eigen::Vector2d from_corner = g.Mean(v).head<2>() - g.size * g.ijk[v].head<2>().cast<double>();
-    col_sum.back()[slot] += Eigen::Vector3d(from_corner.x() * n, from_corner.y() * n, n).cast<float>();
+  // The columns of runs of whole x rows of voxels on threads: each run's columns counted, then
+  // written from its first slot on, the same columns as one pass over the voxels.
+  constexpr std::size_t kRunVoxels = 1 << 15;
+  std::vector<std::size_t> run_first{0};
+  while (run_first.back() < g.Size()) {
+    std::size_t e = std::min(run_first.back() + kRunVoxels, g.Size());
+    while (e < g.Size() && g.ijk[e].x() == g.ijk[e - 1].x()) ++e;
+    run_first.push_back(e);
   }
+  const auto voxel_runs = static_cast<std::int64_t>(run_first.size() - 1);
+  auto on_ground = [&](std::size_t v) { return voxel_surface[v] >= 0 && surfaces[voxel_surface[v]].traversable; };
+  std::vector<std::int32_t> run_columns(run_first.size(), 0);
+  ParallelFor(voxel_runs, ThreadCount(c.threads), [&](std::int64_t run, int) {
+    Eigen::Vector2i last(0, 0);
+    std::int32_t n = 0;
+    for (std::size_t v = run_first[run]; v < run_first[run + 1]; ++v) {
+      if (!on_ground(v)) continue;
+      const Eigen::Vector2i xy(g.ijk[v].x(), g.ijk[v].y());
+      if (n == 0 || xy != last) ++n;
+      last = xy;
+    }
+    run_columns[run + 1] = n;
+  });
+  for (std::size_t k = 1; k < run_columns.size(); ++k) run_columns[k] += run_columns[k - 1];
+  col_xy.resize(static_cast<std::size_t>(run_columns.back()));
+  col_surf.resize(col_xy.size());
+  col_sum.resize(col_xy.size());
+  std::vector<std::vector<std::int32_t>> crowded(static_cast<std::size_t>(voxel_runs));
+  ParallelFor(voxel_runs, ThreadCount(c.threads), [&](std::int64_t run, int) {
+    std::int32_t col = run_columns[run] - 1;
+    for (std::size_t v = run_first[run]; v < run_first[run + 1]; ++v) {
+      if (!on_ground(v)) continue;
+      const std::int32_t s = voxel_surface[v];
+      if (col < run_columns[run] || col_xy[col] != Eigen::Vector2i(g.ijk[v].x(), g.ijk[v].y())) {
+        ++col;
+        col_xy[col] = Eigen::Vector2i(g.ijk[v].x(), g.ijk[v].y());
+        col_surf[col] = {s, -1, -1};
+        col_sum[col] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
+      }
+      auto& cs = col_surf[col];
+      int slot = -1;
+      for (int i = 0; i < kSlots && slot < 0; ++i) {
+        if (cs[i] == s) slot = i;
+        else if (cs[i] < 0) cs[slot = i] = s;
+      }
+      if (slot < 0) {  // a fourth surface in the column: its samples here are left out
+        crowded[run].push_back(s);
+        for (const std::int32_t o : cs) crowded[run].push_back(o);
+        continue;
+      }
+      const double n = g.Points(v);
+      const Eigen::Vector2d from_corner = g.Mean(v).head<2>() - g.size * g.ijk[v].head<2>().cast<double>();
+      col_sum[col][slot] += Eigen::Vector3d(from_corner.x() * n, from_corner.y() * n, n).cast<float>();
+    }
+  });
+  for (const auto& run : crowded)
+    for (const std::int32_t s : run) out.crowded[s] = 1;
   ColumnIndex col_index;
   col_index.Build(col_xy);
   auto mean_xy = [&](std::int32_t k, int slot) {
@@ -196,44 +226,69 @@ EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& vox
                            g.origin.y() + g.size * col_xy[k].y() + m.y() / m.z());
   };
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
-  auto& borders = out.borders;
-  auto visit = [&](std::int32_t k, std::int32_t m) {
+  using Borders = std::map<std::pair<std::int32_t, std::int32_t>, Border>;
+  auto visit = [&](std::int32_t k, std::int32_t m, Borders* borders) {
     for (int sa = 0; sa < kSlots; ++sa)
       for (int sb = 0; sb < kSlots; ++sb) {
         const std::int32_t a = col_surf[k][sa], b = col_surf[m][sb];
         if (a < 0 || b < 0 || a >= b) continue;
         // (a in column k, b in column m: the reverse visit has a > b and is skipped.)
-        Border& br = borders[{a, b}];
+        Border& br = (*borders)[{a, b}];
         const Eigen::Vector2d pa = mean_xy(k, sa), pb = mean_xy(m, sb);
         br.mid.push_back(0.5 * (pa + pb));
         br.side_b.push_back(pb);
       }
   };
   // Every unordered pair of columns within r cells, visited both ways, by sweeping each row against
-  // the rows up to r above it (sequential in memory: no lookup per neighbour).
+  // the rows up to r above it (sequential in memory: no lookup per neighbour). The rows go in fixed
+  // runs, each run's samples found by one thread and the runs' joined in their order: each pair's
+  // samples in the order of one sweep, for any thread count.
+  std::vector<std::int32_t> row_first;
   for (std::size_t k0 = 0; k0 < col_xy.size();) {
-    const int x = col_xy[k0].x();
+    row_first.push_back(static_cast<std::int32_t>(k0));
     std::int32_t rb, re;
-    col_index.Row(x, &rb, &re);
-    for (int dx = 0; dx <= r; ++dx) {
-      std::int32_t ob, oe;
-      col_index.Row(x + dx, &ob, &oe);
-      std::int32_t lo = ob;
-      for (std::int32_t k = rb; k < re; ++k) {
-        const int y = col_index.y(k);
-        while (lo < oe && col_index.y(lo) < y - r) ++lo;
-        for (std::int32_t m = lo; m < oe && col_index.y(m) <= y + r; ++m) {
-          const int dy = col_index.y(m) - y;
-          if (dx * dx + dy * dy > r * r || (dx == 0 && m <= k)) continue;
-          const bool mixed = col_surf[k][0] != col_surf[m][0] || col_surf[k][1] >= 0 || col_surf[m][1] >= 0;
-          if (!mixed) continue;  // one surface on both sides: no border sample
-          visit(k, m);
-          visit(m, k);
+    col_index.Row(col_xy[k0].x(), &rb, &re);
+    k0 = static_cast<std::size_t>(re);
+  }
+  constexpr std::int64_t kRowsPerRun = 16;
+  const auto runs = static_cast<std::int64_t>((row_first.size() + kRowsPerRun - 1) / kRowsPerRun);
+  std::vector<Borders> found(static_cast<std::size_t>(runs));
+  ParallelFor(runs, ThreadCount(c.threads), [&](std::int64_t run, int) {
+    Borders* borders = &found[static_cast<std::size_t>(run)];
+    const auto last = std::min<std::size_t>(static_cast<std::size_t>((run + 1) * kRowsPerRun), row_first.size());
+    for (auto row = static_cast<std::size_t>(run * kRowsPerRun); row < last; ++row) {
+      const int x = col_xy[row_first[row]].x();
+      std::int32_t rb, re;
+      col_index.Row(x, &rb, &re);
+      for (int dx = 0; dx <= r; ++dx) {
+        std::int32_t ob, oe;
+        col_index.Row(x + dx, &ob, &oe);
+        std::int32_t lo = ob;
+        for (std::int32_t k = rb; k < re; ++k) {
+          const int y = col_index.y(k);
+          while (lo < oe && col_index.y(lo) < y - r) ++lo;
+          for (std::int32_t m = lo; m < oe && col_index.y(m) <= y + r; ++m) {
+            const int dy = col_index.y(m) - y;
+            if (dx * dx + dy * dy > r * r || (dx == 0 && m <= k)) continue;
+            const bool mixed = col_surf[k][0] != col_surf[m][0] || col_surf[k][1] >= 0 || col_surf[m][1] >= 0;
+            if (!mixed) continue;  // one surface on both sides: no border sample
+            visit(k, m, borders);
+            visit(m, k, borders);
+          }
         }
       }
     }
-    k0 = static_cast<std::size_t>(re);
-  }
+  });
+  for (Borders& run : found)
+    for (auto& [ab, br] : run) {
+      Border& to = out.borders[ab];
+      if (to.mid.empty()) {
+        to = std::move(br);
+        continue;
+      }
+      to.mid.insert(to.mid.end(), br.mid.begin(), br.mid.end());
+      to.side_b.insert(to.side_b.end(), br.side_b.begin(), br.side_b.end());
+    }
   return out;
 }
 
