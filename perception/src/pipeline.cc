@@ -533,21 +533,40 @@ void LabelsAndOccupancy(const Cloud& cloud, const internal::VoxelGrid& g, const 
                         SegmentResult* out) {
   out->occupancy.resolution_m = c.octomap_resolution_m;
   out->occupancy.frame_origin_m = cloud.origin_m;
-  out->point_surface.assign(out->points_world.size(), -1);
-  for (std::size_t i = 0; i < out->points_world.size(); ++i) {
-    const std::int32_t v = g.point_voxel[i];
-    if (v >= 0 && !rg.outlier[v]) out->point_surface[i] = voxel_surface[v];
-  }
-  for (std::size_t v = 0; v < g.Size(); ++v) {
-    if (rg.outlier[v]) continue;
-    const std::int32_t s = voxel_surface[v];
-    if (s >= 0 && out->map.surfaces()[s].traversable) continue;
-    const Eigen::Vector3d p = g.WorldCentroid(static_cast<std::int32_t>(v));
-    const auto h = out->map.HeightAt(p.x(), p.y());
-    // Within the height of the surface there: ground. Below it by more (the walls of a box, under
-    // its top's boundary) is an obstacle as much as above it.
-    if (h && std::abs(p.z() - *h) < c.octomap_min_height_m) continue;
-    out->occupancy.occupied_W.push_back(p);
+  // Both on threads in fixed blocks: the points' labels in place, the occupied voxels of each block
+  // joined in the blocks' order.
+  constexpr std::int64_t kBlock = 1 << 14;
+  const std::size_t n_points = out->points_world.size();
+  out->point_surface.resize(n_points);
+  ParallelFor((static_cast<std::int64_t>(n_points) + kBlock - 1) / kBlock, ThreadCount(c.threads), [&](std::int64_t b, int) {
+    const auto end = std::min(n_points, static_cast<std::size_t>((b + 1) * kBlock));
+    for (auto i = static_cast<std::size_t>(b * kBlock); i < end; ++i) {
+      const std::int32_t v = g.point_voxel[i];
+      out->point_surface[i] = v >= 0 && !rg.outlier[v] ? voxel_surface[v] : -1;
+    }
+  });
+  const auto blocks = (static_cast<std::int64_t>(g.Size()) + kBlock - 1) / kBlock;
+  std::vector<std::vector<Eigen::Vector3d>> occupied(static_cast<std::size_t>(blocks));
+  ParallelFor(blocks, ThreadCount(c.threads), [&](std::int64_t b, int) {
+    const auto end = std::min(g.Size(), static_cast<std::size_t>((b + 1) * kBlock));
+    for (auto v = static_cast<std::size_t>(b * kBlock); v < end; ++v) {
+      if (rg.outlier[v]) continue;
+      const std::int32_t s = voxel_surface[v];
+      if (s >= 0 && out->map.surfaces()[s].traversable) continue;
+      const Eigen::Vector3d p = g.WorldCentroid(static_cast<std::int32_t>(v));
+      const auto h = out->map.HeightAt(p.x(), p.y());
+      // Within the height of the surface there: ground. Below it by more (the walls of a box, under
+      // its top's boundary) is an obstacle as much as above it.
+      if (h && std::abs(p.z() - *h) < c.octomap_min_height_m) continue;
+      occupied[b].push_back(p);
+    }
+  });
+  std::size_t n_occupied = 0;
+  for (const auto& o : occupied) n_occupied += o.size();
+  out->occupancy.occupied_W.reserve(n_occupied);
+  for (auto& o : occupied) {
+    out->occupancy.occupied_W.insert(out->occupancy.occupied_W.end(), o.begin(), o.end());
+    std::vector<Eigen::Vector3d>().swap(o);
   }
 }
 
