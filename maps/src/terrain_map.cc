@@ -311,6 +311,24 @@ void MarkInsideCells(const PlanarSurface& s, const IndexGrid& g, int x0, int x1,
 
 }  // namespace
 
+namespace {
+
+// The runs' entries one after the other, into *all (emptied first); the runs are emptied.
+template <class Entry>
+void JoinRuns(std::vector<std::vector<Entry>>* runs, std::vector<Entry>* all) {
+  std::size_t entries = 0;
+  for (const auto& f : *runs) entries += f.size();
+  all->clear();
+  all->reserve(entries);
+  for (auto& f : *runs) {
+    all->insert(all->end(), f.begin(), f.end());
+    std::vector<Entry>().swap(f);
+  }
+  runs->clear();
+}
+
+}  // namespace
+
 void TerrainMap::BuildIndex(int threads) {
   if (surfaces_.empty()) return;
   Eigen::Vector2d lo = surfaces_.front().boundary_W.front().head<2>(), hi = lo;
@@ -364,25 +382,26 @@ void TerrainMap::BuildIndex(int threads) {
     }
   });
   std::vector<CellLists::Entry> found;
-  std::size_t entries = 0;
-  for (const auto& f : found_in) entries += f.size();
-  found.reserve(entries);
-  for (auto& f : found_in) {
-    found.insert(found.end(), f.begin(), f.end());
-    std::vector<CellLists::Entry>().swap(f);
-  }
+  JoinRuns(&found_in, &found);
   cell_surfaces_.Build(nx_, ny_, &found);
 
   // Edges → cells, the same way.
   const double half_diagonal = 0.5 * std::sqrt(2.0) * r;
-  for (EdgeId id = 0; id < static_cast<EdgeId>(edges_.size()); ++id) {
-    const Eigen::Vector2d a = edges_[id].a_W.head<2>(), b = edges_[id].b_W.head<2>();
-    int x0, x1, y0, y1;
-    g.Range(a, b, &x0, &x1, &y0, &y1);
-    for (int iy = y0; iy <= y1; ++iy)
-      for (int ix = x0; ix <= x1; ++ix)
-        if (PointSegmentDistance(g.Center(ix, iy), a, b) <= half_diagonal) found.push_back({iy * nx_ + ix, id});
-  }
+  const std::int64_t edge_runs = (static_cast<std::int64_t>(edges_.size()) + kRun - 1) / kRun;
+  found_in.resize(static_cast<std::size_t>(edge_runs));
+  ParallelFor(edge_runs, ThreadCount(threads), [&](std::int64_t run, int) {
+    std::vector<CellLists::Entry>& found_here = found_in[static_cast<std::size_t>(run)];
+    const auto end = std::min<std::int64_t>((run + 1) * kRun, static_cast<std::int64_t>(edges_.size()));
+    for (auto id = static_cast<EdgeId>(run * kRun); id < static_cast<EdgeId>(end); ++id) {
+      const Eigen::Vector2d a = edges_[id].a_W.head<2>(), b = edges_[id].b_W.head<2>();
+      int x0, x1, y0, y1;
+      g.Range(a, b, &x0, &x1, &y0, &y1);
+      for (int iy = y0; iy <= y1; ++iy)
+        for (int ix = x0; ix <= x1; ++ix)
+          if (PointSegmentDistance(g.Center(ix, iy), a, b) <= half_diagonal) found_here.push_back({iy * nx_ + ix, id});
+    }
+  });
+  JoinRuns(&found_in, &found);
   cell_edges_.Build(nx_, ny_, &found);
 }
 

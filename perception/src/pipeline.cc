@@ -535,7 +535,7 @@ void LabelsAndOccupancy(const Cloud& cloud, const internal::VoxelGrid& g, const 
   out->occupancy.frame_origin_m = cloud.origin_m;
   // Both on threads in fixed blocks: the points' labels in place, the occupied voxels of each block
   // joined in the blocks' order.
-  constexpr std::int64_t kBlock = 1 << 14;
+  constexpr std::int64_t kBlock = 1 << 12;
   const std::size_t n_points = out->points_world.size();
   out->point_surface.resize(n_points);
   ParallelFor((static_cast<std::int64_t>(n_points) + kBlock - 1) / kBlock, ThreadCount(c.threads), [&](std::int64_t b, int) {

@@ -339,8 +339,9 @@ TEST(TerrainMapIndex, FarApartSurfacesAreFoundAndTheEmptyExtentBetweenIsNoSurfac
 namespace slipnav::maps {
 namespace {
 
-// Hundreds of overlapping tilted squares, indexed on 1, 2 and 3 threads: every query is the
-// highest surface whose boundary holds the point, found by testing every surface.
+// Hundreds of overlapping tilted squares and short edges, indexed on 1, 2 and 3 threads: every
+// query is the highest surface whose boundary holds the point, found by testing every surface,
+// and every segment crosses the edges found by testing every edge.
 TEST(TerrainMap, TheIndexOnAnyThreadCountFindsTheHighestSurfaceOverEachPoint) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> uc(0.0, 20.0), uh(0.3, 1.5), ut(-0.3, 0.3), uz(-1.0, 1.0);
@@ -354,10 +355,20 @@ TEST(TerrainMap, TheIndexOnAnyThreadCountFindsTheHighestSurfaceOverEachPoint) {
       s.boundary_W.emplace_back(x, y, s.HeightAt(x, y));
     surfaces.push_back(s);
   }
-  const TerrainMap one(surfaces, {}, {}, IndexOptions{0.1, 0.2});
+  std::vector<Edge> edges;  // and short edges between them, anywhere
+  std::uniform_real_distribution<double> ud(-1.5, 1.5);
+  for (int k = 0; k < 200; ++k) {
+    Edge e;
+    e.a_W = Eigen::Vector3d(uc(rng), uc(rng), 0.0);
+    e.b_W = e.a_W + Eigen::Vector3d(ud(rng), ud(rng), 0.0);
+    e.surface1 = k;
+    e.surface2 = k + 1;
+    edges.push_back(e);
+  }
+  const TerrainMap one(surfaces, edges, {}, IndexOptions{0.1, 0.2});
   TerrainMap two, three;
-  two.Assign(surfaces, {}, {}, IndexOptions{0.1, 0.2}, Eigen::Vector3d::Zero(), 2);
-  three.Assign(surfaces, {}, {}, IndexOptions{0.1, 0.2}, Eigen::Vector3d::Zero(), 3);
+  two.Assign(surfaces, edges, {}, IndexOptions{0.1, 0.2}, Eigen::Vector3d::Zero(), 2);
+  three.Assign(surfaces, edges, {}, IndexOptions{0.1, 0.2}, Eigen::Vector3d::Zero(), 3);
   std::uniform_real_distribution<double> uq(-2.0, 22.0);
   int covered = 0;
   for (int i = 0; i < 20000; ++i) {
@@ -373,6 +384,27 @@ TEST(TerrainMap, TheIndexOnAnyThreadCountFindsTheHighestSurfaceOverEachPoint) {
     ASSERT_EQ(three.SurfaceAt(x, y), expected) << x << " " << y;
   }
   EXPECT_GT(covered, 10000);
+  // Segments: the edges whose XY projection they cross properly (each end strictly on either side
+  // of the other's line), every edge tested.
+  const auto side = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
+    return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+  };
+  int crossings = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector2d a(uq(rng), uq(rng)), b = a + Eigen::Vector2d(ud(rng), ud(rng));
+    std::vector<EdgeId> expected;
+    for (EdgeId id = 0; id < static_cast<EdgeId>(edges.size()); ++id) {
+      const Eigen::Vector2d p = edges[id].a_W.head<2>(), q = edges[id].b_W.head<2>();
+      if (side(a, b, p) * side(a, b, q) < 0.0 && side(p, q, a) * side(p, q, b) < 0.0) expected.push_back(id);
+    }
+    crossings += static_cast<int>(expected.size());
+    for (const TerrainMap* map : std::vector<const TerrainMap*>{&one, &two, &three}) {
+      std::vector<EdgeId> found = map->EdgesCrossed(a, b);
+      std::sort(found.begin(), found.end());
+      ASSERT_EQ(found, expected) << a.transpose() << " -> " << b.transpose();
+    }
+  }
+  EXPECT_GT(crossings, 200);
 }
 
 }  // namespace
