@@ -226,6 +226,26 @@ Eigen::Vector2d SensorXY(const SegmentResult& out, const Cloud& cloud) {
 // (the configuration it runs with goes to *cc). Whether a scale is too sparse is judged on the
 // grid's own neighbourhoods, before a single scan's ring gaps are bridged: bridging serves the
 // scale kept, and since it only adds neighbours, that scale's outliers stay within the fraction.
+// Each voxel's plane fit on the grid's own neighbourhood, before a single scan's ring gaps are
+// bridged: the normal of every voxel whose list the bridging leaves as it is (its outlier test
+// too), and, per voxel, whether the neighbourhood is line-like (2) or not (1), which the bridging
+// asks of the voxels at the ends of its steps (0: an outlier, not fitted).
+void FitsBeforeRingGaps(const internal::VoxelGrid& g, const PerceptionConfig& cc, internal::Regions* rg,
+                        std::vector<char>* line_like) {
+  const std::size_t n = g.Size();
+  rg->voxel_fit.assign(n, internal::VoxelNormal{});
+  line_like->assign(n, 0);
+  internal::ForEachVoxel(n, cc.threads, [&](std::int32_t v) {
+    if (internal::IsOutlierVoxel(g.nb_start[v + 1] - g.nb_start[v], g.Points(v), cc.outlier_min_neighbours,
+                                 cc.min_points_per_voxel))
+      return;
+    const internal::Moments m = internal::NeighbourhoodMoments(g, v);
+    const internal::PlaneFit f = internal::FitPlane(m);
+    if (f.valid) rg->voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature())};
+    (*line_like)[v] = internal::LineLike(g, m, f) ? 2 : 1;
+  });
+}
+
 void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep, const Report& report,
                       PerceptionConfig* cc, internal::VoxelGrid* g, internal::Regions* rg,
                       SegmentResult* out) {
@@ -243,12 +263,18 @@ void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep,
       *cc = CoarsenedOnce(*cc);
       continue;
     }
-    internal::AddRingNeighbours(*cc, SensorXY(*out, cloud), g);  // a single scan's rings, across their gaps
     out->times.voxelize += Since(t);
-    const auto t_normals = Clock::now();
-    out->outlier_voxels = static_cast<std::int64_t>(internal::MarkOutliers(*g, *cc, rg));
+    auto t_normals = Clock::now();
     report("normals", 0.3);  // at the scale the pipeline runs at only
-    internal::ComputeNormals(*g, *cc, rg);
+    std::vector<char> line_like, gained;
+    FitsBeforeRingGaps(*g, *cc, rg, &line_like);
+    out->times.normals += Since(t_normals);
+    const auto t_rings = Clock::now();
+    internal::AddRingNeighbours(*cc, SensorXY(*out, cloud), g, &line_like, &gained);  // a single scan's rings, across their gaps
+    out->times.voxelize += Since(t_rings);
+    t_normals = Clock::now();
+    out->outlier_voxels = static_cast<std::int64_t>(internal::MarkOutliers(*g, *cc, rg));
+    internal::ComputeNormals(*g, *cc, rg, &gained);  // the voxels whose lists grew
     out->times.normals += Since(t_normals);
     break;
   }

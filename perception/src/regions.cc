@@ -104,10 +104,15 @@ std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions*
   return outliers;
 }
 
-void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, const std::vector<char>* only) {
   const std::size_t n = g.Size();
-  r->voxel_fit.assign(n, VoxelNormal{});
+  if (!only) r->voxel_fit.assign(n, VoxelNormal{});
   ForEachVoxel(n, c.threads, [&](std::int32_t v) {
+    if (only && !(*only)[v]) {
+      if (r->outlier[v]) r->voxel_fit[v] = VoxelNormal{};
+      return;
+    }
+    r->voxel_fit[v] = VoxelNormal{};
     if (r->outlier[v]) return;
     const PlaneFit f = FitPlane(NeighbourhoodMoments(g, v));
     if (f.valid) r->voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature())};

@@ -51,8 +51,10 @@ struct Regions {
 /// Outliers: voxels with fewer than outlier_min_neighbours neighbours or min_points_per_voxel
 /// points. Returns how many.
 std::size_t MarkOutliers(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
-/// The normals of the voxels that are no outliers, from their neighbourhood moments.
-void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// The normals of the voxels that are no outliers, from their neighbourhood moments. `only`
+/// (optional): the normals are computed for the voxels it marks, the others keep theirs (an
+/// outlier's cleared) — where r->voxel_fit holds them from the same lists.
+void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, const std::vector<char>* only = nullptr);
 /// Region growing from the flattest seeds, against each region's running plane.
 void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// Reassigns voxels to the best-fitting nearby plane and refits, `refine_iterations` times.

@@ -290,16 +290,16 @@ void MergeAcrossGaps(const VoxelGrid& g, const PerceptionConfig& c, const std::v
 
 // A voxel's neighbourhood is a line: no plane, or a spread across it (its second eigenvalue's
 // σ) under half a voxel — a ring arc, with the range noise across it.
-bool LineLike(const VoxelGrid& g, std::int32_t v) {
+bool LineLikeVoxel(const VoxelGrid& g, std::int32_t v) {
   const Moments m = NeighbourhoodMoments(g, v);
-  const PlaneFit f = FitPlane(m);
-  return !f.valid || f.lambda(1) / m.n < 0.25 * g.size * g.size;
+  return LineLike(g, m, FitPlane(m));
 }
 
 // Appends `extra` (voxel, neighbour), sorted by voxel, to the neighbour lists, each new neighbour
 // once, in place: the lists move up from the last voxel to the first, so that no second copy of
 // them is made (they are the grid's largest array).
-void MergeNeighbours(const std::vector<std::pair<std::int32_t, std::int32_t>>& extra, VoxelGrid* g) {
+void MergeNeighbours(const std::vector<std::pair<std::int32_t, std::int32_t>>& extra, VoxelGrid* g,
+                     std::vector<char>* gained) {
   BigVector<std::int32_t>& nb = g->nb;
   BigVector<std::int32_t>& start = g->nb_start;
   // Which of them are new: not in the voxel's list, nor earlier in `extra` for the same voxel.
@@ -312,6 +312,7 @@ void MergeNeighbours(const std::vector<std::pair<std::int32_t, std::int32_t>>& e
     for (std::size_t j = k; j > 0 && extra[j - 1].first == v && !repeated; --j) repeated = fresh[j - 1] && extra[j - 1].second == u;
     fresh[k] = !listed && !repeated;
     added += fresh[k];
+    if (gained && fresh[k]) (*gained)[v] = 1;
   }
   if (added == 0) return;
   const std::size_t old_size = nb.size();
@@ -602,7 +603,13 @@ void FillGaps(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r, c
 
 }  // namespace
 
-void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g) {
+bool LineLike(const VoxelGrid& g, const Moments& m, const PlaneFit& f) {
+  return !f.valid || f.lambda(1) / m.n < 0.25 * g.size * g.size;
+}
+
+void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g,
+                       const std::vector<char>* line_like, std::vector<char>* gained) {
+  if (gained) gained->assign(g->Size(), 0);
   if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return;
   const ColumnMask mask(*g);
   // The march, then the line tests of the voxels at either end of a ray's step, once each (a voxel
@@ -614,7 +621,9 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
   for (std::size_t v = 0; v < g->Size(); ++v)
     if (next[v] >= 0) line[v] = line[next[v]] = 1;
   ForEachVoxel(g->Size(), c.threads, [&](std::int32_t v) {
-    if (line[v]) line[v] = LineLike(*g, v) ? 2 : 0;
+    if (!line[v]) return;
+    const char known = line_like ? (*line_like)[v] : 0;
+    line[v] = (known ? known == 2 : LineLikeVoxel(*g, v)) ? 2 : 0;
   });
   // The new neighbours (voxel, neighbour), by voxel, each voxel's in the order of the rays found.
   std::vector<std::pair<std::int32_t, std::int32_t>> extra;
@@ -627,7 +636,7 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
   }
   if (extra.empty()) return;
   std::stable_sort(extra.begin(), extra.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  MergeNeighbours(extra, g);
+  MergeNeighbours(extra, g, gained);
 }
 
 GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, Regions* r) {

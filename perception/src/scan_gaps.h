@@ -38,8 +38,15 @@ struct GapFill {
 /// rises at most half as much as it runs — and that voxel has it. A ring arc's neighbourhood alone
 /// is a line; with the next ring it is a plane's, and growing crosses the gap. Appends them to the
 /// grid's neighbour lists.
-/// `sensor_xy`: where the sensor stood, in the levelled (world) frame.
-void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g);
+/// `sensor_xy`: where the sensor stood, in the levelled (world) frame. Only the voxels at either
+/// end of a step along a ray whose neighbourhood is line-like take the new neighbours (LineLike);
+/// `line_like` (optional): per voxel, 2 line-like, 1 not, 0 not known (then tested here), from
+/// the fits of the lists as they are. `gained` (optional): per voxel, 1 where its list grew.
+void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g,
+                       const std::vector<char>* line_like = nullptr, std::vector<char>* gained = nullptr);
+/// Whether a voxel's neighbourhood, of moments m and plane fit f, is line-like: its points spread
+/// along one direction only (a ring's arc seen alone), less than half a voxel across it.
+bool LineLike(const VoxelGrid& g, const Moments& m, const PlaneFit& f);
 
 /// A spinning LiDAR sees level ground as rings whose spacing grows with range (0.3–2 m and more
 /// within 20 m), and the growing finds a thin region per ring. Seen from the sensor
