@@ -222,3 +222,55 @@ TEST(ScanGaps, ARampFollowsTheRingsEndsRunByRun) {
 
 }  // namespace
 }  // namespace slipnav::perception::internal
+
+namespace slipnav::perception::internal {
+namespace {
+
+// Dense level ground over x ∈ [4, 6] m and rings of returns 0.6 m apart beyond it, seen from the
+// origin: the voxels whose lists the bridging lengthens are the ones it says, the line tests it is
+// given are its own, and normals kept where the lists stayed are those computed on the new lists.
+TEST(ScanGaps, TheBridgingSaysWhichListsGrewAndKeepsTheOthersNormals) {
+  VoxelGrid g;
+  const std::vector<Eigen::Vector3f> pts = LevelGroundAnd(7.0, 12.0, 0.6, [](double) { return 0.0; });
+  BuildVoxelGrid(pts, BigVector<char>(pts.size(), 1), {}, 0.2, &g);
+  PerceptionConfig c = Config(10.0);
+  ASSERT_TRUE(BuildNeighbours(c.neighbour_radius_m, 1, &g));
+  std::vector<int> before(g.Size());
+  std::vector<char> line_like(g.Size());
+  Regions early;
+  early.voxel_fit.assign(g.Size(), VoxelNormal{});
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    before[v] = g.nb_start[v + 1] - g.nb_start[v];
+    const Moments m = NeighbourhoodMoments(g, static_cast<std::int32_t>(v));
+    const PlaneFit f = FitPlane(m);
+    line_like[v] = LineLike(g, m, f) ? 2 : 1;
+    if (f.valid) early.voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature())};
+  }
+  VoxelGrid own = g;
+  std::vector<char> gained;
+  AddRingNeighbours(c, Eigen::Vector2d::Zero(), &g, &line_like, &gained);
+  AddRingNeighbours(c, Eigen::Vector2d::Zero(), &own);  // its own line tests
+  ASSERT_EQ(g.nb, own.nb);
+  ASSERT_EQ(g.nb_start, own.nb_start);
+  int grew = 0, stayed = 0;
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    const int after = g.nb_start[v + 1] - g.nb_start[v];
+    EXPECT_EQ(gained[v] != 0, after > before[v]) << v;
+    grew += after > before[v];
+    stayed += after == before[v];
+  }
+  EXPECT_GT(grew, 20) << stayed << " of " << g.Size();
+  EXPECT_GT(stayed, 100) << grew;
+  MarkOutliers(g, c, &early);
+  ComputeNormals(g, c, &early, &gained);
+  Regions fresh;
+  MarkOutliers(g, c, &fresh);
+  ComputeNormals(g, c, &fresh);
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    EXPECT_EQ(early.voxel_fit[v].n, fresh.voxel_fit[v].n) << v;
+    EXPECT_EQ(early.voxel_fit[v].curvature, fresh.voxel_fit[v].curvature) << v;
+  }
+}
+
+}  // namespace
+}  // namespace slipnav::perception::internal
