@@ -196,8 +196,10 @@ void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
         next[v] = r->label[v];
         if (r->outlier[v]) continue;
         cand.clear();
+        std::int32_t last = -1;  // neighbours come in runs of one label
         auto consider = [&](std::int32_t l) {
-          if (l < 0 || !r->plane[l].valid) return;
+          if (l < 0 || l == last || !r->plane[l].valid) return;
+          last = l;
           for (auto& [cl, ms] : cand)
             if (cl == l) return;
           const double ms = g.MeanSquaredDistance(r->plane[l], v);
@@ -205,8 +207,8 @@ void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
         };
         consider(r->label[v]);
         for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) consider(r->label[g.nb[k]]);
-        if (cand.empty()) {
-          next[v] = -1;
+        if (cand.size() < 2) {  // no plane, or one: no tie to break
+          next[v] = cand.empty() ? -1 : cand.front().first;
           continue;
         }
         double best_ms = cand.front().second;
