@@ -220,12 +220,6 @@ Eigen::Vector2d SensorXY(const SegmentResult& out, const Cloud& cloud) {
   return (out.R_world_cloud * cloud.sensor_m).head<2>();
 }
 
-// Voxels and their neighbourhoods, searched once, and the normals. A sparse cloud (a spinning
-// LiDAR's rings far from the sensor) leaves most voxels without neighbours: then the voxel and the
-// neighbourhood are doubled, up to voxel.max_size_m, and the whole pipeline runs at that scale
-// (the configuration it runs with goes to *cc). Whether a scale is too sparse is judged on the
-// grid's own neighbourhoods, before a single scan's ring gaps are bridged: bridging serves the
-// scale kept, and since it only adds neighbours, that scale's outliers stay within the fraction.
 // Each voxel's plane fit on the grid's own neighbourhood, before a single scan's ring gaps are
 // bridged: the normal of every voxel whose list the bridging leaves as it is (its outlier test
 // too), and, per voxel, whether the neighbourhood is line-like (2) or not (1), which the bridging
@@ -246,6 +240,12 @@ void FitsBeforeRingGaps(const internal::VoxelGrid& g, const PerceptionConfig& cc
   });
 }
 
+// Voxels and their neighbourhoods, searched once, and the normals. A sparse cloud (a spinning
+// LiDAR's rings far from the sensor) leaves most voxels without neighbours: then the voxel and the
+// neighbourhood are doubled, up to voxel.max_size_m, and the whole pipeline runs at that scale
+// (the configuration it runs with goes to *cc). Whether a scale is too sparse is judged on the
+// grid's own neighbourhoods, before a single scan's ring gaps are bridged: bridging serves the
+// scale kept, and since it only adds neighbours, that scale's outliers stay within the fraction.
 void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep, const Report& report,
                       PerceptionConfig* cc, internal::VoxelGrid* g, internal::Regions* rg,
                       SegmentResult* out) {
