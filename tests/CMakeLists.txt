@@ -114,7 +114,8 @@ target_link_libraries(perception_tests PRIVATE slipnav::perception slipnav::maps
 target_compile_definitions(perception_tests PRIVATE SLIPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(perception_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # The pipeline's own voxel grid, boundaries and edge snapping, from its private headers.
-add_executable(voxel_grid_tests perception/voxel_grid_test.cc perception/boundaries_test.cc perception/scan_gaps_test.cc)
+add_executable(voxel_grid_tests perception/voxel_grid_test.cc perception/boundaries_test.cc perception/scan_gaps_test.cc
+  perception/level_test.cc)
 target_include_directories(voxel_grid_tests PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
 target_link_libraries(voxel_grid_tests PRIVATE slipnav::perception GTest::gtest_main $<BUILD_INTERFACE:slipnav_warnings>)
 gtest_discover_tests(voxel_grid_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -18,6 +18,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "slipnav/common/parallel.h"
 #include "slipnav/perception/cloud.h"
 
 namespace slipnav::perception::internal {
@@ -122,7 +123,7 @@ void KeepBest(const Plane& p, std::vector<Plane>* best) {
 }  // namespace
 
 Eigen::Vector3d EstimateUp(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& guess,
-                           double max_tilt_rad) {
+                           double max_tilt_rad, int threads) {
   Eigen::Vector3d centre;
   const Sample s = Subsample(points, &centre);
   const Eigen::Vector3f axis = guess.normalized().cast<float>();
@@ -132,29 +133,43 @@ Eigen::Vector3d EstimateUp(const std::vector<Eigen::Vector3f>& points, const Eig
   std::vector<Plane> finalists;
   double needed = kMaxHypotheses;
   int hypotheses = 0;
-  for (int draw = 0; s.size() >= 3 && draw < kMaxSamples && hypotheses < needed; ++draw) {
-    const std::size_t i = rng() % s.size(), j = rng() % s.size(), k = rng() % s.size();
-    if (i == j || j == k || i == k) continue;
-    Eigen::Vector3f n = (s.At(j) - s.At(i)).cross(s.At(k) - s.At(i));
-    const float len = n.norm();
-    if (!(len > 1e-6f)) continue;  // collinear (or coincident) points
-    n /= len;
-    if (n.dot(axis) < 0.0f) n = -n;
-    if (n.dot(axis) < min_cos) continue;  // off the allowed tilt: not a hypothesis
-    ++hypotheses;
-    Plane p{n, n.dot(s.At(i)), CountInliers(scoring, n, n.dot(s.At(i)))};
-    const bool new_best = finalists.empty() || p.inliers > finalists.front().inliers;
-    KeepBest(p, &finalists);
-    if (!new_best) continue;
-    const double w = static_cast<double>(p.inliers) / static_cast<double>(scoring.size());
-    const double miss = 1.0 - w * w * w;
-    needed = miss <= 0.0 ? 0.0 : std::min<double>(kMaxHypotheses, std::log(1.0 - kConfidence) / std::log(miss));
+  // The draws do not depend on the scores: a batch of hypotheses is drawn in the generator's
+  // order, scored on threads, then taken in that order until as many as needed are (those drawn
+  // beyond are dropped), as one hypothesis after the other would be.
+  constexpr std::size_t kBatch = 256;
+  std::vector<Plane> batch;
+  int draw = 0;
+  while (s.size() >= 3 && draw < kMaxSamples && hypotheses < needed) {
+    batch.clear();
+    for (; draw < kMaxSamples && batch.size() < kBatch; ++draw) {
+      const std::size_t i = rng() % s.size(), j = rng() % s.size(), k = rng() % s.size();
+      if (i == j || j == k || i == k) continue;
+      Eigen::Vector3f n = (s.At(j) - s.At(i)).cross(s.At(k) - s.At(i));
+      const float len = n.norm();
+      if (!(len > 1e-6f)) continue;  // collinear (or coincident) points
+      n /= len;
+      if (n.dot(axis) < 0.0f) n = -n;
+      if (n.dot(axis) < min_cos) continue;  // off the allowed tilt: not a hypothesis
+      batch.push_back({n, n.dot(s.At(i)), 0});
+    }
+    ParallelFor(static_cast<std::int64_t>(batch.size()), ThreadCount(threads),
+                [&](std::int64_t h, int) { batch[h].inliers = CountInliers(scoring, batch[h].n, batch[h].d); });
+    for (const Plane& p : batch) {
+      if (!(hypotheses < needed)) break;
+      ++hypotheses;
+      const bool new_best = finalists.empty() || p.inliers > finalists.front().inliers;
+      KeepBest(p, &finalists);
+      if (!new_best) continue;
+      const double w = static_cast<double>(p.inliers) / static_cast<double>(scoring.size());
+      const double miss = 1.0 - w * w * w;
+      needed = miss <= 0.0 ? 0.0 : std::min<double>(kMaxHypotheses, std::log(1.0 - kConfidence) / std::log(miss));
+    }
   }
+  ParallelFor(static_cast<std::int64_t>(finalists.size()), ThreadCount(threads),
+              [&](std::int64_t f, int) { finalists[f].inliers = CountInliers(s, finalists[f].n, finalists[f].d); });
   Plane best;
-  for (Plane& p : finalists) {
-    p.inliers = CountInliers(s, p.n, p.d);
+  for (const Plane& p : finalists)
     if (p.inliers > best.inliers) best = p;
-  }
   if (best.inliers < kMinInliers)
     throw InputError("automatic levelling found no floor plane within the allowed tilt of the up guess");
   for (int pass = 0; pass < 2; ++pass) Refit(s, &best.n, &best.d);

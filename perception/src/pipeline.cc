@@ -129,7 +129,7 @@ void ResetResult(SegmentResult* out) {
 }
 
 // Gravity: the up direction in the cloud's frame and the rotation that levels the cloud.
-void FindUp(const Cloud& cloud, const Gravity& gravity, Eigen::Vector3d* up, Eigen::Matrix3d* R) {
+void FindUp(const Cloud& cloud, const Gravity& gravity, int threads, Eigen::Vector3d* up, Eigen::Matrix3d* R) {
   *up = Eigen::Vector3d::UnitZ();
   *R = Eigen::Matrix3d::Identity();
   switch (gravity.mode) {
@@ -143,7 +143,7 @@ void FindUp(const Cloud& cloud, const Gravity& gravity, Eigen::Vector3d* up, Eig
       *up = R->transpose() * Eigen::Vector3d::UnitZ();
       break;
     case Gravity::Mode::kAuto:
-      *up = internal::EstimateUp(cloud.points, gravity.up, gravity.auto_max_tilt_rad);
+      *up = internal::EstimateUp(cloud.points, gravity.up, gravity.auto_max_tilt_rad, threads);
       *R = Eigen::Quaterniond::FromTwoVectors(*up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       break;
   }
@@ -190,7 +190,7 @@ void LevelAndCrop(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, 
                   SegmentResult* out, internal::BigVector<char>* keep) {
   Eigen::Vector3d up;
   Eigen::Matrix3d R;
-  FindUp(cloud, c.gravity, &up, &R);
+  FindUp(cloud, c.gravity, c.threads, &up, &R);
   out->R_world_cloud = R;
   out->up_in_cloud = up;
   const Eigen::Matrix3f Rf = R.cast<float>();
