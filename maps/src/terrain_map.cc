@@ -2,14 +2,14 @@
 
 #include "slipnav/maps/terrain_map.h"
 
-#include "slipnav/common/parallel.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include <Eigen/Geometry>  // cross products
+
+#include "slipnav/common/parallel.h"
 
 namespace slipnav::maps {
 namespace {

@@ -241,7 +241,7 @@ EdgeBorders SampleBorders(const VoxelGrid& g, const BigVector<std::int32_t>& vox
   };
   // Every unordered pair of columns within r cells, visited both ways, by sweeping each row against
   // the rows up to r above it (sequential in memory: no lookup per neighbour). The rows go in fixed
-  // runs, each run's samples found by one thread and the runs' joined in their order: each pair's
+  // runs, each run's samples found by one thread and the runs joined in their order: each pair's
   // samples in the order of one sweep, for any thread count.
   std::vector<std::int32_t> row_first;
   for (std::size_t k0 = 0; k0 < col_xy.size();) {
