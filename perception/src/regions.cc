@@ -425,12 +425,14 @@ void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, 
   }
 }
 
-void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, UnlabelledSets* left_whole) {
+ThinObstacles FindThinObstacleSets(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r,
+                                   UnlabelledSets* left_whole) {
   const std::size_t n = g.Size();
   const double cos_obstacle = std::cos(c.obstacle_slope_rad);
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
   BigVector<char> seen(n, 0);
   std::vector<std::int32_t> comp, kept, queue;
+  ThinObstacles faces;
   if (left_whole) *left_whole = UnlabelledSets{{}, {0}};
   const auto keep_whole = [&] {  // the set is left as it is
     if (!left_whole) return;
@@ -438,9 +440,11 @@ void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r
     left_whole->start.push_back(left_whole->voxels.size());
   };
   const bool in_lists = ListsHoldTheBlocks(g, c);
+  // A face's voxels are all in its set, and every voxel of a set is seen once it is searched: the
+  // sets found do not depend on the faces' labels, which are given afterwards.
   for (std::size_t v0 = 0; v0 < n; ++v0) {
-    if (r->label[v0] >= 0 || r->outlier[v0] || seen[v0]) continue;
-    UnlabelledComponent(g, *r, static_cast<std::int32_t>(v0), in_lists, &seen, &comp, &queue);
+    if (r.label[v0] >= 0 || r.outlier[v0] || seen[v0]) continue;
+    UnlabelledComponent(g, r, static_cast<std::int32_t>(v0), in_lists, &seen, &comp, &queue);
     if (c.thin_obstacle_min_voxels == 0 || comp.size() < static_cast<std::size_t>(c.thin_obstacle_min_voxels)) {
       keep_whole();
       continue;
@@ -466,11 +470,25 @@ void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r
       keep_whole();
       continue;
     }
-    const std::int32_t label = static_cast<std::int32_t>(r->plane.size());
-    for (const std::int32_t v : kept) r->label[v] = label;
-    r->plane.push_back(f);
-    r->moments.push_back(m);
+    faces.voxels.insert(faces.voxels.end(), kept.begin(), kept.end());
+    faces.start.push_back(faces.voxels.size());
+    faces.plane.push_back(f);
+    faces.moments.push_back(m);
   }
+  return faces;
+}
+
+void AddThinObstacles(const ThinObstacles& faces, Regions* r) {
+  for (std::size_t k = 0; k < faces.plane.size(); ++k) {
+    const auto label = static_cast<std::int32_t>(r->plane.size());
+    for (std::size_t j = faces.start[k]; j < faces.start[k + 1]; ++j) r->label[faces.voxels[j]] = label;
+    r->plane.push_back(faces.plane[k]);
+    r->moments.push_back(faces.moments[k]);
+  }
+}
+
+void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, UnlabelledSets* left_whole) {
+  AddThinObstacles(FindThinObstacleSets(g, c, *r, left_whole), r);
 }
 
 void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, const UnlabelledSets* whole) {

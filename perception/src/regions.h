@@ -97,6 +97,19 @@ struct UnlabelledSets {
 /// region took, at least thin_obstacle_min_voxels, whose plane (refitted without the voxels off it)
 /// is steeper than obstacle_slope within assign_rms_m becomes a region.
 void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, UnlabelledSets* left_whole = nullptr);
+/// The faces FindThinObstacles() makes regions, not yet labelled: face k is the voxels
+/// voxels[start[k] .. start[k + 1]) with its plane and moments. It reads r's labels and outliers
+/// only, so that it may run beside a stage that refits the regions.
+struct ThinObstacles {
+  std::vector<std::int32_t> voxels;
+  std::vector<std::size_t> start{0};
+  std::vector<PlaneFit> plane;
+  std::vector<Moments> moments;
+};
+ThinObstacles FindThinObstacleSets(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r,
+                                   UnlabelledSets* left_whole = nullptr);
+/// Makes the faces regions, labelled after the regions r has.
+void AddThinObstacles(const ThinObstacles& faces, Regions* r);
 /// Rough ground: each 26-connected set of the voxels no region took, at least rough_min_voxels,
 /// whose plane is no steeper than obstacle_slope and fits them within rough_max_rms_m becomes a
 /// region (its plane's RMS, the surface's fit_rms_m, is its roughness). `whole`: the sets that
