@@ -296,20 +296,12 @@ void GrowAndRefine(const internal::VoxelGrid& g, const PerceptionConfig& cc, con
   internal::MergeRegions(g, cc, rg);
   internal::AbsorbRegions(g, cc, rg);
   internal::MergeRegions(g, cc, rg);  // renumbers without the dissolved regions
-  // The thin obstacle faces are searched among the voxels no region took while the core refits
-  // run on the other threads: the search reads the labels only, the refits write planes and
-  // moments only, and the faces are labelled once both are done.
+  // The thin obstacle faces are searched among the voxels no region took by one thread while the
+  // others refit the cores: the search reads the labels only, the refits write planes and moments
+  // only, and the faces are labelled once both are done.
   internal::UnlabelledSets left_whole;
   internal::ThinObstacles faces;
-  const int threads = ThreadCount(cc.threads);
-  PerceptionConfig refits = cc;
-  refits.threads = std::max(1, threads - 1);
-  ParallelFor(2, threads > 1 ? 2 : 1, [&](std::int64_t task, int) {
-    if (task == 0)
-      faces = internal::FindThinObstacleSets(g, cc, *rg, &left_whole);
-    else
-      internal::RefitCores(g, threads > 1 ? refits : cc, rg);
-  });
+  internal::RefitCores(g, cc, rg, [&] { faces = internal::FindThinObstacleSets(g, cc, *rg, &left_whole); });
   internal::AddThinObstacles(faces, rg);
   internal::FindRoughGround(g, cc, rg, &left_whole);
   internal::SnapVerticalObstacles(cc, rg);

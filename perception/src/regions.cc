@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <deque>
+#include <functional>
 #include <map>
 #include <numeric>
 
@@ -277,12 +278,20 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   RefineRegions(g, once, r);
 }
 
-void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, const std::function<void()>& beside) {
   const std::size_t nr = r->plane.size();
   const RegionMembers members = MembersOf(*r, nr);
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
   std::vector<PlaneFit> refit(nr);  // the planes are read across regions: replaced once all are fitted
-  ForEachRegion(nr, c.threads, [&](std::size_t k) {
+  // Item 0 is the work beside, taken first; the thread that takes it joins the regions after.
+  const std::int64_t first = beside ? 1 : 0;
+  const std::int64_t items = static_cast<std::int64_t>(nr) + first;
+  ParallelFor(items, items < 2 ? 1 : ThreadCount(c.threads), [&](std::int64_t item, int) {
+    if (item < first) {
+      beside();
+      return;
+    }
+    const auto k = static_cast<std::size_t>(item - first);
     // The regions this one touches, then its moments with and without the voxels that fit one of
     // their planes too.
     std::vector<std::int32_t> touching;

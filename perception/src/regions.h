@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <numeric>
 #include <vector>
 
@@ -75,7 +76,9 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
 /// Final refit of each region from its core: without the voxels that also fit a touching region's
 /// plane within assign_rms_m (near a shallow edge a band of them would pull the two normals
 /// together). Labels are kept. Falls back to all voxels when the core holds under half the points.
-void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r);
+/// `beside` (optional): work one of the threads does first, while the others refit; it must not
+/// read r's planes or moments.
+void RefitCores(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, const std::function<void()>& beside = {});
 /// Whether every voxel's neighbour list holds its 26 neighbours (the neighbourhood reaches √3
 /// cells, and the lists are there).
 bool ListsHoldTheBlocks(const VoxelGrid& g, const PerceptionConfig& c);
