@@ -235,7 +235,7 @@ void FitsBeforeRingGaps(const internal::VoxelGrid& g, const PerceptionConfig& cc
       return;
     const internal::Moments m = internal::NeighbourhoodMoments(g, v);
     const internal::PlaneFit f = internal::FitPlane(m);
-    if (f.valid) rg->voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature())};
+    rg->voxel_fit[v] = internal::NormalOf(f);
     (*line_like)[v] = internal::LineLike(g, m, f) ? 2 : 1;
   });
 }
@@ -563,41 +563,29 @@ void LabelsAndOccupancy(const Cloud& cloud, const internal::VoxelGrid& g, const 
                         SegmentResult* out) {
   out->occupancy.resolution_m = c.octomap_resolution_m;
   out->occupancy.frame_origin_m = cloud.origin_m;
-  // Both on threads in fixed blocks: the points' labels in place, the occupied voxels of each block
-  // joined in the blocks' order.
-  constexpr std::int64_t kBlock = 1 << 12;
-  const std::size_t n_points = out->points_world.size();
-  out->point_surface.resize(n_points);
-  ParallelFor((static_cast<std::int64_t>(n_points) + kBlock - 1) / kBlock, ThreadCount(c.threads), [&](std::int64_t b, int) {
-    const auto end = std::min(n_points, static_cast<std::size_t>((b + 1) * kBlock));
-    for (auto i = static_cast<std::size_t>(b * kBlock); i < end; ++i) {
-      const std::int32_t v = g.point_voxel[i];
-      out->point_surface[i] = v >= 0 && !rg.outlier[v] ? voxel_surface[v] : -1;
-    }
+  // Both on threads: the points' labels in place, and a flag per occupied voxel, then the occupied
+  // voxels taken in voxel order.
+  out->point_surface.resize(out->points_world.size());
+  internal::ForEachVoxel(out->points_world.size(), c.threads, [&](std::int32_t i) {
+    const std::int32_t v = g.point_voxel[i];
+    out->point_surface[i] = v >= 0 && !rg.outlier[v] ? voxel_surface[v] : -1;
   });
-  const auto blocks = (static_cast<std::int64_t>(g.Size()) + kBlock - 1) / kBlock;
-  std::vector<std::vector<Eigen::Vector3d>> occupied(static_cast<std::size_t>(blocks));
-  ParallelFor(blocks, ThreadCount(c.threads), [&](std::int64_t b, int) {
-    const auto end = std::min(g.Size(), static_cast<std::size_t>((b + 1) * kBlock));
-    for (auto v = static_cast<std::size_t>(b * kBlock); v < end; ++v) {
-      if (rg.outlier[v]) continue;
-      const std::int32_t s = voxel_surface[v];
-      if (s >= 0 && out->map.surfaces()[s].traversable) continue;
-      const Eigen::Vector3d p = g.WorldCentroid(static_cast<std::int32_t>(v));
-      const auto h = out->map.HeightAt(p.x(), p.y());
-      // Within the height of the surface there: ground. Below it by more (the walls of a box, under
-      // its top's boundary) is an obstacle as much as above it.
-      if (h && std::abs(p.z() - *h) < c.octomap_min_height_m) continue;
-      occupied[b].push_back(p);
-    }
+  internal::BigVector<char> occupied(g.Size(), 0);
+  internal::ForEachVoxel(g.Size(), c.threads, [&](std::int32_t v) {
+    if (rg.outlier[v]) return;
+    const std::int32_t s = voxel_surface[v];
+    if (s >= 0 && out->map.surfaces()[s].traversable) return;
+    const Eigen::Vector3d p = g.WorldCentroid(v);
+    const auto h = out->map.HeightAt(p.x(), p.y());
+    // Within the height of the surface there: ground. Below it by more (the walls of a box, under
+    // its top's boundary) is an obstacle as much as above it.
+    occupied[v] = !(h && std::abs(p.z() - *h) < c.octomap_min_height_m);
   });
   std::size_t n_occupied = 0;
-  for (const auto& o : occupied) n_occupied += o.size();
+  for (std::size_t v = 0; v < g.Size(); ++v) n_occupied += occupied[v] != 0;
   out->occupancy.occupied_W.reserve(n_occupied);
-  for (auto& o : occupied) {
-    out->occupancy.occupied_W.insert(out->occupancy.occupied_W.end(), o.begin(), o.end());
-    std::vector<Eigen::Vector3d>().swap(o);
-  }
+  for (std::size_t v = 0; v < g.Size(); ++v)
+    if (occupied[v]) out->occupancy.occupied_W.push_back(g.WorldCentroid(static_cast<std::int32_t>(v)));
 }
 
 void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const PerceptionConfig& c,

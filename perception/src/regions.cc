@@ -113,10 +113,7 @@ void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, c
       if (r->outlier[v]) r->voxel_fit[v] = VoxelNormal{};
       return;
     }
-    r->voxel_fit[v] = VoxelNormal{};
-    if (r->outlier[v]) return;
-    const PlaneFit f = FitPlane(NeighbourhoodMoments(g, v));
-    if (f.valid) r->voxel_fit[v] = {f.n.cast<float>(), static_cast<float>(f.Curvature())};
+    r->voxel_fit[v] = r->outlier[v] ? VoxelNormal{} : NormalOf(FitPlane(NeighbourhoodMoments(g, v)));
   });
 }
 
@@ -173,13 +170,8 @@ void RefitRegions(const VoxelGrid& g, Regions* r, int threads) {
   r->moments.assign(nr, Moments{});
   for (std::size_t v = 0; v < g.Size(); ++v)
     if (r->label[v] >= 0) r->moments[r->label[v]].Add(g.MomentsOf(v));
-  // The fits, a few thousand eigensolves, in runs of regions on threads.
-  constexpr std::int64_t kRun = 256;
-  const auto runs = static_cast<std::int64_t>((nr + kRun - 1) / kRun);
-  ParallelFor(runs, runs < 2 ? 1 : ThreadCount(threads), [&](std::int64_t run, int) {
-    const auto end = std::min<std::size_t>(static_cast<std::size_t>((run + 1) * kRun), nr);
-    for (auto k = static_cast<std::size_t>(run * kRun); k < end; ++k) r->plane[k] = FitPlane(r->moments[k]);
-  });
+  // The fits, a few thousand eigensolves, on threads.
+  ForEachRegion(nr, threads, [&](std::size_t k) { r->plane[k] = FitPlane(r->moments[k]); });
 }
 
 void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
@@ -494,10 +486,6 @@ void AddThinObstacles(const ThinObstacles& faces, Regions* r) {
     r->plane.push_back(faces.plane[k]);
     r->moments.push_back(faces.moments[k]);
   }
-}
-
-void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, UnlabelledSets* left_whole) {
-  AddThinObstacles(FindThinObstacleSets(g, c, *r, left_whole), r);
 }
 
 void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, const UnlabelledSets* whole) {

@@ -20,6 +20,10 @@ struct VoxelNormal {
   bool valid() const { return curvature >= 0.0f; }
   double Curvature() const { return curvature; }
 };
+/// The voxel normal of a neighbourhood's fit; invalid where the fit is.
+inline VoxelNormal NormalOf(const PlaneFit& f) {
+  return f.valid ? VoxelNormal{f.n.cast<float>(), static_cast<float>(f.Curvature())} : VoxelNormal{};
+}
 
 /// Disjoint sets of region ids (path halving); a set's representative is its lowest id.
 struct UnionFind {
@@ -89,7 +93,7 @@ bool ListsHoldTheBlocks(const VoxelGrid& g, const PerceptionConfig& c);
 void UnlabelledComponent(const VoxelGrid& g, const Regions& r, std::int32_t v0, bool in_lists, BigVector<char>* seen,
                          std::vector<std::int32_t>* comp, std::vector<std::int32_t>* queue);
 
-/// The 26-connected sets of voxels that no region took (outliers aside) which FindThinObstacles()
+/// The 26-connected sets of voxels that no region took (outliers aside) which FindThinObstacleSets()
 /// left whole, each as its voxels in the order a search from its first voxel visits them.
 struct UnlabelledSets {
   std::vector<std::int32_t> voxels;
@@ -98,17 +102,16 @@ struct UnlabelledSets {
 /// Obstacle faces too thin for the neighbourhood normals (a 0.1 m riser is two or three voxels tall,
 /// every one of them within a neighbourhood of the floors): each connected set of voxels that no
 /// region took, at least thin_obstacle_min_voxels, whose plane (refitted without the voxels off it)
-/// is steeper than obstacle_slope within assign_rms_m becomes a region.
-void FindThinObstacles(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, UnlabelledSets* left_whole = nullptr);
-/// The faces FindThinObstacles() makes regions, not yet labelled: face k is the voxels
-/// voxels[start[k] .. start[k + 1]) with its plane and moments. It reads r's labels and outliers
-/// only, so that it may run beside a stage that refits the regions.
+/// is steeper than obstacle_slope within assign_rms_m. Face k is the voxels
+/// voxels[start[k] .. start[k + 1]) with its plane and moments, not yet labelled
+/// (AddThinObstacles() makes them regions).
 struct ThinObstacles {
   std::vector<std::int32_t> voxels;
   std::vector<std::size_t> start{0};
   std::vector<PlaneFit> plane;
   std::vector<Moments> moments;
 };
+/// It reads r's labels and outliers only, so that it may run beside a stage that refits the regions.
 ThinObstacles FindThinObstacleSets(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r,
                                    UnlabelledSets* left_whole = nullptr);
 /// Makes the faces regions, labelled after the regions r has.
@@ -116,7 +119,7 @@ void AddThinObstacles(const ThinObstacles& faces, Regions* r);
 /// Rough ground: each 26-connected set of the voxels no region took, at least rough_min_voxels,
 /// whose plane is no steeper than obstacle_slope and fits them within rough_max_rms_m becomes a
 /// region (its plane's RMS, the surface's fit_rms_m, is its roughness). `whole`: the sets that
-/// FindThinObstacles() left whole, taken as they are instead of searched again.
+/// FindThinObstacleSets() left whole, taken as they are instead of searched again.
 void FindRoughGround(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, const UnlabelledSets* whole = nullptr);
 /// Planes within vertical_snap of vertical are made vertical (the normal's horizontal part, through
 /// the same centroid): in a levelled cloud such a face is a wall, a riser or a kerb, and its points
