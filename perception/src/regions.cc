@@ -48,11 +48,17 @@ RegionMembers MembersOf(const Regions& r, std::size_t nr) {
   return m;
 }
 
-// Calls fn(k) for the regions k in [0, nr) on `threads` threads (0: one per core).
+// Calls fn(k) for the regions k in [0, nr) on `threads` threads (0: one per core), in runs of 32
+// consecutive regions: a thread's results are then neighbours in memory, not interleaved with the
+// other threads' in one cache line (which made the refits slower on two threads than on one).
 template <class Fn>
 void ForEachRegion(std::size_t nr, int threads, Fn&& fn) {
-  ParallelFor(static_cast<std::int64_t>(nr), nr < 2 ? 1 : ThreadCount(threads),
-              [&](std::int64_t k, int) { fn(static_cast<std::size_t>(k)); });
+  constexpr std::size_t kRun = 32;
+  const std::size_t runs = (nr + kRun - 1) / kRun;
+  ParallelFor(static_cast<std::int64_t>(runs), runs < 2 ? 1 : ThreadCount(threads), [&](std::int64_t run, int) {
+    const std::size_t end = std::min(nr, static_cast<std::size_t>(run + 1) * kRun);
+    for (auto k = static_cast<std::size_t>(run) * kRun; k < end; ++k) fn(k);
+  });
 }
 
 }  // namespace
