@@ -61,7 +61,9 @@ struct Move {
 // own side up to half of the surface's extent from the line — a strip thinner than twice near_m
 // along the edge (a ring arc between two others) moves its near side to the line, not its far
 // side too. Each vertex's move depends on the line and the vertex alone.
-std::vector<Move> SnapMoves(const std::vector<Eigen::Vector3d>& poly, const SnapLine& l) {
+// Written to *moves, which the caller keeps across lines (a boundary is snapped onto each of its
+// lines in turn: thousands of small vectors otherwise, whose allocations two threads contend for).
+void SnapMoves(const std::vector<Eigen::Vector3d>& poly, const SnapLine& l, std::vector<Move>* moves) {
   auto along_across = [&](const Eigen::Vector3d& v) {
     const Eigen::Vector2d q = v.head<2>() - l.p;
     return std::pair{q.dot(l.u), l.own_side * (l.u.x() * q.y() - l.u.y() * q.x())};
@@ -72,14 +74,13 @@ std::vector<Move> SnapMoves(const std::vector<Eigen::Vector3d>& poly, const Snap
     if (t >= l.t0 - l.near_m && t <= l.t1 + l.near_m) extent = std::max(extent, off);
   }
   const double own_reach = std::min(l.near_m, 0.5 * extent);
-  std::vector<Move> moves;
+  moves->clear();
   for (std::size_t i = 0; i < poly.size(); ++i) {
     const auto [t, off] = along_across(poly[i]);
     const double reach_along = off < 0.0 ? l.other_reach : l.near_m;
     if (off > own_reach || off < -l.other_reach || t < l.t0 - reach_along || t > l.t1 + reach_along) continue;
-    moves.push_back({i, l.p + t * l.u});
+    moves->push_back({i, l.p + t * l.u});
   }
-  return moves;
 }
 
 // Applies `moves` to boundary `poly` of surface s, in order. With `members` (s's voxels, world XY
@@ -99,13 +100,13 @@ void ApplyMoves(const maps::PlanarSurface& s, const std::vector<Move>& moves, co
   }
 }
 
-// Drops repeated vertices (moved onto the same point of a line).
-void DropRepeated(std::vector<Eigen::Vector3d>* poly) {
-  std::vector<Eigen::Vector3d> clean;
+// Drops repeated vertices (moved onto the same point of a line); `clean` is the caller's scratch.
+void DropRepeated(std::vector<Eigen::Vector3d>* poly, std::vector<Eigen::Vector3d>* clean) {
+  clean->clear();
   for (const auto& v : *poly)
-    if (clean.empty() || (clean.back() - v).norm() > 1e-9) clean.push_back(v);
-  while (clean.size() > 1 && (clean.front() - clean.back()).norm() <= 1e-9) clean.pop_back();
-  if (clean.size() >= 3) *poly = std::move(clean);
+    if (clean->empty() || (clean->back() - v).norm() > 1e-9) clean->push_back(v);
+  while (clean->size() > 1 && (clean->front() - clean->back()).norm() <= 1e-9) clean->pop_back();
+  if (clean->size() >= 3 && clean->size() < poly->size()) poly->assign(clean->begin(), clean->end());
 }
 
 // The XY projection of the line where two planes meet, through its point nearest `near_W`: false
@@ -316,20 +317,26 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
   // Each boundary also snapped without keeping its voxels, for the area the lines cut it to: kept
   // apart (cut[i]) from the first move refused to it on, the same boundary until then.
   std::vector<std::vector<Eigen::Vector3d>> cut(surfaces->size());
-  auto snap = [&](maps::SurfaceId id, const SnapLine& line) {
+  struct Scratch {
+    std::vector<Move> moves, refused;
+    std::vector<Eigen::Vector3d> clean;
+  };
+  auto snap = [&](maps::SurfaceId id, const SnapLine& line, Scratch& k) {
     maps::PlanarSurface& s = (*surfaces)[id];
     if (!cut[id].empty()) {
-      ApplyMoves(s, SnapMoves(cut[id], line), nullptr, &cut[id], nullptr);
-      DropRepeated(&cut[id]);
+      SnapMoves(cut[id], line, &k.moves);
+      ApplyMoves(s, k.moves, nullptr, &cut[id], nullptr);
+      DropRepeated(&cut[id], &k.clean);
     }
-    std::vector<Move> refused;
-    ApplyMoves(s, SnapMoves(s.boundary_W, line), &members_xy[id], &s.boundary_W, &refused);
-    if (cut[id].empty() && !refused.empty()) {
+    k.refused.clear();
+    SnapMoves(s.boundary_W, line, &k.moves);
+    ApplyMoves(s, k.moves, &members_xy[id], &s.boundary_W, &k.refused);
+    if (cut[id].empty() && !k.refused.empty()) {
       cut[id] = s.boundary_W;
-      ApplyMoves(s, refused, nullptr, &cut[id], nullptr);
-      DropRepeated(&cut[id]);
+      ApplyMoves(s, k.refused, nullptr, &cut[id], nullptr);
+      DropRepeated(&cut[id], &k.clean);
     }
-    DropRepeated(&s.boundary_W);
+    DropRepeated(&s.boundary_W, &k.clean);
   };
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
@@ -484,13 +491,14 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
       if (pe.meets) pairs->push_back({pe.edge.surface1, pe.edge.surface2, static_cast<maps::EdgeId>(edges->size())});
       edges->push_back(pe.edge);
     }
-  ParallelFor(static_cast<std::int64_t>(surfaces->size()), ThreadCount(c.threads), [&](std::int64_t i, int) {
+  std::vector<Scratch> scratch(static_cast<std::size_t>(ThreadCount(c.threads)));
+  ParallelFor(static_cast<std::int64_t>(surfaces->size()), ThreadCount(c.threads), [&](std::int64_t i, int worker) {
     if (reuse && SameLines(memo->lines[i], lines[i])) {  // the same boundary, the same lines
       (*surfaces)[i].boundary_W = std::move(memo->boundary_W[i]);
       cut[i] = std::move(memo->cut[i]);
       return;
     }
-    for (const SnapLine& line : lines[i]) snap(static_cast<maps::SurfaceId>(i), line);
+    for (const SnapLine& line : lines[i]) snap(static_cast<maps::SurfaceId>(i), line, scratch[worker]);
   });
   for (auto& s : *surfaces) s.area_m2 = PolygonArea3D(s.boundary_W);
   cut_area_m2->resize(cut.size());
