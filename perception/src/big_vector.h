@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <map>
 #include <new>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -91,6 +92,29 @@ struct HugePageAllocator {
 
 template <class T>
 using BigVector = std::vector<T, HugePageAllocator<T>>;
+
+/// n elements from the same allocator, left uninitialised: scratch that is written before it is
+/// read (a BigVector of n zeroes what it allocates, which for a scan's sort entries costs as much as
+/// the pass that fills them).
+template <class T>
+class BigBuffer {
+  static_assert(std::is_trivially_default_constructible_v<T> && std::is_trivially_destructible_v<T>);
+
+ public:
+  explicit BigBuffer(std::size_t n) : n_(n), p_(n > 0 ? HugePageAllocator<T>().allocate(n) : nullptr) {}
+  ~BigBuffer() {
+    if (p_) HugePageAllocator<T>().deallocate(p_, n_);
+  }
+  BigBuffer(const BigBuffer&) = delete;
+  BigBuffer& operator=(const BigBuffer&) = delete;
+  T* data() { return p_; }
+  const T* data() const { return p_; }
+  std::size_t size() const { return n_; }
+
+ private:
+  std::size_t n_;
+  T* p_;
+};
 
 /// For std::vectors of the public API (Cloud::points): reserves n elements, then advises huge
 /// pages for the 2 MiB-aligned part of the block before anything touches it (glibc serves a block

@@ -56,32 +56,56 @@ struct Keys {
   }
 };
 
+// Below this many points a cloud's voxels are sorted on one thread: the parts would not pay for
+// the threads' hand-off.
+constexpr std::size_t kMinPointsOnThreads = 20000;
+
+// The input's points in `parts` contiguous runs, run p being [PartBegin(n, parts, p),
+// PartBegin(n, parts, p + 1)).
+std::size_t PartBegin(std::size_t n, std::size_t parts, std::size_t p) { return n / parts * p + std::min(p, n % parts); }
+
 // The kept points' indices slab by slab (runs of whole x rows of voxels, each of `slab_points` or
 // fewer unless one row holds more), each slab's in the input's order; `first[s]` where slab s starts
-// in `order`. One slab: `order` left empty.
+// in `order`. One slab: `order` left empty. On `threads` threads, each counting and then placing a
+// run of the input: a run's points of a slab go after those of the runs before it, so the order
+// is the input's for any thread count.
 void PointsBySlab(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep, const Keys& k,
-                  std::size_t slab_points, BigVector<std::int32_t>* order, std::vector<std::size_t>* first) {
-  std::vector<std::uint32_t> per_row(k.nx, 0);
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    if (keep[i]) {
-      ++per_row[k.Ix(pts[i])];
-      ++kept;
-    }
+                  std::size_t slab_points, int threads, BigVector<std::int32_t>* order, std::vector<std::size_t>* first) {
+  const std::size_t n = pts.size();
+  const std::size_t parts = n >= kMinPointsOnThreads ? static_cast<std::size_t>(ThreadCount(threads)) : 1;
+  std::vector<std::vector<std::uint32_t>> per_row(parts, std::vector<std::uint32_t>(k.nx, 0));
+  ParallelFor(static_cast<std::int64_t>(parts), static_cast<int>(parts), [&](std::int64_t p, int) {
+    std::vector<std::uint32_t>& rows = per_row[static_cast<std::size_t>(p)];
+    for (std::size_t i = PartBegin(n, parts, p), end = PartBegin(n, parts, p + 1); i < end; ++i)
+      if (keep[i]) ++rows[k.Ix(pts[i])];
+  });
   std::vector<std::int32_t> slab_of_row(k.nx, 0);
   std::vector<std::size_t> count{0};
   for (std::size_t r = 0; r < k.nx; ++r) {
-    if (count.back() > 0 && count.back() + per_row[r] > slab_points) count.push_back(0);
+    std::size_t in_row = 0;
+    for (const auto& rows : per_row) in_row += rows[r];
+    if (count.back() > 0 && count.back() + in_row > slab_points) count.push_back(0);
     slab_of_row[r] = static_cast<std::int32_t>(count.size() - 1);
-    count.back() += per_row[r];
+    count.back() += in_row;
   }
-  first->assign(count.size() + 1, 0);
-  if (count.size() < 2) return;
-  for (std::size_t s = 0; s < count.size(); ++s) (*first)[s + 1] = (*first)[s] + count[s];
-  order->resize(kept);
-  std::vector<std::size_t> next(first->begin(), first->end() - 1);
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    if (keep[i]) (*order)[next[slab_of_row[k.Ix(pts[i])]]++] = static_cast<std::int32_t>(i);
+  const std::size_t slabs = count.size();
+  first->assign(slabs + 1, 0);
+  if (slabs < 2) return;
+  for (std::size_t s = 0; s < slabs; ++s) (*first)[s + 1] = (*first)[s] + count[s];
+  // Where run p places its next point of slab s: after slab s's points of the runs before it.
+  std::vector<std::vector<std::size_t>> next(parts, std::vector<std::size_t>(slabs, 0));
+  for (std::size_t p = 0; p < parts; ++p)
+    for (std::size_t r = 0; r < k.nx; ++r) next[p][slab_of_row[r]] += per_row[p][r];
+  for (std::size_t s = 0; s < slabs; ++s) {
+    std::size_t at = (*first)[s];
+    for (std::size_t p = 0; p < parts; ++p) std::swap(at, next[p][s]), at += next[p][s];
+  }
+  order->resize((*first)[slabs]);
+  ParallelFor(static_cast<std::int64_t>(parts), static_cast<int>(parts), [&](std::int64_t p, int) {
+    std::vector<std::size_t>& at = next[static_cast<std::size_t>(p)];
+    for (std::size_t i = PartBegin(n, parts, p), end = PartBegin(n, parts, p + 1); i < end; ++i)
+      if (keep[i]) (*order)[at[slab_of_row[k.Ix(pts[i])]]++] = static_cast<std::int32_t>(i);
+  });
 }
 
 // The voxels of the n sorted entries at `a`, written to the grid's arrays from index `at` on (they
@@ -133,10 +157,6 @@ std::size_t DistinctKeys(const V& a, Key key) {
   return distinct;
 }
 
-// Below this many points a cloud's voxels are sorted on one thread: the parts would not pay for
-// the threads' hand-off.
-constexpr std::size_t kMinPointsOnThreads = 20000;
-
 // A cloud of one slab on `threads` threads: cut into as many parts of whole x rows, each part's
 // points sorted on a thread, the voxels counted, then each part's voxels accumulated on a thread
 // into its place in x order — the grid of one slab, bit for bit (each voxel's points are summed
@@ -148,7 +168,7 @@ void SortedVoxelsOnThreads(const std::vector<Eigen::Vector3f>& pts, const BigVec
   BigVector<std::int32_t> order;
   std::vector<std::size_t> first;
   const auto n_threads = static_cast<std::size_t>(threads);
-  PointsBySlab(pts, keep, k, std::max<std::size_t>(1, (kept + n_threads - 1) / n_threads), &order, &first);
+  PointsBySlab(pts, keep, k, std::max<std::size_t>(1, (kept + n_threads - 1) / n_threads), threads, &order, &first);
   if (first.size() < 3) {  // one x row holds them all: one part
     order.resize(kept);
     for (std::size_t i = 0, j = 0; i < pts.size(); ++i)
@@ -156,7 +176,7 @@ void SortedVoxelsOnThreads(const std::vector<Eigen::Vector3f>& pts, const BigVec
     first = {0, kept};
   }
   const std::size_t parts = first.size() - 1;
-  BigVector<Entry> entries(kept), scratch(kept);
+  BigBuffer<Entry> entries(kept), scratch(kept);
   std::vector<std::size_t> voxels(parts + 1, 0);
   ParallelFor(static_cast<std::int64_t>(parts), threads, [&](std::int64_t p, int) {
     Entry* a = entries.data() + first[p];
@@ -193,7 +213,7 @@ void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
   const bool with_mu = mu_s.size() == pts.size() && !mu_s.empty();
   BigVector<std::int32_t> order;
   std::vector<std::size_t> first;
-  PointsBySlab(pts, keep, k, slab_points, &order, &first);
+  PointsBySlab(pts, keep, k, slab_points, threads, &order, &first);
   const std::size_t slabs = first.size() - 1;
   const auto fill = [&](std::size_t s, BigVector<Entry>* a) {
     a->clear();
@@ -237,12 +257,24 @@ void SortedVoxels(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
 void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep,
                     const std::vector<float>& mu_s, double voxel_m, VoxelGrid* g, std::size_t slab_points, int threads) {
   g->size = voxel_m;
+  // The kept points' box, from each run's on threads (a minimum is the same in any order).
+  const std::size_t parts = pts.size() >= kMinPointsOnThreads ? static_cast<std::size_t>(ThreadCount(threads)) : 1;
+  std::vector<Eigen::Vector3f> part_lo(parts, Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity()));
+  std::vector<Eigen::Vector3f> part_hi(parts, -part_lo.front());
+  ParallelFor(static_cast<std::int64_t>(parts), static_cast<int>(parts), [&](std::int64_t p, int) {
+    Eigen::Vector3f l = part_lo[p], h = part_hi[p];
+    for (std::size_t i = PartBegin(pts.size(), parts, p), end = PartBegin(pts.size(), parts, p + 1); i < end; ++i)
+      if (keep[i]) {
+        l = l.cwiseMin(pts[i]);
+        h = h.cwiseMax(pts[i]);
+      }
+    part_lo[p] = l;
+    part_hi[p] = h;
+  });
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (!keep[i]) continue;
-    const Eigen::Vector3d p = pts[i].cast<double>();
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+  for (std::size_t p = 0; p < parts; ++p) {
+    lo = lo.cwiseMin(part_lo[p].cast<double>());
+    hi = hi.cwiseMax(part_hi[p].cast<double>());
   }
   g->origin = lo - Eigen::Vector3d::Constant(voxel_m);
   const Eigen::Vector3d cells = (hi - g->origin) / voxel_m;

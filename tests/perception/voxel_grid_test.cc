@@ -35,9 +35,10 @@ TEST(VoxelGrid, MomentsAreTheSumsOfEachVoxelsPointsInAnySlabs) {
     keep[i] = i % 7 != 3;
   }
   const double size = 0.1;
-  VoxelGrid whole, slabs, parts2, parts3;
+  VoxelGrid whole, slabs, slabs3, parts2, parts3;
   BuildVoxelGrid(pts, keep, mu, size, &whole);
   BuildVoxelGrid(pts, keep, mu, size, &slabs, 1000);  // about 60 slabs of a few x rows each
+  BuildVoxelGrid(pts, keep, mu, size, &slabs3, 1000, 3);  // the same slabs, their points placed on threads
   BuildVoxelGrid(pts, keep, mu, size, &parts2, kSlabPoints, 2);  // one slab, sorted in parts on threads
   BuildVoxelGrid(pts, keep, mu, size, &parts3, kSlabPoints, 3);
 
@@ -79,7 +80,7 @@ TEST(VoxelGrid, MomentsAreTheSumsOfEachVoxelsPointsInAnySlabs) {
   }
 
   // Slab by slab, or in parts on two and three threads: the same grid, bit for bit.
-  for (const VoxelGrid* other : {&slabs, &parts2, &parts3}) {
+  for (const VoxelGrid* other : {&slabs, &slabs3, &parts2, &parts3}) {
     ASSERT_EQ(other->Size(), whole.Size());
     EXPECT_TRUE(other->origin == whole.origin);
     for (std::size_t u = 0; u < whole.Size(); ++u) {
