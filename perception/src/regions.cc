@@ -242,31 +242,66 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
   const double most = nr > 0 ? *std::max_element(points.begin(), points.end()) : 0.0;
   // Whether a region dissolves depends on the larger regions it touches only, and none of them has
-  // dissolved before it (smallest first): so each region decides alone, on threads.
-  std::vector<char> dissolved(nr, 0);
-  ForEachRegion(nr, c.threads, [&](std::size_t k) {
-    if (!(points[k] > 0.0) || points[k] == most) return;  // nothing larger to go to
-    // The larger regions this one touches.
-    std::vector<std::int32_t> others;
-    for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) {
+  // dissolved before it (smallest first): so each region decides alone, on threads. A large
+  // region's voxels are taken in chunks (a plane that is not the largest would otherwise keep one
+  // thread busy while the other waits): which larger regions it touches, and how many of its
+  // points (whole counts, summed exactly) fit their planes, do not depend on the order they are
+  // taken in.
+  constexpr std::int32_t kChunk = 2048;
+  struct Chunk {
+    std::size_t k;
+    std::int32_t begin, end;
+  };
+  std::vector<Chunk> chunks;
+  std::vector<std::size_t> first_chunk(nr + 1, 0);
+  for (std::size_t k = 0; k < nr; ++k) {
+    first_chunk[k] = chunks.size();
+    if (!(points[k] > 0.0) || points[k] == most) continue;  // nothing larger to go to
+    for (std::int32_t b = members.Begin(k); b < members.End(k); b += kChunk)
+      chunks.push_back({k, b, std::min(b + kChunk, members.End(k))});
+  }
+  first_chunk[nr] = chunks.size();
+  // The larger regions each chunk's voxels touch, then each region's from its chunks'.
+  std::vector<std::vector<std::int32_t>> touched(chunks.size());
+  ForEachRegion(chunks.size(), c.threads, [&](std::size_t i) {
+    const Chunk& ch = chunks[i];
+    std::vector<std::int32_t>& others = touched[i];
+    for (std::int32_t j = ch.begin; j < ch.end; ++j) {
       const std::int32_t v = members.voxels[j];
       for (int q = g.nb_start[v]; q < g.nb_start[v + 1]; ++q) {
         const std::int32_t l = r->label[g.nb[q]];
-        if (l >= 0 && points[l] > points[k] && r->plane[l].valid &&
+        if (l >= 0 && points[l] > points[ch.k] && r->plane[l].valid &&
             std::find(others.begin(), others.end(), l) == others.end())
           others.push_back(l);
       }
     }
-    if (others.empty()) return;
-    double fit = 0.0;
-    for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) {
+  });
+  for (std::size_t k = 0; k < nr; ++k) {
+    if (first_chunk[k + 1] - first_chunk[k] < 2) continue;
+    std::vector<std::int32_t>& others = touched[first_chunk[k]];
+    for (std::size_t i = first_chunk[k] + 1; i < first_chunk[k + 1]; ++i)
+      for (const std::int32_t l : touched[i])
+        if (std::find(others.begin(), others.end(), l) == others.end()) others.push_back(l);
+  }
+  // The points of each chunk that fit one of those planes.
+  std::vector<double> fit(chunks.size(), 0.0);
+  ForEachRegion(chunks.size(), c.threads, [&](std::size_t i) {
+    const Chunk& ch = chunks[i];
+    const std::vector<std::int32_t>& others = touched[first_chunk[ch.k]];
+    for (std::int32_t j = ch.begin; j < ch.end; ++j) {
       const std::int32_t v = members.voxels[j];
       bool ok = false;
       for (const std::int32_t l : others) ok = ok || g.MeanSquaredDistance(r->plane[l], v) < max_ms;
-      if (ok) fit += g.Points(v);
+      if (ok) fit[i] += g.Points(v);
     }
-    dissolved[k] = fit >= 0.8 * points[k];
   });
+  std::vector<char> dissolved(nr, 0);
+  for (std::size_t k = 0; k < nr; ++k) {
+    if (first_chunk[k + 1] == first_chunk[k] || touched[first_chunk[k]].empty()) continue;
+    double region_fit = 0.0;
+    for (std::size_t i = first_chunk[k]; i < first_chunk[k + 1]; ++i) region_fit += fit[i];
+    dissolved[k] = region_fit >= 0.8 * points[k];
+  }
   for (std::size_t k = 0; k < nr; ++k)
     if (dissolved[k])
       for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) r->label[members.voxels[j]] = -1;
