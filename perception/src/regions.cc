@@ -125,7 +125,12 @@ void ComputeNormals(const VoxelGrid& g, const PerceptionConfig& c, Regions* r, c
 
 void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   const std::size_t n = g.Size();
-  r->label.assign(n, -1);
+  // While growing, a voxel that can never join a region (an outlier, or no normal) is labelled −2:
+  // one read of a neighbour's label then tells whether it is open, where three scattered reads
+  // (label, outlier, normal) made the growing's cache misses.
+  constexpr std::int32_t kClosed = -2;
+  r->label.resize(n);
+  ForEachVoxel(n, c.threads, [&](std::int32_t v) { r->label[v] = r->outlier[v] || !r->voxel_fit[v].valid() ? kClosed : -1; });
   r->plane.clear();
   r->moments.clear();
   // Seeds, flattest first, ties by voxel index: the seed voxels in voxel order, radix-sorted (stable)
@@ -151,7 +156,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
       queue.pop_front();
       for (int k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
         const std::int32_t u = g.nb[k];
-        if (r->label[u] >= 0 || r->outlier[u] || !r->voxel_fit[u].valid()) continue;
+        if (r->label[u] != -1) continue;  // in a region, or closed
         if (std::abs(r->voxel_fit[u].n.cast<double>().dot(plane.n)) < cos_angle) continue;
         if (std::abs(plane.n.dot(g.Mean(u)) + plane.d) > c.grow_distance_m) continue;
         r->label[u] = id;
@@ -168,6 +173,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
     r->plane.push_back(plane);
     r->moments.push_back(acc);
   }
+  ForEachVoxel(n, c.threads, [&](std::int32_t v) { r->label[v] = std::max(r->label[v], std::int32_t{-1}); });
   RefitRegions(g, r, c.threads);
 }
 
