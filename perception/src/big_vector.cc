@@ -18,7 +18,7 @@ void BlockPool::Deactivate() {
   if (Active() == this) Active() = nullptr;
 }
 
-void* BlockPool::Allocate(std::size_t bytes) {
+void* BlockPool::Allocate(std::size_t bytes, bool huge) {
   void* p = nullptr;
   std::size_t size = bytes;
   const auto it = kept_.lower_bound(bytes);
@@ -37,7 +37,12 @@ void* BlockPool::Allocate(std::size_t bytes) {
       std::free(largest->second);
       kept_.erase(largest);
     }
-    p = HugePageAllocator<char>::AllocateHuge(bytes);
+    if (huge) {
+      p = HugePageAllocator<char>::AllocateHuge(bytes);
+    } else {
+      p = std::malloc(bytes);
+      if (!p) throw std::bad_alloc();
+    }
   }
   try {
     lent_[p] = size;

@@ -14,6 +14,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "slipnav/common/parallel.h"
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -40,7 +42,8 @@ class BlockPool {
   /// Forgets the blocks still lent (they return to the heap when freed).
   void Deactivate();
 
-  void* Allocate(std::size_t bytes);  ///< bytes: a multiple of the page size
+  /// bytes: a multiple of the page size; fresh blocks on huge pages where `huge`, else from the heap.
+  void* Allocate(std::size_t bytes, bool huge = true);
   /// true when `p` was lent by this pool in this activation (then it is kept).
   bool Deallocate(void* p);
   void Release();
@@ -59,23 +62,35 @@ struct HugePageAllocator {
   using value_type = T;
   static constexpr std::size_t kThreshold = std::size_t{4} << 20;
   static constexpr std::size_t kPage = std::size_t{2} << 20;
+  /// From this size up, an array below kThreshold comes from the active pool too (in pages of
+  /// 4 KiB, from the heap): else a stream of small scans frees a few MB of such arrays at the end
+  /// of every call, glibc hands the top of its heap back to the kernel, and the next call faults
+  /// it in again (a third of an HDL-32 scan's stream when no larger cloud has raised glibc's
+  /// thresholds before). Not inside ParallelFor's items, whose share the calling thread takes
+  /// varies from call to call: the pool then keeps the same blocks every call.
+  static constexpr std::size_t kPooledFrom = std::size_t{64} << 10;
+  static constexpr std::size_t kSmallPage = std::size_t{4} << 10;
   HugePageAllocator() = default;
   template <class U>
   HugePageAllocator(const HugePageAllocator<U>&) {}  // NOLINT: allocators convert implicitly
   T* allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
-    if (bytes < kThreshold) return static_cast<T*>(::operator new(bytes));
+    BlockPool* pool = BlockPool::Active();
+    if (bytes < kThreshold) {
+      if (pool && bytes >= kPooledFrom && slipnav::detail::ParallelDepth() == 0)
+        return static_cast<T*>(pool->Allocate((bytes + kSmallPage - 1) / kSmallPage * kSmallPage, false));
+      void* p = std::malloc(bytes);
+      if (!p) throw std::bad_alloc();
+      return static_cast<T*>(p);
+    }
     const std::size_t rounded = (bytes + kPage - 1) / kPage * kPage;
-    if (BlockPool* pool = BlockPool::Active()) return static_cast<T*>(pool->Allocate(rounded));
+    if (pool) return static_cast<T*>(pool->Allocate(rounded));
     return static_cast<T*>(AllocateHuge(rounded));
   }
   void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < kThreshold) {
-      ::operator delete(p);
-      return;
-    }
+    // Every block is the heap's (malloc or aligned_alloc): one the pool lent goes back to it.
     BlockPool* pool = BlockPool::Active();
-    if (!pool || !pool->Deallocate(p)) std::free(p);
+    if (!pool || n * sizeof(T) < kPooledFrom || !pool->Deallocate(p)) std::free(p);
   }
   /// A 2 MiB-aligned block advised onto huge pages. @throws std::bad_alloc
   static void* AllocateHuge(std::size_t rounded) {

@@ -5,6 +5,8 @@
 
 #include <stdexcept>
 
+#include <sys/resource.h>
+
 #include "slipnav/maps/io/terrain_json.h"
 #include "slipnav/maps/sim/lidar_sim.h"
 #include "slipnav/perception/pipeline.h"
@@ -146,6 +148,33 @@ TEST(Segmenter, KeepsAndReusesItsWorkingMemory) {
   Segmenter moved = std::move(segmenter);
   EXPECT_EQ(moved.RetainedBytes(), kept);
   EXPECT_EQ(maps::io::TerrainMapToJson(segmenter.Segment(cloud).map), maps::io::TerrainMapToJson(moved.Segment(cloud).map));
+}
+
+// Minor page faults of this process so far: the kernel providing memory it had not provided yet
+// (or had been handed back).
+long MinorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+TEST(Segmenter, ACallAfterTheFirstTakesNoFreshMemory) {
+  // A small cloud, whose arrays are mostly under the 4 MiB of a huge block: were they freed to the
+  // heap, glibc would hand its top back to the kernel at the end of every call and each call would
+  // fault a few MB in again; and a larger one.
+  for (const double length_m : {5.0, 12.0}) {
+    SCOPED_TRACE(length_m);
+    const Cloud cloud = Field(length_m, 1);
+    Segmenter segmenter;
+    SegmentResult r;
+    segmenter.Segment(cloud, &r);
+    segmenter.Segment(cloud, &r);
+    const long before = MinorFaults();
+    segmenter.Segment(cloud, &r);
+    const long faults = MinorFaults() - before;
+    // 3 MB at most, where arrays freed to the heap make about 1500 faults (6 MB) on the 5 m field.
+    EXPECT_LT(faults, 750) << cloud.points.size() << " points";
+  }
 }
 
 TEST(Segmenter, TakingTheCloudsPointsGivesTheSameResult) {

@@ -26,6 +26,22 @@ inline int ThreadCount(int requested) {
 
 namespace detail {
 
+/// How deep the calling thread is inside ParallelFor's items (0: outside). Which items the calling
+/// thread takes depends on the timing of the others: what it does differently there (an allocator
+/// that keeps blocks for the calling thread alone) it asks this first, so as not to depend on it.
+inline int& ParallelDepth() {
+  thread_local int depth = 0;
+  return depth;
+}
+
+/// Marks the calling thread inside ParallelFor's items while it lives.
+struct InsideParallelFor {
+  InsideParallelFor() { ++ParallelDepth(); }
+  ~InsideParallelFor() { --ParallelDepth(); }
+  InsideParallelFor(const InsideParallelFor&) = delete;
+  InsideParallelFor& operator=(const InsideParallelFor&) = delete;
+};
+
 /// Threads kept waiting for the next ParallelFor, so that a call costs a wake-up rather than a
 /// thread's start and end (about 45 µs on a 2-core VM, against a pipeline stage of a millisecond).
 /// One call at a time uses them; a call made while they are busy (from another thread, or from
@@ -149,6 +165,7 @@ class WorkerPool {
 template <class Fn>
 void ParallelFor(std::int64_t n, int threads, Fn&& fn) {
   threads = static_cast<int>(std::clamp<std::int64_t>(threads, 1, std::max<std::int64_t>(n, 1)));
+  const detail::InsideParallelFor inside;  // the calling thread's items, on one thread or many
   if (threads == 1) {
     for (std::int64_t i = 0; i < n; ++i) fn(i, 0);
     return;
