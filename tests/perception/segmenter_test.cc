@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
 
 #include <sys/resource.h>
 
@@ -158,6 +159,20 @@ long MinorFaults() {
   return u.ru_minflt;
 }
 
+// Whether the process allocates through glibc's malloc: AddressSanitizer's allocator keeps what is
+// freed in quarantine, so that every call takes fresh pages by design.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kGlibcHeap = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kGlibcHeap = false;
+#else
+constexpr bool kGlibcHeap = true;
+#endif
+#else
+constexpr bool kGlibcHeap = true;
+#endif
+
 TEST(Segmenter, ACallAfterTheFirstTakesNoFreshMemory) {
   // A small cloud, whose arrays are mostly under the 4 MiB of a huge block: were they freed to the
   // heap, glibc would hand its top back to the kernel at the end of every call and each call would
@@ -168,12 +183,16 @@ TEST(Segmenter, ACallAfterTheFirstTakesNoFreshMemory) {
     Segmenter segmenter;
     SegmentResult r;
     segmenter.Segment(cloud, &r);
+    const std::string first = maps::io::TerrainMapToJson(r.map);
     segmenter.Segment(cloud, &r);
     const long before = MinorFaults();
     segmenter.Segment(cloud, &r);
     const long faults = MinorFaults() - before;
+    EXPECT_EQ(maps::io::TerrainMapToJson(r.map), first);
     // 3 MB at most, where arrays freed to the heap make about 1500 faults (6 MB) on the 5 m field.
-    EXPECT_LT(faults, 750) << cloud.points.size() << " points";
+    if (kGlibcHeap) {
+      EXPECT_LT(faults, 750) << cloud.points.size() << " points";
+    }
   }
 }
 

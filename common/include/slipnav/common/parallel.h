@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <exception>
 #include <mutex>
+#include <pthread.h>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -47,13 +48,13 @@ struct InsideParallelFor {
 /// One call at a time uses them; a call made while they are busy (from another thread, or from
 /// inside a call) starts threads of its own instead. The caller works through the indices too and
 /// closes the call when none is left: a helper that has not joined by then stays out, so that a
-/// call never waits for a thread that is slow to wake — or gone, in a child process after fork(),
-/// where the caller does all of it. Never destroyed: its threads wait until the process ends.
+/// call never waits for a thread that is slow to wake. A child process of fork() does not use it
+/// (Create()). Never destroyed: its threads wait until the process ends.
 class WorkerPool {
  public:
   /// The process's pool.
   static WorkerPool& Instance() {
-    static WorkerPool* const pool = new WorkerPool();
+    static WorkerPool* const pool = Create();
     return *pool;
   }
 
@@ -105,6 +106,24 @@ class WorkerPool {
 
  private:
   WorkerPool() = default;
+
+  // In a child of fork() the waiting threads are gone, and the mutex and condition variables may
+  // have been held or waited on by them at the fork (a broadcast then waits for waiters that no
+  // longer exist): the child never opens the pool, and its calls start threads of their own.
+  static WorkerPool* Create() {
+    WorkerPool* pool = new WorkerPool();
+    Created() = pool;
+    pthread_atfork(nullptr, nullptr, [] {
+      if (WorkerPool* p = Created()) p->busy_.store(true, std::memory_order_relaxed);
+    });
+    return pool;
+  }
+  // The pool once made (constant-initialised: readable in a child forked during Instance()'s own
+  // initialisation).
+  static WorkerPool*& Created() {
+    static WorkerPool* pool = nullptr;
+    return pool;
+  }
 
   // Polls `ready` for a few tens of microseconds — about what a sleeping thread takes to wake — so
   // that back-to-back calls (a pipeline's stages) hand work over without sleeping; true if it came.
