@@ -355,6 +355,17 @@ TEST(TerrainMap, TheIndexOnAnyThreadCountFindsTheHighestSurfaceOverEachPoint) {
       s.boundary_W.emplace_back(x, y, s.HeightAt(x, y));
     surfaces.push_back(s);
   }
+  // And, among them, a large concave surface below the others (a star 60 m across: 360 k cells of
+  // the index, whose rows are found in bands on threads).
+  PlanarSurface star;
+  star.n_W = Eigen::Vector3d(0.02, -0.01, 1.0).normalized();
+  star.offset_m = 2.0;
+  for (int k = 0; k < 16; ++k) {
+    const double a = k * M_PI / 8.0, radius = k % 2 == 0 ? 30.0 : 12.0;
+    const double x = 10.0 + radius * std::cos(a), y = 10.0 + radius * std::sin(a);
+    star.boundary_W.emplace_back(x, y, star.HeightAt(x, y));
+  }
+  surfaces.insert(surfaces.begin() + 150, star);
   std::vector<Edge> edges;  // and short edges between them, anywhere
   std::uniform_real_distribution<double> ud(-1.5, 1.5);
   for (int k = 0; k < 200; ++k) {
