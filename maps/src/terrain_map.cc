@@ -350,49 +350,26 @@ void TerrainMap::BuildIndex(int threads) {
 
   // Surfaces → cells: every cell within half a diagonal of the polygon (conservative). Entries are
   // 2·id + 1 for a cell wholly inside the surface, 2·id for one on its boundary, surface by surface
-  // and row by row (so each cell's entries come out in id order). The work goes in pieces, each
-  // piece's entries found by one thread and the pieces joined in order: runs of up to 64 surfaces,
-  // and a large surface's window in bands of rows of their own (a scan's ground is most of the
-  // index, and a cell's marks depend on its row alone) — the same lists for any thread count.
-  struct Piece {
-    SurfaceId first, last;  // the surfaces [first, last)
-    int y0, y1;             // for a band, its rows; else unused (each surface's whole window)
-    bool band;
-  };
-  constexpr int kRun = 64;
-  constexpr std::int64_t kBandCells = std::int64_t{1} << 16;
-  std::vector<Piece> pieces;
-  std::vector<std::array<int, 4>> window(surfaces_.size());  // x0, x1, y0, y1
-  for (SurfaceId id = 0; id < static_cast<SurfaceId>(surfaces_.size()); ++id) {
-    const PlanarSurface& s = surfaces_[id];
-    Eigen::Vector2d a = s.boundary_W.front().head<2>(), b = a;
-    for (const auto& p : s.boundary_W) {
-      a = a.cwiseMin(p.head<2>());
-      b = b.cwiseMax(p.head<2>());
-    }
-    auto& w = window[id];
-    g.Range(a, b, &w[0], &w[1], &w[2], &w[3]);
-    const std::int64_t width = w[1] - w[0] + 1, height = w[3] - w[2] + 1;
-    if (s.n_W.z() >= index_.min_normal_z && width * height > 2 * kBandCells) {
-      const int rows = static_cast<int>(std::max<std::int64_t>(1, kBandCells / width));
-      for (int y = w[2]; y <= w[3]; y += rows) pieces.push_back({id, id + 1, y, std::min(w[3], y + rows - 1), true});
-      continue;
-    }
-    if (pieces.empty() || pieces.back().band || pieces.back().last - pieces.back().first == kRun)
-      pieces.push_back({id, id, 0, 0, false});
-    pieces.back().last = id + 1;
-  }
-  std::vector<std::vector<CellLists::Entry>> found_in(pieces.size());
-  ParallelFor(static_cast<std::int64_t>(pieces.size()), ThreadCount(threads), [&](std::int64_t k, int) {
-    const Piece& piece = pieces[static_cast<std::size_t>(k)];
-    std::vector<CellLists::Entry>& found = found_in[static_cast<std::size_t>(k)];
+  // (so each cell's entries come out in id order). The surfaces go in fixed runs, each run's
+  // entries found by one thread and the runs joined in order: the same lists for any count.
+  constexpr std::int64_t kRun = 64;
+  const std::int64_t runs = (static_cast<std::int64_t>(surfaces_.size()) + kRun - 1) / kRun;
+  std::vector<std::vector<CellLists::Entry>> found_in(static_cast<std::size_t>(runs));
+  ParallelFor(runs, ThreadCount(threads), [&](std::int64_t run, int) {
+    std::vector<CellLists::Entry>& found = found_in[static_cast<std::size_t>(run)];
     std::vector<char> mark;
     std::vector<std::pair<int, double>> crossings;  // (row, x) where a side crosses a row's centre line
-    for (SurfaceId id = piece.first; id < piece.last; ++id) {
+    const auto end = std::min<std::int64_t>((run + 1) * kRun, static_cast<std::int64_t>(surfaces_.size()));
+    for (auto id = static_cast<SurfaceId>(run * kRun); id < static_cast<SurfaceId>(end); ++id) {
       const PlanarSurface& s = surfaces_[id];
       if (s.n_W.z() < index_.min_normal_z) continue;  // steep: never "under" a point
-      const int x0 = window[id][0], x1 = window[id][1];
-      const int y0 = piece.band ? piece.y0 : window[id][2], y1 = piece.band ? piece.y1 : window[id][3];
+      Eigen::Vector2d a = s.boundary_W.front().head<2>(), b = a;
+      for (const auto& p : s.boundary_W) {
+        a = a.cwiseMin(p.head<2>());
+        b = b.cwiseMax(p.head<2>());
+      }
+      int x0, x1, y0, y1;
+      g.Range(a, b, &x0, &x1, &y0, &y1);
       const int w = x1 - x0 + 1, h = y1 - y0 + 1;
       mark.assign(static_cast<size_t>(w) * h, 0);
       MarkBoundaryCells(s, g, x0, x1, y0, y1, &mark);

@@ -418,31 +418,20 @@ void MergeRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
     if (std::abs(pb.n.dot(pa.centroid) + pb.d) > c.merge_distance_m) continue;
     uf.Unite(t.a, t.b);
   }
-  // Renumber: largest region (most points) first, ties by old id, so ids are deterministic. The
-  // points of each set are counted on threads, each thread's counts apart (whole numbers: their
-  // sum is exact in any order), and the voxels relabelled once, on threads.
-  std::vector<std::int32_t> root(nr);
-  for (std::size_t k = 0; k < nr; ++k) root[k] = uf.Find(static_cast<std::int32_t>(k));
-  const int used = ThreadCount(c.threads);
-  std::vector<std::vector<double>> counted(static_cast<std::size_t>(used), std::vector<double>(nr, 0.0));
-  ParallelFor((static_cast<std::int64_t>(g.Size()) + 4095) / 4096, used, [&](std::int64_t b, int worker) {
-    std::vector<double>& mine = counted[static_cast<std::size_t>(worker)];
-    const auto end = std::min<std::size_t>(g.Size(), static_cast<std::size_t>(b + 1) * 4096);
-    for (auto v = static_cast<std::size_t>(b) * 4096; v < end; ++v)
-      if (r->label[v] >= 0) mine[root[r->label[v]]] += g.Points(v);
-  });
+  for (auto& l : r->label)
+    if (l >= 0) l = uf.Find(l);
+  // Renumber: largest region (most points) first, ties by old id, so ids are deterministic.
   std::vector<double> points(nr, 0.0);
-  for (const auto& mine : counted)
-    for (std::size_t k = 0; k < nr; ++k) points[k] += mine[k];
+  for (std::size_t v = 0; v < g.Size(); ++v)
+    if (r->label[v] >= 0) points[r->label[v]] += g.Points(v);
   std::vector<std::int32_t> order;
   for (std::size_t k = 0; k < nr; ++k)
     if (points[k] > 0) order.push_back(static_cast<std::int32_t>(k));
   std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return points[a] > points[b]; });
   std::vector<std::int32_t> remap(nr, -1);
   for (std::size_t i = 0; i < order.size(); ++i) remap[order[i]] = static_cast<std::int32_t>(i);
-  ForEachVoxel(g.Size(), c.threads, [&](std::int32_t v) {
-    if (r->label[v] >= 0) r->label[v] = remap[root[r->label[v]]];
-  });
+  for (auto& l : r->label)
+    if (l >= 0) l = remap[l];
   r->plane.assign(order.size(), PlaneFit{});
   RefitRegions(g, r, c.threads);
 }
