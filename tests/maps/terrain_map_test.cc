@@ -356,7 +356,7 @@ TEST(TerrainMap, TheIndexOnAnyThreadCountFindsTheHighestSurfaceOverEachPoint) {
     surfaces.push_back(s);
   }
   // And, among them, a large concave surface below the others (a star 60 m across: 360 k cells of
-  // the index, whose rows are found in bands on threads).
+  // the index, most of them wholly inside it, found by the scanlines through its rows).
   PlanarSurface star;
   star.n_W = Eigen::Vector3d(0.02, -0.01, 1.0).normalized();
   star.offset_m = 2.0;
