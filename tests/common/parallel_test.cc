@@ -78,15 +78,19 @@ TEST(ParallelFor, RethrowsTheFirstExceptionAndStaysUsable) {
   ExpectEachIndexOnce(1000, 2);
 }
 
-TEST(ParallelFor, AForkedChildRunsItsOwnThreads) {
+TEST(ParallelFor, AForkedChildDoesEveryIndexOnItsCallingThread) {
   ExpectEachIndexOnce(100, 2);  // the parent's waiting threads exist
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
     ::alarm(20);  // a hang ends the child, and the parent sees it
     std::atomic<std::int64_t> sum{0};
-    ParallelFor(100, 2, [&](std::int64_t i, int) { sum += i; });
-    ::_exit(sum.load() == 99 * 100 / 2 ? 0 : 1);
+    std::atomic<bool> other_thread{false};
+    ParallelFor(100, 2, [&](std::int64_t i, int worker) {
+      sum += i;
+      if (worker != 0) other_thread = true;
+    });
+    ::_exit(sum.load() == 99 * 100 / 2 && !other_thread ? 0 : 1);
   }
   int status = 0;
   ASSERT_EQ(::waitpid(child, &status, 0), child);

@@ -43,13 +43,23 @@ struct InsideParallelFor {
   InsideParallelFor& operator=(const InsideParallelFor&) = delete;
 };
 
+/// Whether this process is a child of fork() made once the waiting threads below had started: its
+/// calls then run on the calling thread alone. The threads are gone in the child, and what one of
+/// them held at the fork — the pool's mutex, a condition variable's internals, or a lock of the
+/// allocator that a new thread would need (AddressSanitizer's is one) — may stay held for good.
+inline std::atomic<bool>& ForkedChild() {
+  static std::atomic<bool> forked{false};  // constant-initialised: safe to read in the child
+  return forked;
+}
+
 /// Threads kept waiting for the next ParallelFor, so that a call costs a wake-up rather than a
 /// thread's start and end (about 45 µs on a 2-core VM, against a pipeline stage of a millisecond).
 /// One call at a time uses them; a call made while they are busy (from another thread, or from
 /// inside a call) starts threads of its own instead. The caller works through the indices too and
 /// closes the call when none is left: a helper that has not joined by then stays out, so that a
-/// call never waits for a thread that is slow to wake. A child process of fork() does not use it
-/// (Create()). Never destroyed: its threads wait until the process ends.
+/// call never waits for a thread that is slow to wake. A child process of fork() runs its calls on
+/// the calling thread alone (ForkedChild()). Never destroyed: its threads wait until the process
+/// ends.
 class WorkerPool {
  public:
   /// The process's pool.
@@ -107,21 +117,10 @@ class WorkerPool {
  private:
   WorkerPool() = default;
 
-  // In a child of fork() the waiting threads are gone, and the mutex and condition variables may
-  // have been held or waited on by them at the fork (a broadcast then waits for waiters that no
-  // longer exist): the child never opens the pool, and its calls start threads of their own.
+  // The pool, and from then on a child of fork() knows it is one (ForkedChild()).
   static WorkerPool* Create() {
     WorkerPool* pool = new WorkerPool();
-    Created() = pool;
-    pthread_atfork(nullptr, nullptr, [] {
-      if (WorkerPool* p = Created()) p->busy_.store(true, std::memory_order_relaxed);
-    });
-    return pool;
-  }
-  // The pool once made (constant-initialised: readable in a child forked during Instance()'s own
-  // initialisation).
-  static WorkerPool*& Created() {
-    static WorkerPool* pool = nullptr;
+    pthread_atfork(nullptr, nullptr, [] { ForkedChild().store(true, std::memory_order_relaxed); });
     return pool;
   }
 
@@ -185,7 +184,7 @@ template <class Fn>
 void ParallelFor(std::int64_t n, int threads, Fn&& fn) {
   threads = static_cast<int>(std::clamp<std::int64_t>(threads, 1, std::max<std::int64_t>(n, 1)));
   const detail::InsideParallelFor inside;  // the calling thread's items, on one thread or many
-  if (threads == 1) {
+  if (threads == 1 || detail::ForkedChild().load(std::memory_order_relaxed)) {
     for (std::int64_t i = 0; i < n; ++i) fn(i, 0);
     return;
   }
