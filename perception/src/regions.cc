@@ -239,12 +239,13 @@ void RefineRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   }
 }
 
-void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
-  const std::size_t nr = r->plane.size();
-  const RegionMembers members = MembersOf(*r, nr);
-  std::vector<double> points(nr, 0.0);
-  for (std::size_t v = 0; v < g.Size(); ++v)
-    if (r->label[v] >= 0) points[r->label[v]] += g.Points(v);
+namespace {
+
+// Which regions dissolve (AbsorbRegions()): those with at least 80 % of their points (`points`,
+// per region) on the plane of a larger region they touch.
+std::vector<char> DissolvingRegions(const VoxelGrid& g, const PerceptionConfig& c, const Regions& r,
+                                    const RegionMembers& members, const std::vector<double>& points) {
+  const std::size_t nr = r.plane.size();
   const double max_ms = c.assign_rms_m * c.assign_rms_m;
   const double most = nr > 0 ? *std::max_element(points.begin(), points.end()) : 0.0;
   // Whether a region dissolves depends on the larger regions it touches only, and none of them has
@@ -275,8 +276,8 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
     for (std::int32_t j = ch.begin; j < ch.end; ++j) {
       const std::int32_t v = members.voxels[j];
       for (int q = g.nb_start[v]; q < g.nb_start[v + 1]; ++q) {
-        const std::int32_t l = r->label[g.nb[q]];
-        if (l >= 0 && points[l] > points[ch.k] && r->plane[l].valid &&
+        const std::int32_t l = r.label[g.nb[q]];
+        if (l >= 0 && points[l] > points[ch.k] && r.plane[l].valid &&
             std::find(others.begin(), others.end(), l) == others.end())
           others.push_back(l);
       }
@@ -297,7 +298,7 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
     for (std::int32_t j = ch.begin; j < ch.end; ++j) {
       const std::int32_t v = members.voxels[j];
       bool ok = false;
-      for (const std::int32_t l : others) ok = ok || g.MeanSquaredDistance(r->plane[l], v) < max_ms;
+      for (const std::int32_t l : others) ok = ok || g.MeanSquaredDistance(r.plane[l], v) < max_ms;
       if (ok) fit[i] += g.Points(v);
     }
   });
@@ -308,6 +309,18 @@ void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
     for (std::size_t i = first_chunk[k]; i < first_chunk[k + 1]; ++i) region_fit += fit[i];
     dissolved[k] = region_fit >= 0.8 * points[k];
   }
+  return dissolved;
+}
+
+}  // namespace
+
+void AbsorbRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
+  const std::size_t nr = r->plane.size();
+  const RegionMembers members = MembersOf(*r, nr);
+  std::vector<double> points(nr, 0.0);
+  for (std::size_t v = 0; v < g.Size(); ++v)
+    if (r->label[v] >= 0) points[r->label[v]] += g.Points(v);
+  const std::vector<char> dissolved = DissolvingRegions(g, c, *r, members, points);
   for (std::size_t k = 0; k < nr; ++k)
     if (dissolved[k])
       for (std::int32_t j = members.Begin(k); j < members.End(k); ++j) r->label[members.voxels[j]] = -1;

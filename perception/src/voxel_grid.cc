@@ -60,9 +60,20 @@ struct Keys {
 // the threads' hand-off.
 constexpr std::size_t kMinPointsOnThreads = 20000;
 
-// The input's points in `parts` contiguous runs, run p being [PartBegin(n, parts, p),
-// PartBegin(n, parts, p + 1)).
-std::size_t PartBegin(std::size_t n, std::size_t parts, std::size_t p) { return n / parts * p + std::min(p, n % parts); }
+// How many contiguous runs a cloud's n points are cut into, a thread each: one below
+// kMinPointsOnThreads.
+std::size_t InputRuns(std::size_t n, int threads) {
+  return n >= kMinPointsOnThreads ? static_cast<std::size_t>(ThreadCount(threads)) : 1;
+}
+
+// Calls fn(p, begin, end) for each run p of the n points, [begin, end), each on a thread.
+template <class Fn>
+void ForEachInputRun(std::size_t n, std::size_t runs, Fn&& fn) {
+  ParallelFor(static_cast<std::int64_t>(runs), static_cast<int>(runs), [&](std::int64_t p, int) {
+    const auto q = static_cast<std::size_t>(p);
+    fn(q, n / runs * q + std::min(q, n % runs), n / runs * (q + 1) + std::min(q + 1, n % runs));
+  });
+}
 
 // The kept points' indices slab by slab (runs of whole x rows of voxels, each of `slab_points` or
 // fewer unless one row holds more), each slab's in the input's order; `first[s]` where slab s starts
@@ -72,12 +83,11 @@ std::size_t PartBegin(std::size_t n, std::size_t parts, std::size_t p) { return 
 void PointsBySlab(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>& keep, const Keys& k,
                   std::size_t slab_points, int threads, BigVector<std::int32_t>* order, std::vector<std::size_t>* first) {
   const std::size_t n = pts.size();
-  const std::size_t parts = n >= kMinPointsOnThreads ? static_cast<std::size_t>(ThreadCount(threads)) : 1;
+  const std::size_t parts = InputRuns(n, threads);
   std::vector<std::vector<std::uint32_t>> per_row(parts, std::vector<std::uint32_t>(k.nx, 0));
-  ParallelFor(static_cast<std::int64_t>(parts), static_cast<int>(parts), [&](std::int64_t p, int) {
-    std::vector<std::uint32_t>& rows = per_row[static_cast<std::size_t>(p)];
-    for (std::size_t i = PartBegin(n, parts, p), end = PartBegin(n, parts, p + 1); i < end; ++i)
-      if (keep[i]) ++rows[k.Ix(pts[i])];
+  ForEachInputRun(n, parts, [&](std::size_t p, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      if (keep[i]) ++per_row[p][k.Ix(pts[i])];
   });
   std::vector<std::int32_t> slab_of_row(k.nx, 0);
   std::vector<std::size_t> count{0};
@@ -101,9 +111,9 @@ void PointsBySlab(const std::vector<Eigen::Vector3f>& pts, const BigVector<char>
     for (std::size_t p = 0; p < parts; ++p) std::swap(at, next[p][s]), at += next[p][s];
   }
   order->resize((*first)[slabs]);
-  ParallelFor(static_cast<std::int64_t>(parts), static_cast<int>(parts), [&](std::int64_t p, int) {
-    std::vector<std::size_t>& at = next[static_cast<std::size_t>(p)];
-    for (std::size_t i = PartBegin(n, parts, p), end = PartBegin(n, parts, p + 1); i < end; ++i)
+  ForEachInputRun(n, parts, [&](std::size_t p, std::size_t begin, std::size_t end) {
+    std::vector<std::size_t>& at = next[p];
+    for (std::size_t i = begin; i < end; ++i)
       if (keep[i]) (*order)[at[slab_of_row[k.Ix(pts[i])]]++] = static_cast<std::int32_t>(i);
   });
 }
@@ -258,12 +268,12 @@ void BuildVoxelGrid(const std::vector<Eigen::Vector3f>& pts, const BigVector<cha
                     const std::vector<float>& mu_s, double voxel_m, VoxelGrid* g, std::size_t slab_points, int threads) {
   g->size = voxel_m;
   // The kept points' box, from each run's on threads (a minimum is the same in any order).
-  const std::size_t parts = pts.size() >= kMinPointsOnThreads ? static_cast<std::size_t>(ThreadCount(threads)) : 1;
+  const std::size_t parts = InputRuns(pts.size(), threads);
   std::vector<Eigen::Vector3f> part_lo(parts, Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity()));
   std::vector<Eigen::Vector3f> part_hi(parts, -part_lo.front());
-  ParallelFor(static_cast<std::int64_t>(parts), static_cast<int>(parts), [&](std::int64_t p, int) {
+  ForEachInputRun(pts.size(), parts, [&](std::size_t p, std::size_t begin, std::size_t end) {
     Eigen::Vector3f l = part_lo[p], h = part_hi[p];
-    for (std::size_t i = PartBegin(pts.size(), parts, p), end = PartBegin(pts.size(), parts, p + 1); i < end; ++i)
+    for (std::size_t i = begin; i < end; ++i)
       if (keep[i]) {
         l = l.cwiseMin(pts[i]);
         h = h.cwiseMax(pts[i]);
