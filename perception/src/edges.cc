@@ -86,9 +86,10 @@ void SnapMoves(const std::vector<Eigen::Vector3d>& poly, const SnapLine& l, std:
 // Applies `moves` to boundary `poly` of surface s, in order. With `members` (s's voxels, world XY
 // sorted by x), a move that would leave one of them outside is refused (to *refused): the line,
 // from the planes or from border samples up to a few voxels across, can lie inside observed
-// ground, and the map must not lose ground the sensor saw.
-void ApplyMoves(const maps::PlanarSurface& s, const std::vector<Move>& moves, const std::vector<Eigen::Vector2d>* members,
+// ground, and the map must not lose ground the sensor saw. Whether a vertex moved.
+bool ApplyMoves(const maps::PlanarSurface& s, const std::vector<Move>& moves, const std::vector<Eigen::Vector2d>* members,
                 std::vector<Eigen::Vector3d>* poly, std::vector<Move>* refused) {
+  bool moved = false;
   for (const Move& m : moves) {
     Eigen::Vector3d& v = (*poly)[m.vertex];
     if ((v.head<2>() - m.to).squaredNorm() == 0.0) continue;  // on the line already
@@ -97,10 +98,13 @@ void ApplyMoves(const maps::PlanarSurface& s, const std::vector<Move>& moves, co
       continue;
     }
     v = Eigen::Vector3d(m.to.x(), m.to.y(), s.HeightAt(m.to.x(), m.to.y()));
+    moved = true;
   }
+  return moved;
 }
 
 // Drops repeated vertices (moved onto the same point of a line); `clean` is the caller's scratch.
+// Once it has run, it changes nothing more until a vertex moves.
 void DropRepeated(std::vector<Eigen::Vector3d>* poly, std::vector<Eigen::Vector3d>* clean) {
   clean->clear();
   for (const auto& v : *poly)
@@ -321,22 +325,23 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
     std::vector<Move> moves, refused;
     std::vector<Eigen::Vector3d> clean;
   };
-  auto snap = [&](maps::SurfaceId id, const SnapLine& line, Scratch& k) {
+  // Snaps surface id onto its next line; `first`: its first line, where the boundary has not been
+  // cleaned of repeated vertices yet.
+  auto snap = [&](maps::SurfaceId id, const SnapLine& line, bool first, Scratch& k) {
     maps::PlanarSurface& s = (*surfaces)[id];
     if (!cut[id].empty()) {
       SnapMoves(cut[id], line, &k.moves);
-      ApplyMoves(s, k.moves, nullptr, &cut[id], nullptr);
-      DropRepeated(&cut[id], &k.clean);
+      if (ApplyMoves(s, k.moves, nullptr, &cut[id], nullptr)) DropRepeated(&cut[id], &k.clean);
     }
     k.refused.clear();
     SnapMoves(s.boundary_W, line, &k.moves);
-    ApplyMoves(s, k.moves, &members_xy[id], &s.boundary_W, &k.refused);
+    const bool moved = ApplyMoves(s, k.moves, &members_xy[id], &s.boundary_W, &k.refused);
     if (cut[id].empty() && !k.refused.empty()) {
       cut[id] = s.boundary_W;
       ApplyMoves(s, k.refused, nullptr, &cut[id], nullptr);
       DropRepeated(&cut[id], &k.clean);
     }
-    DropRepeated(&s.boundary_W, &k.clean);
+    if (first || moved) DropRepeated(&s.boundary_W, &k.clean);
   };
   const int r = std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / g.size - 1e-9)));
   const double near_m = (c.boundary_close_cells + 1.5) * g.size + c.boundary_simplify_m;
@@ -491,19 +496,24 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
       if (pe.meets) pairs->push_back({pe.edge.surface1, pe.edge.surface2, static_cast<maps::EdgeId>(edges->size())});
       edges->push_back(pe.edge);
     }
+  // Each surface's snapping, areas and copy for the memo in one item: the thread that wrote its
+  // boundary reads it.
   std::vector<Scratch> scratch(static_cast<std::size_t>(ThreadCount(c.threads)));
-  ParallelFor(static_cast<std::int64_t>(surfaces->size()), ThreadCount(c.threads), [&](std::int64_t i, int worker) {
-    if (reuse && SameLines(memo->lines[i], lines[i])) {  // the same boundary, the same lines
-      (*surfaces)[i].boundary_W = std::move(memo->boundary_W[i]);
-      cut[i] = std::move(memo->cut[i]);
-      return;
-    }
-    for (const SnapLine& line : lines[i]) snap(static_cast<maps::SurfaceId>(i), line, scratch[worker]);
-  });
-  for (auto& s : *surfaces) s.area_m2 = PolygonArea3D(s.boundary_W);
+  std::vector<std::vector<Eigen::Vector3d>> memo_boundary(memo ? surfaces->size() : 0);
   cut_area_m2->resize(cut.size());
-  for (std::size_t i = 0; i < cut.size(); ++i)
-    (*cut_area_m2)[i] = cut[i].empty() ? (*surfaces)[i].area_m2 : PolygonArea3D(cut[i]);
+  ParallelFor(static_cast<std::int64_t>(surfaces->size()), ThreadCount(c.threads), [&](std::int64_t i, int worker) {
+    maps::PlanarSurface& s = (*surfaces)[i];
+    if (reuse && SameLines(memo->lines[i], lines[i])) {  // the same boundary, the same lines
+      s.boundary_W = std::move(memo->boundary_W[i]);
+      cut[i] = std::move(memo->cut[i]);
+    } else {
+      for (std::size_t k = 0; k < lines[i].size(); ++k)
+        snap(static_cast<maps::SurfaceId>(i), lines[i][k], k == 0, scratch[worker]);
+    }
+    s.area_m2 = PolygonArea3D(s.boundary_W);
+    (*cut_area_m2)[i] = cut[i].empty() ? s.area_m2 : PolygonArea3D(cut[i]);
+    if (memo) memo_boundary[i] = s.boundary_W;
+  });
   if (memo == nullptr) return;
   memo->valid = true;
   memo->pair.clear();
@@ -514,8 +524,7 @@ void EdgesFromBorders(const EdgeBorders& sampled, const VoxelGrid& g, const Perc
   }
   memo->found = std::move(found);
   memo->lines = std::move(lines);
-  memo->boundary_W.resize(surfaces->size());
-  for (std::size_t i = 0; i < surfaces->size(); ++i) memo->boundary_W[i] = (*surfaces)[i].boundary_W;
+  memo->boundary_W = std::move(memo_boundary);
   memo->cut = std::move(cut);
 }
 

@@ -247,7 +247,7 @@ void FitsBeforeRingGaps(const internal::VoxelGrid& g, const PerceptionConfig& cc
 // grid's own neighbourhoods, before a single scan's ring gaps are bridged: bridging serves the
 // scale kept, and since it only adds neighbours, that scale's outliers stay within the fraction.
 void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep, const Report& report,
-                      PerceptionConfig* cc, internal::VoxelGrid* g, internal::Regions* rg,
+                      PerceptionConfig* cc, internal::VoxelGrid* g, internal::Regions* rg, internal::RingMarch* march,
                       SegmentResult* out) {
   for (;;) {
     const auto t = Clock::now();
@@ -270,7 +270,7 @@ void VoxelsAndNormals(const Cloud& cloud, const internal::BigVector<char>& keep,
     FitsBeforeRingGaps(*g, *cc, rg, &line_like);
     out->times.normals += Since(t_normals);
     const auto t_rings = Clock::now();
-    internal::AddRingNeighbours(*cc, SensorXY(*out, cloud), g, &line_like, &gained);  // a single scan's rings, across their gaps
+    internal::AddRingNeighbours(*cc, SensorXY(*out, cloud), g, &line_like, &gained, march);  // a single scan's rings, across their gaps
     out->times.voxelize += Since(t_rings);
     t_normals = Clock::now();
     out->outlier_voxels = static_cast<std::int64_t>(internal::MarkOutliers(*g, *cc, rg));
@@ -607,14 +607,16 @@ void Run(const Cloud& cloud, std::vector<Eigen::Vector3f>* consumable, const Per
   PerceptionConfig cc = c;
   internal::VoxelGrid g;
   internal::Regions rg;
-  VoxelsAndNormals(cloud, keep, report, &cc, &g, &rg, &out);
+  internal::RingMarch march;  // the march along the rays, for the bridging too
+  VoxelsAndNormals(cloud, keep, report, &cc, &g, &rg, &march, &out);
   internal::BigVector<char>().swap(keep);  // the cropped points have no voxel (point_voxel −1)
   GrowAndRefine(g, cc, report, &rg, &out);
   // The neighbour lists serve the growing and the refits only: they are the largest array after
   // the moments, and the edges' columns come next.
   internal::BigVector<std::int32_t>().swap(g.nb);
   internal::BigVector<std::int32_t>().swap(g.nb_start);
-  const internal::GapFill fill = internal::BridgeScanGaps(g, cc, SensorXY(out, cloud), &rg);
+  const internal::GapFill fill = internal::BridgeScanGaps(g, cc, SensorXY(out, cloud), &rg, &march);
+  march = internal::RingMarch{};
 
   t = Clock::now();
   report("boundaries", 0.75);

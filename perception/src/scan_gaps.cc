@@ -80,6 +80,36 @@ class ColumnMask {
   }
   /// The column (the grid's column index) of a set bit of tile t.
   std::int32_t Column(std::size_t t, std::uint64_t bit) const { return column_[Slot(t, bit)]; }
+  /// The columns of the extent.
+  std::int64_t ExtentColumns() const { return nx_ * ny_; }
+  /// Over the extent, how many of its columns hold a voxel with `flagged` set, summed over the
+  /// columns at or before each in x and in y (a summed-area table of (nx + 1) × (ny + 1)), for
+  /// AnyFlagged().
+  std::vector<std::int32_t> FlaggedColumns(const VoxelGrid& g, const BigVector<char>& flagged) const {
+    const std::int64_t w = ny_ + 1;
+    std::vector<std::int32_t> sat(static_cast<std::size_t>((nx_ + 1) * w), 0);
+    for (std::size_t k = 0; k < g.Columns(); ++k) {
+      bool any = false;
+      for (std::int32_t v = g.column_first[k]; v < g.column_first[k + 1] && !any; ++v) any = flagged[v];
+      if (!any) continue;
+      const Eigen::Vector3i& c = g.ijk[g.column_first[k]];
+      sat[static_cast<std::size_t>((c.x() - x0_ + 1) * w + (c.y() - y0_ + 1))] = 1;
+    }
+    for (std::int64_t x = 1; x <= nx_; ++x)
+      for (std::int64_t y = 1; y < w; ++y)
+        sat[x * w + y] += sat[(x - 1) * w + y] + sat[x * w + y - 1] - sat[(x - 1) * w + y - 1];
+    return sat;
+  }
+  /// Whether one of columns [ix0, ix1] × [iy0, iy1] (clipped to the extent) holds a flagged voxel,
+  /// by the table of FlaggedColumns().
+  bool AnyFlagged(const std::vector<std::int32_t>& sat, std::int64_t ix0, std::int64_t iy0, std::int64_t ix1,
+                  std::int64_t iy1) const {
+    const std::int64_t w = ny_ + 1;
+    const std::int64_t ax = std::max<std::int64_t>(ix0 - x0_, 0), ay = std::max<std::int64_t>(iy0 - y0_, 0);
+    const std::int64_t bx = std::min<std::int64_t>(ix1 - x0_, nx_ - 1) + 1, by = std::min<std::int64_t>(iy1 - y0_, ny_ - 1) + 1;
+    if (ax >= bx || ay >= by) return false;
+    return sat[bx * w + by] - sat[ax * w + by] - sat[bx * w + ay] + sat[ax * w + ay] > 0;
+  }
 
  private:
   std::size_t TileOf(int ix, int iy) const {
@@ -124,10 +154,13 @@ constexpr double kRingWidth = 3.0;
 // far it lies: a bin of fixed angle is narrower than a voxel near the sensor and skips rings.
 std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const PerceptionConfig& c,
                           const Eigen::Vector2d& sensor_xy, std::int32_t v, const BigVector<char>* skip,
-                          double* start = nullptr) {
+                          double* start = nullptr, std::int32_t* last_sample = nullptr) {
   const Eigen::Vector3d p = g.Mean(v);  // grid coordinates
   const Eigen::Vector2d ray = (g.origin + p).head<2>() - sensor_xy;
   const double range = ray.norm();
+  std::int32_t unused = 0;
+  std::int32_t& taken = last_sample ? *last_sample : unused;  // the last sample taken
+  taken = 0;
   if (range < g.size) return -1;
   const Eigen::Vector2d u = ray / range;
   const double max_gap = std::min(c.scan_gap_max_m, c.scan_gap_per_range * range);
@@ -138,6 +171,7 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const Perc
   // 1e-9 m of the tile's far side is taken again, never one beyond it skipped).
   const auto last = static_cast<std::int64_t>(std::floor((max_gap + 1e-12) / step));
   int last_ix = own.x(), last_iy = own.y();
+  taken = static_cast<std::int32_t>(std::min<std::int64_t>(last, std::numeric_limits<std::int32_t>::max()));
   for (std::int64_t i = 1; i <= last; ++i) {
     const double t = static_cast<double>(i) * step;
     const Eigen::Vector2d q = (p.head<2>() + t * u) / g.size;
@@ -149,7 +183,10 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const Perc
     last_iy = iy;
     std::int32_t k = -1;  // the column
     if (mask.Kept()) {
-      if (!mask.Inside(ix, iy)) return -1;  // the ray has left the grid's extent, for good
+      if (!mask.Inside(ix, iy)) {  // the ray has left the grid's extent, for good
+        taken = static_cast<std::int32_t>(i);
+        return -1;
+      }
       std::uint64_t bits = 0;
       int x0 = 0, y0 = 0;
       const std::size_t tile = mask.Tile(ix, iy, &bits, &x0, &y0);
@@ -175,25 +212,59 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const Perc
     if (best < 0) continue;
     const double gap = (g.Mean(best).head<2>() - p.head<2>()).norm();
     if (gap <= reached + 1.5 * g.size) {  // the ring's own width, or dense ground
-      if (gap > kRingWidth * g.size) return -1;
+      if (gap > kRingWidth * g.size) {
+        taken = static_cast<std::int32_t>(i);
+        return -1;
+      }
       reached = std::max(reached, gap);
       continue;
     }
     if (start) *start = reached / gap;
+    taken = static_cast<std::int32_t>(i);
     return best_dz <= 0.5 * (gap - reached) ? best : -1;
   }
   return -1;
 }
 
-// Voxels and the next along their ray across a ring gap, both on ground regions.
+// Whether the march from v, to its sample `last_sample`, visited no column with a voxel flagged
+// in `sat` (ColumnMask::FlaggedColumns): every sample lies on the segment to the last one, within
+// the box of its ends' columns (one column wider for the rounding).
+bool ReachClear(const VoxelGrid& g, const ColumnMask& mask, const std::vector<std::int32_t>& sat,
+                const Eigen::Vector2d& sensor_xy, std::int32_t v, std::int32_t last_sample) {
+  const Eigen::Vector3d p = g.Mean(v);
+  const Eigen::Vector2d ray = (g.origin + p).head<2>() - sensor_xy;
+  const double range = ray.norm();
+  if (!(range >= g.size)) return true;  // no march
+  const Eigen::Vector2d a = p.head<2>() / g.size, b = (p.head<2>() + last_sample * 0.5 * g.size * (ray / range)) / g.size;
+  return !mask.AnyFlagged(sat, static_cast<std::int64_t>(std::floor(std::min(a.x(), b.x()))) - 1,
+                          static_cast<std::int64_t>(std::floor(std::min(a.y(), b.y()))) - 1,
+                          static_cast<std::int64_t>(std::floor(std::max(a.x(), b.x()))) + 1,
+                          static_cast<std::int64_t>(std::floor(std::max(a.y(), b.y()))) + 1);
+}
+
+// Voxels and the next along their ray across a ring gap, both on ground regions. Where the march
+// before found no voxel (`march`) and no column it passed holds an outlier, marching again past
+// the outliers finds none either — worth a table of the outliers' columns where such voxels are
+// many against the grid's extent (dense ground, not a sparse scan's rings).
 std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy,
-                              const Regions& r) {
+                              const Regions& r, const RingMarch* march) {
   const double min_nz = std::cos(c.obstacle_slope_rad);
   const ColumnMask mask(g);
+  const auto ground = [&](std::int32_t v) { return !r.outlier[v] && GroundRegion(r, r.label[v], min_nz); };
+  bool reuse = march && march->none_within.size() == g.Size() && march->sensor_xy == sensor_xy && mask.Kept();
+  if (reuse) {
+    std::int64_t none = 0;  // voxels whose march found none
+    for (const std::uint8_t k : march->none_within) none += k > 0;
+    reuse = 4 * none >= mask.ExtentColumns();
+  }
+  const std::vector<std::int32_t> outlier_columns = reuse ? mask.FlaggedColumns(g, r.outlier) : std::vector<std::int32_t>{};
   std::vector<std::int32_t> next(g.Size(), -1);
   std::vector<double> start(g.Size(), 0.0);
   ForEachVoxel(g.Size(), c.threads, [&](std::int32_t v) {
-    if (r.outlier[v] || !GroundRegion(r, r.label[v], min_nz)) return;
+    if (!ground(v)) return;
+    if (reuse && march->none_within[v] > 0 &&
+        ReachClear(g, mask, outlier_columns, sensor_xy, v, march->none_within[v] - 1))
+      return;
     next[v] = NextAlongRay(g, mask, c, sensor_xy, v, &r.outlier, &start[v]);
   });
   std::vector<GapPair> gaps;
@@ -608,15 +679,24 @@ bool LineLike(const VoxelGrid& g, const Moments& m, const PlaneFit& f) {
 }
 
 void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g,
-                       const std::vector<char>* line_like, std::vector<char>* gained) {
+                       const std::vector<char>* line_like, std::vector<char>* gained, RingMarch* march) {
   if (gained) gained->assign(g->Size(), 0);
+  if (march) *march = RingMarch{};
   if (!(c.scan_gap_per_range > 0.0) || g->Size() == 0) return;
   const ColumnMask mask(*g);
   // The march, then the line tests of the voxels at either end of a ray's step, once each (a voxel
   // of the next ring is the next of several), on threads (each voxel's own slots); the lists in
   // voxel order.
   std::vector<std::int32_t> next(g->Size(), -1);
-  ForEachVoxel(g->Size(), c.threads, [&](std::int32_t v) { next[v] = NextAlongRay(*g, mask, c, sensor_xy, v, nullptr); });
+  if (march) {
+    march->sensor_xy = sensor_xy;
+    march->none_within.assign(g->Size(), 0);
+  }
+  ForEachVoxel(g->Size(), c.threads, [&](std::int32_t v) {
+    std::int32_t last_sample = 0;
+    next[v] = NextAlongRay(*g, mask, c, sensor_xy, v, nullptr, nullptr, &last_sample);
+    if (march && next[v] < 0 && last_sample < 255) march->none_within[v] = static_cast<std::uint8_t>(last_sample + 1);
+  });
   std::vector<char> line(g->Size(), 0);  // 1: a test is needed, then 2: line-like
   for (std::size_t v = 0; v < g->Size(); ++v)
     if (next[v] >= 0) line[v] = line[next[v]] = 1;
@@ -639,10 +719,11 @@ void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_
   MergeNeighbours(extra, g, gained);
 }
 
-GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, Regions* r) {
+GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, Regions* r,
+                       const RingMarch* march) {
   GapFill fill;
   if (c.scan_gap_per_range > 0.0 && !r->plane.empty()) {
-    const std::vector<GapPair> gaps = RingGaps(g, c, sensor_xy, *r);
+    const std::vector<GapPair> gaps = RingGaps(g, c, sensor_xy, *r, march);
     MergeAcrossGaps(g, c, gaps, r);
     fill.cells.resize(r->plane.size());
     FillGaps(g, c, *r, sensor_xy - g.origin.head<2>(), gaps, &fill);

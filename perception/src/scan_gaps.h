@@ -32,6 +32,16 @@ struct GapFill {
   std::vector<Ramp> ramps;
 };
 
+/// What BridgeScanGaps() keeps of AddRingNeighbours()' march along each voxel's ray on the same
+/// grid: per voxel, where the march found no voxel, 1 + the index of the last half-voxel sample it
+/// took (its reach along the ray; 0: it found one, or reached past 254 samples). Where no column
+/// within that reach holds an outlier, the march that passes over the outliers finds none either.
+/// One byte a voxel: it lives beside the neighbour lists, through the growing.
+struct RingMarch {
+  Eigen::Vector2d sensor_xy{Eigen::Vector2d::Zero()};
+  BigVector<std::uint8_t> none_within;
+};
+
 /// The range-adaptive neighbourhood of a single scan: each voxel also has, as a neighbour, the
 /// next voxel along its ray from the sensor across a ring gap — the first occupied column beyond
 /// 1.5 voxels on that ray, within scan_gap_per_range × range (and scan_gap_max_m), when the gap
@@ -42,8 +52,10 @@ struct GapFill {
 /// end of a step along a ray whose neighbourhood is line-like take the new neighbours (LineLike);
 /// `line_like` (optional): per voxel, 2 line-like, 1 not, 0 not known (then tested here), from
 /// the fits of the lists as they are. `gained` (optional): per voxel, 1 where its list grew.
+/// `march` (optional): the march, for BridgeScanGaps().
 void AddRingNeighbours(const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, VoxelGrid* g,
-                       const std::vector<char>* line_like = nullptr, std::vector<char>* gained = nullptr);
+                       const std::vector<char>* line_like = nullptr, std::vector<char>* gained = nullptr,
+                       RingMarch* march = nullptr);
 /// Whether a voxel's neighbourhood, of moments m and plane fit f, is line-like: its points spread
 /// along one direction only (a ring's arc seen alone), less than half a voxel across it.
 bool LineLike(const VoxelGrid& g, const Moments& m, const PlaneFit& f);
@@ -63,7 +75,9 @@ bool LineLike(const VoxelGrid& g, const Moments& m, const PlaneFit& f);
 /// gap, along scan_gap_ramp_min_rays rays or more, the cells are a ramp's (GapFill::Ramp) where
 /// the ends of both rings lie on one plane within assign_rms_m (each within step_min_height_m)
 /// that tilts at most scan_gap_ramp_max from each of them. A merged set of regions keeps its lowest id; the
-/// others are left empty. Outliers are no returns: the ray goes on past them.
-GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, Regions* r);
+/// others are left empty. Outliers are no returns: the ray goes on past them. `march` (optional):
+/// AddRingNeighbours()' march on the same grid, which saves marching again where it is the same.
+GapFill BridgeScanGaps(const VoxelGrid& g, const PerceptionConfig& c, const Eigen::Vector2d& sensor_xy, Regions* r,
+                       const RingMarch* march = nullptr);
 
 }  // namespace slipnav::perception::internal

@@ -272,5 +272,54 @@ TEST(ScanGaps, TheBridgingSaysWhichListsGrewAndKeepsTheOthersNormals) {
   }
 }
 
+// Dense level ground over x ∈ [4, 9] m seen from the origin, its voxels over x ∈ [6.0, 6.4] m
+// outliers (no returns: the rays go on past them). The bridging with the march kept from
+// AddRingNeighbours, which passed over nothing, marches again where it reached the outliers, and
+// finds the same ground across them as a bridging that marches every ray itself.
+TEST(ScanGaps, TheKeptMarchBridgesWhatMarchingAgainBridges) {
+  std::vector<Eigen::Vector3f> pts;
+  for (double y = -1.0; y < 1.0; y += 0.04)
+    for (double x = 4.0; x < 9.0; x += 0.04) pts.emplace_back(x, y, 0.0);
+  VoxelGrid g;
+  BuildVoxelGrid(pts, BigVector<char>(pts.size(), 1), {}, 0.2, &g);
+  const PerceptionConfig c = Config(10.0);
+  ASSERT_TRUE(BuildNeighbours(c.neighbour_radius_m, 1, &g));
+  RingMarch march;
+  AddRingNeighbours(c, Eigen::Vector2d::Zero(), &g, nullptr, nullptr, &march);
+  ASSERT_EQ(march.none_within.size(), g.Size());
+  Regions r;
+  r.outlier.assign(g.Size(), 0);
+  r.label.assign(g.Size(), 0);
+  Moments m;
+  int outliers = 0;
+  for (std::size_t v = 0; v < g.Size(); ++v) {
+    const double x = g.WorldCentroid(static_cast<std::int32_t>(v)).x();
+    if (x > 6.0 && x < 6.4) {
+      r.outlier[v] = 1;
+      r.label[v] = -1;
+      ++outliers;
+    } else {
+      m.Add(g.MomentsOf(v));
+    }
+  }
+  ASSERT_GT(outliers, 10);
+  r.moments.assign(1, m);
+  r.plane.assign(1, FitPlane(m));
+  Regions kept = r;
+  const GapFill again = BridgeScanGaps(g, c, Eigen::Vector2d::Zero(), &r);
+  const GapFill reused = BridgeScanGaps(g, c, Eigen::Vector2d::Zero(), &kept, &march);
+  ASSERT_EQ(again.cells.size(), 1u);
+  int across = 0;  // cells bridged over the outliers' columns
+  for (const Eigen::Vector2i& q : again.cells[0]) {
+    const double x = g.origin.x() + (q.x() + 0.5) * g.size;
+    across += x > 6.0 && x < 6.4;
+  }
+  EXPECT_GT(across, 5);
+  EXPECT_EQ(reused.cells, again.cells);
+  EXPECT_EQ(reused.creases.size(), again.creases.size());
+  EXPECT_EQ(reused.ramps.size(), again.ramps.size());
+  EXPECT_EQ(kept.label, r.label);
+}
+
 }  // namespace
 }  // namespace slipnav::perception::internal
