@@ -77,7 +77,7 @@ struct HugePageAllocator {
     const std::size_t bytes = n * sizeof(T);
     BlockPool* pool = BlockPool::Active();
     if (bytes < kThreshold) {
-      if (pool && bytes >= kPooledFrom && slipnav::detail::ParallelDepth() == 0)
+      if (pool && bytes >= kPooledFrom && !slipnav::InsideParallelItem())
         return static_cast<T*>(pool->Allocate((bytes + kSmallPage - 1) / kSmallPage * kSmallPage, false));
       void* p = std::malloc(bytes);
       if (!p) throw std::bad_alloc();

@@ -566,7 +566,7 @@ void LabelsAndOccupancy(const Cloud& cloud, const internal::VoxelGrid& g, const 
   // Both on threads: the points' labels in place, and a flag per occupied voxel, then the occupied
   // voxels taken in voxel order.
   out->point_surface.resize(out->points_world.size());
-  internal::ForEachVoxel(out->points_world.size(), c.threads, [&](std::int32_t i) {
+  internal::ForEachPoint(out->points_world.size(), c.threads, [&](std::int32_t i) {
     const std::int32_t v = g.point_voxel[i];
     out->point_surface[i] = v >= 0 && !rg.outlier[v] ? voxel_surface[v] : -1;
   });

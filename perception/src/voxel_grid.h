@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,6 +39,13 @@ void ForEachVoxel(std::size_t n, int threads, Fn&& fn) {
   ForEachVoxelBlock(n, threads, [&](std::int32_t begin, std::int32_t end) {
     for (std::int32_t v = begin; v < end; ++v) fn(v);
   });
+}
+
+/// Calls fn(i) for every input point i in [0, n) the same way, in blocks of 4096 on `threads`
+/// threads; fn must write only point i's own slots.
+template <class Fn>
+void ForEachPoint(std::size_t n, int threads, Fn&& fn) {
+  ForEachVoxel(n, threads, std::forward<Fn>(fn));
 }
 
 /// Point moments: count, Σp, Σppᵀ (in grid coordinates, relative to the grid origin; its six

@@ -1,6 +1,7 @@
 // ParallelFor (common/include/slipnav/common/parallel.h): every index done once by one thread, for
 // any thread count, back to back, nested, from several callers at once, after an exception and in
-// a forked child — the waiting threads it reuses must never lose, repeat or hang a call.
+// a forked child — the waiting threads it reuses must never lose, repeat or hang a call — and each
+// item, on whichever thread, known to be inside one (InsideParallelItem).
 
 #include <gtest/gtest.h>
 
@@ -53,6 +54,23 @@ TEST(ParallelFor, ACallInsideACallRuns) {
     ParallelFor(10, 2, [&](std::int64_t j, int) { sum += i * 10 + j; });
   });
   EXPECT_EQ(sum.load(), 79 * 80 / 2);
+}
+
+TEST(ParallelFor, EveryItemAndOnlyTheItemsAreInsideParallelItems) {
+  EXPECT_FALSE(InsideParallelItem());
+  for (const int threads : {1, 2, 4}) {
+    std::atomic<int> inside{0}, nested_inside{0};
+    ParallelFor(40, threads, [&](std::int64_t, int) {
+      inside += InsideParallelItem();
+      ParallelFor(3, 2, [&](std::int64_t, int) { nested_inside += InsideParallelItem(); });
+    });
+    EXPECT_EQ(inside.load(), 40) << threads << " threads";
+    EXPECT_EQ(nested_inside.load(), 120) << threads << " threads";
+    EXPECT_FALSE(InsideParallelItem()) << "after " << threads << " threads";
+  }
+  // After an item threw, too.
+  EXPECT_THROW(ParallelFor(4, 2, [](std::int64_t, int) { throw std::runtime_error("item"); }), std::runtime_error);
+  EXPECT_FALSE(InsideParallelItem());
 }
 
 TEST(ParallelFor, SeveralCallersAtOnceEachGetTheirOwnIndices) {

@@ -27,9 +27,7 @@ inline int ThreadCount(int requested) {
 
 namespace detail {
 
-/// How deep the calling thread is inside ParallelFor's items (0: outside). Which items the calling
-/// thread takes depends on the timing of the others: what it does differently there (an allocator
-/// that keeps blocks for the calling thread alone) it asks this first, so as not to depend on it.
+/// How deep the calling thread is inside ParallelFor's items (0: outside; InsideParallelItem()).
 inline int& ParallelDepth() {
   thread_local int depth = 0;
   return depth;
@@ -193,6 +191,7 @@ void ParallelFor(std::int64_t n, int threads, Fn&& fn) {
   std::exception_ptr error;
   std::mutex error_mutex;
   auto work = [&](int worker) {
+    const detail::InsideParallelFor inside_items;  // a helper's items too
     for (;;) {
       if (failed.load(std::memory_order_relaxed)) return;
       const std::int64_t i = next.fetch_add(1, std::memory_order_relaxed);
@@ -224,5 +223,11 @@ void ParallelFor(std::int64_t n, int threads, Fn&& fn) {
   }
   if (error) std::rethrow_exception(error);
 }
+
+/// Whether the calling thread is inside one of ParallelFor's items, on any of its threads (the
+/// calling thread's own included). Which items the calling thread takes varies from call to call:
+/// what code does differently there (an allocator that keeps blocks for the calling thread alone)
+/// it asks this first, so that a result never depends on it.
+inline bool InsideParallelItem() { return detail::ParallelDepth() != 0; }
 
 }  // namespace slipnav
