@@ -137,7 +137,7 @@ void GrowRegions(const VoxelGrid& g, const PerceptionConfig& c, Regions* r) {
   // on their curvature's bits (linear; a comparison sort was growing's one n log n step), 4 B each.
   BigVector<std::int32_t> seeds;
   for (std::size_t v = 0; v < n; ++v)
-    if (!r->outlier[v] && r->voxel_fit[v].valid() && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
+    if (r->label[v] != kClosed && r->voxel_fit[v].Curvature() < c.seed_max_curvature)
       seeds.push_back(static_cast<std::int32_t>(v));
   RadixSort(&seeds, 0, 32, [&](std::int32_t v) { return std::uint64_t{CurvatureKey(r->voxel_fit[v].curvature)}; });
   const double cos_angle = std::cos(c.grow_angle_rad);

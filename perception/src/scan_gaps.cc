@@ -139,6 +139,22 @@ int FloorToInt(double x) {
   return i - (x < static_cast<double>(i));
 }
 
+// Voxel v's ray from the sensor (at sensor_xy, world): v's centroid p (grid coordinates), its
+// range in XY and the ray's direction (where the range is not zero).
+struct Ray {
+  Eigen::Vector3d p;
+  double range;
+  Eigen::Vector2d u;
+};
+Ray RayOf(const VoxelGrid& g, const Eigen::Vector2d& sensor_xy, std::int32_t v) {
+  Ray r;
+  r.p = g.Mean(v);
+  const Eigen::Vector2d d = (g.origin + r.p).head<2>() - sensor_xy;
+  r.range = d.norm();
+  r.u = d / r.range;
+  return r;
+}
+
 // A ring is at most this many voxels wide along the ray (noise across it, a grazing incidence);
 // occupied columns running on farther are dense ground, with no ring gap to bridge.
 constexpr double kRingWidth = 3.0;
@@ -155,14 +171,11 @@ constexpr double kRingWidth = 3.0;
 std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const PerceptionConfig& c,
                           const Eigen::Vector2d& sensor_xy, std::int32_t v, const BigVector<char>* skip,
                           double* start = nullptr, std::int32_t* last_sample = nullptr) {
-  const Eigen::Vector3d p = g.Mean(v);  // grid coordinates
-  const Eigen::Vector2d ray = (g.origin + p).head<2>() - sensor_xy;
-  const double range = ray.norm();
+  const auto [p, range, u] = RayOf(g, sensor_xy, v);
   std::int32_t unused = 0;
   std::int32_t& taken = last_sample ? *last_sample : unused;  // the last sample taken
   taken = 0;
   if (range < g.size) return -1;
-  const Eigen::Vector2d u = ray / range;
   const double max_gap = std::min(c.scan_gap_max_m, c.scan_gap_per_range * range);
   const double step = 0.5 * g.size;
   const Eigen::Vector2i own = g.ijk[v].head<2>();
@@ -231,11 +244,9 @@ std::int32_t NextAlongRay(const VoxelGrid& g, const ColumnMask& mask, const Perc
 // the box of its ends' columns (one column wider for the rounding).
 bool ReachClear(const VoxelGrid& g, const ColumnMask& mask, const std::vector<std::int32_t>& sat,
                 const Eigen::Vector2d& sensor_xy, std::int32_t v, std::int32_t last_sample) {
-  const Eigen::Vector3d p = g.Mean(v);
-  const Eigen::Vector2d ray = (g.origin + p).head<2>() - sensor_xy;
-  const double range = ray.norm();
-  if (!(range >= g.size)) return true;  // no march
-  const Eigen::Vector2d a = p.head<2>() / g.size, b = (p.head<2>() + last_sample * 0.5 * g.size * (ray / range)) / g.size;
+  const auto [p, range, u] = RayOf(g, sensor_xy, v);
+  if (range < g.size) return true;  // no march
+  const Eigen::Vector2d a = p.head<2>() / g.size, b = (p.head<2>() + last_sample * (0.5 * g.size) * u) / g.size;
   return !mask.AnyFlagged(sat, static_cast<std::int64_t>(std::floor(std::min(a.x(), b.x()))) - 1,
                           static_cast<std::int64_t>(std::floor(std::min(a.y(), b.y()))) - 1,
                           static_cast<std::int64_t>(std::floor(std::max(a.x(), b.x()))) + 1,
@@ -250,7 +261,6 @@ std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, con
                               const Regions& r, const RingMarch* march) {
   const double min_nz = std::cos(c.obstacle_slope_rad);
   const ColumnMask mask(g);
-  const auto ground = [&](std::int32_t v) { return !r.outlier[v] && GroundRegion(r, r.label[v], min_nz); };
   bool reuse = march && march->none_within.size() == g.Size() && march->sensor_xy == sensor_xy && mask.Kept();
   if (reuse) {
     std::int64_t none = 0;  // voxels whose march found none
@@ -261,7 +271,7 @@ std::vector<GapPair> RingGaps(const VoxelGrid& g, const PerceptionConfig& c, con
   std::vector<std::int32_t> next(g.Size(), -1);
   std::vector<double> start(g.Size(), 0.0);
   ForEachVoxel(g.Size(), c.threads, [&](std::int32_t v) {
-    if (!ground(v)) return;
+    if (r.outlier[v] || !GroundRegion(r, r.label[v], min_nz)) return;
     if (reuse && march->none_within[v] > 0 &&
         ReachClear(g, mask, outlier_columns, sensor_xy, v, march->none_within[v] - 1))
       return;

@@ -181,8 +181,8 @@ class WorkerPool {
 template <class Fn>
 void ParallelFor(std::int64_t n, int threads, Fn&& fn) {
   threads = static_cast<int>(std::clamp<std::int64_t>(threads, 1, std::max<std::int64_t>(n, 1)));
-  const detail::InsideParallelFor inside;  // the calling thread's items, on one thread or many
   if (threads == 1 || detail::ForkedChild().load(std::memory_order_relaxed)) {
+    const detail::InsideParallelFor inside;
     for (std::int64_t i = 0; i < n; ++i) fn(i, 0);
     return;
   }
@@ -191,7 +191,7 @@ void ParallelFor(std::int64_t n, int threads, Fn&& fn) {
   std::exception_ptr error;
   std::mutex error_mutex;
   auto work = [&](int worker) {
-    const detail::InsideParallelFor inside_items;  // a helper's items too
+    const detail::InsideParallelFor inside;  // on the calling thread and the helpers alike
     for (;;) {
       if (failed.load(std::memory_order_relaxed)) return;
       const std::int64_t i = next.fetch_add(1, std::memory_order_relaxed);
